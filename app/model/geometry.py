@@ -1,0 +1,35 @@
+"""Small vector and quaternion helpers shared by the document (no Qt, no numba)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+Vec3 = np.ndarray  # shape (3,), float64
+
+
+def vec3(x: float, y: float, z: float) -> Vec3:
+    return np.array([x, y, z], dtype=np.float64)
+
+
+def quat_identity() -> np.ndarray:
+    """Unit quaternion (w, x, y, z) for no rotation."""
+    return np.array([1.0, 0.0, 0.0, 0.0])
+
+
+def quat_to_matrix(q: np.ndarray) -> np.ndarray:
+    """3x3 rotation matrix of a (not necessarily normalised) quaternion (w, x, y, z)."""
+    w, x, y, z = np.asarray(q, dtype=np.float64) / np.linalg.norm(q)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def quat_from_axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
+    axis = np.asarray(axis, dtype=np.float64)
+    axis = axis / np.linalg.norm(axis)
+    half = 0.5 * angle
+    return np.concatenate([[np.cos(half)], np.sin(half) * axis])

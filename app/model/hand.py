@@ -1,0 +1,56 @@
+"""The virtual hand inside the puppet (THESIS §6.2.2): a rotation point (the wrist), five
+fingertips F01..F05 where each finger's curve meets its bone, the curves themselves, and the
+finger objects that say which finger drives which link / connection."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from app.model.geometry import Vec3
+
+FINGER_NAMES = ("thumb", "index", "middle", "ring", "pinky")
+
+
+def _zeros3() -> Vec3:
+    return np.zeros(3)
+
+
+@dataclass(eq=False)
+class HandModel:
+    """Rotation point and fingertips in puppet space; ``curves[i]`` are the control points of
+    the spline-like curve from the rotation point to fingertip i (may be empty: a straight
+    line is drawn)."""
+
+    rotation_point: Vec3 = field(default_factory=_zeros3)
+    fingertips: np.ndarray = field(default_factory=lambda: np.zeros((5, 3)))
+    curves: list[np.ndarray] = field(default_factory=lambda: [np.zeros((0, 3))] * 5)
+
+    def finger_vector(self, finger: int) -> Vec3:
+        """RF_i: rotation point → fingertip i."""
+        return self.fingertips[finger] - self.rotation_point
+
+    def __eq__(self, other: object) -> bool:
+        return (
+            isinstance(other, HandModel)
+            and np.array_equal(self.rotation_point, other.rotation_point)
+            and np.array_equal(self.fingertips, other.fingertips)
+            and len(self.curves) == len(other.curves)
+            and all(np.array_equal(a, b) for a, b in zip(self.curves, other.curves, strict=True))
+        )
+
+
+@dataclass
+class FingerObject:
+    """FINGER01..05 of the thesis file: finger i drives ``related_link`` of
+    ``related_conn`` (-1 = nothing) when ``active``."""
+
+    finger: int
+    related_link: int = -1
+    related_conn: int = -1
+    active: bool = False
+
+
+def default_finger_objects() -> list[FingerObject]:
+    return [FingerObject(finger=i) for i in range(5)]

@@ -1,0 +1,1 @@
+"""File formats, all in one place: meshes (trimesh) and puppet XML (lxml)."""
