@@ -1,0 +1,133 @@
+"""The command line: ``python -m app [open FILE | validate FILE… | info FILE [--json] |
+--screenshot PATH [FILE] | --version]``. With no arguments it opens the studio on the frog.
+
+Every command that meets a bad file prints one line ``path:line: what is wrong`` on stderr
+and exits 2 — never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from app import __version__
+from app.model.errors import PuppetFileError
+
+EXIT_OK = 0
+EXIT_BAD_FILE = 2
+DEFAULT_PUPPET = Path(__file__).resolve().parent.parent / "resources" / "puppets" / "frog.xml"
+
+COMMANDS = ("open", "validate", "info")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="puppet-studio",
+        description="Rig any 3D puppet model and perform it live with the mouse or a glove.",
+        epilog="commands: open FILE | validate FILE... | info FILE [--json]",
+    )
+    parser.add_argument("--version", action="version", version=f"Puppet Studio {__version__}")
+    parser.add_argument("--screenshot", metavar="PATH", type=Path,
+                        help="open FILE (default: the frog), render it, save the window as PNG")
+    parser.add_argument("file", nargs="?", type=Path, help="puppet XML or mesh to open")
+    return parser
+
+
+def _command_parser(command: str) -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog=f"puppet-studio {command}")
+    if command == "open":
+        parser.add_argument("file", type=Path, help="puppet XML or mesh to open")
+    elif command == "validate":
+        parser.add_argument("files", nargs="+", type=Path, help="puppet XML or mesh files")
+    elif command == "info":
+        parser.add_argument("file", type=Path, help="puppet XML or mesh")
+        parser.add_argument("--json", action="store_true", help="print one JSON object")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = list(sys.argv[1:] if argv is None else argv)
+    try:
+        return _dispatch(args)
+    except PuppetFileError as error:
+        _say_bad(error)
+        return EXIT_BAD_FILE
+
+
+def _dispatch(args: list[str]) -> int:
+    if args and args[0] in COMMANDS:
+        options = _command_parser(args[0]).parse_args(args[1:])
+        if args[0] == "validate":
+            return validate(options.files)
+        if args[0] == "info":
+            return info(options.file, as_json=options.json)
+        return _studio(options.file, screenshot=None)
+    options = _parser().parse_args(args)
+    return _studio(options.file, screenshot=options.screenshot)
+
+
+def _studio(path: Path | None, screenshot: Path | None) -> int:
+    from app.widgets.studio import run_studio
+
+    if path is None and DEFAULT_PUPPET.exists():
+        path = DEFAULT_PUPPET
+    return run_studio(path, screenshot=screenshot)
+
+
+def _say_bad(error: PuppetFileError) -> None:
+    print(str(error), file=sys.stderr)
+
+
+def validate(paths: Sequence[Path]) -> int:
+    """Exit 0 when every file is valid, else one line per bad file and exit 2."""
+    from app.model.io.documents import validate_document
+
+    bad = 0
+    for path in paths:
+        try:
+            problems = validate_document(path)
+        except Exception as exc:  # a loader bug must still give one line, not a traceback
+            problems = [PuppetFileError(path, f"cannot be read ({type(exc).__name__}: {exc})")]
+        if problems:
+            bad += 1
+            _say_bad(problems[0])
+    return EXIT_BAD_FILE if bad else EXIT_OK
+
+
+def document_summary(path: Path) -> dict[str, int]:
+    """Counts a user asks about first: the keys of ``info --json``."""
+    from app.model.io.documents import open_document
+
+    puppet = open_document(path)
+    rig = puppet.rig
+    return {
+        "hull_vertices": 0 if puppet.hull is None else len(puppet.hull.vertices),
+        "hull_faces": 0 if puppet.hull is None else len(puppet.hull.faces),
+        "inner_points": 0 if puppet.inner_layer is None else len(puppet.inner_layer.points),
+        "bones": len(rig.bones),
+        "boxes": len(rig.boxes),
+        "connections": len(rig.connections),
+        "links": len(rig.links),
+        "fingers": sum(1 for f in puppet.fingers if f.active and f.related_conn != -1),
+    }
+
+
+def info(path: Path, as_json: bool = False) -> int:
+    try:
+        summary = document_summary(path)
+    except PuppetFileError as error:
+        _say_bad(error)
+        return EXIT_BAD_FILE
+    except Exception as exc:  # a loader bug must still give one line, not a traceback
+        _say_bad(PuppetFileError(path, f"cannot be read ({type(exc).__name__}: {exc})"))
+        return EXIT_BAD_FILE
+    if as_json:
+        print(json.dumps({"file": str(path), **summary}))
+    else:
+        print(path)
+        for key, value in summary.items():
+            print(f"  {key.replace('_', ' ')}: {value}")
+    return EXIT_OK
