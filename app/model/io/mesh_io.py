@@ -1,0 +1,339 @@
+"""Mesh files (THESIS §2 "Mesh files"): load any triangulated model into a :class:`Hull`
+through trimesh, and save a hull as OBJ or PLY.
+
+Loading never lets a trimesh/numpy exception reach the user: every failure becomes a
+:class:`PuppetFileError` naming the file and the problem. Saving is atomic, so a crash or a
+full disk never leaves a half-written mesh behind.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import tempfile
+import warnings
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from app.model.errors import PuppetFileError
+from app.model.puppet import Hull
+
+MESH_SUFFIXES: tuple[str, ...] = (".obj", ".ply", ".stl", ".off", ".gltf", ".glb")
+SAVE_SUFFIXES: tuple[str, ...] = (".obj", ".ply")
+MAX_MESH_BYTES = 512 * 1024 * 1024
+
+# Formats that are (or may be) plain text. We decode them ourselves because trimesh's own
+# fallback for non-UTF-8 text needs an optional package; a Latin-1 comment in an OBJ must not
+# make a good file unreadable.
+_TEXT_SUFFIXES = (".obj", ".off")
+
+
+def _supported() -> str:
+    return ", ".join(MESH_SUFFIXES)
+
+
+# --------------------------------------------------------------------------------------------
+# loading
+
+
+def load_mesh(path: str | Path, unit_normalize: bool = False) -> Hull:
+    """Load a triangulated mesh file as a hull.
+
+    Vertices at the same position are merged (texture seams split them in OBJ/glTF files, STL
+    stores every triangle on its own), in order of first appearance, so a file without seams
+    keeps its vertex order. Degenerate and duplicate triangles and unreferenced vertices are
+    dropped. A glTF scene is flattened into one mesh with its node transforms applied.
+
+    ``unit_normalize`` moves the bounding-box centre to the origin and scales uniformly so the
+    largest bounding-box extent is 1 (the model then fits the unit cube [-0.5, 0.5]^3).
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    data = _read_bytes(path, suffix)
+    vertices, faces = _parse(path, suffix, data)
+    return hull_from_arrays(path, vertices, faces, unit_normalize)
+
+
+def hull_from_arrays(
+    path: str | Path, vertices: np.ndarray, faces: np.ndarray, unit_normalize: bool = False
+) -> Hull:
+    """Clean raw vertex/face arrays into a hull (``path`` only names the source in errors)."""
+    vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
+    faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    if len(faces) == 0 or len(vertices) == 0:
+        raise PuppetFileError(path, "the file contains no triangles, so there is no mesh in it")
+    if faces.min() < 0 or faces.max() >= len(vertices):
+        raise PuppetFileError(path, "a triangle refers to a vertex that does not exist")
+    if not np.all(np.isfinite(vertices)):
+        raise PuppetFileError(
+            path, "some vertex coordinates are not finite numbers (NaN or infinity)"
+        )
+    vertices, faces = _merge_by_position(vertices, faces)
+    faces = _drop_bad_faces(vertices, faces)
+    if len(faces) == 0:
+        raise PuppetFileError(
+            path, "every triangle in the file is degenerate (zero area), so there is no surface"
+        )
+    vertices, faces = _drop_unreferenced(vertices, faces)
+    faces = _orient_outward(vertices, faces)
+    if unit_normalize:
+        vertices = _unit_normalized(vertices)
+    return Hull(vertices=vertices, faces=faces, normals=vertex_normals(vertices, faces))
+
+
+def _read_bytes(path: Path, suffix: str) -> bytes:
+    if suffix not in MESH_SUFFIXES:
+        what = f"'{suffix}'" if suffix else "a file without a suffix"
+        raise PuppetFileError(
+            path, f"{what} is not a mesh format the studio reads; use one of {_supported()}"
+        )
+    if not path.exists():
+        raise PuppetFileError(path, "the mesh file does not exist")
+    if not path.is_file():
+        raise PuppetFileError(path, "this is a folder, not a mesh file")
+    try:
+        size = path.stat().st_size
+        if size > MAX_MESH_BYTES:
+            raise PuppetFileError(
+                path,
+                f"the file is {size / 2**20:.0f} MiB; meshes larger than "
+                f"{MAX_MESH_BYTES // 2**20} MiB are refused",
+            )
+        if size == 0:
+            raise PuppetFileError(path, "the file is empty: it contains no triangles")
+        return path.read_bytes()
+    except OSError as error:
+        raise PuppetFileError(
+            path, f"the mesh file could not be read ({error.strerror or error})"
+        ) from error
+
+
+def _as_utf8(data: bytes) -> bytes:
+    """Text formats: UTF-8 as is, anything else read as Latin-1 (which never fails)."""
+    try:
+        data.decode("utf-8")
+        return data
+    except UnicodeDecodeError:
+        return data.decode("latin-1").encode("utf-8")
+
+
+def _is_binary_stl(data: bytes) -> bool:
+    # A binary STL is an 80-byte header, a uint32 triangle count and 50 bytes per triangle.
+    if len(data) < 84:
+        return False
+    count = int.from_bytes(data[80:84], "little")
+    return len(data) == 84 + 50 * count
+
+
+def _parse(path: Path, suffix: str, data: bytes) -> tuple[np.ndarray, np.ndarray]:
+    if suffix in _TEXT_SUFFIXES or (suffix == ".stl" and not _is_binary_stl(data)):
+        data = _as_utf8(data)
+    kind = suffix.lstrip(".").upper()
+    try:
+        # Trimesh reports trouble in optional parts (a missing texture image, an unknown
+        # material key) as warnings; they do not affect the geometry we take.
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            loaded = trimesh.load(
+                io.BytesIO(data),
+                file_type=suffix.lstrip("."),
+                resolver=trimesh.resolvers.FilePathResolver(str(path)),
+                process=False,
+                maintain_order=True,
+            )
+            vertices, faces = _flatten(loaded)
+    except Exception as error:  # any parser failure at all means "damaged file"
+        detail = str(error).strip().splitlines()[0][:200] if str(error).strip() else ""
+        hint = f" ({detail})" if detail and not isinstance(error, ImportError) else ""
+        raise PuppetFileError(
+            path, f"the file could not be read as a {kind} mesh; it may be damaged{hint}"
+        ) from error
+    return vertices, faces
+
+
+def _flatten(loaded: object) -> tuple[np.ndarray, np.ndarray]:
+    """One (vertices, faces) pair from whatever trimesh returned: a mesh, or a scene whose
+    triangle meshes are moved to their node transforms and concatenated."""
+    if isinstance(loaded, trimesh.Trimesh):
+        return np.asarray(loaded.vertices), np.asarray(loaded.faces)
+    parts_v: list[np.ndarray] = []
+    parts_f: list[np.ndarray] = []
+    offset = 0
+    if isinstance(loaded, trimesh.Scene):
+        for node in loaded.graph.nodes_geometry:
+            transform, geometry_name = loaded.graph[node]
+            geometry = loaded.geometry.get(geometry_name)
+            if not isinstance(geometry, trimesh.Trimesh) or len(geometry.faces) == 0:
+                continue  # point clouds and curves have no surface to skin
+            vertices = trimesh.transform_points(np.asarray(geometry.vertices), transform)
+            faces = np.asarray(geometry.faces, dtype=np.int64)
+            if np.linalg.det(np.asarray(transform)[:3, :3]) < 0:
+                faces = faces[:, ::-1]  # a mirroring node would turn the mesh inside out
+            parts_v.append(vertices)
+            parts_f.append(faces + offset)
+            offset += len(vertices)
+    if not parts_f:
+        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
+    return np.concatenate(parts_v), np.concatenate(parts_f)
+
+
+def _merge_by_position(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Merge vertices with bit-identical positions, keeping first-appearance order (so files
+    without duplicates keep their numbering; UV seams and STL triangle soups become one
+    connected surface)."""
+    vertices = vertices + 0.0  # -0.0 and 0.0 are the same place
+    _, first, inverse = np.unique(vertices, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    order = np.argsort(first, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return vertices[first[order]], rank[inverse][faces]
+
+
+def _drop_bad_faces(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Drop triangles with a repeated corner, (numerically) zero area, or the same three
+    corners as an earlier triangle; the first of each duplicate set is kept."""
+    repeated = (
+        (faces[:, 0] == faces[:, 1]) | (faces[:, 1] == faces[:, 2]) | (faces[:, 0] == faces[:, 2])
+    )
+    faces = faces[~repeated]
+    tri = vertices[faces]
+    doubled_area = np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    diagonal = float(np.linalg.norm(np.ptp(vertices, axis=0)))
+    faces = faces[doubled_area > 1e-14 * max(diagonal, 1e-300) ** 2]
+    if len(faces) == 0:
+        return faces
+    _, first = np.unique(np.sort(faces, axis=1), axis=0, return_index=True)
+    return faces[np.sort(first)]
+
+
+def _drop_unreferenced(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    used = np.zeros(len(vertices), dtype=bool)
+    used[faces.reshape(-1)] = True
+    new_index = np.cumsum(used) - 1
+    return vertices[used], new_index[faces].astype(np.int64)
+
+
+def _orient_outward(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Turn a consistently wound mesh whose triangles face inward the right way out: the inner
+    layer is built along -normal, so inward normals would put it outside the puppet."""
+    mesh = trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
+    if not mesh.is_winding_consistent:
+        return faces
+    # Signed volume about the bounding-box centre: exact for closed meshes and a good vote
+    # for meshes with small holes (suzanne).
+    centre = 0.5 * (vertices.min(axis=0) + vertices.max(axis=0))
+    tri = vertices[faces] - centre
+    signed = float(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum())
+    return faces[:, ::-1].copy() if signed < 0 else faces
+
+
+def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Unit vertex normals, each face normal weighted by the face's angle at the vertex
+    (Thürmer & Wüthrich 1998): unlike area weighting this does not depend on how a surface
+    happens to be split into triangles, which matters because the inner layer is built along
+    -normal. A vertex whose face normals cancel out gets the direction away from the
+    bounding-box centre, so every normal is unit length."""
+    tri = vertices[faces]
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    face_normals = cross / np.maximum(np.linalg.norm(cross, axis=1), 1e-300)[:, None]
+    normals = np.zeros_like(vertices)
+    for corner in range(3):
+        a = tri[:, (corner + 1) % 3] - tri[:, corner]
+        b = tri[:, (corner + 2) % 3] - tri[:, corner]
+        angle = np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), np.einsum("ij,ij->i", a, b))
+        np.add.at(normals, faces[:, corner], face_normals * angle[:, None])
+    length = np.linalg.norm(normals, axis=1)
+    bad = length <= 1e-12
+    if np.any(bad):
+        centre = 0.5 * (vertices.min(axis=0) + vertices.max(axis=0))
+        away = vertices[bad] - centre
+        away[np.linalg.norm(away, axis=1) <= 1e-300] = (0.0, 0.0, 1.0)
+        normals[bad] = away
+        length = np.linalg.norm(normals, axis=1)
+    return normals / length[:, None]
+
+
+def _unit_normalized(vertices: np.ndarray) -> np.ndarray:
+    low, high = vertices.min(axis=0), vertices.max(axis=0)
+    largest = float((high - low).max())
+    scale = 1.0 / largest if largest > 0 else 1.0
+    return (vertices - 0.5 * (low + high)) * scale
+
+
+# --------------------------------------------------------------------------------------------
+# saving
+
+
+def save_mesh(hull: Hull, path: str | Path) -> None:
+    """Write the hull as OBJ (text, shortest round-trip float repr, 1-based faces) or PLY
+    (binary little-endian float64/int32). The file is written next to the target and moved
+    into place, so the target is either the old file or the complete new one."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in SAVE_SUFFIXES:
+        raise PuppetFileError(
+            path, f"meshes can be saved as {', '.join(SAVE_SUFFIXES)}, not as '{suffix}'"
+        )
+    vertices = np.asarray(hull.vertices, dtype=np.float64)
+    faces = np.asarray(hull.faces, dtype=np.int64)
+    payload = _obj_bytes(vertices, faces) if suffix == ".obj" else _ply_bytes(vertices, faces)
+    _write_atomically(path, payload)
+
+
+def _obj_bytes(vertices: np.ndarray, faces: np.ndarray) -> bytes:
+    # repr() is the shortest text that parses back to the identical float64.
+    lines = ["# Puppet Studio hull"]
+    lines += [f"v {x!r} {y!r} {z!r}" for x, y, z in vertices.tolist()]
+    lines += [f"f {a} {b} {c}" for a, b, c in (faces + 1).tolist()]
+    return ("\n".join(lines) + "\n").encode("ascii")
+
+
+def _ply_bytes(vertices: np.ndarray, faces: np.ndarray) -> bytes:
+    header = (
+        "ply\nformat binary_little_endian 1.0\ncomment Puppet Studio hull\n"
+        f"element vertex {len(vertices)}\n"
+        "property double x\nproperty double y\nproperty double z\n"
+        f"element face {len(faces)}\nproperty list uchar int vertex_indices\nend_header\n"
+    ).encode("ascii")
+    face_records = np.zeros(len(faces), dtype=[("n", "u1"), ("v", "<i4", (3,))])
+    face_records["n"] = 3
+    face_records["v"] = faces
+    return header + vertices.astype("<f8").tobytes() + face_records.tobytes()
+
+
+def _write_atomically(path: Path, payload: bytes) -> None:
+    directory = path.parent if str(path.parent) else Path(".")
+    temp_name: str | None = None
+    try:
+        with tempfile.NamedTemporaryFile(
+            dir=directory, prefix=f".{path.name}.", suffix=".tmp", delete=False
+        ) as handle:
+            temp_name = handle.name
+            handle.write(payload)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(temp_name, path)
+        temp_name = None
+        _fsync_directory(directory)
+    except OSError as error:
+        raise PuppetFileError(
+            path, f"the mesh could not be saved ({error.strerror or error})"
+        ) from error
+    finally:
+        if temp_name is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(temp_name)
+
+
+def _fsync_directory(directory: Path) -> None:
+    # Makes the rename itself durable on POSIX; not possible (nor needed) everywhere.
+    with contextlib.suppress(OSError, AttributeError):
+        fd = os.open(directory, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
