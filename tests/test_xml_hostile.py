@@ -1,0 +1,253 @@
+"""Hostile and broken puppet files: nothing is read from outside the file, nothing blows up,
+and every refusal is one PuppetFileError naming the file, the line and the problem."""
+
+from __future__ import annotations
+
+import codecs
+import re
+import time
+from pathlib import Path
+
+import pytest
+from lxml import etree
+from test_puppet_xml import rich_puppet, write_octahedron
+
+from app.model.errors import PuppetFileError
+from app.model.io.puppet_xml import load_puppet, save_puppet, validate_file
+from app.model.io.xml_safe import MAX_FILE_BYTES, safe_parser
+
+SECRET = "s3cr3t-token-do-not-leak"
+
+
+@pytest.fixture
+def good(tmp_path: Path) -> str:
+    """The text of a valid, richly populated puppet file whose mesh lies beside it."""
+    mesh = write_octahedron(tmp_path)
+    save_puppet(rich_puppet(mesh), tmp_path / "good.xml")
+    return (tmp_path / "good.xml").read_text(encoding="utf-8")
+
+
+def write(tmp_path: Path, text: str | bytes, name: str = "bad.xml") -> Path:
+    path = tmp_path / name
+    if isinstance(text, str):
+        path.write_text(text, encoding="utf-8")
+    else:
+        path.write_bytes(text)
+    return path
+
+
+def refusal(path: Path) -> PuppetFileError:
+    with pytest.raises(PuppetFileError) as caught:
+        load_puppet(path)
+    error = caught.value
+    assert error.path == str(path) and error.message
+    assert str(error).startswith(f"{path}:" if error.line is None else f"{path}:{error.line}: ")
+    return error
+
+
+def line_of(text: str, marker: str) -> int:
+    assert marker in text, marker
+    return text[: text.index(marker)].count("\n") + 1
+
+
+# ------------------------------------------------------------------ entities and DTDs
+
+
+def xxe_file(tmp_path: Path) -> str:
+    secret = tmp_path / "secret.txt"
+    secret.write_text(SECRET, encoding="utf-8")
+    return (f'<?xml version="1.0"?>\n<!DOCTYPE PUPPETSTUDIO [\n'
+            f'  <!ENTITY x SYSTEM "{secret.as_uri()}">\n]>\n'
+            '<PUPPETSTUDIO VERSION="1" NAME="&x;"><SKELETONBONES>'
+            '<SKELETONBONE ID="0" NAME="&x;"><TAILNODE X="0" Y="0" Z="0"/>'
+            '<ENDNODE X="1" Y="0" Z="0"/></SKELETONBONE></SKELETONBONES></PUPPETSTUDIO>\n')
+
+
+def test_an_external_entity_never_reads_a_local_file(tmp_path: Path) -> None:
+    text = xxe_file(tmp_path)
+    path = write(tmp_path, text)
+    error = refusal(path)
+    assert "DOCTYPE" in error.message and "safety" in error.message
+    assert error.line == 2
+    assert SECRET not in str(error)
+    assert [SECRET not in str(e) for e in validate_file(path)] == [True]
+    # Defence in depth: even the bare parser, without our text scan, leaves it unresolved.
+    in_text = text.split("<PUPPETSTUDIO")[0] + "<PUPPETSTUDIO>&x;</PUPPETSTUDIO>"
+    root = etree.fromstring(in_text.encode(), safe_parser())
+    assert SECRET not in etree.tostring(root, encoding="unicode")
+    assert SECRET not in "".join(root.itertext())
+
+
+def test_an_entity_declaration_hidden_in_utf16_is_refused(tmp_path: Path) -> None:
+    text = xxe_file(tmp_path).replace('<?xml version="1.0"?>', "")
+    path = write(tmp_path, codecs.BOM_UTF16_LE + text.encode("utf-16-le"))
+    assert "DOCTYPE" in refusal(path).message
+
+
+def test_an_external_dtd_is_refused_without_touching_the_network(tmp_path: Path) -> None:
+    path = write(tmp_path, '<!DOCTYPE PUPPETSTUDIO SYSTEM "http://192.0.2.1/evil.dtd">\n'
+                           '<PUPPETSTUDIO VERSION="1" NAME="x"/>')
+    started = time.perf_counter()
+    assert "DOCTYPE" in refusal(path).message
+    assert time.perf_counter() - started < 1.0
+
+
+BILLION_LAUGHS = """<?xml version="1.0"?>
+<!DOCTYPE lolz [
+ <!ENTITY lol "lol">
+ <!ENTITY lol1 "&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;">
+ <!ENTITY lol2 "&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;&lol1;">
+ <!ENTITY lol3 "&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;">
+ <!ENTITY lol4 "&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;">
+ <!ENTITY lol5 "&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;">
+ <!ENTITY lol6 "&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;">
+ <!ENTITY lol7 "&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;">
+ <!ENTITY lol8 "&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;">
+ <!ENTITY lol9 "&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;">
+]>
+<PUPPETSTUDIO VERSION="1" NAME="&lol9;"/>
+"""
+
+
+def test_billion_laughs_fails_fast(tmp_path: Path) -> None:
+    path = write(tmp_path, BILLION_LAUGHS)
+    started = time.perf_counter()
+    error = refusal(path)
+    assert time.perf_counter() - started < 1.0  # a safety bound, not a benchmark
+    assert "DOCTYPE" in error.message
+    started = time.perf_counter()
+    with pytest.raises(etree.XMLSyntaxError):  # and the bare parser does not expand it
+        etree.fromstring(BILLION_LAUGHS.encode(), safe_parser())
+    assert time.perf_counter() - started < 1.0
+
+
+# ------------------------------------------------------------------ not XML at all
+
+
+def test_a_truncated_file_names_its_line(tmp_path: Path, good: str) -> None:
+    cut = good[: len(good) // 2]
+    path = write(tmp_path, cut)
+    error = refusal(path)
+    match = re.match(rf"{re.escape(str(path))}:(\d+): ", str(error))
+    assert match and int(match.group(1)) > 1
+    assert abs(int(match.group(1)) - cut.count("\n")) <= 1
+    assert "well-formed" in error.message and "cut short" in error.message
+
+
+@pytest.mark.parametrize(("data", "words"), [
+    (b"", "is empty"),
+    (b"  \n\t\n", "is empty"),
+    (bytes(range(256)) * 8, "binary file"),
+    (b"<PUPPETSTUDIO VERSION=\"1\" NAME=\"Fr\xf6sch\"/>", "not valid UTF-8"),
+    (b"just some notes about my frog\n", "not an XML file"),
+    (b'<?xml version="1.0" encoding="klingon-8"?><PUPPETSTUDIO/>', "unknown text encoding"),
+])
+def test_files_that_are_not_puppet_xml_get_a_sentence(tmp_path: Path, data: bytes,
+                                                      words: str) -> None:
+    assert words in refusal(write(tmp_path, data)).message
+
+
+def test_an_element_after_our_root_is_named(tmp_path: Path, good: str) -> None:
+    text = good + "<SKELETONBONES/>\n"
+    error = refusal(write(tmp_path, text))
+    assert "<SKELETONBONES> element outside PUPPETSTUDIO" in error.message
+    assert error.line == text.count("\n")
+
+
+def test_latin1_bytes_are_fine_when_the_file_says_so(tmp_path: Path) -> None:
+    data = (b'<?xml version="1.0" encoding="ISO-8859-1"?>\n'
+            b'<PUPPETSTUDIO VERSION="1" NAME="Fr\xf6sch"/>')
+    assert load_puppet(write(tmp_path, data)).name == "Frösch"
+
+
+def test_a_huge_file_is_refused_before_it_is_read(tmp_path: Path) -> None:
+    path = tmp_path / "huge.xml"
+    with path.open("wb") as stream:
+        stream.truncate(MAX_FILE_BYTES + 1)  # sparse: costs no disk space
+    started = time.perf_counter()
+    assert "MiB" in refusal(path).message
+    assert time.perf_counter() - started < 1.0
+
+
+def test_missing_files_and_folders_are_named(tmp_path: Path) -> None:
+    assert "does not exist" in refusal(tmp_path / "nowhere.xml").message
+    (tmp_path / "folder.xml").mkdir()
+    assert "folder" in refusal(tmp_path / "folder.xml").message
+
+
+# ------------------------------------------------------------------ well-formed but wrong
+
+# (text to replace, replacement, words of the message, text marking the reported line, or None
+# for the line where the replacement starts)
+BROKEN = [
+    ('<SKELETONBONE ID="1"', '<SKELETONBONE ID="abc"',
+     "SKELETONBONE ID='abc' is not a whole number", None),
+    ('<TAILNODE X="0.1"', '<TAILNODE X="0,1"', "TAILNODE X='0,1' is not a number", None),
+    ('<TAILNODE X="0.1"', '<TAILNODE X="NaN"', "TAILNODE X='NaN' is not a finite number",
+     None),
+    ('<ENDNODE X="0.5"', '<ENDNODE X="-inf"', "is not a finite number", None),
+    ('STIFFNESS="0.35"', 'STIFFNESS="1e999"', "too large", None),
+    ('CUTMARK="1"', 'CUTMARK="yes"', "CUTMARK='yes' is not 0 or 1", None),
+    ('TYPE="lock"', 'TYPE="spring"', "TYPE='spring' is not one of rotation, translation, lock",
+     None),
+    ('SOLVER="verlet"', 'SOLVER="rk4"', "SOLVER='rk4' is not one of xpbd, euler, verlet", None),
+    ('TIMESTEP="0.05"', 'TIMESTEP="-1.0"', "timestep must be positive", None),
+    ('<INNERLAYER TARGETCOUNT="4" INSET="0.55">\n    <POINTS COUNT="4">\n      ',
+     '<INNERLAYER TARGETCOUNT="4" INSET="0.55">\n    <POINTS COUNT="4">\n      nan ',
+     "POINTS holds a value that is not a finite number", '<POINTS COUNT="4">'),
+    ('<POINTS COUNT="4">', '<POINTS COUNT="5">', "POINTS COUNT='5' but it holds 4", None),
+    ('<BINDING COUNT="2">0 2</BINDING>', '<BINDING COUNT="2">0 x</BINDING>',
+     "BINDING holds 'x', which is not a whole number", None),
+    # unknown ids
+    ('PARENT="1" CHILD="2"', 'PARENT="1" CHILD="12"',
+     "link 2 names child element 12, which does not exist", None),
+    ('<LINKREF ID="1"/>', '<LINKREF ID="9"/>',
+     "connection 2 names link 9, which does not exist", '<CONNECTION ID="2"'),
+    ('<FIXEDEND ELEMENT="2"/>', '<FIXEDEND ELEMENT="77"/>',
+     "connection 1 fixes element 77, which does not exist", '<CONNECTION ID="1"'),
+    ('NAME="upper lip" CUTMARK="1" RELATEDLINK="1"', 'NAME="upper lip" CUTMARK="1" '
+     'RELATEDLINK="8"', "element 0 names related link 8, which does not exist", None),
+    ('<FINGER02 RELATEDLINK="3" RELATEDCONN="2"', '<FINGER02 RELATEDLINK="3" RELATEDCONN="6"',
+     "FINGER02 drives connection 6, which does not exist", None),
+    ('<FINGER01 RELATEDLINK="1"', '<FINGER01 RELATEDLINK="5"',
+     "FINGER01 drives link 5, which does not exist", None),
+    # duplicate ids
+    ('<SKELETONBONE ID="1"', '<SKELETONBONE ID="0"', "SKELETONBONE ID='0' is already used by "
+     "the SKELETONBONE on line", None),
+    ('<BOX ID="6"', '<BOX ID="2"', "BOX ID='2' is already used by the SKELETONBONE", None),
+    ('<LINK ID="2"', '<LINK ID="1"', "LINK ID='1' is already used by the LINK on line", None),
+    ('<CONNECTION ID="2"', '<CONNECTION ID="1"', "CONNECTION ID='1' is already used", None),
+    # bindings and the inner layer
+    ('<BINDING COUNT="2">0 2</BINDING>', '<BINDING COUNT="2">0 4</BINDING>',
+     "bone 0 binds inner-layer point 4, but the inner layer has only 4 points", None),
+    ('<BINDING COUNT="1">3</BINDING>', '<BINDING COUNT="1">-3</BINDING>',
+     "box 5 binds inner-layer point -3", None),
+    ('<VERTEXMAP COUNT="6">0 1 2 3 0 1</VERTEXMAP>', '<VERTEXMAP COUNT="6">0 1 2 9 0 1'
+     '</VERTEXMAP>', "VERTEXMAP names inner point 9, but POINTS holds only 4 points", None),
+    ('<VERTEXMAP COUNT="6">0 1 2 3 0 1</VERTEXMAP>', '<VERTEXMAP COUNT="5">0 1 2 3 0'
+     '</VERTEXMAP>', "OUTEROFFSETS holds 6 offsets but VERTEXMAP maps 5", '<OUTEROFFSETS'),
+    # shapes that would break the solver
+    ('A1="0.3"', 'A1="0.0"', "ELLIPSOID radii A1 A2 A3 must be positive", None),
+    ('<ORIENTATION W="0.5" X="0.5" Y="0.5" Z="0.5"/>', '<ORIENTATION W="0" X="0" Y="0" Z="0"/>',
+     "ORIENTATION orientation is the zero quaternion", None),
+    # what only the schema forbids
+    ('<SKELETONBONE ID="1" ', '<SKELETONBONE ', "SKELETONBONE has no ID attribute", None),
+    ('<TAILNODE X="0.3"', '<WINGS/><TAILNODE X="0.3"', "Element 'WINGS': This element is "
+     "not expected", None),
+    ('<BOX ID="6"', '<BOX COLOR="red" ID="6"', "attribute 'COLOR' is not allowed", None),
+    ('<TAILNODE X="0.3" Y="0.0" Z="2.5"/>', '<TAILNODE X="0.3" Y="0.0"/>',
+     "attribute 'Z' is required but missing", None),
+]
+
+
+@pytest.mark.parametrize(("old", "new", "words", "marker"), BROKEN,
+                         ids=[case[2][:40] for case in BROKEN])
+def test_a_broken_value_is_named_with_its_line(tmp_path: Path, good: str, old: str, new: str,
+                                               words: str, marker: str | None) -> None:
+    assert old in good, old
+    text = good.replace(old, new, 1)
+    error = refusal(write(tmp_path, text))
+    assert words in error.message
+    expected = line_of(text, marker) if marker else good[: good.index(old)].count("\n") + 1
+    assert error.line == expected
+    assert words in " / ".join(e.message for e in validate_file(tmp_path / "bad.xml"))
