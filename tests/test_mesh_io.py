@@ -11,7 +11,7 @@ import pytest
 import trimesh
 
 from app.model.errors import PuppetFileError
-from app.model.io import mesh_io
+from app.model.io import atomic, mesh_io
 from app.model.io.mesh_io import MESH_SUFFIXES, load_mesh, save_mesh
 from app.model.puppet import Hull
 
@@ -240,7 +240,7 @@ def test_failed_save_keeps_the_old_file(tmp_path: Path, monkeypatch: pytest.Monk
     def broken_replace(source: str, target: str) -> None:
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(mesh_io.os, "replace", broken_replace)
+    monkeypatch.setattr(atomic.os, "replace", broken_replace)
     with pytest.raises(PuppetFileError) as caught:
         save_mesh(_awkward_hull(), path)
     assert str(path) in str(caught.value) and "No space left" in str(caught.value)

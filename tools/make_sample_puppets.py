@@ -32,6 +32,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:  # run as a plain script from the repository
     sys.path.insert(0, str(ROOT))
 
+from app.model.cut import cut_bones  # noqa: E402
 from app.model.geometry import vec3  # noqa: E402
 from app.model.hand import FingerObject, HandModel, default_finger_objects  # noqa: E402
 from app.model.inner_layer import build_inner_layer  # noqa: E402
@@ -47,44 +48,10 @@ from app.model.rig import (  # noqa: E402
     Superquadric,
     bone_frame,
 )
-from app.solver.influence import superquadric_r as influence_r  # noqa: E402
 
 OUT_DIR = ROOT / "resources" / "puppets"
 GRID = 1e-5  # vertices are rounded to this grid so the OBJ text is stable across platforms
 LOCKED = (0.0, 0.0)  # a plane range shrunk to zero removes that DOF (THESIS §4)
-
-
-# --------------------------------------------------------------------------- eq. 3.1
-
-
-def superquadric_r(points: np.ndarray, bone: Bone) -> np.ndarray:
-    """Inside-outside value r of eq. 3.1 for every point (n, 3) against ``bone``'s influence
-    superquadric (r < 1 inside): the points are taken into the bone's local frame
-    (``Bone.frame()``, origin at the bone's midpoint), then the solver's eq. 3.1 applies."""
-    local = (np.asarray(points, dtype=np.float64) - bone.midpoint) @ bone.frame()
-    sq = bone.influence
-    return influence_r(local, sq.radii, sq.e, sq.n)
-
-
-def inside_superquadric(points: np.ndarray, bone: Bone) -> np.ndarray:
-    """Boolean mask of the points inside ``bone``'s influence region (r < 1, eq. 3.1)."""
-    return superquadric_r(points, bone) < 1.0
-
-
-def cut_all(rig: Rig, inner_points: np.ndarray) -> None:
-    """"Cut" every bone: bind the inner points inside its superquadric and set CUTMARK.
-
-    Where two regions overlap (neighbouring bones of a chain), the point goes to the bone
-    whose region it lies deepest in (smallest r), so no point is driven by two bones."""
-    bones = sorted(rig.bones.values(), key=lambda b: b.id)
-    if not bones:
-        return
-    r = np.stack([superquadric_r(inner_points, bone) for bone in bones])
-    best = np.argmin(r, axis=0)
-    for row, bone in enumerate(bones):
-        mine = (best == row) & (r[row] < 1.0)
-        bone.bound_points = np.flatnonzero(mine).astype(np.int64)
-        bone.cutmark = True
 
 
 # --------------------------------------------------------------------------- geometry
@@ -662,7 +629,7 @@ def build_puppet(name: str) -> Puppet:
     mesh_name = f"{name}.obj"
     hull = hull_from_arrays(mesh_name, design.mesh.vertices, design.mesh.faces)
     inner = build_inner_layer(hull, design.inner)
-    cut_all(design.rig, inner.points)
+    cut_bones(design.rig, inner.points)
     return Puppet(hull=hull, inner_layer=inner, rig=design.rig, hand=design.hand,
                   fingers=design.fingers, name=name, mesh_path=mesh_name)
 
@@ -678,7 +645,6 @@ def write_puppet(name: str, out_dir: Path = OUT_DIR) -> tuple[Path, Path]:
     puppet = build_puppet(name)
     mesh_path, xml_path = out_dir / puppet.mesh_path, out_dir / f"{name}.xml"
     save_mesh(puppet.hull, mesh_path)
-    mesh_path.chmod(0o644)  # save_mesh's temporary file is private (0600); this is shared data
     atomic_write_bytes(xml_path, puppet_to_bytes(puppet, out_dir), keep_backup=False)
     if not load_puppet(xml_path).same_content(puppet):
         raise RuntimeError(f"{xml_path} does not read back as the puppet that was built")

@@ -8,10 +8,7 @@ full disk never leaves a half-written mesh behind.
 
 from __future__ import annotations
 
-import contextlib
 import io
-import os
-import tempfile
 import warnings
 from pathlib import Path
 
@@ -306,34 +303,13 @@ def _ply_bytes(vertices: np.ndarray, faces: np.ndarray) -> bytes:
 
 
 def _write_atomically(path: Path, payload: bytes) -> None:
-    directory = path.parent if str(path.parent) else Path(".")
-    temp_name: str | None = None
+    # The same atomic writer as puppet files (temp + fsync + rename); no .bak for meshes:
+    # the puppet's own .bak is the user's safety net, a mesh is rewritten only on export.
+    from app.model.io.atomic import atomic_write_bytes
+
     try:
-        with tempfile.NamedTemporaryFile(
-            dir=directory, prefix=f".{path.name}.", suffix=".tmp", delete=False
-        ) as handle:
-            temp_name = handle.name
-            handle.write(payload)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(temp_name, path)
-        temp_name = None
-        _fsync_directory(directory)
+        atomic_write_bytes(path, payload, keep_backup=False)
     except OSError as error:
         raise PuppetFileError(
             path, f"the mesh could not be saved ({error.strerror or error})"
         ) from error
-    finally:
-        if temp_name is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(temp_name)
-
-
-def _fsync_directory(directory: Path) -> None:
-    # Makes the rename itself durable on POSIX; not possible (nor needed) everywhere.
-    with contextlib.suppress(OSError, AttributeError):
-        fd = os.open(directory, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
