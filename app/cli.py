@@ -20,14 +20,14 @@ EXIT_OK = 0
 EXIT_BAD_FILE = 2
 DEFAULT_PUPPET = Path(__file__).resolve().parent.parent / "resources" / "puppets" / "frog.xml"
 
-COMMANDS = ("open", "validate", "info")
+COMMANDS = ("open", "validate", "info", "bench")
 
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="puppet-studio",
         description="Rig any 3D puppet model and perform it live with the mouse or a glove.",
-        epilog="commands: open FILE | validate FILE... | info FILE [--json]",
+        epilog="commands: open FILE | validate FILE... | info FILE [--json] | bench NAME [--json]",
     )
     parser.add_argument("--version", action="version", version=f"Puppet Studio {__version__}")
     parser.add_argument("--screenshot", metavar="PATH", type=Path,
@@ -44,6 +44,13 @@ def _command_parser(command: str) -> argparse.ArgumentParser:
         parser.add_argument("files", nargs="+", type=Path, help="puppet XML or mesh files")
     elif command == "info":
         parser.add_argument("file", type=Path, help="puppet XML or mesh")
+        parser.add_argument("--json", action="store_true", help="print one JSON object")
+    elif command == "bench":
+        from app.bench import available
+
+        names = available()
+        parser.add_argument("name", choices=sorted(names),
+                            help="; ".join(f"{k}: {v}" for k, v in sorted(names.items())))
         parser.add_argument("--json", action="store_true", help="print one JSON object")
     return parser
 
@@ -64,6 +71,10 @@ def _dispatch(args: list[str]) -> int:
             return validate(options.files)
         if args[0] == "info":
             return info(options.file, as_json=options.json)
+        if args[0] == "bench":
+            from app.bench import run
+
+            return run(options.name, as_json=options.json)
         return _studio(options.file, screenshot=None)
     options = _parser().parse_args(args)
     return _studio(options.file, screenshot=options.screenshot)
