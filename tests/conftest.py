@@ -24,3 +24,12 @@ def sample_puppets() -> list[Path]:
     found = sorted(PUPPETS.glob("*.xml"))
     assert found, f"no sample puppets in {PUPPETS}"
     return found
+
+
+@pytest.fixture(autouse=True)
+def private_user_dirs(tmp_path_factory: pytest.TempPathFactory,
+                      monkeypatch: pytest.MonkeyPatch) -> None:
+    """No test ever reads or writes the real user's settings or glove profiles."""
+    home = tmp_path_factory.mktemp("user")
+    monkeypatch.setenv("PUPPET_STUDIO_SETTINGS_DIR", str(home / "settings"))
+    monkeypatch.setenv("PUPPET_STUDIO_CONFIG_DIR", str(home / "config"))

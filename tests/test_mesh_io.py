@@ -262,3 +262,40 @@ def test_gltf_with_external_buffers(tmp_path: Path) -> None:
         (tmp_path / name).write_bytes(payload)
     hull = load_mesh(tmp_path / "model.gltf")
     assert (len(hull.vertices), len(hull.faces)) == (162, 320)
+
+
+# --------------------------------------------------------------------------- vertex colours
+
+
+def _painted_sphere() -> tuple[trimesh.Trimesh, np.ndarray]:
+    mesh = trimesh.creation.icosphere(subdivisions=2)
+    colors = np.where(mesh.vertices[:, 1:2] > 0, [[40, 160, 60]], [[230, 220, 90]])
+    return mesh, colors.astype(np.uint8)
+
+
+@pytest.mark.parametrize("suffix", [".obj", ".ply"])
+def test_vertex_colours_survive_save_and_load(tmp_path: Path, suffix: str) -> None:
+    mesh, colors = _painted_sphere()
+    hull = mesh_io.hull_from_arrays("painted", mesh.vertices, mesh.faces, colors=colors)
+    path = tmp_path / f"painted{suffix}"
+    save_mesh(hull, path)
+    again = load_mesh(path)
+    assert again.colors is not None and np.array_equal(again.colors, colors)
+    assert again == hull
+
+
+def test_glb_vertex_colours_load(tmp_path: Path) -> None:
+    mesh, colors = _painted_sphere()
+    mesh.visual = trimesh.visual.ColorVisuals(mesh, vertex_colors=colors)
+    path = tmp_path / "painted.glb"
+    path.write_bytes(trimesh.Scene(mesh).export(file_type="glb"))
+    hull = load_mesh(path)
+    assert hull.colors is not None
+    top = hull.vertices[:, 1] > 0.5
+    assert np.all(hull.colors[top] == [40, 160, 60])
+
+
+def test_a_mesh_without_colour_has_none_even_with_uvs(shared_meshes: Path) -> None:
+    # spot.obj has UVs but no texture image: trimesh's placeholder is not a colour.
+    assert load_mesh(shared_meshes / "spot.obj").colors is None
+    assert load_mesh(shared_meshes / "cheburashka.obj").colors is None

@@ -205,3 +205,14 @@ def test_committed_xml_round_trips_byte_identically(loaded, name):
 def test_generator_rejects_an_unknown_name(generator, capsys):
     assert generator.main(["dragon"]) == 2
     assert "dragon" in capsys.readouterr().err
+
+
+def test_the_frog_is_painted_like_a_frog() -> None:
+    from app.model.io.mesh_io import load_mesh
+
+    colors = load_mesh(PUPPETS / "frog.obj").colors.astype(int)
+    r, g, b = colors.T
+    green = (g > r + 25) & (g > b + 25)
+    assert green.mean() > 0.6
+    assert ((r > g + 60) & (r > b + 40)).sum() > 50  # the mouth inside
+    assert (colors.max(axis=1) < 40).sum() > 20  # the pupils

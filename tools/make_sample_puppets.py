@@ -248,6 +248,85 @@ class Design:
     inner: InnerLayerParameters = field(default_factory=InnerLayerParameters)
     hand: HandModel = field(default_factory=HandModel)
     fingers: list[FingerObject] = field(default_factory=default_finger_objects)
+    paint: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None  # (v, n) → rgb bytes
+
+
+# --------------------------------------------------------------------------- paint
+
+Rgb = tuple[int, int, int]
+
+
+def paint_base(count: int, color: Rgb) -> np.ndarray:
+    return np.tile(np.array(color, dtype=np.uint8), (count, 1))
+
+
+def near(vertices: np.ndarray, center: Sequence[float], radius: float) -> np.ndarray:
+    return np.linalg.norm(vertices - np.asarray(center), axis=1) < radius
+
+
+FROG_EYES = [(s * 0.28, 1.22, 0.10) for s in (-1, 1)]
+FROG_LOOK = [np.array([s * 0.15, 0.25, 1.0]) / np.linalg.norm([0.15, 0.25, 1.0]) for s in (-1, 1)]
+
+
+def paint_frog(vertices: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Green frog, pale belly, yellow eyes with black pupils, a dark red mouth inside."""
+    colors = paint_base(len(vertices), (78, 158, 58))
+    x, y, z = vertices.T
+    throat = (y < MOUTH_Y - 0.04) & (y > 0.70) & (normals[:, 2] > 0.2) & (np.abs(x) < 0.45)
+    colors[throat] = (196, 214, 110)
+    for center, look in zip(FROG_EYES, FROG_LOOK, strict=True):
+        offset = vertices - np.asarray(center)
+        along = offset @ look
+        across = np.linalg.norm(offset - np.outer(along, look), axis=1)
+        eye = near(vertices, center, 0.215) & (y > 1.1) & (along > 0.0)
+        colors[eye] = (236, 222, 120)
+        colors[(across < 0.085) & (along > 0.10) & (along < 0.25)] = (22, 24, 20)
+    mouth = (np.abs(y - MOUTH_Y) < 0.062) & (np.abs(x) < 0.55) & (z < 0.69)
+    mouth &= np.abs(normals[:, 1]) > 0.5
+    colors[mouth] = (150, 38, 52)
+    return colors
+
+
+def paint_teddy(vertices: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Brown fur, a lighter belly, snout and ear insides, black button eyes and nose."""
+    colors = paint_base(len(vertices), (146, 96, 52))
+    x, y, z = vertices.T
+    belly = ((x / 0.21) ** 2 + ((y - 0.52) / 0.25) ** 2 < 1.0) & (z > 0.12)
+    snout = near(vertices, (0.0, 1.10, 0.25), 0.15) & (z > 0.22)
+    ear_inside = np.zeros(len(vertices), dtype=bool)
+    for center in TEDDY_EAR.values():
+        ear_inside |= near(vertices, center, 0.09) & (normals[:, 2] > 0.4)
+    colors[belly | snout | ear_inside] = (214, 172, 118)
+    features = near(vertices, (0.0, 1.14, 0.335), 0.058)
+    for s in (-1, 1):
+        features |= near(vertices, (s * 0.11, 1.25, 0.235), 0.048)
+    colors[features] = (28, 22, 20)
+    return colors
+
+
+def paint_plain(color: Rgb) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+    def paint(vertices: np.ndarray, normals: np.ndarray) -> np.ndarray:
+        return paint_base(len(vertices), color)
+
+    return paint
+
+
+def paint_sharkfin(vertices: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Blue-grey shark with a paler flank low on the back."""
+    colors = paint_base(len(vertices), (92, 112, 134))
+    colors[(vertices[:, 1] < 0.07) & (np.abs(vertices[:, 2]) > 0.2)] = (168, 178, 190)
+    return colors
+
+
+def paint_lamp(vertices: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Graphite base and arms, a red shade and a warm bulb."""
+    colors = paint_base(len(vertices), (70, 74, 84))
+    head_joint, mouth = LAMP_NODES[2], LAMP_NODES[3]
+    axis = (mouth - head_joint) / np.linalg.norm(mouth - head_joint)
+    along = (vertices - head_joint) @ axis
+    colors[(along > 0.06) & near(vertices, head_joint, 0.45)] = (196, 52, 40)
+    colors[near(vertices, head_joint + axis * 0.18, 0.075)] = (250, 236, 170)
+    return colors
 
 
 # --------------------------------------------------------------------------- frog
@@ -499,7 +578,7 @@ def frog_design() -> Design:
                                                                                   tip),
                                     related_conn=conn.id, active=True))
     return Design(frog_mesh(), rig, InnerLayerParameters(target_count=500, inset=0.7),
-                  hand=hand, fingers=fingers)
+                  hand=hand, fingers=fingers, paint=paint_frog)
 
 
 def _anchored_chain(rig: Rig, first_id: int, nodes: Sequence[np.ndarray], names: Sequence[str],
@@ -552,7 +631,8 @@ def teddy_design() -> Design:
             limits=[{(1, 0, 0): (-30.0, 30.0), (0, 0, 1): (-25.0, 25.0)}],
             stiffness=[0.7], first_link=link, conn_id=conn, name=f"{side} ear")
         element, link, conn = element + 2, link + 1, conn + 1
-    return Design(teddy_mesh(), rig, InnerLayerParameters(target_count=450, inset=0.7))
+    return Design(teddy_mesh(), rig, InnerLayerParameters(target_count=450, inset=0.7),
+                  paint=paint_teddy)
 
 
 def sheet_design() -> Design:
@@ -564,7 +644,8 @@ def sheet_design() -> Design:
                     radii=[(h / 2 + 0.06, 0.1, 0.56 * w / 4)] * 4, across=(0, 1, 0),
                     limits=[hinge] * 3, stiffness=[0.9, 0.7, 0.5], first_link=1, conn_id=1,
                     name="sheet", e=0.3, n=0.3)
-    return Design(sheet_mesh(), rig, InnerLayerParameters(target_count=300, inset=0.7))
+    return Design(sheet_mesh(), rig, InnerLayerParameters(target_count=300, inset=0.7),
+                  paint=paint_plain((158, 168, 182)))
 
 
 def sharkfin_design() -> Design:
@@ -579,7 +660,8 @@ def sharkfin_design() -> Design:
     _anchored_chain(rig, 0, nodes, ["fin root", "fin middle", "fin tip"], radii=radii,
                     across=(1, 0, 0), limits=[sway, sway], stiffness=[0.8, 0.6], first_link=1,
                     conn_id=1, name="fin", e=0.7)
-    return Design(sharkfin_mesh(), rig, InnerLayerParameters(target_count=300, inset=0.7))
+    return Design(sharkfin_mesh(), rig, InnerLayerParameters(target_count=300, inset=0.7),
+                  paint=paint_sharkfin)
 
 
 def lamp_design() -> Design:
@@ -597,7 +679,8 @@ def lamp_design() -> Design:
                            (0.24, 0.24, None)],
                     across=(0, 0, 1), limits=limits, stiffness=[0.5, 0.8, 1.0], first_link=1,
                     conn_id=1, name="lamp arm")
-    return Design(lamp_mesh(), rig, InnerLayerParameters(target_count=300, inset=0.7))
+    return Design(lamp_mesh(), rig, InnerLayerParameters(target_count=300, inset=0.7),
+                  paint=paint_lamp)
 
 
 def egg_design() -> Design:
@@ -607,7 +690,8 @@ def egg_design() -> Design:
     _anchored_chain(rig, 0, nodes, ["egg bottom", "egg middle", "egg top"],
                     radii=[(0.52, 0.52, None)] * 3, across=(1, 0, 0), limits=[wobble] * 2,
                     stiffness=[0.5, 0.7], first_link=1, conn_id=1, name="egg", e=1.0, n=0.8)
-    return Design(egg_mesh(), rig, InnerLayerParameters(target_count=250, inset=0.7))
+    return Design(egg_mesh(), rig, InnerLayerParameters(target_count=250, inset=0.7),
+                  paint=paint_plain((238, 224, 196)))
 
 
 DESIGNS: dict[str, Callable[[], Design]] = {
@@ -628,6 +712,8 @@ def build_puppet(name: str) -> Puppet:
     design = DESIGNS[name]()
     mesh_name = f"{name}.obj"
     hull = hull_from_arrays(mesh_name, design.mesh.vertices, design.mesh.faces)
+    if design.paint is not None:
+        hull.colors = design.paint(hull.vertices, hull.normals)
     inner = build_inner_layer(hull, design.inner)
     cut_bones(design.rig, inner.points)
     return Puppet(hull=hull, inner_layer=inner, rig=design.rig, hand=design.hand,

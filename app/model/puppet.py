@@ -24,6 +24,7 @@ class Hull:
     vertices: np.ndarray  # (n, 3) float64
     faces: np.ndarray  # (m, 3) int64
     normals: np.ndarray  # (n, 3) float64, unit vertex normals
+    colors: np.ndarray | None = None  # (n, 3) uint8 sRGB vertex colours, None = uncoloured
 
     @property
     def bounds(self) -> np.ndarray:
@@ -34,6 +35,8 @@ class Hull:
             isinstance(other, Hull)
             and np.array_equal(self.vertices, other.vertices)
             and np.array_equal(self.faces, other.faces)
+            and (self.colors is None) == (other.colors is None)
+            and (self.colors is None or np.array_equal(self.colors, other.colors))
         )
 
 

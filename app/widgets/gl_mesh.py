@@ -19,6 +19,7 @@ SHADER_DIR = Path(__file__).resolve().parents[2] / "resources" / "shaders"
 
 POSITION_LOCATION = 0
 NORMAL_LOCATION = 1
+COLOR_LOCATION = 2
 
 
 class GLSetupError(RuntimeError):
@@ -163,6 +164,7 @@ class GLMesh:
         normals: np.ndarray | None = None,
         indices: np.ndarray | None = None,
         mode: int = GL.GL_TRIANGLES,
+        colors: np.ndarray | None = None,
     ) -> None:
         positions = as_gl_floats(positions, "positions")
         self.mode = mode
@@ -170,6 +172,7 @@ class GLMesh:
         self.vao = GL.glGenVertexArrays(1)
         self.position_vbo = GL.glGenBuffers(1)
         self.normal_vbo = GL.glGenBuffers(1) if normals is not None else 0
+        self.color_vbo = GL.glGenBuffers(1) if colors is not None else 0
         self.index_buffer = GL.glGenBuffers(1) if indices is not None else 0
         self.index_count = 0
         GL.glBindVertexArray(self.vao)
@@ -178,6 +181,9 @@ class GLMesh:
             if normals is not None:
                 normals = as_gl_floats(normals, "normals", self.vertex_count)
                 self._fill(self.normal_vbo, NORMAL_LOCATION, normals)
+            if colors is not None:
+                colors = as_gl_floats(colors, "colors", self.vertex_count)
+                self._fill(self.color_vbo, COLOR_LOCATION, colors)
             if indices is not None:
                 flat = np.ascontiguousarray(indices, dtype=np.uint32).ravel()
                 if flat.size and int(flat.max()) >= self.vertex_count:
@@ -217,9 +223,10 @@ class GLMesh:
         GL.glBindVertexArray(0)
 
     def delete(self) -> None:
-        buffers = [b for b in (self.position_vbo, self.normal_vbo, self.index_buffer) if b]
+        buffers = [b for b in (self.position_vbo, self.normal_vbo, self.color_vbo,
+                               self.index_buffer) if b]
         if buffers:
             GL.glDeleteBuffers(len(buffers), np.asarray(buffers, dtype=np.uint32))
         if self.vao:
             GL.glDeleteVertexArrays(1, np.asarray([self.vao], dtype=np.uint32))
-        self.vao = self.position_vbo = self.normal_vbo = self.index_buffer = 0
+        self.vao = self.position_vbo = self.normal_vbo = self.color_vbo = self.index_buffer = 0

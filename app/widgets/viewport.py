@@ -16,6 +16,7 @@ import numpy as np
 from OpenGL import GL
 from PySide6.QtCore import QPointF, Qt, Signal
 from PySide6.QtGui import (
+    QGuiApplication,
     QKeyEvent,
     QMouseEvent,
     QOffscreenSurface,
@@ -53,6 +54,14 @@ ZOOM_PER_WHEEL_STEP = 0.88
 ZOOM_PER_PIXEL = 0.006
 
 
+def hull_colors(hull: Hull) -> np.ndarray:
+    """Per-vertex colours for the shader: the mesh's own (sRGB bytes, brought roughly to the
+    shader's linear light so they come out as painted), or the neutral clay everywhere."""
+    if hull.colors is None:
+        return np.tile(np.asarray(HULL_COLOR, dtype=np.float32), (len(hull.vertices), 1))
+    return ((np.asarray(hull.colors, dtype=np.float32) / 255.0) ** 1.15).astype(np.float32)
+
+
 def default_surface_format() -> QSurfaceFormat:
     """Core profile 3.3 with a depth buffer and 4× multisampling (drivers without MSAA fall
     back to none)."""
@@ -77,6 +86,10 @@ def probe_opengl() -> str | None:
     nothing)."""
     if "result" in _probe_cache:
         return _probe_cache["result"]
+    if QGuiApplication.instance() is None:
+        # Qt crashes on a context made before the application object; not cached, so the
+        # probe runs for real once the application exists.
+        return "the Qt application has not been started yet"
     problem: str | None = None
     context = QOpenGLContext()
     context.setFormat(default_surface_format())
@@ -140,6 +153,7 @@ class PuppetViewport(QOpenGLWidget):
         # CPU copies: the truth the GL buffers are refreshed from
         self._vertices: np.ndarray | None = None
         self._normals: np.ndarray | None = None
+        self._colors: np.ndarray | None = None
         self._faces: np.ndarray | None = None
         self._grid_center = np.zeros(3)
         self._grid_radius = 1.0
@@ -178,8 +192,9 @@ class PuppetViewport(QOpenGLWidget):
     def set_hull(self, hull: Hull | None, frame: bool = True) -> None:
         """Show ``hull`` (None: an empty scene with only the floor) and, by default, frame it."""
         if hull is None:
-            self._vertices = self._normals = self._faces = None
+            self._vertices = self._normals = self._faces = self._colors = None
         else:
+            self._colors = hull_colors(hull)
             self._vertices = as_gl_floats(hull.vertices, "hull vertices")
             normals = hull.normals
             if normals is None or len(normals) != len(hull.vertices):
@@ -321,7 +336,8 @@ class PuppetViewport(QOpenGLWidget):
                     mesh.delete()
             self._hull_mesh = None
             if self._vertices is not None and self._faces is not None and len(self._faces):
-                self._hull_mesh = GLMesh(self._vertices, self._normals, self._faces)
+                self._hull_mesh = GLMesh(self._vertices, self._normals, self._faces,
+                                         colors=self._colors)
             lines = grid_lines(self._grid_center, self._grid_center[1], self._grid_radius)
             self._grid_mesh = GLMesh(lines, mode=GL.GL_LINES)
             self._mesh_dirty = self._vertices_dirty = False
@@ -359,7 +375,6 @@ class PuppetViewport(QOpenGLWidget):
             hull.set_matrix4("u_model_view", view)
             hull.set_matrix4("u_projection", projection)
             hull.set_matrix3("u_normal_matrix", view[:3, :3])  # rigid view: no inverse needed
-            hull.set_vec3("u_base_color", HULL_COLOR)
             hull.set_vec3("u_key_direction", KEY_LIGHT)
             self._hull_mesh.draw()
 

@@ -3,8 +3,8 @@
 // puppet's shape reads from any orbit angle. Two-sided: open meshes show their inside too.
 in vec3 v_normal;
 in vec3 v_eye_pos;
+in vec3 v_color;
 
-uniform vec3 u_base_color;
 uniform vec3 u_key_direction;   // eye space, unit, pointing toward the light
 
 out vec4 frag_color;
@@ -21,7 +21,7 @@ void main() {
     float specular = pow(max(dot(n, halfway), 0.0), 40.0) * step(0.0, key);
     float rim = pow(1.0 - head, 3.0);
 
-    vec3 color = u_base_color * (0.10 + 0.42 * head + 0.55 * key)
+    vec3 color = v_color * (0.10 + 0.42 * head + 0.55 * key)
                + vec3(0.22) * specular
                + vec3(0.10, 0.12, 0.16) * rim;
     frag_color = vec4(pow(clamp(color, 0.0, 1.0), vec3(1.0 / 1.15)), 1.0);

@@ -50,16 +50,25 @@ def load_mesh(path: str | Path, unit_normalize: bool = False) -> Hull:
     path = Path(path)
     suffix = path.suffix.lower()
     data = _read_bytes(path, suffix)
-    vertices, faces = _parse(path, suffix, data)
-    return hull_from_arrays(path, vertices, faces, unit_normalize)
+    vertices, faces, colors = _parse(path, suffix, data)
+    return hull_from_arrays(path, vertices, faces, unit_normalize, colors)
 
 
 def hull_from_arrays(
-    path: str | Path, vertices: np.ndarray, faces: np.ndarray, unit_normalize: bool = False
+    path: str | Path,
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    unit_normalize: bool = False,
+    colors: np.ndarray | None = None,
 ) -> Hull:
-    """Clean raw vertex/face arrays into a hull (``path`` only names the source in errors)."""
+    """Clean raw vertex/face arrays (and optional (n, 3) uint8 vertex colours) into a hull
+    (``path`` only names the source in errors)."""
     vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
     faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    if colors is not None:
+        colors = np.asarray(colors, dtype=np.uint8).reshape(-1, 3)
+        if len(colors) != len(vertices):
+            raise PuppetFileError(path, "the vertex colours do not match the vertices in number")
     if len(faces) == 0 or len(vertices) == 0:
         raise PuppetFileError(path, "the file contains no triangles, so there is no mesh in it")
     if faces.min() < 0 or faces.max() >= len(vertices):
@@ -68,17 +77,20 @@ def hull_from_arrays(
         raise PuppetFileError(
             path, "some vertex coordinates are not finite numbers (NaN or infinity)"
         )
-    vertices, faces = _merge_by_position(vertices, faces)
+    vertices, faces, kept = _merge_by_position(vertices, faces)
+    colors = None if colors is None else colors[kept]
     faces = _drop_bad_faces(vertices, faces)
     if len(faces) == 0:
         raise PuppetFileError(
             path, "every triangle in the file is degenerate (zero area), so there is no surface"
         )
-    vertices, faces = _drop_unreferenced(vertices, faces)
+    vertices, faces, used = _drop_unreferenced(vertices, faces)
+    colors = None if colors is None else colors[used]
     faces = _orient_outward(vertices, faces)
     if unit_normalize:
         vertices = _unit_normalized(vertices)
-    return Hull(vertices=vertices, faces=faces, normals=vertex_normals(vertices, faces))
+    return Hull(vertices=vertices, faces=faces, normals=vertex_normals(vertices, faces),
+                colors=colors)
 
 
 def _read_bytes(path: Path, suffix: str) -> bytes:
@@ -125,7 +137,9 @@ def _is_binary_stl(data: bytes) -> bool:
     return len(data) == 84 + 50 * count
 
 
-def _parse(path: Path, suffix: str, data: bytes) -> tuple[np.ndarray, np.ndarray]:
+def _parse(
+    path: Path, suffix: str, data: bytes
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     if suffix in _TEXT_SUFFIXES or (suffix == ".stl" and not _is_binary_stl(data)):
         data = _as_utf8(data)
     kind = suffix.lstrip(".").upper()
@@ -141,23 +155,45 @@ def _parse(path: Path, suffix: str, data: bytes) -> tuple[np.ndarray, np.ndarray
                 process=False,
                 maintain_order=True,
             )
-            vertices, faces = _flatten(loaded)
+            vertices, faces, colors = _flatten(loaded)
     except Exception as error:  # any parser failure at all means "damaged file"
         detail = str(error).strip().splitlines()[0][:200] if str(error).strip() else ""
         hint = f" ({detail})" if detail and not isinstance(error, ImportError) else ""
         raise PuppetFileError(
             path, f"the file could not be read as a {kind} mesh; it may be damaged{hint}"
         ) from error
-    return vertices, faces
+    return vertices, faces, colors
 
 
-def _flatten(loaded: object) -> tuple[np.ndarray, np.ndarray]:
-    """One (vertices, faces) pair from whatever trimesh returned: a mesh, or a scene whose
-    triangle meshes are moved to their node transforms and concatenated."""
+# The colour an uncoloured part of a partly coloured scene gets: the studio's neutral clay.
+UNCOLORED = (204, 173, 140)
+
+
+def _vertex_colors(mesh: trimesh.Trimesh) -> np.ndarray | None:
+    """(n, 3) uint8 vertex colours when the file gives any: per-vertex or per-face colours, or
+    a texture image sampled at the vertices' UVs. None when the file has no colour at all (a
+    texture whose image is missing counts as none)."""
+    visual = mesh.visual
+    if visual.kind == "texture":
+        material = getattr(visual, "material", None)
+        image = getattr(material, "image", None) or getattr(material, "baseColorTexture", None)
+        # UVs without a material make trimesh invent a 2x2 placeholder image: not a colour.
+        if image is None or image.size[0] * image.size[1] <= 4:
+            return None
+        visual = visual.to_color()
+    if visual.kind not in ("vertex", "face"):
+        return None
+    return np.asarray(visual.vertex_colors, dtype=np.uint8)[:, :3].copy()
+
+
+def _flatten(loaded: object) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """One (vertices, faces, colours) triple from whatever trimesh returned: a mesh, or a scene
+    whose triangle meshes are moved to their node transforms and concatenated."""
     if isinstance(loaded, trimesh.Trimesh):
-        return np.asarray(loaded.vertices), np.asarray(loaded.faces)
+        return np.asarray(loaded.vertices), np.asarray(loaded.faces), _vertex_colors(loaded)
     parts_v: list[np.ndarray] = []
     parts_f: list[np.ndarray] = []
+    parts_c: list[np.ndarray | None] = []
     offset = 0
     if isinstance(loaded, trimesh.Scene):
         for node in loaded.graph.nodes_geometry:
@@ -171,23 +207,32 @@ def _flatten(loaded: object) -> tuple[np.ndarray, np.ndarray]:
                 faces = faces[:, ::-1]  # a mirroring node would turn the mesh inside out
             parts_v.append(vertices)
             parts_f.append(faces + offset)
+            parts_c.append(_vertex_colors(geometry))
             offset += len(vertices)
     if not parts_f:
-        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
-    return np.concatenate(parts_v), np.concatenate(parts_f)
+        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64), None
+    colors = None
+    if any(c is not None for c in parts_c):
+        colors = np.concatenate([
+            np.tile(np.array(UNCOLORED, dtype=np.uint8), (len(v), 1)) if c is None else c
+            for v, c in zip(parts_v, parts_c, strict=True)
+        ])
+    return np.concatenate(parts_v), np.concatenate(parts_f), colors
 
 
-def _merge_by_position(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _merge_by_position(
+    vertices: np.ndarray, faces: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Merge vertices with bit-identical positions, keeping first-appearance order (so files
     without duplicates keep their numbering; UV seams and STL triangle soups become one
-    connected surface)."""
+    connected surface). Also returns which input vertex each kept vertex is (its colour)."""
     vertices = vertices + 0.0  # -0.0 and 0.0 are the same place
     _, first, inverse = np.unique(vertices, axis=0, return_index=True, return_inverse=True)
     inverse = inverse.reshape(-1)
     order = np.argsort(first, kind="stable")
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
-    return vertices[first[order]], rank[inverse][faces]
+    return vertices[first[order]], rank[inverse][faces], first[order]
 
 
 def _drop_bad_faces(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -207,11 +252,13 @@ def _drop_bad_faces(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     return faces[np.sort(first)]
 
 
-def _drop_unreferenced(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _drop_unreferenced(
+    vertices: np.ndarray, faces: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     used = np.zeros(len(vertices), dtype=bool)
     used[faces.reshape(-1)] = True
     new_index = np.cumsum(used) - 1
-    return vertices[used], new_index[faces].astype(np.int64)
+    return vertices[used], new_index[faces].astype(np.int64), used
 
 
 def _orient_outward(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -277,29 +324,44 @@ def save_mesh(hull: Hull, path: str | Path) -> None:
         )
     vertices = np.asarray(hull.vertices, dtype=np.float64)
     faces = np.asarray(hull.faces, dtype=np.int64)
-    payload = _obj_bytes(vertices, faces) if suffix == ".obj" else _ply_bytes(vertices, faces)
-    _write_atomically(path, payload)
+    colors = None if hull.colors is None else np.asarray(hull.colors, dtype=np.uint8)
+    writer = _obj_bytes if suffix == ".obj" else _ply_bytes
+    _write_atomically(path, writer(vertices, faces, colors))
 
 
-def _obj_bytes(vertices: np.ndarray, faces: np.ndarray) -> bytes:
-    # repr() is the shortest text that parses back to the identical float64.
+def _obj_bytes(vertices: np.ndarray, faces: np.ndarray, colors: np.ndarray | None) -> bytes:
+    # repr() is the shortest text that parses back to the identical float64. Colours go in the
+    # common "v x y z r g b" extension as c/255, which readers round back to the same byte.
     lines = ["# Puppet Studio hull"]
-    lines += [f"v {x!r} {y!r} {z!r}" for x, y, z in vertices.tolist()]
+    if colors is None:
+        lines += [f"v {x!r} {y!r} {z!r}" for x, y, z in vertices.tolist()]
+    else:
+        rgb = (colors / 255.0).tolist()
+        lines += [f"v {x!r} {y!r} {z!r} {r!r} {g!r} {b!r}"
+                  for (x, y, z), (r, g, b) in zip(vertices.tolist(), rgb, strict=True)]
     lines += [f"f {a} {b} {c}" for a, b, c in (faces + 1).tolist()]
     return ("\n".join(lines) + "\n").encode("ascii")
 
 
-def _ply_bytes(vertices: np.ndarray, faces: np.ndarray) -> bytes:
+def _ply_bytes(vertices: np.ndarray, faces: np.ndarray, colors: np.ndarray | None) -> bytes:
+    color_header = "" if colors is None else (
+        "property uchar red\nproperty uchar green\nproperty uchar blue\n")
     header = (
         "ply\nformat binary_little_endian 1.0\ncomment Puppet Studio hull\n"
         f"element vertex {len(vertices)}\n"
         "property double x\nproperty double y\nproperty double z\n"
+        f"{color_header}"
         f"element face {len(faces)}\nproperty list uchar int vertex_indices\nend_header\n"
     ).encode("ascii")
+    fields = [("xyz", "<f8", (3,))] + ([] if colors is None else [("rgb", "u1", (3,))])
+    vertex_records = np.zeros(len(vertices), dtype=fields)
+    vertex_records["xyz"] = vertices
+    if colors is not None:
+        vertex_records["rgb"] = colors
     face_records = np.zeros(len(faces), dtype=[("n", "u1"), ("v", "<i4", (3,))])
     face_records["n"] = 3
     face_records["v"] = faces
-    return header + vertices.astype("<f8").tobytes() + face_records.tobytes()
+    return header + vertex_records.tobytes() + face_records.tobytes()
 
 
 def _write_atomically(path: Path, payload: bytes) -> None:
