@@ -1,0 +1,148 @@
+"""Glove devices: parser throughput per device and processing latency at 120 Hz."""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+SUMMARY = "glove parsers (P5, LucidGloves, OSC, MIDI, takes) and read→calibrated latency at 120 Hz"
+LATENCY_SECONDS = 2.0
+
+
+def _rate(fn: Callable[[], int], min_seconds: float = 0.3) -> float:
+    """Items per second, repeated until ``min_seconds`` have passed."""
+    done = 0
+    start = time.perf_counter()
+    while True:
+        done += fn()
+        elapsed = time.perf_counter() - start
+        if elapsed >= min_seconds:
+            return done / elapsed
+
+
+def _p5_reports(n: int) -> list[bytes]:
+    from app.devices import p5_protocol as proto
+
+    rng = np.random.default_rng(1)
+    out = []
+    for _ in range(n):
+        leds = tuple(proto.LedReading(int(led), *(int(v) for v in rng.integers(-300, 300, 3)))
+                     for led in rng.choice(8, 3, replace=False))
+        out.append(proto.build_report(tuple(int(b) for b in rng.integers(0, 64, 5)), 1, leds))
+    return out
+
+
+def throughput() -> dict[str, float]:
+    import mido
+    from pythonosc.osc_bundle_builder import IMMEDIATELY, OscBundleBuilder
+    from pythonosc.osc_message_builder import OscMessageBuilder
+
+    from app.devices.lucidgloves import LucidDecoder
+    from app.devices.midi import MidiDecoder
+    from app.devices.p5 import P5Decoder
+    from app.devices.simulated import SimulatedGlove
+    from app.devices.takes import decode_take, encode_take
+    from app.devices.vmc_osc import OscDecoder
+
+    reports = _p5_reports(2000)
+    p5 = P5Decoder()
+    alpha = [f"A{i % 4096}B{(i * 7) % 4096}C1200D1300E1400F2048G2048P0IJ\n" for i in range(2000)]
+    legacy = [f"{i % 1024}&200&300&400&500&512&512&0&0&1&0&0&0\n" for i in range(2000)]
+    lucid = LucidDecoder(4095)
+    bundle = OscBundleBuilder(IMMEDIATELY)
+    for finger in ("Thumb", "Index", "Middle", "Ring", "Little"):
+        for part in ("Proximal", "Intermediate", "Distal"):
+            m = OscMessageBuilder("/VMC/Ext/Bone/Pos")
+            for v in (f"Right{finger}{part}", 0.0, 0.0, 0.0, 0.0, 0.0, 0.38, 0.92):
+                m.add_arg(v)
+            bundle.add_content(m.build())
+    dgram = bundle.build().dgram
+    osc = OscDecoder()
+    midi_messages = [mido.Message("control_change", control=16 + i % 5, value=i % 128)
+                     for i in range(2000)]
+    midi = MidiDecoder()
+    sim = SimulatedGlove("wave", paced=False)
+    frames = [sim.sample(n, n / 120.0) for n in range(1000)]
+
+    def run_p5() -> int:
+        for r in reports:
+            p5.decode(r, 0.0)
+        return len(reports)
+
+    def run_alpha() -> int:
+        for line in alpha:
+            lucid.decode(line, 0.0)
+        return len(alpha)
+
+    def run_legacy() -> int:
+        for line in legacy:
+            lucid.decode(line, 0.0)
+        return len(legacy)
+
+    def run_osc() -> int:
+        for _ in range(200):
+            osc.feed(dgram, 0.0)
+        return 200
+
+    def run_midi() -> int:
+        for m in midi_messages:
+            midi.feed(m, 0.0)
+        return len(midi_messages)
+
+    def run_takes() -> int:
+        decode_take(encode_take(frames))
+        return len(frames)
+
+    return {
+        "p5_reports_per_s": _rate(run_p5),
+        "lucid_alpha_lines_per_s": _rate(run_alpha),
+        "lucid_legacy_lines_per_s": _rate(run_legacy),
+        "vmc_bundles_per_s": _rate(run_osc),
+        "midi_messages_per_s": _rate(run_midi),
+        "take_frames_per_s": _rate(run_takes),
+    }
+
+
+def latency(seconds: float = LATENCY_SECONDS) -> dict[str, float]:
+    """Simulated glove at 120 Hz → worker thread → hand-over → One Euro → calibration; the
+    latency is from the read timestamp to the calibrated frame in the consumer."""
+    from app.devices.calibration import Calibrator
+    from app.devices.one_euro import GloveFilter
+    from app.devices.simulated import SimulatedGlove
+    from app.devices.worker import DeviceWorker
+
+    glove = SimulatedGlove("talk", rate=120.0)
+    filt, calib = GloveFilter(), Calibrator()
+    lat: list[float] = []
+    worker = DeviceWorker(glove).start()
+    try:
+        end = time.monotonic() + seconds
+        seen = 0
+        while time.monotonic() < end:
+            frame = worker.wait_frame(seen, timeout=0.5)
+            if frame is None:
+                continue
+            seen = worker.frame_count
+            calib.apply(filt.apply(frame))
+            lat.append((time.monotonic() - frame.t) * 1000.0)
+    finally:
+        worker.stop()
+    arr = np.array(lat) if lat else np.array([float("nan")])
+    return {"frames": float(len(lat)), "rate_hz": worker.stats().rate_hz,
+            "latency_p50_ms": float(np.percentile(arr, 50)),
+            "latency_p99_ms": float(np.percentile(arr, 99))}
+
+
+def run(as_json: bool) -> int:
+    result: dict[str, float] = {}
+    result.update(throughput())
+    result.update(latency())
+    if as_json:
+        print(json.dumps({k: round(v, 3) for k, v in result.items()}))
+    else:
+        for key, value in result.items():
+            print(f"{key:28s} {value:14.3f}")
+    return 0

@@ -1,0 +1,150 @@
+"""A MIDI controller as a glove (DEVICES.md, "MIDI"): five controllers (faders/knobs, CC
+0..127) act as the five fingers; notes act as buttons — including EXPRESSION_1..4 so pads can
+trigger Normal/Happy/Sad/Funny. Parsing takes ``mido.Message`` objects, so it is tested
+without a MIDI backend; the device opens a port through mido (python-rtmidi backend)."""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from app.devices.base import DeviceError, DeviceInfo, DeviceLost, GloveDevice
+from app.devices.frame import Button, GloveFrame, Valid, normalise_raw
+
+CC_MAX = 127
+POLL_INTERVAL = 0.001
+
+
+@dataclass
+class MidiMapping:
+    """Which controller drives which finger (thumb..pinky) and which note presses which
+    button. ``channel`` None accepts every channel."""
+
+    finger_cc: tuple[int, int, int, int, int] = (16, 17, 18, 19, 20)
+    note_buttons: dict[int, int] = field(default_factory=lambda: {
+        60: Button.A, 62: Button.B, 64: Button.C, 65: Button.D,
+        36: Button.EXPRESSION_1, 37: Button.EXPRESSION_2, 38: Button.EXPRESSION_3,
+        39: Button.EXPRESSION_4,
+    })
+    channel: int | None = None
+
+
+class MidiDecoder:
+    def __init__(self, mapping: MidiMapping | None = None, source: str = "midi") -> None:
+        self.mapping = mapping or MidiMapping()
+        self.source = source
+        self._bend = [0.0] * 5
+        self._buttons = 0
+        self._valid = Valid.BUTTONS  # buttons are known (all up) from the start
+        self.ignored = 0
+
+    def feed(self, message: Any, t: float, seq: int = 0) -> GloveFrame | None:
+        """One mido message; a frame when it changed a finger or a button."""
+        if not self._apply(message):
+            self.ignored += 1
+            return None
+        return self.frame(t, seq)
+
+    def _apply(self, message: Any) -> bool:
+        kind = getattr(message, "type", None)
+        channel = getattr(message, "channel", None)
+        if self.mapping.channel is not None and channel != self.mapping.channel:
+            return False
+        if kind == "control_change":
+            if message.control not in self.mapping.finger_cc:
+                return False
+            finger = self.mapping.finger_cc.index(message.control)
+            self._bend[finger] = float(message.value)
+            self._valid |= Valid.finger(finger)
+            return True
+        if kind in ("note_on", "note_off"):
+            bit = self.mapping.note_buttons.get(message.note)
+            if bit is None:
+                return False
+            # note_on with velocity 0 is a note_off (running-status convention)
+            if kind == "note_on" and message.velocity > 0:
+                self._buttons |= int(bit)
+            else:
+                self._buttons &= ~int(bit)
+            return True
+        return False
+
+    def frame(self, t: float, seq: int = 0) -> GloveFrame:
+        bend = tuple(self._bend)
+        return GloveFrame(t=t, bend=bend, bend_norm=normalise_raw(bend, 0.0, CC_MAX),
+                          bend_range=(0.0, float(CC_MAX)), buttons=self._buttons,
+                          valid=self._valid, seq=seq, source=self.source)
+
+
+def _mido():
+    import mido
+
+    return mido
+
+
+def discover() -> list[DeviceInfo]:
+    """MIDI inputs; none when no backend is installed."""
+    try:
+        names = _mido().get_input_names()
+    except Exception:  # no backend (python-rtmidi absent) or no MIDI subsystem
+        return []
+    return [DeviceInfo("midi", f"midi:{n}", f"MIDI {n}", f"midi:{n}") for n in names]
+
+
+class MidiGlove(GloveDevice):
+    """``port_factory(name)`` returns an object with ``poll()`` and ``close()`` (a mido input
+    port by default)."""
+
+    kind = "midi"
+
+    def __init__(self, port_name: str | None = None, mapping: MidiMapping | None = None,
+                 port_factory: Callable[[str | None], Any] | None = None) -> None:
+        super().__init__()
+        self.port_name = port_name
+        self._factory = port_factory
+        self.decoder = MidiDecoder(mapping, source=f"midi:{port_name or 'default'}")
+        self._port: Any = None
+
+    @property
+    def info(self) -> DeviceInfo:
+        name = self.port_name or "default"
+        return DeviceInfo("midi", f"midi:{name}", f"MIDI {name}", f"midi:{self.port_name or ''}")
+
+    def _open(self) -> None:
+        if self._factory is not None:
+            self._port = self._factory(self.port_name)
+            return
+        try:
+            self._port = _mido().open_input(self.port_name)
+        except (ImportError, ModuleNotFoundError) as error:
+            raise DeviceError(f"MIDI: no backend ({error}); install python-rtmidi") from error
+        except OSError as error:
+            raise DeviceLost(f"MIDI: cannot open {self.port_name or 'the default input'} "
+                             f"({error})") from error
+
+    def _close(self) -> None:
+        port, self._port = self._port, None
+        if port is not None:
+            with contextlib.suppress(Exception):
+                port.close()
+
+    def _read(self, timeout: float) -> GloveFrame | None:
+        port = self._port
+        if port is None:
+            raise DeviceLost("MIDI: not open")
+        deadline = time.monotonic() + max(0.0, timeout)
+        while True:
+            # mido's blocking receive() has no timeout: poll and nap briefly instead.
+            message = port.poll()
+            while message is not None:
+                frame = self.decoder.feed(message, time.monotonic(), self._seq + 1)
+                if frame is not None:
+                    self._next_seq()
+                    return frame
+                message = port.poll()
+            if time.monotonic() >= deadline:
+                return None
+            time.sleep(POLL_INTERVAL)

@@ -1,0 +1,108 @@
+"""OSC / VMC in over UDP on 127.0.0.1: VRM finger bones become curls, our /glove namespace
+works, malformed packets are dropped and never stop the receiver."""
+
+from __future__ import annotations
+
+import math
+import socket
+
+import pytest
+from devices_support import no_stray_threads  # noqa: F401
+from pythonosc.osc_bundle_builder import IMMEDIATELY, OscBundleBuilder
+from pythonosc.osc_message_builder import OscMessageBuilder
+
+from app.devices.base import open_device
+from app.devices.frame import Valid
+from app.devices.vmc_osc import VMC_PORT, OscDecoder, OscGlove
+
+
+def _msg(address: str, *args) -> bytes:
+    m = OscMessageBuilder(address)
+    for a in args:
+        m.add_arg(a)
+    return m.build().dgram
+
+
+def _bone(name: str, degrees: float):
+    """A VMC bone message rotating ``degrees`` about z."""
+    half = math.radians(degrees) / 2
+    m = OscMessageBuilder("/VMC/Ext/Bone/Pos")
+    for a in (name, 0.0, 0.0, 0.0, 0.0, 0.0, math.sin(half), math.cos(half)):
+        m.add_arg(a)
+    return m.build()
+
+
+def _vmc_frame(curls: dict[str, float]) -> bytes:
+    """One bundle per frame, as VMC senders do: every bone of every finger."""
+    b = OscBundleBuilder(IMMEDIATELY)
+    for finger, degrees in curls.items():
+        for part in ("Proximal", "Intermediate", "Distal"):
+            b.add_content(_bone(f"Right{finger}{part}", degrees))
+    b.add_content(_bone("Hips", 45.0))  # other humanoid bones are ignored
+    b.add_content(OscMessageBuilder("/VMC/Ext/OK").build())
+    return b.build().dgram
+
+
+@pytest.fixture
+def glove():
+    g = OscGlove(port=0)
+    g.open()
+    yield g
+    g.close()
+
+
+def _send(port: int, *dgrams: bytes) -> None:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        for d in dgrams:
+            s.sendto(d, ("127.0.0.1", port))
+
+
+def test_vmc_finger_bones_become_curls(glove: OscGlove) -> None:
+    assert glove.bound_port > 0
+    _send(glove.bound_port, _vmc_frame({"Thumb": 30.0, "Index": 90.0, "Middle": 0.0,
+                                        "Ring": 45.0, "Little": 60.0}))
+    frame = glove.read(1.0)
+    assert frame is not None and frame.is_valid(Valid.BENDS)
+    assert frame.bend == pytest.approx((90.0, 270.0, 0.0, 135.0, 180.0), abs=1e-3)
+    assert frame.bend_norm == pytest.approx((1 / 3, 1.0, 0.0, 0.5, 2 / 3), abs=1e-5)
+
+
+def test_glove_namespace_and_malformed_packets(glove: OscGlove) -> None:
+    port = glove.bound_port
+    _send(port,
+          b"\x00\x01garbage that is not OSC",
+          b"#bundle\x00\xff",  # a truncated bundle
+          _msg("/glove/bend", 0.1, 0.2, 0.3),  # three values, needs five
+          _msg("/glove/bend", "a", "b", "c", "d", "e"),
+          _msg("/some/other/address", 1.0),  # unknown: ignored, not an error
+          _msg("/glove/bend", 0.1, 0.2, 0.3, 0.4, 0.5),
+          _msg("/glove/position", 0.1, 0.2, 0.6),
+          _msg("/glove/orientation", 2.0, 0.0, 0.0, 0.0),
+          _msg("/glove/buttons", 5))
+    frames = [glove.read(1.0) for _ in range(4)]
+    assert frames[0].bend_norm == pytest.approx((0.1, 0.2, 0.3, 0.4, 0.5))
+    last = frames[-1]
+    assert last.position == pytest.approx((0.1, 0.2, 0.6))
+    assert last.orientation == (1.0, 0.0, 0.0, 0.0)  # normalised
+    assert last.buttons == 5 and last.is_valid(Valid.ALL)
+    assert glove.decoder.dropped == 4 and glove.read(0.05) is None
+
+
+def test_decoder_survives_random_datagrams() -> None:
+    import numpy as np
+
+    rng = np.random.default_rng(7)
+    d = OscDecoder()
+    good = _msg("/glove/finger", 2, 0.75)
+    for n in range(3000):
+        raw = rng.integers(0, 256, int(rng.integers(0, 80)), dtype=np.uint8).tobytes()
+        if n % 3 == 0:
+            raw = b"/glove/bend\x00,fffff\x00\x00" + raw  # plausible header, garbage body
+        d.feed(raw, 0.0)
+    frame = d.feed(good, 1.0)
+    assert frame is not None and frame.bend_norm[2] == 0.75
+
+
+def test_default_port_is_vmc() -> None:
+    assert open_device("osc").port == VMC_PORT == 39539
+    assert open_device("osc:9000").port == 9000
