@@ -1,0 +1,600 @@
+"""numba kernels of the kinematics hot path: forward kinematics, the CCD sweep with Welman's
+objective (THESIS §5, eqs. 5.15-5.21), joint constraints, the error-test loop (fig. 5.15) with
+a stall strategy, and damped least squares (ch. 4, Buss & Kim).
+
+All scratch memory is passed in by the caller (``Workspace``), so nothing is allocated inside
+an iteration loop; one sweep is O(n): one FK pass plus one constant-cost update per DOF on the
+effector's path. Plain numpy references live in ``fk.py``, ``ccd.py``, ``constraints.py`` and
+``jacobian.py``; ``tests/test_kernels_ik.py`` compares them.
+
+Effectors (m of them) are given as: frame index, rest point, goal point, rest axes U0 and goal
+axes Ug (3x3, columns), orientation weight w_o (0 = position only) and a CCD path: DOF indices
+``paths[path_start[i]:path_start[i+1]]``, effector side first.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True, inline="always")
+def _rot(ax, ay, az, c, s, M):
+    """Rodrigues rotation matrix about the unit axis (ax, ay, az) into the 3x3 ``M``."""
+    t = 1.0 - c
+    M[0, 0] = c + ax * ax * t
+    M[0, 1] = ax * ay * t - az * s
+    M[0, 2] = ax * az * t + ay * s
+    M[1, 0] = ay * ax * t + az * s
+    M[1, 1] = c + ay * ay * t
+    M[1, 2] = ay * az * t - ax * s
+    M[2, 0] = az * ax * t - ay * s
+    M[2, 1] = az * ay * t + ax * s
+    M[2, 2] = c + az * az * t
+
+
+@njit(cache=True)
+def fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M):
+    """R[k], P[k]: rest-relative rotation and pivot position of every DOF frame (one pass in
+    topological order). ``M`` is a 3x3 scratch."""
+    n = parent.shape[0]
+    for k in range(n):
+        pa = parent[k]
+        Rp = R0 if pa < 0 else R[pa]
+        ox = Rp[0, 0] * offset[k, 0] + Rp[0, 1] * offset[k, 1] + Rp[0, 2] * offset[k, 2]
+        oy = Rp[1, 0] * offset[k, 0] + Rp[1, 1] * offset[k, 1] + Rp[1, 2] * offset[k, 2]
+        oz = Rp[2, 0] * offset[k, 0] + Rp[2, 1] * offset[k, 1] + Rp[2, 2] * offset[k, 2]
+        if pa < 0:
+            px, py, pz = p0[0], p0[1], p0[2]
+        else:
+            px, py, pz = P[pa, 0], P[pa, 1], P[pa, 2]
+        if kind[k] == 0:
+            P[k, 0] = px + ox
+            P[k, 1] = py + oy
+            P[k, 2] = pz + oz
+            _rot(axis[k, 0], axis[k, 1], axis[k, 2], math.cos(q[k]), math.sin(q[k]), M)
+            for i in range(3):
+                for j in range(3):
+                    R[k, i, j] = Rp[i, 0] * M[0, j] + Rp[i, 1] * M[1, j] + Rp[i, 2] * M[2, j]
+        else:
+            P[k, 0] = px + ox
+            P[k, 1] = py + oy
+            P[k, 2] = pz + oz
+            for i in range(3):
+                a = Rp[i, 0] * axis[k, 0] + Rp[i, 1] * axis[k, 1] + Rp[i, 2] * axis[k, 2]
+                P[k, i] += a * q[k]
+                for j in range(3):
+                    R[k, i, j] = Rp[i, j]
+
+
+@njit(cache=True, inline="always")
+def best_angle(k1, k2, k3, a, b):
+    """Maximiser of Welman's g(θ) = k1(1 − cos θ) + k2 cos θ + k3 sin θ (eq. 5.15) on the
+    interval [a, b] (a ≤ 0 ≤ b). g = k1 + (k2 − k1) cos θ + k3 sin θ, so the free maximiser is
+    atan2(k3, k2 − k1) (eq. 5.17 with the right branch); when it lies outside the interval the
+    better end wins (g is a shifted cosine: one maximum per turn)."""
+    A = k2 - k1
+    if A == 0.0 and k3 == 0.0:
+        return 0.0
+    phi = math.atan2(k3, A)
+    if b - a >= TWO_PI:
+        return phi
+    shifted = a + ((phi - a) % TWO_PI)
+    if shifted <= b:
+        return shifted
+    ga = A * math.cos(a) + k3 * math.sin(a)
+    gb = A * math.cos(b) + k3 * math.sin(b)
+    return a if ga > gb else b
+
+
+@njit(cache=True)
+def _joint_rotation(first, count, axis, q, rev, M, T, out):
+    """Relative rotation of a joint's child w.r.t. its parent from its stacked DOFs (in
+    document direction: transposed when the chain is driven reversed)."""
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = 1.0 if i == j else 0.0
+    for d in range(first, first + count):
+        _rot(axis[d, 0], axis[d, 1], axis[d, 2], math.cos(q[d]), math.sin(q[d]), M)
+        for i in range(3):
+            for j in range(3):
+                T[i, j] = out[i, 0] * M[0, j] + out[i, 1] * M[1, j] + out[i, 2] * M[2, j]
+        for i in range(3):
+            for j in range(3):
+                out[i, j] = T[i, j]
+    if rev:
+        for i in range(3):
+            for j in range(i + 1, 3):
+                t = out[i, j]
+                out[i, j] = out[j, i]
+                out[j, i] = t
+
+
+@njit(cache=True)
+def joint_admissible(j, q, axis, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
+                     jrev, M, T, Rj):
+    """Cone (swing) and twist limits of joint j (THESIS §4, fig. 7.2) at DOF values q."""
+    _joint_rotation(jf[j], jc[j], axis, q, jrev[j] == 1, M, T, Rj)
+    d0, d1, d2 = rest_dir[j, 0], rest_dir[j, 1], rest_dir[j, 2]
+    if cone_cos[j] > -1.5:
+        dot = 0.0
+        for i in range(3):
+            dot += (Rj[i, 0] * d0 + Rj[i, 1] * d1 + Rj[i, 2] * d2) * cone_axis[j, i]
+        if dot < cone_cos[j] - 1e-12:
+            return False
+    if twist_lo[j] > -math.pi or twist_hi[j] < math.pi:
+        # swing-twist split: twist angle = 2 atan2(v · d, w) of the joint's quaternion
+        tr = Rj[0, 0] + Rj[1, 1] + Rj[2, 2]
+        w = 0.5 * math.sqrt(max(0.0, 1.0 + tr))
+        vx = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 + Rj[0, 0] - Rj[1, 1] - Rj[2, 2])),
+                                 Rj[2, 1] - Rj[1, 2])
+        vy = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - Rj[0, 0] + Rj[1, 1] - Rj[2, 2])),
+                                 Rj[0, 2] - Rj[2, 0])
+        vz = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - Rj[0, 0] - Rj[1, 1] + Rj[2, 2])),
+                                 Rj[1, 0] - Rj[0, 1])
+        tw = 2.0 * math.atan2(vx * d0 + vy * d1 + vz * d2, w)
+        if tw > math.pi:
+            tw -= TWO_PI
+        if tw < twist_lo[j] - 1e-12 or tw > twist_hi[j] + 1e-12:
+            return False
+    return True
+
+
+@njit(cache=True)
+def project_joint(j, q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                  rest_dir, jrev, M, T, Rj, qtmp):
+    """Pull joint j's DOFs back onto its cone/twist limits: bisection along the straight
+    line from the admissible point nearest rest (0 clamped into the angle ranges) to the
+    current values, so the per-axis ranges stay satisfied. Returns True if q changed."""
+    if cone_cos[j] < -1.5 and twist_lo[j] <= -math.pi and twist_hi[j] >= math.pi:
+        return False
+    if joint_admissible(j, q, axis, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                        rest_dir, jrev, M, T, Rj):
+        return False
+    f, c = jf[j], jc[j]
+    for d in range(f, f + c):
+        qtmp[d - f] = q[d]
+    s_lo, s_hi = 0.0, 1.0
+    for _ in range(40):
+        s = 0.5 * (s_lo + s_hi)
+        for d in range(f, f + c):
+            q0 = min(max(0.0, lo[d]), hi[d])
+            q[d] = q0 + s * (qtmp[d - f] - q0)
+        if joint_admissible(j, q, axis, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                            rest_dir, jrev, M, T, Rj):
+            s_lo = s
+        else:
+            s_hi = s
+    for d in range(f, f + c):
+        q0 = min(max(0.0, lo[d]), hi[d])
+        q[d] = q0 + s_lo * (qtmp[d - f] - q0)
+    return True
+
+
+@njit(cache=True)
+def _effector(f, pt, U0, R0, p0, base_origin, pivot_rest, R, P, E, Ue):
+    Rf = R0 if f < 0 else R[f]
+    for i in range(3):
+        if f < 0:
+            E[i] = p0[i]
+            org = base_origin
+        else:
+            E[i] = P[f, i]
+            org = pivot_rest[f]
+        for j in range(3):
+            E[i] += Rf[i, j] * (pt[j] - org[j])
+    for i in range(3):
+        for c in range(3):
+            Ue[i, c] = Rf[i, 0] * U0[0, c] + Rf[i, 1] * U0[1, c] + Rf[i, 2] * U0[2, c]
+
+
+@njit(cache=True)
+def _eff_error(E, Ue, G, Ug, wo):
+    e = (G[0] - E[0]) ** 2 + (G[1] - E[1]) ** 2 + (G[2] - E[2]) ** 2
+    if wo > 0.0:
+        for c in range(3):  # eq. 5.6
+            d = Ue[0, c] * Ug[0, c] + Ue[1, c] * Ug[1, c] + Ue[2, c] * Ug[2, c] - 1.0
+            e += wo * d * d
+    return e
+
+
+@njit(cache=True)
+def _rotate_about(E, Ue, px, py, pz, ax, ay, az, c, s, wo):
+    """Rotate the tracked effector point (about pivot p) and axes by the same rotation."""
+    t = 1.0 - c
+    vx, vy, vz = E[0] - px, E[1] - py, E[2] - pz
+    d = ax * vx + ay * vy + az * vz
+    E[0] = px + vx * c + (ay * vz - az * vy) * s + ax * d * t
+    E[1] = py + vy * c + (az * vx - ax * vz) * s + ay * d * t
+    E[2] = pz + vz * c + (ax * vy - ay * vx) * s + az * d * t
+    if wo > 0.0:
+        for col in range(3):
+            vx, vy, vz = Ue[0, col], Ue[1, col], Ue[2, col]
+            d = ax * vx + ay * vy + az * vz
+            Ue[0, col] = vx * c + (ay * vz - az * vy) * s + ax * d * t
+            Ue[1, col] = vy * c + (az * vx - ax * vz) * s + ay * d * t
+            Ue[2, col] = vz * c + (ax * vy - ay * vx) * s + az * d * t
+
+
+@njit(cache=True)
+def ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
+              cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin,
+              R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start,
+              R, P, M, T, Rj, Rk, qtmp, E, Ue):
+    """One CCD sweep per effector, effector side to base (fig. 5.14); returns the summed
+    error e = e_p + e_o (eqs. 5.4-5.6) after the sweep."""
+    total = 0.0
+    for m in range(eff_frame.shape[0]):
+        fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M)
+        _effector(eff_frame[m], eff_point[m], eff_U0[m], R0, p0, base_origin, pivot_rest,
+                  R, P, E, Ue)
+        G = goal_p[m]
+        Ug = goal_U[m]
+        wo = w_o[m]
+        for idx in range(path_start[m], path_start[m + 1]):
+            k = paths[idx]
+            pa = parent[k]
+            Rp = R0 if pa < 0 else R[pa]
+            ax = Rp[0, 0] * axis[k, 0] + Rp[0, 1] * axis[k, 1] + Rp[0, 2] * axis[k, 2]
+            ay = Rp[1, 0] * axis[k, 0] + Rp[1, 1] * axis[k, 1] + Rp[1, 2] * axis[k, 2]
+            az = Rp[2, 0] * axis[k, 0] + Rp[2, 1] * axis[k, 1] + Rp[2, 2] * axis[k, 2]
+            a = max(lo[k] - q[k], -max_step[k])
+            b = min(hi[k] - q[k], max_step[k])
+            if kind[k] == 1:  # slider: the 1-DOF optimum is the projection of E→G on a
+                d = ax * (G[0] - E[0]) + ay * (G[1] - E[1]) + az * (G[2] - E[2])
+                dq = eps[k] * min(max(d, a), b)
+                q[k] += dq
+                E[0] += ax * dq
+                E[1] += ay * dq
+                E[2] += az * dq
+                continue
+            px, py, pz = P[k, 0], P[k, 1], P[k, 2]
+            iex, iey, iez = E[0] - px, E[1] - py, E[2] - pz      # P_ie
+            igx, igy, igz = G[0] - px, G[1] - py, G[2] - pz      # P_ig
+            ne = math.sqrt(iex * iex + iey * iey + iez * iez)
+            ng = math.sqrt(igx * igx + igy * igy + igz * igz)
+            big = max(ne, ng)
+            xi = min(ne, ng) / big if big > 0.0 else 1.0
+            wp = 0.5 * (1.0 + xi)                                 # eqs. 5.13, 5.14
+            k1 = wp * (igx * ax + igy * ay + igz * az) * (iex * ax + iey * ay + iez * az)
+            k2 = wp * (igx * iex + igy * iey + igz * iez)
+            cx = iey * igz - iez * igy
+            cy = iez * igx - iex * igz
+            cz = iex * igy - iey * igx
+            k3 = wp * (ax * cx + ay * cy + az * cz)
+            if wo > 0.0:
+                for col in range(3):                              # eqs. 5.18-5.20
+                    ux, uy, uz = Ue[0, col], Ue[1, col], Ue[2, col]
+                    gx, gy, gz = Ug[0, col], Ug[1, col], Ug[2, col]
+                    k1 += wo * (gx * ax + gy * ay + gz * az) * (ux * ax + uy * ay + uz * az)
+                    k2 += wo * (gx * ux + gy * uy + gz * uz)
+                    k3 += wo * (ax * (uy * gz - uz * gy) + ay * (uz * gx - ux * gz)
+                                + az * (ux * gy - uy * gx))
+            th = eps[k] * best_angle(k1, k2, k3, a, b)           # eq. 5.21
+            if th != 0.0:
+                q[k] += th
+                _rotate_about(E, Ue, px, py, pz, ax, ay, az, math.cos(th), math.sin(th), wo)
+            j = joint[k]
+            if k == jf[j] and (cone_cos[j] > -1.5 or twist_lo[j] > -math.pi
+                               or twist_hi[j] < math.pi):
+                # constraints of the whole joint before the next joint moves
+                _joint_rotation(jf[j], jc[j], axis, q, False, M, T, Rk)
+                if project_joint(j, q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo,
+                                 twist_hi, rest_dir, jrev, M, T, Rj, qtmp):
+                    _joint_rotation(jf[j], jc[j], axis, q, False, M, T, Rj)
+                    _reattach(E, Ue, px, py, pz, Rp, Rk, Rj, M, T)
+        total += _eff_error(E, Ue, G, Ug, wo)
+    return total
+
+
+@njit(cache=True)
+def _reattach(E, Ue, px, py, pz, Rp, Rold, Rnew, M, T):
+    """Move the tracked effector with a joint whose rotation changed from Rold to Rnew:
+    world delta = Rp Rnew Rold^T Rp^T about the pivot."""
+    for i in range(3):
+        for j in range(3):
+            M[i, j] = Rnew[i, 0] * Rold[j, 0] + Rnew[i, 1] * Rold[j, 1] + Rnew[i, 2] * Rold[j, 2]
+    for i in range(3):
+        for j in range(3):
+            T[i, j] = Rp[i, 0] * M[0, j] + Rp[i, 1] * M[1, j] + Rp[i, 2] * M[2, j]
+    for i in range(3):
+        for j in range(3):
+            M[i, j] = T[i, 0] * Rp[j, 0] + T[i, 1] * Rp[j, 1] + T[i, 2] * Rp[j, 2]
+    vx, vy, vz = E[0] - px, E[1] - py, E[2] - pz
+    E[0] = px + M[0, 0] * vx + M[0, 1] * vy + M[0, 2] * vz
+    E[1] = py + M[1, 0] * vx + M[1, 1] * vy + M[1, 2] * vz
+    E[2] = pz + M[2, 0] * vx + M[2, 1] * vy + M[2, 2] * vz
+    for col in range(3):
+        vx, vy, vz = Ue[0, col], Ue[1, col], Ue[2, col]
+        for i in range(3):
+            T[i, col] = M[i, 0] * vx + M[i, 1] * vy + M[i, 2] * vz
+    for col in range(3):
+        for i in range(3):
+            Ue[i, col] = T[i, col]
+
+
+@njit(cache=True)
+def total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q, eff_frame,
+                eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue):
+    fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M)
+    total = 0.0
+    for m in range(eff_frame.shape[0]):
+        _effector(eff_frame[m], eff_point[m], eff_U0[m], R0, p0, base_origin, pivot_rest,
+                  R, P, E, Ue)
+        total += _eff_error(E, Ue, goal_p[m], goal_U[m], w_o[m])
+    return total
+
+
+@njit(cache=True)
+def _solve_small(A, b, x, n):
+    """Gaussian elimination with partial pivoting on the leading n x n block (in place)."""
+    for c in range(n):
+        piv = c
+        for r in range(c + 1, n):
+            if abs(A[r, c]) > abs(A[piv, c]):
+                piv = r
+        if piv != c:
+            for k in range(n):
+                t = A[c, k]
+                A[c, k] = A[piv, k]
+                A[piv, k] = t
+            t = b[c]
+            b[c] = b[piv]
+            b[piv] = t
+        d = A[c, c]
+        if abs(d) < 1e-300:
+            d = 1e-300
+        for r in range(c + 1, n):
+            f = A[r, c] / d
+            for k in range(c, n):
+                A[r, k] -= f * A[c, k]
+            b[r] -= f * b[c]
+    for c in range(n - 1, -1, -1):
+        s = b[c]
+        for k in range(c + 1, n):
+            s -= A[c, k] * x[k]
+        x[c] = s / (A[c, c] if abs(A[c, c]) > 1e-300 else 1e-300)
+
+
+@njit(cache=True)
+def dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, base_origin, R0, p0,
+             q, eff_frame, eff_point, goal_p, damping, clamp, R, P, M, E, J, A, rhs, y, active,
+             mask):
+    """One damped-least-squares step (Buss & Kim) on the position rows of all effectors:
+    Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e, e clamped to length ``clamp`` per effector, with columns of
+    DOFs pinned at a limit (and pushed outward) removed, then Δq clamped to max_step and q to
+    its limits. Geometric Jacobian columns a × (E − P_j) (eq. 4.7)."""
+    n = parent.shape[0]
+    m3 = 3 * eff_frame.shape[0]
+    fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M)
+    for c in range(n):
+        active[c] = mask[c]  # only the DOFs the caller lets move (a CCD path)
+    for sweep in range(2):
+        for r in range(m3):
+            for c in range(n):
+                J[r, c] = 0.0
+        for m in range(eff_frame.shape[0]):
+            f = eff_frame[m]
+            if f < 0:
+                continue
+            for i in range(3):
+                s = P[f, i]
+                for j in range(3):
+                    s += R[f, i, j] * (eff_point[m, j] - pivot_rest[f, j])
+                E[i] = s
+            ex, ey, ez = E[0], E[1], E[2]
+            gx, gy, gz = goal_p[m, 0] - ex, goal_p[m, 1] - ey, goal_p[m, 2] - ez
+            nrm = math.sqrt(gx * gx + gy * gy + gz * gz)
+            if nrm > clamp:
+                gx, gy, gz = gx * clamp / nrm, gy * clamp / nrm, gz * clamp / nrm
+            rhs[3 * m], rhs[3 * m + 1], rhs[3 * m + 2] = gx, gy, gz
+            k = f
+            while k >= 0:
+                if active[k] == 1:
+                    pa = parent[k]
+                    Rp = R0 if pa < 0 else R[pa]
+                    ax = Rp[0, 0] * axis[k, 0] + Rp[0, 1] * axis[k, 1] + Rp[0, 2] * axis[k, 2]
+                    ay = Rp[1, 0] * axis[k, 0] + Rp[1, 1] * axis[k, 1] + Rp[1, 2] * axis[k, 2]
+                    az = Rp[2, 0] * axis[k, 0] + Rp[2, 1] * axis[k, 1] + Rp[2, 2] * axis[k, 2]
+                    if kind[k] == 1:
+                        J[3 * m, k], J[3 * m + 1, k], J[3 * m + 2, k] = ax, ay, az
+                    else:
+                        vx, vy, vz = ex - P[k, 0], ey - P[k, 1], ez - P[k, 2]
+                        J[3 * m, k] = ay * vz - az * vy
+                        J[3 * m + 1, k] = az * vx - ax * vz
+                        J[3 * m + 2, k] = ax * vy - ay * vx
+                k = parent[k]
+        lam2 = damping * damping
+        for r in range(m3):
+            for c in range(m3):
+                s = lam2 if r == c else 0.0
+                for k in range(n):
+                    s += J[r, k] * J[c, k]
+                A[r, c] = s
+            y[r] = 0.0
+        for r in range(m3):
+            y[r] = rhs[r]
+        _solve_small(A, y, rhs, m3)  # rhs now holds (J Jᵀ + λ²I)⁻¹ e
+        changed = False
+        for k in range(n):
+            if active[k] == 0:
+                continue
+            dq = 0.0
+            for r in range(m3):
+                dq += J[r, k] * rhs[r]
+            if (q[k] >= hi[k] and dq > 0.0) or (q[k] <= lo[k] and dq < 0.0):
+                active[k] = 0
+                changed = True
+        if not changed or sweep == 1:
+            for k in range(n):
+                if active[k] == 0:
+                    continue
+                dq = 0.0
+                for r in range(m3):
+                    dq += J[r, k] * rhs[r]
+                dq = min(max(dq, -max_step[k]), max_step[k])
+                q[k] = min(max(q[k] + dq, lo[k]), hi[k])
+            return
+
+
+@njit(cache=True)
+def _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
+                 jrev, M, T, Rj, qtmp):
+    """Cone/twist limits of every joint (after moves that are not CCD steps)."""
+    for j in range(jf.shape[0]):
+        project_joint(j, q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                      rest_dir, jrev, M, T, Rj, qtmp)
+
+
+@njit(cache=True)
+def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
+              cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
+              eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start,
+              tol2, max_sweeps, polish_iters, polish_damping, perturbations, seed,
+              R, P, M, T, Rj, Rk, qtmp, E, Ue, best, J, A, rhs, y, active, history, qtmp2):
+    """Error-test loop of fig. 5.15 around ``ccd_sweep``: sweep while the error is above
+    ``tol2`` and still falling; an increase is rejected (the best pose is kept), so the
+    accepted error never grows. Stall strategy: when a sweep gains less than half, a few
+    limited DLS polish steps (accepted only if they help); when nothing helps, up to
+    ``perturbations`` seeded kicks within the limits, each kept only if it ends better.
+    Returns (sweeps, accepted error); history[s] = accepted error after sweep s."""
+    n = q.shape[0]
+    for k in range(n):
+        q[k] = min(max(q[k], lo[k]), hi[k])
+        qtmp2[k] = 0
+    for idx in range(paths.shape[0]):  # the DLS polish may move the CCD paths' DOFs only
+        qtmp2[paths[idx]] = 1
+    e_best = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
+                         eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue)
+    for k in range(n):
+        best[k] = q[k]
+    sweeps = 0
+    kicks = 0
+    state = np.uint64(seed * 2654435761 + 1)
+    clamp = 1e300
+    while sweeps < max_sweeps and e_best > tol2:
+        e = ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint,
+                      jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
+                      base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U,
+                      w_o, paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue)
+        history[sweeps] = min(e, e_best)
+        sweeps += 1
+        if e < e_best:
+            slow = e > 0.25 * e_best
+            e_best = e
+            for k in range(n):
+                best[k] = q[k]
+            if slow and polish_iters > 0 and e_best > tol2:
+                for _ in range(polish_iters):
+                    dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step,
+                             base_origin, R0, p0, q, eff_frame, eff_point, goal_p,
+                             polish_damping, clamp, R, P, M, E, J, A, rhs, y, active, qtmp2)
+                _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                             rest_dir, jrev, M, T, Rj, qtmp)
+                e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0,
+                                q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M,
+                                E, Ue)
+                if e < e_best:
+                    e_best = e
+                    for k in range(n):
+                        best[k] = q[k]
+                else:
+                    for k in range(n):
+                        q[k] = best[k]
+                history[sweeps - 1] = e_best
+            continue
+        for k in range(n):
+            q[k] = best[k]
+        if kicks >= perturbations:
+            break
+        kicks += 1
+        for idx in range(paths.shape[0]):  # xorshift64: seeded kicks of the path's DOFs only
+            k = paths[idx]
+            state ^= state << np.uint64(13)
+            state ^= state >> np.uint64(7)
+            state ^= state << np.uint64(17)
+            u = float(state % np.uint64(1 << 30)) / float(1 << 30) - 0.5
+            q[k] = min(max(q[k] + 0.5 * u * min(hi[k] - lo[k], TWO_PI), lo[k]), hi[k])
+        _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                     rest_dir, jrev, M, T, Rj, qtmp)
+        # the kicked pose competes on its own: run it down before comparing
+        e_kick = 1e300
+        while sweeps < max_sweeps:
+            e = ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint,
+                          jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
+                          base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U,
+                          w_o, paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue)
+            history[sweeps] = e_best
+            sweeps += 1
+            if e >= e_kick * (1.0 - 1e-9) or e <= tol2:
+                e_kick = min(e, e_kick)
+                break
+            if e > 0.25 * e_kick and polish_iters > 0:
+                for _ in range(polish_iters):
+                    dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step,
+                             base_origin, R0, p0, q, eff_frame, eff_point, goal_p,
+                             polish_damping, clamp, R, P, M, E, J, A, rhs, y, active, qtmp2)
+                _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                             rest_dir, jrev, M, T, Rj, qtmp)
+                e = min(e, total_error(parent, offset, pivot_rest, axis, kind, base_origin,
+                                       R0, p0, q, eff_frame, eff_point, eff_U0, goal_p,
+                                       goal_U, w_o, R, P, M, E, Ue))
+            e_kick = e
+        e_kick = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
+                             eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue)
+        # a kick must win clearly, so a held goal does not make the pose wander
+        if e_kick < e_best * (1.0 - 1e-6):
+            e_best = e_kick
+            for k in range(n):
+                best[k] = q[k]
+            history[sweeps - 1] = e_best
+        else:
+            for k in range(n):
+                q[k] = best[k]
+    for k in range(n):
+        q[k] = best[k]
+    return sweeps, e_best
+
+
+@njit(cache=True)
+def dls_solve(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, base_origin, R0, p0,
+              q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, tol2, max_iters, damping,
+              clamp, R, P, M, E, Ue, J, A, rhs, y, active, mask):
+    """Damped least squares iterated until the position error is below ``tol2`` or
+    ``max_iters``. Returns (iterations, error)."""
+    n = q.shape[0]
+    for k in range(n):
+        q[k] = min(max(q[k], lo[k]), hi[k])
+    it = 0
+    e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q, eff_frame,
+                    eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue)
+    while e > tol2 and it < max_iters:
+        dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, base_origin, R0, p0,
+                 q, eff_frame, eff_point, goal_p, damping, clamp, R, P, M, E, J, A, rhs, y,
+                 active, mask)
+        it += 1
+        e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
+                        eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue)
+    return it, e
+
+
+@njit(cache=True)
+def repeat_sweeps(repeats, q0, parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step,
+                  joint, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
+                  base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o,
+                  paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue):
+    """``repeats`` sweeps from the same start pose inside compiled code, so the benchmark
+    times the sweep itself rather than the Python→numba call."""
+    e = 0.0
+    for _ in range(repeats):
+        for k in range(q.shape[0]):
+            q[k] = q0[k]
+        e += ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint,
+                       jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
+                       base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U,
+                       w_o, paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue)
+    return e

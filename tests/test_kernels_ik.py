@@ -1,0 +1,85 @@
+"""numba kernels agree with their numpy references."""
+
+import math
+
+import numpy as np
+import pytest
+
+from app.model.io.puppet_xml import load_puppet
+from app.model.rig import Bone, Connection, Link, Rig
+from app.solver import ccd_kernels as K
+from app.solver.ccd import Effector, sweep, sweep_reference
+from app.solver.chain import build_chain, synthetic_chain
+from app.solver.constraints import project_joint_reference
+from app.solver.fk import frames, frames_reference
+from app.solver.jacobian import dls_step_reference
+
+
+def random_chain(seed, n=7):
+    rng = np.random.default_rng(seed)
+    axes = rng.normal(size=(n, 3))
+    kinds = (rng.uniform(size=n) < 0.2).astype(np.int64)
+    lo, hi = -rng.uniform(0.2, 3.0, n), rng.uniform(0.2, 3.0, n)
+    return synthetic_chain(rng.uniform(0.3, 1.2, n), axes, lo, hi, kinds=kinds,
+                           eps=rng.uniform(0.3, 1.0, n), max_step=1.0)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_fk_and_sweep_kernels_match_reference(seed):
+    chain = random_chain(seed)
+    rng = np.random.default_rng(100 + seed)
+    q = rng.uniform(chain.lo, chain.hi)
+    base = np.eye(4)
+    base[:3, 3] = rng.normal(size=3)
+    R, P = frames(chain, q, base)
+    Rr, Pr = frames_reference(chain, q, base)
+    assert np.allclose(R, Rr, atol=1e-12) and np.allclose(P, Pr, atol=1e-12)
+    eff = Effector(chain.n - 1, chain.element_end[-1], rng.normal(size=3) * 2)
+    qk, ek = sweep(chain, q, [eff], base)
+    qr, er = sweep_reference(chain, q, [eff], base)
+    assert np.allclose(qk, qr, atol=1e-10) and ek == pytest.approx(er, rel=1e-9)
+
+
+def test_tree_sweep_with_two_effectors_matches_reference():
+    rig = load_puppet("resources/puppets/frog.xml").rig
+    chain = build_chain(rig, 1)
+    effs = [Effector(int(chain.element_frame[i]), chain.element_end[i],
+                     chain.element_end[i] + [0.0, 0.05, 0.02]) for i in (1, 2)]
+    qk, ek = sweep(chain, np.zeros(chain.n), effs)
+    qr, er = sweep_reference(chain, np.zeros(chain.n), effs)
+    assert np.allclose(qk, qr, atol=1e-12) and ek == pytest.approx(er, rel=1e-10)
+
+
+def test_cone_projection_kernel_matches_reference():
+    rig = Rig()
+    rig.bones[0] = Bone(0, np.array([0.0, -1.0, 0.0]), np.zeros(3))
+    rig.bones[1] = Bone(1, np.zeros(3), np.array([0.0, 1.0, 0.0]))
+    rig.links[1] = Link(1, 0, 1, np.zeros(3), cone_axis=np.array([0.0, 0.0, 1.0]),
+                        cone_half_angle=math.radians(25), twist_range=(-0.3, 0.3))
+    rig.connections[1] = Connection(1, links=[1], root=0)
+    c = build_chain(rig, 1)
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        q = rng.uniform(-1.5, 1.5, 3)
+        qk = q.copy()
+        K.project_joint(0, qk, c.axis, c.lo, c.hi, c.joint_first, c.joint_count, c.cone_axis,
+                        c.cone_cos, c.twist_lo, c.twist_hi, c.rest_dir, c.joint_reversed,
+                        np.zeros((3, 3)), np.zeros((3, 3)), np.zeros((3, 3)), np.zeros(3))
+        assert np.allclose(qk, project_joint_reference(c, 0, q), atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_dls_step_kernel_matches_reference(seed):
+    chain = random_chain(seed, n=6)
+    rng = np.random.default_rng(seed)
+    q = np.clip(rng.uniform(chain.lo, chain.hi) * 1.3, chain.lo, chain.hi)
+    effs = [Effector(chain.n - 1, chain.element_end[-1], rng.normal(size=3)),
+            Effector(2, chain.element_end[3], rng.normal(size=3))]
+    from app.solver.ccd import Workspace, pack_effectors
+    ws, pk = Workspace(chain.n, 2, 1), pack_effectors(chain, effs)
+    qk = q.copy()
+    K.dls_step(chain.parent, chain.offset, chain.pivot_rest, chain.axis, chain.kind, chain.lo,
+               chain.hi, chain.max_step, chain.base_origin, np.eye(3), chain.base_origin, qk,
+               pk.frame, pk.point, pk.goal, 0.3, 0.8, ws.R, ws.P, ws.M, ws.E, ws.J, ws.A,
+               ws.rhs, ws.y, ws.active, ws.ones)
+    assert np.allclose(qk, dls_step_reference(chain, q, effs, 0.3, 0.8), atol=1e-10)
