@@ -29,7 +29,9 @@ def sample_puppets() -> list[Path]:
 @pytest.fixture(autouse=True)
 def private_user_dirs(tmp_path_factory: pytest.TempPathFactory,
                       monkeypatch: pytest.MonkeyPatch) -> None:
-    """No test ever reads or writes the real user's settings or glove profiles."""
+    """No test ever reads or writes the real user's settings or glove profiles, and every
+    test sees the English UI whatever the machine's locale (tests that want German ask)."""
     home = tmp_path_factory.mktemp("user")
     monkeypatch.setenv("PUPPET_STUDIO_SETTINGS_DIR", str(home / "settings"))
     monkeypatch.setenv("PUPPET_STUDIO_CONFIG_DIR", str(home / "config"))
+    monkeypatch.setenv("PUPPET_STUDIO_LANGUAGE", "en")

@@ -16,6 +16,7 @@ from app.model.errors import PuppetFileError
 from app.model.io.atomic import atomic_write_bytes
 from app.widgets import app_settings
 from app.widgets.main_window import MainWindow, load_document
+from app.widgets.translation import install_translator
 from app.widgets.viewport import default_surface_format
 
 RESOURCES = Path(__file__).resolve().parents[2] / "resources"
@@ -38,6 +39,7 @@ def studio_application() -> QApplication:
     app.setStyle("Fusion")
     if ICON.is_file():
         app.setWindowIcon(QIcon(str(ICON)))
+    install_translator(app)
     return app
 
 
