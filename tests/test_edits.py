@@ -64,3 +64,21 @@ def test_adding_a_taken_id_is_refused() -> None:
         assert "already taken" in str(exc)
     else:
         raise AssertionError("duplicate id accepted")
+
+
+def test_a_finished_drag_is_one_step_back_to_where_it_started() -> None:
+    from app.model.edits import Change
+
+    puppet = Puppet()
+    bone = _bone(0)
+    puppet.rig.bones[0] = bone
+    start = bone.end.copy()
+    for step in range(1, 6):  # the live preview of a drag: no history involved
+        bone.end = start + step * 0.1
+    history = EditHistory(puppet)
+    history.push(Change(bone, "end", before=start, after=bone.end.copy()))
+    np.testing.assert_allclose(bone.end, start + 0.5)
+    history.undo()
+    np.testing.assert_array_equal(bone.end, start)
+    history.redo()
+    np.testing.assert_allclose(bone.end, start + 0.5)

@@ -55,6 +55,29 @@ class SetAttribute(Edit):
 
 
 @dataclass
+class Change(Edit):
+    """``target.name`` goes from ``before`` to ``after``: the edit a finished drag pushes. The
+    drag previews live by setting the value directly; on release this edit records the whole
+    gesture as one undo step (its first apply only re-sets ``after``)."""
+
+    target: Any
+    name: str
+    before: Any
+    after: Any
+    topic: str = "rig"
+    text: str = ""
+
+    def __post_init__(self) -> None:
+        self.text = self.text or f"Change {self.name.replace('_', ' ')}"
+
+    def _do(self, puppet: Puppet) -> None:
+        setattr(self.target, self.name, copy.deepcopy(self.after))
+
+    def _undo(self, puppet: Puppet) -> None:
+        setattr(self.target, self.name, copy.deepcopy(self.before))
+
+
+@dataclass
 class AddItem(Edit):
     """Add an item (bone, box, link, connection) to one of the rig's id-keyed tables."""
 

@@ -1,0 +1,208 @@
+"""The frame pipeline (ARCHITECTURE "One frame, one direction"):
+
+    rig pose (element ids + 4x4 rigid transforms relative to rest)
+      ─► inner-layer points (smooth blend of the element transforms, eq. 6.1 hand rotations,
+         optional FFD lattices at joints)
+      ─► skin sub-steps (XPBD / Euler / Verlet at a fixed rate, lip collision)
+      ─► hull vertices
+
+:func:`build_pipeline` does the bind-time work once (weights, springs, collision sets);
+:func:`run_frame` is the per-frame function. Arrays in, arrays out; no Qt; deterministic: the
+same sequence of poses gives the same vertices, bit for bit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from app.model.puppet import Puppet
+from app.model.skin_parameters import SkinParameters
+from app.solver import skin_kernels as K
+from app.solver import skin_reference as R
+from app.solver.binding import (
+    VertexWeights,
+    bound_sets,
+    connection_vertex_mask,
+    finger_weights,
+    rotate_about,
+    smooth_vertex_weights,
+)
+from app.solver.collision import build_lip_collision, lip_pairs_from_rig
+from app.solver.ffd import JointLattice, bent_controls, ffd
+from app.solver.skin import (
+    BACKENDS,
+    CollisionSet,
+    PuppetSkin,
+    build_puppet_skin,
+    step_frame,
+)
+
+
+@dataclass(eq=False)
+class HandRotation:
+    """One finger's rotation in hand-in-puppet mode (THESIS §6.2.2, eq. 6.1): every vertex v
+    turns by ``angle * shares[v]`` about the line (pivot, axis)."""
+
+    shares: np.ndarray  # (n,) in [0, 1]; exp(-d / sigma) on the connection, 0 elsewhere
+    pivot: np.ndarray
+    axis: np.ndarray
+    angle: float
+
+
+@dataclass(eq=False)
+class FFDJoint:
+    """An FFD lattice over the joint between two elements (fig. 9.3)."""
+
+    lattice: JointLattice
+    parent: int
+    child: int
+    pivot: np.ndarray
+
+
+@dataclass(eq=False)
+class SkinPipeline:
+    params: SkinParameters
+    weights: VertexWeights
+    rest_vertices: np.ndarray  # (n, 3)
+    faces: np.ndarray
+    inner_rest: np.ndarray  # (3, n) inner mass points at rest (= hull rest vertices)
+    skin: PuppetSkin
+    collision: CollisionSet
+    lip_sides: list[tuple[np.ndarray, np.ndarray]] = field(default_factory=list)
+    ffd_joints: list[FFDJoint] = field(default_factory=list)
+    backend: str = "numba"
+
+    def __post_init__(self) -> None:
+        e = len(self.weights.element_ids)
+        self._mats = np.zeros((e + 1, 3, 4))
+        self._mats[:, :, :3] = np.eye(3)
+        self._column = {int(eid): i for i, eid in enumerate(self.weights.element_ids)}
+        self._anchors = np.zeros_like(self.inner_rest)
+        self._rest_columns = np.ascontiguousarray(self.inner_rest)
+
+    @property
+    def vertex_count(self) -> int:
+        return len(self.rest_vertices)
+
+    def hull_vertices(self) -> np.ndarray:
+        return self.skin.hull_vertices()
+
+
+def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
+                   weights: VertexWeights | None = None, falloff: float | None = None,
+                   rigid: Sequence[int] = (), lip_pairs: Sequence[tuple[int, int]] | None = None,
+                   collision: bool = True, ffd_joints: Sequence[FFDJoint] = (),
+                   backend: str = "numba") -> SkinPipeline:
+    """Bind a puppet's hull to its rig through the inner layer and set up its skin.
+
+    ``weights`` default to :func:`smooth_vertex_weights` over the bindings made by "Cut";
+    ``lip_pairs`` default to every pair of hand-driven connections."""
+    if puppet.hull is None or puppet.inner_layer is None:
+        raise ValueError("the puppet needs a hull and an inner layer before it can be skinned")
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown skin backend {backend!r}; choose one of {BACKENDS}")
+    params = params if params is not None else puppet.skin
+    problems = params.problems()
+    if problems:
+        raise ValueError("skin parameters: " + "; ".join(problems))
+    hull, layer = puppet.hull, puppet.inner_layer
+    verts = np.asarray(hull.vertices, dtype=np.float64)
+    faces = np.asarray(hull.faces, dtype=np.int64)
+    inner_rest = verts  # inner mass points at rest: see app.solver.skin
+    if weights is None:
+        weights = smooth_vertex_weights(bound_sets(puppet.rig), verts, faces,
+                                        layer.vertex_to_inner, falloff=falloff, rigid=rigid)
+    skin = build_puppet_skin(verts, faces, layer.outer_offsets, params)
+    pairs = lip_pairs_from_rig(puppet.rig) if lip_pairs is None else list(lip_pairs)
+    sides = [(connection_vertex_mask(weights, puppet.rig, a),
+              connection_vertex_mask(weights, puppet.rig, b)) for a, b in pairs]
+    coll = (build_lip_collision(skin, verts, faces, sides) if collision and sides
+            else CollisionSet())
+    return SkinPipeline(params=params, weights=weights, rest_vertices=verts, faces=faces,
+                        inner_rest=np.ascontiguousarray(inner_rest.T), skin=skin,
+                        collision=coll, lip_sides=sides, ffd_joints=list(ffd_joints),
+                        backend=backend)
+
+
+def finger_hand_rotation(pipe: SkinPipeline, connection_mask: np.ndarray,
+                         fingertip: np.ndarray, pivot: np.ndarray, axis: np.ndarray,
+                         angle: float, sigma: float) -> HandRotation:
+    """eq. 6.1: the finger's rotation reaches every vertex of its connection, weighted by
+    exp(-d / sigma) with d the rest distance of the vertex's inner point to the fingertip."""
+    shares = np.zeros(pipe.vertex_count)
+    idx = np.flatnonzero(connection_mask)
+    shares[idx] = finger_weights(pipe.inner_rest.T[idx], np.asarray(fingertip), sigma)
+    return HandRotation(shares, np.asarray(pivot, np.float64), np.asarray(axis, np.float64),
+                        float(angle))
+
+
+def pose_matrices(pipe: SkinPipeline, element_ids: np.ndarray,
+                  transforms: np.ndarray) -> np.ndarray:
+    """(E + 1, 3, 4) transforms in the weights' column order; elements not given stay at rest,
+    ids the weights do not know are ignored (a bone bound to nothing moves no skin)."""
+    mats = pipe._mats
+    mats[:] = 0.0
+    mats[:, :, :3] = np.eye(3)
+    t = np.asarray(transforms, dtype=np.float64).reshape(-1, 4, 4)
+    ids = np.asarray(element_ids, dtype=np.int64).reshape(-1)
+    if len(ids) != len(t):
+        raise ValueError(f"{len(ids)} element ids but {len(t)} transforms")
+    for eid, m in zip(ids.tolist(), t, strict=True):
+        col = pipe._column.get(eid)
+        if col is not None:
+            mats[col] = m[:3, :4]
+    return mats
+
+
+def inner_targets(pipe: SkinPipeline, element_ids: np.ndarray, transforms: np.ndarray,
+                  hand_rotations: Sequence[HandRotation] = ()) -> np.ndarray:
+    """(3, n) where each vertex's inner mass point goes this frame."""
+    mats = pose_matrices(pipe, element_ids, transforms)
+    w = pipe.weights
+    if pipe.backend == "numba":
+        K.lbs_kernel(pipe._rest_columns, w.columns, w.weights, mats, pipe._anchors)
+        out = pipe._anchors
+    else:
+        out = R.lbs(pipe._rest_columns, w.columns, w.weights, mats)
+    if hand_rotations or pipe.ffd_joints:
+        pts = out.T.copy()
+        for rot in hand_rotations:
+            pts = rotate_about(pts, rot.pivot, rot.axis, rot.angle * rot.shares)
+        full = _full_transforms(pipe, element_ids, transforms)
+        for joint in pipe.ffd_joints:
+            inside = joint.lattice.contains(pipe.inner_rest.T)
+            if not inside.any():
+                continue
+            controls = bent_controls(joint.lattice, full(joint.parent), full(joint.child),
+                                     joint.pivot)
+            pts[inside] = ffd(joint.lattice, controls, pipe.inner_rest.T[inside])
+        out = np.ascontiguousarray(pts.T)
+    return out
+
+
+def _full_transforms(pipe: SkinPipeline, element_ids, transforms):
+    lookup = {int(e): np.asarray(m, np.float64) for e, m in
+              zip(np.asarray(element_ids).reshape(-1).tolist(),
+                  np.asarray(transforms).reshape(-1, 4, 4), strict=True)}
+    return lambda eid: lookup.get(int(eid), np.eye(4))
+
+
+def run_frame(pipe: SkinPipeline, element_ids: np.ndarray, transforms: np.ndarray,
+              hand_rotations: Sequence[HandRotation] = ()) -> np.ndarray:
+    """One frame: rig pose → inner-layer points → ``params.substeps`` skin sub-steps → hull
+    vertices (n, 3), a fresh array the caller may keep (e.g. in a frame snapshot)."""
+    targets = inner_targets(pipe, element_ids, transforms, hand_rotations)
+    step_frame(pipe.skin.system, targets, pipe.params, pipe.collision, backend=pipe.backend)
+    return pipe.skin.hull_vertices()
+
+
+def settle(pipe: SkinPipeline, element_ids: np.ndarray, transforms: np.ndarray,
+           frames: int) -> np.ndarray:
+    """Hold one pose for ``frames`` frames (tests, previews) and return the hull."""
+    out = pipe.hull_vertices()
+    for _ in range(frames):
+        out = run_frame(pipe, element_ids, transforms)
+    return out

@@ -1,0 +1,278 @@
+"""The physical skin (THESIS §2, §7): a spring-mass system stepped at a fixed rate.
+
+Per hull vertex v three particles (interleaved, so one vertex's data sits together in memory):
+
+* ``3v``     the **inner mass point**: kinematic (inverse mass 0), carried by the inner layer.
+  The inner-layer point v hangs on moves rigidly with its blend of element transforms; the
+  inner mass point is that rigid frame evaluated at v's rest position, so the bone spring
+  keeps its direction, not only its length. (A spring of fixed length to the bare inner point
+  lets the hull slide round it and fold: a 30° curl of the frog's lower lip folded faces by
+  150° that way.)
+* ``3v + 1`` the **hull vertex** the audience sees;
+* ``3v + 2`` the **outer counterweight**, outside the hull along the normal.
+
+Springs: *bone springs* inner mass point → hull vertex (rest length 0), *counterweight
+springs* hull → outer, and *structural springs* along the hull's edges (``STRUCTURAL_SOFTNESS``
+times more compliant: the rig holds the shape, the edges keep the surface coherent). Every rest
+length is taken from the rest pose, so the rest pose is an equilibrium.
+
+Solvers (``SkinParameters.solver``, selectable at run time):
+
+* **XPBD** (default, beyond the thesis): unconditionally stable at any stiffness and timestep.
+  Real time: a frame lasts ``1 / simulation_rate_hz`` seconds, split into ``substeps``
+  sub-steps with one Gauss-Seidel sweep each; ``compliance`` is inverse stiffness (m/N, unit
+  particle masses); ``spring_velocity_damping`` is the fraction of velocity lost per
+  ``DAMPING_REFERENCE_S`` of simulated time, so damping does not depend on the sub-step count.
+* **Euler** (semi-implicit) and **Verlet**: the thesis's explicit solvers in its own units:
+  ``substeps`` steps of ``timestep`` per frame with ``spring_constant`` and
+  ``spring_velocity_damping`` (damping along each spring). Minimum / maximum spring length by
+  extra stiff springs ("use springs") or by position projection repeated ``constraint_loops``
+  times ("use circumstance").
+
+``bone_spring_length`` (thesis window, not explained there) scales the counterweights'
+distance from the hull: 0.3 (the default) puts them at the inner layer's ``outer_offsets``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from app.model.skin_parameters import ConstraintMethod, SkinParameters, SkinSolver
+from app.solver import skin_kernels as K
+from app.solver import skin_reference as R
+
+DAMPING_REFERENCE_S = 0.1  # XPBD: spring_velocity_damping is the velocity lost per this time
+LIMIT_STIFFNESS_FACTOR = 4.0  # "use springs": limit springs are this times the spring constant
+DEFAULT_BONE_SPRING_LENGTH = 0.3
+MASS_DEGREE = 6.0  # hull vertex mass = max(1, edges / MASS_DEGREE)
+STRUCTURAL_SOFTNESS = 10.0  # hull-edge springs are this much more compliant than the others
+HASH_BUCKETS = 4096
+BACKENDS = ("numba", "numpy")
+
+
+@njit(cache=True)
+def _greedy_colours(si, sj, moving_i, moving_j):
+    """Colour springs so no two of one colour share a moving particle (lowest free colour,
+    springs in input order); kinematic particles never conflict because nothing writes them."""
+    n = 0
+    for k in range(si.shape[0]):
+        n = max(n, si[k] + 1, sj[k] + 1)
+    used = np.zeros(n, dtype=np.int64)  # bit c set: particle already in colour c
+    colour = np.empty(si.shape[0], dtype=np.int64)
+    for k in range(si.shape[0]):
+        taken = 0
+        if moving_i[k]:
+            taken |= used[si[k]]
+        if moving_j[k]:
+            taken |= used[sj[k]]
+        c = 0
+        while taken & (1 << c):
+            c += 1
+        if c >= 63:
+            raise ValueError("too many spring colours")
+        colour[k] = c
+        if moving_i[k]:
+            used[si[k]] |= 1 << c
+        if moving_j[k]:
+            used[sj[k]] |= 1 << c
+    return colour
+
+
+@dataclass(eq=False)
+class CollisionSet:
+    """Point-triangle pairs for the lip collision (see :mod:`app.solver.collision`): query
+    particles with codes, triangles (particle triples) with codes; a query meets triangles
+    whose code is its own ``^ 1``."""
+
+    queries: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    qcode: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    margins: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    tris: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.int64))
+    tcode: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    radius: float = 0.0
+
+    def __post_init__(self) -> None:
+        self.bucket_start = np.zeros(HASH_BUCKETS + 1, np.int64)
+        self.bucket_fill = np.zeros(HASH_BUCKETS + 1, np.int64)
+        self.entries = np.zeros(max(8 * len(self.tris), 1), np.int64)
+        self.scratch = np.zeros(8)
+
+    @property
+    def empty(self) -> bool:
+        return len(self.queries) == 0 or len(self.tris) == 0
+
+    def kernel_args(self) -> tuple:
+        return (self.queries, self.qcode, self.margins, self.tris, self.tcode, self.radius,
+                self.bucket_start, self.bucket_fill, self.entries, self.scratch)
+
+    def reference_args(self) -> tuple | None:
+        if self.empty:
+            return None
+        return (self.queries, self.qcode, self.margins, self.tris, self.tcode, self.radius)
+
+
+@dataclass(eq=False)
+class SpringSystem:
+    """Particles and springs, structure of arrays (positions (3, N) float64). Springs are
+    stored sorted by colour (``color_offsets``), which the sweeps rely on."""
+
+    pos: np.ndarray
+    prev: np.ndarray
+    vel: np.ndarray
+    inv_mass: np.ndarray
+    anchors: np.ndarray  # (A,) kinematic particles driven by targets
+    spring_i: np.ndarray
+    spring_j: np.ndarray
+    rest: np.ndarray
+    compliance: np.ndarray
+    color_offsets: np.ndarray
+    anchor_target: np.ndarray  # (3, A) where the anchors were at the end of the last frame
+    force: np.ndarray  # scratch for the explicit solvers
+
+    @classmethod
+    def build(cls, positions: np.ndarray, inv_mass: np.ndarray, springs: np.ndarray,
+              compliance: float | np.ndarray, anchors: np.ndarray | None = None,
+              rest: np.ndarray | None = None) -> SpringSystem:
+        """Positions (N, 3), inverse masses (N,) (0 = kinematic), springs (S, 2) particle
+        pairs; rest lengths default to the distances in ``positions``."""
+        pts = np.ascontiguousarray(np.asarray(positions, dtype=np.float64).T)
+        inv_mass = np.ascontiguousarray(inv_mass, dtype=np.float64)
+        springs = np.asarray(springs, dtype=np.int64).reshape(-1, 2)
+        si, sj = springs[:, 0].copy(), springs[:, 1].copy()
+        if rest is None:
+            rest = np.linalg.norm(pts[:, si] - pts[:, sj], axis=0)
+        comp = np.broadcast_to(np.asarray(compliance, dtype=np.float64), si.shape).copy()
+        colour = _greedy_colours(si, sj, inv_mass[si] > 0, inv_mass[sj] > 0)
+        order = np.lexsort((np.minimum(si, sj), colour))
+        offsets = np.searchsorted(colour[order], np.arange(colour.max(initial=-1) + 2))
+        anchors = (np.flatnonzero(inv_mass == 0) if anchors is None
+                   else np.asarray(anchors, dtype=np.int64))
+        return cls(pos=pts, prev=pts.copy(), vel=np.zeros_like(pts), inv_mass=inv_mass,
+                   anchors=np.ascontiguousarray(anchors), spring_i=si[order],
+                   spring_j=sj[order], rest=np.ascontiguousarray(rest[order], np.float64),
+                   compliance=comp[order], color_offsets=offsets.astype(np.int64),
+                   anchor_target=np.ascontiguousarray(pts[:, anchors]),
+                   force=np.zeros_like(pts))
+
+    @property
+    def spring_count(self) -> int:
+        return int(self.spring_i.shape[0])
+
+    def lengths(self) -> np.ndarray:
+        d = self.pos[:, self.spring_i] - self.pos[:, self.spring_j]
+        return np.sqrt((d * d).sum(axis=0))
+
+    def copy(self) -> SpringSystem:
+        return SpringSystem(**{k: np.array(v, copy=True) for k, v in vars(self).items()})
+
+
+def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinParameters,
+               collision: CollisionSet | None = None, backend: str = "numba",
+               gravity_direction: tuple[float, float, float] = (0.0, -1.0, 0.0)) -> None:
+    """Advance one fixed-rate frame (``params.substeps`` sub-steps); ``targets`` (3, A) are the
+    anchors' positions at the end of the frame (None: they stay). Deterministic."""
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown skin backend {backend!r}; choose one of {BACKENDS}")
+    a0 = system.anchor_target
+    a1 = a0 if targets is None else np.ascontiguousarray(targets, dtype=np.float64)
+    g = np.asarray(gravity_direction, dtype=np.float64) * (
+        params.gravity if params.apply_gravity else 0.0)
+    coll = collision if collision is not None else _NO_COLLISION
+    lo, hi = params.minimum_spring_length, params.maximum_spring_length
+    substeps = int(params.substeps)
+    if params.solver is SkinSolver.XPBD:
+        h = 1.0 / (params.simulation_rate_hz * substeps)
+        damp = (1.0 - params.spring_velocity_damping) ** (h / DAMPING_REFERENCE_S)
+        if backend == "numba":
+            K.xpbd_frame_kernel(system.pos, system.prev, system.vel, system.inv_mass,
+                                system.anchors, a0, a1, system.spring_i, system.spring_j,
+                                system.rest, system.compliance, substeps, h, g[0], g[1], g[2],
+                                damp, params.use_constraints, lo, hi, *coll.kernel_args())
+        else:
+            R.xpbd_frame(system.pos, system.prev, system.vel, system.inv_mass, system.anchors,
+                         a0, a1, system.spring_i, system.spring_j, system.rest,
+                         system.compliance, system.color_offsets, substeps, h, g, damp,
+                         params.use_constraints, lo, hi, coll.reference_args())
+    else:
+        verlet = params.solver is SkinSolver.VERLET
+        by_springs = params.use_constraints and (
+            params.constraint_method is ConstraintMethod.SPRINGS)
+        by_projection = params.use_constraints and not by_springs
+        k = params.spring_constant
+        k_limit = LIMIT_STIFFNESS_FACTOR * k
+        c = params.spring_velocity_damping
+        if backend == "numba":
+            K.explicit_frame_kernel(system.pos, system.prev, system.vel, system.inv_mass,
+                                    system.anchors, a0, a1, system.spring_i, system.spring_j,
+                                    system.rest, substeps, params.timestep, g[0], g[1], g[2],
+                                    k, c, verlet, by_springs, by_projection,
+                                    int(params.constraint_loops), lo, hi, k_limit,
+                                    system.force, *coll.kernel_args())
+        else:
+            R.explicit_frame(system.pos, system.prev, system.vel, system.inv_mass,
+                             system.anchors, a0, a1, system.spring_i, system.spring_j,
+                             system.rest, system.color_offsets, substeps, params.timestep, g,
+                             k, c, verlet, by_springs, by_projection,
+                             int(params.constraint_loops), lo, hi, k_limit,
+                             coll.reference_args())
+    system.anchor_target = np.array(a1, copy=True)
+
+
+_NO_COLLISION = CollisionSet()
+
+
+# ------------------------------------------------------------------------------ puppet skin
+
+
+@dataclass(eq=False)
+class PuppetSkin:
+    """The skin of one hull: its spring system and which particle is what."""
+
+    system: SpringSystem
+    hull: np.ndarray  # (n,) particle of hull vertex v (= 3v + 1)
+    inner: np.ndarray  # (n,) inner mass point of v (= 3v)
+    outer: np.ndarray  # (n,) counterweight of v (= 3v + 2)
+
+    def hull_vertices(self) -> np.ndarray:
+        """(n, 3) current hull vertex positions (a copy)."""
+        return np.ascontiguousarray(self.system.pos[:, self.hull].T)
+
+
+def hull_edges(faces: np.ndarray) -> np.ndarray:
+    """Unique undirected edges (E, 2) of a triangle mesh, sorted."""
+    f = np.asarray(faces, dtype=np.int64)
+    e = np.vstack([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    e.sort(axis=1)
+    return np.unique(e, axis=0)
+
+
+def build_puppet_skin(rest_vertices: np.ndarray, faces: np.ndarray,
+                      outer_offsets: np.ndarray, params: SkinParameters) -> PuppetSkin:
+    """Skin of a hull at rest; ``outer_offsets[v]`` is v's counterweight's rest offset."""
+    verts = np.asarray(rest_vertices, dtype=np.float64)
+    n = len(verts)
+    scale = params.bone_spring_length / DEFAULT_BONE_SPRING_LENGTH
+    positions = np.empty((3 * n, 3))
+    positions[0::3] = verts
+    positions[1::3] = verts
+    positions[2::3] = verts + scale * np.asarray(outer_offsets, dtype=np.float64)
+    edges = hull_edges(faces)
+    # lumped masses: a vertex with many edges (the pole of a revolved sleeve) gets heavier, so
+    # the explicit solvers' stability limit (sum of k / m) does not depend on the mesh
+    degree = np.bincount(edges.ravel(), minlength=n)
+    inv_mass = np.ones(3 * n)
+    inv_mass[0::3] = 0.0
+    inv_mass[1::3] = 1.0 / np.maximum(1.0, degree / MASS_DEGREE)
+    ids = np.arange(n, dtype=np.int64)
+    inner, hull, outer = 3 * ids, 3 * ids + 1, 3 * ids + 2
+    own = np.stack([np.column_stack([inner, hull]), np.column_stack([hull, outer])],
+                   axis=1).reshape(-1, 2)  # a vertex's own springs next to each other
+    structural = np.column_stack([hull[edges[:, 0]], hull[edges[:, 1]]])
+    springs = np.vstack([own, structural])
+    compliance = np.full(len(springs), params.compliance)
+    compliance[len(own):] *= STRUCTURAL_SOFTNESS
+    system = SpringSystem.build(positions, inv_mass, springs, compliance, anchors=inner)
+    return PuppetSkin(system=system, hull=hull, inner=inner, outer=outer)

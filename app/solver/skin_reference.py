@@ -1,0 +1,201 @@
+"""Plain numpy twins of :mod:`app.solver.skin_kernels` (numba is a speed-up, not a dependency of
+correctness). Same arguments, same results to rounding; the tests compare them to 1e-9.
+
+The Gauss-Seidel sweeps of the kernels run over springs sorted by colour: no two springs of
+one colour share a moving particle, so a colour can be projected all at once with numpy and
+gives exactly what the sequential loop gives.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def lbs(rest: np.ndarray, idx: np.ndarray, w: np.ndarray, mats: np.ndarray) -> np.ndarray:
+    """Linear blend skinning; rest (3, n), idx / w (n, M), mats (E, 3, 4) → (3, n)."""
+    homogeneous = np.vstack([rest, np.ones((1, rest.shape[1]))])  # (4, n)
+    out = np.zeros_like(rest)
+    for k in range(idx.shape[1]):
+        moved = np.einsum("nij,jn->in", mats[idx[:, k]], homogeneous)
+        out += w[:, k] * moved
+    return out
+
+
+def _set_anchors(pos, vel, anchors, a0, a1, t, inv_span):
+    pos[:, anchors] = a0 + (a1 - a0) * t
+    vel[:, anchors] = (a1 - a0) * inv_span
+
+
+def _colour_slices(color_offsets):
+    return [slice(int(a), int(b)) for a, b in zip(color_offsets[:-1], color_offsets[1:],
+                                                    strict=True)]
+
+
+def project_limits(pos, inv_mass, si, sj, rest, lo, hi, color_offsets):
+    for sl in _colour_slices(color_offsets):
+        i, j = si[sl], sj[sl]
+        wi, wj = inv_mass[i], inv_mass[j]
+        wsum = wi + wj
+        d = pos[:, i] - pos[:, j]
+        length = np.sqrt((d * d).sum(axis=0))
+        target = np.clip(length, lo * rest[sl], hi * rest[sl])
+        act = (wsum > 0) & (rest[sl] > 0) & (length >= 1e-12) & (target != length)
+        safe_len = np.where(act, length, 1.0)
+        safe_w = np.where(act, wsum, 1.0)
+        s = np.where(act, (length - target) / (safe_w * safe_len), 0.0)
+        pos[:, i] -= wi * s * d
+        pos[:, j] += wj * s * d
+
+
+def closest_on_triangles(p: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray):
+    """Vectorised Ericson closest point of p (3,) to triangles (3, T): (q (3, T), u, v, w)."""
+    ab, ac = b - a, c - a
+    ap, bp, cp = p[:, None] - a, p[:, None] - b, p[:, None] - c
+    d1, d2 = (ab * ap).sum(0), (ac * ap).sum(0)
+    d3, d4 = (ab * bp).sum(0), (ac * bp).sum(0)
+    d5, d6 = (ab * cp).sum(0), (ac * cp).sum(0)
+    vc, vb, va = d1 * d4 - d3 * d2, d5 * d2 - d1 * d6, d3 * d6 - d5 * d4
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_ab = d1 / (d1 - d3)
+        t_ac = d2 / (d2 - d6)
+        t_bc = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        denom = va + vb + vc
+        v_in, w_in = vb / denom, vc / denom
+    conds = [
+        (d1 <= 0) & (d2 <= 0),
+        (d3 >= 0) & (d4 <= d3),
+        (d6 >= 0) & (d5 <= d6),
+        (vc <= 0) & (d1 >= 0) & (d3 <= 0),
+        (vb <= 0) & (d2 >= 0) & (d6 <= 0),
+        (va <= 0) & ((d4 - d3) >= 0) & ((d5 - d6) >= 0),
+    ]
+    v = np.select(conds, [0.0, 1.0, 0.0, t_ab, 0.0, 1.0 - t_bc], v_in)
+    w = np.select(conds, [0.0, 0.0, 1.0, 0.0, t_ac, t_bc], w_in)
+    u = np.select(conds, [1.0, 0.0, 0.0, 1.0 - t_ab, 1.0 - t_ac, 0.0], 1.0 - v_in - w_in)
+    q = u * a + v * b + w * c
+    return q, u, v, w
+
+
+def collide(pos, inv_mass, queries, qcode, margins, tris, tcode, radius) -> None:
+    """Brute-force twin of ``collide_kernel`` (no hash: every triangle is a candidate)."""
+    if len(tris) == 0 or len(queries) == 0:
+        return
+    for q, p in enumerate(queries):
+        a, b, c = pos[:, tris[:, 0]], pos[:, tris[:, 1]], pos[:, tris[:, 2]]
+        point = pos[:, p].copy()
+        lo = np.minimum(np.minimum(a, b), c) - radius
+        hi = np.maximum(np.maximum(a, b), c) + radius
+        near = np.all((point[:, None] >= lo) & (point[:, None] <= hi), axis=0)
+        near &= tcode == (qcode[q] ^ 1)
+        cand = np.flatnonzero(near)
+        if cand.size == 0:
+            continue
+        closest, _, _, _ = closest_on_triangles(point, a[:, cand], b[:, cand], c[:, cand])
+        d = ((point[:, None] - closest) ** 2).sum(0)
+        ok = d < radius * radius
+        if not ok.any():
+            continue
+        best = cand[ok][np.argmin(d[ok])]  # argmin takes the first = lowest index on ties
+        _push_out(pos, inv_mass, p, tris[best], margins[q])
+
+
+def _push_out(pos, inv_mass, p, tri, margin) -> None:
+    a, b, c = (pos[:, k][:, None] for k in tri)
+    q, u, v, w = closest_on_triangles(pos[:, p], a, b, c)
+    n = np.cross(pos[:, tri[1]] - pos[:, tri[0]], pos[:, tri[2]] - pos[:, tri[0]])
+    nl = np.linalg.norm(n)
+    if nl < 1e-300:
+        return
+    n = n / nl
+    s = float((pos[:, p] - q[:, 0]) @ n)
+    if s >= margin:
+        return
+    bary = (float(u[0]), float(v[0]), float(w[0]))
+    wsum = inv_mass[p] + sum(bk * bk * inv_mass[k] for k, bk in zip(tri, bary, strict=True))
+    if wsum == 0.0:
+        return
+    lam = (margin - s) / wsum
+    pos[:, p] += inv_mass[p] * lam * n
+    for k, bk in zip(tri, bary, strict=True):
+        pos[:, k] -= inv_mass[k] * bk * lam * n
+
+
+def xpbd_frame(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, compliance,
+               color_offsets, substeps, h, gravity, damp, use_limits, lo, hi,
+               collision=None) -> None:
+    """Twin of ``xpbd_frame_kernel``; ``collision`` = (queries, qcode, margins, tris, tcode,
+    radius) or None."""
+    free = inv_mass > 0
+    inv_span = 1.0 / (substeps * h)
+    g = np.asarray(gravity, dtype=np.float64)[:, None]
+    slices = _colour_slices(color_offsets)
+    for s in range(substeps):
+        _set_anchors(pos, vel, anchors, a0, a1, (s + 1.0) / substeps, inv_span)
+        prev[:, free] = pos[:, free]
+        vel[:, free] += g * h
+        pos[:, free] += vel[:, free] * h
+        for sl in slices:
+            i, j = si[sl], sj[sl]
+            wi, wj = inv_mass[i], inv_mass[j]
+            d = pos[:, i] - pos[:, j]
+            length = np.sqrt((d * d).sum(axis=0))
+            denom = wi + wj + compliance[sl] * (1.0 / (h * h))
+            act = (length >= 1e-12) & (denom != 0.0)
+            s_ = np.where(act, (length - rest[sl]) / (np.where(act, denom, 1.0)
+                                                      * np.where(act, length, 1.0)), 0.0)
+            pos[:, i] -= wi * s_ * d
+            pos[:, j] += wj * s_ * d
+        if use_limits:
+            project_limits(pos, inv_mass, si, sj, rest, lo, hi, color_offsets)
+        if collision is not None:
+            collide(pos, inv_mass, *collision)
+        vel[:, free] = (pos[:, free] - prev[:, free]) * (1.0 / h) * damp
+
+
+def spring_forces(pos, vel, si, sj, rest, k_spring, c_damp, limit_springs, lo, hi, k_limit):
+    d = pos[:, si] - pos[:, sj]
+    length = np.sqrt((d * d).sum(axis=0))
+    ok = length >= 1e-12
+    u = np.where(ok, d / np.where(ok, length, 1.0), 0.0)
+    vrel = ((vel[:, si] - vel[:, sj]) * u).sum(axis=0)
+    f = -k_spring * (length - rest) - c_damp * vrel
+    if limit_springs:
+        over = (length > hi * rest) & (rest > 0)
+        under = (length < lo * rest) & ~over & (rest > 0)
+        f = np.where(over, f - k_limit * (length - hi * rest), f)
+        f = np.where(under, f - k_limit * (length - lo * rest), f)
+    f = np.where(ok, f, 0.0)
+    force = np.zeros_like(pos)
+    for c in range(3):
+        np.add.at(force[c], si, f * u[c])
+        np.add.at(force[c], sj, -(f * u[c]))
+    return force
+
+
+def explicit_frame(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, color_offsets,
+                   substeps, dt, gravity, k_spring, c_damp, verlet, limit_springs,
+                   project, loops, lo, hi, k_limit, collision=None) -> None:
+    """Twin of ``explicit_frame_kernel``."""
+    free = inv_mass > 0
+    inv_span = 1.0 / (substeps * dt)
+    g = np.asarray(gravity, dtype=np.float64)[:, None]
+    for _ in range(substeps):
+        _set_anchors(pos, vel, anchors, a0, a1, (_ + 1.0) / substeps, inv_span)
+        force = spring_forces(pos, vel, si, sj, rest, k_spring, c_damp, limit_springs, lo, hi,
+                              k_limit)
+        acc = force[:, free] * inv_mass[free] + g
+        if verlet:
+            x = pos[:, free].copy()
+            pos[:, free] = 2.0 * x - prev[:, free] + acc * dt * dt
+            prev[:, free] = x
+        else:
+            vel[:, free] += acc * dt
+            prev[:, free] = pos[:, free]
+            pos[:, free] += vel[:, free] * dt
+        if project:
+            for _loop in range(loops):
+                project_limits(pos, inv_mass, si, sj, rest, lo, hi, color_offsets)
+        if collision is not None:
+            collide(pos, inv_mass, *collision)
+        if verlet:
+            vel[:, free] = (pos[:, free] - prev[:, free]) / dt

@@ -1,0 +1,125 @@
+"""Skin solvers: XPBD stays bounded where explicit solvers would not, the thesis's explicit
+solvers are stable at their defaults on every sample puppet, a hanging chain sags as theory
+says independent of the sub-step count, and stepping is deterministic."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.model.io.puppet_xml import load_puppet
+from app.model.skin_parameters import SkinParameters, SkinSolver
+from app.solver.pipeline import build_pipeline, run_frame
+from app.solver.skin import SpringSystem, step_frame
+
+FROG = Path(__file__).resolve().parents[1] / "resources" / "puppets" / "frog.xml"
+
+
+def _rot_x(pivot, angle):
+    c, s = np.cos(angle), np.sin(angle)
+    t = np.eye(4)
+    t[1:3, 1:3] = [[c, -s], [s, c]]
+    t[:3, 3] = pivot - t[:3, :3] @ pivot
+    return t
+
+
+def _stretch(pipe):
+    """Largest length / rest over the springs, leaving out the CSG meshes' sliver edges
+    (rest shorter than a tenth of the median), whose ratio means nothing visible."""
+    system = pipe.skin.system
+    rest = system.rest
+    ok = rest > 0.1 * np.median(rest[rest > 0])
+    return (system.lengths()[ok] / rest[ok]).max()
+
+
+def test_xpbd_stays_bounded_at_ten_times_stiffness_and_four_times_timestep():
+    params = SkinParameters(compliance=1e-7, simulation_rate_hz=30.0, use_constraints=False)
+    pipe = build_pipeline(load_puppet(FROG), params, collision=False)
+    ids = np.array([3, 4, 5])
+    for f in range(20):
+        t = _rot_x(np.array([0.0, 0.95, -0.14]), 0.5 * np.sin(0.5 * f))
+        verts = run_frame(pipe, ids, np.repeat(t[None], 3, 0))
+    assert np.isfinite(verts).all()
+    assert _stretch(pipe) < 3.0  # the rig itself stretches the blend band ~1.8x here
+
+
+@pytest.mark.parametrize("solver", [SkinSolver.EULER, SkinSolver.VERLET])
+def test_explicit_solvers_are_stable_at_thesis_defaults_on_every_puppet(solver, sample_puppets):
+    for path in sample_puppets:
+        puppet = load_puppet(path)
+        pipe = build_pipeline(puppet, SkinParameters(solver=solver), collision=False)
+        ids = pipe.weights.element_ids
+        size = float(np.linalg.norm(np.ptp(pipe.rest_vertices, axis=0)))
+        centre = pipe.rest_vertices.mean(axis=0)
+        for f in range(12):
+            t = _rot_x(centre, 0.3 * np.sin(0.7 * f))
+            verts = run_frame(pipe, ids, np.repeat(t[None], len(ids), 0))
+        assert np.isfinite(verts).all(), path.name
+        assert np.abs(verts - pipe.rest_vertices).max() < 0.5 * size, path.name
+        assert _stretch(pipe) < 3.0, path.name
+
+
+def _chain(count=10, mass=0.1, compliance=1e-3, spacing=0.1):
+    pos = np.column_stack([np.zeros(count + 1), -spacing * np.arange(count + 1),
+                           np.zeros(count + 1)])
+    inv = np.full(count + 1, 1.0 / mass)
+    inv[0] = 0.0
+    springs = np.column_stack([np.arange(count), np.arange(1, count + 1)])
+    return SpringSystem.build(pos, inv, springs, compliance, anchors=np.array([0]))
+
+
+@pytest.mark.parametrize("substeps", [16, 64])
+def test_hanging_chain_settles_at_analytic_sag(substeps):
+    count, mass, compliance = 10, 0.1, 1e-3
+    system = _chain(count, mass, compliance)
+    params = SkinParameters(apply_gravity=True, substeps=substeps, spring_velocity_damping=0.6,
+                            use_constraints=False)
+    for _ in range(240):
+        step_frame(system, None, params)
+    sag = -system.pos[1, -1] - 0.1 * count
+    # spring k (from the top) carries the count - k masses below it: stretch = alpha m g (n - k)
+    analytic = compliance * mass * 9.81 * count * (count + 1) / 2
+    assert abs(sag - analytic) / analytic < 0.02
+
+
+def test_hanging_chain_sag_independent_of_substeps():
+    sags = []
+    for substeps in (16, 64):
+        system = _chain()
+        params = SkinParameters(apply_gravity=True, substeps=substeps,
+                                spring_velocity_damping=0.6, use_constraints=False)
+        for _ in range(240):
+            step_frame(system, None, params)
+        sags.append(-system.pos[1, -1] - 1.0)
+    assert abs(sags[0] - sags[1]) / sags[1] < 0.02
+
+
+def test_same_inputs_give_identical_vertices():
+    runs = []
+    for _ in range(2):
+        pipe = build_pipeline(load_puppet(FROG))
+        t = _rot_x(np.array([0.0, 0.95, -0.14]), 0.3)
+        for _ in range(5):
+            verts = run_frame(pipe, np.array([3, 4, 5]), np.repeat(t[None], 3, 0))
+        runs.append(verts)
+    assert np.array_equal(runs[0], runs[1])
+
+
+def test_rest_pose_is_an_equilibrium():
+    pipe = build_pipeline(load_puppet(FROG))
+    for _ in range(10):
+        verts = run_frame(pipe, np.zeros(0, np.int64), np.zeros((0, 4, 4)))
+    assert np.abs(verts - pipe.rest_vertices).max() < 1e-9
+
+
+def test_the_skin_lags_behind_a_moving_rig():
+    params = SkinParameters(compliance=1e-3, use_constraints=False)
+    pipe = build_pipeline(load_puppet(FROG), params, collision=False)
+    t = _rot_x(np.array([0.0, 0.95, -0.14]), 0.3)
+    first = run_frame(pipe, np.array([3, 4, 5]), np.repeat(t[None], 3, 0))
+    for _ in range(60):
+        settled = run_frame(pipe, np.array([3, 4, 5]), np.repeat(t[None], 3, 0))
+    goal = pipe.skin.system.anchor_target.T
+    assert np.abs(first - goal).max() > 2 * np.abs(settled - goal).max()
