@@ -98,3 +98,35 @@ def test_rig_limits_are_per_plane_ranges():
     assert chain.joint_count[j] == 1
     assert (chain.lo[f], chain.hi[f]) == pytest.approx((0.0, math.radians(150.0)))
     assert link.dof == 1
+
+
+def test_rotation_just_outside_the_cone_maps_to_its_rim_in_the_same_swing_direction():
+    from app.solver import ccd_kernels as K
+    from app.solver.constraints import euler_values, joint_rotation, project_joint_reference
+    from app.solver.fk import axis_angle_matrix
+    half = math.radians(30.0)
+    link = Link(1, 0, 1, np.zeros(3), cone_axis=np.array([0.0, 0.0, 1.0]),
+                cone_half_angle=half, twist_range=(-0.2, 0.2))
+    chain = build_chain(_two_bone_rig(link), 1)
+    d, c = chain.rest_dir[0], chain.cone_axis[0]
+    for azimuth in np.linspace(0.0, 2 * math.pi, 7)[:-1]:
+        u = axis_angle_matrix(d, azimuth) @ np.cross(d, [1.0, 0, 0] if abs(d[0]) < 0.9
+                                                     else [0, 1.0, 0])
+        u /= np.linalg.norm(u)
+        R = axis_angle_matrix(u, half + 0.05) @ axis_angle_matrix(d, 0.1)  # swing · twist
+        q = euler_values(chain, 0, R, np.zeros(3))
+        assert np.allclose(joint_rotation(chain, 0, q), R, atol=1e-12)
+        qk = q.copy()
+        K.project_joint(0, qk, chain.axis, chain.lo, chain.hi, chain.joint_first,
+                        chain.joint_count, chain.cone_axis, chain.cone_cos, chain.twist_lo,
+                        chain.twist_hi, chain.rest_dir, chain.joint_reversed,
+                        np.zeros((3, 3)), np.zeros((3, 3)), np.zeros((3, 3)), np.zeros(3))
+        assert np.allclose(qk, project_joint_reference(chain, 0, q), atol=1e-12)
+        Rp = joint_rotation(chain, 0, qk)
+        t_before, t_after = R @ d, Rp @ d
+        assert math.acos(np.clip(t_after @ c, -1, 1)) == pytest.approx(half, abs=1e-9)
+        # same swing direction: the azimuth about the cone axis is kept
+        flat = lambda v: (v - (v @ c) * c) / np.linalg.norm(v - (v @ c) * c)  # noqa: E731
+        assert flat(t_after) @ flat(t_before) == pytest.approx(1.0, abs=1e-9)
+        assert swing_twist(Rp, d)[1] == pytest.approx(0.1, abs=1e-9)  # twist untouched
+        assert limits_respected(chain, qk)

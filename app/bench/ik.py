@@ -7,9 +7,12 @@ every target is reachable within limits), tolerance 1e-3 × reach.
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import json
 import math
 import os
+import sys
 import tempfile
 import time
 
@@ -22,6 +25,10 @@ from app.solver.fk import base_frame, frames
 
 SUMMARY = "IK: CCD and DLS vs ikpy and pybullet (solves/s, sweeps, success, sweep scaling)"
 SEED = 20080101
+SWEEP_MEASURE = ("one CCD sweep (FK pass + one Welman update per DOF, 1 tip effector, from rest "
+                 "toward a fixed reachable goal), timed as N sweeps inside one compiled call "
+                 "(ccd_kernels.repeat_sweeps, the way ccd_solve calls the sweep each frame) "
+                 "divided by N; best of 5 blocks; no Python dispatch included")
 GOALS = {"ccd_vs_ikpy_speedup": 500.0, "sweep_10_us": 1.0, "sweep_t40_over_t10": 4.5,
          "ccd_success_rate": 0.99}
 
@@ -100,11 +107,13 @@ class FastCCD:
         return best
 
 
-def _stats(name: str, seconds: list[float], iters: list[int], errors: list[float],
+def _stats(name: str, seconds: list[float], iters: list[int] | None, errors: list[float],
            tol: float) -> dict:
+    """``iters=None``: the peer does not report its iteration count (JSON null, "n/a")."""
     s = np.asarray(seconds)
     return {"name": name, "solves_per_s": float(len(s) / s.sum()),
-            "median_iters": float(np.median(iters)), "p95_iters": float(np.percentile(iters, 95)),
+            "median_iters": None if iters is None else float(np.median(iters)),
+            "p95_iters": None if iters is None else float(np.percentile(iters, 95)),
             "success_rate": float(np.mean(np.asarray(errors) <= tol)),
             "median_error": float(np.median(errors)), "mean_time_s": float(s.mean())}
 
@@ -160,7 +169,7 @@ def run_ikpy(chain: ChainArrays, goals: np.ndarray, tol: float, tip: np.ndarray)
             sol = ik.inverse_kinematics(g, initial_position=np.zeros(chain.n + 2))
             secs.append(time.perf_counter() - t0)
             errs.append(float(np.linalg.norm(ik.forward_kinematics(sol)[:3, 3] - g)))
-    return _stats("ikpy", secs, [0] * len(secs), errs, tol)
+    return _stats("ikpy", secs, None, errs, tol)
 
 
 def _urdf(chain: ChainArrays, tip: np.ndarray) -> str:
@@ -183,18 +192,31 @@ def _urdf(chain: ChainArrays, tip: np.ndarray) -> str:
     return "".join(parts)
 
 
-def _quiet_import_pybullet():
-    """pybullet prints its build time on stdout at import; keep --json output clean."""
-    import sys
+@contextlib.contextmanager
+def _stdout_fd_silenced():
+    """pybullet's C code prints its build time straight to the process's file descriptors
+    (at import and at connect; seen on fd 2 as well as fd 1); point fds 1 and 2 at /dev/null
+    meanwhile so the text and --json output stay clean."""
     sys.stdout.flush()
-    saved = os.dup(1)
+    sys.stderr.flush()
+    saved = {fd: os.dup(fd) for fd in (1, 2)}
     try:
         with open(os.devnull, "w") as null:
-            os.dup2(null.fileno(), 1)
-            import pybullet
+            for fd in saved:
+                os.dup2(null.fileno(), fd)
+            yield
     finally:
-        os.dup2(saved, 1)
-        os.close(saved)
+        # the C library buffers printf when stdout is a pipe; flush it while the fds still
+        # point at /dev/null, or the line comes out at exit
+        ctypes.CDLL(None).fflush(None)
+        for fd, old in saved.items():
+            os.dup2(old, fd)
+            os.close(old)
+
+
+def _quiet_import_pybullet():
+    with _stdout_fd_silenced():
+        import pybullet
     return pybullet
 
 
@@ -203,7 +225,8 @@ def run_pybullet(chain: ChainArrays, goals: np.ndarray, tol: float, tip: np.ndar
         pb = _quiet_import_pybullet()
     except ImportError:
         return {"name": "pybullet", "missing": True}
-    client = pb.connect(pb.DIRECT)
+    with _stdout_fd_silenced():
+        client = pb.connect(pb.DIRECT)
     try:
         with tempfile.TemporaryDirectory() as tmp:
             path = os.path.join(tmp, "chain.urdf")
@@ -228,7 +251,7 @@ def run_pybullet(chain: ChainArrays, goals: np.ndarray, tol: float, tip: np.ndar
             errs.append(float(np.linalg.norm(R[-1] @ (tip - chain.pivot_rest[-1]) + P[-1] - g)))
     finally:
         pb.disconnect(client)
-    return _stats("pybullet", secs, [0] * len(secs), errs, tol)
+    return _stats("pybullet", secs, None, errs, tol)
 
 
 def run(as_json: bool) -> int:
@@ -256,6 +279,7 @@ def run(as_json: bool) -> int:
         "ccd_vs_pybullet_time_ratio": (ccd["mean_time_s"] / bullet["mean_time_s"]
                                        if not bullet.get("missing") else None),
         "sweep_us": {str(n): t * 1e6 for n, t in sweeps.items()},
+        "sweep_measure": SWEEP_MEASURE,
         "sweep_t40_over_t10": sweeps[40] / sweeps[10],
     }
     goals_met = {
@@ -280,13 +304,16 @@ def run(as_json: bool) -> int:
         if r.get("missing"):
             print(f"{r['name']:10s} MISSING (pip install '.[bench]')")
             continue
-        print(f"{r['name']:10s} {r['solves_per_s']:12.0f} {r['median_iters']:7.1f} "
-              f"{r['p95_iters']:7.1f} {100 * r['success_rate']:7.1f}% {r['median_error']:10.2e}")
+        med, p95 = (("n/a", "n/a") if r["median_iters"] is None else
+                    (f"{r['median_iters']:.1f}", f"{r['p95_iters']:.1f}"))
+        print(f"{r['name']:10s} {r['solves_per_s']:12.0f} {med:>7s} {p95:>7s} "
+              f"{100 * r['success_rate']:7.1f}% {r['median_error']:10.2e}")
     for key in ("ccd_vs_ikpy_speedup", "dls_vs_pybullet_time_ratio",
                 "ccd_vs_pybullet_time_ratio"):
         v = out[key]
         print(f"{key}: {'missing peer' if v is None else f'{v:.2f}'}")
-    print("CCD sweep time: " + ", ".join(f"{n} links {t * 1e6:.3f} us" for n, t in
+    print(f"CCD sweep time — {SWEEP_MEASURE}:")
+    print("  " + ", ".join(f"{n} links {t * 1e6:.3f} us" for n, t in
                                          sweeps.items()))
     print(f"t40/t10 = {out['sweep_t40_over_t10']:.2f}")
     for goal, ok in goals_met.items():

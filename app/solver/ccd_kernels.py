@@ -21,8 +21,32 @@ from numba import njit
 
 TWO_PI = 2.0 * math.pi
 
+# Why ``_nrt=False``: with numba's runtime on, every call between compiled functions increfs
+# and decrefs each array argument with an atomic instruction. ccd_sweep takes ~40 arrays and
+# calls helpers that take ~10 more, so those atomics were ~0.8 µs of fixed cost per sweep,
+# independent of the chain length (measured with perf: >60 % of the sweep in NRT_incref /
+# NRT_decref). The kernels own no memory — every buffer comes from the caller's Workspace —
+# so reference counting buys nothing here; turning the runtime off also makes any accidental
+# allocation inside a kernel a compile error, which enforces the "no allocation" rule.
+# ``error_model="numpy"`` drops the per-division zero checks (all divisions are guarded).
+MIN_GAIN = 1e-7  # relative gain a sweep must bring to be accepted (see ccd_solve)
 
-@njit(cache=True, inline="always")
+
+def _jit_options() -> dict:
+    """``_nrt`` is a private numba option: should a numba release drop it, the kernels still
+    compile (only the fixed per-call cost comes back) instead of the solver failing to load."""
+    options = {"cache": False, "_nrt": False, "error_model": "numpy"}
+    try:
+        njit(**options)(lambda x: x + 1.0)(1.0)
+    except Exception:  # an unknown option is reported differently across numba versions
+        options.pop("_nrt")
+    return {**options, "cache": True}
+
+
+_JIT = _jit_options()
+
+
+@njit(**_JIT, inline="always")
 def _rot(ax, ay, az, c, s, M):
     """Rodrigues rotation matrix about the unit axis (ax, ay, az) into the 3x3 ``M``."""
     t = 1.0 - c
@@ -37,7 +61,7 @@ def _rot(ax, ay, az, c, s, M):
     M[2, 2] = c + az * az * t
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M):
     """R[k], P[k]: rest-relative rotation and pivot position of every DOF frame (one pass in
     topological order). ``M`` is a 3x3 scratch."""
@@ -71,27 +95,40 @@ def fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M):
                     R[k, i, j] = Rp[i, j]
 
 
-@njit(cache=True, inline="always")
-def best_angle(k1, k2, k3, a, b):
-    """Maximiser of Welman's g(θ) = k1(1 − cos θ) + k2 cos θ + k3 sin θ (eq. 5.15) on the
-    interval [a, b] (a ≤ 0 ≤ b). g = k1 + (k2 − k1) cos θ + k3 sin θ, so the free maximiser is
-    atan2(k3, k2 − k1) (eq. 5.17 with the right branch); when it lies outside the interval the
-    better end wins (g is a shifted cosine: one maximum per turn)."""
+@njit(**_JIT, inline="always")
+def _interval_step(k1, k2, k3, a, b):
+    """(θ, free): maximiser of Welman's g(θ) = k1(1 − cos θ) + k2 cos θ + k3 sin θ
+    (eq. 5.15) on [a, b] (a ≤ 0 ≤ b), and whether it is the free maximiser (mod 2π).
+    g = k1 + (k2 − k1) cos θ + k3 sin θ, so the free maximiser is atan2(k3, k2 − k1)
+    (eq. 5.17 with the right branch); when it lies outside the interval the better end wins
+    (g is a shifted cosine: one maximum per turn)."""
     A = k2 - k1
     if A == 0.0 and k3 == 0.0:
-        return 0.0
+        return 0.0, False
     phi = math.atan2(k3, A)
     if b - a >= TWO_PI:
-        return phi
-    shifted = a + ((phi - a) % TWO_PI)
+        return phi, True
+    # the representative of phi in [a, a + 2π): phi is in [−π, π] and a in (−2π, 0], so a
+    # couple of shifts replace a float modulo (fmod is a library call on the hot path)
+    shifted = phi
+    while shifted < a:
+        shifted += TWO_PI
+    while shifted - TWO_PI >= a:
+        shifted -= TWO_PI
     if shifted <= b:
-        return shifted
+        return shifted, True
     ga = A * math.cos(a) + k3 * math.sin(a)
     gb = A * math.cos(b) + k3 * math.sin(b)
-    return a if ga > gb else b
+    return (a if ga > gb else b), False
 
 
-@njit(cache=True)
+@njit(**_JIT, inline="always")
+def best_angle(k1, k2, k3, a, b):
+    """Maximiser of Welman's g on [a, b] (see ``_interval_step``)."""
+    return _interval_step(k1, k2, k3, a, b)[0]
+
+
+@njit(**_JIT)
 def _joint_rotation(first, count, axis, q, rev, M, T, out):
     """Relative rotation of a joint's child w.r.t. its parent from its stacked DOFs (in
     document direction: transposed when the chain is driven reversed)."""
@@ -114,7 +151,7 @@ def _joint_rotation(first, count, axis, q, rev, M, T, out):
                 out[j, i] = t
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def joint_admissible(j, q, axis, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
                      jrev, M, T, Rj):
     """Cone (swing) and twist limits of joint j (THESIS §4, fig. 7.2) at DOF values q."""
@@ -144,12 +181,115 @@ def joint_admissible(j, q, axis, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi
     return True
 
 
-@njit(cache=True)
+@njit(**_JIT)
+def _perp_unit(ax, ay, az):
+    """A unit vector perpendicular to the unit (ax, ay, az)."""
+    if abs(ax) < 0.9:
+        px, py, pz = 0.0, az, -ay          # a × x̂
+    else:
+        px, py, pz = -az, 0.0, ax          # a × ŷ
+    nn = math.sqrt(px * px + py * py + pz * pz)
+    return px / nn, py / nn, pz / nn
+
+
+@njit(**_JIT)
+def _swing_twist_clamp(j, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, R, M, T):
+    """In place: R ← closest admissible rotation by the swing-twist split R = S · Rot(d, τ)
+    about the rest direction d (mirrors ``constraints.swing_twist_clamp``): τ clamped to the
+    twist range, the turned direction R d moved along its great circle through the cone axis
+    onto the rim, S the shortest rotation from d to that direction."""
+    d0, d1, d2 = rest_dir[j, 0], rest_dir[j, 1], rest_dir[j, 2]
+    w = 0.5 * math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2]))
+    vx = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])),
+                             R[2, 1] - R[1, 2])
+    vy = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])),
+                             R[0, 2] - R[2, 0])
+    vz = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])),
+                             R[1, 0] - R[0, 1])
+    tau = 2.0 * math.atan2(vx * d0 + vy * d1 + vz * d2, w)
+    if tau > math.pi:
+        tau -= TWO_PI
+    tau = min(max(tau, twist_lo[j]), twist_hi[j])
+    tx = R[0, 0] * d0 + R[0, 1] * d1 + R[0, 2] * d2
+    ty = R[1, 0] * d0 + R[1, 1] * d1 + R[1, 2] * d2
+    tz = R[2, 0] * d0 + R[2, 1] * d1 + R[2, 2] * d2
+    cc = cone_cos[j]
+    cx, cy, cz = cone_axis[j, 0], cone_axis[j, 1], cone_axis[j, 2]
+    dot = tx * cx + ty * cy + tz * cz
+    if cc > -1.5 and dot < cc:
+        px, py, pz = tx - dot * cx, ty - dot * cy, tz - dot * cz
+        nn = math.sqrt(px * px + py * py + pz * pz)
+        if nn < 1e-12:
+            ex, ey, ez = _perp_unit(cx, cy, cz)
+            px, py, pz = cy * ez - cz * ey, cz * ex - cx * ez, cx * ey - cy * ex
+            nn = math.sqrt(px * px + py * py + pz * pz)
+        sn = math.sqrt(max(0.0, 1.0 - cc * cc))
+        tx, ty, tz = cc * cx + sn * px / nn, cc * cy + sn * py / nn, cc * cz + sn * pz / nn
+    ux, uy, uz = d1 * tz - d2 * ty, d2 * tx - d0 * tz, d0 * ty - d1 * tx
+    sin_a = math.sqrt(ux * ux + uy * uy + uz * uz)
+    cos_a = min(max(d0 * tx + d1 * ty + d2 * tz, -1.0), 1.0)
+    if sin_a < 1e-12:
+        if cos_a > 0.0:
+            _rot(1.0, 0.0, 0.0, 1.0, 0.0, M)
+        else:
+            ex, ey, ez = _perp_unit(d0, d1, d2)
+            _rot(ex, ey, ez, -1.0, 0.0, M)
+    else:
+        ang = math.atan2(sin_a, cos_a)
+        _rot(ux / sin_a, uy / sin_a, uz / sin_a, math.cos(ang), math.sin(ang), M)
+    _rot(d0, d1, d2, math.cos(tau), math.sin(tau), T)
+    for i in range(3):
+        for k in range(3):
+            R[i, k] = M[i, 0] * T[0, k] + M[i, 1] * T[1, k] + M[i, 2] * T[2, k]
+
+
+@njit(**_JIT)
+def _euler_values(j, R, q, axis, lo, hi, jf, jrev, out):
+    """Stored DOF values of a 3-DOF joint whose document-direction rotation is R
+    (R = Rx(a) Ry(b) Rz(c) in its axes' frame; mirrors ``constraints.euler_values``)."""
+    f = jf[j]
+    rev = jrev[j] == 1
+    b0 = f + 2 if rev else f
+    b2 = f if rev else f + 2
+
+    def proj(r, c):
+        s = 0.0
+        for i in range(3):
+            rb = R[i, 0] * axis[c, 0] + R[i, 1] * axis[c, 1] + R[i, 2] * axis[c, 2]
+            s += axis[r, i] * rb
+        return s
+    L02, L12, L22 = proj(b0, b2), proj(f + 1, b2), proj(b2, b2)
+    L01, L00 = proj(b0, f + 1), proj(b0, b0)
+    bb = math.asin(min(max(L02, -1.0), 1.0))
+    aa, cc = math.atan2(-L12, L22), math.atan2(-L01, L00)
+    best_v, best_d = 1e300, 1e300
+    for sol in range(2):
+        s0, s1, s2 = (aa, bb, cc) if sol == 0 else (aa + math.pi, math.pi - bb, cc + math.pi)
+        s0 = (s0 + math.pi) % TWO_PI - math.pi
+        s1 = (s1 + math.pi) % TWO_PI - math.pi
+        s2 = (s2 + math.pi) % TWO_PI - math.pi
+        if rev:
+            s0, s1, s2 = -s2, -s1, -s0
+        viol, dist = 0.0, 0.0
+        for i in range(3):
+            v = s0 if i == 0 else (s1 if i == 1 else s2)
+            viol += max(0.0, lo[f + i] - v) + max(0.0, v - hi[f + i])
+            dist += abs(v - q[f + i])
+        if viol < best_v or (viol == best_v and dist < best_d):
+            best_v, best_d = viol, dist
+            out[0], out[1], out[2] = s0, s1, s2
+    for i in range(3):
+        out[i] = min(max(out[i], lo[f + i]), hi[f + i])
+
+
+@njit(**_JIT)
 def project_joint(j, q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
                   rest_dir, jrev, M, T, Rj, qtmp):
-    """Pull joint j's DOFs back onto its cone/twist limits: bisection along the straight
-    line from the admissible point nearest rest (0 clamped into the angle ranges) to the
-    current values, so the per-axis ranges stay satisfied. Returns True if q changed."""
+    """Pull joint j's DOFs back onto its cone/twist limits (THESIS §4, fig. 7.2). A 3-DOF
+    ball joint: swing-twist clamp to the closest admissible rotation, turned back into its
+    three angles. Fewer DOFs (or a clamp the per-axis ranges push back out): bisection along
+    the straight line from the admissible point nearest rest (0 clamped into the angle
+    ranges) to the current values. Returns True if q changed."""
     if cone_cos[j] < -1.5 and twist_lo[j] <= -math.pi and twist_hi[j] >= math.pi:
         return False
     if joint_admissible(j, q, axis, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
@@ -158,6 +298,15 @@ def project_joint(j, q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twi
     f, c = jf[j], jc[j]
     for d in range(f, f + c):
         qtmp[d - f] = q[d]
+    if c == 3:
+        # Rj holds the joint's rotation from the admissibility test just above
+        _swing_twist_clamp(j, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, Rj, M, T)
+        _euler_values(j, Rj, q, axis, lo, hi, jf, jrev, qtmp)
+        for d in range(f, f + 3):
+            q[d] = qtmp[d - f]
+        if joint_admissible(j, q, axis, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                            rest_dir, jrev, M, T, Rj):
+            return True
     s_lo, s_hi = 0.0, 1.0
     for _ in range(40):
         s = 0.5 * (s_lo + s_hi)
@@ -175,7 +324,7 @@ def project_joint(j, q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twi
     return True
 
 
-@njit(cache=True)
+@njit(**_JIT, inline="always")
 def _effector(f, pt, U0, R0, p0, base_origin, pivot_rest, R, P, E, Ue):
     Rf = R0 if f < 0 else R[f]
     for i in range(3):
@@ -192,7 +341,7 @@ def _effector(f, pt, U0, R0, p0, base_origin, pivot_rest, R, P, E, Ue):
             Ue[i, c] = Rf[i, 0] * U0[0, c] + Rf[i, 1] * U0[1, c] + Rf[i, 2] * U0[2, c]
 
 
-@njit(cache=True)
+@njit(**_JIT, inline="always")
 def _eff_error(E, Ue, G, Ug, wo):
     e = (G[0] - E[0]) ** 2 + (G[1] - E[1]) ** 2 + (G[2] - E[2]) ** 2
     if wo > 0.0:
@@ -202,7 +351,7 @@ def _eff_error(E, Ue, G, Ug, wo):
     return e
 
 
-@njit(cache=True)
+@njit(**_JIT, inline="always")
 def _rotate_about(E, Ue, px, py, pz, ax, ay, az, c, s, wo):
     """Rotate the tracked effector point (about pivot p) and axes by the same rotation."""
     t = 1.0 - c
@@ -220,7 +369,7 @@ def _rotate_about(E, Ue, px, py, pz, ax, ay, az, c, s, wo):
             Ue[2, col] = vz * c + (ax * vy - ay * vx) * s + az * d * t
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
               cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin,
               R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start,
@@ -274,10 +423,18 @@ def ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
                     k2 += wo * (gx * ux + gy * uy + gz * uz)
                     k3 += wo * (ax * (uy * gz - uz * gy) + ay * (uz * gx - ux * gz)
                                 + az * (ux * gy - uy * gx))
-            th = eps[k] * best_angle(k1, k2, k3, a, b)           # eq. 5.21
+            th, free = _interval_step(k1, k2, k3, a, b)
+            th *= eps[k]                                          # eq. 5.21
             if th != 0.0:
                 q[k] += th
-                _rotate_about(E, Ue, px, py, pz, ax, ay, az, math.cos(th), math.sin(th), wo)
+                if free and eps[k] == 1.0:
+                    # θ = atan2(k3, A): its cosine and sine are A/r and k3/r, no trig needed
+                    A = k2 - k1
+                    r = math.sqrt(A * A + k3 * k3)
+                    _rotate_about(E, Ue, px, py, pz, ax, ay, az, A / r, k3 / r, wo)
+                else:
+                    _rotate_about(E, Ue, px, py, pz, ax, ay, az, math.cos(th), math.sin(th),
+                                  wo)
             j = joint[k]
             if k == jf[j] and (cone_cos[j] > -1.5 or twist_lo[j] > -math.pi
                                or twist_hi[j] < math.pi):
@@ -291,7 +448,7 @@ def ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
     return total
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def _reattach(E, Ue, px, py, pz, Rp, Rold, Rnew, M, T):
     """Move the tracked effector with a joint whose rotation changed from Rold to Rnew:
     world delta = Rp Rnew Rold^T Rp^T about the pivot."""
@@ -317,7 +474,7 @@ def _reattach(E, Ue, px, py, pz, Rp, Rold, Rnew, M, T):
             Ue[i, col] = T[i, col]
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q, eff_frame,
                 eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue):
     fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M)
@@ -329,7 +486,7 @@ def total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q, 
     return total
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def _solve_small(A, b, x, n):
     """Gaussian elimination with partial pivoting on the leading n x n block (in place)."""
     for c in range(n):
@@ -360,7 +517,7 @@ def _solve_small(A, b, x, n):
         x[c] = s / (A[c, c] if abs(A[c, c]) > 1e-300 else 1e-300)
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, base_origin, R0, p0,
              q, eff_frame, eff_point, goal_p, damping, clamp, R, P, M, E, J, A, rhs, y, active,
              mask):
@@ -441,7 +598,7 @@ def dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, base_orig
             return
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
                  jrev, M, T, Rj, qtmp):
     """Cone/twist limits of every joint (after moves that are not CCD steps)."""
@@ -450,7 +607,7 @@ def _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_h
                       rest_dir, jrev, M, T, Rj, qtmp)
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
               cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
               eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start,
@@ -474,6 +631,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
         best[k] = q[k]
     sweeps = 0
     kicks = 0
+    polished = False
     state = np.uint64(seed * 2654435761 + 1)
     clamp = 1e300
     while sweeps < max_sweeps and e_best > tol2:
@@ -481,9 +639,12 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
                       jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
                       base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U,
                       w_o, paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue)
-        history[sweeps] = min(e, e_best)
         sweeps += 1
-        if e < e_best:
+        # a sweep counts only if it gains more than a tiny fraction of the error: a goal held
+        # against the limits then leaves the pose bit-for-bit still instead of creeping on
+        # by rounding-level gains frame after frame
+        if e < e_best * (1.0 - MIN_GAIN):
+            history[sweeps - 1] = e
             slow = e > 0.25 * e_best
             e_best = e
             for k in range(n):
@@ -498,7 +659,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
                 e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0,
                                 q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M,
                                 E, Ue)
-                if e < e_best:
+                if e < e_best * (1.0 - MIN_GAIN):
                     e_best = e
                     for k in range(n):
                         best[k] = q[k]
@@ -506,9 +667,31 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
                     for k in range(n):
                         q[k] = best[k]
                 history[sweeps - 1] = e_best
+            polished = False
             continue
+        history[sweeps - 1] = e_best
         for k in range(n):
             q[k] = best[k]
+        if polish_iters > 0 and not polished:
+            # a stall (several effectors pulling against each other, or a limit): one longer
+            # DLS polish of all effectors together before any kick, kept only if it helps
+            polished = True
+            for _ in range(8 * polish_iters):
+                dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step,
+                         base_origin, R0, p0, q, eff_frame, eff_point, goal_p,
+                         polish_damping, clamp, R, P, M, E, J, A, rhs, y, active, qtmp2)
+            _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                         rest_dir, jrev, M, T, Rj, qtmp)
+            e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
+                            eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue)
+            if e < e_best * (1.0 - MIN_GAIN):
+                e_best = e
+                for k in range(n):
+                    best[k] = q[k]
+                history[sweeps - 1] = e_best
+                continue
+            for k in range(n):
+                q[k] = best[k]
         if kicks >= perturbations:
             break
         kicks += 1
@@ -560,7 +743,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
     return sweeps, e_best
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def dls_solve(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, base_origin, R0, p0,
               q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, tol2, max_iters, damping,
               clamp, R, P, M, E, Ue, J, A, rhs, y, active, mask):
@@ -582,7 +765,7 @@ def dls_solve(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, base_ori
     return it, e
 
 
-@njit(cache=True)
+@njit(**_JIT)
 def repeat_sweeps(repeats, q0, parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step,
                   joint, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
                   base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o,

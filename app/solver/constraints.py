@@ -83,16 +83,14 @@ def joint_admissible(chain: ChainArrays, j: int, q: np.ndarray) -> bool:
     return True
 
 
-def project_joint_reference(chain: ChainArrays, j: int, q: np.ndarray) -> np.ndarray:
-    """Reference projection: bisection along the segment from the admissible point nearest
-    rest to ``q`` (same rule as the kernel, written with numpy)."""
-    q = np.array(q, dtype=np.float64)
-    if joint_admissible(chain, j, q):
-        return q
+def _bisect_toward_rest(chain: ChainArrays, j: int, q: np.ndarray, target: np.ndarray
+                        ) -> np.ndarray:
+    """Fallback: bisection along the segment from the admissible point nearest rest (0
+    clamped into the angle ranges) to ``target`` (the joint's DOF values)."""
     first, count = int(chain.joint_first[j]), int(chain.joint_count[j])
     sl = slice(first, first + count)
+    q = np.array(q, dtype=np.float64)
     q0 = np.clip(0.0, chain.lo[sl], chain.hi[sl])
-    target = q[sl].copy()
     s_lo, s_hi = 0.0, 1.0
     for _ in range(40):
         s = 0.5 * (s_lo + s_hi)
@@ -103,6 +101,92 @@ def project_joint_reference(chain: ChainArrays, j: int, q: np.ndarray) -> np.nda
             s_hi = s
     q[sl] = q0 + s_lo * (target - q0)
     return q
+
+
+def swing_twist_clamp(R: np.ndarray, rest_dir: np.ndarray, cone_axis: np.ndarray,
+                      cone_cos: float, twist_lo: float, twist_hi: float) -> np.ndarray:
+    """Closest admissible rotation to R by a swing-twist split about the bone's rest
+    direction d: R = S · Rot(d, τ). The twist τ is clamped to its range; if the turned
+    direction t = R d leaves the cone (axis c, half angle acos(cone_cos)) it is moved along
+    the great circle through c and t onto the rim — the same swing direction, the nearest
+    admissible direction — and S becomes the shortest rotation taking d there."""
+    d = np.asarray(rest_dir, dtype=np.float64)
+    w = math.sqrt(max(0.0, 1.0 + float(np.trace(R)))) / 2.0
+    v = 0.5 * np.array([math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])),
+                                      R[2, 1] - R[1, 2]),
+                        math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])),
+                                      R[0, 2] - R[2, 0]),
+                        math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])),
+                                      R[1, 0] - R[0, 1])])
+    tau = 2.0 * math.atan2(float(v @ d), w)
+    if tau > math.pi:
+        tau -= 2 * math.pi
+    t = R @ d
+    if cone_cos > -1.5 and float(t @ cone_axis) < cone_cos:
+        perp = t - float(t @ cone_axis) * cone_axis
+        if np.linalg.norm(perp) < 1e-12:  # straight against the axis: any rim point
+            perp = np.cross(cone_axis, _any_perpendicular(cone_axis))
+        perp = perp / np.linalg.norm(perp)
+        t = cone_cos * cone_axis + math.sqrt(max(0.0, 1.0 - cone_cos * cone_cos)) * perp
+    axis = np.cross(d, t)
+    sin_a, cos_a = float(np.linalg.norm(axis)), float(np.clip(d @ t, -1.0, 1.0))
+    if sin_a < 1e-12:
+        S = np.eye(3) if cos_a > 0 else axis_angle_matrix(_any_perpendicular(d), math.pi)
+    else:
+        S = axis_angle_matrix(axis / sin_a, math.atan2(sin_a, cos_a))
+    return S @ axis_angle_matrix(d, float(np.clip(tau, twist_lo, twist_hi)))
+
+
+def _any_perpendicular(a: np.ndarray) -> np.ndarray:
+    e = np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    p = np.cross(a, e)
+    return p / np.linalg.norm(p)
+
+
+def euler_values(chain: ChainArrays, j: int, R: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """DOF values of a 3-DOF joint (stacked hinges about its parent's x, y, z) whose
+    document-direction rotation is R: R = Rx(a) Ry(b) Rz(c) in the axes' frame. Of the two
+    Euler solutions the one inside (or least outside) the ranges, then nearest q, wins."""
+    f = int(chain.joint_first[j])
+    rev = bool(chain.joint_reversed[j])
+    B = chain.axis[f:f + 3][::-1].T if rev else chain.axis[f:f + 3].T  # document order
+    L = B.T @ R @ B
+    b = math.asin(float(np.clip(L[0, 2], -1.0, 1.0)))
+    a, c = math.atan2(-L[1, 2], L[2, 2]), math.atan2(-L[0, 1], L[0, 0])
+    sols = [np.array([a, b, c]),
+            np.array([a + math.pi, math.pi - b, c + math.pi])]
+    lo, hi = chain.lo[f:f + 3], chain.hi[f:f + 3]
+    best, key = None, None
+    for sol in sols:
+        sol = (sol + math.pi) % (2 * math.pi) - math.pi
+        stored = -sol[::-1] if rev else sol
+        k = (float(np.sum(np.maximum(0.0, lo - stored) + np.maximum(0.0, stored - hi))),
+             float(np.sum(np.abs(stored - q[f:f + 3]))))
+        if key is None or k < key:
+            best, key = stored, k
+    return np.clip(best, lo, hi)
+
+
+def project_joint_reference(chain: ChainArrays, j: int, q: np.ndarray) -> np.ndarray:
+    """Reference projection onto the cone/twist limits (the kernel mirrors it): a 3-DOF
+    ball joint gets the swing-twist clamp (``swing_twist_clamp``) turned back into its three
+    angles; joints with fewer DOFs (whose reachable rotations are a subset the clamp could
+    leave), and any clamp result that the per-axis ranges push back outside, fall back to
+    bisection toward the admissible point nearest rest."""
+    q = np.array(q, dtype=np.float64)
+    if joint_admissible(chain, j, q):
+        return q
+    first, count = int(chain.joint_first[j]), int(chain.joint_count[j])
+    target = q[first:first + count].copy()
+    if count == 3:
+        R = swing_twist_clamp(joint_rotation(chain, j, q), chain.rest_dir[j],
+                              chain.cone_axis[j], float(chain.cone_cos[j]),
+                              float(chain.twist_lo[j]), float(chain.twist_hi[j]))
+        target = euler_values(chain, j, R, q)
+        q[first:first + 3] = target
+        if joint_admissible(chain, j, q):
+            return q
+    return _bisect_toward_rest(chain, j, q, target)
 
 
 def limits_respected(chain: ChainArrays, q: np.ndarray, slack: float = 1e-9) -> bool:
