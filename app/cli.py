@@ -20,14 +20,17 @@ EXIT_OK = 0
 EXIT_BAD_FILE = 2
 DEFAULT_PUPPET = Path(__file__).resolve().parent.parent / "resources" / "puppets" / "frog.xml"
 
-COMMANDS = ("open", "validate", "info", "bench")
+COMMANDS = ("open", "validate", "info", "bench", "perform", "export")
 
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="puppet-studio",
         description="Rig any 3D puppet model and perform it live with the mouse or a glove.",
-        epilog="commands: open FILE | validate FILE... | info FILE [--json] | bench NAME [--json]",
+        epilog="commands: open FILE | validate FILE... | info FILE [--json] | bench NAME [--json]"
+               " | perform PUPPET --device DEVICE --seconds S [--script NAME] [--record TAKE]"
+               " [--json] | export PUPPET --take TAKE --out FILE.glb|.bvh|.mp4 [--fps N]"
+               " [--size WxH]",
     )
     parser.add_argument("--version", action="version", version=f"Puppet Studio {__version__}")
     parser.add_argument("--screenshot", metavar="PATH", type=Path,
@@ -52,6 +55,19 @@ def _command_parser(command: str) -> argparse.ArgumentParser:
         parser.add_argument("name", choices=sorted(names),
                             help="; ".join(f"{k}: {v}" for k, v in sorted(names.items())))
         parser.add_argument("--json", action="store_true", help="print one JSON object")
+    elif command == "export":
+        from app.takes.export_cli import add_arguments
+
+        add_arguments(parser)
+    elif command == "perform":
+        parser.add_argument("file", type=Path, help="puppet XML")
+        parser.add_argument("--device", default="simulated",
+                            help="simulated[:SCRIPT], take:PATH, p5, lucidgloves:PORT, osc, midi")
+        parser.add_argument("--script", help="simulated glove script (talk, open-close, wave, "
+                            "idle)")
+        parser.add_argument("--seconds", type=float, required=True, help="simulated seconds")
+        parser.add_argument("--record", type=Path, help="save the raw glove frames as a take")
+        parser.add_argument("--json", action="store_true", help="print one JSON object")
     return parser
 
 
@@ -75,6 +91,13 @@ def _dispatch(args: list[str]) -> int:
             from app.bench import run
 
             return run(options.name, as_json=options.json)
+        if args[0] == "export":
+            from app.takes.export_cli import run as run_export
+
+            return run_export(options)
+        if args[0] == "perform":
+            return perform(options.file, options.device, options.seconds, script=options.script,
+                           record=options.record, as_json=options.json)
         return _studio(options.file, screenshot=None)
     options = _parser().parse_args(args)
     return _studio(options.file, screenshot=options.screenshot)
@@ -141,4 +164,44 @@ def info(path: Path, as_json: bool = False) -> int:
         print(path)
         for key, value in summary.items():
             print(f"  {key.replace('_', ' ')}: {value}")
+    return EXIT_OK
+
+
+def perform(path: Path, device_spec: str, seconds: float, script: str | None = None,
+            record: Path | None = None, as_json: bool = False) -> int:
+    """Headless performance: the studio's frame pipeline without a window (app.control)."""
+    from app.control.performance import Performance, headless_device
+    from app.control.performance import perform as run_perform
+    from app.devices.base import DeviceError
+    from app.model.io.documents import open_document
+
+    if seconds <= 0:
+        print(f"{path}: --seconds must be positive", file=sys.stderr)
+        return EXIT_BAD_FILE
+    try:
+        puppet = open_document(path)
+        performance = Performance(puppet)
+    except PuppetFileError as error:
+        _say_bad(error)
+        return EXIT_BAD_FILE
+    except ValueError as error:  # no hull / inner layer / bad skin parameters
+        _say_bad(PuppetFileError(path, f"cannot be performed: {error}"))
+        return EXIT_BAD_FILE
+    try:
+        device = headless_device(device_spec, script)
+        device.open()  # fail early and clearly on a bad device or take
+    except DeviceError as error:
+        print(f"{device_spec}: {error}", file=sys.stderr)
+        return EXIT_BAD_FILE
+    report = run_perform(puppet, device, seconds, record=record, performance=performance)
+    if as_json:
+        print(json.dumps({"file": str(path), **report.to_json()}))
+    else:
+        print(f"{path}: {report.frames} frames from {report.device} ({report.pacing})")
+        print(f"  latency p50 {report.latency_p50_ms:.2f} ms, p99 {report.latency_p99_ms:.2f} ms")
+        print(f"  mouth opening follows the hand: correlation {report.mouth_open_corr:.3f}, "
+              f"widest {report.mouth_open_max_deg:.1f}°")
+        print(f"  lip crossings: {report.lip_crossings}")
+        if report.record:
+            print(f"  take saved: {report.record}")
     return EXIT_OK

@@ -1,5 +1,5 @@
-"""The core stays Qt-free: app.model, app.solver and app.devices never pull in PySide6 or
-app.widgets."""
+"""The core stays Qt-free: app.model, app.solver, app.devices and app.control never pull in
+PySide6 or app.widgets."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ from conftest import REPO
 
 def test_model_and_solver_import_no_qt() -> None:
     code = (
-        "import sys, pkgutil, importlib, app.model, app.solver, app.devices\n"
-        "for pkg in (app.model, app.solver, app.devices):\n"
+        "import sys, pkgutil, importlib, app.model, app.solver, app.devices, app.control\n"
+        "for pkg in (app.model, app.solver, app.devices, app.control):\n"
         "    for m in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + '.'):\n"
         "        importlib.import_module(m.name)\n"
         "bad = [m for m in sys.modules if m.startswith(('PySide6', 'shiboken6', 'app.widgets'))]\n"

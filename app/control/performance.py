@@ -1,0 +1,495 @@
+"""The performance pipeline (ARCHITECTURE "One frame, one direction"), one fixed-rate frame at
+a time:
+
+    device sample ─► One Euro filter ─► calibration ─► connection matrix ─► control
+      (hand-in-puppet angles, multi-mouse goals, expressions, whole-puppet motion)
+      ─► solver (CCD on goal-driven chains) ─► skin pipeline ─► hull vertices ─► snapshot
+
+:class:`Performance` is the one implementation: the studio's worker calls :meth:`step` at its
+fixed rate with the newest sample from its device thread, and ``python -m app perform`` runs
+:func:`perform` — the same code, synchronously. Deterministic: the same samples (timestamps
+included) give the same hull vertices bit for bit, so a recorded take replays exactly.
+Simulation time is frame index / rate; wall time only enters the latency figures.
+
+Device loss: :meth:`step` takes ``frame=None`` plus how long the device has been gone; the
+puppet holds its last pose for ``grace`` seconds, then fades to rest over ``fade`` seconds
+(:func:`app.devices.calibration.hold_then_fade`), and resumes with the next sample.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import gc
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from app.control.expressions import ExpressionBlender, ExpressionState
+from app.control.hand_in_puppet import (
+    HandInPuppet,
+    HandParams,
+    HandPose,
+    eq61_shares,
+    openness,
+)
+from app.control.metrics import LipCrossingTest, MouthGauge, aperture, correlation
+from app.control.multi_mouse import MouseParams, MultiMouse
+from app.control.puppet_motion import MotionParams, PuppetMotion
+from app.devices.base import DeviceError, DeviceStatus, GloveDevice, open_device
+from app.devices.calibration import Calibrator, hold_then_fade
+from app.devices.connection_matrix import ConnectionMatrix, MatrixEntry
+from app.devices.frame import GloveFrame, Valid
+from app.devices.one_euro import FilterSettings, GloveFilter, OneEuroParams
+from app.devices.simulated import SimulatedGlove
+from app.devices.takes import ReplayGlove, TakeRecorder
+from app.model.glove_profile import GloveProfile
+from app.model.puppet import Puppet
+from app.solver.binding import connection_vertex_mask
+from app.solver.kinematics import element_transforms, rest_state
+from app.solver.pipeline import HandRotation, SkinPipeline, build_pipeline, run_frame
+
+RATE_HZ = 120.0
+# Bends for performing (DEVICES.md "Filtering": raise beta until fast moves stop lagging):
+# talking at ~4 syllables/s lags ~17 ms with the device defaults (beta 2) and ~4 ms with
+# these, while a still hand keeps under 40 % of its raw jitter (the defaults: ~30 %).
+PERFORMANCE_BEND = OneEuroParams(min_cutoff=1.5, beta=8.0, d_cutoff=2.0)
+WARMUP_FRAMES = 3  # compile / warm the skin kernels before the first timed frame
+
+
+@dataclass(frozen=True)
+class PerformanceConfig:
+    """``collision``: the skin's own lip collision (off by default: it costs far more than a
+    frame's budget today and the magnets already keep the lips apart); ``auto_rest``: when the
+    calibration profile has no rest pose (all zero), the first sample is taken as the rest
+    pose — the hand as it sits in the puppet when the performance starts."""
+
+    rate_hz: float = RATE_HZ
+    hand: HandParams = field(default_factory=HandParams)
+    mouse: MouseParams = field(default_factory=MouseParams)
+    motion: MotionParams = field(default_factory=MotionParams)
+    filters: FilterSettings = field(
+        default_factory=lambda: FilterSettings(bends=(PERFORMANCE_BEND,) * 5))
+    grace: float = 0.5
+    fade: float = 1.0
+    auto_rest: bool = True
+    collision: bool = False
+    backend: str = "numba"
+    expression_blend: float = 0.25
+    extra_entries: tuple[MatrixEntry, ...] = ()  # e.g. EFFECTOR entries for multi-mouse
+
+
+@dataclass(frozen=True, eq=False)
+class FrameSnapshot:
+    """Everything the GUI draws for one frame (arrays are read-only copies)."""
+
+    index: int
+    t: float  # simulation time, s
+    vertices: np.ndarray  # (n, 3) hull vertices in puppet space
+    puppet_transform: np.ndarray  # 4x4 puppet → world (whole-puppet motion)
+    element_ids: np.ndarray
+    element_transforms: np.ndarray  # (E, 4, 4) rest-relative, for drawing bones
+    hand: HandPose | None
+    goals: dict[int, np.ndarray]  # multi-mouse: element id → goal
+    effector_errors: dict[int, float]
+    bends: tuple[float, ...]  # filtered, calibrated (after hold/fade)
+    openness: tuple[float, ...]  # what drove the control (after expressions)
+    aperture: float  # the glove's thumb–finger aperture (raw sample)
+    mouth_angle: float  # rig: mean upper/lower opening, rad (0 without a mouth)
+    expression: ExpressionState
+    device: str  # "waiting" | "live" | "holding" | "fading" | "rest"
+    lost_for: float
+    latency_ms: float  # sample in hand → hull vertices out, wall time
+    cpu_ms: float  # the same span in this thread's CPU time (immune to other processes)
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
+class Performance:
+    """One puppet performed from one stream of glove samples."""
+
+    def __init__(self, puppet: Puppet, config: PerformanceConfig | None = None, *,
+                 matrix: ConnectionMatrix | None = None, profile: GloveProfile | None = None,
+                 pipeline: SkinPipeline | None = None) -> None:
+        self.puppet = puppet
+        self.config = config or PerformanceConfig()
+        c = self.config
+        matrix = matrix if matrix is not None else ConnectionMatrix.from_finger_objects(
+            puppet.fingers)
+        for entry in c.extra_entries:
+            matrix.set(entry)
+        self.matrix = matrix
+        self.pipe = pipeline if pipeline is not None else build_pipeline(
+            puppet, collision=c.collision, backend=c.backend)
+        self.filter = GloveFilter(c.filters)
+        self.calibrator = Calibrator(profile if profile is not None else puppet.glove_profile)
+        self.hand = HandInPuppet(puppet, c.hand, matrix)
+        self.mouse = MultiMouse(puppet, matrix, c.mouse)
+        self.motion = PuppetMotion(c.motion, pivot=self.hand.pivot)
+        self.expressions = ExpressionBlender(puppet.expressions, c.expression_blend)
+        self.dt = 1.0 / c.rate_hz
+        rig = puppet.rig
+        self.ids = np.array(sorted([*rig.bones, *rig.boxes]), dtype=np.int64)
+        self._rows = {int(e): i for i, e in enumerate(self.ids)}
+        self._hand_rows = {cid: [self._rows[e] for e in rig.connection_elements(cid)]
+                           for cid in self.hand.connections}
+        dense = self.pipe.weights.dense()
+        weight = {}
+        for cid in self.hand.connections:
+            members = set(rig.connection_elements(cid))
+            cols = [i for i, e in enumerate(self.pipe.weights.element_ids) if int(e) in members]
+            weight[cid] = dense[:, cols].sum(axis=1)
+        self.shares = eq61_shares(self.hand, self.pipe.inner_rest.T, weight)
+        self._skin_start = self.pipe.skin.system.copy()  # reset() returns the skin here
+        self._warm_up()
+        self.reset()
+
+    # -- state ---------------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Back to the start: filters, control state and the skin's state (in place), so a
+        performance replayed after reset() gives the same vertices bit for bit."""
+        system = self.pipe.skin.system
+        for name, value in vars(self._skin_start).items():
+            current = getattr(system, name)
+            if isinstance(current, np.ndarray) and current.shape == value.shape:
+                current[...] = value
+            else:
+                setattr(system, name, np.array(value, copy=True))
+        self.index = 0
+        self.filter.reset()
+        self.hand.reset()
+        self.motion.reset()
+        self.expressions.reset()
+        self.state = rest_state(self.puppet.rig)
+        self.rest: tuple[float, ...] | None = None
+        if not (self.config.auto_rest and all(f.rest == 0.0 for f in
+                                              self.calibrator.profile.fingers)):
+            self.rest = self.calibrator.rest_norm()
+        self._last: GloveFrame | None = None  # last filtered, calibrated sample
+        self._last_raw: GloveFrame | None = None
+        self._yaw_ref: float | None = None
+        self._dist_ref: float | None = None
+        self._transform = np.eye(4)
+        self.latest: FrameSnapshot | None = None
+
+    def _warm_up(self) -> None:
+        T = np.tile(np.eye(4), (len(self.ids), 1, 1))
+        for _ in range(WARMUP_FRAMES):
+            run_frame(self.pipe, self.ids, T)
+
+    def trigger_expression(self, name: str) -> None:
+        self.expressions.trigger(name)
+
+    def release_expression(self) -> None:
+        self.expressions.release()
+
+    # -- one frame -----------------------------------------------------------------------------
+    def step(self, frame: GloveFrame | None, lost_for: float = 0.0, *,
+             received: float | None = None) -> FrameSnapshot:
+        """Advance one fixed-rate frame. ``frame``: the newest raw sample, or None when there
+        is none (``lost_for`` > 0: the device has been gone that long; 0: no new sample yet,
+        hold). ``received``: time.perf_counter() when the sample was in hand (latency start;
+        default now)."""
+        start = time.perf_counter() if received is None else received
+        cpu_start = time.thread_time()
+        c = self.config
+        status = "waiting"
+        if frame is not None:
+            self._last_raw = frame
+            filtered = self.filter.apply(frame)
+            # a sample calibrated upstream (e.g. a take of calibrated frames) is used as is
+            cooked = filtered if filtered.calibrated else self.calibrator.apply(filtered)
+            if self.rest is None:
+                self.rest = tuple(cooked.bend_norm)
+            self._last = cooked
+            status = "live"
+        cooked = self._last
+        fade_u = 0.0
+        if cooked is not None and frame is None:
+            if lost_for > 0:
+                assert self.rest is not None
+                cooked = hold_then_fade(cooked, self.rest, lost_for, c.grace, c.fade)
+                fade_u = 0.0 if lost_for <= c.grace else min(
+                    1.0, (lost_for - c.grace) / c.fade if c.fade > 0 else 1.0)
+                status = "holding" if fade_u == 0 else ("rest" if fade_u >= 1 else "fading")
+            else:
+                status = "live"
+        rest = self.rest if self.rest is not None else (0.0,) * 5
+        bends = cooked.bend_norm if cooked is not None else rest
+        u = self._openness(bends, rest)
+        self.expressions.update(self.dt, cooked.buttons if cooked is not None else 0)
+        u = self.expressions.apply(u)
+        yaw, stretch = self._yaw_and_stretch(cooked, fade_u)
+        pose = self.hand.step(u, self.dt, yaw) if self.hand.drives else None
+        goals, errors = self._mouse(u, yaw, stretch)
+        T, rotations = self._pose(pose)
+        vertices = run_frame(self.pipe, self.ids, T, rotations)
+        latency = (time.perf_counter() - start) * 1000.0
+        cpu = (time.thread_time() - cpu_start) * 1000.0
+        if frame is not None or fade_u == 0:
+            self._transform = self.motion.transform(cooked if frame is not None else None)
+        puppet_t = self.motion.faded(self._transform, fade_u)
+        snap = FrameSnapshot(
+            index=self.index, t=self.index * self.dt, vertices=_readonly(vertices),
+            puppet_transform=_readonly(puppet_t), element_ids=self.ids,
+            element_transforms=_readonly(T), hand=pose, goals=goals, effector_errors=errors,
+            bends=tuple(float(b) for b in bends), openness=tuple(u),
+            aperture=aperture(self._last_raw) if self._last_raw is not None else 0.0,
+            mouth_angle=self._mouth_angle(pose), expression=self.expressions.state,
+            device=status, lost_for=float(lost_for), latency_ms=latency, cpu_ms=cpu)
+        self.index += 1
+        self.latest = snap
+        return snap
+
+    def _openness(self, bends: tuple[float, ...], rest: tuple[float, ...]) -> tuple[float, ...]:
+        u = [0.0] * 5
+        for d in self.hand.drives:
+            u[d.finger] = openness(d.entry, bends[d.finger], rest[d.finger])
+        for t in self.mouse.targets:
+            u[t.finger] = openness(t.entry, bends[t.finger], rest[t.finger])
+        return tuple(u)
+
+    def _yaw_and_stretch(self, frame: GloveFrame | None, fade_u: float) -> tuple[float, float]:
+        """The hand's yaw relative to the first sample, and its reach stretch from the
+        distance to the receiver; both fade with the bends on device loss."""
+        yaw, stretch = 0.0, 1.0
+        if frame is None:
+            return yaw, stretch
+        ypr = frame.yaw_pitch_roll() if frame.valid & Valid.ORIENTATION else None
+        if ypr is not None:
+            if self._yaw_ref is None:
+                self._yaw_ref = ypr[0]
+            yaw = ypr[0] - self._yaw_ref
+        if frame.position is not None and frame.valid & Valid.POSITION:
+            distance = float(np.linalg.norm(frame.position))
+            if self._dist_ref is None:
+                self._dist_ref = distance
+            stretch = self.mouse.stretch(distance, self._dist_ref)
+        return yaw * (1 - fade_u), 1.0 + (stretch - 1.0) * (1 - fade_u)
+
+    def _mouse(self, u, yaw, stretch) -> tuple[dict[int, np.ndarray], dict[int, float]]:
+        if not self.mouse.active:
+            return {}, {}
+        goals = self.mouse.goals(u, yaw, stretch)
+        self.state, errors = self.mouse.solve(self.state, goals)
+        return {g.element_id: g.position for g in goals}, errors
+
+    def _pose(self, pose: HandPose | None) -> tuple[np.ndarray, list[HandRotation]]:
+        """Element transforms (hand-driven connections turn rigidly about the wrist; their
+        links stay at rest, so every element of one gets the connection's transform) and the
+        eq. 6.1 rotations carrying each finger's deviation from its connection's mean."""
+        if self.mouse.active:
+            _, T = element_transforms(self.puppet.rig, self.state)
+        else:
+            T = np.tile(np.eye(4), (len(self.ids), 1, 1))
+        rotations: list[HandRotation] = []
+        if pose is None:
+            return T, rotations
+        for cid, M in self.hand.connection_transforms(pose).items():
+            T[self._hand_rows[cid]] = M
+        axis = self.hand.axis(pose)
+        for d in self.hand.drives:
+            share = self.shares.shares.get(d.finger)
+            if share is None:
+                continue
+            delta = pose.angle[d.finger] - pose.connection_angle[d.connection]
+            if delta != 0.0:
+                rotations.append(HandRotation(share, self.hand.pivot, axis, delta))
+        return T, rotations
+
+    def _mouth_angle(self, pose: HandPose | None) -> float:
+        """Rig-level opening of the first mouth (upper minus lower, opening positive)."""
+        if pose is None or len(self.hand.connections) < 2:
+            return 0.0
+        (a, da), (b, db) = sorted(self.hand.connections.items())[:2]
+        sa = 1.0 if da[0].open_limit > 0 else -1.0
+        sb = 1.0 if db[0].open_limit > 0 else -1.0
+        return float(sa * pose.connection_angle[a] + sb * pose.connection_angle[b])
+
+    # -- measuring -----------------------------------------------------------------------------
+    def mouth_gauge(self) -> MouthGauge | None:
+        """The hull-based mouth angle of the first lip pair (None without a mouth)."""
+        if not self.pipe.lip_sides or len(self.hand.connections) < 2:
+            return None
+        (ca, da), (cb, db) = sorted(self.hand.connections.items())[:2]
+        rest = self.pipe.rest_vertices
+
+        def front(cid: int, drives) -> np.ndarray:
+            mask = connection_vertex_mask(self.pipe.weights, self.puppet.rig, cid)
+            near = np.min([np.linalg.norm(rest - d.fingertip, axis=1) for d in drives], axis=0)
+            return mask & (near < self.hand.sigma)
+
+        sign = 1.0 if db[0].open_limit > da[0].open_limit else -1.0
+        return MouthGauge(rest, self.hand.pivot, self.hand.lateral, front(ca, da), front(cb, db),
+                          sign)
+
+    def lip_test(self) -> LipCrossingTest:
+        return LipCrossingTest(self.pipe.rest_vertices, self.pipe.faces, self.pipe.lip_sides)
+
+
+# -- headless --------------------------------------------------------------------------------
+class ClockedSimulatedGlove(SimulatedGlove):
+    """The simulated glove for headless runs: unpaced (as fast as the pipeline goes) and
+    stamped with its script time n / rate instead of the wall clock, so filters see the
+    nominal 120 Hz and two runs (or a run and its recorded take) are identical."""
+
+    def __init__(self, script: str = "talk", rate: float = RATE_HZ) -> None:
+        super().__init__(script=script, rate=rate, paced=False)
+        self._count = 0
+
+    def _open(self) -> None:
+        super()._open()
+        self._count = 0
+
+    def _read(self, timeout: float):
+        self._count += 1
+        self._n = self._count
+        return self.sample(self._count, self._count / self.rate)
+
+
+def headless_device(spec: str, script: str | None = None) -> GloveDevice:
+    """``simulated[:SCRIPT]`` → :class:`ClockedSimulatedGlove` (``script`` overrides);
+    ``take:PATH`` → an unpaced replay; anything else → :func:`open_device` (live, paced by
+    the hardware). Raises DeviceError."""
+    kind, _, arg = spec.partition(":")
+    kind = kind.strip().lower()
+    if kind == "simulated":
+        from app.devices.simulated import SCRIPTS
+
+        name = script or arg or "talk"
+        if name not in SCRIPTS:
+            raise DeviceError(f"simulated glove: no script {name!r}; choose one of "
+                              f"{', '.join(SCRIPTS)}")
+        return ClockedSimulatedGlove(name)
+    if script:
+        raise DeviceError("--script only applies to the simulated glove")
+    if kind == "take":
+        if not arg:
+            raise DeviceError("take needs a file, e.g. take:performance.take")
+        return ReplayGlove(arg, paced=False)
+    return open_device(spec)
+
+
+@dataclass
+class PerformanceReport:
+    frames: int
+    latency_p50_ms: float
+    latency_p99_ms: float
+    latency_max_ms: float
+    cpu_p50_ms: float
+    cpu_p99_ms: float
+    mouth_open_corr: float
+    lip_crossings: int
+    max_penetration: float
+    mouth_open_max_deg: float
+    rate_hz: float
+    simulated_seconds: float
+    wall_seconds: float
+    device: str
+    pacing: str
+    losses: int
+    held_frames: int
+    record: str | None = None
+    vertices: list[np.ndarray] = field(default_factory=list, repr=False)
+
+    def to_json(self) -> dict:
+        out = {k: v for k, v in self.__dict__.items() if k != "vertices"}
+        for k, v in out.items():
+            if isinstance(v, float):
+                out[k] = round(v, 4)
+        return out
+
+
+def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
+            config: PerformanceConfig | None = None, record: str | Path | None = None,
+            measure: bool = True, keep_vertices: bool = False,
+            reconnect_interval: float = 0.2, performance: Performance | None = None,
+            on_snapshot: Callable[[FrameSnapshot], None] | None = None) -> PerformanceReport:
+    """Run ``seconds`` of simulated time (rate × seconds frames) synchronously: read one sample
+    per frame (none when the device is gone: hold, then fade; reopened every
+    ``reconnect_interval`` s of simulated time), step, measure (off the latency path).
+    A replayed take that ends stops the run. Never raises for device trouble."""
+    perf = performance or Performance(puppet, config)
+    perf.reset()
+    rate = perf.config.rate_hz
+    frames = max(0, round(seconds * rate))
+    recorder = TakeRecorder(device.info) if record is not None else None
+    gauge = perf.mouth_gauge() if measure else None
+    lips = perf.lip_test() if measure and perf.pipe.lip_sides else None
+    latencies, cpu, apertures, angles = [], [], [], []
+    crossings, worst, losses, held = 0, 0.0, 0, 0
+    lost_since: float | None = None
+    next_try = 0.0
+    pacing = "unpaced, simulated time" if isinstance(device, ClockedSimulatedGlove | ReplayGlove) \
+        and not getattr(device, "paced", True) else "paced by the device"
+    kept: list[np.ndarray] = []
+    wall = time.perf_counter()
+    gc_was = gc.isenabled()
+    gc.disable()  # no collector pauses inside timed frames; nothing here makes cycles
+    try:
+        for n in range(frames):
+            t = n / rate
+            frame = None
+            if not device.is_open and t >= next_try:
+                next_try = t + reconnect_interval
+                with contextlib.suppress(Exception):  # not there (yet): hold, retry later
+                    device.open()
+            if device.is_open:
+                try:
+                    frame = device.read(timeout=1.0 / rate)
+                except Exception:  # unplugged mid-read
+                    frame = None
+                    losses += 1
+                    lost_since = t if lost_since is None else lost_since
+                if frame is None and device.status == DeviceStatus.FINISHED:
+                    break
+            elif lost_since is None:
+                lost_since = t
+            received = time.perf_counter()
+            if frame is not None:
+                lost_since = None
+                if recorder is not None:
+                    recorder.add(frame)
+            else:
+                held += 1
+            lost_for = 0.0 if lost_since is None else t - lost_since + 1.0 / rate
+            snap = perf.step(frame, lost_for, received=received)
+            latencies.append(snap.latency_ms)
+            cpu.append(snap.cpu_ms)
+            if on_snapshot is not None:
+                on_snapshot(snap)
+            if keep_vertices:
+                kept.append(snap.vertices)
+            if measure:
+                apertures.append(snap.aperture)
+                if gauge is not None:
+                    angles.append(gauge.angle(snap.vertices))
+                if lips is not None:
+                    depth = lips.penetration(snap.vertices)
+                    worst = max(worst, depth)
+                    crossings += depth > lips.tolerance
+    finally:
+        if gc_was:
+            gc.enable()
+        with contextlib.suppress(Exception):
+            device.close()
+    saved = None
+    if recorder is not None and record is not None:
+        saved = str(recorder.save(record))
+    lat = np.asarray(latencies) if latencies else np.zeros(1)
+    cpu_ms = np.asarray(cpu) if cpu else np.zeros(1)
+    return PerformanceReport(
+        frames=len(latencies), latency_p50_ms=float(np.percentile(lat, 50)),
+        latency_p99_ms=float(np.percentile(lat, 99)), latency_max_ms=float(lat.max()),
+        cpu_p50_ms=float(np.percentile(cpu_ms, 50)), cpu_p99_ms=float(np.percentile(cpu_ms, 99)),
+        mouth_open_corr=correlation(apertures, angles) if angles else 0.0,
+        lip_crossings=int(crossings), max_penetration=worst,
+        mouth_open_max_deg=float(np.degrees(max(angles))) if angles else 0.0,
+        rate_hz=rate, simulated_seconds=len(latencies) / rate,
+        wall_seconds=time.perf_counter() - wall, device=device.info.spec, pacing=pacing,
+        losses=losses, held_frames=held, record=saved, vertices=kept)

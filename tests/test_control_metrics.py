@@ -1,0 +1,47 @@
+"""The per-frame measurements behind ``perform --json``: they must see what the audience
+sees — lips that pass through each other, a mouth that opens."""
+
+from __future__ import annotations
+
+import numpy as np
+from conftest import PUPPETS
+
+from app.control.hand_in_puppet import rotation_about
+from app.control.metrics import LipCrossingTest, aperture, closest_points, correlation
+from app.devices.frame import GloveFrame
+from app.model.io.puppet_xml import load_puppet
+from app.solver.collision import max_penetration
+from app.solver.pipeline import build_pipeline, run_frame
+
+
+def test_the_lip_test_sees_lips_driven_through_each_other_and_agrees_with_the_solver():
+    pipe = build_pipeline(load_puppet(PUPPETS / "frog.xml"), collision=False)
+    lips = LipCrossingTest(pipe.rest_vertices, pipe.faces, pipe.lip_sides)
+    assert lips.penetration(pipe.rest_vertices) == 0.0  # shut at rest, not crossing
+    hinge = np.array([0.0, 0.95, -0.14])
+    jaw = rotation_about(hinge, np.array([1.0, 0.0, 0.0]), -np.radians(25))  # lower jaw up
+    for _ in range(24):
+        verts = run_frame(pipe, np.array([3, 4, 5]), np.repeat(jaw[None], 3, 0))
+    depth = lips.penetration(verts)
+    assert lips.crosses(verts) and depth > 0.03
+    upper, lower = pipe.lip_sides[0]
+    reference = max_penetration(verts, pipe.rest_vertices, pipe.faces, upper, lower,
+                                radius=lips.radius)
+    assert 0.5 * reference < depth < 2.0 * reference  # same finding, its own search
+
+
+def test_closest_points_on_triangles():
+    a, b, c = (np.array([[0.0, 0, 0]]), np.array([[1.0, 0, 0]]), np.array([[0.0, 1, 0]]))
+    for p, q in [((0.2, 0.2, 1.0), (0.2, 0.2, 0)), ((-1.0, -1, 0), (0, 0, 0)),
+                 ((2.0, 0.5, 0), (1, 0, 0)), ((1.0, 1, 0), (0.5, 0.5, 0)),
+                 ((0.5, -1, 0), (0.5, 0, 0)), ((-1.0, 0.5, 0), (0, 0.5, 0))]:
+        assert np.allclose(closest_points(np.array([p]), a, b, c)[0], q)
+
+
+def test_aperture_and_correlation():
+    fist = GloveFrame(t=0, bend=(1.0,) * 5, bend_norm=(1.0,) * 5)
+    open_hand = GloveFrame(t=0, bend=(0.0,) * 5, bend_norm=(0.0,) * 5)
+    assert aperture(fist) == 0.0 and aperture(open_hand) == 1.0
+    x = np.sin(np.linspace(0, 10, 200))
+    assert correlation(x, 2 * x + 1) > 0.999 and correlation(x, -x) < -0.999
+    assert correlation(x, np.ones(200)) == 0.0
