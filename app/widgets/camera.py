@@ -132,3 +132,99 @@ class OrbitCamera:
         half_fov = min(self.fov_y, self.fov_x(aspect)) / 2.0
         # the sphere touches the frustum's side planes when sin(half_fov) = r / d
         self.distance = radius * margin / math.sin(half_fov)
+
+
+# --- the editing viewports' orthographic cameras --------------------------------------------
+# view name → (direction the camera looks along, screen-up direction), world axes, +Y up
+ORTHO_VIEWS: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]] = {
+    "front": ((0.0, 0.0, -1.0), (0.0, 1.0, 0.0)),  # from +Z: X right, Y up
+    "side": ((-1.0, 0.0, 0.0), (0.0, 1.0, 0.0)),  # from +X: -Z right, Y up
+    "top": ((0.0, -1.0, 0.0), (0.0, 0.0, -1.0)),  # from +Y: X right, -Z up
+}
+
+
+@dataclass
+class OrthoCamera:
+    """A fixed-direction orthographic camera for the front / side / top editing viewports:
+    pan and zoom only (THESIS §8: editing views show the rig undistorted, so a bone drawn in
+    the front view lies exactly in the XY plane). ``half_height`` is half the visible world
+    height; ``target`` the point at the view centre."""
+
+    view: str = "front"
+    target: np.ndarray = field(default_factory=lambda: _vec3(0.0, 0.0, 0.0))
+    half_height: float = 1.5
+    scene_radius: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.view not in ORTHO_VIEWS:
+            raise ValueError(f"unknown view {self.view!r}; choose one of {', '.join(ORTHO_VIEWS)}")
+
+    def forward(self) -> np.ndarray:
+        return np.array(ORTHO_VIEWS[self.view][0], dtype=np.float64)
+
+    def up(self) -> np.ndarray:
+        return np.array(ORTHO_VIEWS[self.view][1], dtype=np.float64)
+
+    def right(self) -> np.ndarray:
+        return np.cross(self.forward(), self.up())
+
+    @property
+    def distance(self) -> float:
+        # the eye backs off far enough that the whole scene is in front of it
+        return 4.0 * self.scene_radius
+
+    def eye(self) -> np.ndarray:
+        return np.asarray(self.target, dtype=np.float64) - self.distance * self.forward()
+
+    def view_matrix(self) -> np.ndarray:
+        f, r, u = self.forward(), self.right(), self.up()
+        view = np.identity(4)
+        view[0, :3], view[1, :3], view[2, :3] = r, u, -f
+        view[:3, 3] = -view[:3, :3] @ self.eye()
+        return view
+
+    def clip_planes(self) -> tuple[float, float]:
+        return max(self.distance - 3.0 * self.scene_radius, 1e-6), self.distance + 3.0 * \
+            self.scene_radius
+
+    def projection_matrix(self, aspect: float) -> np.ndarray:
+        """Eye → clip space, the glOrtho matrix of a box ``half_height * aspect`` wide."""
+        aspect = max(aspect, 1e-6)
+        near, far = self.clip_planes()
+        top = self.half_height
+        right = top * aspect
+        proj = np.identity(4)
+        proj[0, 0] = 1.0 / right
+        proj[1, 1] = 1.0 / top
+        proj[2, 2] = -2.0 / (far - near)
+        proj[2, 3] = -(far + near) / (far - near)
+        return proj
+
+    def orbit(self, d_yaw: float, d_pitch: float) -> None:
+        """Editing views never orbit: their axis is the point of them."""
+
+    def pan(self, dx: float, dy: float) -> None:
+        """Slide the view; ``dx``/``dy`` in units of the viewport height (the point under the
+        cursor stays under it)."""
+        offset = (-dx * self.right() + dy * self.up()) * 2.0 * self.half_height
+        self.target = np.asarray(self.target, dtype=np.float64) + offset
+
+    def zoom(self, factor: float) -> None:
+        if factor <= 0.0 or not math.isfinite(factor):
+            return
+        lo, hi = self.scene_radius * 0.02, self.scene_radius * 50.0
+        self.half_height = min(max(self.half_height * factor, lo), hi)
+
+    def frame(self, bounds: np.ndarray, aspect: float, margin: float = 1.15) -> None:
+        """Centre ``bounds`` (2×3) and zoom so its projection fits the view."""
+        bounds = np.asarray(bounds, dtype=np.float64)
+        lo, hi = bounds[0], bounds[1]
+        radius = float(np.linalg.norm(hi - lo)) / 2.0
+        if not math.isfinite(radius) or radius <= 0.0:
+            radius = 1.0
+        self.target = (lo + hi) / 2.0
+        self.scene_radius = radius
+        extent = np.abs(hi - lo) / 2.0
+        half_w = float(abs(self.right()) @ extent)
+        half_h = float(abs(self.up()) @ extent)
+        self.half_height = max(half_h, half_w / max(aspect, 1e-6), 1e-3 * radius) * margin

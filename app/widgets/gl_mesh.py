@@ -143,6 +143,9 @@ class ShaderProgram:
     def set_float(self, uniform: str, value: float) -> None:
         GL.glUniform1f(self._location(uniform), float(value))
 
+    def set_int(self, uniform: str, value: int) -> None:
+        GL.glUniform1i(self._location(uniform), int(value))
+
     def delete(self) -> None:
         if self.program:
             GL.glDeleteProgram(self.program)

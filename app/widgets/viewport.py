@@ -124,6 +124,8 @@ class PuppetViewport(QOpenGLWidget):
     :meth:`set_hull` replaces the mesh (new topology); :meth:`set_hull_vertices` is the cheap
     per-frame path for the skin simulation (same vertex count, uploaded on the next paint)."""
 
+    extra_programs: tuple[str, ...] = ()  # more shader programs subclasses draw with
+
     gl_failed = Signal(str)  # a readable reason; the view stays blank from then on
     frame_rendered = Signal()  # after every completed paint
     camera_changed = Signal()
@@ -263,7 +265,7 @@ class PuppetViewport(QOpenGLWidget):
                        .format(*version))
             return
         try:
-            for name in ("background", "grid", "hull"):
+            for name in ("background", "grid", "hull", *self.extra_programs):
                 self._programs[name] = ShaderProgram(name, self._shader_dir)
             self._empty_vao = GL.glGenVertexArrays(1)
         except (GLSetupError, GL.GLError, OSError) as error:
@@ -298,6 +300,7 @@ class PuppetViewport(QOpenGLWidget):
 
     def _delete_gl_objects(self) -> None:
         try:
+            self._delete_extra_gl_objects()
             for mesh in (self._hull_mesh, self._grid_mesh):
                 if mesh is not None:
                     mesh.delete()
@@ -369,7 +372,7 @@ class PuppetViewport(QOpenGLWidget):
         GL.glDepthFunc(GL.GL_LESS)
         GL.glDisable(GL.GL_CULL_FACE)  # open meshes (suzanne) must show their inside
 
-        if self._hull_mesh is not None:
+        if self._hull_mesh is not None and self.hull_visible():
             hull = self._programs["hull"]
             hull.use()
             hull.set_matrix4("u_model_view", view)
@@ -393,7 +396,19 @@ class PuppetViewport(QOpenGLWidget):
             self._grid_mesh.draw()
             GL.glDepthMask(GL.GL_TRUE)
             GL.glDisable(GL.GL_BLEND)
+        self._draw_extras(view, projection)
         GL.glUseProgram(0)
+
+    # --- hooks for the scene viewports -------------------------------------------------
+    def hull_visible(self) -> bool:
+        """Whether the shaded hull is drawn (the scene views follow the "hull" layer)."""
+        return True
+
+    def _draw_extras(self, view: np.ndarray, projection: np.ndarray) -> None:
+        """Drawn after the hull and the floor with the same matrices (the rig layers)."""
+
+    def _delete_extra_gl_objects(self) -> None:
+        """Free the subclass's GL objects (the context is current)."""
 
     # --- interaction --------------------------------------------------------------------
     def mousePressEvent(self, event: QMouseEvent) -> None:  # noqa: N802 (Qt override)
@@ -460,10 +475,11 @@ def _gl_string(name: int) -> str:
 class ViewportPanel(QStackedWidget):
     """The viewport, or in its place a message saying why there is no 3D view."""
 
-    def __init__(self, parent: QWidget | None = None, shader_dir: Path = SHADER_DIR) -> None:
+    def __init__(self, parent: QWidget | None = None, shader_dir: Path = SHADER_DIR,
+                 viewport: PuppetViewport | None = None) -> None:
         super().__init__(parent)
         self.setObjectName("viewportPanel")
-        self.viewport = PuppetViewport(self, shader_dir)
+        self.viewport = viewport if viewport is not None else PuppetViewport(self, shader_dir)
         self.message = QLabel(self)
         self.message.setObjectName("viewportMessage")
         self.message.setAlignment(Qt.AlignmentFlag.AlignCenter)

@@ -1,0 +1,234 @@
+"""The editing gestures through real mouse events on a shown view (THESIS §8): each gesture is
+one undo step, previews live, and undo puts everything back."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+from scene_support import close_session, frog_session, needs_gl, render, show_view
+
+from app.widgets.scene.editor_viewport import scene_hub
+from app.widgets.session import EditMode
+
+pytestmark = pytest.mark.gl
+
+LEFT = Qt.MouseButton.LeftButton
+SHIFT = Qt.KeyboardModifier.ShiftModifier
+NONE = Qt.KeyboardModifier.NoModifier
+
+
+@pytest.fixture(autouse=True)
+def _gl(qapp) -> None:
+    needs_gl()
+
+
+@pytest.fixture
+def session():
+    session = frog_session()
+    yield session
+    close_session(session)
+
+
+@pytest.fixture
+def front(qtbot, session):
+    return show_view(qtbot, session, "front")
+
+
+def px(view, point) -> QPoint:
+    x, y = view.pixel_of(np.asarray(point, dtype=np.float64))
+    return QPoint(round(x), round(y))
+
+
+def drag(qtbot, view, start: QPoint, end: QPoint, modifier=NONE, steps: int = 8,
+         before_release=None) -> list[float]:
+    """Press, move in steps (each painted), release; returns the seconds each move's handling
+    took (the solve, the hull preview and the gizmo layout; the paint is the GL driver's)."""
+    qtbot.mousePress(view, LEFT, modifier, start)
+    times = []
+    for i in range(1, steps + 1):
+        p = start + (end - start) * (i / steps)
+        t0 = time.perf_counter()
+        qtbot.mouseMove(view, p)
+        times.append(time.perf_counter() - t0)
+        view.repaint()
+    if before_release is not None:
+        before_release()
+    qtbot.mouseRelease(view, LEFT, modifier, end)
+    return times
+
+
+def test_a_bone_drawn_in_the_front_view_is_one_undo_step(qtbot, session, front):
+    rig, stack = session.puppet.rig, session.undo_stack
+    bones_before, steps_before = set(rig.bones), stack.count()
+    front.start_new_bone()
+    drag(qtbot, front, px(front, [0.0, 0.25, 0.0]), px(front, [0.25, 0.45, 0.0]))
+    assert stack.count() == steps_before + 1
+    (new_id,) = set(rig.bones) - bones_before
+    bone = rig.bones[new_id]
+    assert np.allclose(bone.tail[:2], [0.0, 0.25], atol=0.01)
+    assert np.allclose(bone.end[:2], [0.25, 0.45], atol=0.01)
+    lo, hi = session.puppet.hull.bounds
+    assert lo[2] < bone.tail[2] < hi[2] and bone.tail[2] == pytest.approx(bone.end[2])
+    assert session.selected_element == new_id
+    stack.undo()
+    assert set(rig.bones) == bones_before
+    stack.redo()
+    assert new_id in rig.bones
+
+
+def test_escape_cancels_a_bone_being_drawn(qtbot, session, front):
+    rig, stack = session.puppet.rig, session.undo_stack
+    count = len(rig.bones)
+    front.start_new_bone()
+    drag(qtbot, front, px(front, [0.0, 0.25, 0.0]), px(front, [0.25, 0.45, 0.0]),
+         before_release=lambda: qtbot.keyClick(front, Qt.Key.Key_Escape))
+    assert len(rig.bones) == count and stack.count() == 0
+    assert scene_hub(session).preview_bone is None
+
+
+def test_shift_clicking_two_nodes_links_the_bones_in_one_step(qtbot, session, front):
+    rig, stack = session.puppet.rig, session.undo_stack
+    front.start_new_bone()
+    drag(qtbot, front, px(front, [0.3, 0.1, 0.0]), px(front, [0.3, 0.3, 0.0]))
+    first = session.selected_element
+    front.start_new_bone()
+    # starting on the first bone's end node snaps the new tail onto it
+    drag(qtbot, front, px(front, rig.bones[first].end), px(front, [0.35, 0.5, 0.0]))
+    second = session.selected_element
+    assert np.allclose(rig.bones[second].tail, rig.bones[first].end)
+    links, conns, steps = set(rig.links), set(rig.connections), stack.count()
+
+    qtbot.mouseClick(front, LEFT, SHIFT, px(front, rig.bones[first].end))
+    assert stack.count() == steps  # the first click only remembers the node
+    qtbot.mouseClick(front, LEFT, SHIFT, px(front, rig.bones[second].tail))
+    assert stack.count() == steps + 1
+    (link_id,) = set(rig.links) - links
+    link = rig.links[link_id]
+    assert (link.parent, link.child) == (first, second)
+    assert np.allclose(link.pivot, rig.bones[first].end)
+    (cid,) = set(rig.connections) - conns
+    assert rig.connections[cid].links == [link_id] and rig.connections[cid].root == first
+    assert session.active_connection == cid
+    stack.undo()
+    assert set(rig.links) == links and set(rig.connections) == conns
+
+
+def test_dragging_an_influence_handle_grows_the_region_in_one_step(qtbot, session, front):
+    session.select_element(1)  # upper lip middle, along -x
+    bone = session.puppet.rig.bones[1]
+    before = np.array(bone.influence.radii)
+    handle = next(h for h in scene_hub(session).layout().handles_of("influence")
+                  if h.key == (1, 3))  # +y across the bone: screen up in the front view
+    start = px(front, handle.position)
+    end = px(front, handle.position + 0.1 * handle.data["direction"])
+    drag(qtbot, front, start, end)
+    after = np.array(bone.influence.radii)
+    assert after[1] == pytest.approx(before[1] + 0.1, abs=0.01)
+    assert np.allclose(after[[0, 2]], before[[0, 2]])
+    assert session.undo_stack.count() == 1
+    session.undo_stack.undo()
+    assert np.array_equal(bone.influence.radii, before)
+
+
+def test_dragging_a_range_fan_edge_changes_that_planes_range(qtbot, session, front):
+    link = session.puppet.rig.links[1]
+    before = dict(link.ranges)
+    handle = next(h for h in scene_hub(session).layout().handles_of("range")
+                  if h.key == (1, "YZ", 1))
+    pivot = handle.data["pivot"]
+    target = pivot + (handle.position - pivot) * 0.5 + [0.0, 0.06, 0.0]
+    drag(qtbot, front, px(front, handle.position), px(front, target))
+    assert link.ranges["YZ"] != before["YZ"]
+    assert link.ranges["YZ"][0] == before["YZ"][0]  # only the dragged edge moved
+    assert link.ranges["XZ"] == before["XZ"]
+    assert session.undo_stack.count() == 1
+    session.undo_stack.undo()
+    assert link.ranges == before
+
+
+def test_magnets_and_the_rotation_point_drag_as_one_step_each(qtbot, session, front):
+    hub = scene_hub(session)
+    magnet = session.puppet.rig.bones[4].magnet
+    upper = magnet.upper
+    handle = next(h for h in hub.layout().handles_of("magnet") if h.key == (4, 1))
+    drag(qtbot, front, px(front, handle.position), px(front, handle.position + [0.0, 0.08, 0]))
+    assert magnet.upper != pytest.approx(upper)
+    assert session.undo_stack.count() == 1
+
+    session.set_layer("bones", False)
+    hand = session.puppet.hand
+    rp = np.array(hand.rotation_point)
+    drag(qtbot, front, px(front, rp), px(front, rp + [0.1, -0.1, 0.0]))
+    assert np.allclose(hand.rotation_point, rp + [0.1, -0.1, 0.0], atol=0.01)
+    assert hand.rotation_point[2] == pytest.approx(rp[2])  # stays at its depth
+    assert session.undo_stack.count() == 2
+    session.undo_stack.undo()
+    session.undo_stack.undo()
+    assert np.array_equal(hand.rotation_point, rp) and magnet.upper == upper
+
+
+def test_kinematic_effector_drag_moves_the_hull_live_and_undo_restores(qtbot, session, front):
+    hub = scene_hub(session)
+    session.set_mode(EditMode.KINEMATIC)
+    session.set_layer("influence", False)
+    rest = np.array(session.puppet.hull.vertices)
+    before_shot = render(front)
+    tip = session.puppet.rig.bones[5].end
+    seen = []
+    times = drag(qtbot, front, px(front, tip), px(front, tip + [0.05, -0.15, 0.0]), steps=10,
+                 before_release=lambda: seen.append(np.array(hub.hull_vertices())))
+    assert session.pose is not None
+    moved = np.linalg.norm(seen[0] - rest, axis=1)
+    assert moved.max() > 0.03, "the hull did not follow the chain while dragging"
+    assert np.linalg.norm(hub.hull_vertices() - rest, axis=1).max() > 0.03
+    after_shot = render(front)
+    assert (np.abs(after_shot - before_shot).max(axis=2) > 20).sum() > 200
+    assert np.median(times) < 0.05, f"a drag move took {np.median(times) * 1e3:.0f} ms"
+    assert session.undo_stack.count() == 1
+    session.undo_stack.undo()
+    assert session.pose is None
+    assert np.allclose(hub.hull_vertices(), rest, atol=1e-5)
+    session.undo_stack.redo()
+    assert np.linalg.norm(hub.hull_vertices() - rest, axis=1).max() > 0.03
+
+
+def test_rotate_link_in_animation_mode_turns_the_joint(qtbot, session, front):
+    session.set_mode(EditMode.ANIMATION)
+    hub = scene_hub(session)
+    pivot = next(h for h in hub.layout().handles_of("pivot") if h.key == (3,))
+    for layer in ("ranges", "magnets", "hand", "influence"):
+        session.set_layer(layer, False)
+    drag(qtbot, front, px(front, pivot.position), px(front, pivot.position) + QPoint(0, -30))
+    assert session.selected_link == 3
+    values = session.pose.connections[2].values[3]
+    assert np.abs(values).max() > 0.05
+    assert session.undo_stack.count() == 1
+    session.undo_stack.undo()
+    assert session.pose is None
+
+
+def test_click_selects_and_delete_removes_with_its_links_in_one_step(qtbot, session, front):
+    rig = session.puppet.rig
+    session.set_layer("magnets", False)
+    session.set_layer("hand", False)
+    qtbot.mouseClick(front, LEFT, NONE, px(front, rig.bones[5].midpoint + [0.05, 0, 0]))
+    assert session.selected_element == 5
+    qtbot.keyClick(front, Qt.Key.Key_Delete)
+    assert 5 not in rig.bones and 4 not in rig.links
+    assert session.undo_stack.count() == 1
+    session.undo_stack.undo()
+    assert 5 in rig.bones and 4 in rig.links and rig.connections[2].links == [3, 4]
+    qtbot.mouseClick(front, LEFT, NONE, QPoint(5, 5))
+    assert session.selected_element is None
+
+
+def test_frame_keys_aim_the_editing_camera(qtbot, session, front):
+    session.select_element(0)
+    qtbot.keyClick(front, Qt.Key.Key_F, SHIFT)
+    assert front.camera.target[0] == pytest.approx(session.puppet.rig.bones[0].midpoint[0],
+                                                   abs=1e-6)
+    qtbot.keyClick(front, Qt.Key.Key_F)
+    assert np.allclose(front.camera.target, session.puppet.hull.bounds.mean(axis=0))
