@@ -7,10 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
-from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
+from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QUrl
 from PySide6.QtGui import QAction, QDragEnterEvent, QDropEvent, QImage
-from PySide6.QtWidgets import QApplication, QMenu, QMessageBox
+from PySide6.QtWidgets import QApplication, QMessageBox
 
+from app.model.edits import SetAttribute
 from app.widgets import app_settings
 from app.widgets.main_window import MainWindow
 from app.widgets.viewport import probe_opengl
@@ -136,7 +137,7 @@ def test_dropping_a_mesh_file_opens_it(window, qtbot, tmp_path, errors):
     mesh = write_mesh(tmp_path / "dropped.obj")
     mime = QMimeData()
     mime.setUrls([QUrl.fromLocalFile(str(mesh))])
-    enter = QDragEnterEvent(QPointF(50, 50), Qt.DropAction.CopyAction, mime,
+    enter = QDragEnterEvent(QPoint(50, 50), Qt.DropAction.CopyAction, mime,
                             Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier)
     QApplication.sendEvent(window, enter)
     assert enter.isAccepted()
@@ -152,7 +153,7 @@ def test_dropping_other_files_is_refused(window, tmp_path):
     text.write_text("hello")
     mime = QMimeData()
     mime.setUrls([QUrl.fromLocalFile(str(text))])
-    enter = QDragEnterEvent(QPointF(5, 5), Qt.DropAction.CopyAction, mime,
+    enter = QDragEnterEvent(QPoint(5, 5), Qt.DropAction.CopyAction, mime,
                             Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier)
     QApplication.sendEvent(window, enter)
     assert not enter.isAccepted()
@@ -162,18 +163,24 @@ def test_edits_mark_the_document_modified_and_closing_asks(window, tmp_path, err
                                                           questions):
     assert window.open_file(write_mesh(tmp_path / "frog.obj"))
     assert questions == []
-    window.puppet.notify("rig")
+    window.puppet.notify("rig")  # a bare event is no edit: only the undo stack decides
+    assert not window.isWindowModified()
+    window.session.push(SetAttribute(window.puppet, "name", "Frog", topic="name"))
+    assert window.isWindowModified() and window.windowTitle().startswith("Frog[*]")
+    window.undo_action.trigger()
+    assert not window.isWindowModified()  # back at the clean state: nothing to save
+    window.redo_action.trigger()
     assert window.isWindowModified()
-    assert "frog[*]" in window.windowTitle()
     assert window.open_file(write_mesh(tmp_path / "toad.obj"))  # asks first; "Discard"
-    assert len(questions) == 1 and "frog" in questions[0]
+    assert len(questions) == 1 and "Frog" in questions[0]
     assert not window.isWindowModified() and "toad" in window.windowTitle()
 
 
 def test_saving_writes_the_puppet_and_clears_the_marker(window, tmp_path, errors):
     pytest.importorskip("app.model.io.puppet_xml")
     assert window.open_file(write_mesh(tmp_path / "frog.obj"))
-    window.puppet.notify("rig")
+    window.session.push(SetAttribute(window.puppet, "name", "Frog", topic="name"))
+    assert window.isWindowModified()
     target = tmp_path / "out" / "frog"
     target.parent.mkdir()
     assert window.save_as(target), errors
@@ -187,28 +194,44 @@ def test_saving_writes_the_puppet_and_clears_the_marker(window, tmp_path, errors
     reopened.deleteLater()
 
 
+def menu_actions(window: MainWindow) -> list[QAction]:
+    """Every action reachable from the menu bar, submenus included."""
+    found: list[QAction] = []
+    pending = list(window.menuBar().actions())
+    while pending:
+        action = pending.pop()
+        if action.isSeparator():
+            continue
+        found.append(action)
+        if action.menu() is not None:
+            action.menu().aboutToShow.emit()
+            pending.extend(action.menu().actions())
+    return found
+
+
 def test_every_action_and_menu_explains_itself(window):
-    actions = [a for a in window.findChildren(QAction) if a.text() and not a.isSeparator()]
-    actions += [m.menuAction() for m in window.findChildren(QMenu)]
-    assert len(actions) >= 8
+    actions = menu_actions(window)
+    assert len(actions) >= 40
     for action in actions:
         assert action.statusTip(), f"{action.text()!r} has no status tip"
         assert action.toolTip(), f"{action.text()!r} has no tooltip"
     names = {a.objectName() for a in actions}
     assert {"openAction", "saveAction", "saveAsAction", "quitAction", "frameAllAction",
-            "aboutAction"} <= names
+            "aboutAction", "undoAction", "redoAction", "dataGloveDockToggleAction",
+            "connectionMatrixDockToggleAction", "skinSimulationDockToggleAction",
+            "kinematicModeAction", "hullLayerAction"} <= names
 
 
 def test_window_geometry_is_remembered(qtbot):
     first = MainWindow()
     qtbot.addWidget(first)
-    first.resize(620, 430)  # pytest-xvfb's screen is 800×600
+    first.resize(1210, 790)  # pytest-xvfb's screen is 1600×1000 (pyproject)
     first.show()
     qtbot.waitExposed(first)
     first.close()
     second = MainWindow()
     qtbot.addWidget(second)
-    assert (second.width(), second.height()) == (620, 430)
+    assert (second.width(), second.height()) == (1210, 790)
 
 
 # --- the studio entry point ------------------------------------------------------------------
@@ -227,15 +250,15 @@ def test_screenshot_mode_writes_a_png_of_the_puppet(tmp_path):
 
     mesh = write_mesh(tmp_path / "egg.obj", scale=(1.0, 1.4, 1.0))
     shot = tmp_path / "shot.png"
-    assert run_studio(mesh, shot, size=(800, 600)) == 0
+    assert run_studio(mesh, shot, size=(1280, 800)) == 0
     image = png_pixels(shot)
-    assert image.shape[:2] == (600, 800)
-    # the puppet is in the middle: warm clay, not the blue-grey background or grid
-    middle = image[250:350, 350:450]
-    warm = (middle[..., 0] - middle[..., 2]) > 25
-    assert warm.mean() > 0.9
-    corner = image[40:100, 10:70]
-    assert ((corner[..., 0] - corner[..., 2]) > 25).mean() < 0.05
+    assert image.shape[:2] == (800, 1280)
+    # the egg shows in the main view and the three editing views: warm clay, not the
+    # blue-grey background, the grid or the grey docks
+    warm = (image[..., 0] - image[..., 2]) > 25
+    assert 0.05 < warm.mean() < 0.5
+    rows, cols = np.nonzero(warm)
+    assert 0.25 * 1280 < np.median(cols) < 0.75 * 1280  # between the docks, not in them
     assert len(np.unique(image.reshape(-1, 3), axis=0)) > 200  # shaded, not a flat fill
     # the atomic save leaves no temporary file behind
     assert sorted(p.name for p in tmp_path.iterdir()) == ["egg.obj", "settings", "shot.png"]

@@ -30,7 +30,8 @@ def _tool(name: str) -> str:
 def test_the_catalogue_lists_exactly_the_strings_of_the_sources(tmp_path: Path) -> None:
     fresh = tmp_path / "app_de.ts"
     shutil.copy(TS, fresh)
-    sources = sorted(str(p) for p in (REPO / "app" / "widgets").glob("*.py"))
+    widgets = REPO / "app" / "widgets"
+    sources = sorted(str(p) for p in [*widgets.glob("*.py"), *widgets.glob("*/*.py")])
     subprocess.run([_tool("pyside6-lupdate"), *sources, "-ts", str(fresh), "-no-obsolete"],
                    check=True, capture_output=True, cwd=REPO, timeout=120)
     assert set(_messages(fresh)) == set(_messages(TS)), (
@@ -64,7 +65,12 @@ def test_the_german_studio_shows_german_menus(qtbot, monkeypatch: pytest.MonkeyP
         window = MainWindow()
         qtbot.addWidget(window)
         titles = [action.text() for action in window.menuBar().actions()]
-        assert titles[:3] == ["&Datei", "&Ansicht", "&Hilfe"]
+        assert titles == ["&Datei", "&Bearbeiten", "&Ansicht", "&Eingabe", "&Optionen",
+                          "&Aktion", "&Hilfe"]
+        docks = {dock.objectName(): dock.windowTitle() for dock in window.docks.values()}
+        assert docks["dataGloveDock"] == "Datenhandschuh"
+        assert docks["skinSimulationDock"] == "Hautsimulation"
+        assert window.docks["skeletonDock"].cut_button.text() == "Schneiden"
     finally:
         install_translator(app, "en")
     english = MainWindow()

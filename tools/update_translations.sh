@@ -6,6 +6,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 for ts in translations/app_*.ts; do
-    .venv/bin/pyside6-lupdate app/widgets/*.py -ts "$ts" -no-obsolete
+    .venv/bin/pyside6-lupdate app/widgets/*.py app/widgets/*/*.py -ts "$ts" -no-obsolete
     .venv/bin/pyside6-lrelease "$ts" -qm "${ts%.ts}.qm"
 done

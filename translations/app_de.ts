@@ -2,272 +2,1330 @@
 <!DOCTYPE TS>
 <TS version="2.1" language="de_DE">
 <context>
+    <name>ActionsDock</name>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="30"/>
+        <source>Actions</source>
+        <translation>Aktionen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="31"/>
+        <source>Show or hide the animation modes and rotation switch</source>
+        <translation>Animationsmodi und Rotationsschalter ein- oder ausblenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="41"/>
+        <source>Mode</source>
+        <translation>Modus</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="42"/>
+        <source>What a drag in the viewports does</source>
+        <translation>Was ein Ziehen in den Ansichten bewirkt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="47"/>
+        <source>Edit Rig</source>
+        <translation>Rig bearbeiten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="48"/>
+        <source>Drags edit bones, handles and ranges</source>
+        <translation>Ziehen bearbeitet Knochen, Griffe und Bereiche</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="49"/>
+        <source>Animation Mode</source>
+        <translation>Animationsmodus</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="50"/>
+        <source>Moves go to the puppet: drag a part to pose it</source>
+        <translation>Bewegungen gehen an die Puppe: ein Teil ziehen, um es zu posieren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="51"/>
+        <source>Kinematic Animation</source>
+        <translation>Kinematische Animation</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="52"/>
+        <source>Drag an end effector and the whole chain follows (CCD)</source>
+        <translation>Einen Endeffektor ziehen, die ganze Kette folgt (CCD)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="63"/>
+        <source>Rotation switch</source>
+        <translation>Rotationsschalter</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="64"/>
+        <source>The rotation axes of the current effector&apos;s joint</source>
+        <translation>Die Drehachsen des Gelenks des aktuellen Effektors</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="70"/>
+        <source>Let the joint turn about its {0} axis</source>
+        <translation>Das Gelenk um seine {0}-Achse drehen lassen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="75"/>
+        <source>Axes</source>
+        <translation>Achsen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="76"/>
+        <source>Degrees of freedom of the joint</source>
+        <translation>Freiheitsgrade des Gelenks</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="78"/>
+        <source>DOF</source>
+        <translation>FG</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="81"/>
+        <source>Working range: the most the joint turns in one solver step</source>
+        <translation>Arbeitsbereich: wie weit sich das Gelenk höchstens in einem Löserschritt dreht</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/actions_dock.py" line="87"/>
+        <source>Working range</source>
+        <translation>Arbeitsbereich</translation>
+    </message>
+</context>
+<context>
+    <name>ConnectionMatrixDock</name>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="43"/>
+        <source>Connection Matrix</source>
+        <translation>Verbindungsmatrix</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="44"/>
+        <source>Show or hide which finger drives which element</source>
+        <translation>Anzeigen oder ausblenden, welcher Finger welches Element bewegt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="54"/>
+        <source>Thumb</source>
+        <translation>Daumen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="54"/>
+        <source>Index</source>
+        <translation>Zeigefinger</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="54"/>
+        <source>Middle</source>
+        <translation>Mittelfinger</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="54"/>
+        <source>Ring</source>
+        <translation>Ringfinger</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="55"/>
+        <source>Pinky</source>
+        <translation>Kleiner Finger</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="58"/>
+        <source>Hand model</source>
+        <translation>Handmodell</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="59"/>
+        <source>How the glove drives the puppet</source>
+        <translation>Wie der Handschuh die Puppe bewegt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="63"/>
+        <source>Hand in the puppet</source>
+        <translation>Hand in der Puppe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="64"/>
+        <source>Each finger rotates its element about the rotation point (THESIS 6.2.2)</source>
+        <translation>Jeder Finger dreht sein Element um den Drehpunkt (Arbeit 6.2.2)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="67"/>
+        <source>Glove as multi-mouse</source>
+        <translation>Handschuh als Mehrfachmaus</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="68"/>
+        <source>Each fingertip drags an end effector solved by CCD (THESIS 6.2.1)</source>
+        <translation>Jede Fingerspitze zieht einen per CCD gelösten Endeffektor (Arbeit 6.2.1)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="78"/>
+        <source>Fingers (rows) and the elements they drive</source>
+        <translation>Finger (Zeilen) und die Elemente, die sie bewegen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="81"/>
+        <source>Active</source>
+        <translation>Aktiv</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="81"/>
+        <source>Element</source>
+        <translation>Element</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="81"/>
+        <source>Gain</source>
+        <translation>Verstärkung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="81"/>
+        <source>Invert</source>
+        <translation>Umkehren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="91"/>
+        <source>{0} drives its element</source>
+        <translation>{0} bewegt sein Element</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="95"/>
+        <source>The link of a connection the {0} drives</source>
+        <translation>Das Gelenk einer Verbindung, das der {0} bewegt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="99"/>
+        <source>How strongly the {0} drives it</source>
+        <translation>Wie stark der {0} es bewegt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="106"/>
+        <source>Bending the {0} moves the element the other way</source>
+        <translation>Beugen des {0} bewegt das Element in die andere Richtung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="119"/>
+        <source>Rotation point</source>
+        <translation>Drehpunkt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="120"/>
+        <source>The wrist of the virtual hand inside the puppet</source>
+        <translation>Das Handgelenk der virtuellen Hand in der Puppe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="126"/>
+        <source>{0} of the rotation point</source>
+        <translation>{0} des Drehpunkts</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="147"/>
+        <source>— nothing —</source>
+        <translation>— nichts —</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="150"/>
+        <source>Connection {0}</source>
+        <translation>Verbindung {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="152"/>
+        <source>{0}: link {1}</source>
+        <translation>{0}: Gelenk {1}</translation>
+    </message>
+</context>
+<context>
+    <name>DataGloveDock</name>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="55"/>
+        <source>Data Glove</source>
+        <translation>Datenhandschuh</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="56"/>
+        <source>Show or hide the glove, its calibration and live bends</source>
+        <translation>Handschuh, Kalibrierung und Live-Beugungen ein- oder ausblenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="66"/>
+        <source>Device</source>
+        <translation>Gerät</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="67"/>
+        <source>The glove the studio reads</source>
+        <translation>Der Handschuh, den das Studio liest</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="70"/>
+        <source>Gloves found on this computer</source>
+        <translation>Auf diesem Rechner gefundene Handschuhe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="72"/>
+        <source>Rescan</source>
+        <translation>Neu suchen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="73"/>
+        <source>Look again for plugged-in gloves</source>
+        <translation>Erneut nach angeschlossenen Handschuhen suchen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="76"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="223"/>
+        <source>Connect</source>
+        <translation>Verbinden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="77"/>
+        <source>Start reading the chosen glove</source>
+        <translation>Den gewählten Handschuh lesen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="81"/>
+        <source>Whether samples are arriving from the glove</source>
+        <translation>Ob Messwerte vom Handschuh ankommen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="90"/>
+        <source>Glove Fingers</source>
+        <translation>Handschuhfinger</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="91"/>
+        <source>Show a live bar per finger: raw and calibrated bend, rest and range</source>
+        <translation>Einen Live-Balken pro Finger zeigen: rohe und kalibrierte Beugung, Ruhelage und Bereich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="99"/>
+        <source>Calibration</source>
+        <translation>Kalibrierung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="100"/>
+        <source>Rest pose and range of this wearer&apos;s fingers</source>
+        <translation>Ruhelage und Bereich der Finger dieser Trägerin oder dieses Trägers</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="103"/>
+        <source>Capture Rest</source>
+        <translation>Ruhelage aufnehmen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="104"/>
+        <source>Relax the hand inside the puppet, then click: motion from here drives it</source>
+        <translation>Die Hand in der Puppe entspannen, dann klicken: Bewegung von hier aus steuert sie</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="108"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="294"/>
+        <source>Capture Range</source>
+        <translation>Bereich aufnehmen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="109"/>
+        <source>Click, open and close the hand fully a few times, click again</source>
+        <translation>Klicken, die Hand einige Male ganz öffnen und schließen, erneut klicken</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="117"/>
+        <source>Filter</source>
+        <translation>Filter</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="118"/>
+        <source>One Euro filter: less jitter at rest, little lag in motion</source>
+        <translation>One-Euro-Filter: weniger Zittern in Ruhe, wenig Verzögerung in Bewegung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="120"/>
+        <source>Smooth the bends</source>
+        <translation>Beugungen glätten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="121"/>
+        <source>Filter the glove&apos;s jitter (adds a little lag)</source>
+        <translation>Das Zittern des Handschuhs filtern (verzögert etwas)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="125"/>
+        <source>Lower = steadier at rest but more lag</source>
+        <translation>Niedriger = ruhiger im Stillstand, aber mehr Verzögerung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="129"/>
+        <source> Hz</source>
+        <translation> Hz</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="132"/>
+        <source>Higher = less lag when the fingers move fast</source>
+        <translation>Höher = weniger Verzögerung bei schnellen Fingerbewegungen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="138"/>
+        <source>The most lag the filter adds (with the hand still)</source>
+        <translation>Die größte Verzögerung, die der Filter hinzufügt (bei ruhiger Hand)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="141"/>
+        <source>Minimum cutoff</source>
+        <translation>Minimale Grenzfrequenz</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="142"/>
+        <source>Speed coefficient</source>
+        <translation>Geschwindigkeitskoeffizient</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="143"/>
+        <source>Adds lag</source>
+        <translation>Verzögerung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="149"/>
+        <source>Profiles</source>
+        <translation>Profile</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="150"/>
+        <source>Calibrations kept per glove</source>
+        <translation>Pro Handschuh gespeicherte Kalibrierungen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="153"/>
+        <source>Save</source>
+        <translation>Speichern</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="154"/>
+        <source>Keep this calibration for this glove</source>
+        <translation>Diese Kalibrierung für diesen Handschuh speichern</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="155"/>
+        <source>Load</source>
+        <translation>Laden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="156"/>
+        <source>Use the calibration kept for this glove</source>
+        <translation>Die für diesen Handschuh gespeicherte Kalibrierung verwenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="157"/>
+        <source>Import…</source>
+        <translation>Importieren…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="158"/>
+        <source>Read a calibration from a file</source>
+        <translation>Eine Kalibrierung aus einer Datei lesen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="159"/>
+        <source>Export…</source>
+        <translation>Exportieren…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="160"/>
+        <source>Write this calibration to a file</source>
+        <translation>Diese Kalibrierung in eine Datei schreiben</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="176"/>
+        <source>Grey: filtered glove bend · green: calibrated · line: rest pose · frame: captured range</source>
+        <translation>Grau: gefilterte Beugung · grün: kalibriert · Strich: Ruhelage · Rahmen: aufgenommener Bereich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="184"/>
+        <source>Thumb</source>
+        <translation>Daumen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="184"/>
+        <source>Index</source>
+        <translation>Zeigefinger</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="184"/>
+        <source>Middle</source>
+        <translation>Mittelfinger</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="184"/>
+        <source>Ring</source>
+        <translation>Ringfinger</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="185"/>
+        <source>Pinky</source>
+        <translation>Kleiner Finger</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="223"/>
+        <source>Disconnect</source>
+        <translation>Trennen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="235"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="331"/>
+        <source>Damaged glove profile</source>
+        <translation>Beschädigtes Handschuhprofil</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="242"/>
+        <source>Not connected</source>
+        <translation>Nicht verbunden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="243"/>
+        <source>Connected, waiting for samples</source>
+        <translation>Verbunden, warte auf Messwerte</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="244"/>
+        <source>Live</source>
+        <translation>Live</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="245"/>
+        <source>Lost — plug the glove back in</source>
+        <translation>Verloren — Handschuh wieder anschließen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="246"/>
+        <source>Take finished</source>
+        <translation>Aufnahme zu Ende</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="247"/>
+        <source>Cannot be opened</source>
+        <translation>Kann nicht geöffnet werden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="270"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="306"/>
+        <source>{0:.0f} ms</source>
+        <translation>{0:.0f} ms</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="284"/>
+        <source>Rest pose not captured</source>
+        <translation>Ruhelage nicht aufgenommen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="291"/>
+        <source>Stop Range</source>
+        <translation>Bereich beenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="322"/>
+        <source>Profile not saved</source>
+        <translation>Profil nicht gespeichert</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="334"/>
+        <source>No profile</source>
+        <translation>Kein Profil</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="335"/>
+        <source>No calibration has been saved for this glove yet.</source>
+        <translation>Für diesen Handschuh wurde noch keine Kalibrierung gespeichert.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="344"/>
+        <source>Import Glove Profile</source>
+        <translation>Handschuhprofil importieren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="345"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="363"/>
+        <source>Glove profiles (*.json)</source>
+        <translation>Handschuhprofile (*.json)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="351"/>
+        <source>Cannot import profile</source>
+        <translation>Profil kann nicht importiert werden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="361"/>
+        <source>Export Glove Profile</source>
+        <translation>Handschuhprofil exportieren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="369"/>
+        <source>Cannot export profile</source>
+        <translation>Profil kann nicht exportiert werden</translation>
+    </message>
+</context>
+<context>
+    <name>EditorTools</name>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="418"/>
+        <source>The chain cannot follow: {0}</source>
+        <translation>Die Kette kann nicht folgen: {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="452"/>
+        <source>Drag from the tail to the end to draw a bone</source>
+        <translation>Vom Anfang zum Ende ziehen, um einen Knochen zu zeichnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="466"/>
+        <source>Drag across the part to span a box</source>
+        <translation>Über das Teil ziehen, um eine Box aufzuspannen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="520"/>
+        <source>Shift+click a node of the second bone to link them</source>
+        <translation>Umschalt+Klick auf einen Knoten des zweiten Knochens verbindet beide</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="548"/>
+        <source>These bones are already in the same chain</source>
+        <translation>Diese Knochen sind schon in derselben Kette</translation>
+    </message>
+</context>
+<context>
+    <name>ExpressionsDock</name>
+    <message>
+        <location filename="../app/widgets/docks/expressions_dock.py" line="19"/>
+        <source>Expressions</source>
+        <translation>Ausdrücke</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/expressions_dock.py" line="20"/>
+        <source>Show or hide the palette of mouth expressions</source>
+        <translation>Die Palette der Mundausdrücke ein- oder ausblenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/expressions_dock.py" line="39"/>
+        <source>Call up the “{0}” mouth (finger bends {1})</source>
+        <translation>Den Mund „{0}“ aufrufen (Fingerbeugungen {1})</translation>
+    </message>
+</context>
+<context>
+    <name>LinkOptionsDock</name>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="62"/>
+        <source>Link Options</source>
+        <translation>Gelenkoptionen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="63"/>
+        <source>Show or hide the options of the selected link</source>
+        <translation>Die Optionen des gewählten Gelenks ein- oder ausblenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="75"/>
+        <source>The link these options apply to</source>
+        <translation>Das Gelenk, für das diese Optionen gelten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="79"/>
+        <source>Endeffector</source>
+        <translation>Endeffektor</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="80"/>
+        <source>Make the link&apos;s child an end effector that can be dragged (drawn as a torus)</source>
+        <translation>Das Kindelement des Gelenks zu einem ziehbaren Endeffektor machen (als Torus gezeichnet)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="85"/>
+        <source>Link type</source>
+        <translation>Gelenkart</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="86"/>
+        <source>How the joint may move</source>
+        <translation>Wie sich das Gelenk bewegen darf</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="91"/>
+        <source>Rotation link</source>
+        <translation>Drehgelenk</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="91"/>
+        <source>The joint rotates</source>
+        <translation>Das Gelenk dreht sich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="92"/>
+        <source>Translation link</source>
+        <translation>Schubgelenk</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="93"/>
+        <source>The joint slides along its bone</source>
+        <translation>Das Gelenk gleitet entlang seines Knochens</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="94"/>
+        <source>Lock link</source>
+        <translation>Festes Gelenk</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="94"/>
+        <source>The joint does not move</source>
+        <translation>Das Gelenk bewegt sich nicht</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="104"/>
+        <source>Constraints</source>
+        <translation>Einschränkungen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="107"/>
+        <source>Free rotation axes and the valid angle range per plane, in degrees</source>
+        <translation>Freie Drehachsen und der gültige Winkelbereich je Ebene, in Grad</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="112"/>
+        <source>The joint may rotate about its local {0} axis</source>
+        <translation>Das Gelenk darf sich um seine lokale {0}-Achse drehen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="120"/>
+        <source>Lowest angle in the {0} plane</source>
+        <translation>Kleinster Winkel in der {0}-Ebene</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="121"/>
+        <source>Highest angle in the {0} plane</source>
+        <translation>Größter Winkel in der {0}-Ebene</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="132"/>
+        <source>Apply Constraints</source>
+        <translation>Einschränkungen anwenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="133"/>
+        <source>Use these axes and ranges for the joint (one undo step)</source>
+        <translation>Diese Achsen und Bereiche für das Gelenk verwenden (ein Rückgängig-Schritt)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="140"/>
+        <source>Rotate Link</source>
+        <translation>Gelenk drehen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="141"/>
+        <source>Turn the link by hand in a viewport (forward kinematics)</source>
+        <translation>Das Gelenk in einer Ansicht von Hand drehen (Vorwärtskinematik)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="151"/>
+        <source>Link stiffness 0 (stiff) .. 1 (moves freely) for kinematic animation</source>
+        <translation>Gelenksteifigkeit 0 (steif) .. 1 (frei beweglich) für die kinematische Animation</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="157"/>
+        <source>The joint&apos;s colour</source>
+        <translation>Die Farbe des Gelenks</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="164"/>
+        <source>Link Stiffness</source>
+        <translation>Gelenksteifigkeit</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="180"/>
+        <source>No link selected</source>
+        <translation>Kein Gelenk gewählt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="183"/>
+        <source>Link {0}: element {1} → {2}</source>
+        <translation>Gelenk {0}: Element {1} → {2}</translation>
+    </message>
+</context>
+<context>
     <name>MainWindow</name>
     <message>
-        <location filename="../app/widgets/main_window.py" line="117"/>
+        <location filename="../app/widgets/main_window.py" line="224"/>
         <source>&amp;Open…</source>
         <translation>Ö&amp;ffnen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="118"/>
+        <location filename="../app/widgets/main_window.py" line="225"/>
         <source>Open a puppet file, or a mesh to make a new puppet from it</source>
         <translation>Eine Puppendatei öffnen oder ein Mesh, aus dem eine neue Puppe wird</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="121"/>
+        <location filename="../app/widgets/main_window.py" line="228"/>
         <source>&amp;Save</source>
         <translation>&amp;Speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="121"/>
+        <location filename="../app/widgets/main_window.py" line="228"/>
         <source>Save the puppet with its rig</source>
         <translation>Die Puppe mit ihrem Rig speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="124"/>
+        <location filename="../app/widgets/main_window.py" line="231"/>
         <source>Save &amp;As…</source>
         <translation>Speichern &amp;unter…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="124"/>
+        <location filename="../app/widgets/main_window.py" line="231"/>
         <source>Save the puppet under a new name</source>
         <translation>Die Puppe unter neuem Namen speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="127"/>
+        <location filename="../app/widgets/main_window.py" line="234"/>
         <source>&amp;Clear List</source>
         <translation>Liste &amp;leeren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="127"/>
+        <location filename="../app/widgets/main_window.py" line="234"/>
         <source>Forget the recent files</source>
         <translation>Die zuletzt geöffneten Dateien vergessen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="130"/>
+        <location filename="../app/widgets/main_window.py" line="237"/>
         <source>&amp;Quit</source>
         <translation>&amp;Beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="130"/>
+        <location filename="../app/widgets/main_window.py" line="237"/>
         <source>Close the studio</source>
         <translation>Das Studio schließen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="134"/>
+        <location filename="../app/widgets/main_window.py" line="252"/>
         <source>&amp;Frame All</source>
         <translation>&amp;Alles zeigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="135"/>
+        <location filename="../app/widgets/main_window.py" line="253"/>
         <source>Move the camera so the whole puppet is in view</source>
         <translation>Die Kamera so bewegen, dass die ganze Puppe zu sehen ist</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="138"/>
+        <location filename="../app/widgets/main_window.py" line="264"/>
         <source>&amp;About Puppet Studio</source>
         <translation>Ü&amp;ber Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="139"/>
+        <location filename="../app/widgets/main_window.py" line="265"/>
         <source>Version and OpenGL information</source>
         <translation>Version und OpenGL-Informationen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="144"/>
+        <location filename="../app/widgets/main_window.py" line="298"/>
         <source>&amp;File</source>
         <translation>&amp;Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="146"/>
+        <location filename="../app/widgets/main_window.py" line="299"/>
         <source>Open, save and recent puppets</source>
         <translation>Öffnen, Speichern und zuletzt verwendete Puppen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="148"/>
+        <location filename="../app/widgets/main_window.py" line="301"/>
         <source>Open &amp;Recent</source>
         <translation>&amp;Zuletzt geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="151"/>
+        <location filename="../app/widgets/main_window.py" line="304"/>
         <source>Open one of the last puppets</source>
         <translation>Eine der letzten Puppen öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="159"/>
+        <location filename="../app/widgets/main_window.py" line="317"/>
         <source>&amp;View</source>
         <translation>&amp;Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="161"/>
-        <source>Camera and display</source>
-        <translation>Kamera und Darstellung</translation>
-    </message>
-    <message>
-        <location filename="../app/widgets/main_window.py" line="163"/>
+        <location filename="../app/widgets/main_window.py" line="382"/>
         <source>&amp;Help</source>
         <translation>&amp;Hilfe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="165"/>
+        <location filename="../app/widgets/main_window.py" line="382"/>
         <source>About the studio</source>
         <translation>Über das Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="179"/>
+        <location filename="../app/widgets/main_window.py" line="407"/>
         <source>The file the puppet was opened from</source>
         <translation>Die Datei, aus der die Puppe geöffnet wurde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="183"/>
+        <location filename="../app/widgets/main_window.py" line="411"/>
         <source>Hull vertices, inner-layer points and bones of the puppet</source>
         <translation>Hüllenpunkte, Punkte der inneren Schicht und Knochen der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="232"/>
+        <location filename="../app/widgets/main_window.py" line="528"/>
         <source>This puppet has no hull (rig only): the 3D view stays empty.</source>
         <translation>Diese Puppe hat keine Hülle (nur ein Rig): die 3D-Ansicht bleibt leer.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="252"/>
+        <location filename="../app/widgets/main_window.py" line="475"/>
+        <location filename="../app/widgets/main_window.py" line="543"/>
         <source>Untitled</source>
         <translation>Unbenannt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="255"/>
+        <location filename="../app/widgets/main_window.py" line="142"/>
+        <source>Autosave failed: {0}</source>
+        <translation>Automatisches Speichern fehlgeschlagen: {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="241"/>
+        <source>&amp;Undo</source>
+        <translation>&amp;Rückgängig</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="244"/>
+        <source>&amp;Redo</source>
+        <translation>&amp;Wiederherstellen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="247"/>
+        <source>Take back the last edit</source>
+        <translation>Die letzte Bearbeitung zurücknehmen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="248"/>
+        <source>Do the edit you took back again</source>
+        <translation>Die zurückgenommene Bearbeitung erneut ausführen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="256"/>
+        <source>&amp;Reset Layout</source>
+        <translation>Anordnung &amp;zurücksetzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="257"/>
+        <source>Put every dock back where it was at the first start</source>
+        <translation>Jedes Fenster dorthin zurücksetzen, wo es beim ersten Start war</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="260"/>
+        <source>&amp;Perform with Glove</source>
+        <translation>Mit Handschuh &amp;spielen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="261"/>
+        <source>Drive the puppet live from the chosen glove</source>
+        <translation>Die Puppe live mit dem gewählten Handschuh spielen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="270"/>
+        <source>&amp;Edit Rig</source>
+        <translation>Rig &amp;bearbeiten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="271"/>
+        <source>Drags edit bones, handles and ranges</source>
+        <translation>Ziehen bearbeitet Knochen, Griffe und Bereiche</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="272"/>
+        <source>&amp;Animation Mode</source>
+        <translation>&amp;Animationsmodus</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="273"/>
+        <source>Moves go to the puppet: drag a part to pose it</source>
+        <translation>Bewegungen gehen an die Puppe: ein Teil ziehen, um es zu posieren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="274"/>
+        <source>&amp;Kinematic Animation</source>
+        <translation>&amp;Kinematische Animation</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="275"/>
+        <source>Drag an end effector and the whole chain follows (CCD)</source>
+        <translation>Einen Endeffektor ziehen, die ganze Kette folgt (CCD)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="287"/>
+        <source>&amp;Hull</source>
+        <translation>&amp;Hülle</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="287"/>
+        <source>&amp;Wireframe</source>
+        <translation>&amp;Drahtgitter</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="288"/>
+        <source>&amp;Inner Layer Points</source>
+        <translation>&amp;Innere Schichtpunkte</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="289"/>
+        <source>&amp;Bound Points</source>
+        <translation>&amp;Gebundene Punkte</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="289"/>
+        <source>B&amp;ones</source>
+        <translation>&amp;Knochen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="290"/>
+        <source>In&amp;fluence Regions</source>
+        <translation>&amp;Einflussbereiche</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="290"/>
+        <source>Bo&amp;xes</source>
+        <translation>&amp;Quader</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="291"/>
+        <source>Link &amp;Ranges</source>
+        <translation>Gelenk&amp;bereiche</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="291"/>
+        <source>&amp;Magnets</source>
+        <translation>&amp;Magnete</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="292"/>
+        <source>Hand &amp;Model</source>
+        <translation>Hand&amp;modell</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="293"/>
+        <source>Rig in the Main &amp;View</source>
+        <translation>Rig in der &amp;Hauptansicht</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="313"/>
+        <source>&amp;Edit</source>
+        <translation>&amp;Bearbeiten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="313"/>
+        <source>Undo and redo</source>
+        <translation>Rückgängig und Wiederherstellen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="318"/>
+        <source>Camera, viewports and docks</source>
+        <translation>Kamera, Ansichten und Fenster</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="324"/>
+        <source>Show or hide the {0}</source>
+        <translation>{0} ein- oder ausblenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="335"/>
+        <source>&amp;Input</source>
+        <translation>&amp;Eingabe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="336"/>
+        <source>The data glove and what it drives</source>
+        <translation>Der Datenhandschuh und was er bewegt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="342"/>
+        <source>&amp;Options</source>
+        <translation>&amp;Optionen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="343"/>
+        <source>What is drawn, the skin, the language</source>
+        <translation>Was gezeichnet wird, die Haut, die Sprache</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="344"/>
+        <source>Puppet &amp;Visualization</source>
+        <translation>Puppen&amp;darstellung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="346"/>
+        <source>Choose the layers the views draw</source>
+        <translation>Die Schichten wählen, die die Ansichten zeichnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="352"/>
+        <source>Show or hide this layer in the views</source>
+        <translation>Diese Schicht in den Ansichten ein- oder ausblenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="360"/>
+        <source>&amp;Language</source>
+        <translation>&amp;Sprache</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="362"/>
+        <source>The language of the studio (after a restart)</source>
+        <translation>Die Sprache des Studios (nach einem Neustart)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="366"/>
+        <source>System Language</source>
+        <translation>Systemsprache</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="369"/>
+        <source>Use this language from the next start</source>
+        <translation>Diese Sprache ab dem nächsten Start verwenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="375"/>
+        <source>&amp;Action</source>
+        <translation>&amp;Aktion</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="376"/>
+        <source>What a drag in the viewports does</source>
+        <translation>Was ein Ziehen in den Ansichten bewirkt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="403"/>
+        <source>Time from a glove sample to the skin drawn: median and 99th percentile</source>
+        <translation>Zeit vom Handschuh-Messwert bis zur gezeichneten Haut: Median und 99. Perzentil</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="426"/>
+        <source>The language changes when the studio starts next time.</source>
+        <translation>Die Sprache ändert sich beim nächsten Start des Studios.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="477"/>
+        <source>Recover unsaved work?</source>
+        <translation>Ungesicherte Arbeit wiederherstellen?</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="478"/>
+        <source>The studio did not close properly last time. Unsaved changes to {0} were kept at {1}. Recover them?</source>
+        <translation>Das Studio wurde beim letzten Mal nicht ordnungsgemäß beendet. Ungesicherte Änderungen an {0} wurden um {1} aufbewahrt. Wiederherstellen?</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="488"/>
+        <source>Cannot recover</source>
+        <translation>Wiederherstellung nicht möglich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="494"/>
+        <source>Recovered {0}: save it to keep it.</source>
+        <translation>{0} wiederhergestellt: speichern, um es zu behalten.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="546"/>
         <source>{0}[*] — Puppet Studio</source>
         <translation>{0}[*] — Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="258"/>
+        <location filename="../app/widgets/main_window.py" line="549"/>
         <source>No file</source>
         <translation>Keine Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="260"/>
+        <location filename="../app/widgets/main_window.py" line="551"/>
         <source>{0} (new puppet, not saved yet)</source>
         <translation>{0} (neue Puppe, noch nicht gespeichert)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="269"/>
+        <location filename="../app/widgets/main_window.py" line="560"/>
         <source>{0} vertices · {1} inner points · {2} bones</source>
         <translation>{0} Punkte · {1} innere Punkte · {2} Knochen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="283"/>
+        <location filename="../app/widgets/main_window.py" line="586"/>
+        <source>Cannot use the glove</source>
+        <translation>Der Handschuh kann nicht verwendet werden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="595"/>
+        <source>Reading the glove only: {0}</source>
+        <translation>Nur der Handschuh wird gelesen: {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="605"/>
+        <source>Latency: measuring…</source>
+        <translation>Latenz: wird gemessen…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="619"/>
+        <source>the puppet has no hull to move</source>
+        <translation>die Puppe hat keine Hülle, die sich bewegen könnte</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="655"/>
+        <source>The glove was lost; waiting for it…</source>
+        <translation>Der Handschuh ist verloren gegangen; warte auf ihn…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="656"/>
+        <source>Glove lost</source>
+        <translation>Handschuh verloren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="657"/>
+        <source>The glove stopped sending. The puppet holds its pose, then returns to rest; plug the glove back in to go on.</source>
+        <translation>Der Handschuh sendet nicht mehr. Die Puppe hält ihre Pose und kehrt dann in die Ruhelage zurück; den Handschuh wieder anschließen, um weiterzumachen.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="666"/>
+        <source>The glove is back.</source>
+        <translation>Der Handschuh ist wieder da.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="671"/>
+        <source>Performance stopped</source>
+        <translation>Vorstellung angehalten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="672"/>
+        <source>The performance stopped because of an error:
+
+{0}</source>
+        <translation>Die Vorstellung wurde wegen eines Fehlers angehalten:
+
+{0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="682"/>
+        <source>Latency p50 {0:.1f} ms · p99 {1:.1f} ms</source>
+        <translation>Latenz p50 {0:.1f} ms · p99 {1:.1f} ms</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="702"/>
+        <source>Expression: {0}</source>
+        <translation>Ausdruck: {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="708"/>
+        <source>The new connection matrix is used from the next performance.</source>
+        <translation>Die neue Verbindungsmatrix gilt ab der nächsten Vorstellung.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="721"/>
         <source>Cannot open puppet</source>
         <translation>Puppe kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="289"/>
+        <location filename="../app/widgets/main_window.py" line="727"/>
         <source>Opened {0}</source>
         <translation>{0} geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="295"/>
+        <location filename="../app/widgets/main_window.py" line="733"/>
         <source>Opening {0}</source>
         <translation>{0} wird geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="296"/>
+        <location filename="../app/widgets/main_window.py" line="734"/>
         <source>Opening {0}…</source>
         <translation>{0} wird geöffnet…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="317"/>
+        <location filename="../app/widgets/main_window.py" line="755"/>
         <source>The file {0} could not be used.</source>
         <translation>Die Datei {0} konnte nicht verwendet werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="320"/>
+        <location filename="../app/widgets/main_window.py" line="758"/>
         <source>Line {0}: {1}</source>
         <translation>Zeile {0}: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="328"/>
+        <location filename="../app/widgets/main_window.py" line="766"/>
         <source>Puppets and meshes ({0})</source>
         <translation>Puppen und Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="329"/>
-        <location filename="../app/widgets/main_window.py" line="349"/>
+        <location filename="../app/widgets/main_window.py" line="767"/>
+        <location filename="../app/widgets/main_window.py" line="787"/>
         <source>Puppets (*.xml)</source>
         <translation>Puppen (*.xml)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="330"/>
+        <location filename="../app/widgets/main_window.py" line="768"/>
         <source>Meshes ({0})</source>
         <translation>Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="331"/>
+        <location filename="../app/widgets/main_window.py" line="769"/>
         <source>All files (*)</source>
         <translation>Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="334"/>
+        <location filename="../app/widgets/main_window.py" line="772"/>
         <source>Open Puppet</source>
         <translation>Puppe öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="349"/>
+        <location filename="../app/widgets/main_window.py" line="787"/>
         <source>Save Puppet As</source>
         <translation>Puppe speichern unter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="366"/>
-        <location filename="../app/widgets/main_window.py" line="370"/>
+        <location filename="../app/widgets/main_window.py" line="804"/>
+        <location filename="../app/widgets/main_window.py" line="808"/>
         <source>Cannot save puppet</source>
         <translation>Puppe kann nicht gespeichert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="378"/>
+        <location filename="../app/widgets/main_window.py" line="818"/>
         <source>Saved {0}</source>
         <translation>{0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="386"/>
+        <location filename="../app/widgets/main_window.py" line="826"/>
         <source>Unsaved changes</source>
         <translation>Ungespeicherte Änderungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="387"/>
+        <location filename="../app/widgets/main_window.py" line="827"/>
         <source>{0} has unsaved changes. Save them first?</source>
         <translation>{0} hat ungespeicherte Änderungen. Zuerst speichern?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="409"/>
+        <location filename="../app/widgets/main_window.py" line="849"/>
         <source>Removed from the recent files because they no longer exist: {0}</source>
         <translation>Aus den zuletzt geöffneten Dateien entfernt, weil sie nicht mehr existieren: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="422"/>
+        <location filename="../app/widgets/main_window.py" line="862"/>
         <source>Open {0}</source>
         <translation>{0} öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="427"/>
+        <location filename="../app/widgets/main_window.py" line="867"/>
         <source>No recent files</source>
         <translation>Keine zuletzt geöffneten Dateien</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="430"/>
-        <location filename="../app/widgets/main_window.py" line="431"/>
+        <location filename="../app/widgets/main_window.py" line="870"/>
+        <location filename="../app/widgets/main_window.py" line="871"/>
         <source>Files you open or save appear here</source>
         <translation>Dateien, die Sie öffnen oder speichern, erscheinen hier</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="478"/>
+        <location filename="../app/widgets/main_window.py" line="918"/>
         <source>OpenGL 3.3 core view</source>
         <translation>OpenGL-3.3-Core-Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="480"/>
+        <location filename="../app/widgets/main_window.py" line="920"/>
         <source>About Puppet Studio</source>
         <translation>Über Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="481"/>
+        <location filename="../app/widgets/main_window.py" line="921"/>
         <source>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Rig any 3D puppet model and perform it live with the mouse or a data glove, with a physical skin.&lt;br&gt;&lt;br&gt;After D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</source>
         <translation>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Jedes 3D-Puppenmodell riggen und live mit der Maus oder einem Datenhandschuh spielen, mit physikalischer Haut.&lt;br&gt;&lt;br&gt;Nach D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</translation>
     </message>
@@ -275,45 +1333,445 @@
 <context>
     <name>PuppetViewport</name>
     <message>
-        <location filename="../app/widgets/viewport.py" line="138"/>
+        <location filename="../app/widgets/viewport.py" line="140"/>
         <source>Drag to orbit, Shift+drag or middle-drag to pan, wheel or right-drag to zoom, F to frame all</source>
         <translation>Ziehen zum Drehen, Umschalt+Ziehen oder Mitteltaste zum Verschieben, Mausrad oder Rechtsziehen zum Zoomen, F zeigt alles</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="142"/>
+        <location filename="../app/widgets/viewport.py" line="144"/>
         <source>3D view: drag to orbit, Shift+drag to pan, wheel to zoom, F frames all</source>
         <translation>3D-Ansicht: Ziehen dreht, Umschalt+Ziehen verschiebt, Mausrad zoomt, F zeigt alles</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="253"/>
+        <location filename="../app/widgets/viewport.py" line="255"/>
         <source>No OpenGL context could be created for the 3D view.</source>
         <translation>Für die 3D-Ansicht konnte kein OpenGL-Kontext erzeugt werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="262"/>
+        <location filename="../app/widgets/viewport.py" line="264"/>
         <source>The 3D view needs OpenGL 3.3; this system offers {0}.{1}.</source>
         <translation>Die 3D-Ansicht braucht OpenGL 3.3; dieses System bietet {0}.{1}.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="272"/>
+        <location filename="../app/widgets/viewport.py" line="274"/>
         <source>The 3D view cannot start: {0}</source>
         <translation>Die 3D-Ansicht kann nicht starten: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="327"/>
+        <location filename="../app/widgets/viewport.py" line="330"/>
         <source>The 3D view stopped drawing: {0}</source>
         <translation>Die 3D-Ansicht zeichnet nicht mehr: {0}</translation>
     </message>
 </context>
 <context>
+    <name>QDockWidget</name>
+    <message>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="481"/>
+        <source>Front View</source>
+        <translation>Vorderansicht</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="481"/>
+        <source>Side View</source>
+        <translation>Seitenansicht</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="482"/>
+        <source>Top View</source>
+        <translation>Draufsicht</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="483"/>
+        <source>Show or hide the front editing view (looking along -Z)</source>
+        <translation>Die vordere Bearbeitungsansicht ein- oder ausblenden (Blick entlang -Z)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="484"/>
+        <source>Show or hide the side editing view (looking along -X)</source>
+        <translation>Die seitliche Bearbeitungsansicht ein- oder ausblenden (Blick entlang -X)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="485"/>
+        <source>Show or hide the top editing view (looking down)</source>
+        <translation>Die Bearbeitungsansicht von oben ein- oder ausblenden (Blick nach unten)</translation>
+    </message>
+</context>
+<context>
+    <name>SceneViewport</name>
+    <message>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="184"/>
+        <source>The final puppet: drag empty space to orbit, Shift+drag or middle-drag to pan, wheel to zoom; click to select; F frames all, Shift+F the selection</source>
+        <translation>Die fertige Puppe: freie Fläche ziehen zum Kreisen, Umschalt+Ziehen oder mittlere Taste zum Verschieben, Mausrad zum Zoomen; Klick wählt aus; F zeigt alles, Umschalt+F die Auswahl</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="190"/>
+        <source>Editing view: drag gizmos to edit, empty space to pan, wheel to zoom; Shift+click two nodes to link bones; F frames all, Shift+F the selection, Delete removes the selection, Esc cancels</source>
+        <translation>Bearbeitungsansicht: Griffe ziehen zum Bearbeiten, freie Fläche zum Verschieben, Mausrad zum Zoomen; Umschalt+Klick auf zwei Knoten verbindet Knochen; F zeigt alles, Umschalt+F die Auswahl, Entf löscht die Auswahl, Esc bricht ab</translation>
+    </message>
+</context>
+<context>
+    <name>SkeletonDock</name>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="53"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="67"/>
+        <source>Skeleton</source>
+        <translation>Skelett</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="54"/>
+        <source>Show or hide the skeleton and its connection list</source>
+        <translation>Das Skelett und seine Verbindungsliste ein- oder ausblenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="64"/>
+        <source>Structure</source>
+        <translation>Struktur</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="65"/>
+        <source>Mark the movable parts with bones or with boxes</source>
+        <translation>Die beweglichen Teile mit Knochen oder mit Quadern markieren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="68"/>
+        <source>Rig the puppet with bones and links</source>
+        <translation>Die Puppe mit Knochen und Gelenken riggen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="69"/>
+        <source>Boxes</source>
+        <translation>Quader</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="70"/>
+        <source>Rig the puppet with boxes around its parts</source>
+        <translation>Die Puppe mit Quadern um ihre Teile riggen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="82"/>
+        <source>Connection List</source>
+        <translation>Verbindungsliste</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="83"/>
+        <source>The chains of the rig; the active one is drawn blue</source>
+        <translation>Die Ketten des Rigs; die aktive wird blau gezeichnet</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="87"/>
+        <source>Select a connection to make it the active chain (drawn blue)</source>
+        <translation>Eine Verbindung wählen, um sie zur aktiven Kette zu machen (blau gezeichnet)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="95"/>
+        <source>New</source>
+        <translation>Neu</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="96"/>
+        <source>Draw a new bone (or box) in an editing viewport</source>
+        <translation>Einen neuen Knochen (oder Quader) in einer Bearbeitungsansicht zeichnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="100"/>
+        <source>Show Cut</source>
+        <translation>Schnitt zeigen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="101"/>
+        <source>Show the influence region of the selected bone and the points inside it</source>
+        <translation>Den Einflussbereich des gewählten Knochens und die Punkte darin zeigen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="106"/>
+        <source>Cut</source>
+        <translation>Schneiden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="107"/>
+        <source>Bind the inner points inside the influence regions to their bones</source>
+        <translation>Die inneren Punkte in den Einflussbereichen an ihre Knochen binden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="111"/>
+        <source>Link Range</source>
+        <translation>Gelenkbereich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="112"/>
+        <source>Show the joints&apos; valid ranges as fans you can drag open or closed</source>
+        <translation>Die gültigen Bereiche der Gelenke als Fächer zeigen, die sich auf- und zuziehen lassen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="131"/>
+        <source>Connection {0}</source>
+        <translation>Verbindung {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="132"/>
+        <source>{0} — {1} links</source>
+        <translation>{0} — {1} Gelenke</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="135"/>
+        <source>Make “{0}” the active chain</source>
+        <translation>„{0}“ zur aktiven Kette machen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="165"/>
+        <source>Draw a new bone in an editing viewport</source>
+        <translation>Einen neuen Knochen in einer Bearbeitungsansicht zeichnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="167"/>
+        <source>Draw a new box in an editing viewport</source>
+        <translation>Einen neuen Quader in einer Bearbeitungsansicht zeichnen</translation>
+    </message>
+</context>
+<context>
+    <name>SkinDock</name>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="31"/>
+        <source>Skin Simulation</source>
+        <translation>Hautsimulation</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="32"/>
+        <source>Show or hide the skin simulation parameters</source>
+        <translation>Die Parameter der Hautsimulation ein- oder ausblenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="75"/>
+        <source>Solver</source>
+        <translation>Löser</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="76"/>
+        <source>How the skin&apos;s springs are integrated</source>
+        <translation>Wie die Federn der Haut integriert werden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="78"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="102"/>
+        <source>Method</source>
+        <translation>Verfahren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="79"/>
+        <source>XPBD (stable)</source>
+        <translation>XPBD (stabil)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="80"/>
+        <source>Euler</source>
+        <translation>Euler</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="81"/>
+        <source>Verlet</source>
+        <translation>Verlet</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="82"/>
+        <source>XPBD stays stable at any stiffness; Euler and Verlet are the thesis&apos;s</source>
+        <translation>XPBD bleibt bei jeder Steifigkeit stabil; Euler und Verlet sind die der Arbeit</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="83"/>
+        <source>Timestep</source>
+        <translation>Zeitschritt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="84"/>
+        <source>Integration step of the Euler and Verlet solvers</source>
+        <translation>Integrationsschritt der Euler- und Verlet-Löser</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="85"/>
+        <source>Spring velocity damping</source>
+        <translation>Geschwindigkeitsdämpfung der Federn</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="87"/>
+        <source>0 = springs swing freely, 1 = every swing is damped at once</source>
+        <translation>0 = Federn schwingen frei, 1 = jede Schwingung wird sofort gedämpft</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="88"/>
+        <source>Spring constant</source>
+        <translation>Federkonstante</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="90"/>
+        <source>Stiffness of the springs between the skin&apos;s masses</source>
+        <translation>Steifigkeit der Federn zwischen den Massen der Haut</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="91"/>
+        <source>Bone-spring length</source>
+        <translation>Knochenfederlänge</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="93"/>
+        <source>Rest length of the springs that hang the skin on the inner layer</source>
+        <translation>Ruhelänge der Federn, an denen die Haut an der inneren Schicht hängt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="96"/>
+        <source>Constraints</source>
+        <translation>Einschränkungen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="97"/>
+        <source>Keep every spring&apos;s length within a range</source>
+        <translation>Die Länge jeder Feder in einem Bereich halten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="100"/>
+        <source>Use constraints</source>
+        <translation>Einschränkungen verwenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="101"/>
+        <source>Keep spring lengths between the minimum and maximum below</source>
+        <translation>Federlängen zwischen dem Minimum und Maximum unten halten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="104"/>
+        <source>Use springs</source>
+        <translation>Federn verwenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="105"/>
+        <source>Use circumstance</source>
+        <translation>Umstand verwenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="106"/>
+        <source>Extra stiff springs push lengths back, or positions are projected</source>
+        <translation>Zusätzliche steife Federn drücken die Längen zurück, oder die Positionen werden projiziert</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="107"/>
+        <source>Minimum spring length</source>
+        <translation>Minimale Federlänge</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="109"/>
+        <source>Shortest allowed spring, relative to its rest length</source>
+        <translation>Kürzeste erlaubte Feder, relativ zu ihrer Ruhelänge</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="110"/>
+        <source>Maximum spring length</source>
+        <translation>Maximale Federlänge</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="112"/>
+        <source>Longest allowed spring, relative to its rest length</source>
+        <translation>Längste erlaubte Feder, relativ zu ihrer Ruhelänge</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="113"/>
+        <source>Constraint loops</source>
+        <translation>Einschränkungsdurchläufe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="115"/>
+        <source>How often per step the lengths are corrected</source>
+        <translation>Wie oft pro Schritt die Längen korrigiert werden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="118"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="123"/>
+        <source>Gravity</source>
+        <translation>Schwerkraft</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="119"/>
+        <source>Let the skin sag under its weight</source>
+        <translation>Die Haut unter ihrem Gewicht durchhängen lassen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="122"/>
+        <source>Apply gravity</source>
+        <translation>Schwerkraft anwenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="122"/>
+        <source>Pull the skin&apos;s masses down</source>
+        <translation>Die Massen der Haut nach unten ziehen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="124"/>
+        <source>Acceleration of gravity, units per second squared</source>
+        <translation>Erdbeschleunigung, Einheiten pro Quadratsekunde</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="127"/>
+        <source>XPBD</source>
+        <translation>XPBD</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="128"/>
+        <source>Parameters of the stable solver (beyond the thesis)</source>
+        <translation>Parameter des stabilen Lösers (über die Arbeit hinaus)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="130"/>
+        <source>Compliance</source>
+        <translation>Nachgiebigkeit</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="132"/>
+        <source>Inverse stiffness: 0 = rigid springs, larger = softer skin</source>
+        <translation>Kehrwert der Steifigkeit: 0 = starre Federn, größer = weichere Haut</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="133"/>
+        <source>Sub-steps</source>
+        <translation>Teilschritte</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="134"/>
+        <source>Solver steps per frame; more = stiffer and slower</source>
+        <translation>Löserschritte pro Bild; mehr = steifer und langsamer</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="135"/>
+        <source>Simulation rate</source>
+        <translation>Simulationsrate</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="137"/>
+        <source>Fixed rate of the physics, frames per second</source>
+        <translation>Feste Rate der Physik, Bilder pro Sekunde</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="138"/>
+        <source> Hz</source>
+        <translation> Hz</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="147"/>
+        <source>Thesis Defaults</source>
+        <translation>Vorgaben der Arbeit</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="148"/>
+        <source>Reset every parameter to the thesis&apos;s defaults (one undo step)</source>
+        <translation>Jeden Parameter auf die Vorgaben der Arbeit zurücksetzen (ein Rückgängig-Schritt)</translation>
+    </message>
+</context>
+<context>
     <name>ViewportPanel</name>
     <message>
-        <location filename="../app/widgets/viewport.py" line="472"/>
+        <location filename="../app/widgets/viewport.py" line="488"/>
         <source>The 3D view is unavailable on this system</source>
         <translation>Die 3D-Ansicht ist auf diesem System nicht verfügbar</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="489"/>
+        <location filename="../app/widgets/viewport.py" line="505"/>
         <source>No 3D view
 
 {0}

@@ -1,4 +1,5 @@
-"""The studio's persistent settings: every QSettings key declared once, with its meaning.
+"""The studio's persistent settings: every QSettings key declared once, with its type, default
+and meaning (:data:`SETTINGS`), and typed access through :func:`value`.
 
 Tests (and anyone who wants a throw-away profile) point the studio at another place with the
 environment variable ``PUPPET_STUDIO_SETTINGS_DIR``: settings then go to an INI file in that
@@ -8,22 +9,58 @@ directory and the real user configuration is never read or written.
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
-from PySide6.QtCore import QSettings
+from PySide6.QtCore import QByteArray, QSettings
 
 ORGANIZATION = "PuppetStudio"
 APPLICATION = "Puppet Studio"
 SETTINGS_DIR_ENV = "PUPPET_STUDIO_SETTINGS_DIR"
 
 MAX_RECENT_FILES = 8
-WINDOW_STATE_VERSION = 1  # bump when docks/toolbars change so an old layout is not restored
+# bump when docks/toolbars change so an old layout is not restored (2: the thesis docks)
+WINDOW_STATE_VERSION = 2
 
-# key: meaning
-RECENT_FILES = "files/recent"  # list[str], newest first, at most MAX_RECENT_FILES
-LAST_DIRECTORY = "files/last_directory"  # str, where the Open/Save dialogs start
-WINDOW_GEOMETRY = "window/geometry"  # QByteArray from QMainWindow.saveGeometry()
-WINDOW_STATE = "window/state"  # QByteArray from QMainWindow.saveState(WINDOW_STATE_VERSION)
+
+@dataclass(frozen=True)
+class Setting:
+    """One key of the settings store."""
+
+    key: str
+    type: type
+    default: object
+    doc: str
+
+
+SETTINGS: dict[str, Setting] = {}
+
+
+def _declare(key: str, kind: type, default: object, doc: str) -> str:
+    if key in SETTINGS:
+        raise ValueError(f"setting {key!r} is declared twice")
+    SETTINGS[key] = Setting(key, kind, default, doc)
+    return key
+
+
+RECENT_FILES = _declare("files/recent", list, [],
+                        "list[str], newest first, at most MAX_RECENT_FILES")
+LAST_DIRECTORY = _declare("files/last_directory", str, "",
+                          "where the Open/Save dialogs start")
+WINDOW_GEOMETRY = _declare("window/geometry", QByteArray, None,
+                           "QMainWindow.saveGeometry() of the last session")
+WINDOW_STATE = _declare("window/state", QByteArray, None,
+                        "QMainWindow.saveState(WINDOW_STATE_VERSION): docks and their places")
+LANGUAGE = _declare("ui/language", str, "",
+                    "two-letter UI language; empty = the system locale")
+AUTOSAVE_SECONDS = _declare("recovery/autosave_seconds", int, 60,
+                            "seconds between autosaves of a modified puppet; 0 = never")
+DISPLAY_RATE_HZ = _declare("performance/display_rate_hz", int, 60,
+                           "how often the views take the newest frame while performing")
+PIPELINE_RATE_HZ = _declare("performance/pipeline_rate_hz", int, 120,
+                            "fixed rate of the frame pipeline (device → solver → skin)")
+GLOVE_DEVICE = _declare("input/device", str, "simulated",
+                        "spec of the glove opened last (see app.devices.base.open_device)")
 
 
 def open_settings() -> QSettings:
@@ -34,6 +71,29 @@ def open_settings() -> QSettings:
         directory.mkdir(parents=True, exist_ok=True)
         return QSettings(str(directory / f"{APPLICATION}.ini"), QSettings.Format.IniFormat)
     return QSettings(ORGANIZATION, APPLICATION)
+
+
+def settings_directory(settings: QSettings) -> Path:
+    """The folder the settings file lives in (recovery files go beside it)."""
+    return Path(settings.fileName()).parent
+
+
+def value(settings: QSettings, key: str) -> object:
+    """The stored value of a declared key as its declared type, or its default."""
+    setting = SETTINGS[key]
+    raw = settings.value(key)
+    if raw is None or raw == "" and setting.type is not str:
+        return setting.default
+    if setting.type is list:
+        return _as_list(raw)
+    if setting.type is int:
+        try:
+            return int(raw)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            return setting.default
+    if setting.type is str:
+        return str(raw)
+    return raw
 
 
 def _as_list(value: object) -> list[str]:

@@ -1,24 +1,32 @@
 """The studio's main window: one puppet document, the 3D view of it, files in and out.
 
-The window owns the current :class:`Puppet`; it listens to the document's change events
-(psygnal) instead of polling, and never computes anything itself: loading goes through
-``app.model.io.documents``, saving through ``app.model.io.puppet_xml``.
+The window holds one :class:`StudioSession` (the puppet, its undo stack, selection, modes,
+layers); the main view, the editing viewports and the thesis's docks all read it and send
+edits through it, so the modified flag is the undo stack's ``cleanChanged``. It never computes
+anything itself: loading goes through ``app.model.io.documents``, saving through
+``app.model.io.puppet_xml``, performing through the frame worker (``app.widgets.worker``).
 """
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import logging
+import os
+import time
 from pathlib import Path
 
 from PySide6.QtCore import QMimeData, QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
+    QActionGroup,
     QCloseEvent,
     QDragEnterEvent,
     QDropEvent,
     QKeySequence,
 )
 from PySide6.QtWidgets import (
+    QDockWidget,
     QFileDialog,
     QLabel,
     QMainWindow,
@@ -29,10 +37,27 @@ from PySide6.QtWidgets import (
 )
 
 from app import __version__
+from app.devices.base import DeviceStatus
 from app.model.errors import PuppetFileError
+from app.model.events import DocumentEvents
 from app.model.puppet import Puppet
 from app.widgets import app_settings
-from app.widgets.viewport import ViewportPanel
+from app.widgets.docks import (
+    ConnectionMatrixDock,
+    DataGloveDock,
+    ExpressionsDock,
+    create_docks,
+)
+from app.widgets.recovery import (
+    RECOVERY_FOLDER,
+    Recovery,
+    load_recovered,
+    pending_recovery,
+    recovery_in_use,
+)
+from app.widgets.scene.editor_viewport import create_editor_docks, create_main_view
+from app.widgets.session import EditMode, StudioSession
+from app.widgets.worker import FrameSnapshot, GloveInput, PerformanceSource, PipelineThread
 
 log = logging.getLogger(__name__)
 
@@ -75,8 +100,12 @@ def save_document(puppet: Puppet, path: Path) -> None:
     save_puppet(puppet, path)
 
 
+EDITOR_DOCKS = ("frontViewDock", "sideViewDock", "topViewDock")
+LATENCY_REFRESH_MS = 500
+
+
 class MainWindow(QMainWindow):
-    """The studio window holding the current puppet document."""
+    """The studio window: one :class:`StudioSession`, the main view, the thesis's docks."""
 
     document_replaced = Signal()  # a different puppet is now open (or the empty one)
 
@@ -84,32 +113,110 @@ class MainWindow(QMainWindow):
         super().__init__(parent)
         self.setObjectName("mainWindow")
         self.settings = settings if settings is not None else app_settings.open_settings()
-        self.puppet = Puppet()
+        self.session = StudioSession(parent=self)
         self._source_path: Path | None = None  # the file the document came from
-        self._modified = False
         self.save_layout_on_close = True  # off for one-shot runs (screenshots)
+        self.offer_recovery_on_show = True
+        self._shown_once = False
+        self.pipeline: PipelineThread | None = None
+        self.glove: GloveInput | None = None
+        self._lost_warned = False
 
-        self.viewport_panel = ViewportPanel(self)
-        self.viewport = self.viewport_panel.viewport
-        self.setCentralWidget(self.viewport_panel)
+        self._create_central_view()
+        self.setDockNestingEnabled(True)
+        self.setCorner(Qt.Corner.BottomLeftCorner, Qt.DockWidgetArea.LeftDockWidgetArea)
+        self.setCorner(Qt.Corner.BottomRightCorner, Qt.DockWidgetArea.RightDockWidgetArea)
+        self._create_docks()
         self._create_actions()
         self._create_menus()
         self._create_status_bar()
         self.setAcceptDrops(True)
         self.resize(1280, 800)
+        self._default_layout()
         self._restore_window()
-        self._connect_document()
+        self.recovery = Recovery(
+            self.session, app_settings.settings_directory(self.settings) / RECOVERY_FOLDER,
+            float(app_settings.value(self.settings, app_settings.AUTOSAVE_SECONDS)), self)
+        self.recovery.failed.connect(
+            lambda reason: self.statusBar().showMessage(
+                self.tr("Autosave failed: {0}").format(reason), 8000))
+        self.session.modified_changed.connect(self._on_modified_changed)
+        self.session.document_changed.connect(self._on_document_changed)
         self._refresh_document_views()
 
     # --- building -----------------------------------------------------------------------
-    def _action(self, name: str, text: str, tip: str, slot, shortcut=None) -> QAction:
+    def _create_central_view(self) -> None:
+        self.main_view = create_main_view(self.session)
+        self.viewport = self.main_view.scene_view
+        self.viewport_panel = self.main_view
+        self.main_view.setObjectName(self.main_view.objectName() or "mainView")
+        self.setCentralWidget(self.main_view)
+
+    def _create_docks(self) -> None:
+        self.editor_docks: list[QDockWidget] = list(create_editor_docks(self.session, self))
+        self.docks: dict[str, QDockWidget] = create_docks(self.session, self)
+        glove = self.glove_dock
+        glove.device_requested.connect(self.start_performance)
+        glove.disconnect_requested.connect(self.stop_performance)
+        self.expressions_dock.expression_chosen.connect(self._on_expression_chosen)
+        self.matrix_dock.matrix_changed.connect(self._on_matrix_changed)
+
+    @property
+    def glove_dock(self) -> DataGloveDock:
+        return self.docks["dataGloveDock"]  # type: ignore[return-value]
+
+    @property
+    def expressions_dock(self) -> ExpressionsDock:
+        return self.docks["expressionsDock"]  # type: ignore[return-value]
+
+    @property
+    def matrix_dock(self) -> ConnectionMatrixDock:
+        return self.docks["connectionMatrixDock"]  # type: ignore[return-value]
+
+    def all_docks(self) -> list[QDockWidget]:
+        return [*self.editor_docks, *self.docks.values()]
+
+    def _default_layout(self) -> None:
+        """The first-start layout at 1280×800: rig docks left, input and skin right, the
+        three editing viewports in a row under the main view."""
+        left = Qt.DockWidgetArea.LeftDockWidgetArea
+        right = Qt.DockWidgetArea.RightDockWidgetArea
+        bottom = Qt.DockWidgetArea.BottomDockWidgetArea
+        d = self.docks
+        self.addDockWidget(left, d["skeletonDock"])
+        self.addDockWidget(left, d["linkOptionsDock"])
+        self.tabifyDockWidget(d["linkOptionsDock"], d["actionsDock"])
+        self.addDockWidget(right, d["dataGloveDock"])
+        self.addDockWidget(right, d["expressionsDock"])
+        self.tabifyDockWidget(d["dataGloveDock"], d["connectionMatrixDock"])
+        self.tabifyDockWidget(d["dataGloveDock"], d["skinSimulationDock"])
+        d["linkOptionsDock"].raise_()
+        d["dataGloveDock"].raise_()
+        previous = None
+        for dock in self.editor_docks:
+            if previous is None:
+                self.addDockWidget(bottom, dock)
+            else:
+                self.splitDockWidget(previous, dock, Qt.Orientation.Horizontal)
+            previous = dock
+        self.resizeDocks([d["skeletonDock"], d["dataGloveDock"]], [330, 340],
+                         Qt.Orientation.Horizontal)
+        self.resizeDocks([d["dataGloveDock"], d["expressionsDock"]], [520, 120],
+                         Qt.Orientation.Vertical)
+        if self.editor_docks:
+            self.resizeDocks(self.editor_docks[:1], [240], Qt.Orientation.Vertical)
+
+    def _action(self, name: str, text: str, tip: str, slot=None, shortcut=None,
+                checkable: bool = False) -> QAction:
         action = QAction(text, self)
         action.setObjectName(name)
         action.setToolTip(tip)
         action.setStatusTip(tip)
+        action.setCheckable(checkable)
         if shortcut is not None:
             action.setShortcut(shortcut)
-        action.triggered.connect(slot)
+        if slot is not None:
+            action.triggered.connect(slot)
         return action
 
     def _create_actions(self) -> None:
@@ -130,20 +237,66 @@ class MainWindow(QMainWindow):
             "quitAction", self.tr("&Quit"), self.tr("Close the studio"), self.close,
             QKeySequence.StandardKey.Quit)
         self.quit_action.setMenuRole(QAction.MenuRole.QuitRole)
+        stack = self.session.undo_stack
+        self.undo_action = stack.createUndoAction(self, self.tr("&Undo"))
+        self.undo_action.setObjectName("undoAction")
+        self.undo_action.setShortcut(QKeySequence.StandardKey.Undo)
+        self.redo_action = stack.createRedoAction(self, self.tr("&Redo"))
+        self.redo_action.setObjectName("redoAction")
+        self.redo_action.setShortcut(QKeySequence.StandardKey.Redo)
+        for action, tip in ((self.undo_action, self.tr("Take back the last edit")),
+                            (self.redo_action, self.tr("Do the edit you took back again"))):
+            action.setStatusTip(tip)
+            action.setToolTip(tip)
         self.frame_all_action = self._action(
             "frameAllAction", self.tr("&Frame All"),
             self.tr("Move the camera so the whole puppet is in view"),
-            self.viewport.frame_all, QKeySequence(Qt.Key.Key_F))
+            self._frame_all, QKeySequence(Qt.Key.Key_F))
+        self.reset_layout_action = self._action(
+            "resetLayoutAction", self.tr("&Reset Layout"),
+            self.tr("Put every dock back where it was at the first start"),
+            self.reset_layout)
+        self.perform_action = self._action(
+            "performAction", self.tr("&Perform with Glove"),
+            self.tr("Drive the puppet live from the chosen glove"), self._on_perform_toggled,
+            QKeySequence(Qt.Key.Key_F5), checkable=True)
         self.about_action = self._action(
             "aboutAction", self.tr("&About Puppet Studio"),
             self.tr("Version and OpenGL information"), self._on_about)
         self.about_action.setMenuRole(QAction.MenuRole.AboutRole)
+        self.mode_actions: dict[EditMode, QAction] = {}
+        group = QActionGroup(self)
+        for mode, name, text, tip, key in (
+            (EditMode.EDIT, "editModeAction", self.tr("&Edit Rig"),
+             self.tr("Drags edit bones, handles and ranges"), "Ctrl+E"),
+            (EditMode.ANIMATION, "animationModeAction", self.tr("&Animation Mode"),
+             self.tr("Moves go to the puppet: drag a part to pose it"), "Ctrl+M"),
+            (EditMode.KINEMATIC, "kinematicModeAction", self.tr("&Kinematic Animation"),
+             self.tr("Drag an end effector and the whole chain follows (CCD)"), "Ctrl+K"),
+        ):
+            action = self._action(name, text, tip,
+                                  lambda _=False, m=mode: self.session.set_mode(m),
+                                  QKeySequence(key), checkable=True)
+            group.addAction(action)
+            self.mode_actions[mode] = action
+        self.mode_actions[self.session.mode].setChecked(True)
+        self.session.mode_changed.connect(lambda m: self.mode_actions[m].setChecked(True))
+
+    def _layer_names(self) -> dict[str, str]:
+        return {
+            "hull": self.tr("&Hull"), "wireframe": self.tr("&Wireframe"),
+            "inner_points": self.tr("&Inner Layer Points"),
+            "bound_points": self.tr("&Bound Points"), "bones": self.tr("B&ones"),
+            "influence": self.tr("In&fluence Regions"), "boxes": self.tr("Bo&xes"),
+            "ranges": self.tr("Link &Ranges"), "magnets": self.tr("&Magnets"),
+            "hand": self.tr("Hand &Model"),
+            "rig_in_main_view": self.tr("Rig in the Main &View"),
+        }
 
     def _create_menus(self) -> None:
         bar = self.menuBar()
-        file_menu = bar.addMenu(self.tr("&File"))
-        file_menu.setObjectName("fileMenu")
-        self._describe_menu(file_menu, self.tr("Open, save and recent puppets"))
+        file_menu = self._menu(bar, "fileMenu", self.tr("&File"),
+                               self.tr("Open, save and recent puppets"))
         file_menu.addAction(self.open_action)
         self.recent_menu = QMenu(self.tr("Open &Recent"), self)
         self.recent_menu.setObjectName("recentMenu")
@@ -156,15 +309,85 @@ class MainWindow(QMainWindow):
         file_menu.addAction(self.save_as_action)
         file_menu.addSeparator()
         file_menu.addAction(self.quit_action)
-        view_menu = bar.addMenu(self.tr("&View"))
-        view_menu.setObjectName("viewMenu")
-        self._describe_menu(view_menu, self.tr("Camera and display"))
+
+        edit_menu = self._menu(bar, "editMenu", self.tr("&Edit"), self.tr("Undo and redo"))
+        edit_menu.addAction(self.undo_action)
+        edit_menu.addAction(self.redo_action)
+
+        view_menu = self._menu(bar, "viewMenu", self.tr("&View"),
+                               self.tr("Camera, viewports and docks"))
         view_menu.addAction(self.frame_all_action)
-        help_menu = bar.addMenu(self.tr("&Help"))
-        help_menu.setObjectName("helpMenu")
-        self._describe_menu(help_menu, self.tr("About the studio"))
+        view_menu.addSeparator()
+        for dock in self.editor_docks:
+            action = dock.toggleViewAction()
+            if not action.statusTip():
+                tip = self.tr("Show or hide the {0}").format(dock.windowTitle())
+                action.setToolTip(tip)
+                action.setStatusTip(tip)
+            view_menu.addAction(action)
+        if self.editor_docks:
+            view_menu.addSeparator()
+        for dock in self.docks.values():
+            view_menu.addAction(dock.toggleViewAction())
+        view_menu.addSeparator()
+        view_menu.addAction(self.reset_layout_action)
+
+        input_menu = self._menu(bar, "inputMenu", self.tr("&Input"),
+                                self.tr("The data glove and what it drives"))
+        input_menu.addAction(self.docks["dataGloveDock"].toggleViewAction())
+        input_menu.addAction(self.docks["connectionMatrixDock"].toggleViewAction())
+        input_menu.addSeparator()
+        input_menu.addAction(self.perform_action)
+
+        options_menu = self._menu(bar, "optionsMenu", self.tr("&Options"),
+                                  self.tr("What is drawn, the skin, the language"))
+        layers = QMenu(self.tr("Puppet &Visualization"), self)
+        layers.setObjectName("visualizationMenu")
+        self._describe_menu(layers, self.tr("Choose the layers the views draw"))
+        options_menu.addMenu(layers)
+        self.layer_actions: dict[str, QAction] = {}
+        for name, text in self._layer_names().items():
+            action = self._action(
+                f"{name}LayerAction", text,
+                self.tr("Show or hide this layer in the views"),
+                lambda shown, n=name: self.session.set_layer(n, shown), checkable=True)
+            action.setChecked(self.session.layers[name])
+            layers.addAction(action)
+            self.layer_actions[name] = action
+        self.session.layer_toggled.connect(
+            lambda n, shown: self.layer_actions[n].setChecked(shown))
+        options_menu.addAction(self.docks["skinSimulationDock"].toggleViewAction())
+        language = QMenu(self.tr("&Language"), self)
+        language.setObjectName("languageMenu")
+        self._describe_menu(language, self.tr("The language of the studio (after a restart)"))
+        options_menu.addMenu(language)
+        group = QActionGroup(self)
+        chosen = str(app_settings.value(self.settings, app_settings.LANGUAGE))
+        for code, text in (("", self.tr("System Language")), ("en", "English"),
+                           ("de", "Deutsch")):
+            action = self._action(f"language_{code or 'system'}Action", text,
+                                  self.tr("Use this language from the next start"),
+                                  lambda _=False, c=code: self._set_language(c), checkable=True)
+            action.setChecked(code == chosen)
+            group.addAction(action)
+            language.addAction(action)
+
+        action_menu = self._menu(bar, "actionMenu", self.tr("&Action"),
+                                 self.tr("What a drag in the viewports does"))
+        for action in self.mode_actions.values():
+            action_menu.addAction(action)
+        action_menu.addSeparator()
+        action_menu.addAction(self.docks["actionsDock"].toggleViewAction())
+
+        help_menu = self._menu(bar, "helpMenu", self.tr("&Help"), self.tr("About the studio"))
         help_menu.addAction(self.about_action)
         self._rebuild_recent_menu()
+
+    def _menu(self, bar, name: str, title: str, tip: str) -> QMenu:
+        menu = bar.addMenu(title)
+        menu.setObjectName(name)
+        self._describe_menu(menu, tip)
+        return menu
 
     @staticmethod
     def _describe_menu(menu: QMenu, tip: str) -> None:
@@ -174,6 +397,11 @@ class MainWindow(QMainWindow):
     def _create_status_bar(self) -> None:
         status = self.statusBar()
         status.setObjectName("statusBar")
+        self.latency_label = QLabel(self)
+        self.latency_label.setObjectName("latencyLabel")
+        self.latency_label.setToolTip(
+            self.tr("Time from a glove sample to the skin drawn: median and 99th percentile"))
+        self.latency_label.hide()
         self.file_label = QLabel(self)
         self.file_label.setObjectName("fileLabel")
         self.file_label.setToolTip(self.tr("The file the puppet was opened from"))
@@ -181,8 +409,21 @@ class MainWindow(QMainWindow):
         self.counts_label.setObjectName("countsLabel")
         self.counts_label.setToolTip(
             self.tr("Hull vertices, inner-layer points and bones of the puppet"))
+        status.addPermanentWidget(self.latency_label)
         status.addPermanentWidget(self.file_label)
         status.addPermanentWidget(self.counts_label)
+        self._latency_timer = QTimer(self)
+        self._latency_timer.setInterval(LATENCY_REFRESH_MS)
+        self._latency_timer.timeout.connect(self._show_latency)
+
+    def _frame_all(self) -> None:
+        self.main_view.frame_all()
+
+    def _set_language(self, code: str) -> None:
+        self.settings.setValue(app_settings.LANGUAGE, code)
+        self.settings.sync()
+        self.statusBar().showMessage(
+            self.tr("The language changes when the studio starts next time."), 8000)
 
     # --- window state -------------------------------------------------------------------
     def _restore_window(self) -> None:
@@ -199,50 +440,100 @@ class MainWindow(QMainWindow):
             app_settings.WINDOW_STATE, self.saveState(app_settings.WINDOW_STATE_VERSION))
         self.settings.sync()
 
+    def reset_layout(self) -> None:
+        for dock in self.all_docks():
+            dock.setFloating(False)
+            dock.show()
+        self._default_layout()
+
+    def showEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        super().showEvent(event)
+        if not self._shown_once:
+            self._shown_once = True
+            if self.offer_recovery_on_show:
+                QTimer.singleShot(0, self, self.offer_recovery)
+
     def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802 (Qt override)
         if not self._confirm_discard():
             event.ignore()
             return
+        self.stop_performance()
         if self.save_layout_on_close:
             self._save_window()
-        self._disconnect_document()
+        self.recovery.stop()
+        self.recovery.discard()  # closed on purpose: nothing to recover next time
         event.accept()
+
+    # --- recovery -----------------------------------------------------------------------
+    def offer_recovery(self) -> bool:
+        """After a crash: offer the autosaved document. Returns whether it was recovered."""
+        pending = pending_recovery(self.recovery.folder)
+        if pending is None or (pending.pid == os.getpid()
+                               and recovery_in_use(pending, excluding=self.recovery)):
+            return False
+        when = time.strftime("%Y-%m-%d %H:%M", time.localtime(pending.saved_at))
+        name = pending.name or self.tr("Untitled")
+        answer = QMessageBox.question(
+            self, self.tr("Recover unsaved work?"),
+            self.tr("The studio did not close properly last time. Unsaved changes to {0} "
+                    "were kept at {1}. Recover them?").format(name, when),
+            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.Discard,
+            QMessageBox.StandardButton.Yes)
+        if answer != QMessageBox.StandardButton.Yes:
+            self.recovery.discard()
+            return False
+        try:
+            puppet = load_recovered(pending)
+        except PuppetFileError as error:
+            self._show_file_error(self.tr("Cannot recover"), pending.puppet_file, error)
+            self.recovery.discard()
+            return False
+        self.set_puppet(puppet, source=pending.source)
+        self.recovery.source = pending.source
+        self._mark_recovered()
+        self.statusBar().showMessage(self.tr("Recovered {0}: save it to keep it.")
+                                     .format(name), 8000)
+        return True
+
+    def _mark_recovered(self) -> None:
+        """A recovered document is unsaved work: modified until the user saves it."""
+        stack = self.session.undo_stack
+        stack.resetClean()  # clean index −1: modified whatever is undone or redone
+        self._on_modified_changed(True)
 
     # --- the document -------------------------------------------------------------------
     @property
+    def puppet(self) -> Puppet:
+        return self.session.puppet
+
+    @property
     def is_modified(self) -> bool:
-        return self._modified
+        return self.session.is_modified
 
     @property
     def source_path(self) -> Path | None:
         return self._source_path
 
     def set_puppet(self, puppet: Puppet, source: Path | None = None) -> None:
-        """Make ``puppet`` the open document (unmodified)."""
-        self._disconnect_document()
-        self.puppet = puppet
+        """Make ``puppet`` the open document (unmodified, with a fresh undo history)."""
+        self.stop_performance()
+        self.session.set_puppet(puppet)
         self._source_path = source if source is not None else puppet.path
-        self._modified = False
-        self._connect_document()
-        self.viewport.set_hull(puppet.hull)
+        self.recovery.source = self._source_path
+        self.recovery.discard()
         self._refresh_document_views()
         self.document_replaced.emit()
         if puppet.hull is None:
             self.statusBar().showMessage(
                 self.tr("This puppet has no hull (rig only): the 3D view stays empty."))
 
-    def _connect_document(self) -> None:
-        self.puppet.events.changed.connect(self._on_document_changed)
-
-    def _disconnect_document(self) -> None:
-        self.puppet.events.changed.disconnect(self._on_document_changed)
-
     def _on_document_changed(self, topic: str) -> None:
-        if topic == "hull":
-            self.viewport.set_hull(self.puppet.hull, frame=False)
-        if topic != "path":
-            self._modified = True
+        if topic == "skin" and self.pipeline is not None:
+            self._apply_skin_live()
         self._refresh_document_views()
+
+    def _on_modified_changed(self, modified: bool) -> None:
+        self.setWindowModified(modified)
 
     def _document_name(self) -> str:
         if self.puppet.name:
@@ -253,7 +544,7 @@ class MainWindow(QMainWindow):
 
     def _refresh_document_views(self) -> None:
         self.setWindowTitle(self.tr("{0}[*] — Puppet Studio").format(self._document_name()))
-        self.setWindowModified(self._modified)
+        self.setWindowModified(self.is_modified)
         if self._source_path is None:
             self.file_label.setText(self.tr("No file"))
         elif self.puppet.path is None:
@@ -268,6 +559,153 @@ class MainWindow(QMainWindow):
         self.counts_label.setText(
             self.tr("{0} vertices · {1} inner points · {2} bones")
             .format(f"{vertices:,}", f"{inner:,}", len(puppet.rig.bones)))
+
+    # --- performing ---------------------------------------------------------------------
+    @property
+    def performing(self) -> bool:
+        return self.pipeline is not None
+
+    def _on_perform_toggled(self, on: bool) -> None:
+        if on:
+            spec = self.glove_dock.device_combo.currentData() or str(
+                app_settings.value(self.settings, app_settings.GLOVE_DEVICE))
+            if not self.start_performance(str(spec)):
+                self.perform_action.setChecked(False)
+        else:
+            self.stop_performance()
+
+    def start_performance(self, spec: str) -> bool:
+        """Open the glove ``spec`` and run the frame pipeline on the worker thread. Without
+        a rig that can be performed the bars still move (glove input only)."""
+        from app.devices.base import DeviceError, open_device
+
+        self.stop_performance()
+        try:
+            device = open_device(spec)
+        except DeviceError as error:
+            QMessageBox.critical(self, self.tr("Cannot use the glove"), str(error))
+            return False
+        self.glove = GloveInput(device, filter_settings=self.glove_dock.filter_settings())
+        source: object = self.glove
+        performance, problem = self._build_performance()
+        if performance is not None:
+            source = PerformanceSource(self.glove, performance)
+        elif problem:
+            self.statusBar().showMessage(
+                self.tr("Reading the glove only: {0}").format(problem), 8000)
+        rate = float(app_settings.value(self.settings, app_settings.PIPELINE_RATE_HZ))
+        display = float(app_settings.value(self.settings, app_settings.DISPLAY_RATE_HZ))
+        self.pipeline = PipelineThread(source, rate, display, self)  # type: ignore[arg-type]
+        self.pipeline.snapshot_ready.connect(self._on_snapshot)
+        self.pipeline.failed.connect(self._on_pipeline_failed)
+        self.glove_dock.set_input(self.glove)
+        self.settings.setValue(app_settings.GLOVE_DEVICE, spec)
+        self._lost_warned = False
+        self.pipeline.start()
+        self.latency_label.setText(self.tr("Latency: measuring…"))
+        self.latency_label.show()
+        self._latency_timer.start()
+        self.perform_action.setChecked(True)
+        return True
+
+    def _build_performance(self):
+        """(Performance, None) or (None, why not)."""
+        try:
+            from app.control.performance import Performance
+        except ImportError as error:
+            return None, str(error)
+        puppet = self.puppet
+        if puppet.hull is None or puppet.inner_layer is None:
+            return None, self.tr("the puppet has no hull to move")
+        try:
+            # the worker thread gets its own rig, hand and skin (GUI edits cannot race it);
+            # hull and inner layer are only read
+            snapshot = dataclasses.replace(
+                puppet, rig=copy.deepcopy(puppet.rig), hand=copy.deepcopy(puppet.hand),
+                fingers=copy.deepcopy(puppet.fingers), skin=copy.deepcopy(puppet.skin),
+                glove_profile=copy.deepcopy(puppet.glove_profile), events=DocumentEvents())
+            return Performance(snapshot, matrix=self.matrix_dock.matrix()), None
+        except (ValueError, KeyError, IndexError) as error:
+            return None, str(error)
+
+    def stop_performance(self) -> None:
+        pipeline, self.pipeline = self.pipeline, None
+        self._latency_timer.stop()
+        self.latency_label.hide()
+        if pipeline is not None:
+            if not pipeline.stop():
+                log.error("the frame pipeline thread did not stop")
+            pipeline.deleteLater()
+        self.glove = None
+        self.glove_dock.set_input(None)
+        self.perform_action.setChecked(False)
+        if self.puppet.hull is not None:  # back to the rest pose of the edited puppet
+            self.main_view.set_frame(self.puppet.hull.vertices)
+
+    def _on_snapshot(self, snapshot: FrameSnapshot) -> None:
+        self.glove_dock.show_readout(snapshot.glove)
+        if snapshot.glove is not None:
+            self._check_device(snapshot.glove.status)
+        if snapshot.hull_vertices is not None:
+            self.main_view.set_frame(snapshot.hull_vertices)
+
+    def _check_device(self, status: DeviceStatus) -> None:
+        if status is DeviceStatus.LOST and not self._lost_warned:
+            self._lost_warned = True
+            self.statusBar().showMessage(self.tr("The glove was lost; waiting for it…"))
+            box = QMessageBox(QMessageBox.Icon.Warning, self.tr("Glove lost"),
+                              self.tr("The glove stopped sending. The puppet holds its pose, "
+                                      "then returns to rest; plug the glove back in to go on."),
+                              QMessageBox.StandardButton.Ok, self)
+            box.setObjectName("gloveLostDialog")
+            box.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+            box.setWindowModality(Qt.WindowModality.NonModal)  # the show goes on meanwhile
+            box.show()
+        elif status is DeviceStatus.LIVE and self._lost_warned:
+            self._lost_warned = False
+            self.statusBar().showMessage(self.tr("The glove is back."), 4000)
+
+    def _on_pipeline_failed(self, reason: str) -> None:
+        log.error("frame pipeline failed: %s", reason)
+        self.stop_performance()
+        QMessageBox.critical(self, self.tr("Performance stopped"),
+                             self.tr("The performance stopped because of an error:\n\n{0}")
+                             .format(reason))
+
+    def _show_latency(self) -> None:
+        if self.pipeline is None:
+            return
+        latency = self.pipeline.latency()
+        if latency is None:
+            return
+        p50, p99 = latency
+        self.latency_label.setText(self.tr("Latency p50 {0:.1f} ms · p99 {1:.1f} ms")
+                                   .format(1000 * p50, 1000 * p99))
+
+    def _performance(self):
+        source = None if self.pipeline is None else self.pipeline.source
+        return getattr(source, "performance", None)
+
+    def _apply_skin_live(self) -> None:
+        """Skin parameters take effect in the running performance at once."""
+        performance = self._performance()
+        if performance is None or self.glove is None:
+            return
+        with self.glove.lock:
+            performance.pipe.params = copy.deepcopy(self.puppet.skin)
+
+    def _on_expression_chosen(self, preset) -> None:
+        performance = self._performance()
+        if performance is not None and self.glove is not None:
+            with self.glove.lock:
+                performance.trigger_expression(preset.name)
+        self.statusBar().showMessage(self.tr("Expression: {0}").format(preset.name), 3000)
+
+    def _on_matrix_changed(self, matrix) -> None:
+        performance = self._performance()
+        if performance is not None and self.glove is not None:
+            self.statusBar().showMessage(
+                self.tr("The new connection matrix is used from the next performance."), 4000)
 
     # --- opening ------------------------------------------------------------------------
     def open_file(self, path: str | Path, confirm: bool = True) -> bool:
@@ -372,7 +810,9 @@ class MainWindow(QMainWindow):
             return False
         self.puppet.path = path.resolve()
         self._source_path = self.puppet.path
-        self._modified = False
+        self.recovery.source = self._source_path
+        self.session.mark_saved()
+        self.recovery.discard()
         self._refresh_document_views()
         self._add_recent(path)
         self.statusBar().showMessage(self.tr("Saved {0}").format(path.name), 5000)
@@ -380,7 +820,7 @@ class MainWindow(QMainWindow):
 
     def _confirm_discard(self) -> bool:
         """True when the current document may be replaced (saved, or the user says so)."""
-        if not self._modified:
+        if not self.is_modified:
             return True
         answer = QMessageBox.question(
             self, self.tr("Unsaved changes"),

@@ -45,6 +45,9 @@ LAYERS = {  # Options → Puppet Visualization: layer name → shown by default
     "ranges": True,
     "magnets": True,
     "hand": True,
+    # the main view shows the final puppet for framing the shot (THESIS §8); the rig layers
+    # are drawn in the editing views, and in the main view only when the artist asks
+    "rig_in_main_view": False,
 }
 
 
@@ -57,12 +60,15 @@ class StudioSession(QObject):
     structure_mode_changed = Signal(object)  # StructureMode
     layer_toggled = Signal(str, bool)
     modified_changed = Signal(bool)
+    pose_changed = Signal()  # the rig's joint state (kinematic drag, Rotate Link, undo)
 
     def __init__(self, puppet: Puppet | None = None, parent: QObject | None = None) -> None:
         super().__init__(parent)
         self.undo_stack = QUndoStack(self)
         self.undo_stack.setObjectName("undoStack")
-        self.undo_stack.cleanChanged.connect(lambda clean: self.modified_changed.emit(not clean))
+        # a bound slot, not a lambda: Qt drops it when the session goes, so the stack's last
+        # cleanChanged during teardown does not reach a deleted session
+        self.undo_stack.cleanChanged.connect(self._on_clean_changed)
         self.puppet = puppet if puppet is not None else Puppet()
         self.selected_element: int | None = None
         self.selected_link: int | None = None
@@ -70,6 +76,9 @@ class StudioSession(QObject):
         self.mode = EditMode.EDIT
         self.structure_mode = StructureMode.SKELETON
         self.layers = dict(LAYERS)
+        # the current rig pose (app.solver.kinematics.JointState), None = rest; an undoable
+        # document-level value: a kinematic drag pushes Change(session, "pose", before, after)
+        self._pose = None
         self.puppet.events.changed.connect(self._on_puppet_changed)
 
     # --- the document -------------------------------------------------------------------
@@ -81,6 +90,7 @@ class StudioSession(QObject):
         self.undo_stack.clear()
         self.undo_stack.setClean()
         self.selected_element = self.selected_link = None
+        self._pose = None
         self.active_connection = min(puppet.rig.connections, default=None)
         self.puppet_replaced.emit()
         self.selection_changed.emit()
@@ -98,11 +108,24 @@ class StudioSession(QObject):
         self.undo_stack.endMacro()
 
     @property
+    def pose(self):
+        """The rig's joint state (a ``JointState``), or None for the rest pose."""
+        return self._pose
+
+    @pose.setter
+    def pose(self, state) -> None:
+        self._pose = state
+        self.pose_changed.emit()
+
+    @property
     def is_modified(self) -> bool:
         return not self.undo_stack.isClean()
 
     def mark_saved(self) -> None:
         self.undo_stack.setClean()
+
+    def _on_clean_changed(self, clean: bool) -> None:
+        self.modified_changed.emit(not clean)
 
     def _on_puppet_changed(self, topic: str) -> None:
         self.document_changed.emit(topic)

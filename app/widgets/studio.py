@@ -9,6 +9,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QBuffer, QByteArray, QEventLoop, QIODevice, QPoint, QTimer
 from PySide6.QtGui import QIcon, QImage, QPainter, QSurfaceFormat
+from PySide6.QtOpenGLWidgets import QOpenGLWidget
 from PySide6.QtWidgets import QApplication
 
 from app import __version__
@@ -16,7 +17,7 @@ from app.model.errors import PuppetFileError
 from app.model.io.atomic import atomic_write_bytes
 from app.widgets import app_settings
 from app.widgets.main_window import MainWindow, load_document
-from app.widgets.translation import install_translator
+from app.widgets.translation import install_translator, wanted_language
 from app.widgets.viewport import default_surface_format
 
 RESOURCES = Path(__file__).resolve().parents[2] / "resources"
@@ -39,7 +40,8 @@ def studio_application() -> QApplication:
     app.setStyle("Fusion")
     if ICON.is_file():
         app.setWindowIcon(QIcon(str(ICON)))
-    install_translator(app)
+    chosen = str(app_settings.value(app_settings.open_settings(), app_settings.LANGUAGE))
+    install_translator(app, wanted_language(chosen))
     return app
 
 
@@ -47,13 +49,14 @@ def grab_window(window: MainWindow) -> QImage:
     """The window as the user sees it. ``QWidget.grab()`` may leave the GL view blank, so
     the viewport's own framebuffer is painted over its place in the grab."""
     image = window.grab().toImage()
-    viewport = window.viewport
-    if viewport.isVisible() and viewport.error is None:
-        frame = viewport.grabFramebuffer()
-        frame.setDevicePixelRatio(viewport.devicePixelRatioF())
-        painter = QPainter(image)
-        painter.drawImage(viewport.mapTo(window, QPoint(0, 0)), frame)
-        painter.end()
+    painter = QPainter(image)
+    for view in window.findChildren(QOpenGLWidget):  # the main view and the editing views
+        if not view.isVisible() or getattr(view, "error", None) is not None:
+            continue
+        frame = view.grabFramebuffer()
+        frame.setDevicePixelRatio(view.devicePixelRatioF())
+        painter.drawImage(view.mapTo(window, QPoint(0, 0)), frame)
+    painter.end()
     return image
 
 
@@ -126,6 +129,7 @@ def run_studio(
                 return 2
         window = MainWindow()
         window.save_layout_on_close = False  # a scripted run must not move the user's window
+        window.offer_recovery_on_show = False  # nor ask anything
         try:
             window.resize(*size)
             if puppet is not None:

@@ -1,5 +1,6 @@
 """The studio's language: Qt Linguist catalogues from ``translations/`` (``app_de.qm`` …),
-chosen by the ``PUPPET_STUDIO_LANGUAGE`` environment variable or else the system locale.
+chosen by the ``PUPPET_STUDIO_LANGUAGE`` environment variable, else the studio's language
+setting, else the system locale.
 English is the source language and needs no catalogue."""
 
 from __future__ import annotations
@@ -13,9 +14,10 @@ TRANSLATIONS = Path(__file__).resolve().parents[2] / "translations"
 LANGUAGE_VARIABLE = "PUPPET_STUDIO_LANGUAGE"
 
 
-def wanted_language() -> str:
-    """Two-letter language code: the environment's choice, else the system locale's."""
-    chosen = os.environ.get(LANGUAGE_VARIABLE) or QLocale.system().name()
+def wanted_language(setting: str = "") -> str:
+    """Two-letter language code: the environment's choice, else the user's setting
+    (Options → Language), else the system locale's."""
+    chosen = os.environ.get(LANGUAGE_VARIABLE) or setting or QLocale.system().name()
     return chosen.split("_")[0].split("-")[0].lower() or "en"
 
 

@@ -1,0 +1,231 @@
+"""Input → Connection Matrix (THESIS §6): which finger drives which element, with a gain and
+an inversion; the hand-model switch (glove as a multi-mouse, 6.2.1, or hand in the puppet,
+6.2.2); and the hand model's rotation point (the wrist).
+
+The finger → link assignment is the document's FINGER01..05 (saved with the puppet, one undo
+step per change); gain and inversion live in the :class:`ConnectionMatrix` handed to the
+performance (``matrix_changed``)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from PySide6.QtCore import Signal
+from PySide6.QtWidgets import (
+    QButtonGroup,
+    QCheckBox,
+    QComboBox,
+    QDoubleSpinBox,
+    QFormLayout,
+    QGroupBox,
+    QHBoxLayout,
+    QRadioButton,
+    QTableWidget,
+    QVBoxLayout,
+    QWidget,
+)
+
+from app.devices.connection_matrix import ConnectionMatrix, MatrixEntry, TargetKind
+from app.model.edits import Change, SetAttribute
+from app.model.hand import FingerObject
+from app.widgets.docks.common import StudioDock, explain
+from app.widgets.session import StudioSession
+
+COLUMNS = 5  # active, element, gain, invert, (finger name in the row header)
+
+
+class ConnectionMatrixDock(StudioDock):
+    matrix_changed = Signal(object)  # ConnectionMatrix
+    hand_mode_changed = Signal(object)  # TargetKind: ELEMENT (hand in puppet) | EFFECTOR
+
+    def __init__(self, session: StudioSession, parent: QWidget | None = None) -> None:
+        super().__init__("connectionMatrixDock", self.tr("Connection Matrix"), session, parent)
+        self.describe_toggle(self.tr("Show or hide which finger drives which element"))
+        self.gains = [1.0] * 5
+        self.inverts = [False] * 5
+        self.hand_mode = TargetKind.ELEMENT
+        self._build()
+        session.puppet_replaced.connect(self.refresh)
+        session.document_changed.connect(self._on_document_changed)
+        self.refresh()
+
+    def _finger_names(self) -> list[str]:
+        return [self.tr("Thumb"), self.tr("Index"), self.tr("Middle"), self.tr("Ring"),
+                self.tr("Pinky")]
+
+    def _build(self) -> None:
+        modes = QGroupBox(self.tr("Hand model"), self)
+        explain(modes, self.tr("How the glove drives the puppet"))
+        row = QHBoxLayout(modes)
+        group = QButtonGroup(self)
+        self.hand_radio = explain(
+            QRadioButton(self.tr("Hand in the puppet"), modes),
+            self.tr("Each finger rotates its element about the rotation point (THESIS 6.2.2)"))
+        self.hand_radio.setObjectName("handInPuppetRadio")
+        self.mouse_radio = explain(
+            QRadioButton(self.tr("Glove as multi-mouse"), modes),
+            self.tr("Each fingertip drags an end effector solved by CCD (THESIS 6.2.1)"))
+        self.mouse_radio.setObjectName("multiMouseRadio")
+        for radio in (self.hand_radio, self.mouse_radio):
+            group.addButton(radio)
+            row.addWidget(radio)
+        self.hand_radio.setChecked(True)
+        self.hand_radio.toggled.connect(self._on_hand_mode)
+        self.body_layout.addWidget(modes)
+
+        self.table = explain(QTableWidget(5, 4, self),
+                             self.tr("Fingers (rows) and the elements they drive"))
+        self.table.setObjectName("connectionMatrixTable")
+        self.table.setHorizontalHeaderLabels(
+            [self.tr("Active"), self.tr("Element"), self.tr("Gain"), self.tr("Invert")])
+        self.table.setVerticalHeaderLabels(self._finger_names())
+        self.table.horizontalHeader().setStretchLastSection(True)
+        self.table.setMinimumHeight(190)
+        self.active_checks: list[QCheckBox] = []
+        self.target_combos: list[QComboBox] = []
+        self.gain_spins: list[QDoubleSpinBox] = []
+        self.invert_checks: list[QCheckBox] = []
+        for finger, name in enumerate(self._finger_names()):
+            active = explain(QCheckBox(self.table),
+                             self.tr("{0} drives its element").format(name))
+            active.setObjectName(f"fingerActive{finger}")
+            active.clicked.connect(lambda _=False, f=finger: self._on_finger_edited(f))
+            target = explain(QComboBox(self.table),
+                             self.tr("The link of a connection the {0} drives").format(name))
+            target.setObjectName(f"fingerTarget{finger}")
+            target.activated.connect(lambda _=0, f=finger: self._on_finger_edited(f))
+            gain = explain(QDoubleSpinBox(self.table),
+                           self.tr("How strongly the {0} drives it").format(name))
+            gain.setObjectName(f"fingerGain{finger}")
+            gain.setRange(-5.0, 5.0)
+            gain.setSingleStep(0.1)
+            gain.setValue(1.0)
+            gain.valueChanged.connect(lambda v, f=finger: self._on_gain(f, v))
+            invert = explain(QCheckBox(self.table),
+                             self.tr("Bending the {0} moves the element the other way")
+                             .format(name))
+            invert.setObjectName(f"fingerInvert{finger}")
+            invert.clicked.connect(lambda v, f=finger: self._on_invert(f, v))
+            for column, widget in enumerate((active, target, gain, invert)):
+                self.table.setCellWidget(finger, column, widget)
+            self.active_checks.append(active)
+            self.target_combos.append(target)
+            self.gain_spins.append(gain)
+            self.invert_checks.append(invert)
+        self.table.resizeColumnsToContents()
+        self.body_layout.addWidget(self.table)
+
+        point = QGroupBox(self.tr("Rotation point"), self)
+        explain(point, self.tr("The wrist of the virtual hand inside the puppet"))
+        layout = QVBoxLayout(point)
+        form = QFormLayout()
+        self.point_spins: list[QDoubleSpinBox] = []
+        for axis in "XYZ":
+            spin = explain(QDoubleSpinBox(point),
+                           self.tr("{0} of the rotation point").format(axis))
+            spin.setObjectName(f"rotationPoint{axis}")
+            spin.setRange(-1e4, 1e4)
+            spin.setDecimals(3)
+            spin.setSingleStep(0.05)
+            spin.setKeyboardTracking(False)
+            spin.valueChanged.connect(self._on_rotation_point)
+            form.addRow(axis, spin)
+            self.point_spins.append(spin)
+        layout.addLayout(form)
+        self.body_layout.addWidget(point)
+        self.finish()
+
+    # --- showing --------------------------------------------------------------------------
+    def _on_document_changed(self, topic: str) -> None:
+        if topic in ("fingers", "hand", "rig", "connection", "link"):
+            self.refresh()
+
+    def _targets(self) -> list[tuple[str, int, int]]:
+        """(text, connection id, link id) of every link, "nothing" first."""
+        rig = self.session.puppet.rig
+        out = [(self.tr("— nothing —"), -1, -1)]
+        for cid in sorted(rig.connections):
+            connection = rig.connections[cid]
+            name = connection.name or self.tr("Connection {0}").format(cid)
+            for lid in connection.links:
+                out.append((self.tr("{0}: link {1}").format(name, lid), cid, lid))
+        return out
+
+    def refresh(self) -> None:
+        puppet = self.session.puppet
+        targets = self._targets()
+        self.target_list = [(cid, lid) for _text, cid, lid in targets]
+        for finger, combo in enumerate(self.target_combos):
+            combo.blockSignals(True)
+            combo.clear()
+            for text, _cid, _lid in targets:
+                combo.addItem(text)
+            obj = self._finger_object(finger)
+            index = self.find_target(obj.related_conn, obj.related_link)
+            combo.setCurrentIndex(max(0, index))
+            combo.blockSignals(False)
+            self.active_checks[finger].setChecked(obj.active)
+        for spin, value in zip(self.point_spins, puppet.hand.rotation_point, strict=True):
+            spin.blockSignals(True)
+            spin.setValue(float(value))
+            spin.blockSignals(False)
+        self.matrix_changed.emit(self.matrix())
+
+    def find_target(self, connection: int, link: int) -> int:
+        """The combo row of (connection, link); -1 when the rig has no such link."""
+        try:
+            return self.target_list.index((connection, link))
+        except ValueError:
+            return -1
+
+    def _finger_object(self, finger: int) -> FingerObject:
+        for obj in self.session.puppet.fingers:
+            if obj.finger == finger:
+                return obj
+        return FingerObject(finger=finger)
+
+    def matrix(self) -> ConnectionMatrix:
+        """The connection matrix as the performance uses it."""
+        entries = []
+        for obj in self.session.puppet.fingers:
+            if obj.related_link < 0:
+                continue
+            entries.append(MatrixEntry(obj.finger, self.hand_mode, obj.related_link,
+                                       obj.related_conn, gain=self.gains[obj.finger],
+                                       invert=self.inverts[obj.finger], active=obj.active))
+        return ConnectionMatrix(entries)
+
+    # --- editing --------------------------------------------------------------------------
+    def _on_finger_edited(self, finger: int) -> None:
+        cid, lid = self.target_list[max(0, self.target_combos[finger].currentIndex())]
+        active = self.active_checks[finger].isChecked()
+        fingers = [dataclasses.replace(o) for o in self.session.puppet.fingers]
+        while len(fingers) < 5:
+            fingers.append(FingerObject(finger=len(fingers)))
+        for index, obj in enumerate(fingers):
+            if obj.finger == finger:
+                fingers[index] = FingerObject(finger, lid, cid, active and lid >= 0)
+        if fingers != self.session.puppet.fingers:
+            self.session.push(SetAttribute(self.session.puppet, "fingers", fingers,
+                                           topic="fingers", text="Connect finger"))
+
+    def _on_gain(self, finger: int, value: float) -> None:
+        self.gains[finger] = float(value)
+        self.matrix_changed.emit(self.matrix())
+
+    def _on_invert(self, finger: int, inverted: bool) -> None:
+        self.inverts[finger] = bool(inverted)
+        self.matrix_changed.emit(self.matrix())
+
+    def _on_hand_mode(self, hand_in_puppet: bool) -> None:
+        self.hand_mode = TargetKind.ELEMENT if hand_in_puppet else TargetKind.EFFECTOR
+        self.hand_mode_changed.emit(self.hand_mode)
+        self.matrix_changed.emit(self.matrix())
+
+    def _on_rotation_point(self) -> None:
+        hand = self.session.puppet.hand
+        point = np.array([spin.value() for spin in self.point_spins])
+        if not np.allclose(point, hand.rotation_point):
+            self.session.push(Change(hand, "rotation_point", hand.rotation_point.copy(), point,
+                                     topic="hand", text="Move rotation point"))

@@ -1,0 +1,370 @@
+"""Input → Data Glove (THESIS §6): the devices plugged in, with live status; "Glove Fingers"
+shows live bend bars per finger (pyqtgraph: the filtered device bend and the calibrated one,
+the rest marker, the captured range); capturing the rest pose and the range; the One Euro
+filter with the lag it adds; and calibration profiles saved per device, imported, exported.
+
+The dock never reads a device itself: the main window owns the :class:`GloveInput` and the
+frame worker, and hands the dock each displayed :class:`GloveReadout`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import Signal
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QDoubleSpinBox,
+    QFileDialog,
+    QFormLayout,
+    QGridLayout,
+    QGroupBox,
+    QHBoxLayout,
+    QLabel,
+    QMessageBox,
+    QPushButton,
+    QWidget,
+)
+
+from app.devices.base import DeviceInfo, DeviceStatus, discover
+from app.devices.calibration import (
+    CalibrationError,
+    ProfileStore,
+    export_profile,
+    import_profile,
+)
+from app.devices.one_euro import DEFAULT_BEND, FilterSettings, OneEuroParams
+from app.model.errors import PuppetFileError
+from app.widgets.docks.common import StudioDock, explain
+from app.widgets.session import StudioSession
+from app.widgets.worker import GloveInput, GloveReadout
+
+BAR_X = np.arange(5, dtype=float)
+STATUS_COLORS = {DeviceStatus.LIVE: "#2e9d4f", DeviceStatus.OPEN: "#c9a227",
+                 DeviceStatus.LOST: "#c0392b", DeviceStatus.ERROR: "#c0392b"}
+
+
+class DataGloveDock(StudioDock):
+    device_requested = Signal(str)  # spec to open (app.devices.base.open_device)
+    disconnect_requested = Signal()
+
+    def __init__(self, session: StudioSession, parent: QWidget | None = None,
+                 store: ProfileStore | None = None) -> None:
+        super().__init__("dataGloveDock", self.tr("Data Glove"), session, parent)
+        self.describe_toggle(self.tr("Show or hide the glove, its calibration and live bends"))
+        self.store = store or ProfileStore()
+        self.input: GloveInput | None = None
+        self.readouts_shown = 0
+        self._build()
+        self.refresh_devices()
+        self.set_input(None)
+
+    # --- building -------------------------------------------------------------------------
+    def _build(self) -> None:
+        devices = QGroupBox(self.tr("Device"), self)
+        explain(devices, self.tr("The glove the studio reads"))
+        grid = QGridLayout(devices)
+        self.device_combo = explain(QComboBox(devices),
+                                    self.tr("Gloves found on this computer"))
+        self.device_combo.setObjectName("deviceCombo")
+        self.rescan_button = explain(QPushButton(self.tr("Rescan"), devices),
+                                     self.tr("Look again for plugged-in gloves"))
+        self.rescan_button.setObjectName("rescanButton")
+        self.rescan_button.clicked.connect(self.refresh_devices)
+        self.connect_button = explain(QPushButton(self.tr("Connect"), devices),
+                                      self.tr("Start reading the chosen glove"))
+        self.connect_button.setObjectName("connectButton")
+        self.connect_button.clicked.connect(self._on_connect_clicked)
+        self.status_label = explain(QLabel(devices),
+                                    self.tr("Whether samples are arriving from the glove"))
+        self.status_label.setObjectName("deviceStatusLabel")
+        grid.addWidget(self.device_combo, 0, 0, 1, 2)
+        grid.addWidget(self.rescan_button, 0, 2)
+        grid.addWidget(self.status_label, 1, 0, 1, 2)
+        grid.addWidget(self.connect_button, 1, 2)
+        self.body_layout.addWidget(devices)
+
+        self.fingers_check = explain(
+            QCheckBox(self.tr("Glove Fingers"), self),
+            self.tr("Show a live bar per finger: raw and calibrated bend, rest and range"))
+        self.fingers_check.setObjectName("gloveFingersCheck")
+        self.fingers_check.setChecked(True)
+        self.body_layout.addWidget(self.fingers_check)
+        self.plot = self._build_plot()
+        self.fingers_check.toggled.connect(self.plot.setVisible)
+        self.body_layout.addWidget(self.plot)
+
+        calibration = QGroupBox(self.tr("Calibration"), self)
+        explain(calibration, self.tr("Rest pose and range of this wearer's fingers"))
+        row = QHBoxLayout(calibration)
+        self.rest_button = explain(
+            QPushButton(self.tr("Capture Rest"), calibration),
+            self.tr("Relax the hand inside the puppet, then click: motion from here drives it"))
+        self.rest_button.setObjectName("captureRestButton")
+        self.rest_button.clicked.connect(self.capture_rest)
+        self.range_button = explain(
+            QPushButton(self.tr("Capture Range"), calibration),
+            self.tr("Click, open and close the hand fully a few times, click again"))
+        self.range_button.setObjectName("captureRangeButton")
+        self.range_button.setCheckable(True)
+        self.range_button.toggled.connect(self._on_range_toggled)
+        row.addWidget(self.rest_button)
+        row.addWidget(self.range_button)
+        self.body_layout.addWidget(calibration)
+
+        filtering = QGroupBox(self.tr("Filter"), self)
+        explain(filtering, self.tr("One Euro filter: less jitter at rest, little lag in motion"))
+        form = QFormLayout(filtering)
+        self.filter_check = explain(QCheckBox(self.tr("Smooth the bends"), filtering),
+                                    self.tr("Filter the glove's jitter (adds a little lag)"))
+        self.filter_check.setObjectName("filterCheck")
+        self.filter_check.setChecked(True)
+        self.cutoff_spin = explain(QDoubleSpinBox(filtering),
+                                   self.tr("Lower = steadier at rest but more lag"))
+        self.cutoff_spin.setObjectName("minCutoffSpin")
+        self.cutoff_spin.setRange(0.05, 30.0)
+        self.cutoff_spin.setSingleStep(0.1)
+        self.cutoff_spin.setSuffix(self.tr(" Hz"))
+        self.cutoff_spin.setValue(DEFAULT_BEND.min_cutoff)
+        self.beta_spin = explain(QDoubleSpinBox(filtering),
+                                 self.tr("Higher = less lag when the fingers move fast"))
+        self.beta_spin.setObjectName("betaSpin")
+        self.beta_spin.setRange(0.0, 50.0)
+        self.beta_spin.setSingleStep(0.1)
+        self.beta_spin.setValue(DEFAULT_BEND.beta)
+        self.lag_label = explain(QLabel(filtering),
+                                 self.tr("The most lag the filter adds (with the hand still)"))
+        self.lag_label.setObjectName("filterLagLabel")
+        form.addRow(self.filter_check)
+        form.addRow(self.tr("Minimum cutoff"), self.cutoff_spin)
+        form.addRow(self.tr("Speed coefficient"), self.beta_spin)
+        form.addRow(self.tr("Adds lag"), self.lag_label)
+        for signal in (self.filter_check.toggled, self.cutoff_spin.valueChanged,
+                       self.beta_spin.valueChanged):
+            signal.connect(self._on_filter_changed)
+        self.body_layout.addWidget(filtering)
+
+        profiles = QGroupBox(self.tr("Profiles"), self)
+        explain(profiles, self.tr("Calibrations kept per glove"))
+        grid = QGridLayout(profiles)
+        buttons = (
+            ("saveProfileButton", self.tr("Save"),
+             self.tr("Keep this calibration for this glove"), self.save_profile),
+            ("loadProfileButton", self.tr("Load"),
+             self.tr("Use the calibration kept for this glove"), self.load_profile),
+            ("importProfileButton", self.tr("Import…"),
+             self.tr("Read a calibration from a file"), self.import_profile),
+            ("exportProfileButton", self.tr("Export…"),
+             self.tr("Write this calibration to a file"), self.export_profile),
+        )
+        self.profile_buttons: dict[str, QPushButton] = {}
+        for index, (name, text, tip, slot) in enumerate(buttons):
+            button = explain(QPushButton(text, profiles), tip)
+            button.setObjectName(name)
+            button.clicked.connect(slot)
+            grid.addWidget(button, index // 2, index % 2)
+            self.profile_buttons[name] = button
+        self.body_layout.addWidget(profiles)
+        self.finish()
+        self._on_filter_changed()
+
+    def _build_plot(self) -> pg.PlotWidget:
+        plot = pg.PlotWidget(self, background=None)
+        plot.setObjectName("gloveFingersPlot")
+        explain(plot, self.tr("Grey: filtered glove bend · green: calibrated · "
+                              "line: rest pose · frame: captured range"))
+        plot.setMinimumHeight(150)
+        plot.setMouseEnabled(False, False)
+        plot.hideButtons()
+        plot.setMenuEnabled(False)
+        plot.setYRange(0.0, 1.0, padding=0.02)
+        plot.setXRange(-0.6, 4.6, padding=0)
+        names = [self.tr("Thumb"), self.tr("Index"), self.tr("Middle"), self.tr("Ring"),
+                 self.tr("Pinky")]
+        plot.getAxis("bottom").setTicks([list(enumerate(names))])
+        zeros = np.zeros(5)
+        self.range_bars = pg.BarGraphItem(x=BAR_X, y0=zeros, height=np.ones(5), width=0.8,
+                                          brush=pg.mkBrush(80, 120, 200, 40),
+                                          pen=pg.mkPen(80, 120, 200, 160))
+        self.raw_bars = pg.BarGraphItem(x=BAR_X - 0.17, height=zeros, width=0.3,
+                                        brush=pg.mkBrush(150, 150, 150), pen=None)
+        self.calibrated_bars = pg.BarGraphItem(x=BAR_X + 0.17, height=zeros, width=0.3,
+                                               brush=pg.mkBrush(46, 157, 79), pen=None)
+        self.rest_markers = pg.ScatterPlotItem(x=BAR_X, y=zeros, symbol="_", size=34,
+                                               pen=pg.mkPen(20, 20, 20, width=2))
+        for item in (self.range_bars, self.raw_bars, self.calibrated_bars, self.rest_markers):
+            plot.addItem(item)
+        return plot
+
+    # --- devices --------------------------------------------------------------------------
+    def refresh_devices(self) -> list[DeviceInfo]:
+        found = discover()
+        current = self.device_combo.currentData()
+        self.device_combo.clear()
+        for info in found:
+            self.device_combo.addItem(info.name, info.spec)
+            self.device_combo.setItemData(self.device_combo.count() - 1, info.identity, 3)
+        index = self.device_combo.findData(current)
+        self.device_combo.setCurrentIndex(max(0, index))
+        return found
+
+    def _on_connect_clicked(self) -> None:
+        if self.input is not None:
+            self.disconnect_requested.emit()
+        elif self.device_combo.currentData():
+            self.device_requested.emit(str(self.device_combo.currentData()))
+
+    def set_input(self, glove: GloveInput | None) -> None:
+        """The glove now read (None: none). Loads the profile kept for it, if any."""
+        self.input = glove
+        connected = glove is not None
+        self.connect_button.setText(self.tr("Disconnect") if connected else self.tr("Connect"))
+        for widget in (self.rest_button, self.range_button, *self.profile_buttons.values()):
+            widget.setEnabled(connected)
+        self.profile_buttons["importProfileButton"].setEnabled(connected)
+        if not connected:
+            self.range_button.setChecked(False)
+            self._show_status(DeviceStatus.CLOSED)
+            return
+        self._on_filter_changed()
+        try:
+            kept = self.store.load(glove.identity)
+        except PuppetFileError as error:
+            self._warn(self.tr("Damaged glove profile"), str(error))
+            kept = None
+        if kept is not None:
+            glove.set_profile(kept)
+
+    def _status_text(self, status: DeviceStatus) -> str:
+        return {
+            DeviceStatus.CLOSED: self.tr("Not connected"),
+            DeviceStatus.OPEN: self.tr("Connected, waiting for samples"),
+            DeviceStatus.LIVE: self.tr("Live"),
+            DeviceStatus.LOST: self.tr("Lost — plug the glove back in"),
+            DeviceStatus.FINISHED: self.tr("Take finished"),
+            DeviceStatus.ERROR: self.tr("Cannot be opened"),
+        }[status]
+
+    def _show_status(self, status: DeviceStatus) -> None:
+        self.status_label.setText(self._status_text(status))
+        color = STATUS_COLORS.get(status, "palette(text)")
+        self.status_label.setStyleSheet(f"color: {color}; font-weight: bold;")
+        self.status_label.setProperty("deviceStatus", status.value)
+
+    # --- live bars ------------------------------------------------------------------------
+    def show_readout(self, readout: GloveReadout | None) -> None:
+        """One displayed frame (GUI thread, at display rate)."""
+        if readout is None:
+            return
+        self._show_status(readout.status)
+        self.readouts_shown += 1
+        if not self.plot.isVisible():
+            return
+        low, high = np.array(readout.minimum), np.array(readout.maximum)
+        self.range_bars.setOpts(y0=low, height=np.maximum(high - low, 0.0))
+        self.raw_bars.setOpts(height=np.array(readout.raw))
+        self.calibrated_bars.setOpts(height=np.array(readout.calibrated))
+        self.rest_markers.setData(x=BAR_X, y=np.array(readout.rest))
+        self.lag_label.setText(self.tr("{0:.0f} ms").format(1000 * readout.filter_lag))
+
+    def bar_heights(self) -> tuple[np.ndarray, np.ndarray]:
+        """(raw, calibrated) bar heights as drawn."""
+        return (np.array(self.raw_bars.opts["height"], dtype=float),
+                np.array(self.calibrated_bars.opts["height"], dtype=float))
+
+    # --- calibration ----------------------------------------------------------------------
+    def capture_rest(self) -> None:
+        if self.input is None:
+            return
+        try:
+            self.input.capture_rest()
+        except CalibrationError as error:
+            self._warn(self.tr("Rest pose not captured"), str(error))
+
+    def _on_range_toggled(self, tracking: bool) -> None:
+        if self.input is None:
+            return
+        if tracking:
+            self.input.start_range()
+            self.range_button.setText(self.tr("Stop Range"))
+        else:
+            self.input.stop_range()
+            self.range_button.setText(self.tr("Capture Range"))
+
+    def filter_settings(self) -> FilterSettings:
+        params = OneEuroParams(self.cutoff_spin.value(), self.beta_spin.value(),
+                               DEFAULT_BEND.d_cutoff)
+        return FilterSettings(bends=(params,) * 5, enabled=self.filter_check.isChecked())
+
+    def _on_filter_changed(self, *_args) -> None:
+        settings = self.filter_settings()
+        for spin in (self.cutoff_spin, self.beta_spin):
+            spin.setEnabled(settings.enabled)
+        lag = max(settings.bends[i].lag() for i in range(5)) if settings.enabled else 0.0
+        self.lag_label.setText(self.tr("{0:.0f} ms").format(1000 * lag))
+        if self.input is not None:
+            self.input.configure_filter(settings)
+
+    # --- profiles -------------------------------------------------------------------------
+    def _warn(self, title: str, text: str) -> None:
+        QMessageBox.warning(self, title, text)
+
+    def save_profile(self) -> Path | None:
+        if self.input is None:
+            return None
+        profile = self.input.profile()
+        profile.device = self.input.identity
+        try:
+            return self.store.save(profile)
+        except (OSError, ValueError) as error:
+            self._warn(self.tr("Profile not saved"), str(error))
+            return None
+
+    def load_profile(self) -> bool:
+        if self.input is None:
+            return False
+        try:
+            profile = self.store.load(self.input.identity)
+        except PuppetFileError as error:
+            self._warn(self.tr("Damaged glove profile"), str(error))
+            return False
+        if profile is None:
+            self._warn(self.tr("No profile"),
+                       self.tr("No calibration has been saved for this glove yet."))
+            return False
+        self.input.set_profile(profile)
+        return True
+
+    def import_profile(self, path: str | Path | None = None) -> bool:
+        if self.input is None:
+            return False
+        if path is None:
+            path, _ = QFileDialog.getOpenFileName(self, self.tr("Import Glove Profile"), "",
+                                                  self.tr("Glove profiles (*.json)"))
+            if not path:
+                return False
+        try:
+            profile = import_profile(path)
+        except PuppetFileError as error:
+            self._warn(self.tr("Cannot import profile"), str(error))
+            return False
+        profile.device = self.input.identity
+        self.input.set_profile(profile)
+        return True
+
+    def export_profile(self, path: str | Path | None = None) -> Path | None:
+        if self.input is None:
+            return None
+        if path is None:
+            path, _ = QFileDialog.getSaveFileName(self, self.tr("Export Glove Profile"),
+                                                  "glove-profile.json",
+                                                  self.tr("Glove profiles (*.json)"))
+            if not path:
+                return None
+        try:
+            return export_profile(self.input.profile(), path)
+        except (OSError, PuppetFileError) as error:
+            self._warn(self.tr("Cannot export profile"), str(error))
+            return None

@@ -1,0 +1,194 @@
+"""Options → Skin Simulation (THESIS §7, fig. 8.10): every parameter of the thesis's window
+with its defaults, plus the XPBD solver we add (compliance, sub-steps, rate). A change is
+applied live — the performance rebuilds its skin on the "skin" topic — and is one undo step;
+values the solver cannot use are refused with the reason."""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QDoubleSpinBox,
+    QFormLayout,
+    QGroupBox,
+    QLabel,
+    QPushButton,
+    QSpinBox,
+    QWidget,
+)
+
+from app.model.edits import SetAttribute
+from app.model.skin_parameters import ConstraintMethod, SkinParameters, SkinSolver
+from app.widgets.docks.common import StudioDock, explain
+from app.widgets.session import StudioSession
+
+
+class SkinDock(StudioDock):
+    def __init__(self, session: StudioSession, parent: QWidget | None = None) -> None:
+        super().__init__("skinSimulationDock", self.tr("Skin Simulation"), session, parent)
+        self.describe_toggle(self.tr("Show or hide the skin simulation parameters"))
+        self.editors: dict[str, QWidget] = {}
+        self._build()
+        session.puppet_replaced.connect(self.refresh)
+        session.document_changed.connect(self._on_document_changed)
+        self.refresh()
+
+    # --- building -------------------------------------------------------------------------
+    def _float(self, name: str, low: float, high: float, step: float, decimals: int) -> QWidget:
+        spin = QDoubleSpinBox(self)
+        spin.setRange(low, high)
+        spin.setSingleStep(step)
+        spin.setDecimals(decimals)
+        spin.setKeyboardTracking(False)  # one edit per finished entry, not per keystroke
+        spin.valueChanged.connect(lambda v, n=name: self.set_value(n, float(v)))
+        return spin
+
+    def _int(self, name: str, low: int, high: int) -> QWidget:
+        spin = QSpinBox(self)
+        spin.setRange(low, high)
+        spin.setKeyboardTracking(False)
+        spin.valueChanged.connect(lambda v, n=name: self.set_value(n, int(v)))
+        return spin
+
+    def _bool(self, name: str, text: str) -> QWidget:
+        check = QCheckBox(text, self)
+        check.clicked.connect(lambda v, n=name: self.set_value(n, bool(v)))
+        return check
+
+    def _choice(self, name: str, options: list[tuple[enum.Enum, str]]) -> QWidget:
+        combo = QComboBox(self)
+        for member, text in options:
+            combo.addItem(text, member)
+        combo.activated.connect(lambda i, n=name, c=combo: self.set_value(n, c.itemData(i)))
+        return combo
+
+    def _add(self, form: QFormLayout, name: str, label: str, editor: QWidget, tip: str) -> None:
+        editor.setObjectName(f"skin_{name}")
+        explain(editor, tip)
+        self.editors[name] = editor
+        form.addRow(label, editor) if label else form.addRow(editor)
+
+    def _build(self) -> None:
+        solver = QGroupBox(self.tr("Solver"), self)
+        explain(solver, self.tr("How the skin's springs are integrated"))
+        form = QFormLayout(solver)
+        self._add(form, "solver", self.tr("Method"), self._choice("solver", [
+            (SkinSolver.XPBD, self.tr("XPBD (stable)")),
+            (SkinSolver.EULER, self.tr("Euler")),
+            (SkinSolver.VERLET, self.tr("Verlet")),
+        ]), self.tr("XPBD stays stable at any stiffness; Euler and Verlet are the thesis's"))
+        self._add(form, "timestep", self.tr("Timestep"), self._float("timestep", 0.001, 5, 0.05, 3),
+                  self.tr("Integration step of the Euler and Verlet solvers"))
+        self._add(form, "spring_velocity_damping", self.tr("Spring velocity damping"),
+                  self._float("spring_velocity_damping", 0, 1, 0.05, 2),
+                  self.tr("0 = springs swing freely, 1 = every swing is damped at once"))
+        self._add(form, "spring_constant", self.tr("Spring constant"),
+                  self._float("spring_constant", 0, 100, 0.05, 2),
+                  self.tr("Stiffness of the springs between the skin's masses"))
+        self._add(form, "bone_spring_length", self.tr("Bone-spring length"),
+                  self._float("bone_spring_length", 0, 10, 0.05, 2),
+                  self.tr("Rest length of the springs that hang the skin on the inner layer"))
+        self.body_layout.addWidget(solver)
+
+        constraints = QGroupBox(self.tr("Constraints"), self)
+        explain(constraints, self.tr("Keep every spring's length within a range"))
+        form = QFormLayout(constraints)
+        self._add(form, "use_constraints", "", self._bool("use_constraints",
+                  self.tr("Use constraints")),
+                  self.tr("Keep spring lengths between the minimum and maximum below"))
+        self._add(form, "constraint_method", self.tr("Method"), self._choice(
+            "constraint_method", [
+                (ConstraintMethod.SPRINGS, self.tr("Use springs")),
+                (ConstraintMethod.CIRCUMSTANCE, self.tr("Use circumstance")),
+            ]), self.tr("Extra stiff springs push lengths back, or positions are projected"))
+        self._add(form, "minimum_spring_length", self.tr("Minimum spring length"),
+                  self._float("minimum_spring_length", 0.01, 1, 0.05, 2),
+                  self.tr("Shortest allowed spring, relative to its rest length"))
+        self._add(form, "maximum_spring_length", self.tr("Maximum spring length"),
+                  self._float("maximum_spring_length", 1, 10, 0.05, 2),
+                  self.tr("Longest allowed spring, relative to its rest length"))
+        self._add(form, "constraint_loops", self.tr("Constraint loops"),
+                  self._int("constraint_loops", 0, 50),
+                  self.tr("How often per step the lengths are corrected"))
+        self.body_layout.addWidget(constraints)
+
+        gravity = QGroupBox(self.tr("Gravity"), self)
+        explain(gravity, self.tr("Let the skin sag under its weight"))
+        form = QFormLayout(gravity)
+        self._add(form, "apply_gravity", "", self._bool("apply_gravity",
+                  self.tr("Apply gravity")), self.tr("Pull the skin's masses down"))
+        self._add(form, "gravity", self.tr("Gravity"), self._float("gravity", 0, 100, 0.5, 2),
+                  self.tr("Acceleration of gravity, units per second squared"))
+        self.body_layout.addWidget(gravity)
+
+        xpbd = QGroupBox(self.tr("XPBD"), self)
+        explain(xpbd, self.tr("Parameters of the stable solver (beyond the thesis)"))
+        form = QFormLayout(xpbd)
+        self._add(form, "compliance", self.tr("Compliance"),
+                  self._float("compliance", 0, 1, 1e-6, 7),
+                  self.tr("Inverse stiffness: 0 = rigid springs, larger = softer skin"))
+        self._add(form, "substeps", self.tr("Sub-steps"), self._int("substeps", 1, 256),
+                  self.tr("Solver steps per frame; more = stiffer and slower"))
+        self._add(form, "simulation_rate_hz", self.tr("Simulation rate"),
+                  self._float("simulation_rate_hz", 10, 1000, 10, 0),
+                  self.tr("Fixed rate of the physics, frames per second"))
+        self.editors["simulation_rate_hz"].setSuffix(self.tr(" Hz"))  # type: ignore[attr-defined]
+        self.body_layout.addWidget(xpbd)
+
+        self.problem_label = QLabel(self)
+        self.problem_label.setObjectName("skinProblemLabel")
+        self.problem_label.setWordWrap(True)
+        self.problem_label.setStyleSheet("color: #c0392b;")
+        self.body_layout.addWidget(self.problem_label)
+        self.defaults_button = explain(
+            QPushButton(self.tr("Thesis Defaults"), self),
+            self.tr("Reset every parameter to the thesis's defaults (one undo step)"))
+        self.defaults_button.setObjectName("skinDefaultsButton")
+        self.defaults_button.clicked.connect(self.reset_to_defaults)
+        self.body_layout.addWidget(self.defaults_button)
+        self.finish()
+
+    # --- showing and editing --------------------------------------------------------------
+    def _on_document_changed(self, topic: str) -> None:
+        if topic == "skin":
+            self.refresh()
+
+    def refresh(self) -> None:
+        skin = self.session.puppet.skin
+        for name, editor in self.editors.items():
+            value = getattr(skin, name)
+            editor.blockSignals(True)
+            if isinstance(editor, QComboBox):
+                editor.setCurrentIndex(editor.findData(value))
+            elif isinstance(editor, QCheckBox):
+                editor.setChecked(bool(value))
+            else:
+                editor.setValue(value)  # type: ignore[attr-defined]
+            editor.blockSignals(False)
+        self.editors["constraint_method"].setEnabled(skin.use_constraints)
+        self.editors["gravity"].setEnabled(skin.apply_gravity)
+
+    def set_value(self, name: str, value: object) -> bool:
+        """Apply one parameter as one undo step; refused (and the editor reset) when the
+        solver could not use it."""
+        skin = self.session.puppet.skin
+        if getattr(skin, name) == value:
+            return True
+        problems = dataclasses.replace(skin, **{name: value}).problems()
+        if problems:
+            self.problem_label.setText("\n".join(problems))
+            self.refresh()
+            return False
+        self.problem_label.clear()
+        label = name.replace("_", " ")
+        self.session.push(SetAttribute(skin, name, value, topic="skin",
+                                       text=f"Set skin {label}"))
+        return True
+
+    def reset_to_defaults(self) -> None:
+        if self.session.puppet.skin != SkinParameters():
+            self.session.push(SetAttribute(self.session.puppet, "skin", SkinParameters(),
+                                           topic="skin", text="Reset skin parameters"))

@@ -1,0 +1,132 @@
+"""The thesis docks as a user meets them: every control explains itself, every change is one
+undo step, the stiffness colour follows the slider."""
+
+from __future__ import annotations
+
+import pytest
+from conftest import PUPPETS
+from PySide6.QtWidgets import (
+    QAbstractButton,
+    QAbstractItemView,
+    QAbstractSlider,
+    QAbstractSpinBox,
+    QComboBox,
+    QGroupBox,
+    QHeaderView,
+    QMessageBox,
+    QScrollBar,
+    QWidget,
+)
+
+from app.model.io.puppet_xml import load_puppet
+from app.widgets.main_window import MainWindow
+
+CONTROLS = (QAbstractButton, QAbstractSpinBox, QComboBox, QAbstractSlider, QAbstractItemView,
+            QGroupBox)
+
+
+@pytest.fixture
+def window(qtbot, monkeypatch) -> MainWindow:
+    monkeypatch.setattr("app.widgets.main_window.QMessageBox.question",
+                        lambda *a, **k: QMessageBox.StandardButton.Discard)
+    main = MainWindow()
+    qtbot.addWidget(main)
+    main.set_puppet(load_puppet(PUPPETS / "frog.xml"))
+    return main
+
+
+def test_every_control_of_every_dock_has_a_tooltip(window):
+    docks = window.all_docks()
+    assert {d.objectName() for d in docks} >= {
+        "skeletonDock", "linkOptionsDock", "actionsDock", "dataGloveDock",
+        "connectionMatrixDock", "skinSimulationDock", "expressionsDock"}
+    checked = 0
+    for dock in docks:
+        assert dock.objectName(), dock.windowTitle()
+        for control in [w for w in dock.findChildren(QWidget) if isinstance(w, CONTROLS)]:
+            if isinstance(control, QHeaderView | QScrollBar) or \
+                    control.parent().objectName() == "qt_scrollarea_viewport":
+                continue
+            if control.objectName().startswith("qt_") or not control.isVisibleTo(dock):
+                continue
+            if isinstance(control, QAbstractButton) and not control.text() and \
+                    not control.objectName():
+                continue  # Qt's own (tab scrollers, spin arrows)
+            assert control.toolTip(), (
+                f"{dock.objectName()}: {type(control).__name__} {control.objectName()!r} "
+                f"{getattr(control, 'text', lambda: '')()!r} has no tooltip")
+            checked += 1
+    assert checked > 80
+
+
+def test_a_skin_parameter_change_is_one_undo_step_and_bad_values_are_refused(window):
+    dock = window.docks["skinSimulationDock"]
+    stack = window.session.undo_stack
+    spin = dock.editors["spring_constant"]
+    spin.setValue(1.25)
+    assert window.puppet.skin.spring_constant == 1.25 and stack.count() == 1
+    assert window.isWindowModified()
+    window.undo_action.trigger()
+    assert window.puppet.skin.spring_constant == 0.7 and spin.value() == 0.7
+    assert not dock.set_value("maximum_spring_length", 0.5)  # < 1: the solver cannot use it
+    assert "maximum" in dock.problem_label.text() and stack.index() == 0
+
+
+def test_the_joint_colour_follows_the_stiffness_slider_and_a_drag_is_one_step(window, qtbot):
+    dock = window.docks["linkOptionsDock"]
+    link = window.puppet.rig.links[2]
+    window.session.select_link(2)
+    stack = window.session.undo_stack
+    before = link.stiffness
+    stiff_colour = None
+    dock.stiffness_slider.sliderPressed.emit()
+    for value in (80, 50, 10):
+        dock.stiffness_slider.setValue(value)
+        assert link.stiffness == value / 100  # live preview
+        colour = dock.stiffness_swatch.property("jointColor")
+        assert colour != stiff_colour
+        stiff_colour = colour
+    dock.stiffness_slider.sliderReleased.emit()
+    assert stack.count() == 1 and link.stiffness == 0.1
+    window.undo_action.trigger()
+    assert link.stiffness == before and dock.stiffness_slider.value() == round(before * 100)
+
+
+def test_cut_binds_as_one_undoable_step(window):
+    puppet = window.puppet
+    for bone in puppet.rig.bones.values():
+        bone.bound_points = bone.bound_points[:0]
+    dock = window.docks["skeletonDock"]
+    dock.cut_button.click()
+    assert sum(len(b.bound_points) for b in puppet.rig.bones.values()) > 0
+    assert window.session.undo_stack.count() == 1
+    window.undo_action.trigger()
+    assert sum(len(b.bound_points) for b in puppet.rig.bones.values()) == 0
+
+
+def test_connection_list_selects_the_active_chain_and_modes_follow_the_menu(window):
+    dock = window.docks["skeletonDock"]
+    dock.connection_list.setCurrentRow(1)
+    assert window.session.active_connection == 2
+    window.mode_actions[next(iter(window.mode_actions))].trigger()
+    from app.widgets.session import EditMode
+
+    window.mode_actions[EditMode.KINEMATIC].trigger()
+    assert window.session.mode is EditMode.KINEMATIC
+    assert window.docks["actionsDock"].mode_radios[EditMode.KINEMATIC].isChecked()
+    window.layer_actions["wireframe"].trigger()
+    assert window.session.layers["wireframe"]
+
+
+def test_the_connection_matrix_writes_the_finger_objects_as_an_undo_step(window):
+    dock = window.docks["connectionMatrixDock"]
+    combo = dock.target_combos[0]
+    index = dock.find_target(1, 1)
+    assert index > 0
+    combo.setCurrentIndex(index)
+    combo.activated.emit(index)
+    assert window.puppet.fingers[0].related_link == 1
+    dock.gain_spins[0].setValue(2.0)
+    assert [e.gain for e in dock.matrix().for_finger(0)] == [2.0]
+    window.undo_action.trigger()
+    assert window.puppet.fingers[0].related_link == 3

@@ -1,0 +1,72 @@
+"""The whole studio window: the dock layout survives a restart, and performing the frog with
+the simulated glove's `talk` script moves its mouth and the Data Glove bars."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import PUPPETS
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QMessageBox
+
+from app.model.io.puppet_xml import load_puppet
+from app.widgets.main_window import MainWindow
+
+
+@pytest.fixture(autouse=True)
+def no_questions(monkeypatch):
+    monkeypatch.setattr("app.widgets.main_window.QMessageBox.question",
+                        lambda *a, **k: QMessageBox.StandardButton.Discard)
+
+
+def test_the_dock_layout_survives_a_restart(qtbot):
+    first = MainWindow()
+    qtbot.addWidget(first)
+    first.resize(780, 560)
+    first.show()
+    qtbot.waitExposed(first)
+    skin = first.docks["skinSimulationDock"]
+    first.removeDockWidget(skin)
+    first.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, skin)
+    skin.show()
+    first.docks["expressionsDock"].hide()
+    first.close()
+
+    second = MainWindow()
+    qtbot.addWidget(second)
+    second.show()
+    qtbot.waitExposed(second)
+    assert second.dockWidgetArea(second.docks["skinSimulationDock"]) == \
+        Qt.DockWidgetArea.LeftDockWidgetArea
+    assert not second.docks["expressionsDock"].isVisible()
+    assert second.docks["dataGloveDock"].isVisibleTo(second) or \
+        second.tabifiedDockWidgets(second.docks["dataGloveDock"])
+    second.reset_layout()
+    assert second.dockWidgetArea(second.docks["skinSimulationDock"]) == \
+        Qt.DockWidgetArea.RightDockWidgetArea
+
+
+def test_performing_the_frog_with_the_talk_script_moves_its_mouth_and_the_bars(qtbot):
+    pytest.importorskip("app.control.performance")
+    window = MainWindow()
+    qtbot.addWidget(window)
+    window.set_puppet(load_puppet(PUPPETS / "frog.xml"))
+    window.show()
+    frames = []
+    assert window.start_performance("simulated:talk")
+    try:
+        assert window.pipeline is not None
+        window.pipeline.snapshot_ready.connect(frames.append)
+        qtbot.waitUntil(lambda: len(frames) >= 40, timeout=40000)
+        bars = window.glove_dock.bar_heights()
+        qtbot.waitUntil(lambda: len(frames) >= 60, timeout=40000)
+        later = window.glove_dock.bar_heights()
+        assert "Latency" in window.latency_label.text()
+    finally:
+        window.stop_performance()
+    assert not window.performing and not window.latency_label.isVisible()
+    assert not np.allclose(bars[0], later[0])  # the raw bars moved
+    hulls = np.array([f.hull_vertices for f in frames[5:] if f.hull_vertices is not None])
+    motion = np.ptp(hulls, axis=0).max(axis=1)  # per vertex: how far it travelled
+    assert motion.max() > 1e-3  # the mouth region moves...
+    assert (motion < 1e-3).mean() > 0.1  # ...while the body stays put
