@@ -1,0 +1,204 @@
+"""Bake: re-simulate a take into what the exporters write — per-frame hull vertices and element
+transforms at the export frame rate, plus the blend values (mouth aperture, finger bends).
+
+A bake is plain arrays (no Qt, no device objects), so GLB / BVH / video / VMC all read the
+same thing. The skin is stepped at the performance's own fixed rate (its springs need the
+sub-steps); only every k-th state is kept when the export rate is lower.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from app.model.puppet import Puppet
+
+Progress = Callable[[int, int], bool | None]  # (done, total) → False/None = go on, True = cancel
+
+
+class Cancelled(Exception):
+    """An export or bake was cancelled by its progress callback; nothing was written."""
+
+
+@dataclass(eq=False)
+class Bake:
+    """``vertices[f]`` is the hull at time ``f / fps`` in the puppet's own frame;
+    ``transforms[f, e]`` the rest-relative 4x4 of element ``element_ids[e]`` (the contract of
+    ``element_transforms``); ``model[f]`` the whole-puppet motion drawn on top (the skin
+    simulates in the puppet's frame); ``blends`` maps a name ("mouth", "thumb", …) to an (F,)
+    array of values in 0..1."""
+
+    fps: float
+    element_ids: np.ndarray  # (E,) int64
+    transforms: np.ndarray  # (F, E, 4, 4) float64
+    vertices: np.ndarray  # (F, n, 3) float32
+    faces: np.ndarray  # (m, 3) int64
+    rest_vertices: np.ndarray  # (n, 3) float64
+    blends: dict[str, np.ndarray] = field(default_factory=dict)
+    name: str = "puppet"
+    model: np.ndarray | None = None  # (F, 4, 4) whole-puppet motion, puppet → world
+
+    def __post_init__(self) -> None:
+        if self.model is None:
+            self.model = np.tile(np.eye(4), (len(self.vertices), 1, 1))
+        if len(self.model) != len(self.vertices):
+            raise ValueError(f"{len(self.model)} model transforms for {len(self.vertices)} frames")
+        if self.fps <= 0 or not math.isfinite(self.fps):
+            raise ValueError("a bake needs a positive frame rate")
+        f = len(self.vertices)
+        if self.transforms.shape[:2] != (f, len(self.element_ids)):
+            raise ValueError(f"{f} hull frames but transforms of shape {self.transforms.shape}")
+        for key, values in self.blends.items():
+            if len(values) != f:
+                raise ValueError(f"blend {key!r} has {len(values)} values for {f} frames")
+
+    @property
+    def frame_count(self) -> int:
+        return int(len(self.vertices))
+
+    @property
+    def duration(self) -> float:
+        """Seconds the frames cover: each frame is shown for 1 / fps (video semantics)."""
+        return self.frame_count / self.fps
+
+    def times(self) -> np.ndarray:
+        return np.arange(self.frame_count, dtype=np.float64) / self.fps
+
+
+def check_cancel(progress: Progress | None, done: int, total: int) -> None:
+    if progress is not None and progress(done, total) is True:
+        raise Cancelled("cancelled")
+
+
+def export_steps(rate: float, fps: float, ticks: int) -> list[int]:
+    """Indices of the performance ticks (at ``rate`` Hz) shown at export time f / fps: the
+    last tick at or before that time, so a 120 Hz take at 30 fps keeps every 4th tick."""
+    if fps <= 0 or rate <= 0:
+        raise ValueError("rates must be positive")
+    duration = ticks / rate
+    count = max(1, int(math.floor(duration * fps + 1e-9)))
+    return [min(ticks - 1, int(math.floor(f * rate / fps + 1e-9))) for f in range(count)]
+
+
+def bake_poses(puppet: Puppet, poses: Iterable[tuple[np.ndarray, np.ndarray, Sequence]],
+               rate: float, fps: float, ticks: int, blends: dict[str, np.ndarray] | None = None,
+               progress: Progress | None = None, backend: str = "numba",
+               collision: bool = False) -> Bake:
+    """Run the skin over ``ticks`` poses ``(element ids, transforms, hand rotations)`` given at
+    ``rate`` Hz and keep the frames shown at ``fps``. ``blends`` are per tick too."""
+    from app.solver.pipeline import build_pipeline, run_frame
+
+    if puppet.hull is None:
+        raise ValueError("the puppet has no hull to bake")
+    pipe = build_pipeline(puppet, backend=backend, collision=collision)
+    keep = export_steps(rate, fps, ticks)
+    wanted: dict[int, list[int]] = {}
+    for f, tick in enumerate(keep):
+        wanted.setdefault(tick, []).append(f)
+    verts = np.zeros((len(keep), pipe.vertex_count, 3), dtype=np.float32)
+    ids_out: np.ndarray | None = None
+    mats: np.ndarray | None = None
+    last = max(keep)
+    for tick, (ids, transforms, rotations) in enumerate(poses):
+        if tick > last:
+            break
+        hull = run_frame(pipe, ids, transforms, rotations)
+        if tick in wanted:
+            if mats is None:
+                ids_out = np.asarray(ids, dtype=np.int64).copy()
+                mats = np.tile(np.eye(4), (len(keep), len(ids_out), 1, 1))
+            for f in wanted[tick]:
+                verts[f] = hull
+                mats[f] = transforms
+        check_cancel(progress, tick + 1, last + 1)
+    if mats is None or ids_out is None:
+        raise ValueError("the take has no frames to bake")
+    picked = {k: np.asarray(v, dtype=np.float64)[keep] for k, v in (blends or {}).items()}
+    return Bake(fps=fps, element_ids=ids_out, transforms=mats, vertices=verts,
+                faces=np.asarray(puppet.hull.faces, dtype=np.int64),
+                rest_vertices=np.asarray(puppet.hull.vertices, dtype=np.float64),
+                blends=picked, name=puppet.name or "puppet")
+
+
+# -- takes -----------------------------------------------------------------------------------
+BLEND_NAMES = ("thumb", "index", "middle", "ring", "pinky")
+
+
+def resimulate(puppet: Puppet, take, config=None, performance=None) -> Iterator:
+    """FrameSnapshots of ``take`` replayed through a fresh Performance (the one the studio and
+    ``perform`` use): the recorded frames fed tick by tick with their recorded hold/loss, so
+    the hull comes out as it did live."""
+    from app.control.performance import Performance, PerformanceConfig
+
+    if config is None:
+        config = PerformanceConfig(rate_hz=take.rate)
+    if abs(config.rate_hz - take.rate) > 1e-9:
+        raise ValueError(f"the take ticks at {take.rate} Hz, the performance at "
+                         f"{config.rate_hz} Hz")
+    perf = performance if performance is not None else Performance(puppet, config)
+    perf.reset()
+    for k in range(-take.preroll, take.ticks):
+        snap = perf.step(take.frame_at(k), float(take.lost_for[k + take.preroll]))
+        if k >= 0:
+            yield snap
+
+
+def fill_inputs(puppet: Puppet, take, config=None) -> None:
+    """Re-simulate and store the solver inputs (after slow-motion recording or layering)."""
+    from app.takes.take import snapshot_inputs
+
+    rows, mats, ids = [], [], None
+    for snap in resimulate(puppet, take, config):
+        rows.append(snapshot_inputs(snap))
+        mats.append(np.array(snap.element_transforms))
+        ids = snap.element_ids
+    take.inputs = np.asarray(rows)
+    take.element_transforms = np.asarray(mats)
+    if ids is not None:
+        take.element_ids = np.asarray(ids, dtype=np.int64)
+
+
+def bake_take(puppet: Puppet, take, fps: float = 30.0, config=None,
+              progress: Progress | None = None) -> Bake:
+    """Re-simulate ``take`` and keep the frames shown at ``fps`` (the skin still steps at the
+    take's own rate). Blend values: ``mouth`` (the glove's aperture), one per finger (its
+    openness), clipped to 0..1."""
+    if puppet.hull is None:
+        raise ValueError("the puppet has no hull to bake")
+    if take.ticks == 0:
+        raise ValueError("the take has no frames to bake")
+    keep = export_steps(take.rate, fps, take.ticks)
+    wanted: dict[int, list[int]] = {}
+    for f, tick in enumerate(keep):
+        wanted.setdefault(tick, []).append(f)
+    last = max(keep)
+    frames = len(keep)
+    verts: np.ndarray | None = None
+    mats = model = ids = None
+    blends = {name: np.zeros(frames) for name in ("mouth", *BLEND_NAMES)}
+    for tick, snap in enumerate(resimulate(puppet, take, config)):
+        if tick in wanted:
+            if verts is None:
+                ids = np.asarray(snap.element_ids, dtype=np.int64).copy()
+                verts = np.zeros((frames, *snap.vertices.shape), dtype=np.float32)
+                mats = np.tile(np.eye(4), (frames, len(ids), 1, 1))
+                model = np.tile(np.eye(4), (frames, 1, 1))
+            for f in wanted[tick]:
+                verts[f] = snap.vertices
+                mats[f] = snap.element_transforms
+                model[f] = snap.puppet_transform
+                blends["mouth"][f] = snap.aperture
+                for i, name in enumerate(BLEND_NAMES):
+                    blends[name][f] = snap.openness[i]
+        check_cancel(progress, tick + 1, last + 1)
+        if tick >= last:
+            break
+    assert verts is not None and mats is not None and ids is not None
+    return Bake(fps=fps, element_ids=ids, transforms=mats, vertices=verts,
+                faces=np.asarray(puppet.hull.faces, dtype=np.int64),
+                rest_vertices=np.asarray(puppet.hull.vertices, dtype=np.float64),
+                blends={k: np.clip(v, 0.0, 1.0) for k, v in blends.items()},
+                name=puppet.name or "puppet", model=model)

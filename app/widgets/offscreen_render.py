@@ -1,0 +1,149 @@
+"""Offscreen rendering of the hull for video / PNG export: the main view's look (gradient,
+lit hull, vertex colours) drawn into a framebuffer object, no window.
+
+Needs a real X server with OpenGL (Xvfb + Mesa in tests): ``QT_QPA_PLATFORM=offscreen``
+cannot create GL contexts. A QGuiApplication must exist (one is made when missing).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+
+import numpy as np
+from OpenGL import GL
+from PySide6.QtGui import QGuiApplication, QOffscreenSurface, QOpenGLContext, QSurfaceFormat
+from PySide6.QtOpenGL import QOpenGLFramebufferObject, QOpenGLFramebufferObjectFormat
+
+from app.model.io.mesh_io import vertex_normals
+from app.model.puppet import Hull
+from app.widgets.camera import OrbitCamera
+from app.widgets.gl_mesh import GLMesh, GLSetupError, ShaderProgram
+from app.widgets.viewport import BACKGROUND_BOTTOM, BACKGROUND_TOP, KEY_LIGHT, hull_colors
+
+MAX_SIZE = 8192
+
+
+def ensure_gui_app() -> QGuiApplication:
+    app = QGuiApplication.instance()
+    return app if app is not None else QGuiApplication([])  # type: ignore[return-value]
+
+
+class OffscreenRenderer:
+    """``render(vertices, model)`` → (H, W, 3) uint8 RGB of the hull, framed like the main
+    view (the camera frames the whole take's bounds once, so the puppet never jumps)."""
+
+    def __init__(self, hull: Hull, width: int, height: int, samples: int = 4,
+                 camera: OrbitCamera | None = None) -> None:
+        if not (0 < width <= MAX_SIZE and 0 < height <= MAX_SIZE):
+            raise ValueError(f"the render size must be 1..{MAX_SIZE} pixels each way")
+        ensure_gui_app()
+        self.width, self.height = int(width), int(height)
+        fmt = QSurfaceFormat()
+        fmt.setRenderableType(QSurfaceFormat.RenderableType.OpenGL)
+        fmt.setVersion(3, 3)
+        fmt.setProfile(QSurfaceFormat.OpenGLContextProfile.CoreProfile)
+        self.context = QOpenGLContext()
+        self.context.setFormat(fmt)
+        if not self.context.create():
+            raise GLSetupError("cannot create an OpenGL 3.3 context for rendering (is there an "
+                               "X server with OpenGL?)")
+        self.surface = QOffscreenSurface()
+        self.surface.setFormat(self.context.format())
+        self.surface.create()
+        if not self.context.makeCurrent(self.surface):
+            raise GLSetupError("cannot make the offscreen OpenGL context current")
+        fbo_format = QOpenGLFramebufferObjectFormat()
+        fbo_format.setAttachment(QOpenGLFramebufferObject.Attachment.Depth)
+        fbo_format.setSamples(samples)
+        self.fbo = QOpenGLFramebufferObject(self.width, self.height, fbo_format)
+        self.resolve = QOpenGLFramebufferObject(self.width, self.height)  # single-sampled
+        if not (self.fbo.isValid() and self.resolve.isValid()):
+            raise GLSetupError("cannot create the framebuffer to render into")
+        self.faces = np.asarray(hull.faces, dtype=np.int64)
+        self.programs = {name: ShaderProgram(name) for name in ("background", "hull")}
+        verts = np.asarray(hull.vertices, dtype=np.float64)
+        self.mesh = GLMesh(verts, vertex_normals(verts, self.faces), self.faces,
+                           colors=hull_colors(hull))
+        self.empty_vao = GL.glGenVertexArrays(1)
+        self.camera = camera or OrbitCamera()
+        if camera is None:
+            self.camera.frame(hull.bounds, self.aspect)
+
+    @property
+    def aspect(self) -> float:
+        return self.width / self.height
+
+    def frame_bounds(self, bounds: np.ndarray) -> None:
+        """Frame a box (2×3) — e.g. every vertex of a take, under its puppet motion."""
+        self.camera.frame(bounds, self.aspect)
+
+    def render(self, vertices: np.ndarray, model: np.ndarray | None = None) -> np.ndarray:
+        self.context.makeCurrent(self.surface)
+        verts = np.asarray(vertices, dtype=np.float64)
+        self.mesh.update_vertices(verts, vertex_normals(verts, self.faces))
+        self.fbo.bind()
+        GL.glViewport(0, 0, self.width, self.height)
+        GL.glClearColor(*BACKGROUND_BOTTOM, 1.0)
+        GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
+        GL.glDisable(GL.GL_DEPTH_TEST)
+        GL.glDepthMask(GL.GL_FALSE)
+        bg = self.programs["background"]
+        bg.use()
+        bg.set_vec3("u_top_color", BACKGROUND_TOP)
+        bg.set_vec3("u_bottom_color", BACKGROUND_BOTTOM)
+        GL.glBindVertexArray(self.empty_vao)
+        GL.glDrawArrays(GL.GL_TRIANGLES, 0, 3)
+        GL.glBindVertexArray(0)
+        GL.glDepthMask(GL.GL_TRUE)
+        GL.glEnable(GL.GL_DEPTH_TEST)
+        GL.glDepthFunc(GL.GL_LESS)
+        GL.glDisable(GL.GL_CULL_FACE)
+        view = self.camera.view_matrix()
+        model_view = view if model is None else view @ np.asarray(model, dtype=np.float64)
+        hull = self.programs["hull"]
+        hull.use()
+        hull.set_matrix4("u_model_view", model_view)
+        hull.set_matrix4("u_projection", self.camera.projection_matrix(self.aspect))
+        hull.set_matrix3("u_normal_matrix", model_view[:3, :3])  # rigid: no inverse needed
+        hull.set_vec3("u_key_direction", KEY_LIGHT)
+        self.mesh.draw()
+        GL.glUseProgram(0)
+        self.fbo.release()
+        QOpenGLFramebufferObject.blitFramebuffer(self.resolve, self.fbo)
+        self.resolve.bind()
+        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+        raw = GL.glReadPixels(0, 0, self.width, self.height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE)
+        self.resolve.release()
+        buf = raw if isinstance(raw, bytes | bytearray) else ctypes.string_at(raw, 0)
+        image = np.frombuffer(buf, dtype=np.uint8).reshape(self.height, self.width, 3)
+        return np.ascontiguousarray(image[::-1])  # GL rows run bottom-up
+
+    def close(self) -> None:
+        if self.context is None:
+            return
+        self.context.makeCurrent(self.surface)
+        self.mesh.delete()
+        for program in self.programs.values():
+            program.delete()
+        GL.glDeleteVertexArrays(1, np.asarray([self.empty_vao], dtype=np.uint32))
+        self.fbo = self.resolve = None
+        self.context.doneCurrent()
+        self.surface.destroy()
+        self.context = None
+
+    def __enter__(self) -> OffscreenRenderer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def take_bounds(vertices: np.ndarray, models: np.ndarray, stride: int = 1) -> np.ndarray:
+    """(2, 3) bounds of every frame's hull under its puppet motion (sampled every ``stride``)."""
+    lo = np.full(3, math.inf)
+    hi = np.full(3, -math.inf)
+    for f in range(0, len(vertices), max(1, stride)):
+        v = vertices[f].astype(np.float64) @ models[f][:3, :3].T + models[f][:3, 3]
+        lo, hi = np.minimum(lo, v.min(axis=0)), np.maximum(hi, v.max(axis=0))
+    return np.array([lo, hi])

@@ -1,0 +1,133 @@
+"""Recording, saving and replaying performance takes (no Qt)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from takes_support import frog, recorded_take
+
+from app.control.performance import ClockedSimulatedGlove, Performance
+from app.model.errors import PuppetFileError
+from app.takes.bake import fill_inputs, resimulate
+from app.takes.take import (
+    NO_FRAME,
+    RecordState,
+    TakeLibrary,
+    TakeRecording,
+    channels_for,
+    encode_performance_take,
+    read_any_take,
+    snapshot_inputs,
+    write_performance_take,
+)
+
+
+def test_frog_channels_are_mouth_each_lip_motion_and_buttons():
+    names = {c.name: c for c in channels_for(frog())}
+    assert set(names) == {"mouth", "chain:1", "chain:2", "motion", "buttons"}
+    assert names["chain:2"].fingers == {0}  # the thumb drives the lower lip
+    assert names["chain:1"].fingers == {1, 2, 3, 4}
+    assert names["mouth"].fingers == {0, 1, 2, 3, 4}
+
+
+def test_playback_resimulates_the_recording_bit_for_bit(tmp_path):
+    take, live = recorded_take(1.0)
+    assert take.ticks == 120 and take.preroll == 12  # 0.1 s countdown at 120 Hz
+    path = write_performance_take(tmp_path / "a.pstake", take)
+    again = read_any_take(path)
+    replayed = [s.vertices for s in resimulate(frog(), again)]
+    assert len(replayed) == len(live) == 120
+    assert all(np.array_equal(a, b) for a, b in zip(live, replayed, strict=True))
+    assert np.array_equal(again.inputs, take.inputs)
+    assert np.array_equal(again.element_transforms, take.element_transforms)
+
+
+def test_countdown_keeps_nothing_and_counts_down():
+    perf = Performance(frog())
+    glove = ClockedSimulatedGlove("talk")
+    glove.open()
+    rec = TakeRecording(perf, countdown=0.5, seconds=0.25)
+    assert rec.state == RecordState.COUNTDOWN and rec.countdown_left == pytest.approx(0.5)
+    for _ in range(30):
+        rec.step(glove.read())
+    assert rec.countdown_left == pytest.approx(0.25) and rec.recorded_seconds == 0
+    while rec.state != RecordState.DONE:
+        rec.step(glove.read())
+    take = rec.stop()
+    assert take.duration == pytest.approx(0.25)
+
+
+def test_slow_motion_take_plays_back_at_normal_speed():
+    perf = Performance(frog())
+    glove = ClockedSimulatedGlove("open-close")  # one open-close cycle every 2 s
+    glove.open()
+    rec = TakeRecording(perf, speed=0.5, countdown=0.0, seconds=1.0)
+    ticks = 0
+    while rec.state != RecordState.DONE:
+        rec.step(glove.read())
+        ticks += 1
+    take = rec.stop()
+    assert ticks == 240  # the performer acted for 2 s of wall time
+    assert take.duration == pytest.approx(1.0)  # ... which is 1 s of take
+    # the glove's 2 s cycle now fits in the 1 s take: bends span it twice as fast
+    fed = [take.frame_at(k) for k in range(take.ticks)]
+    stamps = [f.t for f in fed if f is not None]
+    assert stamps[-1] - stamps[0] == pytest.approx(1.0, abs=0.02)
+    middle = take.last_frame_at(take.ticks // 2)  # 0.5 s of take = 1 s of acting: fully bent
+    assert middle.bend[1] == pytest.approx(1.0, abs=0.01)
+    assert take.last_frame_at(take.ticks - 1).bend[1] == pytest.approx(0.0, abs=0.01)
+    fill_inputs(frog(), take)
+    assert take.has_inputs and take.inputs.shape[0] == take.ticks
+
+
+def test_unknown_channel_and_bad_speed_are_refused():
+    perf = Performance(frog())
+    with pytest.raises(ValueError, match="no such channel: tail"):
+        TakeRecording(perf, armed=["tail"])
+    with pytest.raises(ValueError, match="slow-motion speed"):
+        TakeRecording(perf, speed=0.05)
+
+
+def test_takes_are_stored_next_to_the_puppet(tmp_path):
+    take, _ = recorded_take(1.0)
+    library = TakeLibrary(tmp_path / "frog.xml")
+    first = library.save(take, library.next_name())
+    second = library.save(take, library.next_name())
+    assert first == tmp_path / "frog.takes" / "take-001.pstake"
+    assert second.name == "take-002.pstake"
+    assert library.names() == ["take-001", "take-002"]
+    assert library.load("take-002").ticks == take.ticks
+    library.delete("take-001")
+    assert library.names() == ["take-002"]
+
+
+def test_a_damaged_take_names_the_file(tmp_path):
+    take, _ = recorded_take(1.0)
+    data = encode_performance_take(take)
+    cut = tmp_path / "cut.pstake"
+    cut.write_bytes(data[:-100])
+    with pytest.raises(PuppetFileError, match="cut.pstake.*not a usable take"):
+        read_any_take(cut)
+    junk = tmp_path / "junk.pstake"
+    junk.write_bytes(b"hello")
+    with pytest.raises(PuppetFileError, match="junk.pstake"):
+        read_any_take(junk)
+
+
+def test_a_raw_device_take_plays_one_frame_per_tick(tmp_path):
+    from app.devices.takes import write_take
+
+    take, _ = recorded_take(1.0)
+    raw = tmp_path / "raw.take"
+    write_take(raw, take.frames[:50])
+    again = read_any_take(raw)
+    assert again.ticks == 50 and list(again.schedule) == list(range(50))
+    assert NO_FRAME not in again.schedule
+
+
+def test_recorded_inputs_follow_the_mouth():
+    take, _ = recorded_take(1.0)
+    aperture = take.column("aperture")
+    angle = take.column("mouth_angle")
+    assert np.corrcoef(aperture, angle)[0, 1] > 0.5  # the mouth opens with the hand
+    assert len(snapshot_inputs(next(resimulate(frog(), take)))) == take.inputs.shape[1]
