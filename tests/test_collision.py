@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from app.model.io.puppet_xml import load_puppet
-from app.solver.collision import lip_pairs_from_rig, max_penetration
+from app.solver.collision import crossing_edges, lip_pairs_from_rig, max_penetration
 from app.solver.pipeline import build_pipeline, run_frame
 
 FROG = Path(__file__).resolve().parents[1] / "resources" / "puppets" / "frog.xml"
@@ -40,11 +40,34 @@ def test_frog_has_one_mouth():
     assert lip_pairs_from_rig(load_puppet(FROG).rig) == [(1, 2)]
 
 
-@pytest.mark.xfail(strict=True, reason="known defect: the lip collision does not yet hold the "
-                   "lips apart (penetration 0.088 with it vs 0.100 without); see report")
 def test_lower_lip_driven_into_upper_lip_never_crosses_it():
     worst, pipe = _drive(collision=True)
     without, _ = _drive(collision=False)
     assert without > 0.03  # the drive really pushes the lips through each other
     assert worst < 0.2 * without
     assert worst < 0.01
+
+
+def _push(pipe, degrees, frames=30):
+    """Rotate the lower lip up ``degrees`` past closed (over 10 frames), hold; the most edges
+    of one lip piercing the other seen on the way, and the last hull."""
+    (upper, lower), = pipe.lip_sides
+    most = 0
+    for f in range(frames):
+        verts = run_frame(pipe, np.array([3, 4, 5]),
+                          _close_jaw(-np.radians(degrees) * min(1, f / 10)))
+        if f % 10 == 9:
+            most = max(most, crossing_edges(verts, pipe.faces, upper, lower))
+    return most, verts
+
+
+@pytest.mark.parametrize("degrees", [10, 20, 40])
+def test_any_push_of_the_lower_lip_into_the_upper_never_crosses_or_explodes(degrees):
+    puppet = load_puppet(FROG)
+    pipe = build_pipeline(puppet)
+    crossings, verts = _push(pipe, degrees)
+    assert crossings == 0
+    assert np.isfinite(verts).all()
+    assert np.abs(verts - pipe.rest_vertices).max() < 0.5  # pressed together, not blown up
+    without, _ = _push(build_pipeline(puppet, collision=False), degrees)
+    assert without > 0  # the push really drives the surfaces through each other

@@ -8,7 +8,7 @@ import pytest
 from app.model.skin_parameters import ConstraintMethod, SkinParameters, SkinSolver
 from app.solver import skin_kernels as K
 from app.solver import skin_reference as R
-from app.solver.skin import CollisionSet, build_puppet_skin, step_frame
+from app.solver.skin import build_puppet_skin, step_frame
 
 
 def _grid(n=12):
@@ -53,19 +53,50 @@ def test_frame_kernels_match_reference(solver, method):
     assert np.abs(skin.system.pos - skin.system.prev).max() > 1e-4  # it really moved
 
 
-def test_collision_kernel_matches_brute_force_reference():
+@pytest.mark.parametrize("fix_velocity", [False, True])
+def test_separation_kernel_matches_reference(fix_velocity):
     rng = np.random.default_rng(2)
-    verts, faces = _grid(10)
-    n = len(verts)
-    pos = np.zeros((3, 2 * n))
-    pos[:, :n] = verts.T
-    pos[:, n:] = (verts + [0, 0, 0.02]).T + rng.normal(0, 0.03, (3, n))
-    inv = np.ones(2 * n)
-    coll = CollisionSet(queries=np.arange(n, 2 * n), qcode=np.ones(n, np.int64),
-                        margins=np.full(n, 0.01), tris=faces, tcode=np.zeros(len(faces), np.int64),
-                        radius=0.08)
-    a, b = pos.copy(), pos.copy()
-    K.collide_kernel(a, inv, *coll.kernel_args())
-    R.collide(b, inv, *coll.reference_args())
+    n = 200
+    pos = rng.normal(0, 0.05, (3, n))
+    vel = rng.normal(0, 1.0, (3, n))
+    inv = np.ones(n)
+    inv[::7] = 0.0  # kinematic particles are never pushed
+    q = np.arange(0, n, 2)
+    sign = np.where(rng.random(len(q)) < 0.5, 1.0, -1.0)
+    margins = np.full(len(q), 0.01)
+    f0, f1 = rng.normal(0, 0.02, (3, len(q))), rng.normal(0, 0.02, (3, len(q)))
+    n0 = np.tile([[0.0], [1.0], [0.0]], len(q)) + rng.normal(0, 0.1, (3, len(q)))
+    n1 = n0 + rng.normal(0, 0.1, (3, len(q)))
+    args = (q, sign, margins, f0, f1, n0, n1, 0.375, fix_velocity)
+    a, va, b, vb = pos.copy(), vel.copy(), pos.copy(), vel.copy()
+    K.separate_kernel(a, va, inv, *args)
+    R.separate(b, vb, inv, *args)
     assert np.abs(a - b).max() < 1e-9
+    assert np.abs(va - vb).max() < 1e-9
     assert np.abs(a - pos).max() > 1e-3  # some points were pushed out
+    assert np.array_equal(a[:, ::7], pos[:, ::7])
+    if fix_velocity:
+        assert np.abs(va - vel).max() > 1e-3
+
+
+def test_frame_kernels_with_lip_collision_match_reference():
+    from pathlib import Path
+
+    from app.model.io.puppet_xml import load_puppet
+    from app.solver.pipeline import build_pipeline, run_frame
+
+    frog = Path(__file__).resolve().parents[1] / "resources" / "puppets" / "frog.xml"
+    puppet = load_puppet(frog)
+    t = np.eye(4)
+    c, s = np.cos(-0.3), np.sin(-0.3)
+    t[1:3, 1:3] = [[c, -s], [s, c]]
+    pivot = np.array([0.0, 0.95, -0.14])
+    t[:3, 3] = pivot - t[:3, :3] @ pivot
+    for solver in (SkinSolver.XPBD, SkinSolver.EULER):
+        params = SkinParameters(solver=solver, substeps=4)
+        a = build_pipeline(puppet, params)
+        b = build_pipeline(puppet, params, backend="numpy")
+        for _ in range(2):
+            va = run_frame(a, np.array([3, 4, 5]), np.repeat(t[None], 3, 0))
+            vb = run_frame(b, np.array([3, 4, 5]), np.repeat(t[None], 3, 0))
+        assert np.abs(va - vb).max() < 1e-9

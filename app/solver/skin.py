@@ -49,7 +49,6 @@ LIMIT_STIFFNESS_FACTOR = 4.0  # "use springs": limit springs are this times the 
 DEFAULT_BONE_SPRING_LENGTH = 0.3
 MASS_DEGREE = 6.0  # hull vertex mass = max(1, edges / MASS_DEGREE)
 STRUCTURAL_SOFTNESS = 10.0  # hull-edge springs are this much more compliant than the others
-HASH_BUCKETS = 4096
 BACKENDS = ("numba", "numpy")
 
 
@@ -83,35 +82,70 @@ def _greedy_colours(si, sj, moving_i, moving_j):
 
 @dataclass(eq=False)
 class CollisionSet:
-    """Point-triangle pairs for the lip collision (see :mod:`app.solver.collision`): query
-    particles with codes, triangles (particle triples) with codes; a query meets triangles
-    whose code is its own ``^ 1``."""
+    """The lip collision as a **separating surface** between the jaws (see
+    :mod:`app.solver.collision`): a small triangulated surface whose nodes are carried by the
+    inner mass points of both lips (a fixed linear blend of anchor targets), and the hull
+    particles kept on their own side of it.
+
+    Surface: ``node_idx`` / ``node_w`` (G, K) anchors and weights of each node, ``node_off``
+    (3, G) its constant offset (so the rest anchors give the rest node), ``tris`` (T, 3) node
+    triples oriented so the normal points to the side with sign +1. Queries: hull particles
+    ``queries`` (Q,), their side ``sign`` (+1 / -1), clearance ``margins``, and where on the
+    surface they stand: ``q_tri`` (Q,) and barycentrics ``q_bary`` (Q, 3), fixed at rest."""
 
     queries: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
-    qcode: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    sign: np.ndarray = field(default_factory=lambda: np.zeros(0))
     margins: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    node_idx: np.ndarray = field(default_factory=lambda: np.zeros((0, 1), np.int64))
+    node_w: np.ndarray = field(default_factory=lambda: np.zeros((0, 1)))
+    node_off: np.ndarray = field(default_factory=lambda: np.zeros((3, 0)))
     tris: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.int64))
-    tcode: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
-    radius: float = 0.0
-
-    def __post_init__(self) -> None:
-        self.bucket_start = np.zeros(HASH_BUCKETS + 1, np.int64)
-        self.bucket_fill = np.zeros(HASH_BUCKETS + 1, np.int64)
-        self.entries = np.zeros(max(8 * len(self.tris), 1), np.int64)
-        self.scratch = np.zeros(8)
+    q_tri: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    q_bary: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
 
     @property
     def empty(self) -> bool:
         return len(self.queries) == 0 or len(self.tris) == 0
 
-    def kernel_args(self) -> tuple:
-        return (self.queries, self.qcode, self.margins, self.tris, self.tcode, self.radius,
-                self.bucket_start, self.bucket_fill, self.entries, self.scratch)
+    def nodes(self, anchor_targets: np.ndarray) -> np.ndarray:
+        """(3, G) surface nodes for anchors at ``anchor_targets`` (3, A)."""
+        return (anchor_targets[:, self.node_idx] * self.node_w).sum(axis=2) + self.node_off
 
-    def reference_args(self) -> tuple | None:
+    def feet(self, anchor_targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(3, Q) foot points and unit normals (pointing to side +1) of the queries on the
+        surface carried by ``anchor_targets``; normals are interpolated from area-weighted
+        node normals, so the field is smooth across the surface's own triangles."""
+        nodes = self.nodes(anchor_targets)
+        a, b, c = (nodes[:, self.tris[:, k]] for k in range(3))
+        face = np.cross((b - a).T, (c - a).T).T  # length = 2 area: area weighting
+        g = nodes.shape[1]
+        flat = self.tris.ravel()
+        normal = np.stack([np.bincount(flat, weights=np.repeat(face[k], 3), minlength=g)
+                           for k in range(3)])
+        normal /= np.maximum(np.sqrt((normal * normal).sum(axis=0)), 1e-300)
+        corners = self.tris[self.q_tri]  # (Q, 3)
+        foot = (nodes[:, corners] * self.q_bary).sum(axis=2)
+        n = (normal[:, corners] * self.q_bary).sum(axis=2)
+        n /= np.maximum(np.sqrt((n * n).sum(axis=0)), 1e-300)
+        return np.ascontiguousarray(foot), np.ascontiguousarray(n)
+
+    def frame_args(self, a0: np.ndarray, a1: np.ndarray) -> tuple:
+        """Kernel arguments for a frame whose anchors go from ``a0`` to ``a1``: the surface
+        moves linearly between its two poses over the sub-steps, like the anchors do."""
         if self.empty:
-            return None
-        return (self.queries, self.qcode, self.margins, self.tris, self.tcode, self.radius)
+            return _NO_FEET
+        last = getattr(self, "_last", None)  # last frame's end pose is this frame's start
+        if last is not None and np.array_equal(last[0], a0):
+            f0, n0 = last[1], last[2]
+        else:
+            f0, n0 = self.feet(a0)
+        f1, n1 = (f0, n0) if a1 is a0 else self.feet(a1)
+        self._last = (np.array(a1, copy=True), f1, n1)
+        return (self.queries, self.sign, self.margins, f0, f1, n0, n1)
+
+
+_NO_FEET = (np.zeros(0, np.int64), np.zeros(0), np.zeros(0), np.zeros((3, 0)),
+            np.zeros((3, 0)), np.zeros((3, 0)), np.zeros((3, 0)))
 
 
 @dataclass(eq=False)
@@ -180,7 +214,7 @@ def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinPar
     a1 = a0 if targets is None else np.ascontiguousarray(targets, dtype=np.float64)
     g = np.asarray(gravity_direction, dtype=np.float64) * (
         params.gravity if params.apply_gravity else 0.0)
-    coll = collision if collision is not None else _NO_COLLISION
+    surface = collision.frame_args(a0, a1) if collision is not None else _NO_FEET
     lo, hi = params.minimum_spring_length, params.maximum_spring_length
     substeps = int(params.substeps)
     if params.solver is SkinSolver.XPBD:
@@ -190,12 +224,12 @@ def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinPar
             K.xpbd_frame_kernel(system.pos, system.prev, system.vel, system.inv_mass,
                                 system.anchors, a0, a1, system.spring_i, system.spring_j,
                                 system.rest, system.compliance, substeps, h, g[0], g[1], g[2],
-                                damp, params.use_constraints, lo, hi, *coll.kernel_args())
+                                damp, params.use_constraints, lo, hi, *surface)
         else:
             R.xpbd_frame(system.pos, system.prev, system.vel, system.inv_mass, system.anchors,
                          a0, a1, system.spring_i, system.spring_j, system.rest,
                          system.compliance, system.color_offsets, substeps, h, g, damp,
-                         params.use_constraints, lo, hi, coll.reference_args())
+                         params.use_constraints, lo, hi, surface)
     else:
         verlet = params.solver is SkinSolver.VERLET
         by_springs = params.use_constraints and (
@@ -210,18 +244,14 @@ def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinPar
                                     system.rest, substeps, params.timestep, g[0], g[1], g[2],
                                     k, c, verlet, by_springs, by_projection,
                                     int(params.constraint_loops), lo, hi, k_limit,
-                                    system.force, *coll.kernel_args())
+                                    system.force, *surface)
         else:
             R.explicit_frame(system.pos, system.prev, system.vel, system.inv_mass,
                              system.anchors, a0, a1, system.spring_i, system.spring_j,
                              system.rest, system.color_offsets, substeps, params.timestep, g,
                              k, c, verlet, by_springs, by_projection,
-                             int(params.constraint_loops), lo, hi, k_limit,
-                             coll.reference_args())
+                             int(params.constraint_loops), lo, hi, k_limit, surface)
     system.anchor_target = np.array(a1, copy=True)
-
-
-_NO_COLLISION = CollisionSet()
 
 
 # ------------------------------------------------------------------------------ puppet skin

@@ -1,6 +1,6 @@
 """numba kernels of the physical skin (THESIS §2, §7): linear blend skinning of the inner layer,
 one whole frame of XPBD or explicit (Euler / Verlet) spring-mass sub-steps, and the lip
-collision projection.
+collision projection onto a separating surface.
 
 Data layout: structure of arrays, float64, positions as (3, N) so x, y and z are each
 contiguous. Kernels never allocate: every scratch buffer is passed in. Every loop runs in a
@@ -99,204 +99,46 @@ def _project_limits(pos, inv_mass, si, sj, rest, lo, hi):
 
 
 @njit(cache=True)
-def _closest_on_triangle(px, py, pz, ax, ay, az, bx, by, bz, cx, cy, cz, out):
-    """Closest point of triangle abc to p (Ericson's region test); out = (qx, qy, qz, u, v, w)
-    with barycentrics u, v, w of a, b, c."""
-    abx = bx - ax
-    aby = by - ay
-    abz = bz - az
-    acx = cx - ax
-    acy = cy - ay
-    acz = cz - az
-    apx = px - ax
-    apy = py - ay
-    apz = pz - az
-    d1 = abx * apx + aby * apy + abz * apz
-    d2 = acx * apx + acy * apy + acz * apz
-    if d1 <= 0.0 and d2 <= 0.0:
-        u, v, w = 1.0, 0.0, 0.0
-    else:
-        bpx = px - bx
-        bpy = py - by
-        bpz = pz - bz
-        d3 = abx * bpx + aby * bpy + abz * bpz
-        d4 = acx * bpx + acy * bpy + acz * bpz
-        cpx = px - cx
-        cpy = py - cy
-        cpz = pz - cz
-        d5 = abx * cpx + aby * cpy + abz * cpz
-        d6 = acx * cpx + acy * cpy + acz * cpz
-        vc = d1 * d4 - d3 * d2
-        vb = d5 * d2 - d1 * d6
-        va = d3 * d6 - d5 * d4
-        if d3 >= 0.0 and d4 <= d3:
-            u, v, w = 0.0, 1.0, 0.0
-        elif d6 >= 0.0 and d5 <= d6:
-            u, v, w = 0.0, 0.0, 1.0
-        elif vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
-            t = d1 / (d1 - d3)
-            u, v, w = 1.0 - t, t, 0.0
-        elif vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
-            t = d2 / (d2 - d6)
-            u, v, w = 1.0 - t, 0.0, t
-        elif va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
-            t = (d4 - d3) / ((d4 - d3) + (d5 - d6))
-            u, v, w = 0.0, 1.0 - t, t
-        else:
-            denom = va + vb + vc
-            v = vb / denom
-            w = vc / denom
-            u = 1.0 - v - w
-    out[0] = u * ax + v * bx + w * cx
-    out[1] = u * ay + v * by + w * cy
-    out[2] = u * az + v * bz + w * cz
-    out[3] = u
-    out[4] = v
-    out[5] = w
-
-
-@njit(cache=True)
-def _cell_key(ix, iy, iz, mask):
-    h = (ix * 73856093) ^ (iy * 19349663) ^ (iz * 83492791)
-    return h & mask
-
-
-@njit(cache=True)
-def collide_kernel(pos, inv_mass, queries, qcode, margins, tris, tcode, radius, bucket_start,
-                   bucket_fill, entries, scratch):
-    """Lip collision (THESIS §6.2.2): every query particle p (one lip's hull vertices) keeps at
-    least margins[q] in front of the other lip's surface ``tris`` (particle triples, outward
-    winding); a query with code c only meets triangles with code c ^ 1 (the other lip of its
-    pair). Candidates come from a spatial hash of the triangles' boxes grown by ``radius``;
-    a pair counts when p lies within ``radius`` of the triangle's closest point and less than
-    its margin in front of (or behind) the triangle's plane; then p moves out along the normal
-    and the triangle back, shared by inverse mass (a PBD point-triangle constraint).
-
-    Buffers: bucket_start, bucket_fill (H + 1,) with H a power of two, entries (8 T,),
-    scratch (8,). Ties between equally near triangles go to the lower triangle index."""
-    ntri = tris.shape[0]
-    if ntri == 0 or queries.shape[0] == 0:
-        return
-    nb = bucket_start.shape[0] - 1
-    mask = nb - 1
-    # cell size: at least the largest grown triangle box, so each box spans <= 2 cells per axis
-    cell = 0.0
-    for t in range(ntri):
-        for c in range(3):
-            lo = min(pos[c, tris[t, 0]], pos[c, tris[t, 1]], pos[c, tris[t, 2]])
-            hi = max(pos[c, tris[t, 0]], pos[c, tris[t, 1]], pos[c, tris[t, 2]])
-            cell = max(cell, hi - lo + 2.0 * radius)
-    cell *= 1.0000001
-    inv_cell = 1.0 / cell
-    for b in range(nb + 1):
-        bucket_start[b] = 0
-    for pass_ in range(2):  # pass 0 counts, pass 1 fills (counting sort)
-        if pass_ == 1:
-            acc = 0
-            for b in range(nb):
-                cnt = bucket_start[b]
-                bucket_start[b] = acc
-                bucket_fill[b] = acc
-                acc += cnt
-            bucket_start[nb] = acc
-        for t in range(ntri):
-            ia = tris[t, 0]
-            ib = tris[t, 1]
-            ic = tris[t, 2]
-            x0 = int(math.floor((min(pos[0, ia], pos[0, ib], pos[0, ic]) - radius) * inv_cell))
-            y0 = int(math.floor((min(pos[1, ia], pos[1, ib], pos[1, ic]) - radius) * inv_cell))
-            z0 = int(math.floor((min(pos[2, ia], pos[2, ib], pos[2, ic]) - radius) * inv_cell))
-            x1 = int(math.floor((max(pos[0, ia], pos[0, ib], pos[0, ic]) + radius) * inv_cell))
-            y1 = int(math.floor((max(pos[1, ia], pos[1, ib], pos[1, ic]) + radius) * inv_cell))
-            z1 = int(math.floor((max(pos[2, ia], pos[2, ib], pos[2, ic]) + radius) * inv_cell))
-            for ix in range(x0, min(x1, x0 + 1) + 1):
-                for iy in range(y0, min(y1, y0 + 1) + 1):
-                    for iz in range(z0, min(z1, z0 + 1) + 1):
-                        key = _cell_key(ix, iy, iz, mask)
-                        if pass_ == 0:
-                            bucket_start[key] += 1
-                        else:
-                            entries[bucket_fill[key]] = t
-                            bucket_fill[key] += 1
+def separate_kernel(pos, vel, inv_mass, queries, sign, margins, f0, f1, n0, n1, t,
+                    fix_velocity):
+    """Lip collision (THESIS §6.2.2) against the separating surface between the jaws: query q
+    (a hull particle of one lip) stays at least margins[q] on its own side (``sign``) of the
+    surface's tangent plane at its foot point. Foot and normal go linearly from (f0, n0) to
+    (f1, n1) over the frame (t in [0, 1]), as the anchors carrying the surface do. Only the
+    lip vertex moves (the surface is kinematic), along the normal: a PBD half-space
+    projection, so any depth is undone in one sub-step. With ``fix_velocity`` (semi-implicit
+    Euler, whose velocity is not derived from positions) the velocity into the surface is
+    removed too."""
     for q in range(queries.shape[0]):
         p = queries[q]
-        px = pos[0, p]
-        py = pos[1, p]
-        pz = pos[2, p]
-        key = _cell_key(int(math.floor(px * inv_cell)), int(math.floor(py * inv_cell)),
-                        int(math.floor(pz * inv_cell)), mask)
-        best = -1
-        best_d = radius * radius
-        for e in range(bucket_start[key], bucket_start[key + 1]):
-            t = entries[e]
-            if tcode[t] != (qcode[q] ^ 1):
-                continue
-            ia = tris[t, 0]
-            ib = tris[t, 1]
-            ic = tris[t, 2]
-            _closest_on_triangle(px, py, pz, pos[0, ia], pos[1, ia], pos[2, ia],
-                                 pos[0, ib], pos[1, ib], pos[2, ib],
-                                 pos[0, ic], pos[1, ic], pos[2, ic], scratch)
-            dx = px - scratch[0]
-            dy = py - scratch[1]
-            dz = pz - scratch[2]
-            d = dx * dx + dy * dy + dz * dz
-            if d < best_d or (d == best_d and best >= 0 and t < best):
-                best_d = d
-                best = t
-        if best < 0:
+        if inv_mass[p] == 0.0:
             continue
-        _push_out(pos, inv_mass, p, tris[best, 0], tris[best, 1], tris[best, 2], margins[q],
-                  scratch)
-
-
-@njit(cache=True)
-def _push_out(pos, inv_mass, p, ia, ib, ic, margin, scratch):
-    px = pos[0, p]
-    py = pos[1, p]
-    pz = pos[2, p]
-    _closest_on_triangle(px, py, pz, pos[0, ia], pos[1, ia], pos[2, ia],
-                         pos[0, ib], pos[1, ib], pos[2, ib],
-                         pos[0, ic], pos[1, ic], pos[2, ic], scratch)
-    e1x = pos[0, ib] - pos[0, ia]
-    e1y = pos[1, ib] - pos[1, ia]
-    e1z = pos[2, ib] - pos[2, ia]
-    e2x = pos[0, ic] - pos[0, ia]
-    e2y = pos[1, ic] - pos[1, ia]
-    e2z = pos[2, ic] - pos[2, ia]
-    nx = e1y * e2z - e1z * e2y
-    ny = e1z * e2x - e1x * e2z
-    nz = e1x * e2y - e1y * e2x
-    nl = math.sqrt(nx * nx + ny * ny + nz * nz)
-    if nl < 1e-300:
-        return
-    nx /= nl
-    ny /= nl
-    nz /= nl
-    s = (px - scratch[0]) * nx + (py - scratch[1]) * ny + (pz - scratch[2]) * nz
-    if s >= margin:
-        return
-    u = scratch[3]
-    v = scratch[4]
-    w = scratch[5]
-    wp = inv_mass[p]
-    wsum = wp + u * u * inv_mass[ia] + v * v * inv_mass[ib] + w * w * inv_mass[ic]
-    if wsum == 0.0:
-        return
-    lam = (margin - s) / wsum
-    pos[0, p] += wp * lam * nx
-    pos[1, p] += wp * lam * ny
-    pos[2, p] += wp * lam * nz
-    _move(pos, ia, inv_mass[ia] * u * lam, nx, ny, nz)
-    _move(pos, ib, inv_mass[ib] * v * lam, nx, ny, nz)
-    _move(pos, ic, inv_mass[ic] * w * lam, nx, ny, nz)
-
-
-@njit(cache=True)
-def _move(pos, k, f, nx, ny, nz):
-    pos[0, k] -= f * nx
-    pos[1, k] -= f * ny
-    pos[2, k] -= f * nz
+        nx = n0[0, q] + (n1[0, q] - n0[0, q]) * t
+        ny = n0[1, q] + (n1[1, q] - n0[1, q]) * t
+        nz = n0[2, q] + (n1[2, q] - n0[2, q]) * t
+        nl = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if nl < 1e-300:
+            continue
+        sg = sign[q] / nl  # the normal of this side, unnormalised length folded in
+        nx *= sg
+        ny *= sg
+        nz *= sg
+        fx = f0[0, q] + (f1[0, q] - f0[0, q]) * t
+        fy = f0[1, q] + (f1[1, q] - f0[1, q]) * t
+        fz = f0[2, q] + (f1[2, q] - f0[2, q]) * t
+        d = (pos[0, p] - fx) * nx + (pos[1, p] - fy) * ny + (pos[2, p] - fz) * nz
+        if d >= margins[q]:
+            continue
+        push = margins[q] - d
+        pos[0, p] += push * nx
+        pos[1, p] += push * ny
+        pos[2, p] += push * nz
+        if fix_velocity:
+            vn = vel[0, p] * nx + vel[1, p] * ny + vel[2, p] * nz
+            if vn < 0.0:
+                vel[0, p] -= vn * nx
+                vel[1, p] -= vn * ny
+                vel[2, p] -= vn * nz
 
 
 # ---------------------------------------------------------------------------------- XPBD
@@ -305,12 +147,11 @@ def _move(pos, k, f, nx, ny, nz):
 @njit(cache=True)
 def xpbd_frame_kernel(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, compliance,
                       substeps, h, gx, gy, gz, damp, use_limits, lo, hi,
-                      col_queries, col_qcode, col_margins, col_tris, col_tcode, col_radius,
-                      bucket_start, bucket_fill, entries, scratch):
+                      col_queries, col_sign, col_margins, col_f0, col_f1, col_n0, col_n1):
     """One display frame of XPBD (Macklin et al. 2016, small-steps variant): ``substeps``
     sub-steps of length h, each: predict, one Gauss-Seidel sweep over the springs (sorted by
-    colour) with the compliance term alpha / h^2, optional length limits, lip collision,
-    velocity from the position change times the damping factor ``damp``."""
+    colour) with the compliance term alpha / h^2, optional length limits, lip collision
+    (separating surface), velocity from the position change times the damping factor."""
     n = pos.shape[1]
     inv_span = 1.0 / (substeps * h)
     for s in range(substeps):
@@ -347,8 +188,8 @@ def xpbd_frame_kernel(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, c
             pos[2, j] += wj * s_ * dz
         if use_limits:
             _project_limits(pos, inv_mass, si, sj, rest, lo, hi)
-        collide_kernel(pos, inv_mass, col_queries, col_qcode, col_margins, col_tris, col_tcode,
-                       col_radius, bucket_start, bucket_fill, entries, scratch)
+        separate_kernel(pos, vel, inv_mass, col_queries, col_sign, col_margins, col_f0, col_f1,
+                        col_n0, col_n1, (s + 1.0) / substeps, False)
         inv_h = 1.0 / h
         for p in range(n):
             if inv_mass[p] == 0.0:
@@ -405,8 +246,7 @@ def spring_forces_kernel(pos, vel, si, sj, rest, k_spring, c_damp, limit_springs
 def explicit_frame_kernel(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, substeps,
                           dt, gx, gy, gz, k_spring, c_damp, verlet, limit_springs,
                           project_limits, loops, lo, hi, k_limit, force,
-                          col_queries, col_qcode, col_margins, col_tris, col_tcode,
-                          col_radius, bucket_start, bucket_fill, entries, scratch):
+                          col_queries, col_sign, col_margins, col_f0, col_f1, col_n0, col_n1):
     """The thesis's explicit solvers (THESIS §7), ``substeps`` steps of the thesis timestep dt:
     semi-implicit Euler (v += a dt; x += v dt) or position Verlet
     (x' = 2x - x_prev + a dt^2), then ``loops`` rounds of "use circumstance" projection."""
@@ -437,8 +277,8 @@ def explicit_frame_kernel(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, res
         if project_limits:
             for _ in range(loops):
                 _project_limits(pos, inv_mass, si, sj, rest, lo, hi)
-        collide_kernel(pos, inv_mass, col_queries, col_qcode, col_margins, col_tris, col_tcode,
-                       col_radius, bucket_start, bucket_fill, entries, scratch)
+        separate_kernel(pos, vel, inv_mass, col_queries, col_sign, col_margins, col_f0, col_f1,
+                        col_n0, col_n1, (s + 1.0) / substeps, not verlet)
         if verlet:
             for p in range(n):
                 if inv_mass[p] == 0.0:

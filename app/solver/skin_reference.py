@@ -76,55 +76,30 @@ def closest_on_triangles(p: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndar
     return q, u, v, w
 
 
-def collide(pos, inv_mass, queries, qcode, margins, tris, tcode, radius) -> None:
-    """Brute-force twin of ``collide_kernel`` (no hash: every triangle is a candidate)."""
-    if len(tris) == 0 or len(queries) == 0:
+def separate(pos, vel, inv_mass, queries, sign, margins, f0, f1, n0, n1, t,
+             fix_velocity) -> None:
+    """Twin of ``separate_kernel`` (queries are distinct particles, so all at once)."""
+    if len(queries) == 0:
         return
-    for q, p in enumerate(queries):
-        a, b, c = pos[:, tris[:, 0]], pos[:, tris[:, 1]], pos[:, tris[:, 2]]
-        point = pos[:, p].copy()
-        lo = np.minimum(np.minimum(a, b), c) - radius
-        hi = np.maximum(np.maximum(a, b), c) + radius
-        near = np.all((point[:, None] >= lo) & (point[:, None] <= hi), axis=0)
-        near &= tcode == (qcode[q] ^ 1)
-        cand = np.flatnonzero(near)
-        if cand.size == 0:
-            continue
-        closest, _, _, _ = closest_on_triangles(point, a[:, cand], b[:, cand], c[:, cand])
-        d = ((point[:, None] - closest) ** 2).sum(0)
-        ok = d < radius * radius
-        if not ok.any():
-            continue
-        best = cand[ok][np.argmin(d[ok])]  # argmin takes the first = lowest index on ties
-        _push_out(pos, inv_mass, p, tris[best], margins[q])
-
-
-def _push_out(pos, inv_mass, p, tri, margin) -> None:
-    a, b, c = (pos[:, k][:, None] for k in tri)
-    q, u, v, w = closest_on_triangles(pos[:, p], a, b, c)
-    n = np.cross(pos[:, tri[1]] - pos[:, tri[0]], pos[:, tri[2]] - pos[:, tri[0]])
-    nl = np.linalg.norm(n)
-    if nl < 1e-300:
-        return
-    n = n / nl
-    s = float((pos[:, p] - q[:, 0]) @ n)
-    if s >= margin:
-        return
-    bary = (float(u[0]), float(v[0]), float(w[0]))
-    wsum = inv_mass[p] + sum(bk * bk * inv_mass[k] for k, bk in zip(tri, bary, strict=True))
-    if wsum == 0.0:
-        return
-    lam = (margin - s) / wsum
-    pos[:, p] += inv_mass[p] * lam * n
-    for k, bk in zip(tri, bary, strict=True):
-        pos[:, k] -= inv_mass[k] * bk * lam * n
+    n = n0 + (n1 - n0) * t
+    nl = np.sqrt((n * n).sum(axis=0))
+    ok = (inv_mass[queries] != 0.0) & (nl >= 1e-300)
+    n = n * (sign / np.where(ok, nl, 1.0))
+    foot = f0 + (f1 - f0) * t
+    d = ((pos[:, queries] - foot) * n).sum(axis=0)
+    act = ok & (d < margins)
+    push = np.where(act, margins - d, 0.0)
+    pos[:, queries] += push * n
+    if fix_velocity:
+        vn = (vel[:, queries] * n).sum(axis=0)
+        vel[:, queries] -= np.where(act & (vn < 0.0), vn, 0.0) * n
 
 
 def xpbd_frame(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, compliance,
                color_offsets, substeps, h, gravity, damp, use_limits, lo, hi,
-               collision=None) -> None:
-    """Twin of ``xpbd_frame_kernel``; ``collision`` = (queries, qcode, margins, tris, tcode,
-    radius) or None."""
+               collision) -> None:
+    """Twin of ``xpbd_frame_kernel``; ``collision`` = (queries, sign, margins, f0, f1, n0, n1)
+    as :meth:`CollisionSet.frame_args` gives."""
     free = inv_mass > 0
     inv_span = 1.0 / (substeps * h)
     g = np.asarray(gravity, dtype=np.float64)[:, None]
@@ -147,8 +122,7 @@ def xpbd_frame(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, complian
             pos[:, j] += wj * s_ * d
         if use_limits:
             project_limits(pos, inv_mass, si, sj, rest, lo, hi, color_offsets)
-        if collision is not None:
-            collide(pos, inv_mass, *collision)
+        separate(pos, vel, inv_mass, *collision, (s + 1.0) / substeps, False)
         vel[:, free] = (pos[:, free] - prev[:, free]) * (1.0 / h) * damp
 
 
@@ -174,7 +148,7 @@ def spring_forces(pos, vel, si, sj, rest, k_spring, c_damp, limit_springs, lo, h
 
 def explicit_frame(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, color_offsets,
                    substeps, dt, gravity, k_spring, c_damp, verlet, limit_springs,
-                   project, loops, lo, hi, k_limit, collision=None) -> None:
+                   project, loops, lo, hi, k_limit, collision) -> None:
     """Twin of ``explicit_frame_kernel``."""
     free = inv_mass > 0
     inv_span = 1.0 / (substeps * dt)
@@ -195,7 +169,6 @@ def explicit_frame(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, colo
         if project:
             for _loop in range(loops):
                 project_limits(pos, inv_mass, si, sj, rest, lo, hi, color_offsets)
-        if collision is not None:
-            collide(pos, inv_mass, *collision)
+        separate(pos, vel, inv_mass, *collision, (_ + 1.0) / substeps, not verlet)
         if verlet:
             vel[:, free] = (pos[:, free] - prev[:, free]) / dt
