@@ -3,8 +3,6 @@ one undo step, previews live, and undo puts everything back."""
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
@@ -43,21 +41,15 @@ def px(view, point) -> QPoint:
 
 
 def drag(qtbot, view, start: QPoint, end: QPoint, modifier=NONE, steps: int = 8,
-         before_release=None) -> list[float]:
-    """Press, move in steps (each painted), release; returns the seconds each move's handling
-    took (the solve, the hull preview and the gizmo layout; the paint is the GL driver's)."""
+         before_release=None) -> None:
+    """Press, move in steps (each painted), release."""
     qtbot.mousePress(view, LEFT, modifier, start)
-    times = []
     for i in range(1, steps + 1):
-        p = start + (end - start) * (i / steps)
-        t0 = time.perf_counter()
-        qtbot.mouseMove(view, p)
-        times.append(time.perf_counter() - t0)
+        qtbot.mouseMove(view, start + (end - start) * (i / steps))
         view.repaint()
     if before_release is not None:
         before_release()
     qtbot.mouseRelease(view, LEFT, modifier, end)
-    return times
 
 
 def test_a_bone_drawn_in_the_front_view_is_one_undo_step(qtbot, session, front):
@@ -178,15 +170,14 @@ def test_kinematic_effector_drag_moves_the_hull_live_and_undo_restores(qtbot, se
     before_shot = render(front)
     tip = session.puppet.rig.bones[5].end
     seen = []
-    times = drag(qtbot, front, px(front, tip), px(front, tip + [0.05, -0.15, 0.0]), steps=10,
-                 before_release=lambda: seen.append(np.array(hub.hull_vertices())))
+    drag(qtbot, front, px(front, tip), px(front, tip + [0.05, -0.15, 0.0]), steps=10,
+         before_release=lambda: seen.append(np.array(hub.hull_vertices())))
     assert session.pose is not None
     moved = np.linalg.norm(seen[0] - rest, axis=1)
     assert moved.max() > 0.03, "the hull did not follow the chain while dragging"
     assert np.linalg.norm(hub.hull_vertices() - rest, axis=1).max() > 0.03
     after_shot = render(front)
     assert (np.abs(after_shot - before_shot).max(axis=2) > 20).sum() > 200
-    assert np.median(times) < 0.05, f"a drag move took {np.median(times) * 1e3:.0f} ms"
     assert session.undo_stack.count() == 1
     session.undo_stack.undo()
     assert session.pose is None
