@@ -566,31 +566,257 @@
     </message>
 </context>
 <context>
+    <name>EditCommand</name>
+    <message>
+        <location filename="../app/widgets/undo.py" line="17"/>
+        <source>New bone</source>
+        <translation>Neuer Knochen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="18"/>
+        <source>New box</source>
+        <translation>Neuer Quader</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="19"/>
+        <source>Link bones</source>
+        <translation>Knochen verbinden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="20"/>
+        <source>Delete bone</source>
+        <translation>Knochen löschen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="21"/>
+        <source>Delete box</source>
+        <translation>Quader löschen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="22"/>
+        <source>Delete link</source>
+        <translation>Gelenk löschen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="23"/>
+        <source>Cut</source>
+        <translation>Schneiden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="24"/>
+        <source>Move effector</source>
+        <translation>Effektor bewegen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="25"/>
+        <source>Rotate link</source>
+        <translation>Gelenk drehen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="26"/>
+        <source>Resize influence region</source>
+        <translation>Einflussbereich ändern</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="27"/>
+        <source>Change link range</source>
+        <translation>Gelenkbereich ändern</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="28"/>
+        <source>Orient link cone</source>
+        <translation>Gelenkkegel ausrichten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="29"/>
+        <source>Open link cone</source>
+        <translation>Gelenkkegel öffnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="30"/>
+        <source>Move magnet</source>
+        <translation>Magnet verschieben</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="31"/>
+        <source>Place rotation point</source>
+        <translation>Drehpunkt setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="32"/>
+        <source>Move rotation point</source>
+        <translation>Drehpunkt verschieben</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="33"/>
+        <source>Connect finger</source>
+        <translation>Finger verbinden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="34"/>
+        <source>Switch rotation axis</source>
+        <translation>Drehachse umschalten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="35"/>
+        <source>Set working range</source>
+        <translation>Arbeitsbereich setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="36"/>
+        <source>Set end effector</source>
+        <translation>Endeffektor setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="37"/>
+        <source>Set link type</source>
+        <translation>Gelenkart setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="38"/>
+        <source>Apply constraints</source>
+        <translation>Einschränkungen anwenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="39"/>
+        <source>Change link stiffness</source>
+        <translation>Gelenksteifigkeit ändern</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="40"/>
+        <source>Reset skin parameters</source>
+        <translation>Hautparameter zurücksetzen</translation>
+    </message>
+</context>
+<context>
     <name>EditorTools</name>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="418"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="435"/>
         <source>The chain cannot follow: {0}</source>
         <translation>Die Kette kann nicht folgen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="452"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="469"/>
         <source>Drag from the tail to the end to draw a bone</source>
         <translation>Vom Anfang zum Ende ziehen, um einen Knochen zu zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="466"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="483"/>
         <source>Drag across the part to span a box</source>
         <translation>Über das Teil ziehen, um eine Box aufzuspannen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="520"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="537"/>
         <source>Shift+click a node of the second bone to link them</source>
         <translation>Umschalt+Klick auf einen Knoten des zweiten Knochens verbindet beide</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="548"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="565"/>
         <source>These bones are already in the same chain</source>
         <translation>Diese Knochen sind schon in derselben Kette</translation>
+    </message>
+</context>
+<context>
+    <name>ExportDialog</name>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="57"/>
+        <source>Export “{0}”</source>
+        <translation>„{0}“ exportieren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="61"/>
+        <source>glTF binary (.glb): skin and rig</source>
+        <translation>glTF binär (.glb): Haut und Rig</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="62"/>
+        <source>BVH motion (.bvh): the rig&apos;s chains</source>
+        <translation>BVH-Bewegung (.bvh): die Ketten des Rigs</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="63"/>
+        <source>MP4 video (.mp4)</source>
+        <translation>MP4-Video (.mp4)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="64"/>
+        <source>PNG sequence (a folder of images)</source>
+        <translation>PNG-Sequenz (ein Ordner mit Bildern)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="66"/>
+        <source>What to write: a 3D file or rendered images</source>
+        <translation>Was geschrieben wird: eine 3D-Datei oder gerenderte Bilder</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="68"/>
+        <source>Format</source>
+        <translation>Format</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="72"/>
+        <source>The file (or, for PNG, the folder) to write</source>
+        <translation>Die Datei (bei PNG der Ordner), die geschrieben wird</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="73"/>
+        <source>Browse…</source>
+        <translation>Durchsuchen…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="75"/>
+        <source>Choose the file to write</source>
+        <translation>Die Zieldatei wählen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="79"/>
+        <source>File</source>
+        <translation>Datei</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="85"/>
+        <source> fps</source>
+        <translation> B/s</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="86"/>
+        <source>Frames per second written (the skin is still simulated at the performance rate)</source>
+        <translation>Geschriebene Bilder pro Sekunde (die Haut wird weiterhin mit der Rate der Performance simuliert)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="88"/>
+        <source>Frame rate</source>
+        <translation>Bildrate</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="91"/>
+        <source>Video width in pixels</source>
+        <translation>Videobreite in Pixeln</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="92"/>
+        <source>Video height in pixels</source>
+        <translation>Videohöhe in Pixeln</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="101"/>
+        <source>Size (video)</source>
+        <translation>Größe (Video)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="104"/>
+        <source>Export</source>
+        <translation>Exportieren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="125"/>
+        <source>Export To</source>
+        <translation>Exportieren nach</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="126"/>
+        <source>{0} files (*{1})</source>
+        <translation>{0}-Dateien (*{1})</translation>
     </message>
 </context>
 <context>
@@ -752,443 +978,473 @@
 <context>
     <name>MainWindow</name>
     <message>
-        <location filename="../app/widgets/main_window.py" line="224"/>
+        <location filename="../app/widgets/main_window.py" line="237"/>
         <source>&amp;Open…</source>
         <translation>Ö&amp;ffnen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="225"/>
+        <location filename="../app/widgets/main_window.py" line="238"/>
         <source>Open a puppet file, or a mesh to make a new puppet from it</source>
         <translation>Eine Puppendatei öffnen oder ein Mesh, aus dem eine neue Puppe wird</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="228"/>
+        <location filename="../app/widgets/main_window.py" line="241"/>
         <source>&amp;Save</source>
         <translation>&amp;Speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="228"/>
+        <location filename="../app/widgets/main_window.py" line="241"/>
         <source>Save the puppet with its rig</source>
         <translation>Die Puppe mit ihrem Rig speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="231"/>
+        <location filename="../app/widgets/main_window.py" line="244"/>
         <source>Save &amp;As…</source>
         <translation>Speichern &amp;unter…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="231"/>
+        <location filename="../app/widgets/main_window.py" line="244"/>
         <source>Save the puppet under a new name</source>
         <translation>Die Puppe unter neuem Namen speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="234"/>
+        <location filename="../app/widgets/main_window.py" line="247"/>
         <source>&amp;Clear List</source>
         <translation>Liste &amp;leeren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="234"/>
+        <location filename="../app/widgets/main_window.py" line="247"/>
         <source>Forget the recent files</source>
         <translation>Die zuletzt geöffneten Dateien vergessen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="237"/>
+        <location filename="../app/widgets/main_window.py" line="250"/>
         <source>&amp;Quit</source>
         <translation>&amp;Beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="237"/>
+        <location filename="../app/widgets/main_window.py" line="250"/>
         <source>Close the studio</source>
         <translation>Das Studio schließen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="252"/>
+        <location filename="../app/widgets/main_window.py" line="265"/>
         <source>&amp;Frame All</source>
         <translation>&amp;Alles zeigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="253"/>
+        <location filename="../app/widgets/main_window.py" line="266"/>
         <source>Move the camera so the whole puppet is in view</source>
         <translation>Die Kamera so bewegen, dass die ganze Puppe zu sehen ist</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="264"/>
+        <location filename="../app/widgets/main_window.py" line="290"/>
         <source>&amp;About Puppet Studio</source>
         <translation>Ü&amp;ber Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="265"/>
+        <location filename="../app/widgets/main_window.py" line="291"/>
         <source>Version and OpenGL information</source>
         <translation>Version und OpenGL-Informationen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="298"/>
+        <location filename="../app/widgets/main_window.py" line="324"/>
         <source>&amp;File</source>
         <translation>&amp;Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="299"/>
+        <location filename="../app/widgets/main_window.py" line="325"/>
         <source>Open, save and recent puppets</source>
         <translation>Öffnen, Speichern und zuletzt verwendete Puppen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="301"/>
+        <location filename="../app/widgets/main_window.py" line="327"/>
         <source>Open &amp;Recent</source>
         <translation>&amp;Zuletzt geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="304"/>
+        <location filename="../app/widgets/main_window.py" line="330"/>
         <source>Open one of the last puppets</source>
         <translation>Eine der letzten Puppen öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="317"/>
+        <location filename="../app/widgets/main_window.py" line="345"/>
         <source>&amp;View</source>
         <translation>&amp;Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="382"/>
+        <location filename="../app/widgets/main_window.py" line="413"/>
         <source>&amp;Help</source>
         <translation>&amp;Hilfe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="382"/>
+        <location filename="../app/widgets/main_window.py" line="413"/>
         <source>About the studio</source>
         <translation>Über das Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="407"/>
+        <location filename="../app/widgets/main_window.py" line="438"/>
         <source>The file the puppet was opened from</source>
         <translation>Die Datei, aus der die Puppe geöffnet wurde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="411"/>
+        <location filename="../app/widgets/main_window.py" line="442"/>
         <source>Hull vertices, inner-layer points and bones of the puppet</source>
         <translation>Hüllenpunkte, Punkte der inneren Schicht und Knochen der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="528"/>
+        <location filename="../app/widgets/main_window.py" line="560"/>
         <source>This puppet has no hull (rig only): the 3D view stays empty.</source>
         <translation>Diese Puppe hat keine Hülle (nur ein Rig): die 3D-Ansicht bleibt leer.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="475"/>
-        <location filename="../app/widgets/main_window.py" line="543"/>
+        <location filename="../app/widgets/main_window.py" line="507"/>
+        <location filename="../app/widgets/main_window.py" line="575"/>
         <source>Untitled</source>
         <translation>Unbenannt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="142"/>
+        <location filename="../app/widgets/main_window.py" line="143"/>
         <source>Autosave failed: {0}</source>
         <translation>Automatisches Speichern fehlgeschlagen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="241"/>
+        <location filename="../app/widgets/main_window.py" line="254"/>
         <source>&amp;Undo</source>
         <translation>&amp;Rückgängig</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="244"/>
+        <location filename="../app/widgets/main_window.py" line="257"/>
         <source>&amp;Redo</source>
         <translation>&amp;Wiederherstellen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="247"/>
+        <location filename="../app/widgets/main_window.py" line="260"/>
         <source>Take back the last edit</source>
         <translation>Die letzte Bearbeitung zurücknehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="248"/>
+        <location filename="../app/widgets/main_window.py" line="261"/>
         <source>Do the edit you took back again</source>
         <translation>Die zurückgenommene Bearbeitung erneut ausführen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="256"/>
+        <location filename="../app/widgets/main_window.py" line="269"/>
         <source>&amp;Reset Layout</source>
         <translation>Anordnung &amp;zurücksetzen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="257"/>
+        <location filename="../app/widgets/main_window.py" line="270"/>
         <source>Put every dock back where it was at the first start</source>
         <translation>Jedes Fenster dorthin zurücksetzen, wo es beim ersten Start war</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="260"/>
+        <location filename="../app/widgets/main_window.py" line="273"/>
         <source>&amp;Perform with Glove</source>
         <translation>Mit Handschuh &amp;spielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="261"/>
+        <location filename="../app/widgets/main_window.py" line="274"/>
         <source>Drive the puppet live from the chosen glove</source>
         <translation>Die Puppe live mit dem gewählten Handschuh spielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="270"/>
+        <location filename="../app/widgets/main_window.py" line="277"/>
+        <source>&amp;Export…</source>
+        <translation>&amp;Exportieren…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="278"/>
+        <source>Write the take the timeline plays as GLB, BVH, MP4 or a PNG sequence</source>
+        <translation>Die Aufnahme, die die Zeitleiste abspielt, als GLB, BVH, MP4 oder PNG-Sequenz schreiben</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="281"/>
+        <source>&amp;Record Take</source>
+        <translation>Aufnahme &amp;starten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="282"/>
+        <source>Record a take from the glove (with the timeline&apos;s countdown and armed channels); again to stop</source>
+        <translation>Eine Aufnahme vom Handschuh machen (mit Countdown und scharfgeschalteten Kanälen der Zeitleiste); erneut zum Beenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="286"/>
+        <source>&amp;Play / Pause Take</source>
+        <translation>Aufnahme &amp;abspielen / anhalten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="287"/>
+        <source>Play or pause the take in the timeline</source>
+        <translation>Die Aufnahme in der Zeitleiste abspielen oder anhalten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="296"/>
         <source>&amp;Edit Rig</source>
         <translation>Rig &amp;bearbeiten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="271"/>
+        <location filename="../app/widgets/main_window.py" line="297"/>
         <source>Drags edit bones, handles and ranges</source>
         <translation>Ziehen bearbeitet Knochen, Griffe und Bereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="272"/>
+        <location filename="../app/widgets/main_window.py" line="298"/>
         <source>&amp;Animation Mode</source>
         <translation>&amp;Animationsmodus</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="273"/>
+        <location filename="../app/widgets/main_window.py" line="299"/>
         <source>Moves go to the puppet: drag a part to pose it</source>
         <translation>Bewegungen gehen an die Puppe: ein Teil ziehen, um es zu posieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="274"/>
+        <location filename="../app/widgets/main_window.py" line="300"/>
         <source>&amp;Kinematic Animation</source>
         <translation>&amp;Kinematische Animation</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="275"/>
+        <location filename="../app/widgets/main_window.py" line="301"/>
         <source>Drag an end effector and the whole chain follows (CCD)</source>
         <translation>Einen Endeffektor ziehen, die ganze Kette folgt (CCD)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="287"/>
+        <location filename="../app/widgets/main_window.py" line="313"/>
         <source>&amp;Hull</source>
         <translation>&amp;Hülle</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="287"/>
+        <location filename="../app/widgets/main_window.py" line="313"/>
         <source>&amp;Wireframe</source>
         <translation>&amp;Drahtgitter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="288"/>
+        <location filename="../app/widgets/main_window.py" line="314"/>
         <source>&amp;Inner Layer Points</source>
         <translation>&amp;Innere Schichtpunkte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="289"/>
+        <location filename="../app/widgets/main_window.py" line="315"/>
         <source>&amp;Bound Points</source>
         <translation>&amp;Gebundene Punkte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="289"/>
+        <location filename="../app/widgets/main_window.py" line="315"/>
         <source>B&amp;ones</source>
         <translation>&amp;Knochen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="290"/>
+        <location filename="../app/widgets/main_window.py" line="316"/>
         <source>In&amp;fluence Regions</source>
         <translation>&amp;Einflussbereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="290"/>
+        <location filename="../app/widgets/main_window.py" line="316"/>
         <source>Bo&amp;xes</source>
         <translation>&amp;Quader</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="291"/>
+        <location filename="../app/widgets/main_window.py" line="317"/>
         <source>Link &amp;Ranges</source>
         <translation>Gelenk&amp;bereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="291"/>
+        <location filename="../app/widgets/main_window.py" line="317"/>
         <source>&amp;Magnets</source>
         <translation>&amp;Magnete</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="292"/>
+        <location filename="../app/widgets/main_window.py" line="318"/>
         <source>Hand &amp;Model</source>
         <translation>Hand&amp;modell</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="293"/>
+        <location filename="../app/widgets/main_window.py" line="319"/>
         <source>Rig in the Main &amp;View</source>
         <translation>Rig in der &amp;Hauptansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="313"/>
+        <location filename="../app/widgets/main_window.py" line="341"/>
         <source>&amp;Edit</source>
         <translation>&amp;Bearbeiten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="313"/>
+        <location filename="../app/widgets/main_window.py" line="341"/>
         <source>Undo and redo</source>
         <translation>Rückgängig und Wiederherstellen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="318"/>
+        <location filename="../app/widgets/main_window.py" line="346"/>
         <source>Camera, viewports and docks</source>
         <translation>Kamera, Ansichten und Fenster</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="324"/>
+        <location filename="../app/widgets/main_window.py" line="352"/>
         <source>Show or hide the {0}</source>
         <translation>{0} ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="335"/>
+        <location filename="../app/widgets/main_window.py" line="363"/>
         <source>&amp;Input</source>
         <translation>&amp;Eingabe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="336"/>
+        <location filename="../app/widgets/main_window.py" line="364"/>
         <source>The data glove and what it drives</source>
         <translation>Der Datenhandschuh und was er bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="342"/>
+        <location filename="../app/widgets/main_window.py" line="373"/>
         <source>&amp;Options</source>
         <translation>&amp;Optionen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="343"/>
+        <location filename="../app/widgets/main_window.py" line="374"/>
         <source>What is drawn, the skin, the language</source>
         <translation>Was gezeichnet wird, die Haut, die Sprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="344"/>
+        <location filename="../app/widgets/main_window.py" line="375"/>
         <source>Puppet &amp;Visualization</source>
         <translation>Puppen&amp;darstellung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="346"/>
+        <location filename="../app/widgets/main_window.py" line="377"/>
         <source>Choose the layers the views draw</source>
         <translation>Die Schichten wählen, die die Ansichten zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="352"/>
+        <location filename="../app/widgets/main_window.py" line="383"/>
         <source>Show or hide this layer in the views</source>
         <translation>Diese Schicht in den Ansichten ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="360"/>
+        <location filename="../app/widgets/main_window.py" line="391"/>
         <source>&amp;Language</source>
         <translation>&amp;Sprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="362"/>
+        <location filename="../app/widgets/main_window.py" line="393"/>
         <source>The language of the studio (after a restart)</source>
         <translation>Die Sprache des Studios (nach einem Neustart)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="366"/>
+        <location filename="../app/widgets/main_window.py" line="397"/>
         <source>System Language</source>
         <translation>Systemsprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="369"/>
+        <location filename="../app/widgets/main_window.py" line="400"/>
         <source>Use this language from the next start</source>
         <translation>Diese Sprache ab dem nächsten Start verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="375"/>
+        <location filename="../app/widgets/main_window.py" line="406"/>
         <source>&amp;Action</source>
         <translation>&amp;Aktion</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="376"/>
+        <location filename="../app/widgets/main_window.py" line="407"/>
         <source>What a drag in the viewports does</source>
         <translation>Was ein Ziehen in den Ansichten bewirkt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="403"/>
+        <location filename="../app/widgets/main_window.py" line="434"/>
         <source>Time from a glove sample to the skin drawn: median and 99th percentile</source>
         <translation>Zeit vom Handschuh-Messwert bis zur gezeichneten Haut: Median und 99. Perzentil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="426"/>
+        <location filename="../app/widgets/main_window.py" line="457"/>
         <source>The language changes when the studio starts next time.</source>
         <translation>Die Sprache ändert sich beim nächsten Start des Studios.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="477"/>
+        <location filename="../app/widgets/main_window.py" line="509"/>
         <source>Recover unsaved work?</source>
         <translation>Ungesicherte Arbeit wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="478"/>
+        <location filename="../app/widgets/main_window.py" line="510"/>
         <source>The studio did not close properly last time. Unsaved changes to {0} were kept at {1}. Recover them?</source>
         <translation>Das Studio wurde beim letzten Mal nicht ordnungsgemäß beendet. Ungesicherte Änderungen an {0} wurden um {1} aufbewahrt. Wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="488"/>
+        <location filename="../app/widgets/main_window.py" line="520"/>
         <source>Cannot recover</source>
         <translation>Wiederherstellung nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="494"/>
+        <location filename="../app/widgets/main_window.py" line="526"/>
         <source>Recovered {0}: save it to keep it.</source>
         <translation>{0} wiederhergestellt: speichern, um es zu behalten.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="546"/>
+        <location filename="../app/widgets/main_window.py" line="578"/>
         <source>{0}[*] — Puppet Studio</source>
         <translation>{0}[*] — Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="549"/>
+        <location filename="../app/widgets/main_window.py" line="581"/>
         <source>No file</source>
         <translation>Keine Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="551"/>
+        <location filename="../app/widgets/main_window.py" line="583"/>
         <source>{0} (new puppet, not saved yet)</source>
         <translation>{0} (neue Puppe, noch nicht gespeichert)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="560"/>
+        <location filename="../app/widgets/main_window.py" line="592"/>
         <source>{0} vertices · {1} inner points · {2} bones</source>
         <translation>{0} Punkte · {1} innere Punkte · {2} Knochen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="586"/>
+        <location filename="../app/widgets/main_window.py" line="618"/>
         <source>Cannot use the glove</source>
         <translation>Der Handschuh kann nicht verwendet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="595"/>
+        <location filename="../app/widgets/main_window.py" line="628"/>
         <source>Reading the glove only: {0}</source>
         <translation>Nur der Handschuh wird gelesen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="605"/>
+        <location filename="../app/widgets/main_window.py" line="638"/>
         <source>Latency: measuring…</source>
         <translation>Latenz: wird gemessen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="619"/>
+        <location filename="../app/widgets/main_window.py" line="652"/>
         <source>the puppet has no hull to move</source>
         <translation>die Puppe hat keine Hülle, die sich bewegen könnte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="655"/>
+        <location filename="../app/widgets/main_window.py" line="689"/>
         <source>The glove was lost; waiting for it…</source>
         <translation>Der Handschuh ist verloren gegangen; warte auf ihn…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="656"/>
+        <location filename="../app/widgets/main_window.py" line="690"/>
         <source>Glove lost</source>
         <translation>Handschuh verloren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="657"/>
+        <location filename="../app/widgets/main_window.py" line="691"/>
         <source>The glove stopped sending. The puppet holds its pose, then returns to rest; plug the glove back in to go on.</source>
         <translation>Der Handschuh sendet nicht mehr. Die Puppe hält ihre Pose und kehrt dann in die Ruhelage zurück; den Handschuh wieder anschließen, um weiterzumachen.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="666"/>
+        <location filename="../app/widgets/main_window.py" line="700"/>
         <source>The glove is back.</source>
         <translation>Der Handschuh ist wieder da.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="671"/>
+        <location filename="../app/widgets/main_window.py" line="705"/>
         <source>Performance stopped</source>
         <translation>Vorstellung angehalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="672"/>
+        <location filename="../app/widgets/main_window.py" line="706"/>
         <source>The performance stopped because of an error:
 
 {0}</source>
@@ -1197,135 +1453,160 @@
 {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="682"/>
+        <location filename="../app/widgets/main_window.py" line="716"/>
         <source>Latency p50 {0:.1f} ms · p99 {1:.1f} ms</source>
         <translation>Latenz p50 {0:.1f} ms · p99 {1:.1f} ms</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="702"/>
+        <location filename="../app/widgets/main_window.py" line="736"/>
         <source>Expression: {0}</source>
         <translation>Ausdruck: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="708"/>
+        <location filename="../app/widgets/main_window.py" line="742"/>
         <source>The new connection matrix is used from the next performance.</source>
         <translation>Die neue Verbindungsmatrix gilt ab der nächsten Vorstellung.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="721"/>
+        <location filename="../app/widgets/main_window.py" line="759"/>
+        <source>Cannot record</source>
+        <translation>Aufnahme nicht möglich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="760"/>
+        <source>This puppet cannot be performed, so there is nothing to record (it needs a hull and a rig).</source>
+        <translation>Diese Puppe kann nicht gespielt werden, also gibt es nichts aufzunehmen (sie braucht eine Hülle und ein Rig).</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="773"/>
+        <source>Nothing to export</source>
+        <translation>Nichts zu exportieren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="774"/>
+        <source>Record a take or select one in the timeline first.</source>
+        <translation>Zuerst eine Aufnahme machen oder eine in der Zeitleiste auswählen.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="794"/>
+        <source>Exported {0}</source>
+        <translation>{0} exportiert</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="808"/>
         <source>Cannot open puppet</source>
         <translation>Puppe kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="727"/>
+        <location filename="../app/widgets/main_window.py" line="814"/>
         <source>Opened {0}</source>
         <translation>{0} geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="733"/>
+        <location filename="../app/widgets/main_window.py" line="820"/>
         <source>Opening {0}</source>
         <translation>{0} wird geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="734"/>
+        <location filename="../app/widgets/main_window.py" line="821"/>
         <source>Opening {0}…</source>
         <translation>{0} wird geöffnet…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="755"/>
+        <location filename="../app/widgets/main_window.py" line="842"/>
         <source>The file {0} could not be used.</source>
         <translation>Die Datei {0} konnte nicht verwendet werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="758"/>
+        <location filename="../app/widgets/main_window.py" line="845"/>
         <source>Line {0}: {1}</source>
         <translation>Zeile {0}: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="766"/>
+        <location filename="../app/widgets/main_window.py" line="853"/>
         <source>Puppets and meshes ({0})</source>
         <translation>Puppen und Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="767"/>
-        <location filename="../app/widgets/main_window.py" line="787"/>
+        <location filename="../app/widgets/main_window.py" line="854"/>
+        <location filename="../app/widgets/main_window.py" line="874"/>
         <source>Puppets (*.xml)</source>
         <translation>Puppen (*.xml)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="768"/>
+        <location filename="../app/widgets/main_window.py" line="855"/>
         <source>Meshes ({0})</source>
         <translation>Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="769"/>
+        <location filename="../app/widgets/main_window.py" line="856"/>
         <source>All files (*)</source>
         <translation>Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="772"/>
+        <location filename="../app/widgets/main_window.py" line="859"/>
         <source>Open Puppet</source>
         <translation>Puppe öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="787"/>
+        <location filename="../app/widgets/main_window.py" line="874"/>
         <source>Save Puppet As</source>
         <translation>Puppe speichern unter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="804"/>
-        <location filename="../app/widgets/main_window.py" line="808"/>
+        <location filename="../app/widgets/main_window.py" line="891"/>
+        <location filename="../app/widgets/main_window.py" line="895"/>
         <source>Cannot save puppet</source>
         <translation>Puppe kann nicht gespeichert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="818"/>
+        <location filename="../app/widgets/main_window.py" line="906"/>
         <source>Saved {0}</source>
         <translation>{0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="826"/>
+        <location filename="../app/widgets/main_window.py" line="914"/>
         <source>Unsaved changes</source>
         <translation>Ungespeicherte Änderungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="827"/>
+        <location filename="../app/widgets/main_window.py" line="915"/>
         <source>{0} has unsaved changes. Save them first?</source>
         <translation>{0} hat ungespeicherte Änderungen. Zuerst speichern?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="849"/>
+        <location filename="../app/widgets/main_window.py" line="937"/>
         <source>Removed from the recent files because they no longer exist: {0}</source>
         <translation>Aus den zuletzt geöffneten Dateien entfernt, weil sie nicht mehr existieren: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="862"/>
+        <location filename="../app/widgets/main_window.py" line="950"/>
         <source>Open {0}</source>
         <translation>{0} öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="867"/>
+        <location filename="../app/widgets/main_window.py" line="955"/>
         <source>No recent files</source>
         <translation>Keine zuletzt geöffneten Dateien</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="870"/>
-        <location filename="../app/widgets/main_window.py" line="871"/>
+        <location filename="../app/widgets/main_window.py" line="958"/>
+        <location filename="../app/widgets/main_window.py" line="959"/>
         <source>Files you open or save appear here</source>
         <translation>Dateien, die Sie öffnen oder speichern, erscheinen hier</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="918"/>
+        <location filename="../app/widgets/main_window.py" line="1006"/>
         <source>OpenGL 3.3 core view</source>
         <translation>OpenGL-3.3-Core-Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="920"/>
+        <location filename="../app/widgets/main_window.py" line="1008"/>
         <source>About Puppet Studio</source>
         <translation>Über Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="921"/>
+        <location filename="../app/widgets/main_window.py" line="1009"/>
         <source>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Rig any 3D puppet model and perform it live with the mouse or a data glove, with a physical skin.&lt;br&gt;&lt;br&gt;After D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</source>
         <translation>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Jedes 3D-Puppenmodell riggen und live mit der Maus oder einem Datenhandschuh spielen, mit physikalischer Haut.&lt;br&gt;&lt;br&gt;Nach D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</translation>
     </message>
@@ -1764,6 +2045,295 @@
     </message>
 </context>
 <context>
+    <name>TimelineDock</name>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="75"/>
+        <source>Timeline</source>
+        <translation>Zeitleiste</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="76"/>
+        <source>Show or hide the timeline: takes, playback, recording</source>
+        <translation>Die Zeitleiste zeigen oder verbergen: Aufnahmen, Wiedergabe, Aufnehmen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="113"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="256"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="709"/>
+        <source>Record</source>
+        <translation>Aufnehmen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="114"/>
+        <source>Layering</source>
+        <translation>Ebenen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="115"/>
+        <source>Record a take from the live performance</source>
+        <translation>Eine Aufnahme von der Live-Performance machen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="116"/>
+        <source>What the selected take drives when takes are layered</source>
+        <translation>Was die ausgewählte Aufnahme steuert, wenn Aufnahmen übereinandergelegt werden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="122"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="626"/>
+        <source>Play</source>
+        <translation>Abspielen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="125"/>
+        <source>Play or pause the take (re-simulated from what was recorded)</source>
+        <translation>Die Aufnahme abspielen oder anhalten (aus dem Aufgenommenen neu simuliert)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="128"/>
+        <source>To Start</source>
+        <translation>Zum Anfang</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="130"/>
+        <source>Go back to the start of the take</source>
+        <translation>Zurück zum Anfang der Aufnahme</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="134"/>
+        <source>Scrub through the take</source>
+        <translation>Durch die Aufnahme scrubben</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="138"/>
+        <source>Time in the take / its length; while the take is still being simulated, how much is ready</source>
+        <translation>Zeit in der Aufnahme / ihre Länge; solange die Aufnahme noch simuliert wird, wie viel fertig ist</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="140"/>
+        <source>Loop</source>
+        <translation>Schleife</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="142"/>
+        <source>Start again from the beginning at the end</source>
+        <translation>Am Ende wieder von vorn beginnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="147"/>
+        <source>{0:g}×</source>
+        <translation>{0:g}×</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="149"/>
+        <source>Playback speed</source>
+        <translation>Wiedergabegeschwindigkeit</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="168"/>
+        <source>Takes</source>
+        <translation>Aufnahmen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="170"/>
+        <source>The takes of this puppet</source>
+        <translation>Die Aufnahmen dieser Puppe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="174"/>
+        <source>Select a take to play and export it; tick several to play them layered (top of the list at the bottom of the stack)</source>
+        <translation>Eine Aufnahme auswählen, um sie abzuspielen und zu exportieren; mehrere ankreuzen, um sie übereinandergelegt abzuspielen (oben in der Liste liegt unten im Stapel)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="184"/>
+        <source>Where the takes are kept</source>
+        <translation>Wo die Aufnahmen aufbewahrt werden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="198"/>
+        <source>Punch in</source>
+        <translation>Einstanzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="200"/>
+        <source>Use the selected take only between the two times</source>
+        <translation>Die ausgewählte Aufnahme nur zwischen den beiden Zeiten verwenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="204"/>
+        <source>Punch in from this second</source>
+        <translation>Ab dieser Sekunde einstanzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="206"/>
+        <source>Punch out at this second</source>
+        <translation>Bei dieser Sekunde aussteigen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="210"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="238"/>
+        <source> s</source>
+        <translation> s</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="237"/>
+        <source>Countdown </source>
+        <translation>Countdown </translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="239"/>
+        <source>Seconds to get ready before recording starts (the puppet goes back to rest meanwhile)</source>
+        <translation>Sekunden zum Bereitmachen, bevor die Aufnahme beginnt (die Puppe kehrt währenddessen in die Ruhelage zurück)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="244"/>
+        <source>Normal speed</source>
+        <translation>Normale Geschwindigkeit</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="244"/>
+        <source>Slow motion 1/{0}</source>
+        <translation>Zeitlupe 1/{0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="246"/>
+        <source>Act slowly, play back at normal speed: at 1/2 a second of take takes two seconds to perform</source>
+        <translation>Langsam spielen, mit normaler Geschwindigkeit wiedergeben: bei 1/2 dauert eine Sekunde Aufnahme zwei Sekunden Spiel</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="259"/>
+        <source>Start recording the armed channels from the glove (it is connected if it is not yet); press again to stop</source>
+        <translation>Die scharfgeschalteten Kanäle vom Handschuh aufnehmen (er wird verbunden, falls er es noch nicht ist); erneut drücken zum Beenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="263"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="710"/>
+        <source>Not recording</source>
+        <translation>Keine Aufnahme</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="265"/>
+        <source>Countdown and recorded take time</source>
+        <translation>Countdown und aufgenommene Zeit</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="307"/>
+        <source>Record “{0}” in the next take</source>
+        <translation>„{0}“ in der nächsten Aufnahme aufnehmen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="309"/>
+        <source>The selected take drives “{0}” when layered</source>
+        <translation>Die ausgewählte Aufnahme steuert „{0}“, wenn Aufnahmen übereinanderliegen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="323"/>
+        <source>{0} (damaged)</source>
+        <translation>{0} (beschädigt)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="328"/>
+        <source>, slow motion 1/{0:g}</source>
+        <translation>, Zeitlupe 1/{0:g}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="330"/>
+        <source>, not saved</source>
+        <translation>, nicht gespeichert</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="331"/>
+        <source>{0} · {1:.1f} s{2}{3}</source>
+        <translation>{0} · {1:.1f} s{2}{3}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="333"/>
+        <source>Recorded {0}; drives {1}</source>
+        <translation>Aufgenommen {0}; steuert {1}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="348"/>
+        <source>This puppet has no file yet: takes are kept in memory until you save the puppet.</source>
+        <translation>Diese Puppe hat noch keine Datei: Aufnahmen bleiben im Speicher, bis Sie die Puppe speichern.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="351"/>
+        <source>Takes are saved in {0}</source>
+        <translation>Aufnahmen werden in {0} gespeichert</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="394"/>
+        <source>The take {0} could not be saved: {1}</source>
+        <translation>Die Aufnahme {0} konnte nicht gespeichert werden: {1}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="426"/>
+        <source>Some takes could not be saved: {0}</source>
+        <translation>Einige Aufnahmen konnten nicht gespeichert werden: {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="520"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="591"/>
+        <source>The take cannot be played: {0}</source>
+        <translation>Die Aufnahme kann nicht abgespielt werden: {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="625"/>
+        <source>Pause</source>
+        <translation>Pause</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="629"/>
+        <source>No take</source>
+        <translation>Keine Aufnahme gewählt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="633"/>
+        <source>{0:.2f} / {1:.2f} s</source>
+        <translation>{0:.2f} / {1:.2f} s</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="635"/>
+        <source> (simulating {0}%)</source>
+        <translation> (wird simuliert: {0} %)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="683"/>
+        <source>Arm at least one channel to record.</source>
+        <translation>Mindestens einen Kanal zum Aufnehmen scharfschalten.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="692"/>
+        <source>Cannot record: {0}</source>
+        <translation>Aufnahme nicht möglich: {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="695"/>
+        <source>Stop</source>
+        <translation>Stopp</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="713"/>
+        <source>Nothing was recorded (stopped in the countdown).</source>
+        <translation>Nichts wurde aufgenommen (im Countdown beendet).</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="716"/>
+        <source>Recorded {0} ({1:.1f} s)</source>
+        <translation>{0} aufgenommen ({1:.1f} s)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="724"/>
+        <source>Recording in {0}…</source>
+        <translation>Aufnahme in {0}…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="727"/>
+        <source>● Recording {0:.1f} s</source>
+        <translation>● Aufnahme {0:.1f} s</translation>
+    </message>
+</context>
+<context>
     <name>ViewportPanel</name>
     <message>
         <location filename="../app/widgets/viewport.py" line="488"/>
@@ -1782,6 +2352,59 @@ The puppet can still be opened, edited and saved.</source>
 {0}
 
 Die Puppe kann trotzdem geöffnet, bearbeitet und gespeichert werden.</translation>
+    </message>
+</context>
+<context>
+    <name>export</name>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="157"/>
+        <source>The folder {0} does not exist.</source>
+        <translation>Der Ordner {0} existiert nicht.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="160"/>
+        <source>MP4 needs an even width and height.</source>
+        <translation>MP4 braucht eine gerade Breite und Höhe.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="162"/>
+        <source>The folder {0} is not empty; choose a new folder for the PNG sequence.</source>
+        <translation>Der Ordner {0} ist nicht leer; wählen Sie einen neuen Ordner für die PNG-Sequenz.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="170"/>
+        <source>Cannot export</source>
+        <translation>Export nicht möglich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="171"/>
+        <source>The file {0} could not be written.</source>
+        <translation>Die Datei {0} konnte nicht geschrieben werden.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="186"/>
+        <source>Exporting {0}</source>
+        <translation>{0} wird exportiert</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="188"/>
+        <source>Simulating the take…</source>
+        <translation>Die Aufnahme wird simuliert…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="189"/>
+        <source>Cancel</source>
+        <translation>Abbrechen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="224"/>
+        <source>Writing the file…</source>
+        <translation>Die Datei wird geschrieben…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="244"/>
+        <source>Rendering the video…</source>
+        <translation>Das Video wird gerendert…</translation>
     </message>
 </context>
 </TS>

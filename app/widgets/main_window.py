@@ -46,6 +46,7 @@ from app.widgets.docks import (
     ConnectionMatrixDock,
     DataGloveDock,
     ExpressionsDock,
+    TimelineDock,
     create_docks,
 )
 from app.widgets.recovery import (
@@ -160,6 +161,11 @@ class MainWindow(QMainWindow):
         glove.disconnect_requested.connect(self.stop_performance)
         self.expressions_dock.expression_chosen.connect(self._on_expression_chosen)
         self.matrix_dock.matrix_changed.connect(self._on_matrix_changed)
+        timeline = self.timeline_dock
+        timeline.view = self.main_view
+        timeline.matrix_provider = self.matrix_dock.matrix
+        timeline.record_requested.connect(self._on_record_requested)
+        timeline.status_message.connect(lambda text: self.statusBar().showMessage(text, 6000))
 
     @property
     def glove_dock(self) -> DataGloveDock:
@@ -172,6 +178,10 @@ class MainWindow(QMainWindow):
     @property
     def matrix_dock(self) -> ConnectionMatrixDock:
         return self.docks["connectionMatrixDock"]  # type: ignore[return-value]
+
+    @property
+    def timeline_dock(self) -> TimelineDock:
+        return self.docks["timelineDock"]  # type: ignore[return-value]
 
     def all_docks(self) -> list[QDockWidget]:
         return [*self.editor_docks, *self.docks.values()]
@@ -203,8 +213,11 @@ class MainWindow(QMainWindow):
                          Qt.Orientation.Horizontal)
         self.resizeDocks([d["dataGloveDock"], d["expressionsDock"]], [520, 120],
                          Qt.Orientation.Vertical)
+        # the timeline spans the bottom, under the editing viewports
+        self.addDockWidget(bottom, d["timelineDock"], Qt.Orientation.Vertical)
         if self.editor_docks:
-            self.resizeDocks(self.editor_docks[:1], [240], Qt.Orientation.Vertical)
+            self.resizeDocks([*self.editor_docks[:1], d["timelineDock"]], [230, 150],
+                             Qt.Orientation.Vertical)
 
     def _action(self, name: str, text: str, tip: str, slot=None, shortcut=None,
                 checkable: bool = False) -> QAction:
@@ -260,6 +273,19 @@ class MainWindow(QMainWindow):
             "performAction", self.tr("&Perform with Glove"),
             self.tr("Drive the puppet live from the chosen glove"), self._on_perform_toggled,
             QKeySequence(Qt.Key.Key_F5), checkable=True)
+        self.export_action = self._action(
+            "exportAction", self.tr("&Export…"),
+            self.tr("Write the take the timeline plays as GLB, BVH, MP4 or a PNG sequence"),
+            self._on_export_triggered, QKeySequence("Ctrl+Shift+E"))
+        self.record_action = self._action(
+            "recordAction", self.tr("&Record Take"),
+            self.tr("Record a take from the glove (with the timeline's countdown and armed "
+                    "channels); again to stop"), self._on_record_action,
+            QKeySequence("Ctrl+R"))
+        self.play_action = self._action(
+            "playAction", self.tr("&Play / Pause Take"),
+            self.tr("Play or pause the take in the timeline"),
+            lambda: self.timeline_dock.toggle_play(), QKeySequence("Ctrl+Space"))
         self.about_action = self._action(
             "aboutAction", self.tr("&About Puppet Studio"),
             self.tr("Version and OpenGL information"), self._on_about)
@@ -308,6 +334,8 @@ class MainWindow(QMainWindow):
         file_menu.addAction(self.save_action)
         file_menu.addAction(self.save_as_action)
         file_menu.addSeparator()
+        file_menu.addAction(self.export_action)
+        file_menu.addSeparator()
         file_menu.addAction(self.quit_action)
 
         edit_menu = self._menu(bar, "editMenu", self.tr("&Edit"), self.tr("Undo and redo"))
@@ -338,6 +366,9 @@ class MainWindow(QMainWindow):
         input_menu.addAction(self.docks["connectionMatrixDock"].toggleViewAction())
         input_menu.addSeparator()
         input_menu.addAction(self.perform_action)
+        input_menu.addSeparator()
+        input_menu.addAction(self.record_action)
+        input_menu.addAction(self.play_action)
 
         options_menu = self._menu(bar, "optionsMenu", self.tr("&Options"),
                                   self.tr("What is drawn, the skin, the language"))
@@ -458,6 +489,7 @@ class MainWindow(QMainWindow):
             event.ignore()
             return
         self.stop_performance()
+        self.timeline_dock.shutdown()
         if self.save_layout_on_close:
             self._save_window()
         self.recovery.stop()
@@ -590,6 +622,7 @@ class MainWindow(QMainWindow):
         performance, problem = self._build_performance()
         if performance is not None:
             source = PerformanceSource(self.glove, performance)
+            self.timeline_dock.attach_source(source)
         elif problem:
             self.statusBar().showMessage(
                 self.tr("Reading the glove only: {0}").format(problem), 8000)
@@ -629,6 +662,7 @@ class MainWindow(QMainWindow):
             return None, str(error)
 
     def stop_performance(self) -> None:
+        self.timeline_dock.attach_source(None)  # a take being recorded is kept
         pipeline, self.pipeline = self.pipeline, None
         self._latency_timer.stop()
         self.latency_label.hide()
@@ -646,7 +680,7 @@ class MainWindow(QMainWindow):
         self.glove_dock.show_readout(snapshot.glove)
         if snapshot.glove is not None:
             self._check_device(snapshot.glove.status)
-        if snapshot.hull_vertices is not None:
+        if snapshot.hull_vertices is not None and not self.timeline_dock.playing:
             self.main_view.set_frame(snapshot.hull_vertices)
 
     def _check_device(self, status: DeviceStatus) -> None:
@@ -706,6 +740,59 @@ class MainWindow(QMainWindow):
         if performance is not None and self.glove is not None:
             self.statusBar().showMessage(
                 self.tr("The new connection matrix is used from the next performance."), 4000)
+
+    # --- takes ---------------------------------------------------------------------------
+    def _on_record_action(self) -> None:
+        if self.timeline_dock.recording:
+            self.timeline_dock.stop_recording()
+        else:
+            self._on_record_requested()
+
+    def _on_record_requested(self) -> None:
+        """Record: connect the glove chosen in the Data Glove dock first when needed."""
+        if not self.timeline_dock.can_record:
+            spec = self.glove_dock.device_combo.currentData() or str(
+                app_settings.value(self.settings, app_settings.GLOVE_DEVICE))
+            if not self.start_performance(str(spec)):
+                return
+        if not self.timeline_dock.can_record:
+            QMessageBox.warning(self, self.tr("Cannot record"),
+                                self.tr("This puppet cannot be performed, so there is nothing "
+                                        "to record (it needs a hull and a rig)."))
+            return
+        self.timeline_dock.show()
+        self.timeline_dock.raise_()
+        self.timeline_dock.start_recording()
+
+    def _on_export_triggered(self) -> None:
+        from app.widgets.export_dialog import ask_export_options
+
+        source = self.timeline_dock.take_factory()
+        if source is None or self.puppet.hull is None:
+            QMessageBox.information(
+                self, self.tr("Nothing to export"),
+                self.tr("Record a take or select one in the timeline first."))
+            return
+        name, _ = source
+        folder = self._source_path.parent if self._source_path else Path.home()
+        stem = f"{self._document_name()}-{name}".replace(" + ", "+")
+        options = ask_export_options(name, folder / f"{stem}.glb", self)
+        if options is not None:
+            self.export_take(options)
+
+    def export_take(self, options) -> Path | None:
+        """Export what the timeline plays (``app.widgets.take_jobs.ExportOptions``) with a
+        progress dialog that can be cancelled. Returns what was written, or None."""
+        from app.widgets.export_dialog import run_export
+
+        source = self.timeline_dock.take_factory()
+        if source is None:
+            return None
+        self.timeline_dock.pause()
+        written = run_export(self, self.puppet, source[1], options)
+        if written is not None:
+            self.statusBar().showMessage(self.tr("Exported {0}").format(written.name), 6000)
+        return written
 
     # --- opening ------------------------------------------------------------------------
     def open_file(self, path: str | Path, confirm: bool = True) -> bool:
@@ -815,6 +902,7 @@ class MainWindow(QMainWindow):
         self.recovery.discard()
         self._refresh_document_views()
         self._add_recent(path)
+        self.timeline_dock.puppet_saved()
         self.statusBar().showMessage(self.tr("Saved {0}").format(path.name), 5000)
         return True
 

@@ -103,10 +103,19 @@ def _take_screenshot(app: QApplication, window: MainWindow, screenshot: Path) ->
     return 0
 
 
+def _fit_to_screen(app: QApplication, size: tuple[int, int]) -> tuple[int, int]:
+    """``size``, shrunk to 90 % of the screen's free area where the screen is smaller."""
+    screen = app.primaryScreen()
+    if screen is None:
+        return size
+    free = screen.availableGeometry()
+    return min(size[0], int(free.width() * 0.9)), min(size[1], int(free.height() * 0.9))
+
+
 def run_studio(
     path: Path | None = None,
     screenshot: Path | None = None,
-    size: tuple[int, int] = (1280, 800),
+    size: tuple[int, int] = (1600, 1000),
 ) -> int:
     """Run the studio on ``path`` (default: the sample frog when present).
 
@@ -142,7 +151,8 @@ def run_studio(
 
     window = MainWindow()
     if window.settings.value(app_settings.WINDOW_GEOMETRY) is None:
-        window.resize(*size)  # first start; later the remembered geometry wins
+        window.resize(*_fit_to_screen(app, size))  # first start; later the remembered one
+
     window.show()
     if path is not None:
         # after the window is up, so an error dialog has a parent on screen

@@ -4,17 +4,48 @@ gesture = one step) come from Qt's QUndoStack while the edits themselves stay Qt
 
 from __future__ import annotations
 
+from PySide6.QtCore import QT_TRANSLATE_NOOP, QCoreApplication
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from app.model.edits import Edit
 from app.model.puppet import Puppet
+
+# The names the gestures and docks give their edits (``Edit.text``, Qt-free English): Edit →
+# Undo / Redo shows them, so they are listed here for the translation catalogue and
+# translated when the step is recorded. A name not listed shows in English.
+UNDO_TEXTS = (
+    QT_TRANSLATE_NOOP("EditCommand", "New bone"),
+    QT_TRANSLATE_NOOP("EditCommand", "New box"),
+    QT_TRANSLATE_NOOP("EditCommand", "Link bones"),
+    QT_TRANSLATE_NOOP("EditCommand", "Delete bone"),
+    QT_TRANSLATE_NOOP("EditCommand", "Delete box"),
+    QT_TRANSLATE_NOOP("EditCommand", "Delete link"),
+    QT_TRANSLATE_NOOP("EditCommand", "Cut"),
+    QT_TRANSLATE_NOOP("EditCommand", "Move effector"),
+    QT_TRANSLATE_NOOP("EditCommand", "Rotate link"),
+    QT_TRANSLATE_NOOP("EditCommand", "Resize influence region"),
+    QT_TRANSLATE_NOOP("EditCommand", "Change link range"),
+    QT_TRANSLATE_NOOP("EditCommand", "Orient link cone"),
+    QT_TRANSLATE_NOOP("EditCommand", "Open link cone"),
+    QT_TRANSLATE_NOOP("EditCommand", "Move magnet"),
+    QT_TRANSLATE_NOOP("EditCommand", "Place rotation point"),
+    QT_TRANSLATE_NOOP("EditCommand", "Move rotation point"),
+    QT_TRANSLATE_NOOP("EditCommand", "Connect finger"),
+    QT_TRANSLATE_NOOP("EditCommand", "Switch rotation axis"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set working range"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set end effector"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set link type"),
+    QT_TRANSLATE_NOOP("EditCommand", "Apply constraints"),
+    QT_TRANSLATE_NOOP("EditCommand", "Change link stiffness"),
+    QT_TRANSLATE_NOOP("EditCommand", "Reset skin parameters"),
+)
 
 
 class EditCommand(QUndoCommand):
     """One edit of one puppet. ``redo`` applies it (Qt calls it on push), ``undo`` reverts."""
 
     def __init__(self, puppet: Puppet, edit: Edit) -> None:
-        super().__init__(edit.text)
+        super().__init__(QCoreApplication.translate("EditCommand", edit.text))
         self.puppet = puppet
         self.edit = edit
 

@@ -13,10 +13,11 @@ from app.widgets.docks.expressions_dock import ExpressionsDock
 from app.widgets.docks.link_options_dock import LinkOptionsDock
 from app.widgets.docks.skeleton_dock import SkeletonDock
 from app.widgets.docks.skin_dock import SkinDock
+from app.widgets.docks.timeline_dock import TimelineDock
 from app.widgets.session import StudioSession
 
 __all__ = ["ActionsDock", "ConnectionMatrixDock", "DataGloveDock", "ExpressionsDock",
-           "LinkOptionsDock", "SkeletonDock", "SkinDock", "create_docks"]
+           "LinkOptionsDock", "SkeletonDock", "SkinDock", "TimelineDock", "create_docks"]
 
 
 def create_docks(session: StudioSession, parent: QWidget) -> dict[str, QDockWidget]:
@@ -24,5 +25,5 @@ def create_docks(session: StudioSession, parent: QWidget) -> dict[str, QDockWidg
     docks = [SkeletonDock(session, parent), LinkOptionsDock(session, parent),
              ActionsDock(session, parent), DataGloveDock(session, parent),
              ConnectionMatrixDock(session, parent), SkinDock(session, parent),
-             ExpressionsDock(session, parent)]
+             ExpressionsDock(session, parent), TimelineDock(session, parent)]
     return {dock.objectName(): dock for dock in docks}

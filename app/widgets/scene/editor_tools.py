@@ -37,6 +37,9 @@ log = logging.getLogger(__name__)
 
 ROTATE_LINK_RADIANS_PER_PIXEL = 0.01
 MIN_DRAG_PIXELS = 3.0
+# handles a plain click passes through to the bone or box underneath
+CLICK_THROUGH_KINDS = frozenset({"influence", "range", "cone_axis", "cone_rim", "magnet",
+                                 "rotation_point"})
 
 
 @dataclass
@@ -279,6 +282,8 @@ class EditorTools:
             return False
         self.move(ray, pixel)
         self.drag = None
+        if not drag.moved and drag.hit is not None and drag.kind in CLICK_THROUGH_KINDS:
+            self._select_under(ray)
         handler = getattr(self, f"_commit_{drag.kind}", None)
         try:
             if handler is not None:
@@ -290,6 +295,18 @@ class EditorTools:
                 self.armed = None
             self.hub.request_repaint()
         return True
+
+    def _select_under(self, ray: Ray) -> None:
+        """A click (no drag) on a gizmo handle selects the bone or box under it: handles sit
+        on the rig (a full range fan's edges lie on the parent bone's middle) and would
+        otherwise make the part under them unselectable."""
+        kinds = {"node", "bone", "box"} if self.session.layers.get("bones", True) else {"box"}
+        if not self.session.layers.get("boxes", True):
+            kinds.discard("box")
+        hit = picking.pick(self._layout(), ray, kinds=kinds,
+                           node_radius=0.013 * self._layout().scale)
+        if hit is not None:
+            self.session.select_element(hit.key[0])
 
     def cancel(self) -> bool:
         """Esc: the drag ends and everything it previewed goes back."""

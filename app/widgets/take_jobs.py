@@ -1,0 +1,260 @@
+"""The studio's take machinery off the GUI thread: recording inside the live frame worker, and
+background jobs (re-simulating a take for playback, baking one for export).
+
+Recording: :class:`RecordingTap` stands in for the live ``Performance`` inside the worker's
+:class:`~app.widgets.worker.PerformanceSource`. While a :class:`TakeRecording` is armed, every
+worker tick goes through ``TakeRecording.step`` on the worker thread; the GUI starts and stops
+it under the glove lock the worker holds around each frame, so the finished take changes
+hands on the GUI thread and no Python object travels through a queued signal (PYSIDE-3124).
+
+Jobs: :class:`BackgroundJob` is a plain ``threading.Thread`` the GUI polls (progress, result,
+error) with a cancel flag; it never touches Qt. ``stop()`` joins it, so none is left running.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from app.model.events import DocumentEvents
+from app.model.puppet import Puppet
+from app.takes.bake import Bake, Cancelled
+from app.takes.take import PerformanceTake, TakeRecording
+
+DISPLAY_HZ = 60.0  # playback keeps frames at most this often (memory: a frog tick is 55 kB)
+
+
+def puppet_for_thread(puppet: Puppet) -> Puppet:
+    """A puppet another thread may simulate while the GUI edits the original: its own rig,
+    hand, fingers, skin and profile (hull and inner layer are only read)."""
+    return dataclasses.replace(
+        puppet, rig=copy.deepcopy(puppet.rig), hand=copy.deepcopy(puppet.hand),
+        fingers=copy.deepcopy(puppet.fingers), skin=copy.deepcopy(puppet.skin),
+        glove_profile=copy.deepcopy(puppet.glove_profile), events=DocumentEvents())
+
+
+# -- recording on the worker thread ---------------------------------------------------------
+class RecordingTap:
+    """The live performance, with a recording switched in and out. Attribute reads fall
+    through to the performance, so the window's live skin and expression hooks still work."""
+
+    def __init__(self, performance, lock) -> None:
+        self.performance = performance
+        self.lock = lock  # the RLock PerformanceSource holds around every step
+        self.recording: TakeRecording | None = None
+
+    def __getattr__(self, name: str):
+        return getattr(self.performance, name)
+
+    def step(self, frame, lost_for: float = 0.0, **kw):
+        recording = self.recording
+        if recording is None:
+            return self.performance.step(frame, lost_for, **kw)
+        return recording.step(frame, lost_for, **kw)
+
+    def begin(self, **options) -> TakeRecording:
+        """Start a recording (GUI thread): the performance restarts from rest."""
+        with self.lock:
+            self.recording = TakeRecording(self.performance, **options)
+            return self.recording
+
+    def finish(self) -> PerformanceTake | None:
+        """Stop and return the take (None when nothing was recording or no tick was kept)."""
+        with self.lock:
+            recording, self.recording = self.recording, None
+        if recording is None:
+            return None
+        # outside the lock: the worker no longer sees this recording
+        take = recording.stop()
+        return take if take.ticks > 0 else None
+
+
+def install_tap(source) -> RecordingTap | None:
+    """Put a :class:`RecordingTap` into a PerformanceSource (None for glove-only sources)."""
+    performance = getattr(source, "performance", None)
+    glove = getattr(source, "glove", None)
+    if performance is None or glove is None:
+        return None
+    if isinstance(performance, RecordingTap):
+        return performance
+    tap = RecordingTap(performance, glove.lock)
+    with glove.lock:
+        source.performance = tap
+    return tap
+
+
+# -- background jobs -------------------------------------------------------------------------
+class BackgroundJob:
+    """Runs ``work(job)`` on a thread. ``work`` reports with :meth:`report` (which raises
+    :class:`Cancelled` once :meth:`cancel` was called) and returns the result."""
+
+    def __init__(self, work: Callable[[BackgroundJob], object], name: str = "take job") -> None:
+        self._work = work
+        self._cancel = threading.Event()
+        self._lock = threading.Lock()
+        self._progress = (0, 1)
+        self.stage = ""
+        self.result: object = None
+        self.error: BaseException | None = None
+        self.cancelled = False
+        self._thread = threading.Thread(target=self._run, name=name, daemon=True)
+
+    def start(self) -> BackgroundJob:
+        self._thread.start()
+        return self
+
+    def _run(self) -> None:
+        try:
+            self.result = self._work(self)
+        except Cancelled:
+            self.cancelled = True
+        except Exception as error:  # shown to the user by the GUI, never a silent death
+            self.error = error
+
+    def report(self, done: int, total: int, stage: str | None = None) -> bool:
+        with self._lock:
+            self._progress = (int(done), max(1, int(total)))
+            if stage is not None:
+                self.stage = stage
+        if self._cancel.is_set():
+            raise Cancelled("cancelled")
+        return False
+
+    def progress(self) -> tuple[int, int]:
+        with self._lock:
+            return self._progress
+
+    @property
+    def running(self) -> bool:
+        return self._thread.is_alive()
+
+    @property
+    def done(self) -> bool:
+        return self._thread.ident is not None and not self._thread.is_alive()
+
+    def cancel(self) -> None:
+        self._cancel.set()
+
+    @property
+    def cancel_requested(self) -> bool:
+        return self._cancel.is_set()
+
+    def stop(self, timeout: float = 30.0) -> bool:
+        """Cancel and wait for the thread; True when it has ended."""
+        self.cancel()
+        if self._thread.ident is not None:
+            self._thread.join(timeout)
+        return not self._thread.is_alive()
+
+
+@dataclass
+class PlaybackFrames:
+    """Re-simulated hull frames of one take, filled by a job while the GUI shows them."""
+
+    rate: float
+    ticks: int
+    stride: int
+    frames: list[np.ndarray] = dataclasses.field(default_factory=list)
+
+    def ready_ticks(self) -> int:
+        return min(self.ticks, len(self.frames) * self.stride)
+
+    def frame(self, tick: int) -> np.ndarray | None:
+        i = tick // self.stride
+        frames = self.frames
+        return frames[i] if i < len(frames) else None
+
+
+def simulate_for_playback(make_take: Callable[[], PerformanceTake],
+                          make_performance: Callable[[float], object]) -> tuple[
+                              PlaybackFrames, BackgroundJob]:
+    """Start re-simulating the take ``make_take()`` gives (on the job's thread) into
+    :class:`PlaybackFrames`; returns (frames, job)."""
+    from app.takes.bake import resimulate
+
+    holder: dict[str, PlaybackFrames] = {}
+    ready = threading.Event()
+
+    def work(job: BackgroundJob) -> PlaybackFrames:
+        try:
+            take = make_take()
+            frames = PlaybackFrames(take.rate, take.ticks,
+                                    max(1, int(take.rate // DISPLAY_HZ)))
+            holder["frames"] = frames
+        finally:
+            ready.set()
+        performance = make_performance(take.rate)
+        for tick, snap in enumerate(resimulate(performance.puppet, take, performance.config,
+                                               performance)):
+            if tick % frames.stride == 0:
+                frames.frames.append(np.array(snap.vertices, dtype=np.float32))
+            job.report(tick + 1, take.ticks, "simulating")
+        return frames
+
+    job = BackgroundJob(work, "take playback").start()
+    ready.wait()
+    if "frames" not in holder:  # composing the take failed: the job holds the error
+        job.stop()
+        raise job.error if job.error is not None else ValueError("the take cannot be played")
+    return holder["frames"], job
+
+
+# -- export ------------------------------------------------------------------------------------
+EXPORT_FORMATS = {"glb": ".glb", "bvh": ".bvh", "mp4": ".mp4", "png": ".png"}
+BAKE_SHARE = 0.7  # of the progress bar: re-simulation; the rest is writing
+
+
+@dataclass(frozen=True)
+class ExportOptions:
+    path: Path
+    kind: str  # "glb" | "bvh" | "mp4" | "png"
+    fps: float = 30.0
+    size: tuple[int, int] = (640, 360)
+
+
+def target_path(options: ExportOptions) -> Path:
+    """What ends up on disk: the file, or the PNG sequence's folder."""
+    if options.kind == "png":
+        return options.path.with_suffix("") if options.path.suffix.lower() == ".png" \
+            else options.path
+    return options.path
+
+
+def bake_and_write(puppet: Puppet, make_take: Callable[[], PerformanceTake],
+                   options: ExportOptions) -> BackgroundJob:
+    """Bake and (GLB / BVH) write on a thread. Video is rendered with OpenGL, which belongs
+    to the GUI thread: for MP4 / PNG the job's result is the :class:`Bake` to render."""
+    from app.takes.bake import bake_take
+
+    def work(job: BackgroundJob) -> Bake | Path:
+        take = make_take()
+        steps = 1000
+
+        def baking(done: int, total: int) -> bool:
+            return job.report(int(BAKE_SHARE * steps * done / max(1, total)), steps,
+                              "simulating")
+
+        def writing(done: int, total: int) -> bool:
+            share = BAKE_SHARE + (1 - BAKE_SHARE) * done / max(1, total)
+            return job.report(int(steps * share), steps, "writing")
+
+        bake = bake_take(puppet, take, options.fps, progress=baking)
+        if options.kind == "glb":
+            from app.model.io.export_glb import export_glb
+
+            export_glb(options.path, puppet, bake, writing)
+            return options.path
+        if options.kind == "bvh":
+            from app.model.io.export_bvh import export_bvh
+
+            export_bvh(options.path, puppet, bake, writing)
+            return options.path
+        return bake
+
+    return BackgroundJob(work, "take export").start()
