@@ -100,3 +100,23 @@ def test_frame_kernels_with_lip_collision_match_reference():
             va = run_frame(a, np.array([3, 4, 5]), np.repeat(t[None], 3, 0))
             vb = run_frame(b, np.array([3, 4, 5]), np.repeat(t[None], 3, 0))
         assert np.abs(va - vb).max() < 1e-9
+
+
+def test_separating_surface_feet_kernel_matches_reference():
+    from pathlib import Path
+
+    from app.model.io.puppet_xml import load_puppet
+    from app.solver.pipeline import build_pipeline
+
+    frog = Path(__file__).resolve().parents[1] / "resources" / "puppets" / "frog.xml"
+    pipe = build_pipeline(load_puppet(frog), SkinParameters(substeps=2))
+    surface = pipe.collision
+    rng = np.random.default_rng(3)
+    moved = pipe.skin.system.anchor_target + rng.normal(0, 0.01,
+                                                        pipe.skin.system.anchor_target.shape)
+    fa, na = surface.feet(moved, "numba")
+    fb, nb = surface.feet(moved, "numpy")
+    assert fa.shape == (3, len(surface.queries))
+    assert np.abs(fa - fb).max() < 1e-9
+    assert np.abs(na - nb).max() < 1e-9
+    assert np.allclose(np.linalg.norm(na, axis=0), 1.0)

@@ -12,7 +12,7 @@ import pytest
 from app.model.io.puppet_xml import load_puppet
 from app.model.skin_parameters import SkinParameters, SkinSolver
 from app.solver.pipeline import build_pipeline, run_frame
-from app.solver.skin import SpringSystem, step_frame
+from app.solver.skin import SpringLayer, SpringSystem, step_frame
 
 FROG = Path(__file__).resolve().parents[1] / "resources" / "puppets" / "frog.xml"
 
@@ -123,3 +123,41 @@ def test_the_skin_lags_behind_a_moving_rig():
         settled = run_frame(pipe, np.array([3, 4, 5]), np.repeat(t[None], 3, 0))
     goal = pipe.skin.system.anchor_target.T
     assert np.abs(first - goal).max() > 2 * np.abs(settled - goal).max()
+
+
+def _jaw_snap(layers, frames=480):
+    """Snap the frog's jaw open by 0.3 rad and hold it: the lower jaw's largest swing past
+    where it comes to rest, and the frame-to-frame motion early and late."""
+    params = SkinParameters(compliance=1e-3, use_constraints=False)
+    pipe = build_pipeline(load_puppet(FROG), params, collision=False, layers=layers)
+    jaw = np.isin(pipe.weights.dominant(), [3, 4, 5])
+    t = np.repeat(_rot_x(np.array([0.0, 0.95, -0.14]), 0.3)[None], 3, 0)
+    hist = np.array([run_frame(pipe, np.array([3, 4, 5]), t) for _ in range(frames)])
+    final = hist[-1, jaw]
+    move = final - pipe.rest_vertices[jaw]
+    length = np.linalg.norm(move, axis=1)
+    ok = length > 0.02
+    past = np.einsum("fvc,vc->fv", hist[1:, jaw] - final, move / np.maximum(length, 1e-12)[:, None])
+    step = np.abs(np.diff(hist, axis=0)).max(axis=(1, 2))
+    return past[:, ok].max(), step[20:30].max(), step[-10:].max(), hist
+
+
+def test_a_fat_layer_makes_the_skin_overshoot_more_and_it_settles():
+    bare, _, _, _ = _jaw_snap(())
+    fat, early, late, hist = _jaw_snap((SpringLayer(),))
+    assert np.isfinite(hist).all()
+    assert fat > 1.08 * bare  # the fat's inertia swings the hull further past its goal
+    assert late < 0.1 * early  # and the wobble dies away
+
+
+def test_spring_layers_add_particles_after_the_base_and_refuse_bad_values():
+    puppet = load_puppet(FROG)
+    plain = build_pipeline(puppet, collision=False)
+    layered = build_pipeline(puppet, collision=False, layers=(SpringLayer(), SpringLayer()))
+    n = plain.vertex_count
+    assert layered.skin.system.pos.shape[1] == plain.skin.system.pos.shape[1] + 2 * n
+    assert np.array_equal(layered.skin.hull, plain.skin.hull)
+    verts = run_frame(layered, np.zeros(0, np.int64), np.zeros((0, 4, 4)))
+    assert np.abs(verts - layered.rest_vertices).max() < 1e-9  # the rest pose still rests
+    with pytest.raises(ValueError, match="layer mass"):
+        build_pipeline(puppet, collision=False, layers=(SpringLayer(mass=0.0),))

@@ -36,6 +36,7 @@ from app.solver.skin import (
     BACKENDS,
     CollisionSet,
     PuppetSkin,
+    SpringLayer,
     build_puppet_skin,
     step_frame,
 )
@@ -95,11 +96,13 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
                    weights: VertexWeights | None = None, falloff: float | None = None,
                    rigid: Sequence[int] = (), lip_pairs: Sequence[tuple[int, int]] | None = None,
                    collision: bool = True, ffd_joints: Sequence[FFDJoint] = (),
-                   backend: str = "numba") -> SkinPipeline:
+                   backend: str = "numba",
+                   layers: Sequence[SpringLayer] = ()) -> SkinPipeline:
     """Bind a puppet's hull to its rig through the inner layer and set up its skin.
 
     ``weights`` default to :func:`smooth_vertex_weights` over the bindings made by "Cut";
-    ``lip_pairs`` default to every pair of hand-driven connections."""
+    ``lip_pairs`` default to every pair of hand-driven connections; ``layers`` are extra
+    fat / muscle shells on the same base (:class:`app.solver.skin.SpringLayer`)."""
     if puppet.hull is None or puppet.inner_layer is None:
         raise ValueError("the puppet needs a hull and an inner layer before it can be skinned")
     if backend not in BACKENDS:
@@ -115,7 +118,7 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
     if weights is None:
         weights = smooth_vertex_weights(bound_sets(puppet.rig), verts, faces,
                                         layer.vertex_to_inner, falloff=falloff, rigid=rigid)
-    skin = build_puppet_skin(verts, faces, layer.outer_offsets, params)
+    skin = build_puppet_skin(verts, faces, layer.outer_offsets, params, layers)
     pairs = lip_pairs_from_rig(puppet.rig) if lip_pairs is None else list(lip_pairs)
     sides = [(connection_vertex_mask(weights, puppet.rig, a),
               connection_vertex_mask(weights, puppet.rig, b)) for a, b in pairs]

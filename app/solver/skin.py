@@ -35,6 +35,7 @@ distance from the hull: 0.3 (the default) puts them at the inner layer's ``outer
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -111,25 +112,23 @@ class CollisionSet:
         """(3, G) surface nodes for anchors at ``anchor_targets`` (3, A)."""
         return (anchor_targets[:, self.node_idx] * self.node_w).sum(axis=2) + self.node_off
 
-    def feet(self, anchor_targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def feet(self, anchor_targets: np.ndarray,
+             backend: str = "numba") -> tuple[np.ndarray, np.ndarray]:
         """(3, Q) foot points and unit normals (pointing to side +1) of the queries on the
         surface carried by ``anchor_targets``; normals are interpolated from area-weighted
         node normals, so the field is smooth across the surface's own triangles."""
-        nodes = self.nodes(anchor_targets)
-        a, b, c = (nodes[:, self.tris[:, k]] for k in range(3))
-        face = np.cross((b - a).T, (c - a).T).T  # length = 2 area: area weighting
-        g = nodes.shape[1]
-        flat = self.tris.ravel()
-        normal = np.stack([np.bincount(flat, weights=np.repeat(face[k], 3), minlength=g)
-                           for k in range(3)])
-        normal /= np.maximum(np.sqrt((normal * normal).sum(axis=0)), 1e-300)
-        corners = self.tris[self.q_tri]  # (Q, 3)
-        foot = (nodes[:, corners] * self.q_bary).sum(axis=2)
-        n = (normal[:, corners] * self.q_bary).sum(axis=2)
-        n /= np.maximum(np.sqrt((n * n).sum(axis=0)), 1e-300)
-        return np.ascontiguousarray(foot), np.ascontiguousarray(n)
+        if backend == "numpy":
+            return R.surface_feet(self.nodes(anchor_targets), self.tris, self.q_tri,
+                                  self.q_bary)
+        g, q = self.node_idx.shape[0], len(self.q_tri)
+        foot, n = np.empty((3, q)), np.empty((3, q))
+        K.surface_feet_kernel(np.ascontiguousarray(anchor_targets, dtype=np.float64),
+                              self.node_idx, self.node_w, self.node_off, self.tris,
+                              self.q_tri, self.q_bary, np.empty((3, g)), np.empty((3, g)),
+                              foot, n)
+        return foot, n
 
-    def frame_args(self, a0: np.ndarray, a1: np.ndarray) -> tuple:
+    def frame_args(self, a0: np.ndarray, a1: np.ndarray, backend: str = "numba") -> tuple:
         """Kernel arguments for a frame whose anchors go from ``a0`` to ``a1``: the surface
         moves linearly between its two poses over the sub-steps, like the anchors do."""
         if self.empty:
@@ -138,8 +137,8 @@ class CollisionSet:
         if last is not None and np.array_equal(last[0], a0):
             f0, n0 = last[1], last[2]
         else:
-            f0, n0 = self.feet(a0)
-        f1, n1 = (f0, n0) if a1 is a0 else self.feet(a1)
+            f0, n0 = self.feet(a0, backend)
+        f1, n1 = (f0, n0) if a1 is a0 else self.feet(a1, backend)
         self._last = (np.array(a1, copy=True), f1, n1)
         return (self.queries, self.sign, self.margins, f0, f1, n0, n1)
 
@@ -158,6 +157,8 @@ class SpringSystem:
     vel: np.ndarray
     inv_mass: np.ndarray
     anchors: np.ndarray  # (A,) kinematic particles driven by targets
+    # particle indices are uint32: unsigned, so numba's indexing skips the negative-index
+    # wrap-around test, and half the bytes of int64 (about 0.5 ns per spring and sub-step)
     spring_i: np.ndarray
     spring_j: np.ndarray
     rest: np.ndarray
@@ -165,6 +166,23 @@ class SpringSystem:
     color_offsets: np.ndarray
     anchor_target: np.ndarray  # (3, A) where the anchors were at the end of the last frame
     force: np.ndarray  # scratch for the explicit solvers
+    free: np.ndarray  # (F,) particles with inverse mass > 0, ascending
+    zero_ends: np.ndarray  # (C,) colour c's zero-rest springs are [offsets[c], zero_ends[c])
+    coef_a: np.ndarray  # (S,) XPBD step factors for the sub-step length coef_h[0]
+    coef_b: np.ndarray
+    coef_h: np.ndarray  # (1,) the sub-step length coef_a / coef_b belong to (0: none yet)
+    # XPBD velocity damping per particle (fraction lost per DAMPING_REFERENCE_S; < 0: the
+    # parameters' spring_velocity_damping), and the per-sub-step factors for damp_key
+    damping: np.ndarray = None  # type: ignore[assignment]
+    damp: np.ndarray = None  # type: ignore[assignment]
+    damp_key: np.ndarray = field(default_factory=lambda: np.full(2, -1.0))
+
+    def __post_init__(self) -> None:
+        n = self.pos.shape[1]
+        if self.damping is None:
+            self.damping = np.full(n, -1.0)
+        if self.damp is None:
+            self.damp = np.ones(n)
 
     @classmethod
     def build(cls, positions: np.ndarray, inv_mass: np.ndarray, springs: np.ndarray,
@@ -173,23 +191,36 @@ class SpringSystem:
         """Positions (N, 3), inverse masses (N,) (0 = kinematic), springs (S, 2) particle
         pairs; rest lengths default to the distances in ``positions``."""
         pts = np.ascontiguousarray(np.asarray(positions, dtype=np.float64).T)
+        if pts.shape[1] >= 2**32:
+            raise ValueError("a spring system holds fewer than 2**32 particles")
         inv_mass = np.ascontiguousarray(inv_mass, dtype=np.float64)
         springs = np.asarray(springs, dtype=np.int64).reshape(-1, 2)
         si, sj = springs[:, 0].copy(), springs[:, 1].copy()
         if rest is None:
             rest = np.linalg.norm(pts[:, si] - pts[:, sj], axis=0)
         comp = np.broadcast_to(np.asarray(compliance, dtype=np.float64), si.shape).copy()
+        rest = np.asarray(rest, dtype=np.float64)
         colour = _greedy_colours(si, sj, inv_mass[si] > 0, inv_mass[sj] > 0)
-        order = np.lexsort((np.minimum(si, sj), colour))
-        offsets = np.searchsorted(colour[order], np.arange(colour.max(initial=-1) + 2))
+        # within a colour no two springs share a moving particle, so their order there does
+        # not change the sweep's result: zero-rest springs first (they skip the sqrt), then by
+        # particle for memory locality
+        order = np.lexsort((np.minimum(si, sj), rest > 0, colour))
+        colour_ids = np.arange(colour.max(initial=-1) + 2)
+        offsets = np.searchsorted(colour[order], colour_ids)
+        zero_ends = offsets[:-1] + np.bincount(colour[rest == 0], minlength=len(colour_ids) - 1)
         anchors = (np.flatnonzero(inv_mass == 0) if anchors is None
                    else np.asarray(anchors, dtype=np.int64))
         return cls(pos=pts, prev=pts.copy(), vel=np.zeros_like(pts), inv_mass=inv_mass,
-                   anchors=np.ascontiguousarray(anchors), spring_i=si[order],
-                   spring_j=sj[order], rest=np.ascontiguousarray(rest[order], np.float64),
+                   anchors=np.ascontiguousarray(anchors),
+                   spring_i=np.ascontiguousarray(si[order], np.uint32),
+                   spring_j=np.ascontiguousarray(sj[order], np.uint32),
+                   rest=np.ascontiguousarray(rest[order]),
                    compliance=comp[order], color_offsets=offsets.astype(np.int64),
                    anchor_target=np.ascontiguousarray(pts[:, anchors]),
-                   force=np.zeros_like(pts))
+                   force=np.zeros_like(pts),
+                   free=np.flatnonzero(inv_mass > 0).astype(np.uint32),
+                   zero_ends=np.ascontiguousarray(zero_ends[:len(offsets) - 1], np.int64),
+                   coef_a=np.zeros(len(si)), coef_b=np.zeros(len(si)), coef_h=np.zeros(1))
 
     @property
     def spring_count(self) -> int:
@@ -198,6 +229,23 @@ class SpringSystem:
     def lengths(self) -> np.ndarray:
         d = self.pos[:, self.spring_i] - self.pos[:, self.spring_j]
         return np.sqrt((d * d).sum(axis=0))
+
+    def xpbd_coefficients(self, h: float) -> tuple[np.ndarray, np.ndarray]:
+        """The per-spring XPBD step factors for sub-step length h, computed when h changes
+        (inverse masses and compliances are fixed when the system is built)."""
+        if self.coef_h[0] != h:
+            K.xpbd_coefficients(self.inv_mass[self.spring_i], self.inv_mass[self.spring_j],
+                                self.compliance, h, self.coef_a, self.coef_b)
+            self.coef_h[0] = h
+        return self.coef_a, self.coef_b
+
+    def damping_factors(self, h: float, default: float) -> np.ndarray:
+        """(N,) velocity factors per sub-step of length h: (1 - damping) ** (h / ref)."""
+        if self.damp_key[0] != h or self.damp_key[1] != default:
+            d = np.where(self.damping < 0.0, default, self.damping)
+            self.damp[:] = (1.0 - d) ** (h / DAMPING_REFERENCE_S)
+            self.damp_key[:] = (h, default)
+        return self.damp
 
     def copy(self) -> SpringSystem:
         return SpringSystem(**{k: np.array(v, copy=True) for k, v in vars(self).items()})
@@ -214,17 +262,19 @@ def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinPar
     a1 = a0 if targets is None else np.ascontiguousarray(targets, dtype=np.float64)
     g = np.asarray(gravity_direction, dtype=np.float64) * (
         params.gravity if params.apply_gravity else 0.0)
-    surface = collision.frame_args(a0, a1) if collision is not None else _NO_FEET
+    surface = collision.frame_args(a0, a1, backend) if collision is not None else _NO_FEET
     lo, hi = params.minimum_spring_length, params.maximum_spring_length
     substeps = int(params.substeps)
     if params.solver is SkinSolver.XPBD:
         h = 1.0 / (params.simulation_rate_hz * substeps)
-        damp = (1.0 - params.spring_velocity_damping) ** (h / DAMPING_REFERENCE_S)
+        damp = system.damping_factors(h, params.spring_velocity_damping)
         if backend == "numba":
+            coef_a, coef_b = system.xpbd_coefficients(h)
             K.xpbd_frame_kernel(system.pos, system.prev, system.vel, system.inv_mass,
-                                system.anchors, a0, a1, system.spring_i, system.spring_j,
-                                system.rest, system.compliance, substeps, h, g[0], g[1], g[2],
-                                damp, params.use_constraints, lo, hi, *surface)
+                                system.free, system.anchors, a0, a1, system.spring_i,
+                                system.spring_j, system.rest, coef_a, coef_b, system.zero_ends,
+                                system.color_offsets, substeps, h, g[0], g[1], g[2], damp,
+                                params.use_constraints, lo, hi, *surface)
         else:
             R.xpbd_frame(system.pos, system.prev, system.vel, system.inv_mass, system.anchors,
                          a0, a1, system.spring_i, system.spring_j, system.rest,
@@ -279,9 +329,46 @@ def hull_edges(faces: np.ndarray) -> np.ndarray:
     return np.unique(e, axis=0)
 
 
+@dataclass(frozen=True)
+class SpringLayer:
+    """An extra shell of masses (fat, muscle) on the same base (issue 4): one particle per
+    hull vertex at ``depth`` times the vertex's counterweight offset from the hull (negative:
+    under the skin), hung on the hull vertex (the first layer) or on the layer before it, by
+    a spring ``softness`` times more compliant than the bone springs. It carries ``mass`` hull
+    vertex masses and loses ``damping`` of its velocity per ``DAMPING_REFERENCE_S`` (None: the
+    skin's own damping). A heavy, soft, lightly damped layer lags a fast move and swings the
+    hull past its goal before it settles: fat that wobbles.
+
+    Stiffness and damping are per layer with XPBD; the explicit solvers (one spring constant,
+    damping along every spring) use the layer's extra masses and springs with their own
+    spring constant and damping."""
+
+    depth: float = -0.5
+    softness: float = 0.5
+    mass: float = 4.0
+    damping: float | None = 0.1
+
+    def problems(self) -> list[str]:
+        out = []
+        if self.softness <= 0:
+            out.append(f"layer softness must be positive, not {self.softness}")
+        if self.mass <= 0:
+            out.append(f"layer mass must be positive, not {self.mass}")
+        if self.damping is not None and not 0 <= self.damping <= 1:
+            out.append(f"layer damping must be 0..1, not {self.damping}")
+        return out
+
+
 def build_puppet_skin(rest_vertices: np.ndarray, faces: np.ndarray,
-                      outer_offsets: np.ndarray, params: SkinParameters) -> PuppetSkin:
-    """Skin of a hull at rest; ``outer_offsets[v]`` is v's counterweight's rest offset."""
+                      outer_offsets: np.ndarray, params: SkinParameters,
+                      layers: Sequence[SpringLayer] = ()) -> PuppetSkin:
+    """Skin of a hull at rest; ``outer_offsets[v]`` is v's counterweight's rest offset.
+    ``layers``: extra shells (:class:`SpringLayer`); their particles come after the 3n of
+    the base, so the base's particle numbering does not change."""
+    for layer in layers:
+        problems = layer.problems()
+        if problems:
+            raise ValueError("spring layer: " + "; ".join(problems))
     verts = np.asarray(rest_vertices, dtype=np.float64)
     n = len(verts)
     scale = params.bone_spring_length / DEFAULT_BONE_SPRING_LENGTH
@@ -304,5 +391,24 @@ def build_puppet_skin(rest_vertices: np.ndarray, faces: np.ndarray,
     springs = np.vstack([own, structural])
     compliance = np.full(len(springs), params.compliance)
     compliance[len(own):] *= STRUCTURAL_SOFTNESS
+    damping = np.full(3 * n, -1.0)
+    if layers:
+        offsets = scale * np.asarray(outer_offsets, dtype=np.float64)
+        extra_pos, extra_w, extra_d, extra_s, extra_c = [], [], [], [], []
+        base = hull
+        for k, layer in enumerate(layers):
+            mine = 3 * n + k * n + ids
+            extra_pos.append(verts + layer.depth * offsets)
+            extra_w.append(np.full(n, 1.0 / layer.mass) * inv_mass[hull])
+            extra_d.append(np.full(n, -1.0 if layer.damping is None else layer.damping))
+            extra_s.append(np.column_stack([base, mine]))
+            extra_c.append(np.full(n, params.compliance * layer.softness))
+            base = mine
+        positions = np.vstack([positions, *extra_pos])
+        inv_mass = np.concatenate([inv_mass, *extra_w])
+        damping = np.concatenate([damping, *extra_d])
+        springs = np.vstack([springs, *extra_s])
+        compliance = np.concatenate([compliance, *extra_c])
     system = SpringSystem.build(positions, inv_mass, springs, compliance, anchors=inner)
+    system.damping[:] = damping
     return PuppetSkin(system=system, hull=hull, inner=inner, outer=outer)

@@ -95,6 +95,32 @@ def separate(pos, vel, inv_mass, queries, sign, margins, f0, f1, n0, n1, t,
         vel[:, queries] -= np.where(act & (vn < 0.0), vn, 0.0) * n
 
 
+def surface_feet(nodes: np.ndarray, tris: np.ndarray, q_tri: np.ndarray,
+                 q_bary: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Twin of ``surface_feet_kernel`` given the surface's nodes (3, G)."""
+    a, b, c = (nodes[:, tris[:, k]] for k in range(3))
+    face = np.cross((b - a).T, (c - a).T).T  # length = 2 area: area weighting
+    g = nodes.shape[1]
+    flat = tris.ravel()
+    normal = np.stack([np.bincount(flat, weights=np.repeat(face[k], 3), minlength=g)
+                       for k in range(3)])
+    normal /= np.maximum(np.sqrt((normal * normal).sum(axis=0)), 1e-300)
+    corners = tris[q_tri]  # (Q, 3)
+    foot = (nodes[:, corners] * q_bary).sum(axis=2)
+    n = (normal[:, corners] * q_bary).sum(axis=2)
+    n /= np.maximum(np.sqrt((n * n).sum(axis=0)), 1e-300)
+    return np.ascontiguousarray(foot), np.ascontiguousarray(n)
+
+
+def _limit_factor(length, f, rest, wsum, lo, hi):
+    """Twin of the kernels' ``_limit_factor``, for arrays."""
+    new_len = length * f
+    target = np.clip(new_len, lo * rest, hi * rest)
+    act = (target != new_len) & (wsum != 0.0) & (new_len >= 1e-12)
+    safe = np.where(act, wsum * new_len, 1.0)
+    return np.where(act, (new_len - target) / safe * f, 0.0)
+
+
 def xpbd_frame(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, compliance,
                color_offsets, substeps, h, gravity, damp, use_limits, lo, hi,
                collision) -> None:
@@ -104,6 +130,11 @@ def xpbd_frame(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, complian
     inv_span = 1.0 / (substeps * h)
     g = np.asarray(gravity, dtype=np.float64)[:, None]
     slices = _colour_slices(color_offsets)
+    wi, wj = inv_mass[si], inv_mass[sj]
+    denom = wi + wj + compliance * (1.0 / (h * h))
+    live = denom != 0.0
+    coef_a = np.where(live, wi / np.where(live, denom, 1.0), 0.0)
+    coef_b = np.where(live, wj / np.where(live, denom, 1.0), 0.0)
     for s in range(substeps):
         _set_anchors(pos, vel, anchors, a0, a1, (s + 1.0) / substeps, inv_span)
         prev[:, free] = pos[:, free]
@@ -111,19 +142,23 @@ def xpbd_frame(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, complian
         pos[:, free] += vel[:, free] * h
         for sl in slices:
             i, j = si[sl], sj[sl]
-            wi, wj = inv_mass[i], inv_mass[j]
             d = pos[:, i] - pos[:, j]
             length = np.sqrt((d * d).sum(axis=0))
-            denom = wi + wj + compliance[sl] * (1.0 / (h * h))
-            act = (length >= 1e-12) & (denom != 0.0)
-            s_ = np.where(act, (length - rest[sl]) / (np.where(act, denom, 1.0)
-                                                      * np.where(act, length, 1.0)), 0.0)
-            pos[:, i] -= wi * s_ * d
-            pos[:, j] += wj * s_ * d
-        if use_limits:
-            project_limits(pos, inv_mass, si, sj, rest, lo, hi, color_offsets)
+            # zero rest length: the step is coef * d, also for coincident ends
+            zero = rest[sl] == 0.0
+            act = zero | (length >= 1e-12)
+            safe = np.where(act & ~zero, length, 1.0)
+            s_ = np.where(zero, 1.0, np.where(act, (length - rest[sl]) / safe, 0.0))
+            a, b = coef_a[sl] * s_, coef_b[sl] * s_
+            if use_limits:
+                wi, wj = inv_mass[i], inv_mass[j]
+                s2 = _limit_factor(length, 1.0 - (a + b), rest[sl], wi + wj, lo, hi)
+                s2 = np.where(act & ~zero, s2, 0.0)
+                a, b = a + wi * s2, b + wj * s2
+            pos[:, i] -= a * d
+            pos[:, j] += b * d
         separate(pos, vel, inv_mass, *collision, (s + 1.0) / substeps, False)
-        vel[:, free] = (pos[:, free] - prev[:, free]) * (1.0 / h) * damp
+        vel[:, free] = (pos[:, free] - prev[:, free]) * (1.0 / h) * damp[free]
 
 
 def spring_forces(pos, vel, si, sj, rest, k_spring, c_damp, limit_springs, lo, hi, k_limit):
