@@ -274,3 +274,13 @@ def test_screenshot_mode_with_a_bad_file_exits_2_with_one_line(tmp_path, capsys)
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(str(junk)) and "Traceback" not in err[0]
     assert not shot.exists()
+
+
+def test_cancelling_a_slow_open_keeps_the_open_document(window, tmp_path, errors, monkeypatch):
+    assert window.open_file(write_mesh(tmp_path / "first.obj"))
+    first = window.puppet
+    monkeypatch.setattr("app.widgets.main_window.QProgressDialog.wasCanceled",
+                        lambda self: True)  # the artist pressed Cancel as soon as it showed
+    assert not window.open_file(write_mesh(tmp_path / "second.obj", subdivisions=3))
+    assert window.puppet is first and errors == []
+    assert "cancelled" in window.statusBar().currentMessage()

@@ -1494,119 +1494,129 @@
     </message>
     <message>
         <location filename="../app/widgets/main_window.py" line="808"/>
+        <source>Opening {0} was cancelled; nothing changed</source>
+        <translation>Öffnen von {0} abgebrochen; nichts wurde geändert</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="812"/>
         <source>Cannot open puppet</source>
         <translation>Puppe kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="814"/>
+        <location filename="../app/widgets/main_window.py" line="818"/>
         <source>Opened {0}</source>
         <translation>{0} geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="820"/>
+        <location filename="../app/widgets/main_window.py" line="824"/>
         <source>Opening {0}</source>
         <translation>{0} wird geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="821"/>
+        <location filename="../app/widgets/main_window.py" line="825"/>
         <source>Opening {0}…</source>
         <translation>{0} wird geöffnet…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="842"/>
+        <location filename="../app/widgets/main_window.py" line="826"/>
+        <source>Cancel</source>
+        <translation>Abbrechen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="849"/>
         <source>The file {0} could not be used.</source>
         <translation>Die Datei {0} konnte nicht verwendet werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="845"/>
+        <location filename="../app/widgets/main_window.py" line="852"/>
         <source>Line {0}: {1}</source>
         <translation>Zeile {0}: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="853"/>
+        <location filename="../app/widgets/main_window.py" line="860"/>
         <source>Puppets and meshes ({0})</source>
         <translation>Puppen und Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="854"/>
-        <location filename="../app/widgets/main_window.py" line="874"/>
+        <location filename="../app/widgets/main_window.py" line="861"/>
+        <location filename="../app/widgets/main_window.py" line="881"/>
         <source>Puppets (*.xml)</source>
         <translation>Puppen (*.xml)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="855"/>
+        <location filename="../app/widgets/main_window.py" line="862"/>
         <source>Meshes ({0})</source>
         <translation>Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="856"/>
+        <location filename="../app/widgets/main_window.py" line="863"/>
         <source>All files (*)</source>
         <translation>Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="859"/>
+        <location filename="../app/widgets/main_window.py" line="866"/>
         <source>Open Puppet</source>
         <translation>Puppe öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="874"/>
+        <location filename="../app/widgets/main_window.py" line="881"/>
         <source>Save Puppet As</source>
         <translation>Puppe speichern unter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="891"/>
-        <location filename="../app/widgets/main_window.py" line="895"/>
+        <location filename="../app/widgets/main_window.py" line="898"/>
+        <location filename="../app/widgets/main_window.py" line="902"/>
         <source>Cannot save puppet</source>
         <translation>Puppe kann nicht gespeichert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="906"/>
+        <location filename="../app/widgets/main_window.py" line="913"/>
         <source>Saved {0}</source>
         <translation>{0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="914"/>
+        <location filename="../app/widgets/main_window.py" line="921"/>
         <source>Unsaved changes</source>
         <translation>Ungespeicherte Änderungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="915"/>
+        <location filename="../app/widgets/main_window.py" line="922"/>
         <source>{0} has unsaved changes. Save them first?</source>
         <translation>{0} hat ungespeicherte Änderungen. Zuerst speichern?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="937"/>
+        <location filename="../app/widgets/main_window.py" line="944"/>
         <source>Removed from the recent files because they no longer exist: {0}</source>
         <translation>Aus den zuletzt geöffneten Dateien entfernt, weil sie nicht mehr existieren: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="950"/>
+        <location filename="../app/widgets/main_window.py" line="957"/>
         <source>Open {0}</source>
         <translation>{0} öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="955"/>
+        <location filename="../app/widgets/main_window.py" line="962"/>
         <source>No recent files</source>
         <translation>Keine zuletzt geöffneten Dateien</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="958"/>
-        <location filename="../app/widgets/main_window.py" line="959"/>
+        <location filename="../app/widgets/main_window.py" line="965"/>
+        <location filename="../app/widgets/main_window.py" line="966"/>
         <source>Files you open or save appear here</source>
         <translation>Dateien, die Sie öffnen oder speichern, erscheinen hier</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1006"/>
+        <location filename="../app/widgets/main_window.py" line="1013"/>
         <source>OpenGL 3.3 core view</source>
         <translation>OpenGL-3.3-Core-Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1008"/>
+        <location filename="../app/widgets/main_window.py" line="1015"/>
         <source>About Puppet Studio</source>
         <translation>Über Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1009"/>
+        <location filename="../app/widgets/main_window.py" line="1016"/>
         <source>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Rig any 3D puppet model and perform it live with the mouse or a data glove, with a physical skin.&lt;br&gt;&lt;br&gt;After D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</source>
         <translation>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Jedes 3D-Puppenmodell riggen und live mit der Maus oder einem Datenhandschuh spielen, mit physikalischer Haut.&lt;br&gt;&lt;br&gt;Nach D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</translation>
     </message>

@@ -23,3 +23,8 @@ class PuppetFileError(Exception):
 
 class MeshVolumeError(ValueError):
     """A mesh with no volume (flat or degenerate): no inner layer can be built inside it."""
+
+
+class OperationCancelled(Exception):
+    """The user stopped a long job (raised from its progress callback). The job leaves
+    nothing behind: loaders build a fresh document and writers replace files atomically."""

@@ -38,7 +38,7 @@ from PySide6.QtWidgets import (
 
 from app import __version__
 from app.devices.base import DeviceStatus
-from app.model.errors import PuppetFileError
+from app.model.errors import OperationCancelled, PuppetFileError
 from app.model.events import DocumentEvents
 from app.model.puppet import Puppet
 from app.widgets import app_settings
@@ -803,6 +803,10 @@ class MainWindow(QMainWindow):
             return False
         try:
             puppet = self._load_with_progress(path)
+        except OperationCancelled:
+            self.statusBar().showMessage(
+                self.tr("Opening {0} was cancelled; nothing changed").format(path.name), 5000)
+            return False
         except PuppetFileError as error:
             log.warning("cannot open %s", error)
             self._show_file_error(self.tr("Cannot open puppet"), path, error)
@@ -819,7 +823,7 @@ class MainWindow(QMainWindow):
         dialog.setObjectName("openProgressDialog")
         dialog.setWindowTitle(self.tr("Opening {0}").format(path.name))
         dialog.setLabelText(self.tr("Opening {0}…").format(path.name))
-        dialog.setCancelButton(None)  # loaders cannot stop half-way without leaving a mess
+        dialog.setCancelButtonText(self.tr("Cancel"))
         dialog.setRange(0, PROGRESS_STEPS)
         dialog.setWindowModality(Qt.WindowModality.WindowModal)
         dialog.setMinimumDuration(400)  # quick files never flash a dialog
@@ -827,6 +831,9 @@ class MainWindow(QMainWindow):
         dialog.setAutoReset(False)
 
         def progress(fraction: float, message: str) -> None:
+            # the loader builds a fresh document, so stopping it here leaves nothing behind
+            if dialog.wasCanceled():
+                raise OperationCancelled(str(path))
             if message:
                 dialog.setLabelText(f"{path.name}: {message}")
             dialog.setValue(int(max(0.0, min(1.0, fraction)) * PROGRESS_STEPS))
