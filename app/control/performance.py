@@ -61,8 +61,9 @@ WARMUP_FRAMES = 3  # compile / warm the skin kernels before the first timed fram
 
 @dataclass(frozen=True)
 class PerformanceConfig:
-    """``collision``: the skin's own lip collision (off by default: it costs far more than a
-    frame's budget today and the magnets already keep the lips apart); ``auto_rest``: when the
+    """``collision``: the skin's lip collision (a separating surface between the jaws, about
+    0.4 ms a frame on the frog) keeps the lips from passing through each other whatever the
+    magnets allow; ``auto_rest``: when the
     calibration profile has no rest pose (all zero), the first sample is taken as the rest
     pose — the hand as it sits in the puppet when the performance starts."""
 
@@ -75,7 +76,7 @@ class PerformanceConfig:
     grace: float = 0.5
     fade: float = 1.0
     auto_rest: bool = True
-    collision: bool = False
+    collision: bool = True
     backend: str = "numba"
     expression_blend: float = 0.25
     extra_entries: tuple[MatrixEntry, ...] = ()  # e.g. EFFECTOR entries for multi-mouse
