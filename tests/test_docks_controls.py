@@ -72,6 +72,31 @@ def test_a_skin_parameter_change_is_one_undo_step_and_bad_values_are_refused(win
     assert "maximum" in dock.problem_label.text() and stack.index() == 0
 
 
+def test_an_extra_skin_layer_is_added_and_edited_as_undo_steps(window):
+    dock = window.docks["skinSimulationDock"]
+    stack = window.session.undo_stack
+    assert window.puppet.skin.extra_layers == () and not dock.layer_editors["mass"].isEnabled()
+    dock.add_layer_button.click()
+    assert [layer.name for layer in window.puppet.skin.extra_layers] == ["fat"]
+    assert stack.count() == 1 and dock.layer_editors["mass"].isEnabled()
+    dock.layer_editors["mass"].setValue(6.5)
+    assert window.puppet.skin.extra_layers[0].mass == 6.5 and stack.count() == 2
+    window.undo_action.trigger()
+    assert window.puppet.skin.extra_layers[0].mass == 4.0
+    assert dock.layer_editors["mass"].value() == 4.0
+    window.undo_action.trigger()  # the add itself
+    assert window.puppet.skin.extra_layers == () and dock.layer_choice.count() == 0
+    window.redo_action.trigger()
+    assert dock.layer_choice.currentText() == "1: fat"
+    dock.add_layer_button.click()
+    assert dock.layer_choice.currentText() == "2: muscle"  # the new one is shown
+    dock.remove_layer_button.click()
+    assert [layer.name for layer in window.puppet.skin.extra_layers] == ["fat"]
+    steps = stack.index()
+    assert not dock.set_layer_value("mass", -1.0)  # the solver cannot use it
+    assert "mass must be positive" in dock.problem_label.text() and stack.index() == steps
+
+
 def test_the_joint_colour_follows_the_stiffness_slider_and_a_drag_is_one_step(window, qtbot):
     dock = window.docks["linkOptionsDock"]
     link = window.puppet.rig.links[2]

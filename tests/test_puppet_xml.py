@@ -26,7 +26,7 @@ from app.model.io.puppet_xml import (
 )
 from app.model.puppet import InnerLayer, InnerLayerParameters, Puppet
 from app.model.rig import Bone, Box, Connection, Link, LinkType, Magnet, Superquadric
-from app.model.skin_parameters import ConstraintMethod, SkinParameters, SkinSolver
+from app.model.skin_parameters import ConstraintMethod, SkinLayer, SkinParameters, SkinSolver
 
 OCTAHEDRON_OBJ = """\
 # a closed octahedron, six vertices
@@ -124,7 +124,10 @@ def rich_puppet(mesh: Path | None) -> Puppet:
                                  constraint_method=ConstraintMethod.CIRCUMSTANCE,
                                  minimum_spring_length=0.3, maximum_spring_length=1.7,
                                  constraint_loops=5, apply_gravity=True, gravity=1.62,
-                                 compliance=2.5e-7, substeps=8, simulation_rate_hz=240.0)
+                                 compliance=2.5e-7, substeps=8, simulation_rate_hz=240.0,
+                                 extra_layers=(SkinLayer("fat", -0.4, 0.75, 3.5, 0.15),
+                                               SkinLayer("Müskel & <deep>", -1.25, 2.0, 1 / 3,
+                                                         0.0)))
     puppet.expressions = [ExpressionPreset("Grin", (0.1, 0.9, 0.9, 0.9, 0.1)),
                           ExpressionPreset("Ooh", (1 / 3, 0.0, 1.0, 0.5, 0.25))]
     puppet.unit_normalize = False
@@ -155,6 +158,8 @@ def test_round_trip_is_exact_and_saving_twice_gives_identical_bytes(tmp_path: Pa
     assert loaded.rig.connections[2].links == [3, 1]
     assert loaded.rig.bones[1].magnet is None and loaded.rig.boxes[5].magnet == Magnet()
     assert loaded.skin.constraint_method is ConstraintMethod.CIRCUMSTANCE
+    assert loaded.skin.extra_layers == original.skin.extra_layers  # order, names, 1/3 exact
+    assert loaded.skin.extra_layers[1].name == "Müskel & <deep>"
     assert loaded.name == "Frög & <friends>"
     assert loaded.hand.curves[1].shape == (0, 3) and loaded.hand.curves[4].shape == (2, 3)
 
@@ -415,3 +420,19 @@ def test_validate_file_lists_every_problem_and_nothing_for_a_good_file(
     assert any("FINGER02 drives link 33" in m for m in messages), messages
     assert all(p.line for p in problems) and [p.line for p in problems] == \
         sorted(p.line for p in problems)
+
+
+def test_skin_layers_are_optional_and_missing_layer_values_keep_their_defaults(
+        tmp_path: Path, mesh_file: Path) -> None:
+    puppet = rich_puppet(mesh_file)
+    puppet.skin.extra_layers = ()
+    path = tmp_path / "plain.xml"
+    save_puppet(puppet, path)
+    text = path.read_text(encoding="utf-8")
+    assert "<LAYER" not in text and "/>" in text[text.index("<SKINSIMULATION"):]
+    assert load_puppet(path).skin.extra_layers == ()  # a file from before layers
+    path.write_text(text.replace('SIMULATIONRATEHZ="240.0"/>', 'SIMULATIONRATEHZ="240.0">'
+                                 '<LAYER MASS="2.5"/><LAYER NAME="muscle"/></SKINSIMULATION>'),
+                    encoding="utf-8")
+    layers = load_puppet(path).skin.extra_layers
+    assert layers == (SkinLayer(mass=2.5), SkinLayer(name="muscle"))

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from app.model.io.puppet_xml import load_puppet
-from app.model.skin_parameters import SkinParameters, SkinSolver
+from app.model.skin_parameters import SkinLayer, SkinParameters, SkinSolver
 from app.solver.pipeline import build_pipeline, run_frame
 from app.solver.skin import SpringLayer, SpringSystem, step_frame
 
@@ -161,3 +161,21 @@ def test_spring_layers_add_particles_after_the_base_and_refuse_bad_values():
     assert np.abs(verts - layered.rest_vertices).max() < 1e-9  # the rest pose still rests
     with pytest.raises(ValueError, match="layer mass"):
         build_pipeline(puppet, collision=False, layers=(SpringLayer(mass=0.0),))
+
+
+def test_a_pipeline_takes_the_fat_layer_the_puppet_file_describes():
+    puppet = load_puppet(FROG)
+    plain = build_pipeline(puppet, collision=False)
+    puppet.skin.extra_layers = (SkinLayer("fat", depth=-0.7, softness=1.5, mass=2.5,
+                                          damping=0.2),)
+    fat = build_pipeline(puppet, collision=False)  # performing and the studio build it so
+    n = plain.vertex_count
+    assert fat.skin.system.pos.shape[1] == plain.skin.system.pos.shape[1] + n
+    # the same shell as the solver's own layer with those values, field by field
+    same = build_pipeline(puppet, collision=False, layers=(SpringLayer(
+        depth=-0.7, softness=1.5, mass=2.5, damping=0.2),))
+    for name in ("pos", "inv_mass", "compliance", "damping", "rest"):
+        assert np.array_equal(getattr(fat.skin.system, name), getattr(same.skin.system, name))
+    # an explicit empty list still means no extra layers
+    assert build_pipeline(puppet, collision=False, layers=()).skin.system.pos.shape == \
+        plain.skin.system.pos.shape

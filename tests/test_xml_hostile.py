@@ -15,6 +15,7 @@ from test_puppet_xml import rich_puppet, write_octahedron
 from app.model.errors import PuppetFileError
 from app.model.io.puppet_xml import load_puppet, save_puppet, validate_file
 from app.model.io.xml_safe import MAX_FILE_BYTES, safe_parser
+from app.model.skin_parameters import MAX_EXTRA_LAYERS
 
 SECRET = "s3cr3t-token-do-not-leak"
 
@@ -192,6 +193,15 @@ BROKEN = [
      None),
     ('SOLVER="verlet"', 'SOLVER="rk4"', "SOLVER='rk4' is not one of xpbd, euler, verlet", None),
     ('TIMESTEP="0.05"', 'TIMESTEP="-1.0"', "timestep must be positive", None),
+    ('<LAYER NAME="fat" DEPTH="-0.4" SOFTNESS="0.75" MASS="3.5"',
+     '<LAYER NAME="fat" DEPTH="-0.4" SOFTNESS="0.75" MASS="-3.5"',
+     "layer 'fat': mass must be positive, not -3.5", None),
+    ('SOFTNESS="2.0" MASS="0.3333333333333333" DAMPING="0.0"',
+     'SOFTNESS="2.0" MASS="0.3333333333333333" DAMPING="NaN"',
+     "LAYER DAMPING='NaN' is not a finite number", None),
+    ('DEPTH="-1.25"', 'DEPTH="deep"', "LAYER DEPTH='deep' is not a number", None),
+    ('<LAYER NAME="fat"', '<LAYER COLOUR="pink" NAME="fat"', "attribute 'COLOUR' is not allowed",
+     None),
     ('<INNERLAYER TARGETCOUNT="4" INSET="0.55">\n    <POINTS COUNT="4">\n      ',
      '<INNERLAYER TARGETCOUNT="4" INSET="0.55">\n    <POINTS COUNT="4">\n      nan ',
      "POINTS holds a value that is not a finite number", '<POINTS COUNT="4">'),
@@ -251,3 +261,13 @@ def test_a_broken_value_is_named_with_its_line(tmp_path: Path, good: str, old: s
     expected = line_of(text, marker) if marker else good[: good.index(old)].count("\n") + 1
     assert error.line == expected
     assert words in " / ".join(e.message for e in validate_file(tmp_path / "bad.xml"))
+
+
+def test_more_skin_layers_than_allowed_are_refused_at_the_first_extra_one(
+        tmp_path: Path, good: str) -> None:
+    marker = '<LAYER NAME="fat"'
+    extra = "".join(f'<LAYER NAME="extra {i}"/>\n' for i in range(MAX_EXTRA_LAYERS))
+    text = good.replace(marker, extra + marker, 1)
+    error = refusal(write(tmp_path, text))
+    assert f"at most {MAX_EXTRA_LAYERS}" in error.message
+    assert error.line == line_of(text, marker)  # the ninth layer: the first one too many

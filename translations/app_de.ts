@@ -691,27 +691,27 @@
 <context>
     <name>EditorTools</name>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="435"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="458"/>
         <source>The chain cannot follow: {0}</source>
         <translation>Die Kette kann nicht folgen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="469"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="492"/>
         <source>Drag from the tail to the end to draw a bone</source>
         <translation>Vom Anfang zum Ende ziehen, um einen Knochen zu zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="483"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="506"/>
         <source>Drag across the part to span a box</source>
         <translation>Über das Teil ziehen, um eine Box aufzuspannen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="537"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="560"/>
         <source>Shift+click a node of the second bone to link them</source>
         <translation>Umschalt+Klick auf einen Knoten des zweiten Knochens verbindet beide</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="565"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="588"/>
         <source>These bones are already in the same chain</source>
         <translation>Diese Knochen sind schon in derselben Kette</translation>
     </message>
@@ -1657,32 +1657,32 @@
 <context>
     <name>QDockWidget</name>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="481"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="547"/>
         <source>Front View</source>
         <translation>Vorderansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="481"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="547"/>
         <source>Side View</source>
         <translation>Seitenansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="482"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="548"/>
         <source>Top View</source>
         <translation>Draufsicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="483"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="549"/>
         <source>Show or hide the front editing view (looking along -Z)</source>
         <translation>Die vordere Bearbeitungsansicht ein- oder ausblenden (Blick entlang -Z)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="484"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="550"/>
         <source>Show or hide the side editing view (looking along -X)</source>
         <translation>Die seitliche Bearbeitungsansicht ein- oder ausblenden (Blick entlang -X)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="485"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="551"/>
         <source>Show or hide the top editing view (looking down)</source>
         <translation>Die Bearbeitungsansicht von oben ein- oder ausblenden (Blick nach unten)</translation>
     </message>
@@ -1690,12 +1690,12 @@
 <context>
     <name>SceneViewport</name>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="184"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="221"/>
         <source>The final puppet: drag empty space to orbit, Shift+drag or middle-drag to pan, wheel to zoom; click to select; F frames all, Shift+F the selection</source>
         <translation>Die fertige Puppe: freie Fläche ziehen zum Kreisen, Umschalt+Ziehen oder mittlere Taste zum Verschieben, Mausrad zum Zoomen; Klick wählt aus; F zeigt alles, Umschalt+F die Auswahl</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="190"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="227"/>
         <source>Editing view: drag gizmos to edit, empty space to pan, wheel to zoom; Shift+click two nodes to link bones; F frames all, Shift+F the selection, Delete removes the selection, Esc cancels</source>
         <translation>Bearbeitungsansicht: Griffe ziehen zum Bearbeiten, freie Fläche zum Verschieben, Mausrad zum Zoomen; Umschalt+Klick auf zwei Knoten verbindet Knochen; F zeigt alles, Umschalt+F die Auswahl, Entf löscht die Auswahl, Esc bricht ab</translation>
     </message>
@@ -1822,236 +1822,346 @@
 <context>
     <name>SkinDock</name>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="31"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="40"/>
         <source>Skin Simulation</source>
         <translation>Hautsimulation</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="32"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="41"/>
         <source>Show or hide the skin simulation parameters</source>
         <translation>Die Parameter der Hautsimulation ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="75"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="86"/>
         <source>Solver</source>
         <translation>Löser</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="76"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="87"/>
         <source>How the skin&apos;s springs are integrated</source>
         <translation>Wie die Federn der Haut integriert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="78"/>
-        <location filename="../app/widgets/docks/skin_dock.py" line="102"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="89"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="113"/>
         <source>Method</source>
         <translation>Verfahren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="79"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="90"/>
         <source>XPBD (stable)</source>
         <translation>XPBD (stabil)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="80"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="91"/>
         <source>Euler</source>
         <translation>Euler</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="81"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="92"/>
         <source>Verlet</source>
         <translation>Verlet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="82"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="93"/>
         <source>XPBD stays stable at any stiffness; Euler and Verlet are the thesis&apos;s</source>
         <translation>XPBD bleibt bei jeder Steifigkeit stabil; Euler und Verlet sind die der Arbeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="83"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="94"/>
         <source>Timestep</source>
         <translation>Zeitschritt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="84"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="95"/>
         <source>Integration step of the Euler and Verlet solvers</source>
         <translation>Integrationsschritt der Euler- und Verlet-Löser</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="85"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="96"/>
         <source>Spring velocity damping</source>
         <translation>Geschwindigkeitsdämpfung der Federn</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="87"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="98"/>
         <source>0 = springs swing freely, 1 = every swing is damped at once</source>
         <translation>0 = Federn schwingen frei, 1 = jede Schwingung wird sofort gedämpft</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="88"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="99"/>
         <source>Spring constant</source>
         <translation>Federkonstante</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="90"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="101"/>
         <source>Stiffness of the springs between the skin&apos;s masses</source>
         <translation>Steifigkeit der Federn zwischen den Massen der Haut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="91"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="102"/>
         <source>Bone-spring length</source>
         <translation>Knochenfederlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="93"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="104"/>
         <source>Rest length of the springs that hang the skin on the inner layer</source>
         <translation>Ruhelänge der Federn, an denen die Haut an der inneren Schicht hängt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="96"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="107"/>
         <source>Constraints</source>
         <translation>Einschränkungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="97"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="108"/>
         <source>Keep every spring&apos;s length within a range</source>
         <translation>Die Länge jeder Feder in einem Bereich halten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="100"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="111"/>
         <source>Use constraints</source>
         <translation>Einschränkungen verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="101"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="112"/>
         <source>Keep spring lengths between the minimum and maximum below</source>
         <translation>Federlängen zwischen dem Minimum und Maximum unten halten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="104"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="115"/>
         <source>Use springs</source>
         <translation>Federn verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="105"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="116"/>
         <source>Use circumstance</source>
         <translation>Umstand verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="106"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="117"/>
         <source>Extra stiff springs push lengths back, or positions are projected</source>
         <translation>Zusätzliche steife Federn drücken die Längen zurück, oder die Positionen werden projiziert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="107"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="118"/>
         <source>Minimum spring length</source>
         <translation>Minimale Federlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="109"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="120"/>
         <source>Shortest allowed spring, relative to its rest length</source>
         <translation>Kürzeste erlaubte Feder, relativ zu ihrer Ruhelänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="110"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="121"/>
         <source>Maximum spring length</source>
         <translation>Maximale Federlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="112"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="123"/>
         <source>Longest allowed spring, relative to its rest length</source>
         <translation>Längste erlaubte Feder, relativ zu ihrer Ruhelänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="113"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="124"/>
         <source>Constraint loops</source>
         <translation>Einschränkungsdurchläufe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="115"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="126"/>
         <source>How often per step the lengths are corrected</source>
         <translation>Wie oft pro Schritt die Längen korrigiert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="118"/>
-        <location filename="../app/widgets/docks/skin_dock.py" line="123"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="129"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="134"/>
         <source>Gravity</source>
         <translation>Schwerkraft</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="119"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="130"/>
         <source>Let the skin sag under its weight</source>
         <translation>Die Haut unter ihrem Gewicht durchhängen lassen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="122"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="133"/>
         <source>Apply gravity</source>
         <translation>Schwerkraft anwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="122"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="133"/>
         <source>Pull the skin&apos;s masses down</source>
         <translation>Die Massen der Haut nach unten ziehen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="124"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="135"/>
         <source>Acceleration of gravity, units per second squared</source>
         <translation>Erdbeschleunigung, Einheiten pro Quadratsekunde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="127"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="138"/>
         <source>XPBD</source>
         <translation>XPBD</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="128"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="139"/>
         <source>Parameters of the stable solver (beyond the thesis)</source>
         <translation>Parameter des stabilen Lösers (über die Arbeit hinaus)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="130"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="141"/>
         <source>Compliance</source>
         <translation>Nachgiebigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="132"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="143"/>
         <source>Inverse stiffness: 0 = rigid springs, larger = softer skin</source>
         <translation>Kehrwert der Steifigkeit: 0 = starre Federn, größer = weichere Haut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="133"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="144"/>
         <source>Sub-steps</source>
         <translation>Teilschritte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="134"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="145"/>
         <source>Solver steps per frame; more = stiffer and slower</source>
         <translation>Löserschritte pro Bild; mehr = steifer und langsamer</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="135"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="146"/>
         <source>Simulation rate</source>
         <translation>Simulationsrate</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="137"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="148"/>
         <source>Fixed rate of the physics, frames per second</source>
         <translation>Feste Rate der Physik, Bilder pro Sekunde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="138"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="149"/>
         <source> Hz</source>
         <translation> Hz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="147"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="159"/>
         <source>Thesis Defaults</source>
         <translation>Vorgaben der Arbeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="148"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="160"/>
         <source>Reset every parameter to the thesis&apos;s defaults (one undo step)</source>
         <translation>Jeden Parameter auf die Vorgaben der Arbeit zurücksetzen (ein Rückgängig-Schritt)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="181"/>
+        <source>Extra layers</source>
+        <translation>Zusätzliche Schichten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="183"/>
+        <source>Fat or muscle shells of masses under the skin that lag behind a fast move and make the skin wobble (beyond the thesis); used from the next performance on</source>
+        <translation>Fett- oder Muskelschichten aus Massen unter der Haut, die einer schnellen Bewegung nachhängen und die Haut wabbeln lassen (über die Arbeit hinaus); gilt ab der nächsten Aufführung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="188"/>
+        <source>The extra layer to edit; the first hangs on the skin, each next one on the one before</source>
+        <translation>Die zu bearbeitende Schicht; die erste hängt an der Haut, jede weitere an der davor</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="192"/>
+        <source>Layer</source>
+        <translation>Schicht</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="194"/>
+        <source>Add Layer</source>
+        <translation>Schicht hinzufügen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="195"/>
+        <source>Add an extra layer of masses under the skin (one undo step)</source>
+        <translation>Eine zusätzliche Schicht aus Massen unter der Haut hinzufügen (ein Rückgängig-Schritt)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="198"/>
+        <source>Remove Layer</source>
+        <translation>Schicht entfernen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="199"/>
+        <source>Remove the chosen layer (one undo step)</source>
+        <translation>Die gewählte Schicht entfernen (ein Rückgängig-Schritt)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="205"/>
+        <source>A name for the layer, such as fat or muscle</source>
+        <translation>Ein Name für die Schicht, etwa Fett oder Muskel</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="209"/>
+        <source>Name</source>
+        <translation>Name</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="210"/>
+        <source>Depth</source>
+        <translation>Tiefe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="211"/>
+        <source> × offset</source>
+        <translation> × Abstand</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="212"/>
+        <source>Where the layer&apos;s masses sit, in counterweight offsets from the skin; negative = under the skin</source>
+        <translation>Wo die Massen der Schicht liegen, in Gegengewicht-Abständen von der Haut; negativ = unter der Haut</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="214"/>
+        <source>Softness</source>
+        <translation>Weichheit</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="215"/>
+        <source> ×</source>
+        <translation> ×</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="216"/>
+        <source>How much softer the layer&apos;s springs are than the bone springs</source>
+        <translation>Wie viel weicher die Federn der Schicht sind als die Knochenfedern</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="217"/>
+        <source>Mass</source>
+        <translation>Masse</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="218"/>
+        <source> × skin mass</source>
+        <translation> × Hautmasse</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="219"/>
+        <source>Weight of each of the layer&apos;s masses, in skin-vertex masses; heavier = more wobble</source>
+        <translation>Gewicht jeder Masse der Schicht, in Hautpunkt-Massen; schwerer = mehr Wabbeln</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="221"/>
+        <source>Damping</source>
+        <translation>Dämpfung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="222"/>
+        <source> per 0.1 s</source>
+        <translation> pro 0,1 s</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="223"/>
+        <source>Share of the layer&apos;s velocity lost per 0.1 s: 0 = wobbles long, 1 = no wobble</source>
+        <translation>Anteil der Geschwindigkeit der Schicht, der pro 0,1 s verloren geht: 0 = wabbelt lange, 1 = kein Wabbeln</translation>
     </message>
 </context>
 <context>

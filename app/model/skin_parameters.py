@@ -4,6 +4,7 @@ defaults, plus the XPBD solver we add and make the default."""
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass, fields
 
 
@@ -16,6 +17,42 @@ class SkinSolver(enum.Enum):
 class ConstraintMethod(enum.Enum):
     SPRINGS = "springs"  # "use springs": extra stiff springs push lengths back into range
     CIRCUMSTANCE = "circumstance"  # "use circumstance": positions are projected into range
+
+
+MAX_EXTRA_LAYERS = 8  # each layer adds one particle per hull vertex; more is never needed
+
+
+@dataclass(frozen=True)
+class SkinLayer:
+    """One extra shell of masses under (or over) the skin, a fat or muscle layer (beyond the
+    thesis; the solver's :class:`app.solver.skin.SpringLayer`). One particle per hull vertex
+    at ``depth`` times the vertex's counterweight offset (negative: under the skin), hung on
+    the hull (first layer) or on the layer before, by a spring ``softness`` times more
+    compliant than the bone springs; it weighs ``mass`` hull-vertex masses and loses
+    ``damping`` of its velocity per 0.1 s. Frozen, so a layer list can be one undo value."""
+
+    name: str = "fat"
+    depth: float = -0.5
+    softness: float = 0.5
+    mass: float = 4.0
+    damping: float = 0.1
+
+    def problems(self) -> list[str]:
+        """Human sentences for unusable values, each naming the layer."""
+        who = f"layer '{self.name}'"
+        numbers = {"depth": self.depth, "softness": self.softness, "mass": self.mass,
+                   "damping": self.damping}
+        out = [f"{who}: {what} must be a finite number, not {value}"
+               for what, value in numbers.items() if not math.isfinite(value)]
+        if out:
+            return out  # the range checks below would only repeat the NaN
+        if self.softness <= 0:
+            out.append(f"{who}: softness must be positive, not {self.softness}")
+        if self.mass <= 0:
+            out.append(f"{who}: mass must be positive, not {self.mass}")
+        if not 0 <= self.damping <= 1:
+            out.append(f"{who}: damping must be 0..1, not {self.damping}")
+        return out
 
 
 @dataclass
@@ -36,6 +73,9 @@ class SkinParameters:
     compliance: float = 1e-6
     substeps: int = 16
     simulation_rate_hz: float = 120.0
+    # extra fat / muscle shells (beyond the thesis): the first hangs on the hull, each next
+    # one on the one before; a tuple of frozen layers, so the whole list is one undo value
+    extra_layers: tuple[SkinLayer, ...] = ()
 
     def problems(self) -> list[str]:
         """Human sentences for out-of-range values; empty when every value is usable."""
@@ -57,7 +97,12 @@ class SkinParameters:
             out.append(f"substeps must be at least 1, not {self.substeps}")
         if self.simulation_rate_hz <= 0:
             out.append(f"simulation rate must be positive, not {self.simulation_rate_hz}")
+        if len(self.extra_layers) > MAX_EXTRA_LAYERS:
+            out.append(f"at most {MAX_EXTRA_LAYERS} extra layers, not {len(self.extra_layers)}")
+        for layer in self.extra_layers:
+            out.extend(layer.problems())
         return out
 
 
-SKIN_FIELD_NAMES = tuple(f.name for f in fields(SkinParameters))
+SKIN_FIELD_NAMES = tuple(f.name for f in fields(SkinParameters) if f.name != "extra_layers")
+"""The scalar fields (one SKINSIMULATION attribute, one dock editor each)."""

@@ -92,17 +92,26 @@ class SkinPipeline:
         return self.skin.hull_vertices()
 
 
+def spring_layers(params: SkinParameters) -> list[SpringLayer]:
+    """The solver's shells for the artist's extra layers (same order: the first hangs on
+    the hull)."""
+    return [SpringLayer(depth=layer.depth, softness=layer.softness, mass=layer.mass,
+                        damping=layer.damping) for layer in params.extra_layers]
+
+
 def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
                    weights: VertexWeights | None = None, falloff: float | None = None,
                    rigid: Sequence[int] = (), lip_pairs: Sequence[tuple[int, int]] | None = None,
                    collision: bool = True, ffd_joints: Sequence[FFDJoint] = (),
                    backend: str = "numba",
-                   layers: Sequence[SpringLayer] = ()) -> SkinPipeline:
+                   layers: Sequence[SpringLayer] | None = None) -> SkinPipeline:
     """Bind a puppet's hull to its rig through the inner layer and set up its skin.
 
     ``weights`` default to :func:`smooth_vertex_weights` over the bindings made by "Cut";
     ``lip_pairs`` default to every pair of hand-driven connections; ``layers`` are extra
-    fat / muscle shells on the same base (:class:`app.solver.skin.SpringLayer`)."""
+    fat / muscle shells on the same base (:class:`app.solver.skin.SpringLayer`), by default
+    the ones the skin parameters describe (``params.extra_layers``, the document's when
+    ``params`` is None); pass ``()`` for none."""
     if puppet.hull is None or puppet.inner_layer is None:
         raise ValueError("the puppet needs a hull and an inner layer before it can be skinned")
     if backend not in BACKENDS:
@@ -118,6 +127,8 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
     if weights is None:
         weights = smooth_vertex_weights(bound_sets(puppet.rig), verts, faces,
                                         layer.vertex_to_inner, falloff=falloff, rigid=rigid)
+    if layers is None:
+        layers = spring_layers(params)
     skin = build_puppet_skin(verts, faces, layer.outer_offsets, params, layers)
     pairs = lip_pairs_from_rig(puppet.rig) if lip_pairs is None else list(lip_pairs)
     sides = [(connection_vertex_mask(weights, puppet.rig, a),

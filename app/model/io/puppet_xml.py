@@ -24,7 +24,7 @@ import math
 import os
 import re
 from collections.abc import Callable
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -40,7 +40,12 @@ from app.model.io.atomic import atomic_write_bytes
 from app.model.io.xml_safe import parse_xml_bytes, read_file_bytes, safe_parser
 from app.model.puppet import Hull, InnerLayer, InnerLayerParameters, Puppet
 from app.model.rig import PLANES, Bone, Box, Connection, Link, LinkType, Magnet, Rig, Superquadric
-from app.model.skin_parameters import SkinParameters
+from app.model.skin_parameters import (
+    MAX_EXTRA_LAYERS,
+    SKIN_FIELD_NAMES,
+    SkinLayer,
+    SkinParameters,
+)
 
 Progress = Callable[[float, str], None]
 
@@ -805,21 +810,39 @@ class _Reader:
     def skin(self, el: etree._Element) -> SkinParameters:
         defaults = SkinParameters()
         values: dict[str, Any] = {}
-        for f in fields(SkinParameters):
-            attr, default = skin_attribute(f.name), getattr(defaults, f.name)
+        for name in SKIN_FIELD_NAMES:
+            attr, default = skin_attribute(name), getattr(defaults, name)
             if isinstance(default, bool):
-                values[f.name] = self.bool_(el, attr, default)
+                values[name] = self.bool_(el, attr, default)
             elif isinstance(default, int):
-                values[f.name] = self.int_(el, attr, default)
+                values[name] = self.int_(el, attr, default)
             elif isinstance(default, float):
-                values[f.name] = self.float_(el, attr, default)
+                values[name] = self.float_(el, attr, default)
             else:  # an enum
                 options = tuple(m.value for m in type(default))
-                values[f.name] = type(default)(self.choice(el, attr, options, default.value))
-        skin = SkinParameters(**values)
-        for sentence in skin.problems():
+                values[name] = type(default)(self.choice(el, attr, options, default.value))
+        layers = [(self.skin_layer(child), child) for child in el.iterchildren("LAYER")]
+        skin = SkinParameters(**values, extra_layers=tuple(layer for layer, _ in layers))
+        # a layer's problems carry its own LAYER line; the rest the SKINSIMULATION line
+        for layer, child in layers:
+            for sentence in layer.problems():
+                self.problem(child, f"SKINSIMULATION LAYER: {sentence}")
+        for sentence in replace(skin, extra_layers=()).problems():
             self.problem(el, f"SKINSIMULATION: {sentence}")
+        if len(layers) > MAX_EXTRA_LAYERS:
+            self.problem(layers[MAX_EXTRA_LAYERS][1], f"SKINSIMULATION holds {len(layers)} "
+                         f"LAYER elements; at most {MAX_EXTRA_LAYERS} are allowed")
         return skin
+
+    def skin_layer(self, el: etree._Element) -> SkinLayer:
+        """One extra fat / muscle shell; a missing attribute keeps :class:`SkinLayer`'s
+        default."""
+        d = SkinLayer()
+        return SkinLayer(name=self.str_(el, "NAME", d.name),
+                         depth=self.float_(el, "DEPTH", d.depth),
+                         softness=self.float_(el, "SOFTNESS", d.softness),
+                         mass=self.float_(el, "MASS", d.mass),
+                         damping=self.float_(el, "DAMPING", d.damping))
 
     def expressions(self, el: etree._Element) -> list[ExpressionPreset]:
         presets = []
@@ -1048,8 +1071,8 @@ class _Writer:
 
     def skin(self, root: etree._Element, skin: SkinParameters) -> None:
         attributes = {}
-        for f in fields(SkinParameters):
-            value = getattr(skin, f.name)
+        for name in SKIN_FIELD_NAMES:
+            value = getattr(skin, name)
             if isinstance(value, bool):
                 text = _bool(value)
             elif isinstance(value, int):
@@ -1058,8 +1081,12 @@ class _Writer:
                 text = _num(value)
             else:
                 text = value.value
-            attributes[skin_attribute(f.name)] = text
-        self.add(root, "SKINSIMULATION", **attributes)
+            attributes[skin_attribute(name)] = text
+        el = self.add(root, "SKINSIMULATION", **attributes)
+        for layer in skin.extra_layers:  # none: the element stays empty, as before layers
+            self.add(el, "LAYER", NAME=layer.name, DEPTH=_num(layer.depth),
+                     SOFTNESS=_num(layer.softness), MASS=_num(layer.mass),
+                     DAMPING=_num(layer.damping))
 
 
 def _fill_list(el: etree._Element, tokens: list[str], per_line: int, per_item: int) -> None:

@@ -1,7 +1,8 @@
 """Options → Skin Simulation (THESIS §7, fig. 8.10): every parameter of the thesis's window
-with its defaults, plus the XPBD solver we add (compliance, sub-steps, rate). A change is
-applied live — the performance rebuilds its skin on the "skin" topic — and is one undo step;
-values the solver cannot use are refused with the reason."""
+with its defaults, plus the XPBD solver we add (compliance, sub-steps, rate) and extra fat /
+muscle layers under the skin. A change is applied live — the performance rebuilds its skin
+on the "skin" topic — and is one undo step; values the solver cannot use are refused with the
+reason."""
 
 from __future__ import annotations
 
@@ -14,14 +15,22 @@ from PySide6.QtWidgets import (
     QDoubleSpinBox,
     QFormLayout,
     QGroupBox,
+    QHBoxLayout,
     QLabel,
+    QLineEdit,
     QPushButton,
     QSpinBox,
     QWidget,
 )
 
 from app.model.edits import SetAttribute
-from app.model.skin_parameters import ConstraintMethod, SkinParameters, SkinSolver
+from app.model.skin_parameters import (
+    MAX_EXTRA_LAYERS,
+    ConstraintMethod,
+    SkinLayer,
+    SkinParameters,
+    SkinSolver,
+)
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
 
@@ -31,6 +40,8 @@ class SkinDock(StudioDock):
         super().__init__("skinSimulationDock", self.tr("Skin Simulation"), session, parent)
         self.describe_toggle(self.tr("Show or hide the skin simulation parameters"))
         self.editors: dict[str, QWidget] = {}
+        self.layer_editors: dict[str, QWidget] = {}  # SkinLayer field → editor
+        self._layer_wanted: int | None = None  # the layer to show after the next refresh
         self._build()
         session.puppet_replaced.connect(self.refresh)
         session.document_changed.connect(self._on_document_changed)
@@ -137,6 +148,7 @@ class SkinDock(StudioDock):
                   self.tr("Fixed rate of the physics, frames per second"))
         self.editors["simulation_rate_hz"].setSuffix(self.tr(" Hz"))  # type: ignore[attr-defined]
         self.body_layout.addWidget(xpbd)
+        self.body_layout.addWidget(self._build_layers())
 
         self.problem_label = QLabel(self)
         self.problem_label.setObjectName("skinProblemLabel")
@@ -150,6 +162,67 @@ class SkinDock(StudioDock):
         self.defaults_button.clicked.connect(self.reset_to_defaults)
         self.body_layout.addWidget(self.defaults_button)
         self.finish()
+
+    def _layer_float(self, name: str, low: float, high: float, step: float, suffix: str,
+                     tip: str) -> QDoubleSpinBox:
+        spin = QDoubleSpinBox(self)
+        spin.setObjectName(f"skinLayer_{name}")
+        spin.setRange(low, high)
+        spin.setSingleStep(step)
+        spin.setDecimals(2)
+        spin.setSuffix(suffix)
+        spin.setKeyboardTracking(False)
+        spin.valueChanged.connect(lambda v, n=name: self.set_layer_value(n, float(v)))
+        explain(spin, tip)
+        self.layer_editors[name] = spin
+        return spin
+
+    def _build_layers(self) -> QGroupBox:
+        box = QGroupBox(self.tr("Extra layers"), self)
+        # a running performance keeps its particles: the main window only swaps parameters
+        explain(box, self.tr("Fat or muscle shells of masses under the skin that lag behind a "
+                             "fast move and make the skin wobble (beyond the thesis); used from "
+                             "the next performance on"))
+        form = QFormLayout(box)
+        self.layer_choice = explain(QComboBox(self), self.tr(
+            "The extra layer to edit; the first hangs on the skin, each next one on the one "
+            "before"))
+        self.layer_choice.setObjectName("skinLayerChoice")
+        self.layer_choice.currentIndexChanged.connect(lambda _i: self._show_layer())
+        form.addRow(self.tr("Layer"), self.layer_choice)
+        buttons = QHBoxLayout()
+        self.add_layer_button = explain(QPushButton(self.tr("Add Layer"), self), self.tr(
+            "Add an extra layer of masses under the skin (one undo step)"))
+        self.add_layer_button.setObjectName("skinAddLayerButton")
+        self.add_layer_button.clicked.connect(self.add_layer)
+        self.remove_layer_button = explain(QPushButton(self.tr("Remove Layer"), self),
+                                           self.tr("Remove the chosen layer (one undo step)"))
+        self.remove_layer_button.setObjectName("skinRemoveLayerButton")
+        self.remove_layer_button.clicked.connect(lambda: self.remove_layer())
+        buttons.addWidget(self.add_layer_button)
+        buttons.addWidget(self.remove_layer_button)
+        form.addRow(buttons)
+        name = explain(QLineEdit(self), self.tr("A name for the layer, such as fat or muscle"))
+        name.setObjectName("skinLayer_name")
+        name.editingFinished.connect(lambda e=name: self.set_layer_value("name", e.text()))
+        self.layer_editors["name"] = name
+        form.addRow(self.tr("Name"), name)
+        form.addRow(self.tr("Depth"), self._layer_float(
+            "depth", -5, 5, 0.1, self.tr(" × offset"),
+            self.tr("Where the layer's masses sit, in counterweight offsets from the skin; "
+                    "negative = under the skin")))
+        form.addRow(self.tr("Softness"), self._layer_float(
+            "softness", 0.01, 100, 0.1, self.tr(" ×"),
+            self.tr("How much softer the layer's springs are than the bone springs")))
+        form.addRow(self.tr("Mass"), self._layer_float(
+            "mass", 0.01, 100, 0.5, self.tr(" × skin mass"),
+            self.tr("Weight of each of the layer's masses, in skin-vertex masses; heavier = "
+                    "more wobble")))
+        form.addRow(self.tr("Damping"), self._layer_float(
+            "damping", 0, 1, 0.05, self.tr(" per 0.1 s"),
+            self.tr("Share of the layer's velocity lost per 0.1 s: 0 = wobbles long, 1 = no "
+                    "wobble")))
+        return box
 
     # --- showing and editing --------------------------------------------------------------
     def _on_document_changed(self, topic: str) -> None:
@@ -170,6 +243,80 @@ class SkinDock(StudioDock):
             editor.blockSignals(False)
         self.editors["constraint_method"].setEnabled(skin.use_constraints)
         self.editors["gravity"].setEnabled(skin.apply_gravity)
+        self._refresh_layers()
+
+    def _refresh_layers(self) -> None:
+        layers = self.session.puppet.skin.extra_layers
+        index = self.layer_choice.currentIndex() if self._layer_wanted is None \
+            else self._layer_wanted
+        self._layer_wanted = None
+        self.layer_choice.blockSignals(True)
+        self.layer_choice.clear()
+        for i, layer in enumerate(layers):
+            self.layer_choice.addItem(f"{i + 1}: {layer.name}")
+        self.layer_choice.setCurrentIndex(min(max(index, 0), len(layers) - 1))
+        self.layer_choice.blockSignals(False)
+        self.add_layer_button.setEnabled(len(layers) < MAX_EXTRA_LAYERS)
+        self._show_layer()
+
+    def _show_layer(self) -> None:
+        """The chosen layer's values in the editors (disabled when there is no layer)."""
+        layer = self.current_layer()
+        shown = layer if layer is not None else SkinLayer()
+        for name, editor in self.layer_editors.items():
+            editor.blockSignals(True)
+            if isinstance(editor, QLineEdit):
+                editor.setText(shown.name)
+            else:
+                editor.setValue(getattr(shown, name))  # type: ignore[attr-defined]
+            editor.setEnabled(layer is not None)
+            editor.blockSignals(False)
+        self.layer_choice.setEnabled(layer is not None)
+        self.remove_layer_button.setEnabled(layer is not None)
+
+    def current_layer(self) -> SkinLayer | None:
+        layers, index = self.session.puppet.skin.extra_layers, self.layer_choice.currentIndex()
+        return layers[index] if 0 <= index < len(layers) else None
+
+    def _set_layers(self, layers: tuple[SkinLayer, ...], text: str, choose: int) -> bool:
+        """The whole layer list as one undo step; refused with the reason when unusable."""
+        skin = self.session.puppet.skin
+        problems = dataclasses.replace(skin, extra_layers=layers).problems()
+        if problems:
+            self.problem_label.setText("\n".join(problems))
+            self.refresh()
+            return False
+        self.problem_label.clear()
+        self._layer_wanted = choose  # the rebuilt list shows the layer just edited
+        self.session.push(SetAttribute(skin, "extra_layers", layers, topic="skin", text=text))
+        return True
+
+    def add_layer(self) -> bool:
+        """A new layer after the last one: "fat" first, then "muscle", then numbered."""
+        layers = self.session.puppet.skin.extra_layers
+        taken = {layer.name for layer in layers}
+        name = next(n for n in ("fat", "muscle", *(f"layer {i}" for i in range(1, 99)))
+                    if n not in taken)
+        return self._set_layers((*layers, SkinLayer(name=name)), "Add skin layer",
+                                len(layers))
+
+    def remove_layer(self, index: int | None = None) -> bool:
+        layers = self.session.puppet.skin.extra_layers
+        index = self.layer_choice.currentIndex() if index is None else index
+        if not 0 <= index < len(layers):
+            return False
+        rest = layers[:index] + layers[index + 1:]
+        return self._set_layers(rest, f"Remove skin layer {layers[index].name}",
+                                min(index, len(rest) - 1))
+
+    def set_layer_value(self, name: str, value: object) -> bool:
+        """One value of the chosen layer as one undo step."""
+        layer, index = self.current_layer(), self.layer_choice.currentIndex()
+        if layer is None or getattr(layer, name) == value:
+            return True
+        layers = list(self.session.puppet.skin.extra_layers)
+        layers[index] = dataclasses.replace(layer, **{name: value})
+        return self._set_layers(tuple(layers), f"Set skin layer {name}", index)
 
     def set_value(self, name: str, value: object) -> bool:
         """Apply one parameter as one undo step; refused (and the editor reset) when the
