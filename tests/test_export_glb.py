@@ -12,10 +12,11 @@ import numpy as np
 import pygltflib
 import pytest
 import trimesh
+from conftest import REPO
 from takes_support import baked, frog
 
 from app.model.io.export_glb import export_glb
-from app.takes.bake import Cancelled
+from app.takes.bake import Bake, Cancelled
 
 VALIDATOR_ENV = "GLTF_VALIDATOR_NODE_PATH"  # a folder holding node_modules/gltf-validator
 
@@ -33,7 +34,11 @@ def _accessor_array(gltf: pygltflib.GLTF2, index: int) -> np.ndarray:
     if acc.sparse is not None:
         iv = gltf.bufferViews[acc.sparse.indices.bufferView]
         vv = gltf.bufferViews[acc.sparse.values.bufferView]
-        idx = np.frombuffer(blob, np.uint32, acc.sparse.count, iv.byteOffset)
+        index_type = {5121: np.uint8, 5123: np.uint16, 5125: np.uint32}[
+            acc.sparse.indices.componentType]
+        idx = np.frombuffer(blob, index_type, acc.sparse.count,
+                            iv.byteOffset + (acc.sparse.indices.byteOffset or 0))
+        assert np.all(np.diff(idx.astype(np.int64)) > 0)  # the spec: strictly increasing
         out[idx] = np.frombuffer(blob, np.float32, acc.sparse.count * width,
                                  vv.byteOffset).reshape(-1, width)
     return out
@@ -60,6 +65,9 @@ def test_glb_has_one_morph_target_per_frame_and_a_weights_track(glb):
     assert np.allclose(times, np.arange(30) / 30.0)  # frame f at f / fps
     w = _accessor_array(gltf, sampler.output).reshape(30, 30)
     assert np.array_equal(w, np.eye(30))
+    # only the diagonal is stored: a zero base (no bufferView) plus 30 sparse values
+    output = gltf.accessors[sampler.output]
+    assert output.bufferView is None and output.sparse.count == 30
 
 
 def test_morph_targets_hold_the_simulated_skin(glb):
@@ -107,7 +115,8 @@ def test_cancel_leaves_no_file(tmp_path):
 
 
 def _validator_dir() -> str | None:
-    for folder in (os.environ.get(VALIDATOR_ENV), "/tmp/gv"):
+    # tools/bootstrap.sh installs the validator into .venv/node when npm is there
+    for folder in (os.environ.get(VALIDATOR_ENV), str(REPO / ".venv" / "node")):
         if folder and os.path.isdir(os.path.join(folder, "node_modules", "gltf-validator")):
             return folder
     return None
@@ -133,9 +142,50 @@ def test_sparse_targets_read_back_exactly(sparse_glb):
     assert gltf.accessors[target].sparse is not None
     delta = _accessor_array(gltf, target)
     assert delta[:10, 1] == pytest.approx(0.1) and np.abs(delta[10:]).max() == 0.0
+    # frame 0 has not moved yet: an all-zero target with no data behind it
+    still = gltf.accessors[prim.targets[0]["POSITION"]]
+    assert still.bufferView is None and still.sparse is None
+    assert not _accessor_array(gltf, prim.targets[0]["POSITION"]).any()
 
 
-@pytest.mark.parametrize("which", ["glb", "sparse_glb"])
+def _wobbling_ball(frames: int) -> Bake:
+    """A small hull (42 vertices, every one moving every frame) and no rig: a take whose
+    per-frame data is tiny, so anything in the file that grows faster than the frame count
+    dominates its size."""
+    ball = trimesh.creation.icosphere(subdivisions=1)
+    rest = np.asarray(ball.vertices, np.float64)
+    rng = np.random.default_rng(7)
+    verts = (rest[None] + rng.normal(0.0, 0.01, (frames, len(rest), 3))).astype(np.float32)
+    return Bake(30.0, np.zeros(0, np.int64), np.zeros((frames, 0, 4, 4)), verts,
+                np.asarray(ball.faces, np.int64), rest, name="ball")
+
+
+@pytest.fixture(scope="module")
+def long_glb(tmp_path_factory):
+    """10 s of the wobbling ball at 30 fps (300 targets)."""
+    path = tmp_path_factory.mktemp("long") / "ball300.glb"
+    export_glb(path, frog(), _wobbling_ball(300))
+    return path
+
+
+def test_file_size_grows_linearly_with_the_take(long_glb, tmp_path):
+    double = export_glb(tmp_path / "ball600.glb", frog(), _wobbling_ball(600))
+    ratio = double.stat().st_size / long_glb.stat().st_size
+    # a dense frames × frames weights track would make this about 3 (and 4 in the limit)
+    assert 1.8 < ratio < 2.5, ratio
+    gltf = pygltflib.GLTF2().load(str(double))
+    assert len(gltf.meshes[0].primitives[0].targets) == 600
+    anim = gltf.animations[0]
+    sampler = anim.samplers[next(c.sampler for c in anim.channels if c.target.path == "weights")]
+    w = _accessor_array(gltf, sampler.output).reshape(600, 600)
+    assert np.array_equal(w, np.eye(600))
+    times = _accessor_array(gltf, sampler.input)[:, 0]
+    assert np.allclose(times, np.arange(600) / 30.0)
+    scene = trimesh.load(double, force="scene")
+    assert [len(g.vertices) for g in scene.geometry.values()] == [42]
+
+
+@pytest.mark.parametrize("which", ["glb", "sparse_glb", "long_glb"])
 def test_khronos_validator_reports_no_errors(which, request):
     glb = request.getfixturevalue(which)
     folder = _validator_dir()

@@ -48,5 +48,16 @@ install_python_environment() {
     fi
 }
 
+install_gltf_validator() {
+    # Khronos's glTF validator checks the studio's GLB export in the tests. It comes from the
+    # npm registry; without Node.js the test that uses it skips and says why.
+    command -v npm >/dev/null 2>&1 || return 0
+    [ -d .venv/node/node_modules/gltf-validator ] && return 0
+    echo "puppet-studio: installing the glTF validator (npm) into .venv/node"
+    npm install --silent --no-audit --no-fund --prefix .venv/node gltf-validator@2.0.0-dev.3.10 \
+        || echo "puppet-studio: the glTF validator could not be installed; its test will skip"
+}
+
 install_system_packages
 install_python_environment
+install_gltf_validator

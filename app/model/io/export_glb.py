@@ -5,13 +5,19 @@ What is in the file:
 - **hull** — the puppet's hull at rest (positions, normals, vertex colours when painted) with
   one morph target per frame holding that frame's simulated skin (position and normal deltas
   from rest). A weights animation switches frame f's target to 1 at time f / fps (LINEAR, so
-  players between two frames blend the two skins). Targets where most vertices stay put are
-  stored as sparse accessors. ``mesh.extras.targetNames`` names them ``frame_0000`` …
+  players between two frames blend the two skins). ``mesh.extras.targetNames`` names them
+  ``frame_0000`` …
 - **rig** — every bone and box as a joint node (hierarchy from the connections' links), a
   glTF skin with inverse bind matrices, and translation + rotation channels per joint on the
   same clock. The skin is bound to a small proxy mesh (one octahedron per bone, rigidly on its
   joint) so that tools show the skeleton moving; the hull is *not* skinned, because its
   morph targets already hold the whole deformation (skinning it too would move it twice).
+
+Size stays linear in the take's length: the weights track (frames × frames values, all zero but
+the diagonal) is a sparse accessor over a zero base, a target whose vertices all stay put is one
+shared bufferless (all-zero) accessor, and a target is sparse whenever its moving vertices'
+indices + values take fewer bytes than the dense array. Nothing is quantised: every position,
+normal and weight stays float32.
 
 The file is written atomically: a failed or cancelled export leaves no file behind.
 """
@@ -34,7 +40,6 @@ from app.model.rig import Rig, bone_frame
 from app.takes.bake import Bake, Progress, check_cancel
 
 SPARSE_TOLERANCE = 1e-5  # of the hull's size: deltas below it are stored as exact zeros
-SPARSE_SHARE = 0.6  # a target with fewer moving vertices than this share is written sparse
 GENERATOR = "Puppet Studio"
 
 
@@ -63,6 +68,7 @@ class _Writer:
     def __init__(self) -> None:
         self.blob = _Blob()
         self.accessors: list[G.Accessor] = []
+        self._zeros: dict[int, int] = {}  # vertex count → its shared all-zero accessor
 
     def accessor(self, array: np.ndarray, target: int | None = None, bounds: bool = False,
                  normalized: bool = False) -> int:
@@ -77,29 +83,71 @@ class _Writer:
         self.accessors.append(acc)
         return len(self.accessors) - 1
 
-    def delta_accessor(self, delta: np.ndarray, tolerance: float) -> int:
-        """A VEC3 float delta: sparse when few vertices move (zeros elsewhere are exact)."""
-        d = np.ascontiguousarray(delta, dtype=np.float32)
-        moving = np.flatnonzero(np.abs(d).max(axis=1) > tolerance)
-        d_kept = np.zeros_like(d)
-        d_kept[moving] = d[moving]
-        lo, hi = d_kept.min(axis=0), d_kept.max(axis=0)
-        if len(moving) >= SPARSE_SHARE * len(d) or len(moving) == 0:
-            acc = G.Accessor(bufferView=self.blob.add(d_kept, G.ARRAY_BUFFER),
-                             componentType=G.FLOAT, count=len(d), type="VEC3")
-        else:
-            indices = self.blob.add(moving.astype(np.uint32))
-            values = self.blob.add(d_kept[moving])
-            acc = G.Accessor(componentType=G.FLOAT, count=len(d), type="VEC3", byteOffset=None,
-                             sparse=G.Sparse(count=len(moving),
-                                             indices=G.AccessorSparseIndices(
-                                                 bufferView=indices,
-                                                 componentType=G.UNSIGNED_INT),
-                                             values=G.AccessorSparseValues(bufferView=values)))
-        acc.min = [float(v) for v in lo]
-        acc.max = [float(v) for v in hi]
+    def sparse_accessor(self, count: int, indices: np.ndarray, values: np.ndarray,
+                        bounds: bool = False) -> int:
+        """A float accessor of ``count`` elements that are zero except ``values`` at the
+        strictly increasing ``indices`` (glTF 2.0 §3.6.2.3): no base bufferView, so only the
+        non-zero elements cost bytes."""
+        v = np.ascontiguousarray(values, dtype=np.float32)
+        width = 1 if v.ndim == 1 else int(np.prod(v.shape[1:]))
+        idx = np.asarray(indices).astype(_index_dtype(count))
+        acc = G.Accessor(componentType=G.FLOAT, count=count, type=_TYPES[width], byteOffset=None,
+                         sparse=G.Sparse(count=len(idx),
+                                         indices=G.AccessorSparseIndices(
+                                             bufferView=self.blob.add(idx),
+                                             componentType=_COMPONENTS[idx.dtype]),
+                                         values=G.AccessorSparseValues(
+                                             bufferView=self.blob.add(v.reshape(len(v), width)))))
+        if bounds:
+            # the zeros of the base are elements too, so they count towards min / max
+            flat = v.reshape(len(v), width)
+            zero = np.zeros(width, np.float32) if len(idx) < count else flat[0]
+            acc.min = [float(x) for x in np.minimum(flat.min(axis=0), zero)]
+            acc.max = [float(x) for x in np.maximum(flat.max(axis=0), zero)]
         self.accessors.append(acc)
         return len(self.accessors) - 1
+
+    def zero_accessor(self, count: int) -> int:
+        """An all-zero VEC3 float accessor with no data at all (a bufferless accessor is zeros
+        by the spec); shared by every target that does not move, since sparse.count must be
+        at least 1."""
+        if count not in self._zeros:
+            self.accessors.append(G.Accessor(componentType=G.FLOAT, count=count, type="VEC3",
+                                             byteOffset=None, min=[0.0] * 3, max=[0.0] * 3))
+            self._zeros[count] = len(self.accessors) - 1
+        return self._zeros[count]
+
+    def delta_accessor(self, delta: np.ndarray, tolerance: float) -> int:
+        """A VEC3 float delta (a morph target): deltas within ``tolerance`` become exact zeros,
+        and the moving vertices are written sparse when that takes fewer bytes than dense."""
+        d = np.ascontiguousarray(delta, dtype=np.float32)
+        moving = np.flatnonzero(np.abs(d).max(axis=1) > tolerance)
+        if len(moving) == 0:
+            return self.zero_accessor(len(d))
+        if _sparse_bytes(len(moving), len(d), 3) < _dense_bytes(len(d), 3):
+            return self.sparse_accessor(len(d), moving, d[moving], bounds=True)
+        d_kept = np.zeros_like(d)
+        d_kept[moving] = d[moving]
+        # morph target POSITION accessors must carry min / max
+        return self.accessor(d_kept, G.ARRAY_BUFFER, bounds=True)
+
+
+def _index_dtype(count: int) -> np.dtype:
+    """The smallest sparse index type glTF allows for indices below ``count``."""
+    for dtype in (np.uint8, np.uint16, np.uint32):
+        if count - 1 <= np.iinfo(dtype).max:
+            return np.dtype(dtype)
+    raise ValueError(f"{count} elements are too many for a glTF sparse accessor")
+
+
+def _dense_bytes(count: int, width: int) -> int:
+    return 4 * width * count
+
+
+def _sparse_bytes(moving: int, count: int, width: int) -> int:
+    """Bytes of a sparse float accessor: its indices (padded to 4) and values."""
+    index_bytes = moving * _index_dtype(count).itemsize
+    return index_bytes + (-index_bytes % 4) + 4 * width * moving
 
 
 # -- rig ------------------------------------------------------------------------------------------
@@ -229,8 +277,7 @@ def export_glb(path: str | Path, puppet: Puppet, bake: Bake, progress: Progress 
 
     # one input accessor for every channel: frame f at f / fps
     times = w.accessor(bake.times().astype(np.float32), bounds=True)
-    weights = np.eye(frames, dtype=np.float32).reshape(-1)
-    samplers = [G.AnimationSampler(input=times, output=w.accessor(weights),
+    samplers = [G.AnimationSampler(input=times, output=_weights_track(w, frames),
                                    interpolation="LINEAR")]
     channels = [G.AnimationChannel(sampler=0, target=G.AnimationChannelTarget(node=1,
                                                                               path="weights"))]
@@ -252,6 +299,14 @@ def export_glb(path: str | Path, puppet: Puppet, bake: Bake, progress: Progress 
     data = b"".join(gltf.save_to_bytes())
     check_cancel(progress, total, total)
     return atomic_write_bytes(path, data, keep_backup=False)
+
+
+def _weights_track(w: _Writer, frames: int) -> int:
+    """The morph weights output: keyframe f holds weight 1 on target f and 0 on the others,
+    i.e. the identity matrix flattened (frames × frames). Only its diagonal is non-zero, so it is
+    written sparse — O(frames) bytes where a dense track grows with the square of the take."""
+    diagonal = np.arange(frames, dtype=np.int64) * (frames + 1)  # row f, column f
+    return w.sparse_accessor(frames * frames, diagonal, np.ones(frames, np.float32))
 
 
 def _add_rig(w: _Writer, rig: Rig, bake: Bake, ids: list[int], nodes: list[G.Node],
