@@ -27,7 +27,16 @@ from app.solver.chain import AXIS_PLANES
 from app.widgets.scene import picking
 from app.widgets.scene.layout import SceneLayout, current_state
 from app.widgets.scene.picking import Hit, Ray
-from app.widgets.scene.render_items import angle_in_plane
+from app.widgets.scene.render_items import (
+    ALL_CHANGES,
+    HAND,
+    INFLUENCE,
+    MAGNETS,
+    PENDING,
+    PREVIEW,
+    RANGES,
+    angle_in_plane,
+)
 from app.widgets.session import EditMode, StructureMode
 
 if TYPE_CHECKING:
@@ -40,6 +49,20 @@ MIN_DRAG_PIXELS = 3.0
 # handles a plain click passes through to the bone or box underneath
 CLICK_THROUGH_KINDS = frozenset({"influence", "range", "cone_axis", "cone_rim", "magnet",
                                  "rotation_point"})
+# what one drag step changes (the views rebuild only the items that depend on it); the
+# effector and Rotate Link set the session's pose, which announces itself as a pose change
+MOVE_CHANGES: dict[str, frozenset[str]] = {
+    "new_bone": frozenset({PREVIEW}),
+    "new_box": frozenset({PREVIEW}),
+    "influence": frozenset({INFLUENCE}),
+    "range": frozenset({RANGES}),
+    "cone_axis": frozenset({RANGES}),
+    "cone_rim": frozenset({RANGES}),
+    "magnet": frozenset({MAGNETS}),
+    "rotation_point": frozenset({HAND}),
+    "effector": frozenset(),
+    "rotate_link": frozenset(),
+}
 
 
 @dataclass
@@ -96,7 +119,7 @@ class EditorTools:
 
     def disarm(self) -> None:
         self.armed = None
-        self.hub.request_repaint()
+        self.hub.request_repaint({PREVIEW})
 
     def _arm(self, tool: str, sticky: bool) -> None:
         self.cancel()
@@ -210,7 +233,7 @@ class EditorTools:
                              {"before": before, "point": np.array(hand.rotation_point)})
         else:
             return False
-        self.hub.request_repaint()
+        self.hub.request_repaint({HAND} if tool == "rotation_point" else {PREVIEW})
         return True
 
     def _start_drag(self, hit: Hit, ray: Ray, pixel, view: ViewInfo,
@@ -273,7 +296,7 @@ class EditorTools:
         handler = getattr(self, f"_move_{drag.kind}", None)
         if handler is not None and drag.moved:
             handler(drag, ray, (dx, dy))
-            self.hub.request_repaint()
+            self.hub.request_repaint(MOVE_CHANGES.get(drag.kind, ALL_CHANGES))
         return True
 
     def release(self, ray: Ray, pixel: tuple[float, float]) -> bool:
@@ -327,7 +350,7 @@ class EditorTools:
             self.puppet.hand.rotation_point = drag.data["before"]
         elif drag.kind in ("effector", "rotate_link"):
             self.session.pose = drag.data["before"]
-        self.hub.request_repaint(rig=True)
+        self.hub.request_repaint()  # whatever the drag previewed goes back
         return True
 
     def click_empty(self) -> None:
@@ -536,12 +559,12 @@ class EditorTools:
             self.pending_node = (bone_id, which)
             self.message = QCoreApplication.translate(
                 "EditorTools", "Shift+click a node of the second bone to link them")
-            self.hub.request_repaint()
+            self.hub.request_repaint({PENDING})
             return
         self.pending_node = None
         edit = self.link_edit(first, (bone_id, which))
         if edit is None:
-            self.hub.request_repaint()
+            self.hub.request_repaint({PENDING})
             return
         self.session.push(edit)
         cid = next((c for c, conn in self.rig.connections.items()

@@ -9,12 +9,18 @@ API for the main window::
     docks = create_editor_docks(session, window)  # frontViewDock, sideViewDock, topViewDock
     panel.set_frame(hull_vertices, normals)       # worker frames, every view follows
     scene_tools(session).start_new_bone()         # the docks' "New" buttons
+
+Responsiveness: the hub says *what* changed (``scene_changed(kinds)``, kinds from
+:mod:`render_items`: "rig", "pose", "selection", ...) and each view rebuilds only the render
+items that depend on it; a drag step re-uploads little more than the hull.
 """
 
 from __future__ import annotations
 
 import logging
 import math
+from collections import Counter
+from collections.abc import Iterable
 
 import numpy as np
 from OpenGL import GL
@@ -28,7 +34,20 @@ from app.widgets.scene import picking
 from app.widgets.scene.editor_tools import EditorTools, ViewInfo
 from app.widgets.scene.layout import SceneLayout, build_layout
 from app.widgets.scene.pose_preview import PosePreview
-from app.widgets.scene.render_items import Batch, RenderItem, SceneContext, default_items
+from app.widgets.scene.render_items import (
+    ACTIVE_CONNECTION,
+    ALL_CHANGES,
+    HULL,
+    LAYERS,
+    PENDING,
+    POSE,
+    PREVIEW,
+    SELECTION,
+    Batch,
+    RenderItem,
+    SceneContext,
+    default_items,
+)
 from app.widgets.session import EditMode, StudioSession
 from app.widgets.viewport import KEY_LIGHT, PuppetViewport, ViewportPanel
 
@@ -43,7 +62,7 @@ class SceneHub(QObject):
     current pose, the hull as currently shown (rest, posed preview or the worker's frame)
     and the previews of gestures in progress."""
 
-    scene_changed = Signal()  # gizmos / layers must be rebuilt
+    scene_changed = Signal(object)  # frozenset of change kinds: these items must be rebuilt
     hull_changed = Signal()  # new hull vertex positions
     status_message = Signal(str)  # a hint for the status bar
 
@@ -61,10 +80,11 @@ class SceneHub(QObject):
         session.puppet_replaced.connect(self._on_puppet_replaced)
         session.document_changed.connect(self._on_document_changed)
         session.pose_changed.connect(self._on_pose_changed)
-        session.mode_changed.connect(self._on_pose_changed)
-        for signal in (session.selection_changed, session.active_connection_changed,
-                       session.layer_toggled, session.structure_mode_changed):
-            signal.connect(self._on_view_state_changed)
+        session.mode_changed.connect(self._on_mode_changed)
+        session.selection_changed.connect(self._on_selection_changed)
+        session.active_connection_changed.connect(self._on_active_connection_changed)
+        session.layer_toggled.connect(self._on_layer_toggled)
+        session.structure_mode_changed.connect(self._on_mode_changed)
 
     # --- state -------------------------------------------------------------------------
     def layout(self) -> SceneLayout:
@@ -81,6 +101,12 @@ class SceneHub(QObject):
         return self._vertices if self._vertices is not None else hull.vertices
 
     def hull_normals(self) -> np.ndarray | None:
+        """Normals of :meth:`hull_vertices` (the frame's, else computed once for all views)."""
+        if self._normals is None and self._vertices is not None:
+            hull = self.session.puppet.hull
+            if hull is not None and len(self._vertices) == len(hull.vertices):
+                self._normals = vertex_normals(np.asarray(self._vertices, dtype=np.float64),
+                                               hull.faces).astype(np.float32)
         return self._normals
 
     def scene_center(self) -> np.ndarray:
@@ -102,37 +128,54 @@ class SceneHub(QObject):
                                                                    len(hull.vertices))
         self.hull_changed.emit()
 
-    def request_repaint(self, rig: bool = False) -> None:
-        """Something the gizmos show changed (a gesture preview)."""
-        self._layout = None
-        self.scene_changed.emit()
+    def request_repaint(self, kinds: Iterable[str] = ALL_CHANGES) -> None:
+        """Something the gizmos show changed (a gesture preview); ``kinds`` says what, so the
+        views rebuild only the items that depend on it (nothing: only the status hint)."""
+        self.notify(kinds)
         if self.tools.message:
             self.status_message.emit(self.tools.message)
             self.tools.message = ""
+
+    def notify(self, kinds: Iterable[str]) -> None:
+        """Tell the views that ``kinds`` of the scene changed."""
+        kinds = frozenset(kinds)
+        if not kinds:
+            return
+        if kinds - {PREVIEW, PENDING, HULL, LAYERS}:  # the layout shows none of these
+            self._layout = None
+        self.scene_changed.emit(kinds)
 
     # --- session events ----------------------------------------------------------------
     def _on_puppet_replaced(self) -> None:
         self.tools.cancel()
         self._pose_preview = PosePreview(self.session.puppet)
         self._vertices = self._normals = None
-        self._layout = None
-        self.scene_changed.emit()
+        self.notify(ALL_CHANGES)
 
     def _on_document_changed(self, topic: str) -> None:
         if topic != "pose":
             self._pose_preview.invalidate()  # the binding or the rig may have changed
         self._update_posed_hull()
-        self._layout = None
-        self.scene_changed.emit()
+        # undo / redo of a pose moves the rig only; any other edit may change anything
+        self.notify({POSE} if topic == "pose" else ALL_CHANGES)
 
-    def _on_pose_changed(self, *_args) -> None:
+    def _on_pose_changed(self) -> None:
         self._update_posed_hull()
-        self._layout = None
-        self.scene_changed.emit()
+        self.notify({POSE})
 
-    def _on_view_state_changed(self, *_args) -> None:
-        self._layout = None
-        self.scene_changed.emit()
+    def _on_mode_changed(self, *_args) -> None:
+        """Edit mode draws the rest pose, the others the posed rig: everything moves."""
+        self._update_posed_hull()
+        self.notify(ALL_CHANGES)
+
+    def _on_selection_changed(self) -> None:
+        self.notify({SELECTION})
+
+    def _on_active_connection_changed(self, *_args) -> None:
+        self.notify({ACTIVE_CONNECTION})
+
+    def _on_layer_toggled(self, *_args) -> None:
+        self.notify({LAYERS})
 
     def _update_posed_hull(self) -> None:
         """The hull follows the rig pose (the rigid blend; the worker's simulated frames
@@ -195,12 +238,15 @@ class SceneViewport(PuppetViewport):
         self._item_meshes: dict[int, list[tuple[Batch, GLMesh]]] = {}
         self._dirty_items: set[int] = set(range(len(self.items)))
         self._failed_items: set[str] = set()
+        # how often each item (by name) was rebuilt: the responsiveness tests count these
+        self.rebuild_counts: Counter[str] = Counter()
         self._tool_drag = False
         self._press_pos: QPointF | None = None
         self.hub.scene_changed.connect(self._on_scene_changed)
         self.hub.hull_changed.connect(self._on_hull_changed)
         session.puppet_replaced.connect(self._on_puppet_replaced)
         self.set_hull(session.puppet.hull)
+        self._on_hull_changed()  # a view opened mid-session shows the hull as posed now
 
     # --- the API the studio uses -----------------------------------------------------------
     @property
@@ -274,9 +320,13 @@ class SceneViewport(PuppetViewport):
         self.set_hull(self.session.puppet.hull)
         self._on_scene_changed()
 
-    def _on_scene_changed(self) -> None:
-        self._dirty_items = set(range(len(self.items)))
+    def _on_scene_changed(self, kinds: Iterable[str] = ALL_CHANGES) -> None:
+        """Mark the items that depend on ``kinds`` for rebuilding at the next paint."""
+        self._mark_dirty(frozenset(kinds))
         self.update()
+
+    def _mark_dirty(self, kinds: frozenset[str]) -> None:
+        self._dirty_items |= {i for i, item in enumerate(self.items) if item.depends_on & kinds}
 
     def _on_hull_changed(self) -> None:
         vertices = self.hub.hull_vertices()
@@ -286,7 +336,7 @@ class SceneViewport(PuppetViewport):
         if normals is None:
             normals = vertex_normals(np.asarray(vertices, dtype=np.float64), self._faces)
         self.set_hull_vertices(vertices, normals)
-        self._dirty_items |= {i for i, item in enumerate(self.items) if item.layer == "wireframe"}
+        self._mark_dirty(frozenset({HULL}))
 
     # --- drawing the layers ----------------------------------------------------------------
     def _scene_context(self) -> SceneContext:
@@ -297,16 +347,25 @@ class SceneViewport(PuppetViewport):
                             pending_node=self.hub.tools.pending_node,
                             selected_link=self.session.selected_link)
 
-    def _rebuild_items(self) -> None:
-        if not self._dirty_items:
-            return
+    def _item_shown(self, index: int) -> bool:
+        return bool(self.session.layers.get(self.items[index].layer, True))
+
+    def _rebuild_items(self) -> list[str]:
+        """Rebuild and upload the dirty items of shown layers; the names of those rebuilt.
+        A hidden item stays dirty (built when its layer is shown again), a clean one keeps
+        its buffers whether shown or not."""
+        dirty = [i for i in sorted(self._dirty_items) if self._item_shown(i)]
+        if not dirty:
+            return []
         ctx = self._scene_context()
-        for index in sorted(self._dirty_items):
+        rebuilt = []
+        for index in dirty:
+            self._dirty_items.discard(index)
             for _, mesh in self._item_meshes.pop(index, []):
                 mesh.delete()
             item = self.items[index]
-            if not self.session.layers.get(item.layer, True):
-                continue
+            rebuilt.append(item.name)
+            self.rebuild_counts[item.name] += 1
             try:
                 built = [(b, self._upload_batch(b)) for b in item.batches(ctx)]
             except Exception:  # noqa: BLE001 (an item that fails must not kill the view)
@@ -316,7 +375,7 @@ class SceneViewport(PuppetViewport):
                 continue
             self._failed_items.discard(item.name)
             self._item_meshes[index] = built
-        self._dirty_items = set()
+        return rebuilt
 
     @staticmethod
     def _upload_batch(batch: Batch) -> GLMesh:
@@ -333,22 +392,36 @@ class SceneViewport(PuppetViewport):
         GL.glClear(GL.GL_DEPTH_BUFFER_BIT)
         GL.glEnable(GL.GL_DEPTH_TEST)
         GL.glEnable(GL.GL_PROGRAM_POINT_SIZE)
-        drawn = [(i, b, m) for i, pairs in sorted(self._item_meshes.items()) for b, m in pairs]
+        drawn = [(i, b, m) for i, pairs in sorted(self._item_meshes.items())
+                 if self._item_shown(i) for b, m in pairs]
+        transforms = self.hub.layout().transforms
         opaque = [d for d in drawn if not d[1].translucent]
         translucent = [d for d in drawn if d[1].translucent]
         for index, batch, mesh in opaque:
-            self._draw_batch(index, batch, mesh, view, projection)
+            self._draw_batch(index, batch, mesh, self._model_view(view, batch, transforms),
+                             projection)
         GL.glEnable(GL.GL_BLEND)
         GL.glBlendFunc(GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA)
         GL.glDepthMask(GL.GL_FALSE)
         for index, batch, mesh in translucent:
-            self._draw_batch(index, batch, mesh, view, projection)
+            self._draw_batch(index, batch, mesh, self._model_view(view, batch, transforms),
+                             projection)
         GL.glDepthMask(GL.GL_TRUE)
         GL.glDisable(GL.GL_BLEND)
         GL.glDisable(GL.GL_PROGRAM_POINT_SIZE)
 
+    @staticmethod
+    def _model_view(view: np.ndarray, batch: Batch, transforms: dict[int, np.ndarray]
+                    ) -> np.ndarray:
+        """A rigid batch is built in its element's rest frame: the element's current
+        transform is its model matrix (no rebuild when only the pose changed)."""
+        if batch.element is None or batch.element not in transforms:
+            return view
+        return view @ transforms[batch.element]
+
     def _draw_batch(self, index: int, batch: Batch, mesh: GLMesh, view: np.ndarray,
                     projection: np.ndarray) -> None:
+        """``view``: the model-view matrix (rigid, so its 3×3 is the normal matrix)."""
         try:
             if batch.kind == "lit":
                 program = self._programs["hull"]

@@ -1,12 +1,19 @@
 """One render item per layer of Options → Puppet Visualization (THESIS §8). An item turns the
 scene (document + layout at the current pose) into a few CPU-side batches; the viewport
 uploads and draws them. No Qt or GL here, so every item's geometry is testable on its own,
-and an item that fails is logged and skipped by the viewport without taking the view down."""
+and an item that fails is logged and skipped by the viewport without taking the view down.
+
+Keeping drags responsive: each item names the kinds of change it depends on
+(:attr:`RenderItem.depends_on`) and the viewport rebuilds only the items a change touches.
+Geometry that moves rigidly with one element (bones, tori, fans, bound points, the influence
+region) is built in that element's rest frame and tagged with :attr:`Batch.element`; the
+viewport draws it with the element's current transform as model matrix, so a pose change
+re-uploads nothing but the few gizmos that do not move rigidly (the magnets)."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -32,6 +39,22 @@ WARNING = (1.00, 0.45, 0.00)
 PLANE_COLORS = {"XY": (0.90, 0.30, 0.75), "XZ": (0.25, 0.90, 0.50), "YZ": (0.95, 0.85, 0.20)}
 CONE = (0.20, 0.85, 0.95)
 
+# the kinds of scene change (what a SceneHub emits, what a RenderItem depends on)
+RIG = "rig"  # the document: topology, binding, any committed edit
+POSE = "pose"  # the rig's joint state (element transforms)
+SELECTION = "selection"  # selected element or link
+ACTIVE_CONNECTION = "active_connection"
+PREVIEW = "preview"  # a bone or box being drawn
+PENDING = "pending"  # the first node of a Shift-link
+HULL = "hull"  # the hull's vertex positions
+INFLUENCE = "influence"  # an influence region being resized
+RANGES = "ranges"  # a link range or cone being dragged
+MAGNETS = "magnets"  # a magnet stopper being dragged
+HAND = "hand"  # the hand model (rotation point) being dragged
+LAYERS = "layers"  # a layer shown or hidden (the viewport skips hidden items itself)
+ALL_CHANGES = frozenset({RIG, POSE, SELECTION, ACTIVE_CONNECTION, PREVIEW, PENDING, HULL,
+                         INFLUENCE, RANGES, MAGNETS, HAND, LAYERS})
+
 
 @dataclass
 class Batch:
@@ -45,6 +68,8 @@ class Batch:
     indices: np.ndarray | None = None
     alpha: float = 1.0
     point_size: float = 5.0
+    # positions are in this element's rest frame; drawn with its current transform
+    element: int | None = None
 
     @property
     def translucent(self) -> bool:
@@ -64,35 +89,60 @@ class SceneContext:
     selected_link: int | None = None
     extra: dict = field(default_factory=dict)
 
+    def transform(self, element_id: int | None) -> np.ndarray:
+        """The rest-relative 4×4 an element's rigid batches are drawn with."""
+        if element_id is None:
+            return np.eye(4)
+        return self.layout.transforms.get(element_id, np.eye(4))
+
+    def to_rest(self, element_id: int, point: np.ndarray) -> np.ndarray:
+        """A posed point of the layout back in ``element_id``'s rest frame (rigid inverse)."""
+        m = self.transform(element_id)
+        return m[:3, :3].T @ (np.asarray(point, dtype=np.float64) - m[:3, 3])
+
+    def direction_to_rest(self, element_id: int, direction: np.ndarray) -> np.ndarray:
+        return self.transform(element_id)[:3, :3].T @ np.asarray(direction, dtype=np.float64)
+
 
 def _colors(color, count: int) -> np.ndarray:
     return np.tile(np.asarray(color, dtype=np.float32), (count, 1))
 
 
-def lit(meshes: list[tuple[shapes.Mesh, tuple]]) -> Batch | None:
+def lit(meshes: list[tuple[shapes.Mesh, tuple]], element: int | None = None) -> Batch | None:
     """One shaded batch from (mesh, colour) pairs."""
     if not meshes:
         return None
     pos, nrm, faces = shapes.merge([m for m, _ in meshes])
     cols = np.concatenate([_colors(c, len(m[0])) for m, c in meshes])
-    return Batch("lit", pos, cols, normals=nrm, indices=faces)
+    return Batch("lit", pos, cols, normals=nrm, indices=faces, element=element)
 
 
-def lines(segments: list[tuple[np.ndarray, tuple]], alpha: float = 1.0) -> Batch | None:
+def lines(segments: list[tuple[np.ndarray, tuple]], alpha: float = 1.0,
+          element: int | None = None) -> Batch | None:
     """One line batch from (segment endpoints (2k, 3), colour) pairs."""
     segments = [(s, c) for s, c in segments if len(s)]
     if not segments:
         return None
     pos = np.concatenate([s for s, _ in segments])
     cols = np.concatenate([_colors(c, len(s)) for s, c in segments])
-    return Batch("lines", pos, cols, alpha=alpha)
+    return Batch("lines", pos, cols, alpha=alpha, element=element)
+
+
+def _grouped(pairs: list[tuple[int | None, object]]) -> dict[int | None, list]:
+    """(element, thing) pairs → element → things, in first-seen order."""
+    out: dict[int | None, list] = {}
+    for element, thing in pairs:
+        out.setdefault(element, []).append(thing)
+    return out
 
 
 class RenderItem:
-    """Base: ``layer`` names the session layer toggle that shows it."""
+    """Base: ``layer`` names the session layer toggle that shows it; ``depends_on`` the kinds
+    of change after which it must be rebuilt (everything, unless an item knows better)."""
 
     layer = ""
     name = "item"
+    depends_on: frozenset[str] = ALL_CHANGES
 
     def batches(self, ctx: SceneContext) -> list[Batch]:
         raise NotImplementedError
@@ -101,6 +151,7 @@ class RenderItem:
 class WireframeItem(RenderItem):
     layer = "wireframe"
     name = "wireframe"
+    depends_on = frozenset({RIG, HULL})
 
     def __init__(self) -> None:
         self._edges: np.ndarray | None = None
@@ -135,15 +186,41 @@ def posed_inner_points(ctx: SceneContext) -> np.ndarray | None:
     return pts
 
 
+def point_owners(puppet: Puppet) -> np.ndarray:
+    """Per inner-layer point the id of the element that moves it (-1: none), the same choice
+    :func:`posed_inner_points` makes (the last element binding it)."""
+    layer = puppet.inner_layer
+    count = 0 if layer is None else len(layer.points)
+    owners = np.full(count, -1, dtype=np.int64)
+    rig = puppet.rig
+    for element in [*rig.bones.values(), *rig.boxes.values()]:
+        idx = np.asarray(element.bound_points, dtype=np.int64)
+        owners[idx[(idx >= 0) & (idx < count)]] = element.id
+    return owners
+
+
+def rigid_points(points: np.ndarray, colors: np.ndarray, owners: np.ndarray,
+                 point_size: float) -> list[Batch]:
+    """Rest-frame points as one batch per owning element (drawn with its transform)."""
+    out = []
+    for owner in np.unique(owners):
+        mask = owners == owner
+        out.append(Batch("points", points[mask], colors[mask], point_size=point_size,
+                         element=None if owner < 0 else int(owner)))
+    return out
+
+
 class InnerPointsItem(RenderItem):
     layer = "inner_points"
     name = "inner points"
+    depends_on = frozenset({RIG})  # rigid with the elements: the pose needs no rebuild
 
     def batches(self, ctx: SceneContext) -> list[Batch]:
-        pts = posed_inner_points(ctx)
-        if pts is None or not len(pts):
+        layer = ctx.puppet.inner_layer
+        if layer is None or not len(layer.points):
             return []
-        return [Batch("points", pts, _colors(INNER_POINT, len(pts)), point_size=4.0)]
+        pts = np.asarray(layer.points, dtype=np.float64)
+        return rigid_points(pts, _colors(INNER_POINT, len(pts)), point_owners(ctx.puppet), 4.0)
 
 
 class BoundPointsItem(RenderItem):
@@ -151,22 +228,27 @@ class BoundPointsItem(RenderItem):
 
     layer = "bound_points"
     name = "bound points"
+    depends_on = frozenset({RIG})  # rigid with the elements: the pose needs no rebuild
 
     def batches(self, ctx: SceneContext) -> list[Batch]:
-        pts = posed_inner_points(ctx)
-        if pts is None:
+        layer = ctx.puppet.inner_layer
+        if layer is None:
             return []
+        pts = np.asarray(layer.points, dtype=np.float64)
+        owners = point_owners(ctx.puppet)
         rig = ctx.puppet.rig
-        chosen, colors = [], []
+        chosen, colors, moved_by = [], [], []
         for element in sorted([*rig.bones.values(), *rig.boxes.values()], key=lambda e: e.id):
             idx = np.asarray(element.bound_points, dtype=np.int64)
             idx = idx[(idx >= 0) & (idx < len(pts))]
             if idx.size:
                 chosen.append(pts[idx])
                 colors.append(_colors(shapes.palette_color(element.id), idx.size))
+                moved_by.append(owners[idx])
         if not chosen:
             return []
-        return [Batch("points", np.concatenate(chosen), np.concatenate(colors), point_size=6.0)]
+        return rigid_points(np.concatenate(chosen), np.concatenate(colors),
+                            np.concatenate(moved_by), 6.0)
 
 
 def bone_color(ctx: SceneContext, bone_id: int) -> tuple:
@@ -190,32 +272,36 @@ class BonesItem(RenderItem):
 
     layer = "bones"
     name = "bones"
+    depends_on = frozenset({RIG, SELECTION, ACTIVE_CONNECTION, PREVIEW, PENDING})
 
     def batches(self, ctx: SceneContext) -> list[Batch]:
         s = ctx.layout.scale
-        meshes = []
-        for bone_id, (tail, end) in ctx.layout.nodes.items():
+        rig = ctx.puppet.rig
+        meshes: list[tuple[int | None, tuple]] = []  # (element, (mesh, colour)), rest frames
+        for bone_id in ctx.layout.nodes:
+            bone = rig.bones[bone_id]
+            tail, end = np.asarray(bone.tail, float), np.asarray(bone.end, float)
             color = bone_color(ctx, bone_id)
-            meshes.append((shapes.cylinder(tail, end, 0.011 * s), color))
+            meshes.append((bone_id, (shapes.cylinder(tail, end, 0.011 * s), color)))
             for which, p in ((0, tail), (1, end)):
                 big = ctx.pending_node == (bone_id, which)
-                meshes.append((shapes.sphere(p, (0.024 if big else 0.015) * s),
-                               HANDLE if big else color))
-        rig = ctx.puppet.rig
+                meshes.append((bone_id, (shapes.sphere(p, (0.024 if big else 0.015) * s),
+                                         HANDLE if big else color)))
         for handle in ctx.layout.handles_of("pivot"):
             link = rig.links.get(handle.key[0])
             if link is None:
                 continue
             color = SELECTED if handle.key[0] == ctx.selected_link else \
                 stiffness_color(link.stiffness)
-            meshes.append((shapes.sphere(handle.position, 0.017 * s), color))
-        if ctx.preview_bone is not None:
+            pivot = ctx.to_rest(link.parent, handle.position)  # moves with the parent
+            meshes.append((link.parent, (shapes.sphere(pivot, 0.017 * s), color)))
+        if ctx.preview_bone is not None:  # drawn in world space, not yet part of the rig
             tail, end = ctx.preview_bone
-            meshes.append((shapes.cylinder(tail, end, 0.011 * s), SELECTED))
-            meshes.append((shapes.sphere(tail, 0.013 * s), SELECTED))
-            meshes.append((shapes.sphere(end, 0.013 * s), SELECTED))
-        batch = lit(meshes)
-        return [batch] if batch is not None else []
+            meshes.append((None, (shapes.cylinder(tail, end, 0.011 * s), SELECTED)))
+            meshes.append((None, (shapes.sphere(tail, 0.013 * s), SELECTED)))
+            meshes.append((None, (shapes.sphere(end, 0.013 * s), SELECTED)))
+        out = [lit(group, element) for element, group in _grouped(meshes).items()]
+        return [b for b in out if b is not None]
 
 
 class EffectorsItem(RenderItem):
@@ -223,13 +309,17 @@ class EffectorsItem(RenderItem):
 
     layer = "bones"
     name = "effectors"
+    depends_on = frozenset({RIG, SELECTION})  # rigid with their bone
 
     def batches(self, ctx: SceneContext) -> list[Batch]:
         s = ctx.layout.scale
-        meshes = [(shapes.torus(e.position, e.axis, 0.035 * s, 0.009 * s),
-                   ACTIVE_BLUE if e.active else EFFECTOR) for e in ctx.layout.effectors]
-        batch = lit(meshes)
-        return [batch] if batch is not None else []
+        out = []
+        for e in ctx.layout.effectors:
+            eid = e.element_id
+            torus = shapes.torus(ctx.to_rest(eid, e.position), ctx.direction_to_rest(eid, e.axis),
+                                 0.035 * s, 0.009 * s)
+            out.append(lit([(torus, ACTIVE_BLUE if e.active else EFFECTOR)], eid))
+        return [b for b in out if b is not None]
 
 
 class InfluenceItem(RenderItem):
@@ -238,6 +328,7 @@ class InfluenceItem(RenderItem):
 
     layer = "influence"
     name = "influence"
+    depends_on = frozenset({RIG, SELECTION, INFLUENCE})  # rigid with the selected bone
 
     def batches(self, ctx: SceneContext) -> list[Batch]:
         rig = ctx.puppet.rig
@@ -245,41 +336,46 @@ class InfluenceItem(RenderItem):
         if bone_id not in rig.bones:
             return []
         bone = rig.bones[bone_id]
-        tail, end = ctx.layout.nodes[bone_id]
-        m = ctx.layout.transforms.get(bone_id, np.eye(4))
-        frame = m[:3, :3] @ bone.frame()
+        centre = (np.asarray(bone.tail, float) + np.asarray(bone.end, float)) / 2.0
         region = bone.influence
-        pos, nrm, faces = shapes.superquadric_surface((tail + end) / 2.0, frame,
+        pos, nrm, faces = shapes.superquadric_surface(centre, bone.frame(),
                                                       np.asarray(region.radii), region.e,
                                                       region.n)
         color = shapes.palette_color(bone_id)
-        out = [Batch("triangles", pos, _colors(color, len(pos)), indices=faces, alpha=0.28),
+        out = [Batch("triangles", pos, _colors(color, len(pos)), indices=faces, alpha=0.28,
+                     element=bone_id),
                Batch("lines", pos, _colors(color, len(pos)),
-                     indices=shapes.mesh_edges(faces), alpha=0.55)]
+                     indices=shapes.mesh_edges(faces), alpha=0.55, element=bone_id)]
         s = ctx.layout.scale
-        handles = [(shapes.cube(h.position, 0.012 * s), HANDLE)
+        handles = [(shapes.cube(ctx.to_rest(bone_id, h.position), 0.012 * s), HANDLE)
                    for h in ctx.layout.handles_of("influence")]
-        batch = lit(handles)
+        batch = lit(handles, bone_id)
         if batch is not None:
             out.append(batch)
-        if ctx.puppet.inner_layer is not None:
-            warning = region_beyond_bone(bone, ctx.puppet.inner_layer.points)
+        layer = ctx.puppet.inner_layer
+        if layer is not None:
+            warning = region_beyond_bone(bone, layer.points)
             if warning is not None and warning.points.size:
-                pts = posed_inner_points(ctx)[warning.points]
-                out.append(Batch("points", pts, _colors(WARNING, len(pts)), point_size=8.0))
+                idx = np.asarray(warning.points)
+                pts = np.asarray(layer.points, dtype=np.float64)[idx]
+                out += rigid_points(pts, _colors(WARNING, len(pts)),
+                                    point_owners(ctx.puppet)[idx], 8.0)
         return out
 
 
 class BoxesItem(RenderItem):
     layer = "boxes"
     name = "boxes"
+    depends_on = frozenset({RIG, SELECTION, ACTIVE_CONNECTION, PREVIEW})  # rigid per box
 
     _EDGES = [(0, 1), (2, 3), (4, 5), (6, 7), (0, 2), (1, 3), (4, 6), (5, 7),
               (0, 4), (1, 5), (2, 6), (3, 7)]
 
     def batches(self, ctx: SceneContext) -> list[Batch]:
-        segments = []
-        boxes = dict(ctx.layout.boxes)
+        segments: list[tuple[int | None, tuple]] = []
+        boxes = {box_id: (ctx.to_rest(box_id, centre),
+                          ctx.transform(box_id)[:3, :3].T @ rot, half)
+                 for box_id, (centre, rot, half) in ctx.layout.boxes.items()}
         if ctx.preview_box is not None:
             boxes[-1] = (ctx.preview_box[0], np.eye(3), ctx.preview_box[1])
         for box_id, (centre, rot, half) in boxes.items():
@@ -293,9 +389,9 @@ class BoxesItem(RenderItem):
                 color = ACTIVE_BLUE
             else:
                 color = BOX_EDGE
-            segments.append((seg, color))
-        batch = lines(segments)
-        return [batch] if batch is not None else []
+            segments.append((None if box_id == -1 else box_id, (seg, color)))
+        out = [lines(group, element=element) for element, group in _grouped(segments).items()]
+        return [b for b in out if b is not None]
 
 
 class RangesItem(RenderItem):
@@ -304,24 +400,30 @@ class RangesItem(RenderItem):
 
     layer = "ranges"
     name = "joint ranges"
+    depends_on = frozenset({RIG, ACTIVE_CONNECTION, RANGES})  # rigid with the parent
 
     def batches(self, ctx: SceneContext) -> list[Batch]:
-        rig = ctx.puppet.rig
         link_ids = sorted({h.key[0] for h in ctx.layout.handles
                            if h.kind in ("range", "cone_axis")})
-        tris, rims, handles = [], [], []
-        s = ctx.layout.scale
+        rest = replace(ctx.layout, transforms={})  # each fan in its parent's rest frame
+        out = []
         for link_id in link_ids:
-            link = rig.links[link_id]
-            pivot, frame, direction, radius = link_geometry(ctx.layout, rig, link_id)
-            if link.cone_axis is not None:
-                axis = frame @ np.asarray(link.cone_axis, dtype=np.float64)
-                axis /= max(np.linalg.norm(axis), 1e-12)
-                cone_tris, rim = shapes.cone(pivot, axis, link.cone_half_angle, radius)
-                tris.append((cone_tris, CONE))
-                rims.append((shapes.polyline_segments(rim), CONE))
-                rims.append((np.array([pivot, pivot + radius * axis]), CONE))
-                continue
+            out += self._link_batches(ctx, rest, link_id)
+        return out
+
+    def _link_batches(self, ctx: SceneContext, rest: SceneLayout, link_id: int) -> list[Batch]:
+        rig = ctx.puppet.rig
+        link = rig.links[link_id]
+        tris, rims, handles = [], [], []
+        pivot, frame, direction, radius = link_geometry(rest, rig, link_id)
+        if link.cone_axis is not None:
+            axis = frame @ np.asarray(link.cone_axis, dtype=np.float64)
+            axis /= max(np.linalg.norm(axis), 1e-12)
+            cone_tris, rim = shapes.cone(pivot, axis, link.cone_half_angle, radius)
+            tris.append((cone_tris, CONE))
+            rims.append((shapes.polyline_segments(rim), CONE))
+            rims.append((np.array([pivot, pivot + radius * axis]), CONE))
+        else:
             for plane in PLANES:
                 axis = frame[:, AXIS_OF_PLANE[plane]]
                 ref = fan_reference(direction, axis, frame)
@@ -330,18 +432,22 @@ class RangesItem(RenderItem):
                 tris.append((fan_tris, PLANE_COLORS[plane]))
                 rims.append((np.concatenate([[pivot, rim[0]], shapes.polyline_segments(rim),
                                              [rim[-1], pivot]]), PLANE_COLORS[plane]))
+        s = ctx.layout.scale
         for h in ctx.layout.handles:
+            if not h.key or h.key[0] != link_id:
+                continue
+            at = ctx.to_rest(link.parent, h.position)
             if h.kind == "range":
-                handles.append((shapes.sphere(h.position, 0.009 * s, 6, 8),
-                                PLANE_COLORS[h.key[1]]))
+                handles.append((shapes.sphere(at, 0.009 * s, 6, 8), PLANE_COLORS[h.key[1]]))
             elif h.kind in ("cone_axis", "cone_rim"):
-                handles.append((shapes.sphere(h.position, 0.011 * s, 6, 8), CONE))
+                handles.append((shapes.sphere(at, 0.011 * s, 6, 8), CONE))
         out = []
         if tris:
             pos = np.concatenate([t for t, _ in tris])
             cols = np.concatenate([_colors(c, len(t)) for t, c in tris])
-            out.append(Batch("triangles", pos, cols, alpha=0.45))
-        for batch in (lines(rims, alpha=0.9), lit(handles)):
+            out.append(Batch("triangles", pos, cols, alpha=0.45, element=link.parent))
+        for batch in (lines(rims, alpha=0.9, element=link.parent),
+                      lit(handles, link.parent)):
             if batch is not None:
                 out.append(batch)
         return out
@@ -353,6 +459,9 @@ class MagnetsItem(RenderItem):
 
     layer = "magnets"
     name = "magnets"
+    # the stoppers turn the posed element centre about the rotation point: not rigid with
+    # any element, so rebuilt with the pose (a handful of cubes and arcs)
+    depends_on = frozenset({RIG, POSE, MAGNETS, HAND})
 
     def batches(self, ctx: SceneContext) -> list[Batch]:
         s = ctx.layout.scale
@@ -377,6 +486,7 @@ class HandItem(RenderItem):
 
     layer = "hand"
     name = "hand model"
+    depends_on = frozenset({RIG, HAND})  # the hand model does not follow the rig pose
 
     def batches(self, ctx: SceneContext) -> list[Batch]:
         hand = ctx.puppet.hand
