@@ -20,13 +20,17 @@ from app.model.puppet import Hull
 from app.widgets.camera import OrbitCamera
 from app.widgets.gl_mesh import GLMesh, GLSetupError, ShaderProgram
 from app.widgets.viewport import BACKGROUND_BOTTOM, BACKGROUND_TOP, KEY_LIGHT, hull_colors
+from app.widgets.virtual_display import ensure_display
 
 MAX_SIZE = 8192
 
 
 def ensure_gui_app() -> QGuiApplication:
     app = QGuiApplication.instance()
-    return app if app is not None else QGuiApplication([])  # type: ignore[return-value]
+    if app is not None:
+        return app  # type: ignore[return-value]
+    ensure_display()  # no screen (SSH, CI): a private Xvfb, or a clear NoDisplayError
+    return QGuiApplication([])
 
 
 class OffscreenRenderer:
