@@ -67,6 +67,8 @@ def _command_parser(command: str) -> argparse.ArgumentParser:
                             "idle)")
         parser.add_argument("--seconds", type=float, required=True, help="simulated seconds")
         parser.add_argument("--record", type=Path, help="save the raw glove frames as a take")
+        parser.add_argument("--vmc-out", metavar="HOST:PORT",
+                            help="also stream every frame over VMC/OSC (UDP) to HOST:PORT")
         parser.add_argument("--json", action="store_true", help="print one JSON object")
     return parser
 
@@ -97,7 +99,8 @@ def _dispatch(args: list[str]) -> int:
             return run_export(options)
         if args[0] == "perform":
             return perform(options.file, options.device, options.seconds, script=options.script,
-                           record=options.record, as_json=options.json)
+                           record=options.record, as_json=options.json,
+                           vmc_out=options.vmc_out)
         return _studio(options.file, screenshot=None)
     options = _parser().parse_args(args)
     return _studio(options.file, screenshot=options.screenshot)
@@ -167,8 +170,18 @@ def info(path: Path, as_json: bool = False) -> int:
     return EXIT_OK
 
 
+def _vmc_sender(target: str, puppet):
+    """A VMC/OSC sender for ``HOST:PORT`` (ValueError with a sentence when it is not one)."""
+    from app.devices.vmc_out import VmcSender, part_names_for
+
+    host, _, port = target.rpartition(":")
+    if not host or not port.isdigit():
+        raise ValueError("give the receiver as HOST:PORT, e.g. 127.0.0.1:39540")
+    return VmcSender(host, int(port), part_names_for(puppet.rig))
+
+
 def perform(path: Path, device_spec: str, seconds: float, script: str | None = None,
-            record: Path | None = None, as_json: bool = False) -> int:
+            record: Path | None = None, as_json: bool = False, vmc_out: str | None = None) -> int:
     """Headless performance: the studio's frame pipeline without a window (app.control)."""
     from app.control.performance import Performance, headless_device
     from app.control.performance import perform as run_perform
@@ -193,7 +206,17 @@ def perform(path: Path, device_spec: str, seconds: float, script: str | None = N
     except DeviceError as error:
         print(f"{device_spec}: {error}", file=sys.stderr)
         return EXIT_BAD_FILE
-    report = run_perform(puppet, device, seconds, record=record, performance=performance)
+    try:
+        sender = None if vmc_out is None else _vmc_sender(vmc_out, puppet)
+    except ValueError as error:
+        print(f"--vmc-out {vmc_out}: {error}", file=sys.stderr)
+        return EXIT_BAD_FILE
+    try:
+        report = run_perform(puppet, device, seconds, record=record, performance=performance,
+                             on_snapshot=None if sender is None else sender.send_snapshot)
+    finally:
+        if sender is not None:
+            sender.close()
     if as_json:
         print(json.dumps({"file": str(path), **report.to_json()}))
     else:

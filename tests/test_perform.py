@@ -140,3 +140,35 @@ def test_bad_puppet_and_bad_device_give_one_line_and_exit_2(tmp_path, capsys):
     assert main(["perform", str(FROG), "--device", f"take:{take}", "--seconds", "1"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "broken.take" in err
+
+
+def test_perform_streams_over_vmc_osc_and_refuses_a_bad_target(capsys):
+    import threading
+
+    from pythonosc.dispatcher import Dispatcher
+    from pythonosc.osc_server import ThreadingOSCUDPServer
+
+    got: list[str] = []
+    dispatcher = Dispatcher()
+    dispatcher.set_default_handler(lambda address, *args: got.append(address))
+    server = ThreadingOSCUDPServer(("127.0.0.1", 0), dispatcher)
+    thread = threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.01})
+    thread.start()
+    try:
+        target = f"127.0.0.1:{server.server_address[1]}"
+        assert main(["perform", str(FROG), "--device", "simulated:talk", "--seconds", "0.5",
+                     "--vmc-out", target]) == 0
+        import time
+
+        end = time.monotonic() + 3
+        while time.monotonic() < end and got.count("/VMC/Ext/Blend/Apply") < 60:
+            time.sleep(0.01)
+        assert got.count("/VMC/Ext/Blend/Apply") == 60  # one bundle per frame, 0.5 s at 120 Hz
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join(timeout=2)
+    capsys.readouterr()
+    assert main(["perform", str(FROG), "--device", "simulated", "--seconds", "0.5",
+                 "--vmc-out", "nowhere"]) == 2
+    assert "HOST:PORT" in capsys.readouterr().err

@@ -70,3 +70,38 @@ def test_performing_the_frog_with_the_talk_script_moves_its_mouth_and_the_bars(q
     motion = np.ptp(hulls, axis=0).max(axis=1)  # per vertex: how far it travelled
     assert motion.max() > 1e-3  # the mouth region moves...
     assert (motion < 1e-3).mean() > 0.1  # ...while the body stays put
+
+
+def test_streaming_sends_the_performance_over_vmc_osc(qtbot):
+    import threading
+
+    from pythonosc.dispatcher import Dispatcher
+    from pythonosc.osc_server import ThreadingOSCUDPServer
+
+    from app.widgets import app_settings
+
+    got: list[str] = []
+    dispatcher = Dispatcher()
+    dispatcher.set_default_handler(lambda address, *args: got.append(address))
+    server = ThreadingOSCUDPServer(("127.0.0.1", 0), dispatcher)
+    thread = threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.01})
+    thread.start()
+    window = MainWindow()
+    qtbot.addWidget(window)
+    try:
+        window.settings.setValue(app_settings.LIVE_OUT_PORT, server.server_address[1])
+        window.set_puppet(load_puppet(PUPPETS / "frog.xml"))
+        window.live_out_action.trigger()  # Options → Stream over VMC/OSC: on
+        assert window.start_performance("simulated:talk")
+        qtbot.waitUntil(lambda: got.count("/VMC/Ext/Blend/Apply") >= 10, timeout=40000)
+        window.live_out_action.trigger()  # ... and off again
+        qtbot.wait(200)
+        sent = got.count("/VMC/Ext/Blend/Apply")
+        qtbot.wait(300)
+        assert got.count("/VMC/Ext/Blend/Apply") <= sent + 1  # streaming really stopped
+        assert "/puppet/blend/mouth" in got
+    finally:
+        window.stop_performance()
+        server.shutdown()
+        server.server_close()
+        thread.join(timeout=2)

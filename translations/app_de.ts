@@ -1073,33 +1073,33 @@
         <translation>&amp;Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="413"/>
+        <location filename="../app/widgets/main_window.py" line="423"/>
         <source>&amp;Help</source>
         <translation>&amp;Hilfe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="413"/>
+        <location filename="../app/widgets/main_window.py" line="423"/>
         <source>About the studio</source>
         <translation>Über das Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="438"/>
+        <location filename="../app/widgets/main_window.py" line="448"/>
         <source>The file the puppet was opened from</source>
         <translation>Die Datei, aus der die Puppe geöffnet wurde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="442"/>
+        <location filename="../app/widgets/main_window.py" line="452"/>
         <source>Hull vertices, inner-layer points and bones of the puppet</source>
         <translation>Hüllenpunkte, Punkte der inneren Schicht und Knochen der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="560"/>
+        <location filename="../app/widgets/main_window.py" line="570"/>
         <source>This puppet has no hull (rig only): the 3D view stays empty.</source>
         <translation>Diese Puppe hat keine Hülle (nur ein Rig): die 3D-Ansicht bleibt leer.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="507"/>
-        <location filename="../app/widgets/main_window.py" line="575"/>
+        <location filename="../app/widgets/main_window.py" line="517"/>
+        <location filename="../app/widgets/main_window.py" line="585"/>
         <source>Untitled</source>
         <translation>Unbenannt</translation>
     </message>
@@ -1319,132 +1319,147 @@
         <translation>Diese Schicht in den Ansichten ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="391"/>
+        <location filename="../app/widgets/main_window.py" line="392"/>
+        <source>Stream over &amp;VMC/OSC</source>
+        <translation>Über &amp;VMC/OSC senden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="393"/>
+        <source>While performing, send every frame to {0}:{1} over VMC/OSC (UDP) so other tools can receive the performance</source>
+        <translation>Beim Spielen jedes Bild über VMC/OSC (UDP) an {0}:{1} senden, damit andere Programme die Darbietung empfangen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="401"/>
         <source>&amp;Language</source>
         <translation>&amp;Sprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="393"/>
+        <location filename="../app/widgets/main_window.py" line="403"/>
         <source>The language of the studio (after a restart)</source>
         <translation>Die Sprache des Studios (nach einem Neustart)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="397"/>
+        <location filename="../app/widgets/main_window.py" line="407"/>
         <source>System Language</source>
         <translation>Systemsprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="400"/>
+        <location filename="../app/widgets/main_window.py" line="410"/>
         <source>Use this language from the next start</source>
         <translation>Diese Sprache ab dem nächsten Start verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="406"/>
+        <location filename="../app/widgets/main_window.py" line="416"/>
         <source>&amp;Action</source>
         <translation>&amp;Aktion</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="407"/>
+        <location filename="../app/widgets/main_window.py" line="417"/>
         <source>What a drag in the viewports does</source>
         <translation>Was ein Ziehen in den Ansichten bewirkt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="434"/>
+        <location filename="../app/widgets/main_window.py" line="444"/>
         <source>Time from a glove sample to the skin drawn: median and 99th percentile</source>
         <translation>Zeit vom Handschuh-Messwert bis zur gezeichneten Haut: Median und 99. Perzentil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="457"/>
+        <location filename="../app/widgets/main_window.py" line="467"/>
         <source>The language changes when the studio starts next time.</source>
         <translation>Die Sprache ändert sich beim nächsten Start des Studios.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="509"/>
+        <location filename="../app/widgets/main_window.py" line="519"/>
         <source>Recover unsaved work?</source>
         <translation>Ungesicherte Arbeit wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="510"/>
+        <location filename="../app/widgets/main_window.py" line="520"/>
         <source>The studio did not close properly last time. Unsaved changes to {0} were kept at {1}. Recover them?</source>
         <translation>Das Studio wurde beim letzten Mal nicht ordnungsgemäß beendet. Ungesicherte Änderungen an {0} wurden um {1} aufbewahrt. Wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="520"/>
+        <location filename="../app/widgets/main_window.py" line="530"/>
         <source>Cannot recover</source>
         <translation>Wiederherstellung nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="526"/>
+        <location filename="../app/widgets/main_window.py" line="536"/>
         <source>Recovered {0}: save it to keep it.</source>
         <translation>{0} wiederhergestellt: speichern, um es zu behalten.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="578"/>
+        <location filename="../app/widgets/main_window.py" line="588"/>
         <source>{0}[*] — Puppet Studio</source>
         <translation>{0}[*] — Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="581"/>
+        <location filename="../app/widgets/main_window.py" line="591"/>
         <source>No file</source>
         <translation>Keine Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="583"/>
+        <location filename="../app/widgets/main_window.py" line="593"/>
         <source>{0} (new puppet, not saved yet)</source>
         <translation>{0} (neue Puppe, noch nicht gespeichert)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="592"/>
+        <location filename="../app/widgets/main_window.py" line="602"/>
         <source>{0} vertices · {1} inner points · {2} bones</source>
         <translation>{0} Punkte · {1} innere Punkte · {2} Knochen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="618"/>
+        <location filename="../app/widgets/main_window.py" line="628"/>
         <source>Cannot use the glove</source>
         <translation>Der Handschuh kann nicht verwendet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="628"/>
+        <location filename="../app/widgets/main_window.py" line="638"/>
         <source>Reading the glove only: {0}</source>
         <translation>Nur der Handschuh wird gelesen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="638"/>
+        <location filename="../app/widgets/main_window.py" line="648"/>
         <source>Latency: measuring…</source>
         <translation>Latenz: wird gemessen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="652"/>
+        <location filename="../app/widgets/main_window.py" line="666"/>
+        <source>Cannot stream to {0}:{1}: {2}</source>
+        <translation>Senden an {0}:{1} nicht möglich: {2}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="686"/>
         <source>the puppet has no hull to move</source>
         <translation>die Puppe hat keine Hülle, die sich bewegen könnte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="689"/>
+        <location filename="../app/widgets/main_window.py" line="723"/>
         <source>The glove was lost; waiting for it…</source>
         <translation>Der Handschuh ist verloren gegangen; warte auf ihn…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="690"/>
+        <location filename="../app/widgets/main_window.py" line="724"/>
         <source>Glove lost</source>
         <translation>Handschuh verloren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="691"/>
+        <location filename="../app/widgets/main_window.py" line="725"/>
         <source>The glove stopped sending. The puppet holds its pose, then returns to rest; plug the glove back in to go on.</source>
         <translation>Der Handschuh sendet nicht mehr. Die Puppe hält ihre Pose und kehrt dann in die Ruhelage zurück; den Handschuh wieder anschließen, um weiterzumachen.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="700"/>
+        <location filename="../app/widgets/main_window.py" line="734"/>
         <source>The glove is back.</source>
         <translation>Der Handschuh ist wieder da.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="705"/>
+        <location filename="../app/widgets/main_window.py" line="739"/>
         <source>Performance stopped</source>
         <translation>Vorstellung angehalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="706"/>
+        <location filename="../app/widgets/main_window.py" line="740"/>
         <source>The performance stopped because of an error:
 
 {0}</source>
@@ -1453,170 +1468,170 @@
 {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="716"/>
+        <location filename="../app/widgets/main_window.py" line="750"/>
         <source>Latency p50 {0:.1f} ms · p99 {1:.1f} ms</source>
         <translation>Latenz p50 {0:.1f} ms · p99 {1:.1f} ms</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="736"/>
+        <location filename="../app/widgets/main_window.py" line="770"/>
         <source>Expression: {0}</source>
         <translation>Ausdruck: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="742"/>
+        <location filename="../app/widgets/main_window.py" line="776"/>
         <source>The new connection matrix is used from the next performance.</source>
         <translation>Die neue Verbindungsmatrix gilt ab der nächsten Vorstellung.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="759"/>
+        <location filename="../app/widgets/main_window.py" line="793"/>
         <source>Cannot record</source>
         <translation>Aufnahme nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="760"/>
+        <location filename="../app/widgets/main_window.py" line="794"/>
         <source>This puppet cannot be performed, so there is nothing to record (it needs a hull and a rig).</source>
         <translation>Diese Puppe kann nicht gespielt werden, also gibt es nichts aufzunehmen (sie braucht eine Hülle und ein Rig).</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="773"/>
+        <location filename="../app/widgets/main_window.py" line="807"/>
         <source>Nothing to export</source>
         <translation>Nichts zu exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="774"/>
+        <location filename="../app/widgets/main_window.py" line="808"/>
         <source>Record a take or select one in the timeline first.</source>
         <translation>Zuerst eine Aufnahme machen oder eine in der Zeitleiste auswählen.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="794"/>
+        <location filename="../app/widgets/main_window.py" line="828"/>
         <source>Exported {0}</source>
         <translation>{0} exportiert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="808"/>
+        <location filename="../app/widgets/main_window.py" line="842"/>
         <source>Opening {0} was cancelled; nothing changed</source>
         <translation>Öffnen von {0} abgebrochen; nichts wurde geändert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="812"/>
+        <location filename="../app/widgets/main_window.py" line="846"/>
         <source>Cannot open puppet</source>
         <translation>Puppe kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="818"/>
+        <location filename="../app/widgets/main_window.py" line="852"/>
         <source>Opened {0}</source>
         <translation>{0} geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="824"/>
+        <location filename="../app/widgets/main_window.py" line="858"/>
         <source>Opening {0}</source>
         <translation>{0} wird geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="825"/>
+        <location filename="../app/widgets/main_window.py" line="859"/>
         <source>Opening {0}…</source>
         <translation>{0} wird geöffnet…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="826"/>
+        <location filename="../app/widgets/main_window.py" line="860"/>
         <source>Cancel</source>
         <translation>Abbrechen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="849"/>
+        <location filename="../app/widgets/main_window.py" line="883"/>
         <source>The file {0} could not be used.</source>
         <translation>Die Datei {0} konnte nicht verwendet werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="852"/>
+        <location filename="../app/widgets/main_window.py" line="886"/>
         <source>Line {0}: {1}</source>
         <translation>Zeile {0}: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="860"/>
+        <location filename="../app/widgets/main_window.py" line="894"/>
         <source>Puppets and meshes ({0})</source>
         <translation>Puppen und Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="861"/>
-        <location filename="../app/widgets/main_window.py" line="881"/>
+        <location filename="../app/widgets/main_window.py" line="895"/>
+        <location filename="../app/widgets/main_window.py" line="915"/>
         <source>Puppets (*.xml)</source>
         <translation>Puppen (*.xml)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="862"/>
+        <location filename="../app/widgets/main_window.py" line="896"/>
         <source>Meshes ({0})</source>
         <translation>Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="863"/>
+        <location filename="../app/widgets/main_window.py" line="897"/>
         <source>All files (*)</source>
         <translation>Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="866"/>
+        <location filename="../app/widgets/main_window.py" line="900"/>
         <source>Open Puppet</source>
         <translation>Puppe öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="881"/>
+        <location filename="../app/widgets/main_window.py" line="915"/>
         <source>Save Puppet As</source>
         <translation>Puppe speichern unter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="898"/>
-        <location filename="../app/widgets/main_window.py" line="902"/>
+        <location filename="../app/widgets/main_window.py" line="932"/>
+        <location filename="../app/widgets/main_window.py" line="936"/>
         <source>Cannot save puppet</source>
         <translation>Puppe kann nicht gespeichert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="913"/>
+        <location filename="../app/widgets/main_window.py" line="947"/>
         <source>Saved {0}</source>
         <translation>{0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="921"/>
+        <location filename="../app/widgets/main_window.py" line="955"/>
         <source>Unsaved changes</source>
         <translation>Ungespeicherte Änderungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="922"/>
+        <location filename="../app/widgets/main_window.py" line="956"/>
         <source>{0} has unsaved changes. Save them first?</source>
         <translation>{0} hat ungespeicherte Änderungen. Zuerst speichern?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="944"/>
+        <location filename="../app/widgets/main_window.py" line="978"/>
         <source>Removed from the recent files because they no longer exist: {0}</source>
         <translation>Aus den zuletzt geöffneten Dateien entfernt, weil sie nicht mehr existieren: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="957"/>
+        <location filename="../app/widgets/main_window.py" line="991"/>
         <source>Open {0}</source>
         <translation>{0} öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="962"/>
+        <location filename="../app/widgets/main_window.py" line="996"/>
         <source>No recent files</source>
         <translation>Keine zuletzt geöffneten Dateien</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="965"/>
-        <location filename="../app/widgets/main_window.py" line="966"/>
+        <location filename="../app/widgets/main_window.py" line="999"/>
+        <location filename="../app/widgets/main_window.py" line="1000"/>
         <source>Files you open or save appear here</source>
         <translation>Dateien, die Sie öffnen oder speichern, erscheinen hier</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1013"/>
+        <location filename="../app/widgets/main_window.py" line="1047"/>
         <source>OpenGL 3.3 core view</source>
         <translation>OpenGL-3.3-Core-Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1015"/>
+        <location filename="../app/widgets/main_window.py" line="1049"/>
         <source>About Puppet Studio</source>
         <translation>Über Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1016"/>
+        <location filename="../app/widgets/main_window.py" line="1050"/>
         <source>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Rig any 3D puppet model and perform it live with the mouse or a data glove, with a physical skin.&lt;br&gt;&lt;br&gt;After D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</source>
         <translation>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Jedes 3D-Puppenmodell riggen und live mit der Maus oder einem Datenhandschuh spielen, mit physikalischer Haut.&lt;br&gt;&lt;br&gt;Nach D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</translation>
     </message>
@@ -1657,32 +1672,32 @@
 <context>
     <name>QDockWidget</name>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="547"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="554"/>
         <source>Front View</source>
         <translation>Vorderansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="547"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="554"/>
         <source>Side View</source>
         <translation>Seitenansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="548"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="555"/>
         <source>Top View</source>
         <translation>Draufsicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="549"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="556"/>
         <source>Show or hide the front editing view (looking along -Z)</source>
         <translation>Die vordere Bearbeitungsansicht ein- oder ausblenden (Blick entlang -Z)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="550"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="557"/>
         <source>Show or hide the side editing view (looking along -X)</source>
         <translation>Die seitliche Bearbeitungsansicht ein- oder ausblenden (Blick entlang -X)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="551"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="558"/>
         <source>Show or hide the top editing view (looking down)</source>
         <translation>Die Bearbeitungsansicht von oben ein- oder ausblenden (Blick nach unten)</translation>
     </message>
@@ -1690,12 +1705,12 @@
 <context>
     <name>SceneViewport</name>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="221"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="227"/>
         <source>The final puppet: drag empty space to orbit, Shift+drag or middle-drag to pan, wheel to zoom; click to select; F frames all, Shift+F the selection</source>
         <translation>Die fertige Puppe: freie Fläche ziehen zum Kreisen, Umschalt+Ziehen oder mittlere Taste zum Verschieben, Mausrad zum Zoomen; Klick wählt aus; F zeigt alles, Umschalt+F die Auswahl</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="227"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="233"/>
         <source>Editing view: drag gizmos to edit, empty space to pan, wheel to zoom; Shift+click two nodes to link bones; F frames all, Shift+F the selection, Delete removes the selection, Esc cancels</source>
         <translation>Bearbeitungsansicht: Griffe ziehen zum Bearbeiten, freie Fläche zum Verschieben, Mausrad zum Zoomen; Umschalt+Klick auf zwei Knoten verbindet Knochen; F zeigt alles, Umschalt+F die Auswahl, Entf löscht die Auswahl, Esc bricht ab</translation>
     </message>

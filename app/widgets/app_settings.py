@@ -59,6 +59,12 @@ DISPLAY_RATE_HZ = _declare("performance/display_rate_hz", int, 60,
                            "how often the views take the newest frame while performing")
 PIPELINE_RATE_HZ = _declare("performance/pipeline_rate_hz", int, 120,
                             "fixed rate of the frame pipeline (device → solver → skin)")
+LIVE_OUT_ENABLED = _declare("output/vmc_enabled", bool, False,
+                            "stream every performed frame over VMC/OSC (UDP)")
+LIVE_OUT_HOST = _declare("output/vmc_host", str, "127.0.0.1",
+                         "where the VMC/OSC stream goes (a receiver such as a VMC performer)")
+LIVE_OUT_PORT = _declare("output/vmc_port", int, 39540,
+                         "UDP port of the VMC/OSC receiver (39540: the VMC performer side)")
 GLOVE_DEVICE = _declare("input/device", str, "simulated",
                         "spec of the glove opened last (see app.devices.base.open_device)")
 

@@ -388,6 +388,16 @@ class MainWindow(QMainWindow):
         self.session.layer_toggled.connect(
             lambda n, shown: self.layer_actions[n].setChecked(shown))
         options_menu.addAction(self.docks["skinSimulationDock"].toggleViewAction())
+        self.live_out_action = self._action(
+            "liveOutAction", self.tr("Stream over &VMC/OSC"),
+            self.tr("While performing, send every frame to {0}:{1} over VMC/OSC (UDP) so other "
+                    "tools can receive the performance").format(
+                app_settings.value(self.settings, app_settings.LIVE_OUT_HOST),
+                app_settings.value(self.settings, app_settings.LIVE_OUT_PORT)),
+            self._on_live_out_toggled, checkable=True)
+        self.live_out_action.setChecked(
+            bool(app_settings.value(self.settings, app_settings.LIVE_OUT_ENABLED)))
+        options_menu.addAction(self.live_out_action)
         language = QMenu(self.tr("&Language"), self)
         language.setObjectName("languageMenu")
         self._describe_menu(language, self.tr("The language of the studio (after a restart)"))
@@ -621,7 +631,7 @@ class MainWindow(QMainWindow):
         source: object = self.glove
         performance, problem = self._build_performance()
         if performance is not None:
-            source = PerformanceSource(self.glove, performance)
+            source = PerformanceSource(self.glove, performance, self._live_out_sender())
             self.timeline_dock.attach_source(source)
         elif problem:
             self.statusBar().showMessage(
@@ -640,6 +650,30 @@ class MainWindow(QMainWindow):
         self._latency_timer.start()
         self.perform_action.setChecked(True)
         return True
+
+    def _live_out_sender(self):
+        """A VMC/OSC sender for the performance when streaming is on, else None."""
+        if not self.live_out_action.isChecked():
+            return None
+        from app.devices.vmc_out import VmcSender, part_names_for
+
+        host = str(app_settings.value(self.settings, app_settings.LIVE_OUT_HOST))
+        port = int(app_settings.value(self.settings, app_settings.LIVE_OUT_PORT))
+        try:
+            return VmcSender(host, port, part_names_for(self.puppet.rig))
+        except (OSError, ValueError) as error:
+            self.statusBar().showMessage(
+                self.tr("Cannot stream to {0}:{1}: {2}").format(host, port, error), 8000)
+            return None
+
+    def _on_live_out_toggled(self, on: bool) -> None:
+        self.settings.setValue(app_settings.LIVE_OUT_ENABLED, on)
+        source = None if self.pipeline is None else self.pipeline.source
+        if isinstance(source, PerformanceSource):
+            with source.glove.lock:  # the worker thread reads live_out inside this lock
+                previous, source.live_out = source.live_out, self._live_out_sender()
+            if previous is not None:
+                previous.close()
 
     def _build_performance(self):
         """(Performance, None) or (None, why not)."""

@@ -186,9 +186,13 @@ class PerformanceSource:
     solver, skin) → a snapshot with the hull and the glove readout for the bars. The glove
     input shares the performance's calibrator, so captures in the dock drive the puppet."""
 
-    def __init__(self, glove: GloveInput, performance) -> None:
+    def __init__(self, glove: GloveInput, performance, live_out=None) -> None:
         self.glove = glove
         self.performance = performance
+        # a sender with send_snapshot(snapshot) (app.devices.vmc_out.VmcSender), or None;
+        # it runs here on the worker thread, right after the frame is finished
+        self.live_out = live_out
+        self.live_out_error: str | None = None
         glove.calibrator = performance.calibrator
         glove.calibration_changed = self._on_calibration_changed  # type: ignore[method-assign]
         self._seen = 0
@@ -207,11 +211,25 @@ class PerformanceSource:
             lost_since = reader.lost_since
             lost_for = 0.0 if lost_since is None else time.monotonic() - lost_since
             snap = self.performance.step(new, lost_for, received=received)
+            self._send_live(snap)  # under the lock: the GUI may swap the sender
         readout = self.glove.readout()
         return FrameSnapshot(0, time.monotonic(), glove=readout, hull_vertices=snap.vertices,
                              latency_seconds=snap.latency_ms / 1000.0, performance=snap)
 
+    def _send_live(self, snap) -> None:
+        sender = self.live_out
+        if sender is None:
+            return
+        try:
+            sender.send_snapshot(snap)
+        except OSError as error:  # receiver gone, network down: stop streaming, keep performing
+            self.live_out = None
+            self.live_out_error = f"{type(error).__name__}: {error}"
+
     def close(self) -> None:
+        if self.live_out is not None:
+            with contextlib.suppress(OSError):
+                self.live_out.close()
         self.glove.close()
 
 
