@@ -47,7 +47,7 @@ def run(as_json: bool) -> int:
             write(Path(folder) / f"frog.{name}", puppet, bake)
             results[name] = {"seconds": time.perf_counter() - t}
         try:
-            from app.model.io.export_video import export_video
+            from app.widgets.video_export import export_video
 
             t = time.perf_counter()
             export_video(Path(folder) / "frog.mp4", puppet, bake, SIZE)

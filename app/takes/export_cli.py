@@ -100,7 +100,7 @@ def run(options: argparse.Namespace) -> int:
 
             export_bvh(out, puppet, bake, progress)
         else:
-            from app.model.io.export_video import export_video
+            from app.widgets.video_export import export_video
 
             export_video(out, puppet, bake, size, progress)
     except ValueError as error:

@@ -238,8 +238,8 @@ def _render_video(parent, puppet: Puppet, bake: Bake, options: ExportOptions,
                   dialog: QProgressDialog) -> Path | None:
     """Render the frames here (OpenGL lives on the GUI thread), letting the event loop run
     after each one so the window repaints and Cancel is heard."""
-    from app.model.io.export_video import export_video
     from app.widgets.take_jobs import BAKE_SHARE
+    from app.widgets.video_export import export_video
 
     dialog.setLabelText(QCoreApplication.translate("export", "Rendering the video…"))
 
