@@ -233,3 +233,17 @@ class GLMesh:
         if self.vao:
             GL.glDeleteVertexArrays(1, np.asarray([self.vao], dtype=np.uint32))
         self.vao = self.position_vbo = self.normal_vbo = self.color_vbo = self.index_buffer = 0
+
+
+def draw_gradient_background(program: ShaderProgram, empty_vao: int, top, bottom) -> None:
+    """The vertical gradient behind the puppet: one screen-filling triangle generated in the
+    vertex shader (hence the empty VAO core profile needs), with no depth test or writes."""
+    GL.glDisable(GL.GL_DEPTH_TEST)
+    GL.glDepthMask(GL.GL_FALSE)
+    program.use()
+    program.set_vec3("u_top_color", top)
+    program.set_vec3("u_bottom_color", bottom)
+    GL.glBindVertexArray(empty_vao)
+    GL.glDrawArrays(GL.GL_TRIANGLES, 0, 3)
+    GL.glBindVertexArray(0)
+    GL.glDepthMask(GL.GL_TRUE)

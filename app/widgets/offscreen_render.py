@@ -18,7 +18,7 @@ from PySide6.QtOpenGL import QOpenGLFramebufferObject, QOpenGLFramebufferObjectF
 from app.model.io.mesh_io import vertex_normals
 from app.model.puppet import Hull
 from app.widgets.camera import OrbitCamera
-from app.widgets.gl_mesh import GLMesh, GLSetupError, ShaderProgram
+from app.widgets.gl_mesh import GLMesh, GLSetupError, ShaderProgram, draw_gradient_background
 from app.widgets.viewport import BACKGROUND_BOTTOM, BACKGROUND_TOP, KEY_LIGHT, hull_colors
 from app.widgets.virtual_display import ensure_display
 
@@ -90,16 +90,8 @@ class OffscreenRenderer:
         GL.glViewport(0, 0, self.width, self.height)
         GL.glClearColor(*BACKGROUND_BOTTOM, 1.0)
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
-        GL.glDisable(GL.GL_DEPTH_TEST)
-        GL.glDepthMask(GL.GL_FALSE)
-        bg = self.programs["background"]
-        bg.use()
-        bg.set_vec3("u_top_color", BACKGROUND_TOP)
-        bg.set_vec3("u_bottom_color", BACKGROUND_BOTTOM)
-        GL.glBindVertexArray(self.empty_vao)
-        GL.glDrawArrays(GL.GL_TRIANGLES, 0, 3)
-        GL.glBindVertexArray(0)
-        GL.glDepthMask(GL.GL_TRUE)
+        draw_gradient_background(self.programs["background"], self.empty_vao,
+                                 BACKGROUND_TOP, BACKGROUND_BOTTOM)
         GL.glEnable(GL.GL_DEPTH_TEST)
         GL.glDepthFunc(GL.GL_LESS)
         GL.glDisable(GL.GL_CULL_FACE)

@@ -35,6 +35,7 @@ from app.widgets.gl_mesh import (
     GLSetupError,
     ShaderProgram,
     as_gl_floats,
+    draw_gradient_background,
     grid_lines,
     vertex_normals,
 )
@@ -354,17 +355,8 @@ class PuppetViewport(QOpenGLWidget):
         GL.glClearColor(*BACKGROUND_BOTTOM, 1.0)
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
 
-        # background: a screen-filling triangle, behind everything, no depth writes
-        GL.glDisable(GL.GL_DEPTH_TEST)
-        GL.glDepthMask(GL.GL_FALSE)
-        background = self._programs["background"]
-        background.use()
-        background.set_vec3("u_top_color", BACKGROUND_TOP)
-        background.set_vec3("u_bottom_color", BACKGROUND_BOTTOM)
-        GL.glBindVertexArray(self._empty_vao)
-        GL.glDrawArrays(GL.GL_TRIANGLES, 0, 3)
-        GL.glBindVertexArray(0)
-        GL.glDepthMask(GL.GL_TRUE)
+        draw_gradient_background(self._programs["background"], self._empty_vao,
+                                 BACKGROUND_TOP, BACKGROUND_BOTTOM)
 
         view = self.camera.view_matrix()
         projection = self.camera.projection_matrix(self._aspect())
