@@ -11,7 +11,7 @@ from app.devices.connection_matrix import (
     TargetKind,
 )
 from app.devices.frame import GloveFrame, Valid
-from app.model.hand import FingerObject
+from app.model.hand import FINGER_MODES, FingerObject
 
 
 def test_drive_values_follow_gain_invert_and_mode() -> None:
@@ -37,6 +37,11 @@ def test_round_trips_to_finger_objects_and_dict() -> None:
     assert m.to_finger_objects() == objects
     m.set(MatrixEntry(3, TargetKind.EFFECTOR, 9, gain=0.5, invert=True, mode=DriveMode.RATE))
     assert ConnectionMatrix.from_dict(m.to_dict()) == m
+    tuned = [FingerObject(0, 2, 1, True, gain=-2.0, invert=True, mode="rate"), *objects[1:]]
+    entry = ConnectionMatrix.from_finger_objects(tuned).for_finger(0)[0]
+    assert (entry.gain, entry.invert, entry.mode) == (-2.0, True, DriveMode.RATE)
+    assert ConnectionMatrix.from_finger_objects(tuned).to_finger_objects() == tuned
+    assert tuple(m.value for m in DriveMode) == FINGER_MODES
     with pytest.raises(ValueError, match="entry 1"):
         ConnectionMatrix.from_dict({"entries": [{"finger": "sixth"}]})
     with pytest.raises(ValueError):

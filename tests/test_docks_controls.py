@@ -18,7 +18,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.model.io.puppet_xml import load_puppet
+from app.model.io.puppet_xml import load_puppet, save_puppet
 from app.widgets.main_window import MainWindow
 
 CONTROLS = (QAbstractButton, QAbstractSpinBox, QComboBox, QAbstractSlider, QAbstractItemView,
@@ -153,5 +153,36 @@ def test_the_connection_matrix_writes_the_finger_objects_as_an_undo_step(window)
     assert window.puppet.fingers[0].related_link == 1
     dock.gain_spins[0].setValue(2.0)
     assert [e.gain for e in dock.matrix().for_finger(0)] == [2.0]
+    window.undo_action.trigger()  # the gain was its own step
+    assert window.puppet.fingers[0].related_link == 1 and window.puppet.fingers[0].gain == 1.0
     window.undo_action.trigger()
     assert window.puppet.fingers[0].related_link == 3
+
+
+def test_a_finger_gain_is_one_undo_step_and_is_saved_with_the_puppet(window, tmp_path):
+    dock = window.docks["connectionMatrixDock"]
+    stack = window.session.undo_stack
+    emitted = []
+    dock.matrix_changed.connect(emitted.append)
+    finger = next(o.finger for o in window.puppet.fingers if o.related_link >= 0)
+    dock.gain_spins[finger].setValue(2.5)
+    assert stack.count() == 1 and window.puppet.fingers[finger].gain == 2.5
+    assert [e.gain for e in emitted[-1].for_finger(finger)] == [2.5]  # the performance's
+    dock.invert_checks[finger].click()
+    combo = dock.mode_combos[finger]
+    combo.setCurrentIndex(combo.findData("rate"))
+    combo.activated.emit(combo.currentIndex())
+    assert stack.count() == 3 and window.puppet.fingers[finger].mode == "rate"
+    window.undo_action.trigger()
+    window.undo_action.trigger()
+    assert not window.puppet.fingers[finger].invert and combo.currentData() == "relative"
+    window.undo_action.trigger()
+    assert window.puppet.fingers[finger].gain == 1.0 and dock.gain_spins[finger].value() == 1.0
+    assert [e.gain for e in emitted[-1].for_finger(finger)] == [1.0]
+    window.redo_action.trigger()
+    assert dock.gain_spins[finger].value() == 2.5
+    save_puppet(window.puppet, tmp_path / "frog.xml")
+    reloaded = load_puppet(tmp_path / "frog.xml")
+    assert reloaded.fingers[finger].gain == 2.5
+    window.set_puppet(reloaded)
+    assert dock.gain_spins[finger].value() == 2.5

@@ -107,8 +107,10 @@ def rich_puppet(mesh: Path | None) -> Puppet:
     rig.connections[1] = Connection(1, links=[1, 2], root=0, name="mouth",
                                     fixed_ends=[2], extern_control=True, conn_matrix_id=3)
     rig.connections[2] = Connection(2, links=[3, 1], root=5, name="jaw chain")  # shares 1
-    puppet.fingers = [FingerObject(0, 1, 1, True), FingerObject(1, 3, 2, True),
-                      FingerObject(2), FingerObject(3, 2, 1, False), FingerObject(4, -1, 2)]
+    puppet.fingers = [FingerObject(0, 1, 1, True),
+                      FingerObject(1, 3, 2, True, gain=-0.5, invert=True, mode="rate"),
+                      FingerObject(2), FingerObject(3, 2, 1, False, mode="absolute"),
+                      FingerObject(4, -1, 2, gain=1 / 3)]
     puppet.hand = HandModel(
         rotation_point=np.array([0.0, -1.0, 0.5]),
         fingertips=rng.normal(size=(5, 3)),
@@ -171,6 +173,20 @@ def test_round_trip_is_exact_and_saving_twice_gives_identical_bytes(tmp_path: Pa
     save_puppet(loaded, path)
     assert Path(f"{path}.bak").read_bytes() == first  # the previous version is kept
     assert load_puppet(path).rig.bones[2].name == "chin"
+
+
+def test_finger_gain_invert_and_mode_round_trip_and_defaults_are_not_written(
+        tmp_path: Path, mesh_file: Path) -> None:
+    path = tmp_path / "frog.xml"
+    save_puppet(rich_puppet(mesh_file), path)
+    fingers = load_puppet(path).fingers
+    assert (fingers[1].gain, fingers[1].invert, fingers[1].mode) == (-0.5, True, "rate")
+    assert fingers[3].mode == "absolute" and fingers[4].gain == 1 / 3  # exact
+    assert (fingers[0].gain, fingers[0].invert, fingers[0].mode) == (1.0, False, "relative")
+    root = etree.parse(str(path)).getroot()
+    thumb = root.find("FINGEROBJECTS/FINGER01")
+    assert set(thumb.attrib) == {"RELATEDLINK", "RELATEDCONN", "ACTIVE"}  # thesis layout
+    assert root.find("FINGEROBJECTS/FINGER02").get("MODE") == "rate"
 
 
 def test_saved_file_is_valid_against_the_schema(tmp_path: Path, mesh_file: Path) -> None:

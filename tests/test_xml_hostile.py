@@ -221,6 +221,11 @@ BROKEN = [
      "FINGER02 drives connection 6, which does not exist", None),
     ('<FINGER01 RELATEDLINK="1"', '<FINGER01 RELATEDLINK="5"',
      "FINGER01 drives link 5, which does not exist", None),
+    ('GAIN="-0.5"', 'GAIN="NaN"', "FINGER02 GAIN='NaN' is not a finite number", None),
+    ('MODE="rate"', 'MODE="sideways"',
+     "FINGER02 MODE='sideways' is not one of absolute, relative, rate", None),
+    ('INVERT="1" MODE="rate"', 'INVERT="maybe" MODE="rate"',
+     "FINGER02 INVERT='maybe' is not 0 or 1", None),
     # duplicate ids
     ('<SKELETONBONE ID="1"', '<SKELETONBONE ID="0"', "SKELETONBONE ID='0' is already used by "
      "the SKELETONBONE on line", None),

@@ -107,132 +107,157 @@
         <translation>Anzeigen oder ausblenden, welcher Finger welches Element bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="54"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="52"/>
         <source>Thumb</source>
         <translation>Daumen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="54"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="52"/>
         <source>Index</source>
         <translation>Zeigefinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="54"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="52"/>
         <source>Middle</source>
         <translation>Mittelfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="54"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="52"/>
         <source>Ring</source>
         <translation>Ringfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="55"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="53"/>
         <source>Pinky</source>
         <translation>Kleiner Finger</translation>
     </message>
     <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="57"/>
+        <source>Absolute</source>
+        <translation>Absolut</translation>
+    </message>
+    <message>
         <location filename="../app/widgets/docks/connection_matrix_dock.py" line="58"/>
+        <source>Relative</source>
+        <translation>Relativ</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="59"/>
+        <source>Rate</source>
+        <translation>Geschwindigkeit</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="62"/>
         <source>Hand model</source>
         <translation>Handmodell</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="59"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="63"/>
         <source>How the glove drives the puppet</source>
         <translation>Wie der Handschuh die Puppe bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="63"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="67"/>
         <source>Hand in the puppet</source>
         <translation>Hand in der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="64"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="68"/>
         <source>Each finger rotates its element about the rotation point (THESIS 6.2.2)</source>
         <translation>Jeder Finger dreht sein Element um den Drehpunkt (Arbeit 6.2.2)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="67"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="71"/>
         <source>Glove as multi-mouse</source>
         <translation>Handschuh als Mehrfachmaus</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="68"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="72"/>
         <source>Each fingertip drags an end effector solved by CCD (THESIS 6.2.1)</source>
         <translation>Jede Fingerspitze zieht einen per CCD gelösten Endeffektor (Arbeit 6.2.1)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="78"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="82"/>
         <source>Fingers (rows) and the elements they drive</source>
         <translation>Finger (Zeilen) und die Elemente, die sie bewegen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="81"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="85"/>
         <source>Active</source>
         <translation>Aktiv</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="81"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="85"/>
         <source>Element</source>
         <translation>Element</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="81"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="85"/>
         <source>Gain</source>
         <translation>Verstärkung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="81"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="85"/>
         <source>Invert</source>
         <translation>Umkehren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="91"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="86"/>
+        <source>Mode</source>
+        <translation>Modus</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="97"/>
         <source>{0} drives its element</source>
         <translation>{0} bewegt sein Element</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="95"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="101"/>
         <source>The link of a connection the {0} drives</source>
         <translation>Das Gelenk einer Verbindung, das der {0} bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="99"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="105"/>
         <source>How strongly the {0} drives it</source>
         <translation>Wie stark der {0} es bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="106"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="113"/>
         <source>Bending the {0} moves the element the other way</source>
         <translation>Beugen des {0} bewegt das Element in die andere Richtung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="119"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="118"/>
+        <source>How the {0}&apos;s bend drives the element</source>
+        <translation>Wie die Beugung des {0} das Element bewegt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="133"/>
         <source>Rotation point</source>
         <translation>Drehpunkt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="120"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="134"/>
         <source>The wrist of the virtual hand inside the puppet</source>
         <translation>Das Handgelenk der virtuellen Hand in der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="126"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="140"/>
         <source>{0} of the rotation point</source>
         <translation>{0} des Drehpunkts</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="147"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="161"/>
         <source>— nothing —</source>
         <translation>— nichts —</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="150"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="164"/>
         <source>Connection {0}</source>
         <translation>Verbindung {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="152"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="166"/>
         <source>{0}: link {1}</source>
         <translation>{0}: Gelenk {1}</translation>
     </message>
@@ -1639,32 +1664,32 @@
 <context>
     <name>PuppetViewport</name>
     <message>
-        <location filename="../app/widgets/viewport.py" line="140"/>
+        <location filename="../app/widgets/viewport.py" line="141"/>
         <source>Drag to orbit, Shift+drag or middle-drag to pan, wheel or right-drag to zoom, F to frame all</source>
         <translation>Ziehen zum Drehen, Umschalt+Ziehen oder Mitteltaste zum Verschieben, Mausrad oder Rechtsziehen zum Zoomen, F zeigt alles</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="144"/>
+        <location filename="../app/widgets/viewport.py" line="145"/>
         <source>3D view: drag to orbit, Shift+drag to pan, wheel to zoom, F frames all</source>
         <translation>3D-Ansicht: Ziehen dreht, Umschalt+Ziehen verschiebt, Mausrad zoomt, F zeigt alles</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="255"/>
+        <location filename="../app/widgets/viewport.py" line="256"/>
         <source>No OpenGL context could be created for the 3D view.</source>
         <translation>Für die 3D-Ansicht konnte kein OpenGL-Kontext erzeugt werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="264"/>
+        <location filename="../app/widgets/viewport.py" line="265"/>
         <source>The 3D view needs OpenGL 3.3; this system offers {0}.{1}.</source>
         <translation>Die 3D-Ansicht braucht OpenGL 3.3; dieses System bietet {0}.{1}.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="274"/>
+        <location filename="../app/widgets/viewport.py" line="275"/>
         <source>The 3D view cannot start: {0}</source>
         <translation>Die 3D-Ansicht kann nicht starten: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="330"/>
+        <location filename="../app/widgets/viewport.py" line="331"/>
         <source>The 3D view stopped drawing: {0}</source>
         <translation>Die 3D-Ansicht zeichnet nicht mehr: {0}</translation>
     </message>
@@ -2471,12 +2496,12 @@
 <context>
     <name>ViewportPanel</name>
     <message>
-        <location filename="../app/widgets/viewport.py" line="488"/>
+        <location filename="../app/widgets/viewport.py" line="480"/>
         <source>The 3D view is unavailable on this system</source>
         <translation>Die 3D-Ansicht ist auf diesem System nicht verfügbar</translation>
     </message>
     <message>
-        <location filename="../app/widgets/viewport.py" line="505"/>
+        <location filename="../app/widgets/viewport.py" line="497"/>
         <source>No 3D view
 
 {0}

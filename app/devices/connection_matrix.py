@@ -89,9 +89,11 @@ class ConnectionMatrix:
     @staticmethod
     def from_finger_objects(objects: Sequence[FingerObject]) -> ConnectionMatrix:
         """The thesis file's FINGER01..05: finger i drives ``related_link`` of
-        ``related_conn`` when active."""
+        ``related_conn`` when active, with its gain, inversion and drive mode (a mode the
+        model does not know raises ValueError)."""
         return ConnectionMatrix([
             MatrixEntry(o.finger, TargetKind.ELEMENT, o.related_link, o.related_conn,
+                        gain=float(o.gain), invert=bool(o.invert), mode=DriveMode(o.mode),
                         active=o.active)
             for o in objects if o.related_link >= 0
         ])
@@ -101,7 +103,8 @@ class ConnectionMatrix:
         out = [FingerObject(finger=i) for i in range(5)]
         for e in self.entries:
             if e.kind == TargetKind.ELEMENT and out[e.finger].related_link < 0:
-                out[e.finger] = FingerObject(e.finger, e.target, e.connection, e.active)
+                out[e.finger] = FingerObject(e.finger, e.target, e.connection, e.active,
+                                             gain=e.gain, invert=e.invert, mode=e.mode.value)
         return out
 
     def to_dict(self) -> dict:

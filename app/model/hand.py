@@ -11,6 +11,9 @@ import numpy as np
 from app.model.geometry import Vec3
 
 FINGER_NAMES = ("thumb", "index", "middle", "ring", "pinky")
+# How a finger's bend drives its element (the connection matrix's DriveMode values, THESIS §6):
+# kept as plain strings here because the model must not import the device layer.
+FINGER_MODES = ("absolute", "relative", "rate")
 
 
 def _zeros3() -> Vec3:
@@ -44,12 +47,17 @@ class HandModel:
 @dataclass
 class FingerObject:
     """FINGER01..05 of the thesis file: finger i drives ``related_link`` of
-    ``related_conn`` (-1 = nothing) when ``active``."""
+    ``related_conn`` (-1 = nothing) when ``active``, scaled by ``gain``, bent the other way
+    when ``invert``, in drive ``mode`` (one of :data:`FINGER_MODES`). The defaults are what a
+    thesis file without these attributes means."""
 
     finger: int
     related_link: int = -1
     related_conn: int = -1
     active: bool = False
+    gain: float = 1.0
+    invert: bool = False
+    mode: str = "relative"
 
 
 def default_finger_objects() -> list[FingerObject]:

@@ -35,7 +35,7 @@ from lxml import etree
 from app.model.errors import MeshVolumeError, PuppetFileError
 from app.model.expressions import ExpressionPreset
 from app.model.glove_profile import FingerCalibration, GloveProfile
-from app.model.hand import FingerObject, HandModel, default_finger_objects
+from app.model.hand import FINGER_MODES, FingerObject, HandModel, default_finger_objects
 from app.model.io.atomic import atomic_write_bytes
 from app.model.io.xml_safe import parse_xml_bytes, read_file_bytes, safe_parser
 from app.model.puppet import Hull, InnerLayer, InnerLayerParameters, Puppet
@@ -770,6 +770,9 @@ class _Reader:
                 finger.related_link = self.int_(found, "RELATEDLINK", -1)
                 finger.related_conn = self.int_(found, "RELATEDCONN", -1)
                 finger.active = self.bool_(found, "ACTIVE", False)
+                finger.gain = self.float_(found, "GAIN", finger.gain)
+                finger.invert = self.bool_(found, "INVERT", finger.invert)
+                finger.mode = self.choice(found, "MODE", FINGER_MODES, finger.mode)
         return fingers
 
     def hand(self, el: etree._Element) -> HandModel:
@@ -913,6 +916,20 @@ def _bool(value: bool) -> str:
     return "1" if value else "0"
 
 
+def _finger_drive(finger: FingerObject) -> dict[str, str]:
+    """GAIN / INVERT / MODE of a finger object, each only when not the default, so files that
+    never set them (and the thesis's own) are written exactly as before."""
+    default = FingerObject(finger.finger)
+    out = {}
+    if finger.gain != default.gain:
+        out["GAIN"] = _num(finger.gain)
+    if finger.invert != default.invert:
+        out["INVERT"] = _bool(finger.invert)
+    if finger.mode != default.mode:
+        out["MODE"] = finger.mode
+    return out
+
+
 class _Writer:
     """Builds the element tree in a fixed order; number lists are filled in after indenting so
     they get one item per line under their element."""
@@ -1050,7 +1067,8 @@ class _Writer:
         el = self.add(root, "FINGEROBJECTS")
         for finger in sorted(fingers, key=lambda f: f.finger):
             self.add(el, f"FINGER{finger.finger + 1:02d}", RELATEDLINK=_int(finger.related_link),
-                     RELATEDCONN=_int(finger.related_conn), ACTIVE=_bool(finger.active))
+                     RELATEDCONN=_int(finger.related_conn), ACTIVE=_bool(finger.active),
+                     **_finger_drive(finger))
 
     def hand(self, root: etree._Element, hand: HandModel) -> None:
         el = self.add(root, "HANDOBJECT")

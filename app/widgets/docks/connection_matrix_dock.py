@@ -1,10 +1,10 @@
-"""Input → Connection Matrix (THESIS §6): which finger drives which element, with a gain and
-an inversion; the hand-model switch (glove as a multi-mouse, 6.2.1, or hand in the puppet,
-6.2.2); and the hand model's rotation point (the wrist).
+"""Input → Connection Matrix (THESIS §6): which finger drives which element, with a gain, an
+inversion and a drive mode; the hand-model switch (glove as a multi-mouse, 6.2.1, or hand in
+the puppet, 6.2.2); and the hand model's rotation point (the wrist).
 
-The finger → link assignment is the document's FINGER01..05 (saved with the puppet, one undo
-step per change); gain and inversion live in the :class:`ConnectionMatrix` handed to the
-performance (``matrix_changed``)."""
+Everything per finger is the document's FINGER01..05 (saved with the puppet, one undo step per
+change); the dock shows the document and hands the :class:`ConnectionMatrix` built from it to
+the running performance (``matrix_changed``)."""
 
 from __future__ import annotations
 
@@ -26,13 +26,13 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.devices.connection_matrix import ConnectionMatrix, MatrixEntry, TargetKind
+from app.devices.connection_matrix import ConnectionMatrix, DriveMode, TargetKind
 from app.model.edits import Change, SetAttribute
 from app.model.hand import FingerObject
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
 
-COLUMNS = 5  # active, element, gain, invert, (finger name in the row header)
+COLUMNS = 5  # active, element, gain, invert, mode (finger name in the row header)
 
 
 class ConnectionMatrixDock(StudioDock):
@@ -42,8 +42,6 @@ class ConnectionMatrixDock(StudioDock):
     def __init__(self, session: StudioSession, parent: QWidget | None = None) -> None:
         super().__init__("connectionMatrixDock", self.tr("Connection Matrix"), session, parent)
         self.describe_toggle(self.tr("Show or hide which finger drives which element"))
-        self.gains = [1.0] * 5
-        self.inverts = [False] * 5
         self.hand_mode = TargetKind.ELEMENT
         self._build()
         session.puppet_replaced.connect(self.refresh)
@@ -53,6 +51,12 @@ class ConnectionMatrixDock(StudioDock):
     def _finger_names(self) -> list[str]:
         return [self.tr("Thumb"), self.tr("Index"), self.tr("Middle"), self.tr("Ring"),
                 self.tr("Pinky")]
+
+    def _mode_names(self) -> list[tuple[str, str]]:
+        """(shown text, FingerObject.mode) of every drive mode."""
+        return [(self.tr("Absolute"), DriveMode.ABSOLUTE.value),
+                (self.tr("Relative"), DriveMode.RELATIVE.value),
+                (self.tr("Rate"), DriveMode.RATE.value)]
 
     def _build(self) -> None:
         modes = QGroupBox(self.tr("Hand model"), self)
@@ -74,11 +78,12 @@ class ConnectionMatrixDock(StudioDock):
         self.hand_radio.toggled.connect(self._on_hand_mode)
         self.body_layout.addWidget(modes)
 
-        self.table = explain(QTableWidget(5, 4, self),
+        self.table = explain(QTableWidget(5, COLUMNS, self),
                              self.tr("Fingers (rows) and the elements they drive"))
         self.table.setObjectName("connectionMatrixTable")
         self.table.setHorizontalHeaderLabels(
-            [self.tr("Active"), self.tr("Element"), self.tr("Gain"), self.tr("Invert")])
+            [self.tr("Active"), self.tr("Element"), self.tr("Gain"), self.tr("Invert"),
+             self.tr("Mode")])
         self.table.setVerticalHeaderLabels(self._finger_names())
         self.table.horizontalHeader().setStretchLastSection(True)
         self.table.setMinimumHeight(190)
@@ -86,6 +91,7 @@ class ConnectionMatrixDock(StudioDock):
         self.target_combos: list[QComboBox] = []
         self.gain_spins: list[QDoubleSpinBox] = []
         self.invert_checks: list[QCheckBox] = []
+        self.mode_combos: list[QComboBox] = []
         for finger, name in enumerate(self._finger_names()):
             active = explain(QCheckBox(self.table),
                              self.tr("{0} drives its element").format(name))
@@ -101,18 +107,26 @@ class ConnectionMatrixDock(StudioDock):
             gain.setRange(-5.0, 5.0)
             gain.setSingleStep(0.1)
             gain.setValue(1.0)
+            gain.setKeyboardTracking(False)  # a typed number is one change, not one per key
             gain.valueChanged.connect(lambda v, f=finger: self._on_gain(f, v))
             invert = explain(QCheckBox(self.table),
                              self.tr("Bending the {0} moves the element the other way")
                              .format(name))
             invert.setObjectName(f"fingerInvert{finger}")
             invert.clicked.connect(lambda v, f=finger: self._on_invert(f, v))
-            for column, widget in enumerate((active, target, gain, invert)):
+            mode = explain(QComboBox(self.table),
+                           self.tr("How the {0}'s bend drives the element").format(name))
+            mode.setObjectName(f"fingerMode{finger}")
+            for text, value in self._mode_names():
+                mode.addItem(text, value)
+            mode.activated.connect(lambda _=0, f=finger: self._on_mode(f))
+            for column, widget in enumerate((active, target, gain, invert, mode)):
                 self.table.setCellWidget(finger, column, widget)
             self.active_checks.append(active)
             self.target_combos.append(target)
             self.gain_spins.append(gain)
             self.invert_checks.append(invert)
+            self.mode_combos.append(mode)
         self.table.resizeColumnsToContents()
         self.body_layout.addWidget(self.table)
 
@@ -166,6 +180,13 @@ class ConnectionMatrixDock(StudioDock):
             combo.setCurrentIndex(max(0, index))
             combo.blockSignals(False)
             self.active_checks[finger].setChecked(obj.active)
+            spin = self.gain_spins[finger]
+            spin.blockSignals(True)
+            spin.setValue(float(obj.gain))
+            spin.blockSignals(False)
+            self.invert_checks[finger].setChecked(obj.invert)
+            mode = self.mode_combos[finger]
+            mode.setCurrentIndex(max(0, mode.findData(obj.mode)))
         for spin, value in zip(self.point_spins, puppet.hand.rotation_point, strict=True):
             spin.blockSignals(True)
             spin.setValue(float(value))
@@ -186,37 +207,40 @@ class ConnectionMatrixDock(StudioDock):
         return FingerObject(finger=finger)
 
     def matrix(self) -> ConnectionMatrix:
-        """The connection matrix as the performance uses it."""
-        entries = []
-        for obj in self.session.puppet.fingers:
-            if obj.related_link < 0:
-                continue
-            entries.append(MatrixEntry(obj.finger, self.hand_mode, obj.related_link,
-                                       obj.related_conn, gain=self.gains[obj.finger],
-                                       invert=self.inverts[obj.finger], active=obj.active))
-        return ConnectionMatrix(entries)
+        """The connection matrix as the performance uses it: the document's finger objects,
+        aimed at elements or effectors by the hand-model switch."""
+        matrix = ConnectionMatrix.from_finger_objects(self.session.puppet.fingers)
+        matrix.entries = [dataclasses.replace(e, kind=self.hand_mode) for e in matrix.entries]
+        return matrix
 
     # --- editing --------------------------------------------------------------------------
+    def _set_finger(self, finger: int, text: str, **changes: object) -> None:
+        """One undo step: finger object ``finger`` with ``changes`` (nothing when unchanged).
+        The whole list is replaced so a document with fewer than five objects gets them."""
+        fingers = [dataclasses.replace(o) for o in self.session.puppet.fingers]
+        present = {o.finger for o in fingers}
+        fingers += [FingerObject(finger=i) for i in range(5) if i not in present]
+        fingers = [dataclasses.replace(o, **changes) if o.finger == finger else o
+                   for o in fingers]
+        if fingers != self.session.puppet.fingers:
+            self.session.push(SetAttribute(self.session.puppet, "fingers", fingers,
+                                           topic="fingers", text=text))
+
     def _on_finger_edited(self, finger: int) -> None:
         cid, lid = self.target_list[max(0, self.target_combos[finger].currentIndex())]
         active = self.active_checks[finger].isChecked()
-        fingers = [dataclasses.replace(o) for o in self.session.puppet.fingers]
-        while len(fingers) < 5:
-            fingers.append(FingerObject(finger=len(fingers)))
-        for index, obj in enumerate(fingers):
-            if obj.finger == finger:
-                fingers[index] = FingerObject(finger, lid, cid, active and lid >= 0)
-        if fingers != self.session.puppet.fingers:
-            self.session.push(SetAttribute(self.session.puppet, "fingers", fingers,
-                                           topic="fingers", text="Connect finger"))
+        self._set_finger(finger, "Connect finger", related_link=lid, related_conn=cid,
+                         active=active and lid >= 0)
 
     def _on_gain(self, finger: int, value: float) -> None:
-        self.gains[finger] = float(value)
-        self.matrix_changed.emit(self.matrix())
+        self._set_finger(finger, "Set finger gain", gain=float(value))
 
     def _on_invert(self, finger: int, inverted: bool) -> None:
-        self.inverts[finger] = bool(inverted)
-        self.matrix_changed.emit(self.matrix())
+        self._set_finger(finger, "Invert finger", invert=bool(inverted))
+
+    def _on_mode(self, finger: int) -> None:
+        self._set_finger(finger, "Set finger mode",
+                         mode=str(self.mode_combos[finger].currentData()))
 
     def _on_hand_mode(self, hand_in_puppet: bool) -> None:
         self.hand_mode = TargetKind.ELEMENT if hand_in_puppet else TargetKind.EFFECTOR
