@@ -6,6 +6,8 @@ without a MIDI backend; the device opens a port through mido (python-rtmidi back
 from __future__ import annotations
 
 import contextlib
+import os
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -85,8 +87,14 @@ def _mido():
     return mido
 
 
+ALSA_SEQUENCER = "/dev/snd/seq"
+
+
 def discover() -> list[DeviceInfo]:
-    """MIDI inputs; none when no backend is installed."""
+    """MIDI inputs; none when no backend is installed or (Linux) there is no ALSA sequencer,
+    whose absence ALSA would otherwise report on stderr at every scan."""
+    if sys.platform.startswith("linux") and not os.path.exists(ALSA_SEQUENCER):
+        return []
     try:
         names = _mido().get_input_names()
     except Exception:  # no backend (python-rtmidi absent) or no MIDI subsystem
