@@ -151,6 +151,21 @@ def _joint_rotation(first, count, axis, q, rev, M, T, out):
                 out[j, i] = t
 
 
+@njit(**_JIT, inline="always")
+def _twist_angle(R, d0, d1, d2):
+    """Twist of the rotation R about the unit direction d (swing-twist split): 2 atan2(v · d, w)
+    of R's quaternion (w, v), wrapped into (-pi, pi]."""
+    w = 0.5 * math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2]))
+    vx = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])),
+                             R[2, 1] - R[1, 2])
+    vy = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])),
+                             R[0, 2] - R[2, 0])
+    vz = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])),
+                             R[1, 0] - R[0, 1])
+    tw = 2.0 * math.atan2(vx * d0 + vy * d1 + vz * d2, w)
+    return tw - TWO_PI if tw > math.pi else tw
+
+
 @njit(**_JIT)
 def joint_admissible(j, q, axis, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
                      jrev, M, T, Rj):
@@ -164,18 +179,7 @@ def joint_admissible(j, q, axis, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi
         if dot < cone_cos[j] - 1e-12:
             return False
     if twist_lo[j] > -math.pi or twist_hi[j] < math.pi:
-        # swing-twist split: twist angle = 2 atan2(v · d, w) of the joint's quaternion
-        tr = Rj[0, 0] + Rj[1, 1] + Rj[2, 2]
-        w = 0.5 * math.sqrt(max(0.0, 1.0 + tr))
-        vx = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 + Rj[0, 0] - Rj[1, 1] - Rj[2, 2])),
-                                 Rj[2, 1] - Rj[1, 2])
-        vy = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - Rj[0, 0] + Rj[1, 1] - Rj[2, 2])),
-                                 Rj[0, 2] - Rj[2, 0])
-        vz = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - Rj[0, 0] - Rj[1, 1] + Rj[2, 2])),
-                                 Rj[1, 0] - Rj[0, 1])
-        tw = 2.0 * math.atan2(vx * d0 + vy * d1 + vz * d2, w)
-        if tw > math.pi:
-            tw -= TWO_PI
+        tw = _twist_angle(Rj, d0, d1, d2)
         if tw < twist_lo[j] - 1e-12 or tw > twist_hi[j] + 1e-12:
             return False
     return True
@@ -199,17 +203,7 @@ def _swing_twist_clamp(j, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, R, 
     twist range, the turned direction R d moved along its great circle through the cone axis
     onto the rim, S the shortest rotation from d to that direction."""
     d0, d1, d2 = rest_dir[j, 0], rest_dir[j, 1], rest_dir[j, 2]
-    w = 0.5 * math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2]))
-    vx = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])),
-                             R[2, 1] - R[1, 2])
-    vy = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])),
-                             R[0, 2] - R[2, 0])
-    vz = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])),
-                             R[1, 0] - R[0, 1])
-    tau = 2.0 * math.atan2(vx * d0 + vy * d1 + vz * d2, w)
-    if tau > math.pi:
-        tau -= TWO_PI
-    tau = min(max(tau, twist_lo[j]), twist_hi[j])
+    tau = min(max(_twist_angle(R, d0, d1, d2), twist_lo[j]), twist_hi[j])
     tx = R[0, 0] * d0 + R[0, 1] * d1 + R[0, 2] * d2
     ty = R[1, 0] * d0 + R[1, 1] * d1 + R[1, 2] * d2
     tz = R[2, 0] * d0 + R[2, 1] * d1 + R[2, 2] * d2
