@@ -1,5 +1,6 @@
 """The command line: ``python -m app [open FILE | validate FILE… | info FILE [--json] |
---screenshot PATH [FILE] | --version]``. With no arguments it opens the studio on the frog.
+bench NAME | perform PUPPET … | export PUPPET … | --screenshot PATH [FILE] | --version]``.
+With no arguments it opens the studio on the frog.
 
 Every command that meets a bad file prints one line ``path:line: what is wrong`` on stderr
 and exits 2 — never a traceback.
@@ -18,7 +19,6 @@ from app.model.errors import PuppetFileError
 
 EXIT_OK = 0
 EXIT_BAD_FILE = 2
-DEFAULT_PUPPET = Path(__file__).resolve().parent.parent / "resources" / "puppets" / "frog.xml"
 
 COMMANDS = ("open", "validate", "info", "bench", "perform", "export")
 
@@ -107,10 +107,8 @@ def _dispatch(args: list[str]) -> int:
 
 
 def _studio(path: Path | None, screenshot: Path | None) -> int:
-    from app.widgets.studio import run_studio
+    from app.widgets.studio import run_studio  # no path: run_studio opens the sample frog
 
-    if path is None and DEFAULT_PUPPET.exists():
-        path = DEFAULT_PUPPET
     return run_studio(path, screenshot=screenshot)
 
 
