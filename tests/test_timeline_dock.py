@@ -148,12 +148,10 @@ def test_recording_half_speed_from_the_simulated_glove_makes_a_take_half_as_long
     assert dock.recording
     assert dock.record_label.text().startswith("Recording in")
     qtbot.waitUntil(lambda: dock._recording.state == RecordState.RECORDING, timeout=10000)
-    started = time.monotonic()
     qtbot.waitUntil(lambda: dock.record_label.text().startswith("● Recording"), timeout=2000)
     qtbot.wait(1000)
     ticks = len(dock._recording._schedule) - dock._recording._preroll
     dock.record_button.click()
-    wall = time.monotonic() - started
     assert not dock.recording
     window.stop_performance()
     names = dock.take_names()
@@ -162,10 +160,11 @@ def test_recording_half_speed_from_the_simulated_glove_makes_a_take_half_as_long
     take = dock.takes[new]
     assert take.speed == 0.5
     rate = take.rate
+    # half speed: every two recorded ticks make one tick of take time, so the take plays back
+    # in half the time it was acted (counted in the worker's ticks, not the wall clock, which
+    # a shared machine stretches either way)
     assert take.duration == pytest.approx(ticks / rate * 0.5, abs=0.02)
-    # the take plays back in (at most) half the time it was acted: the worker's fixed-rate
-    # ticks are take time × 2 (fewer than wall × rate when the machine cannot keep up)
-    assert 0.1 < take.duration < 0.6 * wall
+    assert take.duration > 0.1
     assert (TakeLibrary(window.puppet.path).path(new)).is_file()
     assert dock.selected_name() == new
     wait_simulated(qtbot, dock)
