@@ -36,7 +36,7 @@ def test_two_link_reach_annulus():  # eq. 5.1: |L1 - L2| <= |X| <= L1 + L2
     for r, reachable in ((0.3, False), (0.45, True), (1.0, True), (1.55, True), (1.7, False)):
         goal = np.array([r * math.cos(0.7), r * math.sin(0.7), 0.0])
         res = solve_ccd(chain, np.zeros(2), [tip_effector(chain, goal)], tol=1e-6,
-                        perturbations=0)
+                        restarts=0)
         expected = 0.0 if reachable else abs(r - np.clip(r, 0.4, 1.6))
         assert res.position_error == pytest.approx(expected, abs=1e-5)
 
@@ -47,7 +47,7 @@ def test_unreachable_goal_stretches_chain_and_stays_still():
     q = np.zeros(3)
     poses = []
     for _ in range(6):  # the goal is held over several frames
-        q = solve_ccd(chain, q, [tip_effector(chain, goal)], tol=1e-4, perturbations=0).q
+        q = solve_ccd(chain, q, [tip_effector(chain, goal)], tol=1e-4, restarts=0).q
         poses.append(q.copy())
     _, ends = element_nodes(chain, q)
     assert np.allclose(ends[-1], [0.0, 3.0, 0.0], atol=1e-3)  # stretched toward the goal

@@ -54,7 +54,7 @@ def test_held_out_of_reach_goal_gives_a_still_pose(case):
     q = np.zeros(chain.n)
     frames, errors = [], []
     for _ in range(8):  # the goal is held over frames: the pose settles, never swings back
-        res = solve_ccd(chain, q, tip(chain, far), tol=1e-6, perturbations=0)
+        res = solve_ccd(chain, q, tip(chain, far), tol=1e-6, restarts=0)
         q = res.q
         frames.append(q.copy())
         errors.append(res.error)

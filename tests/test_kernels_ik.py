@@ -10,9 +10,9 @@ from app.model.rig import Bone, Connection, Link, Rig
 from app.solver import ccd_kernels as K
 from app.solver.ccd import Effector, sweep, sweep_reference
 from app.solver.chain import build_chain, synthetic_chain
-from app.solver.constraints import project_joint_reference
+from app.solver.constraints import limits_respected, project_joint_reference
 from app.solver.fk import frames, frames_reference
-from app.solver.jacobian import dls_step_reference
+from app.solver.jacobian import dls_step, dls_step_reference
 
 
 def random_chain(seed, n=7):
@@ -68,18 +68,35 @@ def test_cone_projection_kernel_matches_reference():
         assert np.allclose(qk, project_joint_reference(c, 0, q), atol=1e-12)
 
 
-@pytest.mark.parametrize("seed", range(4))
+def cone_rig_chain(seed):
+    """Three ball joints with cones and twist limits, axes turned away from the parents'."""
+    rng = np.random.default_rng(seed)
+    rig = Rig()
+    p = np.zeros(3)
+    for i in range(4):
+        d = rng.normal(size=3)
+        rig.bones[i] = Bone(i, p.copy(), p + d / np.linalg.norm(d) * rng.uniform(0.4, 1.0))
+        p = rig.bones[i].end
+    for i in range(1, 4):
+        q = rng.normal(size=4)
+        rig.links[i] = Link(i, i - 1, i, rig.bones[i].tail.copy(),
+                            axis_orientation=q / np.linalg.norm(q),
+                            cone_axis=rng.normal(size=3), cone_half_angle=rng.uniform(0.3, 1.5),
+                            twist_range=(-rng.uniform(0.1, 1.0), rng.uniform(0.1, 1.0)))
+    rig.connections[1] = Connection(1, links=[1, 2, 3], root=0)
+    return build_chain(rig, 1)
+
+
+@pytest.mark.parametrize("seed", range(6))
 def test_dls_step_kernel_matches_reference(seed):
-    chain = random_chain(seed, n=6)
+    chain = random_chain(seed, n=6) if seed < 3 else cone_rig_chain(seed)
     rng = np.random.default_rng(seed)
     q = np.clip(rng.uniform(chain.lo, chain.hi) * 1.3, chain.lo, chain.hi)
-    effs = [Effector(chain.n - 1, chain.element_end[-1], rng.normal(size=3)),
-            Effector(2, chain.element_end[3], rng.normal(size=3))]
-    from app.solver.ccd import Workspace, pack_effectors
-    ws, pk = Workspace(chain.n, 2, 1), pack_effectors(chain, effs)
-    qk = q.copy()
-    K.dls_step(chain.parent, chain.offset, chain.pivot_rest, chain.axis, chain.kind, chain.lo,
-               chain.hi, chain.max_step, chain.base_origin, np.eye(3), chain.base_origin, qk,
-               pk.frame, pk.point, pk.goal, 0.3, 0.8, ws.R, ws.P, ws.M, ws.E, ws.J, ws.A,
-               ws.rhs, ws.y, ws.active, ws.ones)
+    tip_frame, mid_frame = chain.n - 1, min(2, chain.n - 2)
+    axes = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    effs = [Effector(tip_frame, chain.element_end[-1], rng.normal(size=3),
+                     goal_axes=axes * np.sign(np.linalg.det(axes)), w_o=0.7),
+            Effector(mid_frame, chain.element_end[2], rng.normal(size=3))]
+    qk = dls_step(chain, q, effs, 0.3, 0.8)
     assert np.allclose(qk, dls_step_reference(chain, q, effs, 0.3, 0.8), atol=1e-10)
+    assert limits_respected(chain, qk)

@@ -200,7 +200,7 @@ def test_goal_held_against_the_limits_gives_a_still_pose(seed, n):
     poses = []
     for _ in range(6):  # the same goal held over frames
         q = solve_ccd(chain, q, [Effector(n - 1, chain.element_end[-1], goal)], tol=1e-9,
-                      perturbations=0).q
+                      restarts=0).q
         poses.append(q.copy())
     for a, b in zip(poses[1:], poses[2:], strict=False):
         assert np.array_equal(a, b)  # not a single bit of creep once settled

@@ -19,7 +19,7 @@ import time
 import numpy as np
 
 from app.solver import ccd_kernels as K
-from app.solver.ccd import Effector, Workspace, pack_effectors
+from app.solver.ccd import Effector, Workspace, angle_tolerance, pack_effectors
 from app.solver.chain import ChainArrays, synthetic_chain
 from app.solver.fk import base_frame, frames
 
@@ -50,29 +50,28 @@ def make_case(n: int, seed: int = SEED, targets: int = 500
 
 
 class FastCCD:
-    """Arrays prepared once; per solve only the goal changes (what a live frame does)."""
+    """Arrays prepared once; per solve only the goal changes (what a live frame does): the
+    kernel called directly, the reference the public paths are measured against."""
 
-    def __init__(self, chain: ChainArrays, tip: np.ndarray, max_sweeps: int = 200) -> None:
+    def __init__(self, chain: ChainArrays, tip: np.ndarray, max_sweeps: int = 200,
+                 restarts: int = 6) -> None:
         self.c = chain
         self.pk = pack_effectors(chain, [Effector(chain.n - 1, tip, np.zeros(3))])
-        self.ws = Workspace(chain.n, 1, max_sweeps)
+        self.ws = Workspace(chain.n, 1, max_sweeps, restarts)
         self.R0, self.p0 = base_frame(chain, None)
+        self.base = np.eye(4)
         self.q = np.zeros(chain.n)
         self.max_sweeps = max_sweeps
-        self.damping = 1e-3 * float(np.sum(np.linalg.norm(chain.offset, axis=1)) + tip[0])
+        self.restarts = restarts
+        self.damping = 1e-3 * chain.reach()
+        self.otol = angle_tolerance(1e-3)
 
     def solve(self, goal: np.ndarray, tol: float) -> tuple[int, float]:
         c, pk, ws = self.c, self.pk, self.ws
         pk.goal[0] = goal
         self.q[:] = 0.0
-        s, e = K.ccd_solve(c.parent, c.offset, c.pivot_rest, c.axis, c.kind, c.lo, c.hi, c.eps,
-                           c.max_step, c.joint, c.joint_first, c.joint_count, c.cone_axis,
-                           c.cone_cos, c.twist_lo, c.twist_hi, c.rest_dir, c.joint_reversed,
-                           c.base_origin, self.R0, self.p0, self.q, pk.frame, pk.point, pk.axes,
-                           pk.goal, pk.goal_axes, pk.w_o, pk.paths, pk.path_start, tol * tol,
-                           self.max_sweeps, 3, self.damping, 6, 0, ws.R, ws.P, ws.M, ws.T,
-                           ws.Rj, ws.Rk, ws.qtmp, ws.E, ws.Ue, ws.best, ws.J, ws.A, ws.rhs,
-                           ws.y, ws.active, ws.history, ws.mask)
+        s, e = K.ccd_solve(*c.kernel_args, self.base, self.q, *pk.args, tol * tol, self.otol,
+                           self.max_sweeps, 3, self.damping, self.restarts, 0, *ws.solve_args)
         return int(s), math.sqrt(e)
 
     def dls(self, goal: np.ndarray, tol: float, damping: float, clamp: float,
@@ -81,22 +80,18 @@ class FastCCD:
         pk.goal[0] = goal
         self.q[:] = 0.0
         it, e = K.dls_solve(c.parent, c.offset, c.pivot_rest, c.axis, c.kind, c.lo, c.hi,
-                            c.max_step, c.base_origin, self.R0, self.p0, self.q, pk.frame,
-                            pk.point, pk.axes, pk.goal, pk.goal_axes, np.zeros(1), tol * tol,
-                            iters, damping, clamp, ws.R, ws.P, ws.M, ws.E, ws.Ue, ws.J, ws.A,
-                            ws.rhs, ws.y, ws.active, ws.ones)
+                            c.max_step, c.joint_first, c.joint_count, c.cone_axis, c.cone_cos,
+                            c.twist_lo, c.twist_hi, c.rest_dir, c.joint_reversed,
+                            c.base_origin, self.base, self.q, pk.frame, pk.point, pk.axes,
+                            pk.goal, pk.goal_axes, pk.w_o, pk.paths, tol * tol, self.otol,
+                            iters, damping, clamp, *ws.dls_args)
         return int(it), math.sqrt(e)
 
     def sweep_time(self, goal: np.ndarray, repeats: int) -> float:
         c, pk, ws = self.c, self.pk, self.ws
         pk.goal[0] = goal
         q = np.zeros(c.n)
-        args = (c.parent, c.offset, c.pivot_rest, c.axis, c.kind, c.lo, c.hi, c.eps,
-                c.max_step, c.joint, c.joint_first, c.joint_count, c.cone_axis, c.cone_cos,
-                c.twist_lo, c.twist_hi, c.rest_dir, c.joint_reversed, c.base_origin, self.R0,
-                self.p0, q, pk.frame, pk.point, pk.axes, pk.goal, pk.goal_axes, pk.w_o,
-                pk.paths, pk.path_start, ws.R, ws.P, ws.M, ws.T, ws.Rj, ws.Rk, ws.qtmp, ws.E,
-                ws.Ue)
+        args = (*c.kernel_args, self.R0, self.p0, q, *pk.args, *ws.sweep_args)
         q0 = np.zeros(c.n)
         K.repeat_sweeps(1, q0, *args)
         best = math.inf

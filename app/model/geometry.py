@@ -33,3 +33,26 @@ def quat_from_axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
     axis = axis / np.linalg.norm(axis)
     half = 0.5 * angle
     return np.concatenate([[np.cos(half)], np.sin(half) * axis])
+
+
+def quat_from_matrix(m: np.ndarray) -> np.ndarray:
+    """Unit quaternion (w, x, y, z) with w >= 0 of a 3x3 rotation matrix (Shepperd's method:
+    the largest of the four squared components is taken as the pivot, for accuracy)."""
+    m = np.asarray(m, dtype=np.float64)
+    t = np.trace(m)
+    squares = np.array([1.0 + t, 1.0 + 2 * m[0, 0] - t, 1.0 + 2 * m[1, 1] - t,
+                        1.0 + 2 * m[2, 2] - t])
+    i = int(np.argmax(squares))
+    r = 0.5 * np.sqrt(max(squares[i], 0.0))
+    f = 0.25 / r
+    if i == 0:
+        q = [r, (m[2, 1] - m[1, 2]) * f, (m[0, 2] - m[2, 0]) * f, (m[1, 0] - m[0, 1]) * f]
+    elif i == 1:
+        q = [(m[2, 1] - m[1, 2]) * f, r, (m[0, 1] + m[1, 0]) * f, (m[0, 2] + m[2, 0]) * f]
+    elif i == 2:
+        q = [(m[0, 2] - m[2, 0]) * f, (m[0, 1] + m[1, 0]) * f, r, (m[1, 2] + m[2, 1]) * f]
+    else:
+        q = [(m[1, 0] - m[0, 1]) * f, (m[0, 2] + m[2, 0]) * f, (m[1, 2] + m[2, 1]) * f, r]
+    out = np.asarray(q, dtype=np.float64)
+    out /= np.linalg.norm(out)
+    return -out if out[0] < 0 else out

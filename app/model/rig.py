@@ -13,7 +13,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from app.model.geometry import Vec3, quat_identity, quat_to_matrix, vec3
+from app.model.geometry import (
+    Vec3,
+    quat_from_axis_angle,
+    quat_from_matrix,
+    quat_identity,
+    quat_to_matrix,
+    vec3,
+)
 
 PLANES = ("XY", "XZ", "YZ")
 
@@ -142,10 +149,16 @@ class LinkType(enum.Enum):
 class Link:
     """A joint between two elements (THESIS §4, Link Options fig. 8.5).
 
-    ``axes`` says which local rotation axes (x, y, z) are free (1-3 DOF); ``ranges`` holds the
-    valid angle interval per plane XY, XZ, YZ (the three fan-shaped bands); a cone (axis +
-    half angle) may replace the bands; ``stiffness`` is the CCD joint weight eps_i of
-    eq. 5.21 (1 = moves freely, 0 = stiff); ``max_step`` bounds the change per solver step.
+    ``axes`` says which rotation axes (x, y, z) of the link's own frame are free (1-3 DOF);
+    ``axis_orientation`` (a unit quaternion w, x, y, z) turns that frame away from the parent
+    element's frame, so a hinge or ball joint may rotate about any direction the user chooses
+    (identity: the parent's axes, as the thesis's files have them). ``ranges`` holds the
+    valid angle interval per plane XY, XZ, YZ (the three fan-shaped bands) about those axes;
+    a cone (axis in the link's frame + half angle) may replace the bands; ``stiffness`` is the
+    CCD joint weight eps_i of eq. 5.21 (1 = moves freely, 0 = stiff); ``max_step`` bounds the
+    change per solver step. ``keep_direction``: when the child is dragged as an effector (or
+    held as a chain's fixed end) it keeps its direction as well as its node — an orientation
+    goal (eqs. 5.6, 5.18-5.20).
     """
 
     id: int
@@ -165,6 +178,8 @@ class Link:
     end_effector: bool = False
     max_step: float = math.pi
     link_matrix_id: int = -1
+    axis_orientation: np.ndarray = field(default_factory=quat_identity)  # (w, x, y, z)
+    keep_direction: bool = False
 
     @property
     def dof(self) -> int:
@@ -186,12 +201,15 @@ class Link:
         return (
             same_cone
             and np.array_equal(self.pivot, other.pivot)
+            and np.array_equal(self.axis_orientation, other.axis_orientation)
             and (self.id, self.parent, self.child, self.kind, self.axes, self.ranges,
                  self.cone_half_angle, self.twist_range, self.translation_range,
-                 self.stiffness, self.end_effector, self.max_step, self.link_matrix_id)
+                 self.stiffness, self.end_effector, self.max_step, self.link_matrix_id,
+                 self.keep_direction)
             == (other.id, other.parent, other.child, other.kind, other.axes, other.ranges,
                 other.cone_half_angle, other.twist_range, other.translation_range,
-                other.stiffness, other.end_effector, other.max_step, other.link_matrix_id)
+                other.stiffness, other.end_effector, other.max_step, other.link_matrix_id,
+                other.keep_direction)
         )
 
 
@@ -276,6 +294,9 @@ class Rig:
             for plane, (lo, hi) in link.ranges.items():
                 if lo > hi:
                     problems.append(f"link {link.id} has an empty {plane} range {lo}..{hi}")
+            q = np.asarray(link.axis_orientation, dtype=np.float64)
+            if q.shape != (4,) or not np.all(np.isfinite(q)) or np.linalg.norm(q) < 1e-9:
+                problems.append(f"link {link.id} has an axis orientation that is no rotation")
         for conn in self.connections.values():
             for link_id in conn.links:
                 if link_id not in self.links:
@@ -293,6 +314,45 @@ class Rig:
                 problems.append(f"element {element.id} names related link "
                                 f"{element.related_link}, which does not exist")
         return problems
+
+
+def element_frame(rig: Rig, element_id: int) -> np.ndarray:
+    """Rest frame (3x3, columns x, y, z) of a bone (``bone_frame``) or a box (its
+    orientation): the frame a link hanging from it starts from."""
+    if element_id in rig.boxes:
+        return quat_to_matrix(rig.boxes[element_id].orientation)
+    bone = rig.bones[element_id]
+    return bone_frame(bone.tail, bone.end)
+
+
+def link_frame(rig: Rig, link: Link) -> np.ndarray:
+    """The link's own rest frame in puppet space: the parent element's frame turned by
+    ``axis_orientation``. Its columns are the link's rotation axes x, y, z; the ranges and
+    the cone axis are measured in it."""
+    return element_frame(rig, link.parent) @ quat_to_matrix(link.axis_orientation)
+
+
+def aimed_axis_orientation(rig: Rig, link: Link, axis: int, direction: Vec3) -> np.ndarray:
+    """The ``axis_orientation`` that points the link's rotation axis ``axis`` (0 = x, 1 = y,
+    2 = z) along ``direction`` (puppet space) by the smallest turn of its current frame (the
+    other two axes turn along with it)."""
+    frame = link_frame(rig, link)
+    d = np.asarray(direction, dtype=np.float64)
+    d = d / np.linalg.norm(d)
+    turned = shortest_turn(frame[:, axis], d) @ frame
+    return quat_from_matrix(element_frame(rig, link.parent).T @ turned)
+
+
+def shortest_turn(a: Vec3, b: Vec3) -> np.ndarray:
+    """3x3 rotation by the smallest angle taking unit vector a onto unit vector b."""
+    axis = np.cross(a, b)
+    s, c = float(np.linalg.norm(axis)), float(np.clip(a @ b, -1.0, 1.0))
+    if s < 1e-12:
+        if c > 0.0:
+            return np.eye(3)
+        p = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+        return quat_to_matrix(quat_from_axis_angle(p, math.pi))
+    return quat_to_matrix(quat_from_axis_angle(axis / s, math.atan2(s, c)))
 
 
 def bone_frame(tail: Vec3, end: Vec3) -> np.ndarray:

@@ -48,34 +48,54 @@ class SolveResult:
         return math.sqrt(max(self.error, 0.0))
 
 
+IDENTITY4 = np.eye(4)
+IDENTITY4.setflags(write=False)
+
+
+def history_length(max_sweeps: int, restarts: int) -> int:
+    """Sweeps one solve may take: a descent from the start, one from rest, one per restart."""
+    return max(1, max_sweeps) * (restarts + 2)
+
+
 class Workspace:
-    """All scratch memory the kernels use, allocated once per chain size and effector
-    count so the iteration loops allocate nothing."""
+    """All scratch memory the kernels use, allocated once per chain size, effector count and
+    sweep budget so the iteration loops (and the calls around them) allocate nothing."""
 
-    def __init__(self, n: int, m: int, max_sweeps: int) -> None:
-        self.R = np.zeros((max(n, 1), 3, 3))
-        self.P = np.zeros((max(n, 1), 3))
-        self.M, self.T, self.Rj, self.Rk = (np.zeros((3, 3)) for _ in range(4))
-        self.qtmp = np.zeros(3)
-        self.E = np.zeros(3)
-        self.Ue = np.zeros((3, 3))
-        self.best = np.zeros(n)
-        self.J = np.zeros((3 * m, max(n, 1)))
-        self.A = np.zeros((3 * m, 3 * m))
-        self.rhs = np.zeros(3 * m)
-        self.y = np.zeros(3 * m)
-        self.active = np.zeros(max(n, 1), dtype=np.int64)
-        self.history = np.zeros(max_sweeps)
-        self.mask = np.zeros(max(n, 1), dtype=np.int64)
-        self.ones = np.ones(max(n, 1), dtype=np.int64)
+    def __init__(self, n: int, m: int, max_sweeps: int, restarts: int = 0) -> None:
+        k = max(n, 1)
+        self.R = np.zeros((k, 3, 3))
+        self.P = np.zeros((k, 3))
+        self.M, self.T, self.Rj, self.Rk, self.R0, self.Ue = (np.zeros((3, 3)) for _ in range(6))
+        self.qtmp, self.E, self.p0 = np.zeros(3), np.zeros(3), np.zeros(3)
+        self.parts = np.zeros(2)
+        self.best, self.gbest, self.start = np.zeros(n), np.zeros(n), np.zeros(n)
+        rows = 6 * max(m, 1)  # three position rows per effector, three more if oriented
+        self.J = np.zeros((rows, k))
+        self.A = np.zeros((rows, rows))
+        self.rhs, self.y = np.zeros(rows), np.zeros(rows)
+        self.active = np.zeros(k, dtype=np.int64)
+        self.mask = np.zeros(k, dtype=np.int64)
+        self.history = np.zeros(history_length(max_sweeps, restarts))
+        self.n, self.m = n, m
+        self.sweep_args = (self.R, self.P, self.M, self.T, self.Rj, self.Rk, self.qtmp, self.E,
+                           self.Ue, self.parts)
+        self.solve_args = (self.R0, self.p0, self.R, self.P, self.M, self.T, self.Rj, self.Rk,
+                           self.qtmp, self.E, self.Ue, self.best, self.gbest, self.start, self.J,
+                           self.A, self.rhs, self.y, self.active, self.history, self.mask,
+                           self.parts)
+        self.dls_args = (self.R0, self.p0, self.R, self.P, self.M, self.T, self.Rj, self.E,
+                         self.Ue, self.best, self.J, self.A, self.rhs, self.y, self.active,
+                         self.mask, self.qtmp, self.parts)
 
-    def fits(self, n: int, m: int, max_sweeps: int) -> bool:
-        return self.best.shape[0] == n and self.rhs.shape[0] == 3 * m and (
-            self.history.shape[0] >= max_sweeps)
+    def fits(self, n: int, m: int, max_sweeps: int, restarts: int = 0) -> bool:
+        return self.n == n and self.m >= m and (
+            self.history.shape[0] >= history_length(max_sweeps, restarts))
 
 
 @dataclass
 class PackedEffectors:
+    """Effectors as the kernels take them; ``args`` is the argument tuple in kernel order."""
+
     frame: np.ndarray
     point: np.ndarray
     axes: np.ndarray
@@ -84,6 +104,22 @@ class PackedEffectors:
     w_o: np.ndarray
     paths: np.ndarray
     path_start: np.ndarray
+
+    @property
+    def args(self) -> tuple:
+        return (self.frame, self.point, self.axes, self.goal, self.goal_axes, self.w_o,
+                self.paths, self.path_start)
+
+    def fill(self, effectors: list[Effector]) -> PackedEffectors:
+        """Copy the effectors' points, axes, goals and weights in (the paths are the ones the
+        pack was built for)."""
+        for i, e in enumerate(effectors):
+            self.point[i] = e.point
+            self.axes[i] = e.axes
+            self.goal[i] = e.goal
+            self.goal_axes[i] = e.goal_axes
+            self.w_o[i] = e.w_o
+        return self
 
 
 def pack_effectors(chain: ChainArrays, effectors: list[Effector]) -> PackedEffectors:
@@ -101,30 +137,51 @@ def pack_effectors(chain: ChainArrays, effectors: list[Effector]) -> PackedEffec
         path_start=start)
 
 
+def cached_pack(chain: ChainArrays, effectors: list[Effector]) -> PackedEffectors:
+    """The chain's reusable pack for effectors of this shape (frames and path stops), filled
+    with these effectors: the paths are walked once per shape, not once per solve."""
+    key = ("pack", *((e.frame, e.stop) for e in effectors))
+    pack = chain.scratch.get(key)
+    if pack is None:
+        pack = chain.scratch[key] = pack_effectors(chain, effectors)
+        return pack
+    return pack.fill(effectors)
+
+
+def cached_workspace(chain: ChainArrays, m: int, max_sweeps: int, restarts: int) -> Workspace:
+    key = ("ws", m, max_sweeps, restarts)
+    ws = chain.scratch.get(key)
+    if ws is None:
+        ws = chain.scratch[key] = Workspace(chain.n, m, max_sweeps, restarts)
+    return ws
+
+
+def angle_tolerance(angle: float) -> float:
+    """The kernels' orientation tolerance: 1 − cos of the largest accepted angle."""
+    return 1.0 - math.cos(angle)
+
+
 def solve_ccd(chain: ChainArrays, q: np.ndarray, effectors: list[Effector], tol: float,
               base: np.ndarray | None = None, max_sweeps: int = 200, polish_iters: int = 3,
-              polish_damping: float | None = None, perturbations: int = 6, seed: int = 0,
-              workspace: Workspace | None = None) -> SolveResult:
-    """CCD with the error test of fig. 5.15 and the stall strategy (see
-    ``ccd_kernels.ccd_solve``). ``tol`` is a position distance; the loop stops once the
-    summed error falls below tol². ``perturbations=0`` disables the seeded kicks (use it for
-    held goals that are out of reach)."""
-    n, m = chain.n, len(effectors)
-    ws = workspace if workspace is not None and workspace.fits(n, m, max_sweeps) else \
-        Workspace(n, m, max_sweeps)
-    pk = pack_effectors(chain, effectors)
-    R0, p0 = base_frame(chain, base)
+              polish_damping: float | None = None, restarts: int = 6, seed: int = 0,
+              workspace: Workspace | None = None, angle_tol: float = 1e-3) -> SolveResult:
+    """CCD with the error test of fig. 5.15, DLS polish on slow progress and keep-best
+    restarts (see ``ccd_kernels.ccd_solve``). ``tol`` is a position distance: the position
+    part of the error must fall below tol², and every oriented effector (w_o > 0) must come
+    within ``angle_tol`` radians of its goal frame. ``restarts=0`` runs the one descent from
+    ``q`` (use it for a held goal: the pose then stays still). Scratch memory and effector
+    packs are kept with the chain, so repeated solves allocate only their result."""
+    m = len(effectors)
+    ws = workspace if workspace is not None and workspace.fits(chain.n, m, max_sweeps,
+                                                               restarts) \
+        else cached_workspace(chain, m, max_sweeps, restarts)
+    pk = cached_pack(chain, effectors)
     out = np.array(q, dtype=np.float64)
     damping = polish_damping if polish_damping is not None else 1e-3 * max(chain.reach(), 1e-9)
     sweeps, err = K.ccd_solve(
-        chain.parent, chain.offset, chain.pivot_rest, chain.axis, chain.kind, chain.lo,
-        chain.hi, chain.eps, chain.max_step, chain.joint, chain.joint_first, chain.joint_count,
-        chain.cone_axis, chain.cone_cos, chain.twist_lo, chain.twist_hi, chain.rest_dir,
-        chain.joint_reversed, chain.base_origin, R0, p0, out, pk.frame, pk.point, pk.axes,
-        pk.goal, pk.goal_axes, pk.w_o, pk.paths, pk.path_start, tol * tol, max_sweeps,
-        polish_iters, damping, perturbations, seed, ws.R, ws.P, ws.M, ws.T, ws.Rj, ws.Rk,
-        ws.qtmp, ws.E, ws.Ue, ws.best, ws.J, ws.A, ws.rhs, ws.y, ws.active, ws.history,
-        ws.mask)
+        *chain.kernel_args, IDENTITY4 if base is None else np.ascontiguousarray(base, float),
+        out, *pk.args, tol * tol, angle_tolerance(angle_tol), max_sweeps, polish_iters,
+        damping, restarts, seed, *ws.solve_args)
     return SolveResult(out, int(sweeps), float(err), ws.history[:sweeps].copy())
 
 
@@ -135,13 +192,7 @@ def sweep(chain: ChainArrays, q: np.ndarray, effectors: list[Effector],
     pk = pack_effectors(chain, effectors)
     R0, p0 = base_frame(chain, base)
     out = np.array(q, dtype=np.float64)
-    err = K.ccd_sweep(
-        chain.parent, chain.offset, chain.pivot_rest, chain.axis, chain.kind, chain.lo,
-        chain.hi, chain.eps, chain.max_step, chain.joint, chain.joint_first, chain.joint_count,
-        chain.cone_axis, chain.cone_cos, chain.twist_lo, chain.twist_hi, chain.rest_dir,
-        chain.joint_reversed, chain.base_origin, R0, p0, out, pk.frame, pk.point, pk.axes,
-        pk.goal, pk.goal_axes, pk.w_o, pk.paths, pk.path_start, ws.R, ws.P, ws.M, ws.T, ws.Rj,
-        ws.Rk, ws.qtmp, ws.E, ws.Ue)
+    err = K.ccd_sweep(*chain.kernel_args, R0, p0, out, *pk.args, *ws.sweep_args)
     return out, float(err)
 
 

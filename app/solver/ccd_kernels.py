@@ -29,7 +29,8 @@ TWO_PI = 2.0 * math.pi
 # so reference counting buys nothing here; turning the runtime off also makes any accidental
 # allocation inside a kernel a compile error, which enforces the "no allocation" rule.
 # ``error_model="numpy"`` drops the per-division zero checks (all divisions are guarded).
-MIN_GAIN = 1e-7  # relative gain a sweep must bring to be accepted (see ccd_solve)
+MIN_GAIN = 1e-7  # relative gain a sweep must bring to be accepted (see _descend)
+KEEP_MARGIN = 1e-6  # relative gain a restart must bring to replace the best pose
 
 
 def _jit_options() -> dict:
@@ -336,13 +337,29 @@ def _effector(f, pt, U0, R0, p0, base_origin, pivot_rest, R, P, E, Ue):
 
 
 @njit(**_JIT, inline="always")
-def _eff_error(E, Ue, G, Ug, wo):
+def _eff_error(E, Ue, G, Ug, wo, parts):
+    """e_p + w_o e_o of one effector (eqs. 5.4-5.6). ``parts`` gathers what the stopping test
+    needs: parts[0] += e_p; parts[1] = the largest 1 − cos θ over oriented effectors, θ the
+    angle between goal and effector frames (trace(Ugᵀ Ue) = 1 + 2 cos θ)."""
     e = (G[0] - E[0]) ** 2 + (G[1] - E[1]) ** 2 + (G[2] - E[2]) ** 2
+    parts[0] += e
     if wo > 0.0:
+        trace = 0.0
         for c in range(3):  # eq. 5.6
-            d = Ue[0, c] * Ug[0, c] + Ue[1, c] * Ug[1, c] + Ue[2, c] * Ug[2, c] - 1.0
-            e += wo * d * d
+            dot = Ue[0, c] * Ug[0, c] + Ue[1, c] * Ug[1, c] + Ue[2, c] * Ug[2, c]
+            trace += dot
+            e += wo * (dot - 1.0) * (dot - 1.0)
+        miss = 0.5 * (3.0 - trace)
+        if miss > parts[1]:
+            parts[1] = miss
     return e
+
+
+@njit(**_JIT, inline="always")
+def _converged(parts, tol2, otol):
+    """The error test of fig. 5.15, per part: position error below tol² and every oriented
+    effector within the angle whose 1 − cos is ``otol``."""
+    return parts[0] <= tol2 and parts[1] <= otol
 
 
 @njit(**_JIT, inline="always")
@@ -367,10 +384,12 @@ def _rotate_about(E, Ue, px, py, pz, ax, ay, az, c, s, wo):
 def ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
               cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin,
               R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start,
-              R, P, M, T, Rj, Rk, qtmp, E, Ue):
+              R, P, M, T, Rj, Rk, qtmp, E, Ue, parts):
     """One CCD sweep per effector, effector side to base (fig. 5.14); returns the summed
-    error e = e_p + e_o (eqs. 5.4-5.6) after the sweep."""
+    error e = e_p + e_o (eqs. 5.4-5.6) after the sweep (its parts in ``parts``)."""
     total = 0.0
+    parts[0] = 0.0
+    parts[1] = 0.0
     for m in range(eff_frame.shape[0]):
         fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M)
         _effector(eff_frame[m], eff_point[m], eff_U0[m], R0, p0, base_origin, pivot_rest,
@@ -438,7 +457,7 @@ def ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
                                  twist_hi, rest_dir, jrev, M, T, Rj, qtmp):
                     _joint_rotation(jf[j], jc[j], axis, q, False, M, T, Rj)
                     _reattach(E, Ue, px, py, pz, Rp, Rk, Rj, M, T)
-        total += _eff_error(E, Ue, G, Ug, wo)
+        total += _eff_error(E, Ue, G, Ug, wo, parts)
     return total
 
 
@@ -470,13 +489,16 @@ def _reattach(E, Ue, px, py, pz, Rp, Rold, Rnew, M, T):
 
 @njit(**_JIT)
 def total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q, eff_frame,
-                eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue):
+                eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue, parts):
+    """Exact e = e_p + e_o at q (one FK pass), its parts in ``parts``."""
     fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M)
     total = 0.0
+    parts[0] = 0.0
+    parts[1] = 0.0
     for m in range(eff_frame.shape[0]):
         _effector(eff_frame[m], eff_point[m], eff_U0[m], R0, p0, base_origin, pivot_rest,
                   R, P, E, Ue)
-        total += _eff_error(E, Ue, goal_p[m], goal_U[m], w_o[m])
+        total += _eff_error(E, Ue, goal_p[m], goal_U[m], w_o[m], parts)
     return total
 
 
@@ -511,38 +533,57 @@ def _solve_small(A, b, x, n):
         x[c] = s / (A[c, c] if abs(A[c, c]) > 1e-300 else 1e-300)
 
 
+
 @njit(**_JIT)
-def dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, base_origin, R0, p0,
-             q, eff_frame, eff_point, goal_p, damping, clamp, R, P, M, E, J, A, rhs, y, active,
-             mask):
-    """One damped-least-squares step (Buss & Kim) on the position rows of all effectors:
-    Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e, e clamped to length ``clamp`` per effector, with columns of
-    DOFs pinned at a limit (and pushed outward) removed, then Δq clamped to max_step and q to
-    its limits. Geometric Jacobian columns a × (E − P_j) (eq. 4.7)."""
+def dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
+             cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q, eff_frame,
+             eff_point, eff_U0, goal_p, goal_U, w_o, damping, clamp, R, P, M, T, Rj, E, Ue, J,
+             A, rhs, y, active, mask, qtmp):
+    """One damped-least-squares step (Buss & Kim): Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e over the rows
+    of all effectors — three position rows each, plus three orientation rows for an effector
+    with w_o > 0 (error ½ Σ_j u_je × u_jg, columns a_k, both scaled by √w_o so the step
+    weighs position against orientation as e does, eqs. 5.4-5.6). Each effector's error is
+    clamped to length ``clamp``; columns of DOFs pinned at a range end and pushed outward are
+    removed; Δq is clamped to max_step and q to its ranges; then every joint is projected
+    onto its cone and twist limits, exactly as the CCD sweep does. Geometric Jacobian columns
+    a × (E − P_k) (eq. 4.7); only DOFs with ``mask`` = 1 move."""
     n = parent.shape[0]
-    m3 = 3 * eff_frame.shape[0]
+    nm = eff_frame.shape[0]
     fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M)
     for c in range(n):
-        active[c] = mask[c]  # only the DOFs the caller lets move (a CCD path)
-    for sweep in range(2):
-        for r in range(m3):
+        active[c] = mask[c]
+    rows = 0
+    for m in range(nm):
+        rows += 6 if w_o[m] > 0.0 else 3
+    for rnd in range(2):
+        for r in range(rows):
             for c in range(n):
                 J[r, c] = 0.0
-        for m in range(eff_frame.shape[0]):
+        r0 = 0
+        for m in range(nm):
             f = eff_frame[m]
-            if f < 0:
-                continue
-            for i in range(3):
-                s = P[f, i]
-                for j in range(3):
-                    s += R[f, i, j] * (eff_point[m, j] - pivot_rest[f, j])
-                E[i] = s
+            _effector(f, eff_point[m], eff_U0[m], R0, p0, base_origin, pivot_rest, R, P, E, Ue)
             ex, ey, ez = E[0], E[1], E[2]
             gx, gy, gz = goal_p[m, 0] - ex, goal_p[m, 1] - ey, goal_p[m, 2] - ez
             nrm = math.sqrt(gx * gx + gy * gy + gz * gz)
             if nrm > clamp:
                 gx, gy, gz = gx * clamp / nrm, gy * clamp / nrm, gz * clamp / nrm
-            rhs[3 * m], rhs[3 * m + 1], rhs[3 * m + 2] = gx, gy, gz
+            rhs[r0], rhs[r0 + 1], rhs[r0 + 2] = gx, gy, gz
+            oriented = w_o[m] > 0.0
+            sw = math.sqrt(w_o[m]) if oriented else 0.0
+            if oriented:
+                wx, wy, wz = 0.0, 0.0, 0.0
+                for col in range(3):
+                    ux, uy, uz = Ue[0, col], Ue[1, col], Ue[2, col]
+                    vx, vy, vz = goal_U[m, 0, col], goal_U[m, 1, col], goal_U[m, 2, col]
+                    wx += 0.5 * (uy * vz - uz * vy)
+                    wy += 0.5 * (uz * vx - ux * vz)
+                    wz += 0.5 * (ux * vy - uy * vx)
+                wx, wy, wz = sw * wx, sw * wy, sw * wz
+                nrm = math.sqrt(wx * wx + wy * wy + wz * wz)
+                if nrm > clamp:
+                    wx, wy, wz = wx * clamp / nrm, wy * clamp / nrm, wz * clamp / nrm
+                rhs[r0 + 3], rhs[r0 + 4], rhs[r0 + 5] = wx, wy, wz
             k = f
             while k >= 0:
                 if active[k] == 1:
@@ -552,44 +593,48 @@ def dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, base_orig
                     ay = Rp[1, 0] * axis[k, 0] + Rp[1, 1] * axis[k, 1] + Rp[1, 2] * axis[k, 2]
                     az = Rp[2, 0] * axis[k, 0] + Rp[2, 1] * axis[k, 1] + Rp[2, 2] * axis[k, 2]
                     if kind[k] == 1:
-                        J[3 * m, k], J[3 * m + 1, k], J[3 * m + 2, k] = ax, ay, az
+                        J[r0, k], J[r0 + 1, k], J[r0 + 2, k] = ax, ay, az
                     else:
                         vx, vy, vz = ex - P[k, 0], ey - P[k, 1], ez - P[k, 2]
-                        J[3 * m, k] = ay * vz - az * vy
-                        J[3 * m + 1, k] = az * vx - ax * vz
-                        J[3 * m + 2, k] = ax * vy - ay * vx
+                        J[r0, k] = ay * vz - az * vy
+                        J[r0 + 1, k] = az * vx - ax * vz
+                        J[r0 + 2, k] = ax * vy - ay * vx
+                        if oriented:
+                            J[r0 + 3, k], J[r0 + 4, k], J[r0 + 5, k] = sw * ax, sw * ay, sw * az
                 k = parent[k]
+            r0 += 6 if oriented else 3
         lam2 = damping * damping
-        for r in range(m3):
-            for c in range(m3):
+        for r in range(rows):
+            for c in range(rows):
                 s = lam2 if r == c else 0.0
                 for k in range(n):
                     s += J[r, k] * J[c, k]
                 A[r, c] = s
-            y[r] = 0.0
-        for r in range(m3):
+        for r in range(rows):
             y[r] = rhs[r]
-        _solve_small(A, y, rhs, m3)  # rhs now holds (J Jᵀ + λ²I)⁻¹ e
+        _solve_small(A, y, rhs, rows)  # rhs now holds (J Jᵀ + λ²I)⁻¹ e
         changed = False
         for k in range(n):
             if active[k] == 0:
                 continue
             dq = 0.0
-            for r in range(m3):
+            for r in range(rows):
                 dq += J[r, k] * rhs[r]
             if (q[k] >= hi[k] and dq > 0.0) or (q[k] <= lo[k] and dq < 0.0):
                 active[k] = 0
                 changed = True
-        if not changed or sweep == 1:
+        if not changed or rnd == 1:
             for k in range(n):
                 if active[k] == 0:
                     continue
                 dq = 0.0
-                for r in range(m3):
+                for r in range(rows):
                     dq += J[r, k] * rhs[r]
                 dq = min(max(dq, -max_step[k]), max_step[k])
                 q[k] = min(max(q[k] + dq, lo[k]), hi[k])
-            return
+            break
+    _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
+                 jrev, M, T, Rj, qtmp)
 
 
 @njit(**_JIT)
@@ -602,168 +647,258 @@ def _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_h
 
 
 @njit(**_JIT)
-def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
-              cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
-              eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start,
-              tol2, max_sweeps, polish_iters, polish_damping, perturbations, seed,
-              R, P, M, T, Rj, Rk, qtmp, E, Ue, best, J, A, rhs, y, active, history, qtmp2):
-    """Error-test loop of fig. 5.15 around ``ccd_sweep``: sweep while the error is above
-    ``tol2`` and still falling; an increase is rejected (the best pose is kept), so the
-    accepted error never grows. Stall strategy: when a sweep gains less than half, a few
-    limited DLS polish steps (accepted only if they help); when nothing helps, up to
-    ``perturbations`` seeded kicks within the limits, each kept only if it ends better.
-    Returns (sweeps, accepted error); history[s] = accepted error after sweep s."""
-    n = q.shape[0]
-    for k in range(n):
+def base_pose(base, base_origin, R0, p0):
+    """(R0, p0) of the base element from its 4x4 rest-relative transform: rotation, and the
+    world position of the base frame's rest pivot (mirrors ``fk.base_frame``)."""
+    for i in range(3):
+        p0[i] = base[i, 3]
+        for j in range(3):
+            R0[i, j] = base[i, j]
+            p0[i] += base[i, j] * base_origin[j]
+
+
+@njit(**_JIT)
+def _prepare(base, base_origin, R0, p0, q, lo, hi, paths, mask, axis, jf, jc, cone_axis,
+             cone_cos, twist_lo, twist_hi, rest_dir, jrev, M, T, Rj, qtmp):
+    """Before a solve: the base pose, the start pose within every limit (a warm start may
+    come from an older rig state), and the mask of the DOFs the effectors' paths may move."""
+    base_pose(base, base_origin, R0, p0)
+    for k in range(q.shape[0]):
         q[k] = min(max(q[k], lo[k]), hi[k])
-        qtmp2[k] = 0
-    for idx in range(paths.shape[0]):  # the DLS polish may move the CCD paths' DOFs only
-        qtmp2[paths[idx]] = 1
+        mask[k] = 0
+    for idx in range(paths.shape[0]):
+        mask[paths[idx]] = 1
+    _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
+                 jrev, M, T, Rj, qtmp)
+
+
+@njit(**_JIT)
+def _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
+            cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q, eff_frame,
+            eff_point, eff_U0, goal_p, goal_U, w_o, iters, damping, R, P, M, T, Rj, E, Ue, J,
+            A, rhs, y, active, mask, qtmp, parts):
+    """``iters`` limited DLS steps; returns the exact error after them."""
+    for _ in range(iters):
+        dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
+                 cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
+                 eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, damping, 1e300, R, P, M, T,
+                 Rj, E, Ue, J, A, rhs, y, active, mask, qtmp)
+    return total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
+                       eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue, parts)
+
+
+@njit(**_JIT, inline="always")
+def _recorded(e_run, e_global):
+    """What the history shows during a restart's descent: the best accepted error, which the
+    restart only lowers once it is clearly better (the acceptance rule of ``ccd_solve``)."""
+    return e_run if e_run < e_global * (1.0 - KEEP_MARGIN) else e_global
+
+
+@njit(**_JIT)
+def _descend(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
+             cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
+             eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
+             budget, polish_iters, polish_damping, hist_off, e_global, R, P, M, T, Rj, Rk,
+             qtmp, E, Ue, best, J, A, rhs, y, active, history, mask, parts):
+    """One descent from q: the error-test loop of fig. 5.15 around ``ccd_sweep`` — sweep while
+    the error is above the tolerances and still falling; a sweep that does not lower the
+    error is rejected (the best pose is kept), so the accepted error never grows. A slow sweep
+    (gaining less than 3/4) is followed by a few DLS polish steps, a stall by one longer
+    polish of all effectors together; either is kept only if it helps. Ends with q at the
+    best pose; returns (sweeps, its exact error, converged). history[hist_off + s] = the
+    accepted error after sweep s (``_recorded``: ``e_global`` is the best of earlier
+    descents)."""
+    n = q.shape[0]
     e_best = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
-                         eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue)
+                         eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue,
+                         parts)
+    conv = _converged(parts, tol2, otol)
     for k in range(n):
         best[k] = q[k]
     sweeps = 0
-    kicks = 0
     polished = False
-    state = np.uint64(seed * 2654435761 + 1)
-    clamp = 1e300
-    while sweeps < max_sweeps and e_best > tol2:
+    while sweeps < budget and not conv:
         e = ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint,
                       jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
                       base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U,
-                      w_o, paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue)
+                      w_o, paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue, parts)
         sweeps += 1
         # a sweep counts only if it gains more than a tiny fraction of the error: a goal held
         # against the limits then leaves the pose bit-for-bit still instead of creeping on
         # by rounding-level gains frame after frame
         if e < e_best * (1.0 - MIN_GAIN):
-            history[sweeps - 1] = e
             slow = e > 0.25 * e_best
             e_best = e
+            conv = _converged(parts, tol2, otol)
             for k in range(n):
                 best[k] = q[k]
-            if slow and polish_iters > 0 and e_best > tol2:
-                for _ in range(polish_iters):
-                    dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step,
-                             base_origin, R0, p0, q, eff_frame, eff_point, goal_p,
-                             polish_damping, clamp, R, P, M, E, J, A, rhs, y, active, qtmp2)
-                _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
-                             rest_dir, jrev, M, T, Rj, qtmp)
-                e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0,
-                                q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M,
-                                E, Ue)
+            if slow and polish_iters > 0 and not conv:
+                e = _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc,
+                            cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
+                            base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p,
+                            goal_U, w_o, polish_iters, polish_damping, R, P, M, T, Rj, E, Ue,
+                            J, A, rhs, y, active, mask, qtmp, parts)
                 if e < e_best * (1.0 - MIN_GAIN):
                     e_best = e
+                    conv = _converged(parts, tol2, otol)
                     for k in range(n):
                         best[k] = q[k]
                 else:
                     for k in range(n):
                         q[k] = best[k]
-                history[sweeps - 1] = e_best
+            history[hist_off + sweeps - 1] = _recorded(e_best, e_global)
             polished = False
             continue
-        history[sweeps - 1] = e_best
+        history[hist_off + sweeps - 1] = _recorded(e_best, e_global)
         for k in range(n):
             q[k] = best[k]
         if polish_iters > 0 and not polished:
-            # a stall (several effectors pulling against each other, or a limit): one longer
-            # DLS polish of all effectors together before any kick, kept only if it helps
+            # a stall (several effectors pulling against each other, a limit, an orientation
+            # CCD approaches only slowly): one longer DLS polish before giving up
             polished = True
-            for _ in range(8 * polish_iters):
-                dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step,
-                         base_origin, R0, p0, q, eff_frame, eff_point, goal_p,
-                         polish_damping, clamp, R, P, M, E, J, A, rhs, y, active, qtmp2)
-            _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
-                         rest_dir, jrev, M, T, Rj, qtmp)
-            e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
-                            eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue)
+            e = _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc,
+                        cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin,
+                        R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o,
+                        8 * polish_iters, polish_damping, R, P, M, T, Rj, E, Ue, J, A, rhs, y,
+                        active, mask, qtmp, parts)
             if e < e_best * (1.0 - MIN_GAIN):
                 e_best = e
+                conv = _converged(parts, tol2, otol)
                 for k in range(n):
                     best[k] = q[k]
-                history[sweeps - 1] = e_best
+                history[hist_off + sweeps - 1] = _recorded(e_best, e_global)
                 continue
             for k in range(n):
                 q[k] = best[k]
-        if kicks >= perturbations:
-            break
-        kicks += 1
-        for idx in range(paths.shape[0]):  # xorshift64: seeded kicks of the path's DOFs only
-            k = paths[idx]
-            state ^= state << np.uint64(13)
-            state ^= state >> np.uint64(7)
-            state ^= state << np.uint64(17)
-            u = float(state % np.uint64(1 << 30)) / float(1 << 30) - 0.5
-            q[k] = min(max(q[k] + 0.5 * u * min(hi[k] - lo[k], TWO_PI), lo[k]), hi[k])
-        _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
-                     rest_dir, jrev, M, T, Rj, qtmp)
-        # the kicked pose competes on its own: run it down before comparing
-        e_kick = 1e300
-        while sweeps < max_sweeps:
-            e = ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint,
-                          jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
-                          base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U,
-                          w_o, paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue)
-            history[sweeps] = e_best
-            sweeps += 1
-            if e >= e_kick * (1.0 - 1e-9) or e <= tol2:
-                e_kick = min(e, e_kick)
-                break
-            if e > 0.25 * e_kick and polish_iters > 0:
-                for _ in range(polish_iters):
-                    dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step,
-                             base_origin, R0, p0, q, eff_frame, eff_point, goal_p,
-                             polish_damping, clamp, R, P, M, E, J, A, rhs, y, active, qtmp2)
-                _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
-                             rest_dir, jrev, M, T, Rj, qtmp)
-                e = min(e, total_error(parent, offset, pivot_rest, axis, kind, base_origin,
-                                       R0, p0, q, eff_frame, eff_point, eff_U0, goal_p,
-                                       goal_U, w_o, R, P, M, E, Ue))
-            e_kick = e
-        e_kick = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
-                             eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue)
-        # a kick must win clearly, so a held goal does not make the pose wander
-        if e_kick < e_best * (1.0 - 1e-6):
-            e_best = e_kick
-            for k in range(n):
-                best[k] = q[k]
-            history[sweeps - 1] = e_best
-        else:
-            for k in range(n):
-                q[k] = best[k]
+        break
     for k in range(n):
         q[k] = best[k]
+    # the sweep tracks the effector incrementally; the exact error of the pose decides
+    e_best = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
+                         eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue,
+                         parts)
+    return sweeps, e_best, _converged(parts, tol2, otol)
+
+
+@njit(**_JIT)
+def _next_random(state):
+    """xorshift64: the next state and a uniform number in [0, 1)."""
+    state ^= state << np.uint64(13)
+    state ^= state >> np.uint64(7)
+    state ^= state << np.uint64(17)
+    return state, float(state >> np.uint64(11)) / float(np.uint64(1) << np.uint64(53))
+
+
+@njit(**_JIT)
+def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
+              cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, base, q,
+              eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start,
+              tol2, otol, max_sweeps, polish_iters, polish_damping, restarts, seed,
+              R0, p0, R, P, M, T, Rj, Rk, qtmp, E, Ue, best, gbest, start, J, A, rhs, y,
+              active, history, mask, parts):
+    """CCD from the start pose q (the base at the 4x4 ``base``), then — unless it converged
+    — keep-best restarts: the rest pose, then ``restarts`` seeded random poses within the
+    limits, each run down by ``_descend`` and kept only if it ends clearly better. A goal out
+    of reach thus gets the best pose the restarts find rather than the first local best, a
+    stall gets a fresh start, and a warm start is never worse than a cold one: it runs the
+    cold start's own candidates as well (the same rest pose and the same seeded poses).
+    Only the effectors' path DOFs are moved or restarted. ``restarts = 0`` (a held goal) runs
+    the one descent. Returns (sweeps, error); history[s] = best error after sweep s."""
+    n = q.shape[0]
+    _prepare(base, base_origin, R0, p0, q, lo, hi, paths, mask, axis, jf, jc, cone_axis,
+             cone_cos, twist_lo, twist_hi, rest_dir, jrev, M, T, Rj, qtmp)
+    for k in range(n):
+        start[k] = q[k]
+    sweeps, e_best, conv = _descend(
+        parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
+        cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
+        eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
+        max_sweeps, polish_iters, polish_damping, 0, 1e300, R, P, M, T, Rj, Rk, qtmp, E, Ue,
+        best, J, A, rhs, y, active, history, mask, parts)
+    for k in range(n):
+        gbest[k] = q[k]
+    state = np.uint64(seed) * np.uint64(2654435761) + np.uint64(88172645463325252)
+    r = 0
+    while restarts > 0 and not conv and r <= restarts:
+        for k in range(n):
+            if mask[k] == 0:
+                q[k] = start[k]  # DOFs no effector depends on stay where they were
+            elif r == 0:  # the cold start: rest, clamped into the ranges
+                q[k] = min(max(0.0, lo[k]), hi[k])
+            else:
+                a, b = lo[k], hi[k]
+                if kind[k] == 0:
+                    a, b = max(a, -math.pi), min(b, math.pi)
+                state, u = _next_random(state)
+                q[k] = a + u * (b - a)
+        r += 1
+        _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                     rest_dir, jrev, M, T, Rj, qtmp)
+        same = True
+        for k in range(n):
+            same = same and q[k] == start[k]
+        if same:  # e.g. the warm start was the rest pose: that descent is done
+            continue
+        s, e, c = _descend(
+            parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
+            cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
+            eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
+            max_sweeps, polish_iters, polish_damping, sweeps, e_best, R, P, M, T, Rj, Rk,
+            qtmp, E, Ue, best, J, A, rhs, y, active, history, mask, parts)
+        sweeps += s
+        # a restart must win clearly, so a held goal does not make the pose wander
+        if c or e < e_best * (1.0 - KEEP_MARGIN):
+            e_best, conv = e, c
+            for k in range(n):
+                gbest[k] = q[k]
+    for k in range(n):
+        q[k] = gbest[k]
     return sweeps, e_best
 
 
 @njit(**_JIT)
-def dls_solve(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, base_origin, R0, p0,
-              q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, tol2, max_iters, damping,
-              clamp, R, P, M, E, Ue, J, A, rhs, y, active, mask):
-    """Damped least squares iterated until the position error is below ``tol2`` or
-    ``max_iters``. Returns (iterations, error)."""
+def dls_solve(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
+              cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, base, q, eff_frame,
+              eff_point, eff_U0, goal_p, goal_U, w_o, paths, tol2, otol, max_iters, damping,
+              clamp, R0, p0, R, P, M, T, Rj, E, Ue, best, J, A, rhs, y, active, mask, qtmp,
+              parts):
+    """Damped least squares iterated until the error test passes or ``max_iters``; every
+    step keeps the ranges, cones and twist limits (``dls_step``). DLS is not monotone, so the
+    best pose met is returned. Returns (iterations, error)."""
     n = q.shape[0]
+    _prepare(base, base_origin, R0, p0, q, lo, hi, paths, mask, axis, jf, jc, cone_axis,
+             cone_cos, twist_lo, twist_hi, rest_dir, jrev, M, T, Rj, qtmp)
+    e_best = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
+                         eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue,
+                         parts)
+    conv = _converged(parts, tol2, otol)
     for k in range(n):
-        q[k] = min(max(q[k], lo[k]), hi[k])
+        best[k] = q[k]
     it = 0
-    e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q, eff_frame,
-                    eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue)
-    while e > tol2 and it < max_iters:
-        dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, base_origin, R0, p0,
-                 q, eff_frame, eff_point, goal_p, damping, clamp, R, P, M, E, J, A, rhs, y,
-                 active, mask)
+    while not conv and it < max_iters:
+        dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
+                 cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
+                 eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, damping, clamp, R, P, M,
+                 T, Rj, E, Ue, J, A, rhs, y, active, mask, qtmp)
         it += 1
         e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
-                        eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue)
-    return it, e
+                        eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue,
+                        parts)
+        if e < e_best:
+            e_best = e
+            conv = _converged(parts, tol2, otol)
+            for k in range(n):
+                best[k] = q[k]
+    for k in range(n):
+        q[k] = best[k]
+    return it, e_best
 
 
 @njit(**_JIT)
 def repeat_sweeps(repeats, q0, parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step,
                   joint, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
                   base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o,
-                  paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue):
+                  paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue, parts):
     """``repeats`` sweeps from the same start pose inside compiled code, so the benchmark
     times the sweep itself rather than the Python→numba call."""
     e = 0.0
@@ -773,5 +908,5 @@ def repeat_sweeps(repeats, q0, parent, offset, pivot_rest, axis, kind, lo, hi, e
         e += ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint,
                        jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
                        base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U,
-                       w_o, paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue)
+                       w_o, paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue, parts)
     return e

@@ -1,8 +1,10 @@
 """Flat arrays for kinematics, built from the document's Connection/Link objects (THESIS §4).
 
 A connection's tree of links becomes a tree of scalar degrees of freedom (DOFs): a rotation
-link with 1-3 free axes is that many stacked hinges about its parent element's local x, y, z
-axes at the link's pivot ("a ball joint is three stacked hinges", Parent 2008); a translation
+link with 1-3 free axes is that many stacked hinges about the x, y, z axes of the link's own
+frame (``rig.link_frame``: the parent element's frame turned by the link's axis orientation,
+so any hinge direction can be chosen) at the link's pivot ("a ball joint is three stacked
+hinges", Parent 2008); a translation
 link is one slider along the child bone; a lock link adds no DOF (the child moves rigidly with
 its parent).
 
@@ -19,11 +21,12 @@ pass and a CCD sweep from an effector back to the base is O(n).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
-from app.model.rig import Link, LinkType, Rig, bone_frame
+from app.model.rig import Link, LinkType, Rig, link_frame
 
 KIND_ROTATION = 0
 KIND_TRANSLATION = 1
@@ -60,10 +63,38 @@ class ChainArrays:
     element_tail: np.ndarray  # (E, 3) rest nodes of each element (boxes: centre twice)
     element_end: np.ndarray
     reversed: bool = False
+    # solver scratch kept with the chain (workspaces, effector packs): built on first use
+    scratch: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def n(self) -> int:
         return int(self.parent.shape[0])
+
+    @cached_property
+    def kernel_args(self) -> tuple:
+        """The chain's arrays in the order every kinematics kernel takes them."""
+        return (self.parent, self.offset, self.pivot_rest, self.axis, self.kind, self.lo,
+                self.hi, self.eps, self.max_step, self.joint, self.joint_first,
+                self.joint_count, self.cone_axis, self.cone_cos, self.twist_lo, self.twist_hi,
+                self.rest_dir, self.joint_reversed, self.base_origin)
+
+    @cached_property
+    def reach_radius(self) -> float:
+        """The radius of the reach sphere about the base pivot: over every element node, the
+        pivot-to-pivot path from the base to the node's frame plus the node's distance from
+        that frame's pivot (a box counts with its centre, which its goals drive)."""
+        path = np.zeros(self.n)
+        for k in range(self.n):
+            up = 0.0 if self.parent[k] < 0 else path[self.parent[k]]
+            path[k] = up + float(np.linalg.norm(self.offset[k]))
+        reach = 0.0
+        for i, f in enumerate(self.element_frame):
+            org = self.frame_pivot_rest(int(f))
+            along = 0.0 if f < 0 else path[f]
+            far = max(np.linalg.norm(self.element_tail[i] - org),
+                      np.linalg.norm(self.element_end[i] - org))
+            reach = max(reach, along + float(far))
+        return reach
 
     def frame_pivot_rest(self, frame: int) -> np.ndarray:
         return self.base_origin if frame < 0 else self.pivot_rest[frame]
@@ -85,11 +116,9 @@ class ChainArrays:
         return int(hits[0])
 
     def reach(self) -> float:
-        """Sum of segment lengths from the base pivot: the radius of the reach sphere."""
-        return float(sum(np.linalg.norm(self.offset[k]) for k in range(self.n))
-                     + max((np.linalg.norm(self.element_end[i] - self.frame_pivot_rest(
-                         int(self.element_frame[i]))) for i in range(len(self.element_ids))),
-                         default=0.0))
+        """The radius of the reach sphere about the base pivot (``reach_radius``, computed
+        once per chain)."""
+        return self.reach_radius
 
 
 def _nodes(rig: Rig, element_id: int) -> tuple[np.ndarray, np.ndarray]:
@@ -100,22 +129,14 @@ def _nodes(rig: Rig, element_id: int) -> tuple[np.ndarray, np.ndarray]:
     return box.center.astype(np.float64), box.center.astype(np.float64)
 
 
-def _parent_frame(rig: Rig, element_id: int) -> np.ndarray:
-    tail, end = _nodes(rig, element_id)
-    if element_id in rig.boxes:
-        from app.model.geometry import quat_to_matrix
-        return quat_to_matrix(rig.boxes[element_id].orientation)
-    return bone_frame(tail, end)
-
-
-def _link_dofs(rig: Rig, link: Link, parent_el: int, child_el: int, reverse: bool
+def _link_dofs(rig: Rig, link: Link, reverse: bool
                ) -> list[tuple[np.ndarray, int, float, float]]:
     """(world axis, kind, lo, hi) per DOF of one link, in stacking order. Axes are the
-    PARENT element's local axes (the link's own parent in the document, even when the chain
-    is driven reversed)."""
+    link's own frame's axes (``link_frame``: its document parent's frame turned by the
+    link's axis orientation, even when the chain is driven reversed)."""
     if link.kind is LinkType.LOCK:
         return []
-    frame = _parent_frame(rig, link.parent)
+    frame = link_frame(rig, link)
     if link.kind is LinkType.TRANSLATION:
         # a slider moves the child along its own bone (telescoping)
         tail, end = _nodes(rig, link.child)
@@ -173,13 +194,13 @@ def build_chain(rig: Rig, connection_id: int, reverse: bool = False) -> ChainArr
             pframe = frame_of[el]
             origin = base_origin if pframe < 0 else pivot_rest[pframe]
             pivot = np.asarray(link.pivot, dtype=np.float64)
-            dofs = _link_dofs(rig, link, el, other, backwards)
+            dofs = _link_dofs(rig, link, backwards)
             if dofs:
                 j = len(j_first)
                 j_first.append(len(parent))
                 j_count.append(len(dofs))
                 j_link.append(link.id)
-                pf = _parent_frame(rig, link.parent)
+                pf = link_frame(rig, link)
                 if link.cone_axis is not None and link.cone_half_angle < math.pi:
                     c = pf @ np.asarray(link.cone_axis, dtype=np.float64)
                     cone_axis.append(c / np.linalg.norm(c))

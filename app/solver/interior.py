@@ -73,7 +73,7 @@ def _frame_rotation(chain: ChainArrays, q: np.ndarray, frame: int,
 def solve_interior(chain: ChainArrays, q: np.ndarray, element_index: int, goal: np.ndarray,
                    tol: float, end_fixed: bool = True, base: np.ndarray | None = None,
                    rounds: int = 6, keep_end_direction: bool = False,
-                   near_end_rigid: bool = False, perturbations: int = 2) -> InteriorResult:
+                   near_end_rigid: bool = False, restarts: int = 2) -> InteriorResult:
     """Drive the node at the *end* of element ``element_index`` (a serial chain's interior
     node, or its tip) to ``goal``. The chain's base (its start) stays where ``base`` puts it;
     to drive a chain whose start is free and whose end is fixed, pass the chain built
@@ -118,10 +118,10 @@ def solve_interior(chain: ChainArrays, q: np.ndarray, element_index: int, goal: 
     for round_no in range(1, rounds + 1):
         used = round_no
         left_eff = Effector(frame=node_frame, point=node_point, goal=target)
-        q = solve_ccd(chain, q, [left_eff], tol, base=base, perturbations=perturbations).q
+        q = solve_ccd(chain, q, [left_eff], tol, base=base, restarts=restarts).q
         if not fixed:
             break
-        q = solve_ccd(chain, q, [right_eff], tol, base=base, perturbations=perturbations).q
+        q = solve_ccd(chain, q, [right_eff], tol, base=base, restarts=restarts).q
         tails, ends = element_nodes(chain, q, base)
         e_l = ends[element_index]
         e_r = e_l + (held_end - ends[last])  # where the right half, pinned, puts the node

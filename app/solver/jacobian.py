@@ -4,20 +4,35 @@
   the orientation rows a_j (0 for sliders) when m = 6;
 - pseudo-inverse for the regular (J⁻¹ by LU, eq. 4.9), over-determined ((JᵀJ)⁻¹Jᵀ, eq. 4.10)
   and under-determined (Jᵀ(JJᵀ)⁻¹, eq. 4.11) cases, or by SVD;
-- damped least squares with target clamping (Buss & Kim 2005), honouring the joint limits
-  (numba kernel ``ccd_kernels.dls_solve``; numpy reference ``dls_step_reference``).
+- damped least squares with target clamping (Buss & Kim 2005), with orientation rows for
+  effectors that have an orientation goal (numba kernel ``ccd_kernels.dls_solve``; numpy
+  reference ``dls_step_reference``).
+
+Both honour every joint limit the CCD honours: a step is clamped to the ranges, then each
+joint is projected onto its cone and twist limits (``constraints.project_joint_reference``,
+the kernel's ``project_joint``), so no solver can leave the admissible poses.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
 
 from app.solver import ccd_kernels as K
-from app.solver.ccd import Effector, Workspace, effector_pose, pack_effectors
+from app.solver.ccd import (
+    IDENTITY4,
+    Effector,
+    Workspace,
+    angle_tolerance,
+    cached_pack,
+    cached_workspace,
+    effector_pose,
+)
 from app.solver.chain import KIND_TRANSLATION, ChainArrays
+from app.solver.constraints import project_joint_reference
 from app.solver.fk import base_frame, frames_reference
 
 
@@ -54,31 +69,54 @@ def pseudo_inverse(J: np.ndarray, method: str = "auto") -> np.ndarray:
     return J.T @ np.linalg.solve(J @ J.T, np.eye(m))   # eq. 4.11
 
 
+def project_limits_reference(chain: ChainArrays, q: np.ndarray) -> np.ndarray:
+    """q clamped to the ranges and every joint projected onto its cone and twist limits."""
+    q = np.clip(np.asarray(q, dtype=np.float64), chain.lo, chain.hi)
+    for j in range(len(chain.joint_first)):
+        q = project_joint_reference(chain, j, q)
+    return q
+
+
 def pinv_step(chain: ChainArrays, q: np.ndarray, eff: Effector, base: np.ndarray | None = None,
               method: str = "svd") -> np.ndarray:
-    """One Newton step Θ ← Θ + J⁺ e on the position, clamped to the joint limits."""
+    """One Newton step Θ ← Θ + J⁺ e on the position, kept within every joint limit."""
     R, P = frames_reference(chain, q, base)
     R0, p0 = base_frame(chain, base)
     E, _ = effector_pose(chain, R, P, R0, p0, eff)
     J = geometric_jacobian(chain, q, eff, base)
-    return np.clip(q + pseudo_inverse(J, method) @ (eff.goal - E), chain.lo, chain.hi)
+    return project_limits_reference(chain, q + pseudo_inverse(J, method) @ (eff.goal - E))
+
+
+def orientation_error(U: np.ndarray, goal_axes: np.ndarray) -> np.ndarray:
+    """½ Σ_j u_je × u_jg: the small rotation (axis · sin θ) taking the effector's axes onto
+    the goal's."""
+    return 0.5 * np.cross(U.T, goal_axes.T).sum(axis=0)
+
+
+def _clamped(v: np.ndarray, clamp: float) -> np.ndarray:
+    nrm = float(np.linalg.norm(v))
+    return v * clamp / nrm if nrm > clamp else v
 
 
 def dls_step_reference(chain: ChainArrays, q: np.ndarray, effectors: list[Effector],
                        damping: float, clamp: float = 1e300,
                        base: np.ndarray | None = None) -> np.ndarray:
-    """Numpy DLS step mirroring the kernel: stacked position rows, clamped error, columns of
-    DOFs pinned at a limit and pushed outward removed once, step and result clamped."""
+    """Numpy DLS step mirroring the kernel: stacked position rows (and √w_o-scaled
+    orientation rows), clamped errors, columns of DOFs pinned at a range end and pushed
+    outward removed once, step and result clamped, then the cone/twist projection."""
     R, P = frames_reference(chain, q, base)
     R0, p0 = base_frame(chain, base)
-    J = np.vstack([geometric_jacobian(chain, q, e, base) for e in effectors])
-    err = []
+    rows, err = [], []
     for eff in effectors:
-        E, _ = effector_pose(chain, R, P, R0, p0, eff)
-        d = eff.goal - E
-        nrm = np.linalg.norm(d)
-        err.append(d * clamp / nrm if nrm > clamp else d)
-    e = np.concatenate(err)
+        E, U = effector_pose(chain, R, P, R0, p0, eff)
+        J6 = geometric_jacobian(chain, q, eff, base, orientation=True)
+        rows.append(J6[:3])
+        err.append(_clamped(eff.goal - E, clamp))
+        if eff.w_o > 0:
+            s = math.sqrt(eff.w_o)
+            rows.append(s * J6[3:])
+            err.append(_clamped(s * orientation_error(U, eff.goal_axes), clamp))
+    J, e = np.vstack(rows), np.concatenate(err)
     for _ in range(2):
         A = J @ J.T + damping**2 * np.eye(J.shape[0])
         dq = J.T @ np.linalg.solve(A, e)
@@ -88,7 +126,25 @@ def dls_step_reference(chain: ChainArrays, q: np.ndarray, effectors: list[Effect
         J = J.copy()
         J[:, pinned] = 0.0
     dq = np.clip(dq, -chain.max_step, chain.max_step)
-    return np.clip(q + dq, chain.lo, chain.hi)
+    return project_limits_reference(chain, q + dq)
+
+
+def dls_step(chain: ChainArrays, q: np.ndarray, effectors: list[Effector], damping: float,
+             clamp: float = 1e300, base: np.ndarray | None = None) -> np.ndarray:
+    """One kernel DLS step (``ccd_kernels.dls_step``) on all DOFs of the effectors' paths."""
+    ws = Workspace(chain.n, len(effectors), 1)
+    pk = cached_pack(chain, effectors)
+    R0, p0 = base_frame(chain, base)
+    ws.mask[:] = 0
+    ws.mask[pk.paths] = 1
+    c = chain
+    out = np.array(q, dtype=np.float64)
+    K.dls_step(c.parent, c.offset, c.pivot_rest, c.axis, c.kind, c.lo, c.hi, c.max_step,
+               c.joint_first, c.joint_count, c.cone_axis, c.cone_cos, c.twist_lo, c.twist_hi,
+               c.rest_dir, c.joint_reversed, c.base_origin, R0, p0, out, pk.frame, pk.point,
+               pk.axes, pk.goal, pk.goal_axes, pk.w_o, damping, clamp, ws.R, ws.P, ws.M, ws.T,
+               ws.Rj, ws.E, ws.Ue, ws.J, ws.A, ws.rhs, ws.y, ws.active, ws.mask, ws.qtmp)
+    return out
 
 
 @dataclass
@@ -100,16 +156,22 @@ class DLSResult:
 
 def solve_dls(chain: ChainArrays, q: np.ndarray, effectors: list[Effector], tol: float,
               damping: float, clamp: float, max_iters: int = 200,
-              base: np.ndarray | None = None, workspace: Workspace | None = None) -> DLSResult:
-    """Iterate DLS until the summed squared position error is below tol²."""
-    n, m = chain.n, len(effectors)
-    ws = workspace if workspace is not None and workspace.fits(n, m, 1) else Workspace(n, m, 1)
-    pk = pack_effectors(chain, effectors)
-    R0, p0 = base_frame(chain, base)
+              base: np.ndarray | None = None, workspace: Workspace | None = None,
+              angle_tol: float = 1e-3) -> DLSResult:
+    """Iterate DLS until the position error is below tol (and every oriented effector within
+    ``angle_tol`` radians of its goal frame); every step keeps all joint limits; the best
+    pose met is returned."""
+    m = len(effectors)
+    ws = workspace if workspace is not None and workspace.fits(chain.n, m, 1) \
+        else cached_workspace(chain, m, 1, 0)
+    pk = cached_pack(chain, effectors)
+    c = chain
     out = np.array(q, dtype=np.float64)
-    it, err = K.dls_solve(chain.parent, chain.offset, chain.pivot_rest, chain.axis, chain.kind,
-                          chain.lo, chain.hi, chain.max_step, chain.base_origin, R0, p0, out,
-                          pk.frame, pk.point, pk.axes, pk.goal, pk.goal_axes,
-                          np.zeros(m), tol * tol, max_iters, damping, clamp, ws.R, ws.P, ws.M,
-                          ws.E, ws.Ue, ws.J, ws.A, ws.rhs, ws.y, ws.active, ws.ones)
+    it, err = K.dls_solve(c.parent, c.offset, c.pivot_rest, c.axis, c.kind, c.lo, c.hi,
+                          c.max_step, c.joint_first, c.joint_count, c.cone_axis, c.cone_cos,
+                          c.twist_lo, c.twist_hi, c.rest_dir, c.joint_reversed, c.base_origin,
+                          IDENTITY4 if base is None else np.ascontiguousarray(base, float),
+                          out, pk.frame, pk.point, pk.axes, pk.goal, pk.goal_axes, pk.w_o,
+                          pk.paths, tol * tol, angle_tolerance(angle_tol), max_iters, damping,
+                          clamp, *ws.dls_args)
     return DLSResult(out, int(it), float(err))

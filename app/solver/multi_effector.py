@@ -24,4 +24,4 @@ def solve_multi(chain: ChainArrays, q: np.ndarray, goals: dict[int, np.ndarray],
                 base: np.ndarray | None = None, perturbations: int = 4) -> SolveResult:
     """All goals on one tree together; ``tol`` bounds the summed position error."""
     return solve_ccd(chain, q, node_effectors(chain, goals), tol, base=base,
-                     perturbations=perturbations)
+                     restarts=perturbations)
