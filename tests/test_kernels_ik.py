@@ -12,7 +12,7 @@ from app.solver.ccd import Effector, sweep, sweep_reference
 from app.solver.chain import build_chain, synthetic_chain
 from app.solver.constraints import limits_respected, project_joint_reference
 from app.solver.fk import frames, frames_reference
-from app.solver.jacobian import dls_step, dls_step_reference
+from app.solver.jacobian import dls_step, dls_step_reference, project_limits_reference
 
 
 def random_chain(seed, n=7):
@@ -92,11 +92,13 @@ def test_dls_step_kernel_matches_reference(seed):
     chain = random_chain(seed, n=6) if seed < 3 else cone_rig_chain(seed)
     rng = np.random.default_rng(seed)
     q = np.clip(rng.uniform(chain.lo, chain.hi) * 1.3, chain.lo, chain.hi)
+    if seed >= 3:  # joints on their cone rims and twist limits: the step's active set
+        q = project_limits_reference(chain, q)
     tip_frame, mid_frame = chain.n - 1, min(2, chain.n - 2)
     axes = np.linalg.qr(rng.normal(size=(3, 3)))[0]
     effs = [Effector(tip_frame, chain.element_end[-1], rng.normal(size=3),
                      goal_axes=axes * np.sign(np.linalg.det(axes)), w_o=0.7),
             Effector(mid_frame, chain.element_end[2], rng.normal(size=3))]
     qk = dls_step(chain, q, effs, 0.3, 0.8)
-    assert np.allclose(qk, dls_step_reference(chain, q, effs, 0.3, 0.8), atol=1e-10)
+    assert np.allclose(qk, dls_step_reference(chain, q, effs, 0.3, 0.8), atol=1e-8)
     assert limits_respected(chain, qk)

@@ -53,8 +53,9 @@ IDENTITY4.setflags(write=False)
 
 
 def history_length(max_sweeps: int, restarts: int) -> int:
-    """Sweeps one solve may take: a descent from the start, one from rest, one per restart."""
-    return max(1, max_sweeps) * (restarts + 2)
+    """Sweeps one solve may take: whole descents from the start, from rest and from the
+    pooled restarts, and a short screening descent per restart (``ccd_kernels.ccd_solve``)."""
+    return max(1, max_sweeps) * (2 + K.POOL + restarts) + 2 * restarts * K.SCREEN_SWEEPS
 
 
 class Workspace:
@@ -68,7 +69,7 @@ class Workspace:
         self.M, self.T, self.Rj, self.Rk, self.R0, self.Ue = (np.zeros((3, 3)) for _ in range(6))
         self.qtmp, self.E, self.p0 = np.zeros(3), np.zeros(3), np.zeros(3)
         self.parts = np.zeros(2)
-        self.best, self.gbest, self.start = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.best, self.gbest, self.start, self.trial = (np.zeros(n) for _ in range(4))
         rows = 6 * max(m, 1)  # three position rows per effector, three more if oriented
         self.J = np.zeros((rows, k))
         self.A = np.zeros((rows, rows))
@@ -76,16 +77,22 @@ class Workspace:
         self.active = np.zeros(k, dtype=np.int64)
         self.mask = np.zeros(k, dtype=np.int64)
         self.history = np.zeros(history_length(max_sweeps, restarts))
+        self.step = np.zeros(k)
+        joints = k  # at most one joint per DOF
+        self.cons = np.zeros((joints, 2, 3))
+        self.ncons = np.zeros(joints, dtype=np.int64)
+        self.pool, self.pool_e = np.zeros((K.POOL, n)), np.zeros(K.POOL)
         self.n, self.m = n, m
         self.sweep_args = (self.R, self.P, self.M, self.T, self.Rj, self.Rk, self.qtmp, self.E,
                            self.Ue, self.parts)
         self.solve_args = (self.R0, self.p0, self.R, self.P, self.M, self.T, self.Rj, self.Rk,
                            self.qtmp, self.E, self.Ue, self.best, self.gbest, self.start, self.J,
                            self.A, self.rhs, self.y, self.active, self.history, self.mask,
-                           self.parts)
+                           self.parts, self.trial, self.pool, self.pool_e, self.step,
+                           self.cons, self.ncons)
         self.dls_args = (self.R0, self.p0, self.R, self.P, self.M, self.T, self.Rj, self.E,
                          self.Ue, self.best, self.J, self.A, self.rhs, self.y, self.active,
-                         self.mask, self.qtmp, self.parts)
+                         self.mask, self.qtmp, self.parts, self.step, self.cons, self.ncons)
 
     def fits(self, n: int, m: int, max_sweeps: int, restarts: int = 0) -> bool:
         return self.n == n and self.m >= m and (
@@ -163,7 +170,7 @@ def angle_tolerance(angle: float) -> float:
 
 def solve_ccd(chain: ChainArrays, q: np.ndarray, effectors: list[Effector], tol: float,
               base: np.ndarray | None = None, max_sweeps: int = 200, polish_iters: int = 3,
-              polish_damping: float | None = None, restarts: int = 6, seed: int = 0,
+              polish_damping: float | None = None, restarts: int = 32, seed: int = 0,
               workspace: Workspace | None = None, angle_tol: float = 1e-3) -> SolveResult:
     """CCD with the error test of fig. 5.15, DLS polish on slow progress and keep-best
     restarts (see ``ccd_kernels.ccd_solve``). ``tol`` is a position distance: the position

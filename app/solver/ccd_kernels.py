@@ -31,6 +31,15 @@ TWO_PI = 2.0 * math.pi
 # ``error_model="numpy"`` drops the per-division zero checks (all divisions are guarded).
 MIN_GAIN = 1e-7  # relative gain a sweep must bring to be accepted (see _descend)
 KEEP_MARGIN = 1e-6  # relative gain a restart must bring to replace the best pose
+LM_RANGE = 1e5  # how far the polish's damping may grow above the chain's base damping
+SCREEN_SWEEPS = 24  # the short descent a random restart is screened by
+POOL = 3  # screened restarts run down in full (the most promising ones)
+LIMIT_ACTIVE = 1e-9  # how close to a cone rim or twist limit counts as touching it
+SWEEP_GAIN = 1e-3  # a sweep must move the effector by this share of the tolerance (_gains)
+POLISH_GAIN = 0.05  # a polish must do more: it costs several sweeps' time
+PATIENCE = 6  # restarts (and hops) in a row that find nothing better end that phase
+HOP = 0.1  # basin hopping: kick size, as a share of each DOF's range
+POLISH_REST = 8  # sweeps without a polish after a slow sweep's polish did not help
 
 
 def _jit_options() -> dict:
@@ -535,16 +544,103 @@ def _solve_small(A, b, x, n):
 
 
 @njit(**_JIT)
+def _limit_rows(j, q, step, axis, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
+                jrev, M, T, Rj, cons):
+    """The cone and twist limits of joint j that are active at q (its child on the cone's rim,
+    its twist at a limit) and that ``step`` would push out: their gradients with respect to
+    the joint's own DOFs, as rows of cons[j] (finite differences: only the joint's own
+    rotation is involved). Returns how many."""
+    f, c = jf[j], jc[j]
+    limited_twist = twist_lo[j] > -math.pi or twist_hi[j] < math.pi
+    if cone_cos[j] < -1.5 and not limited_twist:
+        return 0
+    dot0, tw0 = _cone_twist(j, q, axis, jf, jc, cone_axis, rest_dir, jrev, M, T, Rj)
+    on_rim = cone_cos[j] > -1.5 and dot0 - cone_cos[j] < LIMIT_ACTIVE
+    at_lo = limited_twist and tw0 - twist_lo[j] < LIMIT_ACTIVE
+    at_hi = limited_twist and twist_hi[j] - tw0 < LIMIT_ACTIVE
+    if not (on_rim or at_lo or at_hi):
+        return 0
+    h = 1e-6
+    out_c, out_t = 0.0, 0.0
+    for i in range(c):
+        keep = q[f + i]
+        q[f + i] = keep + h
+        dot1, tw1 = _cone_twist(j, q, axis, jf, jc, cone_axis, rest_dir, jrev, M, T, Rj)
+        q[f + i] = keep - h
+        dot2, tw2 = _cone_twist(j, q, axis, jf, jc, cone_axis, rest_dir, jrev, M, T, Rj)
+        q[f + i] = keep
+        cons[j, 0, i] = (dot1 - dot2) / (2.0 * h)
+        dt = tw1 - tw2
+        if dt > math.pi:
+            dt -= TWO_PI
+        elif dt < -math.pi:
+            dt += TWO_PI
+        cons[j, 1, i] = dt / (2.0 * h)
+        out_c += cons[j, 0, i] * step[f + i]
+        out_t += cons[j, 1, i] * step[f + i]
+    count = 0
+    if on_rim and out_c < 0.0:
+        count += 1
+    if (at_lo and out_t < 0.0) or (at_hi and out_t > 0.0):
+        if count == 0:
+            for i in range(c):
+                cons[j, 0, i] = cons[j, 1, i]
+        count += 1
+    return count
+
+
+@njit(**_JIT)
+def _cone_twist(j, q, axis, jf, jc, cone_axis, rest_dir, jrev, M, T, Rj):
+    """(cos of the child's angle to the cone axis, twist) of joint j at q."""
+    _joint_rotation(jf[j], jc[j], axis, q, jrev[j] == 1, M, T, Rj)
+    d0, d1, d2 = rest_dir[j, 0], rest_dir[j, 1], rest_dir[j, 2]
+    dot = 0.0
+    for i in range(3):
+        dot += (Rj[i, 0] * d0 + Rj[i, 1] * d1 + Rj[i, 2] * d2) * cone_axis[j, i]
+    return dot, _twist_angle(Rj, d0, d1, d2)
+
+
+@njit(**_JIT)
+def _tangent_columns(J, rows, f, c, cons_j, count):
+    """Project joint columns J[:, f:f+c] onto the null space of its ``count`` constraint
+    rows (Gram–Schmidt first), so the step slides along the limits it touches."""
+    for a in range(count):
+        for b in range(a):
+            dot = 0.0
+            for i in range(c):
+                dot += cons_j[a, i] * cons_j[b, i]
+            for i in range(c):
+                cons_j[a, i] -= dot * cons_j[b, i]
+        nrm = 0.0
+        for i in range(c):
+            nrm += cons_j[a, i] * cons_j[a, i]
+        nrm = math.sqrt(nrm)
+        for i in range(c):
+            cons_j[a, i] = cons_j[a, i] / nrm if nrm > 1e-12 else 0.0
+    for r in range(rows):
+        for a in range(count):
+            dot = 0.0
+            for i in range(c):
+                dot += J[r, f + i] * cons_j[a, i]
+            for i in range(c):
+                J[r, f + i] -= dot * cons_j[a, i]
+
+
+@njit(**_JIT)
 def dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
              cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q, eff_frame,
              eff_point, eff_U0, goal_p, goal_U, w_o, damping, clamp, R, P, M, T, Rj, E, Ue, J,
-             A, rhs, y, active, mask, qtmp):
+             A, rhs, y, active, mask, qtmp, step, cons, ncons):
     """One damped-least-squares step (Buss & Kim): Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e over the rows
     of all effectors — three position rows each, plus three orientation rows for an effector
     with w_o > 0 (error ½ Σ_j u_je × u_jg, columns a_k, both scaled by √w_o so the step
     weighs position against orientation as e does, eqs. 5.4-5.6). Each effector's error is
-    clamped to length ``clamp``; columns of DOFs pinned at a range end and pushed outward are
-    removed; Δq is clamped to max_step and q to its ranges; then every joint is projected
+    clamped to length ``clamp``. Limits as an active set: if the step would push a DOF
+    pinned at a range end outward, its column is removed, and if it would push a joint
+    sitting on its cone's rim or at a twist limit outward, the joint's columns are projected
+    onto the limits' tangent (``_limit_rows``, ``_tangent_columns``) — so the step slides
+    along the limit instead of being clamped back to where it was — and the step is solved
+    again. Δq is clamped to max_step and q to its ranges; then every joint is projected
     onto its cone and twist limits, exactly as the CCD sweep does. Geometric Jacobian columns
     a × (E − P_k) (eq. 4.7); only DOFs with ``mask`` = 1 move."""
     n = parent.shape[0]
@@ -552,57 +648,17 @@ def dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, c
     fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M)
     for c in range(n):
         active[c] = mask[c]
+    for j in range(jf.shape[0]):
+        ncons[j] = 0
     rows = 0
     for m in range(nm):
         rows += 6 if w_o[m] > 0.0 else 3
     for rnd in range(2):
-        for r in range(rows):
-            for c in range(n):
-                J[r, c] = 0.0
-        r0 = 0
-        for m in range(nm):
-            f = eff_frame[m]
-            _effector(f, eff_point[m], eff_U0[m], R0, p0, base_origin, pivot_rest, R, P, E, Ue)
-            ex, ey, ez = E[0], E[1], E[2]
-            gx, gy, gz = goal_p[m, 0] - ex, goal_p[m, 1] - ey, goal_p[m, 2] - ez
-            nrm = math.sqrt(gx * gx + gy * gy + gz * gz)
-            if nrm > clamp:
-                gx, gy, gz = gx * clamp / nrm, gy * clamp / nrm, gz * clamp / nrm
-            rhs[r0], rhs[r0 + 1], rhs[r0 + 2] = gx, gy, gz
-            oriented = w_o[m] > 0.0
-            sw = math.sqrt(w_o[m]) if oriented else 0.0
-            if oriented:
-                wx, wy, wz = 0.0, 0.0, 0.0
-                for col in range(3):
-                    ux, uy, uz = Ue[0, col], Ue[1, col], Ue[2, col]
-                    vx, vy, vz = goal_U[m, 0, col], goal_U[m, 1, col], goal_U[m, 2, col]
-                    wx += 0.5 * (uy * vz - uz * vy)
-                    wy += 0.5 * (uz * vx - ux * vz)
-                    wz += 0.5 * (ux * vy - uy * vx)
-                wx, wy, wz = sw * wx, sw * wy, sw * wz
-                nrm = math.sqrt(wx * wx + wy * wy + wz * wz)
-                if nrm > clamp:
-                    wx, wy, wz = wx * clamp / nrm, wy * clamp / nrm, wz * clamp / nrm
-                rhs[r0 + 3], rhs[r0 + 4], rhs[r0 + 5] = wx, wy, wz
-            k = f
-            while k >= 0:
-                if active[k] == 1:
-                    pa = parent[k]
-                    Rp = R0 if pa < 0 else R[pa]
-                    ax = Rp[0, 0] * axis[k, 0] + Rp[0, 1] * axis[k, 1] + Rp[0, 2] * axis[k, 2]
-                    ay = Rp[1, 0] * axis[k, 0] + Rp[1, 1] * axis[k, 1] + Rp[1, 2] * axis[k, 2]
-                    az = Rp[2, 0] * axis[k, 0] + Rp[2, 1] * axis[k, 1] + Rp[2, 2] * axis[k, 2]
-                    if kind[k] == 1:
-                        J[r0, k], J[r0 + 1, k], J[r0 + 2, k] = ax, ay, az
-                    else:
-                        vx, vy, vz = ex - P[k, 0], ey - P[k, 1], ez - P[k, 2]
-                        J[r0, k] = ay * vz - az * vy
-                        J[r0 + 1, k] = az * vx - ax * vz
-                        J[r0 + 2, k] = ax * vy - ay * vx
-                        if oriented:
-                            J[r0 + 3, k], J[r0 + 4, k], J[r0 + 5, k] = sw * ax, sw * ay, sw * az
-                k = parent[k]
-            r0 += 6 if oriented else 3
+        _dls_rows(parent, axis, kind, pivot_rest, base_origin, R0, p0, eff_frame, eff_point,
+                  eff_U0, goal_p, goal_U, w_o, clamp, R, P, E, Ue, J, rhs, active, rows)
+        for j in range(jf.shape[0]):
+            if ncons[j] > 0:
+                _tangent_columns(J, rows, jf[j], jc[j], cons[j], ncons[j])
         lam2 = damping * damping
         for r in range(rows):
             for c in range(rows):
@@ -613,28 +669,87 @@ def dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, c
         for r in range(rows):
             y[r] = rhs[r]
         _solve_small(A, y, rhs, rows)  # rhs now holds (J Jᵀ + λ²I)⁻¹ e
-        changed = False
         for k in range(n):
-            if active[k] == 0:
-                continue
             dq = 0.0
-            for r in range(rows):
-                dq += J[r, k] * rhs[r]
-            if (q[k] >= hi[k] and dq > 0.0) or (q[k] <= lo[k] and dq < 0.0):
-                active[k] = 0
-                changed = True
-        if not changed or rnd == 1:
-            for k in range(n):
-                if active[k] == 0:
-                    continue
-                dq = 0.0
+            if active[k] == 1:
                 for r in range(rows):
                     dq += J[r, k] * rhs[r]
-                dq = min(max(dq, -max_step[k]), max_step[k])
-                q[k] = min(max(q[k] + dq, lo[k]), hi[k])
+            step[k] = dq
+        if rnd == 1:
             break
+        changed = False
+        for k in range(n):
+            if active[k] == 1 and ((q[k] >= hi[k] and step[k] > 0.0)
+                                   or (q[k] <= lo[k] and step[k] < 0.0)):
+                active[k] = 0
+                changed = True
+        for j in range(jf.shape[0]):
+            ncons[j] = _limit_rows(j, q, step, axis, jf, jc, cone_axis, cone_cos, twist_lo,
+                                   twist_hi, rest_dir, jrev, M, T, Rj, cons)
+            changed = changed or ncons[j] > 0
+        if not changed:
+            break
+    for k in range(n):
+        if active[k] == 1:
+            dq = min(max(step[k], -max_step[k]), max_step[k])
+            q[k] = min(max(q[k] + dq, lo[k]), hi[k])
     _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
                  jrev, M, T, Rj, qtmp)
+
+
+@njit(**_JIT)
+def _dls_rows(parent, axis, kind, pivot_rest, base_origin, R0, p0, eff_frame, eff_point,
+              eff_U0, goal_p, goal_U, w_o, clamp, R, P, E, Ue, J, rhs, active, rows):
+    """The stacked DLS system at the current frames: Jacobian rows (active DOFs only) and
+    the clamped errors (see ``dls_step``)."""
+    n = parent.shape[0]
+    for r in range(rows):
+        for c in range(n):
+            J[r, c] = 0.0
+    r0 = 0
+    for m in range(eff_frame.shape[0]):
+        f = eff_frame[m]
+        _effector(f, eff_point[m], eff_U0[m], R0, p0, base_origin, pivot_rest, R, P, E, Ue)
+        ex, ey, ez = E[0], E[1], E[2]
+        gx, gy, gz = goal_p[m, 0] - ex, goal_p[m, 1] - ey, goal_p[m, 2] - ez
+        nrm = math.sqrt(gx * gx + gy * gy + gz * gz)
+        if nrm > clamp:
+            gx, gy, gz = gx * clamp / nrm, gy * clamp / nrm, gz * clamp / nrm
+        rhs[r0], rhs[r0 + 1], rhs[r0 + 2] = gx, gy, gz
+        oriented = w_o[m] > 0.0
+        sw = math.sqrt(w_o[m]) if oriented else 0.0
+        if oriented:
+            wx, wy, wz = 0.0, 0.0, 0.0
+            for col in range(3):
+                ux, uy, uz = Ue[0, col], Ue[1, col], Ue[2, col]
+                vx, vy, vz = goal_U[m, 0, col], goal_U[m, 1, col], goal_U[m, 2, col]
+                wx += 0.5 * (uy * vz - uz * vy)
+                wy += 0.5 * (uz * vx - ux * vz)
+                wz += 0.5 * (ux * vy - uy * vx)
+            wx, wy, wz = sw * wx, sw * wy, sw * wz
+            nrm = math.sqrt(wx * wx + wy * wy + wz * wz)
+            if nrm > clamp:
+                wx, wy, wz = wx * clamp / nrm, wy * clamp / nrm, wz * clamp / nrm
+            rhs[r0 + 3], rhs[r0 + 4], rhs[r0 + 5] = wx, wy, wz
+        k = f
+        while k >= 0:
+            if active[k] == 1:
+                pa = parent[k]
+                Rp = R0 if pa < 0 else R[pa]
+                ax = Rp[0, 0] * axis[k, 0] + Rp[0, 1] * axis[k, 1] + Rp[0, 2] * axis[k, 2]
+                ay = Rp[1, 0] * axis[k, 0] + Rp[1, 1] * axis[k, 1] + Rp[1, 2] * axis[k, 2]
+                az = Rp[2, 0] * axis[k, 0] + Rp[2, 1] * axis[k, 1] + Rp[2, 2] * axis[k, 2]
+                if kind[k] == 1:
+                    J[r0, k], J[r0 + 1, k], J[r0 + 2, k] = ax, ay, az
+                else:
+                    vx, vy, vz = ex - P[k, 0], ey - P[k, 1], ez - P[k, 2]
+                    J[r0, k] = ay * vz - az * vy
+                    J[r0 + 1, k] = az * vx - ax * vz
+                    J[r0 + 2, k] = ax * vy - ay * vx
+                    if oriented:
+                        J[r0 + 3, k], J[r0 + 4, k], J[r0 + 5, k] = sw * ax, sw * ay, sw * az
+            k = parent[k]
+        r0 += 6 if oriented else 3
 
 
 @njit(**_JIT)
@@ -675,36 +790,79 @@ def _prepare(base, base_origin, R0, p0, q, lo, hi, paths, mask, axis, jf, jc, co
 @njit(**_JIT)
 def _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
             cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q, eff_frame,
-            eff_point, eff_U0, goal_p, goal_U, w_o, iters, damping, R, P, M, T, Rj, E, Ue, J,
-            A, rhs, y, active, mask, qtmp, parts):
-    """``iters`` limited DLS steps; returns the exact error after them."""
+            eff_point, eff_U0, goal_p, goal_U, w_o, iters, damping, e, tol2, R, P, M, T, Rj, E,
+            Ue, J, A, rhs, y, active, mask, qtmp, parts, trial, step, cons, ncons):
+    """Levenberg–Marquardt on the limited DLS step, from q with error e: up to ``iters``
+    steps, each kept only if it lowers the exact error; the damping shrinks after a kept step
+    (down to ``damping``) and grows after a rejected one. Near the goal that is Gauss–Newton;
+    against the limits, or with the goal out of reach, it turns into short steps along the
+    gradient that still descend — where single-axis CCD steps are stuck. Returns the error
+    at q (the best pose met); ``parts`` are q's."""
+    lam = damping
+    fresh = True
     for _ in range(iters):
+        for k in range(q.shape[0]):
+            trial[k] = q[k]
         dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
                  cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
-                 eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, damping, 1e300, R, P, M, T,
-                 Rj, E, Ue, J, A, rhs, y, active, mask, qtmp)
-    return total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
-                       eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue, parts)
+                 eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, lam, 1e300, R, P, M, T,
+                 Rj, E, Ue, J, A, rhs, y, active, mask, qtmp, step, cons, ncons)
+        e_new = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
+                            eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue,
+                            parts)
+        if e_new < e:
+            small = not _gains(e_new, e, tol2, POLISH_GAIN)
+            e = e_new
+            lam = max(0.3 * lam, damping)
+            fresh = True
+            if small:  # creeping: more of it is not worth its time
+                break
+        else:
+            for k in range(q.shape[0]):
+                q[k] = trial[k]
+            fresh = False
+            lam *= 4.0
+            if lam > LM_RANGE * damping:
+                break
+    if not fresh:  # the parts are the rejected step's
+        e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
+                        eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue,
+                        parts)
+    return e
 
 
 @njit(**_JIT, inline="always")
-def _recorded(e_run, e_global):
+def _gains(e, e_best, tol2, share):
+    """Whether a new error e is a real gain over e_best: by more than a tiny fraction of it
+    (rounding-level gains are no progress), and — for a goal out of reach, where CCD and
+    the polish creep on by ever smaller steps — by more than the error of a distance change
+    of ``share`` × the tolerance (e = d², so Δe ≈ 2 d Δd)."""
+    return e < e_best * (1.0 - MIN_GAIN) and e_best - e > 2.0 * share * math.sqrt(
+        tol2 * e_best)
+
+
+@njit(**_JIT, inline="always")
+def _recorded(e_run, e_global, own):
     """What the history shows during a restart's descent: the best accepted error, which the
-    restart only lowers once it is clearly better (the acceptance rule of ``ccd_solve``)."""
-    return e_run if e_run < e_global * (1.0 - KEEP_MARGIN) else e_global
+    restart only lowers once it is clearly better (the acceptance rule of ``ccd_solve``); a
+    screening descent (``own`` False) never does — its pose is only a candidate."""
+    return e_run if own and e_run < e_global * (1.0 - KEEP_MARGIN) else e_global
 
 
 @njit(**_JIT)
 def _descend(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
              cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
              eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
-             budget, polish_iters, polish_damping, hist_off, e_global, R, P, M, T, Rj, Rk,
-             qtmp, E, Ue, best, J, A, rhs, y, active, history, mask, parts):
+             budget, polish_iters, polish_damping, hist_off, e_global, own, R, P, M, T, Rj, Rk,
+             qtmp, E, Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons,
+             ncons):
     """One descent from q: the error-test loop of fig. 5.15 around ``ccd_sweep`` — sweep while
     the error is above the tolerances and still falling; a sweep that does not lower the
     error is rejected (the best pose is kept), so the accepted error never grows. A slow sweep
-    (gaining less than 3/4) is followed by a few DLS polish steps, a stall by one longer
-    polish of all effectors together; either is kept only if it helps. Ends with q at the
+    (gaining less than 3/4) is followed by a few DLS polish steps (``_polish``; after one
+    that fails to help, CCD goes on alone for a few sweeps), a stall by a longer polish of all
+    effectors together; either is kept only if it helps, and the descent ends when neither a
+    sweep nor a polish gains. Ends with q at the
     best pose; returns (sweeps, its exact error, converged). history[hist_off + s] = the
     accepted error after sweep s (``_recorded``: ``e_global`` is the best of earlier
     descents)."""
@@ -716,57 +874,58 @@ def _descend(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, join
     for k in range(n):
         best[k] = q[k]
     sweeps = 0
-    polished = False
+    rest = 0  # sweeps left before a slow sweep is polished again (after a polish failed)
     while sweeps < budget and not conv:
         e = ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint,
                       jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
                       base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U,
                       w_o, paths, path_start, R, P, M, T, Rj, Rk, qtmp, E, Ue, parts)
         sweeps += 1
-        # a sweep counts only if it gains more than a tiny fraction of the error: a goal held
-        # against the limits then leaves the pose bit-for-bit still instead of creeping on
-        # by rounding-level gains frame after frame
-        if e < e_best * (1.0 - MIN_GAIN):
+        # a sweep counts only if it gains (``_gains``): a goal held against the limits then
+        # leaves the pose bit-for-bit still instead of creeping on frame after frame
+        if _gains(e, e_best, tol2, SWEEP_GAIN):
             slow = e > 0.25 * e_best
             e_best = e
             conv = _converged(parts, tol2, otol)
             for k in range(n):
                 best[k] = q[k]
-            if slow and polish_iters > 0 and not conv:
+            rest = max(rest - 1, 0)
+            if slow and polish_iters > 0 and rest == 0 and not conv:
                 e = _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc,
                             cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
                             base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p,
-                            goal_U, w_o, polish_iters, polish_damping, R, P, M, T, Rj, E, Ue,
-                            J, A, rhs, y, active, mask, qtmp, parts)
-                if e < e_best * (1.0 - MIN_GAIN):
+                            goal_U, w_o, polish_iters, polish_damping, e_best, tol2, R, P, M,
+                            T, Rj, E, Ue, J, A, rhs, y, active, mask, qtmp, parts, trial, step,
+                            cons, ncons)
+                if _gains(e, e_best, tol2, POLISH_GAIN):
                     e_best = e
                     conv = _converged(parts, tol2, otol)
                     for k in range(n):
                         best[k] = q[k]
-                else:
+                else:  # (out of reach, say): CCD alone for a while
+                    rest = POLISH_REST
                     for k in range(n):
                         q[k] = best[k]
-            history[hist_off + sweeps - 1] = _recorded(e_best, e_global)
-            polished = False
+            history[hist_off + sweeps - 1] = _recorded(e_best, e_global, own)
             continue
-        history[hist_off + sweeps - 1] = _recorded(e_best, e_global)
+        history[hist_off + sweeps - 1] = _recorded(e_best, e_global, own)
         for k in range(n):
             q[k] = best[k]
-        if polish_iters > 0 and not polished:
+        if polish_iters > 0:
             # a stall (several effectors pulling against each other, a limit, an orientation
-            # CCD approaches only slowly): one longer DLS polish before giving up
-            polished = True
+            # CCD approaches only slowly): a longer DLS polish; the descent ends only when
+            # neither a sweep nor the polish gains any more
             e = _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc,
                         cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin,
                         R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o,
-                        8 * polish_iters, polish_damping, R, P, M, T, Rj, E, Ue, J, A, rhs, y,
-                        active, mask, qtmp, parts)
-            if e < e_best * (1.0 - MIN_GAIN):
+                        8 * polish_iters, polish_damping, e_best, tol2, R, P, M, T, Rj, E, Ue,
+                        J, A, rhs, y, active, mask, qtmp, parts, trial, step, cons, ncons)
+            if _gains(e, e_best, tol2, POLISH_GAIN):
                 e_best = e
                 conv = _converged(parts, tol2, otol)
                 for k in range(n):
                     best[k] = q[k]
-                history[hist_off + sweeps - 1] = _recorded(e_best, e_global)
+                history[hist_off + sweeps - 1] = _recorded(e_best, e_global, own)
                 continue
             for k in range(n):
                 q[k] = best[k]
@@ -790,18 +949,43 @@ def _next_random(state):
 
 
 @njit(**_JIT)
+def _pool_insert(pool, pool_e, q, e):
+    """Keep q among the pool's poses if it is better than the worst one there."""
+    worst = 0
+    for i in range(pool_e.shape[0]):
+        if pool_e[i] > pool_e[worst]:
+            worst = i
+    if e < pool_e[worst]:
+        pool_e[worst] = e
+        for k in range(q.shape[0]):
+            pool[worst, k] = q[k]
+
+
+@njit(**_JIT)
+def _pool_best(pool_e):
+    """Index of the pool's best pose, -1 when it is empty."""
+    best = -1
+    for i in range(pool_e.shape[0]):
+        if pool_e[i] < 1e299 and (best < 0 or pool_e[i] < pool_e[best]):
+            best = i
+    return best
+
+
+@njit(**_JIT)
 def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
               cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, base, q,
               eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start,
               tol2, otol, max_sweeps, polish_iters, polish_damping, restarts, seed,
               R0, p0, R, P, M, T, Rj, Rk, qtmp, E, Ue, best, gbest, start, J, A, rhs, y,
-              active, history, mask, parts):
+              active, history, mask, parts, trial, pool, pool_e, step, cons, ncons):
     """CCD from the start pose q (the base at the 4x4 ``base``), then — unless it converged
-    — keep-best restarts: the rest pose, then ``restarts`` seeded random poses within the
-    limits, each run down by ``_descend`` and kept only if it ends clearly better. A goal out
-    of reach thus gets the best pose the restarts find rather than the first local best, a
-    stall gets a fresh start, and a warm start is never worse than a cold one: it runs the
-    cold start's own candidates as well (the same rest pose and the same seeded poses).
+    — keep-best restarts: the rest pose, run down by ``_descend``; then ``restarts`` seeded
+    random poses within the limits, each screened by a short descent, the ``POOL`` most
+    promising of them run down in full; a restart is kept only if it ends clearly better
+    (or converged). A goal out of reach thus gets the best pose the restarts find rather than
+    the first local best, a stall gets a fresh start, and a warm start is never worse than a
+    cold one: it runs the cold start's own candidates as well (the same rest pose and the
+    same seeded poses).
     Only the effectors' path DOFs are moved or restarted. ``restarts = 0`` (a held goal) runs
     the one descent. Returns (sweeps, error); history[s] = best error after sweep s."""
     n = q.shape[0]
@@ -813,13 +997,21 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
         parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
         cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
         eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
-        max_sweeps, polish_iters, polish_damping, 0, 1e300, R, P, M, T, Rj, Rk, qtmp, E, Ue,
-        best, J, A, rhs, y, active, history, mask, parts)
+        max_sweeps, polish_iters, polish_damping, 0, 1e300, True, R, P, M, T, Rj, Rk, qtmp, E, Ue,
+        best, J, A, rhs, y, active, history, mask, parts, trial, step, cons, ncons)
     for k in range(n):
         gbest[k] = q[k]
     state = np.uint64(seed) * np.uint64(2654435761) + np.uint64(88172645463325252)
+    for i in range(pool_e.shape[0]):
+        pool_e[i] = 1e300
     r = 0
-    while restarts > 0 and not conv and r <= restarts:
+    idle = 0  # screened poses in a row that were no better than the best screened so far
+    e_screened = 1e300
+    while restarts > 0 and not conv and r <= restarts and idle < PATIENCE:
+        # a random pose: uniform in the ranges, drawn toward rest by a random factor so the
+        # poses do not all end up on the cone rims once projected
+        state, shrink = _next_random(state)
+        shrink = 0.2 + 0.8 * shrink
         for k in range(n):
             if mask[k] == 0:
                 q[k] = start[k]  # DOFs no effector depends on stay where they were
@@ -830,7 +1022,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
                 if kind[k] == 0:
                     a, b = max(a, -math.pi), min(b, math.pi)
                 state, u = _next_random(state)
-                q[k] = a + u * (b - a)
+                q[k] = min(max(shrink * (a + u * (b - a)), lo[k]), hi[k])
         r += 1
         _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
                      rest_dir, jrev, M, T, Rj, qtmp)
@@ -839,18 +1031,88 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
             same = same and q[k] == start[k]
         if same:  # e.g. the warm start was the rest pose: that descent is done
             continue
+        # the rest pose gets a whole descent; a random pose is screened by a short one and
+        # only the most promising few are run down in full
+        screen = r > 1 and pool_e.shape[0] > 0
+        budget = SCREEN_SWEEPS if screen else max_sweeps
+        polish = polish_iters
         s, e, c = _descend(
             parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
             cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
             eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
-            max_sweeps, polish_iters, polish_damping, sweeps, e_best, R, P, M, T, Rj, Rk,
-            qtmp, E, Ue, best, J, A, rhs, y, active, history, mask, parts)
+            budget, polish, polish_damping, sweeps, e_best, not screen, R, P, M, T, Rj, Rk, qtmp, E,
+            Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons, ncons)
+        sweeps += s
+        if c or (not screen and e < e_best * (1.0 - KEEP_MARGIN)):
+            e_best, conv = e, c
+            for k in range(n):
+                gbest[k] = q[k]
+        elif screen:
+            _pool_insert(pool, pool_e, q, e)
+            if e < e_screened * (1.0 - KEEP_MARGIN):
+                e_screened = e
+                idle = 0
+            else:
+                idle += 1
+    while not conv:  # the screened poses, most promising first
+        i = _pool_best(pool_e)
+        if i < 0:
+            break
+        for k in range(n):
+            q[k] = pool[i, k]
+        pool_e[i] = 1e300
+        s, e, c = _descend(
+            parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
+            cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
+            eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
+            max_sweeps, polish_iters, polish_damping, sweeps, e_best, True, R, P, M, T, Rj, Rk,
+            qtmp, E, Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons,
+            ncons)
         sweeps += s
         # a restart must win clearly, so a held goal does not make the pose wander
         if c or e < e_best * (1.0 - KEEP_MARGIN):
             e_best, conv = e, c
             for k in range(n):
                 gbest[k] = q[k]
+    hop = 0
+    idle = 0
+    while restarts > 0 and not conv and hop < restarts and idle < PATIENCE:
+        # basin hopping: a kick of the best pose, screened like a restart; good basins lie
+        # near each other on chains of cone-limited balls, where the error is rugged
+        hop += 1
+        state, size = _next_random(state)
+        size = HOP * (0.25 + size)
+        for k in range(n):
+            q[k] = gbest[k]
+            if mask[k] == 1:
+                state, u = _next_random(state)
+                q[k] = min(max(q[k] + size * (2.0 * u - 1.0) * min(hi[k] - lo[k], TWO_PI),
+                               lo[k]), hi[k])
+        _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                     rest_dir, jrev, M, T, Rj, qtmp)
+        s, e, c = _descend(
+            parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
+            cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
+            eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
+            SCREEN_SWEEPS, 0, polish_damping, sweeps, e_best, False, R, P, M, T, Rj, Rk, qtmp, E,
+            Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons, ncons)
+        sweeps += s
+        if not c and e < e_best:  # promising: run it down in full
+            s, e, c = _descend(
+                parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
+                cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0,
+                q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2,
+                otol, max_sweeps, polish_iters, polish_damping, sweeps, e_best, True, R, P, M, T,
+                Rj, Rk, qtmp, E, Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step,
+                cons, ncons)
+            sweeps += s
+        if c or e < e_best * (1.0 - KEEP_MARGIN):
+            e_best, conv = e, c
+            idle = 0
+            for k in range(n):
+                gbest[k] = q[k]
+        else:
+            idle += 1
     for k in range(n):
         q[k] = gbest[k]
     return sweeps, e_best
@@ -861,7 +1123,7 @@ def dls_solve(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, 
               cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, base, q, eff_frame,
               eff_point, eff_U0, goal_p, goal_U, w_o, paths, tol2, otol, max_iters, damping,
               clamp, R0, p0, R, P, M, T, Rj, E, Ue, best, J, A, rhs, y, active, mask, qtmp,
-              parts):
+              parts, step, cons, ncons):
     """Damped least squares iterated until the error test passes or ``max_iters``; every
     step keeps the ranges, cones and twist limits (``dls_step``). DLS is not monotone, so the
     best pose met is returned. Returns (iterations, error)."""
@@ -879,7 +1141,7 @@ def dls_solve(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, 
         dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
                  cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
                  eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, damping, clamp, R, P, M,
-                 T, Rj, E, Ue, J, A, rhs, y, active, mask, qtmp)
+                 T, Rj, E, Ue, J, A, rhs, y, active, mask, qtmp, step, cons, ncons)
         it += 1
         e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
                         eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue,

@@ -111,16 +111,7 @@ def swing_twist_clamp(R: np.ndarray, rest_dir: np.ndarray, cone_axis: np.ndarray
     the great circle through c and t onto the rim — the same swing direction, the nearest
     admissible direction — and S becomes the shortest rotation taking d there."""
     d = np.asarray(rest_dir, dtype=np.float64)
-    w = math.sqrt(max(0.0, 1.0 + float(np.trace(R)))) / 2.0
-    v = 0.5 * np.array([math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])),
-                                      R[2, 1] - R[1, 2]),
-                        math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])),
-                                      R[0, 2] - R[2, 0]),
-                        math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])),
-                                      R[1, 0] - R[0, 1])])
-    tau = 2.0 * math.atan2(float(v @ d), w)
-    if tau > math.pi:
-        tau -= 2 * math.pi
+    tau = twist_angle(R, d)
     t = R @ d
     if cone_cos > -1.5 and float(t @ cone_axis) < cone_cos:
         perp = t - float(t @ cone_axis) * cone_axis
@@ -203,3 +194,74 @@ def limits_respected(chain: ChainArrays, q: np.ndarray, slack: float = 1e-9) -> 
             if not chain.twist_lo[j] - 1e-7 <= twist <= chain.twist_hi[j] + 1e-7:
                 return False
     return True
+
+
+LIMIT_ACTIVE = 1e-9  # as ccd_kernels.LIMIT_ACTIVE
+
+
+def limit_rows_reference(chain: ChainArrays, j: int, q: np.ndarray, step: np.ndarray
+                         ) -> list[np.ndarray]:
+    """Gradients (over joint j's own DOFs, central differences) of the cone and twist limits
+    that are active at q and that ``step`` would push out — the DLS step's active set
+    (mirrors ``ccd_kernels._limit_rows``): the cone's first, then the twist's."""
+    twist_limited = chain.twist_lo[j] > -math.pi or chain.twist_hi[j] < math.pi
+    if chain.cone_cos[j] < -1.5 and not twist_limited:
+        return []
+    first, count = int(chain.joint_first[j]), int(chain.joint_count[j])
+
+    def cone_twist(values: np.ndarray) -> tuple[float, float]:
+        R, d = joint_rotation(chain, j, values), chain.rest_dir[j]
+        return float((R @ d) @ chain.cone_axis[j]), twist_angle(R, d)
+
+    dot0, tw0 = cone_twist(q)
+    on_rim = chain.cone_cos[j] > -1.5 and dot0 - chain.cone_cos[j] < LIMIT_ACTIVE
+    at_lo = twist_limited and tw0 - chain.twist_lo[j] < LIMIT_ACTIVE
+    at_hi = twist_limited and chain.twist_hi[j] - tw0 < LIMIT_ACTIVE
+    if not (on_rim or at_lo or at_hi):
+        return []
+    h = 1e-6
+    g_cone, g_twist = np.zeros(count), np.zeros(count)
+    for i in range(count):
+        up, down = np.array(q, dtype=np.float64), np.array(q, dtype=np.float64)
+        up[first + i] += h
+        down[first + i] -= h
+        (d1, t1), (d2, t2) = cone_twist(up), cone_twist(down)
+        g_cone[i] = (d1 - d2) / (2 * h)
+        g_twist[i] = (math.remainder(t1 - t2, 2 * math.pi)) / (2 * h)
+    s = step[first:first + count]
+    rows = []
+    if on_rim and g_cone @ s < 0.0:
+        rows.append(g_cone)
+    if (at_lo and g_twist @ s < 0.0) or (at_hi and g_twist @ s > 0.0):
+        rows.append(g_twist)
+    return rows
+
+
+def twist_angle(R: np.ndarray, d: np.ndarray) -> float:
+    """Twist of R about the unit d (swing-twist split) from its quaternion (w, v):
+    2 atan2(v · d, w), wrapped into (-π, π] — as the kernels' ``_twist_angle``."""
+    w = 0.5 * math.sqrt(max(0.0, 1.0 + np.trace(R)))
+    v = 0.5 * np.array([math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])),
+                                      R[2, 1] - R[1, 2]),
+                        math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])),
+                                      R[0, 2] - R[2, 0]),
+                        math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])),
+                                      R[1, 0] - R[0, 1])])
+    tw = 2.0 * math.atan2(float(v @ d), w)
+    return tw - 2 * math.pi if tw > math.pi else tw
+
+
+def tangent_columns_reference(J: np.ndarray, first: int, rows: list[np.ndarray]) -> None:
+    """In place: joint columns J[:, first:first+c] projected onto the null space of the
+    (Gram–Schmidt orthonormalised) limit rows."""
+    basis: list[np.ndarray] = []
+    for r in rows:
+        v = np.array(r, dtype=np.float64)
+        for b in basis:
+            v = v - (v @ b) * b
+        nrm = float(np.linalg.norm(v))
+        basis.append(v / nrm if nrm > 1e-12 else np.zeros_like(v))
+    c = len(rows[0])
+    for b in basis:
+        block = J[:, first:first + c]
+        J[:, first:first + c] = block - np.outer(block @ b, b)

@@ -32,7 +32,11 @@ from app.solver.ccd import (
     effector_pose,
 )
 from app.solver.chain import KIND_TRANSLATION, ChainArrays
-from app.solver.constraints import project_joint_reference
+from app.solver.constraints import (
+    limit_rows_reference,
+    project_joint_reference,
+    tangent_columns_reference,
+)
 from app.solver.fk import base_frame, frames_reference
 
 
@@ -116,15 +120,22 @@ def dls_step_reference(chain: ChainArrays, q: np.ndarray, effectors: list[Effect
             s = math.sqrt(eff.w_o)
             rows.append(s * J6[3:])
             err.append(_clamped(s * orientation_error(U, eff.goal_axes), clamp))
-    J, e = np.vstack(rows), np.concatenate(err)
-    for _ in range(2):
-        A = J @ J.T + damping**2 * np.eye(J.shape[0])
-        dq = J.T @ np.linalg.solve(A, e)
-        pinned = ((q >= chain.hi) & (dq > 0)) | ((q <= chain.lo) & (dq < 0))
-        if not pinned.any():
-            break
-        J = J.copy()
+    J0, e = np.vstack(rows), np.concatenate(err)
+
+    def solve(J: np.ndarray) -> np.ndarray:
+        return J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(J.shape[0]), e)
+
+    dq = solve(J0)
+    pinned = ((q >= chain.hi) & (dq > 0)) | ((q <= chain.lo) & (dq < 0))
+    limits = {j: limit_rows_reference(chain, j, q, dq) for j in range(len(chain.joint_first))}
+    limits = {j: r for j, r in limits.items() if r}
+    if pinned.any() or limits:  # the active set: slide along what the step runs into
+        J = J0.copy()
         J[:, pinned] = 0.0
+        for j, r in limits.items():
+            tangent_columns_reference(J, int(chain.joint_first[j]), r)
+        dq = solve(J)
+        dq[pinned] = 0.0
     dq = np.clip(dq, -chain.max_step, chain.max_step)
     return project_limits_reference(chain, q + dq)
 
@@ -143,7 +154,8 @@ def dls_step(chain: ChainArrays, q: np.ndarray, effectors: list[Effector], dampi
                c.joint_first, c.joint_count, c.cone_axis, c.cone_cos, c.twist_lo, c.twist_hi,
                c.rest_dir, c.joint_reversed, c.base_origin, R0, p0, out, pk.frame, pk.point,
                pk.axes, pk.goal, pk.goal_axes, pk.w_o, damping, clamp, ws.R, ws.P, ws.M, ws.T,
-               ws.Rj, ws.E, ws.Ue, ws.J, ws.A, ws.rhs, ws.y, ws.active, ws.mask, ws.qtmp)
+               ws.Rj, ws.E, ws.Ue, ws.J, ws.A, ws.rhs, ws.y, ws.active, ws.mask, ws.qtmp,
+               ws.step, ws.cons, ws.ncons)
     return out
 
 

@@ -67,7 +67,7 @@ from app.solver.interior import chain_for_interior, solve_interior
 
 MAX_SWEEPS = 200        # per descent
 POLISH_ITERS = 3
-RESTARTS = 6            # keep-best restarts of a goal that is not held (ccd_kernels.ccd_solve)
+RESTARTS = 32           # keep-best restarts of a goal that is not held (ccd_kernels.ccd_solve)
 ANGLE_TOL = 1e-3        # radians: an orientation goal is met within this angle
 REACH_TOL = 1e-3        # default position tolerance, × the chain's reach
 
