@@ -56,10 +56,12 @@ def test_unreachable_goal_stretches_chain_and_stays_still():
 
 def test_accepted_error_never_increases_and_loop_stops():
     chain = planar([1.0, 0.8, 0.6, 0.4], lo=-1.0, hi=1.0)
-    res = solve_ccd(chain, np.zeros(4), [tip_effector(chain, [-1.0, 1.5, 0.0])], tol=1e-9,
-                    max_sweeps=200)
-    assert np.all(np.diff(res.history) <= 1e-15)
-    assert res.sweeps < 200  # stopped because the error stopped falling
+    goal = [tip_effector(chain, [-1.0, 1.5, 0.0])]
+    one = solve_ccd(chain, np.zeros(4), goal, tol=1e-9, max_sweeps=200, restarts=0)
+    assert np.all(np.diff(one.history) <= 1e-15)
+    assert one.sweeps < 200  # stopped because the error stopped falling
+    res = solve_ccd(chain, np.zeros(4), goal, tol=1e-9, max_sweeps=200)  # and the restarts
+    assert np.all(np.diff(res.history) <= 1e-15) and res.error <= one.error
 
 
 def test_stiff_joints_move_less():  # eq. 5.21: eps spreads motion along the chain

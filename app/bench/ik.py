@@ -71,7 +71,8 @@ class FastCCD:
         pk.goal[0] = goal
         self.q[:] = 0.0
         s, e = K.ccd_solve(*c.kernel_args, self.base, self.q, *pk.args, tol * tol, self.otol,
-                           self.max_sweeps, 3, self.damping, self.restarts, 0, *ws.solve_args)
+                           self.max_sweeps, 3, self.damping, self.restarts, 0, c.reach_radius,
+                           *ws.solve_args)
         return int(s), math.sqrt(e)
 
     def dls(self, goal: np.ndarray, tol: float, damping: float, clamp: float,

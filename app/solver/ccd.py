@@ -55,7 +55,8 @@ IDENTITY4.setflags(write=False)
 def history_length(max_sweeps: int, restarts: int) -> int:
     """Sweeps one solve may take: whole descents from the start, from rest and from the
     pooled restarts, and a short screening descent per restart (``ccd_kernels.ccd_solve``)."""
-    return max(1, max_sweeps) * (2 + K.POOL + restarts) + 2 * restarts * K.SCREEN_SWEEPS
+    most = K.NEAR_FACTOR * restarts
+    return max(1, max_sweeps) * (2 + K.POOL + min(most, K.HOPS)) + most * K.SCREEN_SWEEPS
 
 
 class Workspace:
@@ -188,7 +189,7 @@ def solve_ccd(chain: ChainArrays, q: np.ndarray, effectors: list[Effector], tol:
     sweeps, err = K.ccd_solve(
         *chain.kernel_args, IDENTITY4 if base is None else np.ascontiguousarray(base, float),
         out, *pk.args, tol * tol, angle_tolerance(angle_tol), max_sweeps, polish_iters,
-        damping, restarts, seed, *ws.solve_args)
+        damping, restarts, seed, chain.reach_radius, *ws.solve_args)
     return SolveResult(out, int(sweeps), float(err), ws.history[:sweeps].copy())
 
 

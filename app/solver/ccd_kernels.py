@@ -37,7 +37,12 @@ POOL = 3  # screened restarts run down in full (the most promising ones)
 LIMIT_ACTIVE = 1e-9  # how close to a cone rim or twist limit counts as touching it
 SWEEP_GAIN = 1e-3  # a sweep must move the effector by this share of the tolerance (_gains)
 POLISH_GAIN = 0.05  # a polish must do more: it costs several sweeps' time
-PATIENCE = 6  # restarts (and hops) in a row that find nothing better end that phase
+FINISH_NEAR = 30.0  # a descent ending within this many tolerances of an oriented goal ...
+FINISH_TURN = 1.0 - math.cos(0.3)  # ... and this turn of it is finished by plain DLS
+FINISH_STEPS = 40
+NEAR_FACTOR = 2  # restarts × this when every goal lies within the reach sphere
+PATIENCE = 6  # basin hops in a row that find nothing better end the hopping
+HOPS = 16  # basin hops at most
 HOP = 0.1  # basin hopping: kick size, as a share of each DOF's range
 POLISH_REST = 8  # sweeps without a polish after a slow sweep's polish did not help
 
@@ -936,7 +941,31 @@ def _descend(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, join
     e_best = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
                          eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue,
                          parts)
-    return sweeps, e_best, _converged(parts, tol2, otol)
+    conv = _converged(parts, tol2, otol)
+    if not conv and polish_iters > 0 and parts[0] < FINISH_NEAR * FINISH_NEAR * tol2 and \
+            0.0 < parts[1] < FINISH_TURN:
+        # just short of the goal with an orientation: e weighs the last degrees of turn only
+        # to the fourth order (eq. 5.6), so no step that lowers it is left; plain DLS, which
+        # models them to the second, finishes (kept only if it meets the tolerances)
+        for k in range(n):
+            trial[k] = q[k]
+        for _ in range(FINISH_STEPS):
+            dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc,
+                     cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0,
+                     p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, polish_damping,
+                     1e300, R, P, M, T, Rj, E, Ue, J, A, rhs, y, active, mask, qtmp, step, cons,
+                     ncons)
+            e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
+                            eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue,
+                            parts)
+            if _converged(parts, tol2, otol):
+                return sweeps, e, True
+        for k in range(n):
+            q[k] = trial[k]
+        e_best = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
+                             eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E,
+                             Ue, parts)
+    return sweeps, e_best, conv
 
 
 @njit(**_JIT)
@@ -975,7 +1004,7 @@ def _pool_best(pool_e):
 def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
               cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, base, q,
               eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start,
-              tol2, otol, max_sweeps, polish_iters, polish_damping, restarts, seed,
+              tol2, otol, max_sweeps, polish_iters, polish_damping, restarts, seed, reach,
               R0, p0, R, P, M, T, Rj, Rk, qtmp, E, Ue, best, gbest, start, J, A, rhs, y,
               active, history, mask, parts, trial, pool, pool_e, step, cons, ncons):
     """CCD from the start pose q (the base at the 4x4 ``base``), then — unless it converged
@@ -987,12 +1016,22 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
     cold one: it runs the cold start's own candidates as well (the same rest pose and the
     same seeded poses).
     Only the effectors' path DOFs are moved or restarted. ``restarts = 0`` (a held goal) runs
-    the one descent. Returns (sweeps, error); history[s] = best error after sweep s."""
+    the one descent; with every goal within ``reach`` of the base pivot there are
+    ``NEAR_FACTOR`` times as many (such a goal may well be reachable, and the restarts end as
+    soon as one reaches it). Returns (sweeps, error); history[s] = best error after sweep s."""
     n = q.shape[0]
     _prepare(base, base_origin, R0, p0, q, lo, hi, paths, mask, axis, jf, jc, cone_axis,
              cone_cos, twist_lo, twist_hi, rest_dir, jrev, M, T, Rj, qtmp)
     for k in range(n):
         start[k] = q[k]
+    # goals within the reach sphere about the base may be reachable: a stall there is worth
+    # more restarts (they end as soon as one reaches), a goal beyond it never converges
+    for m in range(goal_p.shape[0]):
+        dx, dy, dz = goal_p[m, 0] - p0[0], goal_p[m, 1] - p0[1], goal_p[m, 2] - p0[2]
+        if dx * dx + dy * dy + dz * dz > reach * reach:
+            break
+    else:
+        restarts *= NEAR_FACTOR
     sweeps, e_best, conv = _descend(
         parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
         cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
@@ -1005,9 +1044,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
     for i in range(pool_e.shape[0]):
         pool_e[i] = 1e300
     r = 0
-    idle = 0  # screened poses in a row that were no better than the best screened so far
-    e_screened = 1e300
-    while restarts > 0 and not conv and r <= restarts and idle < PATIENCE:
+    while restarts > 0 and not conv and r <= restarts:
         # a random pose: uniform in the ranges, drawn toward rest by a random factor so the
         # poses do not all end up on the cone rims once projected
         state, shrink = _next_random(state)
@@ -1035,7 +1072,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
         # only the most promising few are run down in full
         screen = r > 1 and pool_e.shape[0] > 0
         budget = SCREEN_SWEEPS if screen else max_sweeps
-        polish = polish_iters
+        polish = 1 if screen else polish_iters
         s, e, c = _descend(
             parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
             cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
@@ -1049,11 +1086,6 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
                 gbest[k] = q[k]
         elif screen:
             _pool_insert(pool, pool_e, q, e)
-            if e < e_screened * (1.0 - KEEP_MARGIN):
-                e_screened = e
-                idle = 0
-            else:
-                idle += 1
     while not conv:  # the screened poses, most promising first
         i = _pool_best(pool_e)
         if i < 0:
@@ -1076,7 +1108,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
                 gbest[k] = q[k]
     hop = 0
     idle = 0
-    while restarts > 0 and not conv and hop < restarts and idle < PATIENCE:
+    while restarts > 0 and not conv and hop < min(restarts, HOPS) and idle < PATIENCE:
         # basin hopping: a kick of the best pose, screened like a restart; good basins lie
         # near each other on chains of cone-limited balls, where the error is rugged
         hop += 1

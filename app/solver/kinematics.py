@@ -67,7 +67,9 @@ from app.solver.interior import chain_for_interior, solve_interior
 
 MAX_SWEEPS = 200        # per descent
 POLISH_ITERS = 3
-RESTARTS = 32           # keep-best restarts of a goal that is not held (ccd_kernels.ccd_solve)
+RESTARTS = 32           # keep-best restarts of a new goal (ccd_kernels.ccd_solve)
+LIVE_RESTARTS = 4       # ... of a goal that moved on a little from the last solve's pose
+LIVE_STEP = 0.05        # "a little": this share of the chain's reach
 ANGLE_TOL = 1e-3        # radians: an orientation goal is met within this angle
 REACH_TOL = 1e-3        # default position tolerance, × the chain's reach
 
@@ -213,7 +215,7 @@ class _Connection:
         self.damping = 1e-3 * self.reach
         self.workspaces: dict[int, Workspace] = {}
         self.plans: dict[tuple, tuple[PackedEffectors, bool]] = {}
-        self.last: tuple[bytes, bytes] | None = None  # goals and pose the last solve left
+        self.last: tuple[bytes, bytes, np.ndarray] | None = None  # the last solve's goals, pose
         doc = rig.connections[cid]
         self.root = doc.root
         self.leaves = rig.connection_ends(cid)[1:]
@@ -270,14 +272,21 @@ class _Connection:
         return Effector(frame=int(chain.element_frame[i]), point=point,
                         goal=np.asarray(goal.position, dtype=np.float64))
 
-    def held(self, pack: PackedEffectors, q: np.ndarray) -> tuple[bool, bytes]:
-        """(held, goal key): held when the goals are exactly the numbers of the last solve
-        and the pose is the one it left — no restarts then, so a goal stuck against the
-        limits gives a still pose. (An unoriented effector's goal axes stay as they were, so
+    def restarts(self, pack: PackedEffectors, q: np.ndarray) -> tuple[int, bytes]:
+        """(restarts, goal key) for this solve. A held goal — exactly the numbers of the last
+        solve, from the pose it left — gets none, so a goal stuck against the limits gives a
+        still pose; a goal that moved on a little from there (a live drag, a glove) gets a
+        few, the pose it continues from being the best the last solve found; any other solve
+        gets the full ``RESTARTS``. (An unoriented effector's goal axes stay as they were, so
         they never make goals differ.)"""
         key = pack.goal.tobytes() + pack.goal_axes.tobytes() + pack.w_o.tobytes()
         last = self.last
-        return last is not None and last[0] == key and last[1] == q.tobytes(), key
+        if last is None or last[1] != q.tobytes() or last[2].shape != pack.goal.shape:
+            return RESTARTS, key
+        if last[0] == key:
+            return 0, key
+        moved = float(np.max(np.abs(pack.goal - last[2])))
+        return (LIVE_RESTARTS if moved < LIVE_STEP * self.reach else RESTARTS), key
 
     def run(self, q: np.ndarray, pack: PackedEffectors, base: np.ndarray, tol: float,
             restarts: int) -> float:
@@ -285,7 +294,7 @@ class _Connection:
         ws = self.workspace(len(pack.frame))
         _, err = K.ccd_solve(*self.chain.kernel_args, base, q, *pack.args, tol * tol,
                              OTOL, MAX_SWEEPS, POLISH_ITERS, self.damping, restarts, 0,
-                             *ws.solve_args)
+                             self.reach, *ws.solve_args)
         return err
 
 
@@ -432,11 +441,12 @@ class Kinematics:
         conn = self.connections[cid]
         q = conn.q(cstate.values)
         pack, direct = conn.plan(goals)
-        held, key = conn.held(pack, q)
+        restarts, key = conn.restarts(pack, q)
+        held = restarts == 0
         tol = conn.tol if tol is None else tol
         base = np.ascontiguousarray(cstate.base, dtype=np.float64)
         if direct:
-            conn.run(q, pack, base, tol, 0 if held else RESTARTS)
+            conn.run(q, pack, base, tol, restarts)
             out = ConnectionState(base, conn.values(q))
         else:
             out = ConnectionState(base.copy(), cstate.values)
@@ -446,7 +456,7 @@ class Kinematics:
                 out.values = conn.values(self._solve_interior(conn, q, goals[0], base, tol,
                                                               held))
             q = conn.q(out.values)
-        conn.last = (key, q.tobytes())
+        conn.last = (key, q.tobytes(), pack.goal.copy())
         return out
 
     @staticmethod
