@@ -1,8 +1,15 @@
-"""IK benchmark: our CCD and DLS against ikpy and pybullet on the same seeded chains/targets.
+"""IK benchmark: the path the studio runs (``Kinematics.solve`` on a rig built of bones and
+links, one ``Goal``) as the headline, measured side by side in one run with the kernel it
+calls, with ``solve_ccd``, our DLS, and the peers ikpy and pybullet, on the same seeded
+chains and targets.
 
-Standard case: a 10-link 3D chain (hinges alternating about z and y, random lengths and
-limits), cold start from rest, targets drawn as FK of random poses within the limits (so
-every target is reachable within limits), tolerance 1e-3 × reach.
+Standard case: a 10-link 3D chain of bones along +x, each link a hinge whose axis is aimed
+at world z or y in turn (``Link.axis_orientation``), random lengths and limits; cold start
+from rest; targets drawn as FK of random poses within the limits (so every target is
+reachable within limits); tolerance 1e-3 × reach. Also measured: limit violations of DLS
+and the pseudo-inverse on a chain of cone- and twist-limited ball joints, the gap to the
+best pose of many starts for goals beyond reach, warm against cold starts, and the sweep
+time for chains of hinges and of ball joints.
 """
 
 from __future__ import annotations
@@ -18,35 +25,75 @@ import time
 
 import numpy as np
 
+from app.bench._ik_chains import (
+    admissible_pose,
+    ball_chain_rig,
+    hinge_chain_rig,
+    random_chain_rig,
+    tip_pose,
+)
 from app.solver import ccd_kernels as K
-from app.solver.ccd import Effector, Workspace, angle_tolerance, pack_effectors
-from app.solver.chain import ChainArrays, synthetic_chain
+from app.solver.ccd import Effector, Workspace, angle_tolerance, pack_effectors, solve_ccd
+from app.solver.chain import ChainArrays
+from app.solver.constraints import limits_respected
 from app.solver.fk import base_frame, frames
+from app.solver.jacobian import pinv_step, solve_dls
+from app.solver.kinematics import RESTARTS, Goal, Kinematics
 
-SUMMARY = "IK: CCD and DLS vs ikpy and pybullet (solves/s, sweeps, success, sweep scaling)"
+SUMMARY = ("IK: the studio's Kinematics.solve vs its kernel, solve_ccd, DLS, ikpy and pybullet "
+           "(solves/s, success, limits, beyond reach, sweep scaling)")
 SEED = 20080101
-SWEEP_MEASURE = ("one CCD sweep (FK pass + one Welman update per DOF, 1 tip effector, from rest "
-                 "toward a fixed reachable goal), timed as N sweeps inside one compiled call "
-                 "(ccd_kernels.repeat_sweeps, the way ccd_solve calls the sweep each frame) "
-                 "divided by N; best of 5 blocks; no Python dispatch included")
-GOALS = {"ccd_vs_ikpy_speedup": 500.0, "sweep_10_us": 1.0, "sweep_t40_over_t10": 4.5,
-         "ccd_success_rate": 0.99}
+SWEEP_MEASURE = ("one CCD sweep (FK pass + one Welman update per DOF, cone/twist projection of "
+                 "ball joints, 1 tip effector, from rest toward a fixed goal), timed as N sweeps "
+                 "inside one compiled call (ccd_kernels.repeat_sweeps, the way ccd_solve calls "
+                 "the sweep) divided by N; best of 5 blocks; no Python dispatch included")
+GOALS = {"kinematics_vs_ikpy_speedup": 500.0, "sweep_10_us": 1.0, "sweep_t40_over_t10": 4.5,
+         "success_rate": 0.99, "kinematics_over_kernel": 1.5, "dls_limit_violations": 0,
+         "unreachable_gap_max_over_reach": 1e-3}
 
 
-def make_case(n: int, seed: int = SEED, targets: int = 500
-              ) -> tuple[ChainArrays, np.ndarray, np.ndarray]:
+class Case:
+    """A chain rigged through the document, its Kinematics, the tip element and targets."""
+
+    def __init__(self, rig, targets: np.ndarray | None = None) -> None:
+        self.rig = rig
+        self.kin = Kinematics(rig)
+        self.chain = self.kin.chains[1]
+        self.tip_id = max(rig.bones)
+        self.tip = self.chain.element_end[-1].copy()
+        self.reach = self.chain.reach()
+        self.tol = 1e-3 * self.reach
+        self.goals = targets
+
+
+def standard_lengths(n: int, seed: int = SEED) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     rng = np.random.default_rng(seed + n)
     lengths = rng.uniform(0.5, 1.5, n)
-    axes = np.array([[0.0, 0.0, 1.0] if i % 2 == 0 else [0.0, 1.0, 0.0] for i in range(n)])
     lo = -rng.uniform(math.radians(45), math.radians(150), n)
     hi = rng.uniform(math.radians(45), math.radians(150), n)
-    chain = synthetic_chain(lengths, axes, lo, hi)
-    tip = np.array([lengths.sum(), 0.0, 0.0])
-    goals = np.empty((targets, 3))
-    for t in range(targets):
-        R, P = frames(chain, rng.uniform(lo, hi))
-        goals[t] = R[-1] @ (tip - chain.pivot_rest[-1]) + P[-1]
-    return chain, goals, tip
+    return lengths, lo, hi
+
+
+def make_case(n: int, seed: int = SEED, targets: int = 500) -> Case:
+    """The standard chain of n hinges (axes z, y, z, ...) with reachable targets."""
+    lengths, lo, hi = standard_lengths(n, seed)
+    axes = np.array([[0.0, 0.0, 1.0] if i % 2 == 0 else [0.0, 1.0, 0.0] for i in range(n)])
+    case = Case(hinge_chain_rig(lengths, axes, lo, hi))
+    rng = np.random.default_rng(seed + 1000 + n)
+    case.goals = np.array([tip_pose(case.chain, rng.uniform(case.chain.lo, case.chain.hi))[0]
+                           for _ in range(targets)])
+    return case
+
+
+def ball_case(n: int, seed: int = SEED) -> Case:
+    """n ball joints along +x, cones of 35..80° about their bones, twist ±(20..60)°."""
+    rng = np.random.default_rng(seed + 2000 + n)
+    rig = ball_chain_rig(rng.uniform(0.5, 1.5, n), np.radians(rng.uniform(35, 80, n)),
+                         np.radians(rng.uniform(20, 60, n)))
+    case = Case(rig)
+    case.goals = np.array([tip_pose(case.chain, admissible_pose(case.chain, rng))[0]
+                           for _ in range(20)])
+    return case
 
 
 class FastCCD:
@@ -54,7 +101,7 @@ class FastCCD:
     kernel called directly, the reference the public paths are measured against."""
 
     def __init__(self, chain: ChainArrays, tip: np.ndarray, max_sweeps: int = 200,
-                 restarts: int = 6) -> None:
+                 restarts: int = RESTARTS) -> None:
         self.c = chain
         self.pk = pack_effectors(chain, [Effector(chain.n - 1, tip, np.zeros(3))])
         self.ws = Workspace(chain.n, 1, max_sweeps, restarts)
@@ -114,16 +161,62 @@ def _stats(name: str, seconds: list[float], iters: list[int] | None, errors: lis
             "median_error": float(np.median(errors)), "mean_time_s": float(s.mean())}
 
 
-def run_ccd(fast: FastCCD, goals: np.ndarray, tol: float) -> dict:
-    fast.solve(goals[0], tol)  # compile / warm
-    secs, its, errs = [], [], []
-    for g in goals:
+def run_paths(case: Case) -> dict:
+    """The kernel, ``solve_ccd`` and ``Kinematics.solve`` on the same targets, one after the
+    other for each target (so the machine's load falls on all three alike), each cold from
+    rest. Times are per solve; Kinematics is timed with and without reading the effector's
+    position back (what a live session does with it)."""
+    fast = FastCCD(case.chain, case.tip)
+    kin, chain, tol = case.kin, case.chain, case.tol
+    rest = kin.rest_state()
+    eff = [Effector(chain.n - 1, case.tip, case.goals[0])]
+    zeros = np.zeros(chain.n)
+    for g in case.goals[:3]:  # compile / warm every path
+        fast.solve(g, tol)
+        solve_ccd(chain, zeros, eff, tol)
+        kin.solve(rest, [Goal(case.tip_id, g)])
+    rows: dict[str, list] = {k: [] for k in ("kernel", "solve_ccd", "kinematics", "read")}
+    its: list[int] = []
+    errs: dict[str, list] = {k: [] for k in rows}
+    for g in case.goals:
         t0 = time.perf_counter()
         s, e = fast.solve(g, tol)
-        secs.append(time.perf_counter() - t0)
+        t1 = time.perf_counter()
+        eff[0].goal = g
+        res = solve_ccd(chain, zeros, eff, tol)
+        t2 = time.perf_counter()
+        goal = [Goal(case.tip_id, g)]
+        _, _ = kin.solve(rest, goal)
+        t3 = time.perf_counter()
+        _, pos = kin.solve(rest, goal)
+        end = pos[case.tip_id][1]
+        t4 = time.perf_counter()
+        for key, dt, err in (("kernel", t1 - t0, e), ("solve_ccd", t2 - t1, res.position_error),
+                             ("kinematics", t3 - t2, float(np.linalg.norm(end - g))),
+                             ("read", t4 - t3, float(np.linalg.norm(end - g)))):
+            rows[key].append(dt)
+            errs[key].append(err)
         its.append(s)
-        errs.append(e)
-    return _stats("ccd", secs, its, errs, tol)
+    out = {key: _stats(key, rows[key], its if key == "kernel" else None, errs[key], tol)
+           for key in rows}
+    for stats, secs in ((out[k], rows[k]) for k in rows):
+        stats["median_us"] = float(np.median(secs) * 1e6)
+    return out
+
+
+def run_warm(case: Case) -> dict:
+    """Kinematics.solve warm — each target from the pose the previous one left — against the
+    cold solves (from rest) of the same targets: the number of targets each misses."""
+    kin, tol = case.kin, case.tol
+    state = kin.rest_state()
+    warm = cold = 0
+    for g in case.goals:
+        goal = [Goal(case.tip_id, g)]
+        state, pos = kin.solve(state, goal)
+        warm += float(np.linalg.norm(pos[case.tip_id][1] - g)) > tol
+        _, pos = kin.solve(kin.rest_state(), goal)
+        cold += float(np.linalg.norm(pos[case.tip_id][1] - g)) > tol
+    return {"warm_failures": int(warm), "cold_failures": int(cold)}
 
 
 def run_dls(fast: FastCCD, goals: np.ndarray, tol: float, reach: float) -> dict:
@@ -137,6 +230,67 @@ def run_dls(fast: FastCCD, goals: np.ndarray, tol: float, reach: float) -> dict:
         its.append(it)
         errs.append(e)
     return _stats("dls", secs, its, errs, tol)
+
+
+def limit_violations(cases: list[Case], rng: np.random.Generator) -> dict:
+    """DLS, the pseudo-inverse and CCD on chains of cone- and twist-limited ball joints and of
+    hinges, from random starts (inside and outside the limits) toward reachable and random
+    goals: how many answers leave a range, a cone or a twist limit."""
+    counts = {"dls": 0, "pinv": 0, "ccd": 0, "solves": 0}
+    for case in cases:
+        chain, reach = case.chain, case.reach
+        for g in case.goals:
+            far = chain.base_origin + rng.normal(size=3) * reach
+            for goal in (g, far):
+                eff = [Effector(chain.n - 1, case.tip, goal)]
+                start = rng.uniform(-math.pi, math.pi, chain.n)
+                d = solve_dls(chain, start, eff, case.tol, 0.02 * reach, 0.2 * reach, 100)
+                q = start
+                for _ in range(10):
+                    q = pinv_step(chain, q, eff[0])
+                c = solve_ccd(chain, start, eff, case.tol, restarts=2)
+                counts["dls"] += not limits_respected(chain, d.q)
+                counts["pinv"] += not limits_respected(chain, q)
+                counts["ccd"] += not limits_respected(chain, c.q)
+                counts["solves"] += 1
+    return counts
+
+
+def unreachable_gaps(case: Case, rng: np.random.Generator, targets: int = 16,
+                     starts: int = 64) -> list[float]:
+    """Goals 1.05..1.6 × reach from the base: (Kinematics.solve's distance − the best of
+    ``starts`` long descents from random poses within the limits) / reach, per goal."""
+    chain, kin = case.chain, case.kin
+    gaps = []
+    for _ in range(targets):
+        d = rng.normal(size=3)
+        goal = chain.base_origin + d / np.linalg.norm(d) * case.reach * rng.uniform(1.05, 1.6)
+        _, pos = kin.solve(kin.rest_state(), [Goal(case.tip_id, goal)])
+        ours = float(np.linalg.norm(pos[case.tip_id][1] - goal))
+        eff = [Effector(chain.n - 1, case.tip, goal)]
+        best = min(solve_ccd(chain, admissible_pose(chain, rng), eff, case.tol, restarts=0,
+                             max_sweeps=400).position_error for _ in range(starts))
+        gaps.append((ours - best) / case.reach)
+    return gaps
+
+
+def random_chain_stats(rng: np.random.Generator, chains: int = 12) -> dict:
+    """Chains the benchmark did not pick (3..8 joints, hinges about random axes and cone-
+    limited balls): cold success on 20 reachable targets each, and the beyond-reach gap."""
+    hits = total = 0
+    gaps: list[float] = []
+    for _ in range(chains):
+        case = Case(random_chain_rig(rng, int(rng.integers(3, 9))))
+        for _ in range(20):
+            g = tip_pose(case.chain, admissible_pose(case.chain, rng))[0]
+            _, pos = case.kin.solve(case.kin.rest_state(), [Goal(case.tip_id, g)])
+            hits += float(np.linalg.norm(pos[case.tip_id][1] - g)) <= case.tol
+            total += 1
+        gaps += unreachable_gaps(case, rng, targets=2, starts=32)
+    return {"chains": chains, "cold_success_rate": hits / total,
+            "unreachable_gap_max_over_reach": float(max(gaps)),
+            "unreachable_gap_over_1e-3": int(sum(g > 1e-3 for g in gaps)),
+            "unreachable_goals": len(gaps)}
 
 
 def run_ikpy(chain: ChainArrays, goals: np.ndarray, tol: float, tip: np.ndarray) -> dict:
@@ -250,40 +404,74 @@ def run_pybullet(chain: ChainArrays, goals: np.ndarray, tol: float, tip: np.ndar
     return _stats("pybullet", secs, None, errs, tol)
 
 
-def run(as_json: bool) -> int:
-    chain, goals, tip = make_case(10)
-    reach = float(tip[0])
-    tol = 1e-3 * reach
-    fast = FastCCD(chain, tip)
-    ccd = run_ccd(fast, goals, tol)
-    dls = run_dls(fast, goals, tol, reach)
-    ikpy = run_ikpy(chain, goals[:60], tol, tip)
-    bullet = run_pybullet(chain, goals, tol, tip)
-    sweeps = {}
+def sweep_times(make) -> dict[str, float]:
+    out = {}
     for n in (5, 10, 20, 40):
-        c, g, t = make_case(n, targets=1)
-        sweeps[n] = FastCCD(c, t).sweep_time(g[0], 20000 if n <= 10 else 5000)
+        case = make(n)
+        fast = FastCCD(case.chain, case.tip)
+        out[str(n)] = fast.sweep_time(case.goals[0], 20000 if n <= 10 else 5000) * 1e6
+    return out
+
+
+def run(as_json: bool) -> int:
+    case = make_case(10)
+    rng = np.random.default_rng(SEED)
+    paths = run_paths(case)
+    kin, kernel = paths["kinematics"], paths["kernel"]
+    fast = FastCCD(case.chain, case.tip)
+    dls = run_dls(fast, case.goals, case.tol, case.reach)
+    ikpy = run_ikpy(case.chain, case.goals[:60], case.tol, case.tip)
+    bullet = run_pybullet(case.chain, case.goals, case.tol, case.tip)
+    warm = run_warm(make_case(10, targets=200))
+    balls = ball_case(10)
+    violations = limit_violations([balls, make_case(10, targets=20)], rng)
+    gaps = unreachable_gaps(case, rng)
+    ball_gaps = unreachable_gaps(balls, rng, targets=8)
+    random_chains = random_chain_stats(rng)
+    sweeps = {"hinge": sweep_times(lambda n: make_case(n, targets=1)),
+              "ball": sweep_times(ball_case)}
     out = {
-        "case": "10-link 3D hinge chain with limits, cold start, tol 1e-3 x reach",
-        "targets": len(goals),
-        "ccd_solves_per_s": ccd["solves_per_s"], "ccd_success_rate": ccd["success_rate"],
-        "ccd": ccd, "dls": dls, "ikpy": ikpy, "pybullet": bullet,
-        "ccd_vs_ikpy_speedup": (ikpy["mean_time_s"] / ccd["mean_time_s"]
-                                if not ikpy.get("missing") else None),
+        "case": "10-link 3D hinge chain rigged as bones and links (axes aimed at z, y, ...), "
+                "with limits, cold start from rest, tol 1e-3 x reach",
+        "headline": "Kinematics.solve: the path the studio runs (document rig, Goal, state)",
+        "targets": len(case.goals),
+        "solves_per_s": kin["solves_per_s"], "success_rate": kin["success_rate"],
+        "kinematics_solve_us_median": kin["median_us"],
+        "kinematics_solve_and_read_us_median": paths["read"]["median_us"],
+        "kernel_us_median": kernel["median_us"],
+        "solve_ccd_us_median": paths["solve_ccd"]["median_us"],
+        "kinematics_over_kernel": kin["median_us"] / kernel["median_us"],
+        "solve_ccd_over_kernel": paths["solve_ccd"]["median_us"] / kernel["median_us"],
+        "kinematics": kin, "kernel": kernel, "solve_ccd": paths["solve_ccd"], "dls": dls,
+        "ikpy": ikpy, "pybullet": bullet, **warm,
+        "kinematics_vs_ikpy_speedup": (ikpy["mean_time_s"] / kin["mean_time_s"]
+                                       if not ikpy.get("missing") else None),
+        "kinematics_vs_pybullet_time_ratio": (kin["mean_time_s"] / bullet["mean_time_s"]
+                                              if not bullet.get("missing") else None),
         "dls_vs_pybullet_time_ratio": (dls["mean_time_s"] / bullet["mean_time_s"]
                                        if not bullet.get("missing") else None),
-        "ccd_vs_pybullet_time_ratio": (ccd["mean_time_s"] / bullet["mean_time_s"]
-                                       if not bullet.get("missing") else None),
-        "sweep_us": {str(n): t * 1e6 for n, t in sweeps.items()},
+        "dls_limit_violations": violations["dls"] + violations["pinv"],
+        "limit_checks": violations,
+        "unreachable_gap_max_over_reach": float(max(gaps)),
+        "unreachable_gap_max_over_reach_balls": float(max(ball_gaps)),
+        "random_chains": random_chains,
+        "sweep_us": sweeps,
         "sweep_measure": SWEEP_MEASURE,
-        "sweep_t40_over_t10": sweeps[40] / sweeps[10],
+        "sweep_t40_over_t10": sweeps["hinge"]["40"] / sweeps["hinge"]["10"],
+        "sweep_ball_t40_over_t10": sweeps["ball"]["40"] / sweeps["ball"]["10"],
     }
     goals_met = {
-        "ccd_vs_ikpy_speedup >= 500": bool(out["ccd_vs_ikpy_speedup"]
-                                           and out["ccd_vs_ikpy_speedup"] >= 500),
-        "sweep(10) <= 1 us": sweeps[10] * 1e6 <= 1.0,
+        "kinematics vs ikpy >= 500x": bool(out["kinematics_vs_ikpy_speedup"]
+                                           and out["kinematics_vs_ikpy_speedup"] >= 500),
+        "Kinematics.solve <= 1.5 x kernel": out["kinematics_over_kernel"] <= 1.5,
+        "solve_ccd <= 1.5 x kernel": out["solve_ccd_over_kernel"] <= 1.5,
+        "sweep(10 hinges) <= 1 us": sweeps["hinge"]["10"] <= 1.0,
         "t40/t10 <= 4.5": out["sweep_t40_over_t10"] <= 4.5,
-        "ccd success >= 99%": ccd["success_rate"] >= 0.99,
+        "success >= 99%": kin["success_rate"] >= 0.99,
+        "warm failures <= cold failures": warm["warm_failures"] <= warm["cold_failures"],
+        "DLS and pseudo-inverse keep every limit": out["dls_limit_violations"] == 0,
+        "beyond reach within 1e-3 reach of 64 starts": out["unreachable_gap_max_over_reach"]
+        <= 1e-3,
         "dls time <= pybullet (equal accuracy)": bool(
             out["dls_vs_pybullet_time_ratio"] is not None
             and out["dls_vs_pybullet_time_ratio"] <= 1.0
@@ -293,25 +481,34 @@ def run(as_json: bool) -> int:
     if as_json:
         print(json.dumps(out, indent=2))
         return 0
-    print(out["case"], f"({len(goals)} targets; ikpy on {ikpy.get('solves_per_s') and 60})")
-    print(f"{'solver':10s} {'solves/s':>12s} {'med it':>7s} {'p95 it':>7s} {'success':>8s} "
-          f"{'med err':>10s}")
-    for r in (ccd, dls, ikpy, bullet):
+    _print(out, [kin, kernel, paths["solve_ccd"], dls, ikpy, bullet], goals_met)
+    return 0
+
+
+def _print(out: dict, rows: list[dict], goals_met: dict[str, bool]) -> None:
+    print(out["case"], f"({out['targets']} targets)")
+    print(f"headline: {out['headline']}")
+    print(f"{'solver':11s} {'solves/s':>10s} {'median us':>10s} {'med it':>7s} "
+          f"{'success':>8s} {'med err':>10s}")
+    for r in rows:
         if r.get("missing"):
-            print(f"{r['name']:10s} MISSING (pip install '.[bench]')")
+            print(f"{r['name']:11s} MISSING (pip install '.[bench]')")
             continue
-        med, p95 = (("n/a", "n/a") if r["median_iters"] is None else
-                    (f"{r['median_iters']:.1f}", f"{r['p95_iters']:.1f}"))
-        print(f"{r['name']:10s} {r['solves_per_s']:12.0f} {med:>7s} {p95:>7s} "
+        med = "n/a" if r["median_iters"] is None else f"{r['median_iters']:.1f}"
+        us = f"{r['median_us']:.1f}" if "median_us" in r else "-"
+        print(f"{r['name']:11s} {r['solves_per_s']:10.0f} {us:>10s} {med:>7s} "
               f"{100 * r['success_rate']:7.1f}% {r['median_error']:10.2e}")
-    for key in ("ccd_vs_ikpy_speedup", "dls_vs_pybullet_time_ratio",
-                "ccd_vs_pybullet_time_ratio"):
+    for key in ("kinematics_over_kernel", "solve_ccd_over_kernel", "kinematics_vs_ikpy_speedup",
+                "kinematics_vs_pybullet_time_ratio", "dls_vs_pybullet_time_ratio",
+                "warm_failures", "cold_failures", "dls_limit_violations",
+                "unreachable_gap_max_over_reach", "unreachable_gap_max_over_reach_balls"):
         v = out[key]
-        print(f"{key}: {'missing peer' if v is None else f'{v:.2f}'}")
+        print(f"{key}: {'missing peer' if v is None else f'{v:.4g}'}")
+    print(f"random chains: {out['random_chains']}")
     print(f"CCD sweep time — {SWEEP_MEASURE}:")
-    print("  " + ", ".join(f"{n} links {t * 1e6:.3f} us" for n, t in
-                                         sweeps.items()))
-    print(f"t40/t10 = {out['sweep_t40_over_t10']:.2f}")
+    for kind, times in out["sweep_us"].items():
+        print(f"  {kind}: " + ", ".join(f"{n} links {t:.3f} us" for n, t in times.items()))
+    print(f"t40/t10 = {out['sweep_t40_over_t10']:.2f} (hinges), "
+          f"{out['sweep_ball_t40_over_t10']:.2f} (balls)")
     for goal, ok in goals_met.items():
         print(f"  [{'met' if ok else 'NOT met'}] {goal}")
-    return 0
