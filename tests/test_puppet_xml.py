@@ -98,7 +98,8 @@ def rich_puppet(mesh: Path | None) -> Puppet:
                         ranges={"XY": (-0.5, 0.7), "XZ": (0.0, 0.0), "YZ": (-math.pi, 1.25)},
                         cone_axis=np.array([0.0, 0.6, 0.8]), cone_half_angle=0.4,
                         twist_range=(-0.3, 0.3), stiffness=0.35, end_effector=True,
-                        max_step=0.05, link_matrix_id=4)
+                        max_step=0.05, link_matrix_id=4, keep_direction=True,
+                        axis_orientation=np.array([0.8, -0.36, 0.48, 0.0]))  # unit, exact
     rig.links[2] = Link(2, 1, 2, np.array([0.5, 0.1, 3.0]), kind=LinkType.TRANSLATION,
                         translation_range=(-0.2, 0.45), stiffness=1.0)
     rig.links[3] = Link(3, 5, 6, np.array([0.0, 1.0, 1.5]), kind=LinkType.LOCK,
@@ -452,3 +453,27 @@ def test_skin_layers_are_optional_and_missing_layer_values_keep_their_defaults(
                     encoding="utf-8")
     layers = load_puppet(path).skin.extra_layers
     assert layers == (SkinLayer(mass=2.5), SkinLayer(name="muscle"))
+
+
+def test_link_axes_and_keep_direction_round_trip_and_defaults_are_not_written(
+        tmp_path: Path, mesh_file: Path) -> None:
+    path = tmp_path / "frog.xml"
+    save_puppet(rich_puppet(mesh_file), path)
+    links = load_puppet(path).rig.links
+    assert np.array_equal(links[1].axis_orientation, [0.8, -0.36, 0.48, 0.0])
+    assert links[1].keep_direction and not links[2].keep_direction
+    assert np.array_equal(links[2].axis_orientation, [1.0, 0.0, 0.0, 0.0])
+    root = etree.parse(str(path)).getroot()
+    plain = root.find(".//LINK[@ID='2']")
+    assert plain.find("AXISORIENTATION") is None and plain.get("KEEPDIRECTION") is None
+
+
+def test_an_axis_orientation_of_any_length_is_read_as_the_rotation_it_means(
+        tmp_path: Path, mesh_file: Path) -> None:
+    path = tmp_path / "frog.xml"
+    save_puppet(rich_puppet(mesh_file), path)
+    text = path.read_text(encoding="utf-8").replace(
+        '<AXISORIENTATION W="0.8" X="-0.36" Y="0.48" Z="0.0"/>',
+        '<AXISORIENTATION W="1.6" X="-0.72" Y="0.96" Z="0"/>')
+    path.write_text(text, encoding="utf-8")
+    assert np.allclose(load_puppet(path).rig.links[1].axis_orientation, [0.8, -0.36, 0.48, 0])

@@ -245,6 +245,13 @@ BROKEN = [
     ('A1="0.3"', 'A1="0.0"', "ELLIPSOID radii A1 A2 A3 must be positive", None),
     ('<ORIENTATION W="0.5" X="0.5" Y="0.5" Z="0.5"/>', '<ORIENTATION W="0" X="0" Y="0" Z="0"/>',
      "ORIENTATION orientation is the zero quaternion", None),
+    ('<AXISORIENTATION W="0.8" X="-0.36" Y="0.48" Z="0.0"/>',
+     '<AXISORIENTATION W="0" X="0" Y="0" Z="0"/>',
+     "AXISORIENTATION orientation is the zero quaternion", None),
+    ('<AXISORIENTATION W="0.8"', '<AXISORIENTATION W="inf"',
+     "AXISORIENTATION W='inf' is not a finite number", None),
+    ('KEEPDIRECTION="1"', 'KEEPDIRECTION="maybe"', "KEEPDIRECTION='maybe' is not 0 or 1",
+     None),
     # what only the schema forbids
     ('<SKELETONBONE ID="1" ', '<SKELETONBONE ', "SKELETONBONE has no ID attribute", None),
     ('<TAILNODE X="0.3"', '<WINGS/><TAILNODE X="0.3"', "Element 'WINGS': This element is "

@@ -34,6 +34,7 @@ from lxml import etree
 
 from app.model.errors import MeshVolumeError, PuppetFileError
 from app.model.expressions import ExpressionPreset
+from app.model.geometry import quat_identity
 from app.model.glove_profile import FingerCalibration, GloveProfile
 from app.model.hand import FINGER_MODES, FingerObject, HandModel, default_finger_objects
 from app.model.io.atomic import atomic_write_bytes
@@ -710,6 +711,7 @@ class _Reader:
             end_effector=self.bool_(el, "ENDEFFECTOR", d.end_effector),
             max_step=self.float_(el, "MAXSTEP", d.max_step),
             link_matrix_id=self.int_(el, "LINKMATRIXID", d.link_matrix_id),
+            keep_direction=self.bool_(el, "KEEPDIRECTION", d.keep_direction),
         )
         pivot = self.child(el, "PIVOT")
         if pivot is None:
@@ -720,6 +722,11 @@ class _Reader:
         if axes is not None:
             link.axes = (self.bool_(axes, "X", True), self.bool_(axes, "Y", True),
                          self.bool_(axes, "Z", True))
+        turned = self.child(el, "AXISORIENTATION")
+        if turned is not None:  # valid: any non-zero quaternion W X Y Z (kept normalised)
+            q = self.vec(turned, ("W", "X", "Y", "Z"), tuple(d.axis_orientation))
+            self.check_quaternion(turned, q)
+            link.axis_orientation = q / np.linalg.norm(q)
         link.ranges = dict(d.ranges)
         seen: set[str] = set()
         for band in el.iterchildren("RANGE"):
@@ -1050,8 +1057,12 @@ class _Writer:
                       TYPE=link.kind.value, PARENT=_int(link.parent), CHILD=_int(link.child),
                       STIFFNESS=_num(link.stiffness), ENDEFFECTOR=_bool(link.end_effector),
                       MAXSTEP=_num(link.max_step))
+        if link.keep_direction:  # written only when set: older files stay byte for byte
+            el.set("KEEPDIRECTION", _bool(True))
         self.vec(el, "PIVOT", link.pivot)
         self.add(el, "AXES", **{n: _bool(a) for n, a in zip("XYZ", link.axes, strict=True)})
+        if not np.array_equal(link.axis_orientation, quat_identity()):
+            self.vec(el, "AXISORIENTATION", link.axis_orientation, ("W", "X", "Y", "Z"))
         for plane in PLANES:
             if plane in link.ranges:
                 lo, hi = link.ranges[plane]
