@@ -3,6 +3,7 @@ undo step, the stiffness colour follows the slider."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from conftest import PUPPETS
 from PySide6.QtWidgets import (
@@ -186,3 +187,44 @@ def test_a_finger_gain_is_one_undo_step_and_is_saved_with_the_puppet(window, tmp
     assert reloaded.fingers[finger].gain == 2.5
     window.set_puppet(reloaded)
     assert dock.gain_spins[finger].value() == 2.5
+
+
+def test_joint_axes_turn_in_the_dock_one_undo_step_each_and_the_solver_follows(window):
+    from app.solver.chain import build_chain
+
+    dock = window.docks["linkOptionsDock"]
+    rig = window.puppet.rig
+    window.session.select_link(2)
+    link = rig.links[2]
+    stack = window.session.undo_stack
+    cid = next(c for c, conn in rig.connections.items() if 2 in conn.links)
+    dof = int(np.flatnonzero(build_chain(rig, cid).joint_link == 2)[0])
+    first = build_chain(rig, cid).joint_first[dof]
+    before_axis = build_chain(rig, cid).axis[first].copy()
+    dock.turn_spins[2].setValue(90.0)  # about the parent's z
+    assert stack.count() == 1
+    after_axis = build_chain(rig, cid).axis[first]
+    assert abs(float(before_axis @ after_axis)) < 0.99  # the hinge turned
+    assert "Free axes" in dock.axes_label.text()
+    dock.turn_spins[0].setValue(-30.0)
+    assert stack.count() == 2 and dock.turn_spins[2].value() == pytest.approx(90.0)
+    dock.reset_axes()
+    assert stack.count() == 3 and np.array_equal(link.axis_orientation, [1.0, 0, 0, 0])
+    window.undo_action.trigger()
+    window.undo_action.trigger()
+    assert np.allclose(build_chain(rig, cid).axis[first], after_axis)
+    assert dock.turn_spins[2].value() == pytest.approx(90.0)
+    window.undo_action.trigger()
+    assert np.allclose(build_chain(rig, cid).axis[first], before_axis)
+
+
+def test_keep_end_direction_is_one_undo_step_and_is_saved(window, tmp_path):
+    dock = window.docks["linkOptionsDock"]
+    window.session.select_link(2)
+    dock.keep_direction_check.click()
+    assert window.puppet.rig.links[2].keep_direction and window.session.undo_stack.count() == 1
+    save_puppet(window.puppet, tmp_path / "frog.xml")
+    assert load_puppet(tmp_path / "frog.xml").rig.links[2].keep_direction
+    window.undo_action.trigger()
+    assert not window.puppet.rig.links[2].keep_direction
+    assert not dock.keep_direction_check.isChecked()

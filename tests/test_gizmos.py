@@ -223,3 +223,116 @@ def test_frame_keys_aim_the_editing_camera(qtbot, session, front):
                                                    abs=1e-6)
     qtbot.keyClick(front, Qt.Key.Key_F)
     assert np.allclose(front.camera.target, session.puppet.hull.bounds.mean(axis=0))
+
+
+def test_dragging_an_axis_tip_aims_the_links_axis_in_one_step(qtbot, session, front):
+    from app.model.rig import link_frame
+
+    rig = session.puppet.rig
+    session.select_link(1)
+    link = rig.links[1]
+    before = np.array(link.axis_orientation)
+    hub = scene_hub(session)
+    handle = next(h for h in hub.layout().handles_of("link_axis") if h.key == (1, 0))
+    pivot = handle.data["pivot"]
+    reach = float(np.linalg.norm(handle.position - pivot))
+    target = pivot + reach * np.array([0.0, 1.0, 0.0])  # aim x straight up, in the view plane
+    for layer in ("influence", "magnets", "hand"):
+        session.set_layer(layer, False)
+    drag(qtbot, front, px(front, handle.position), px(front, target))
+    x_axis = link_frame(rig, link)[:, 0]
+    # the cursor is read on the plane through the handle facing the (front) view
+    expected = np.array([0.0, reach, handle.position[2] - pivot[2]])
+    assert x_axis @ (expected / np.linalg.norm(expected)) > 0.999
+    assert session.undo_stack.count() == 1
+    fans = [h for h in hub.layout().handles_of("range") if h.key[0] == 1]
+    assert fans and all(np.allclose(h.data["axis"], link_frame(rig, link)[:, 0]) for h in fans
+                        if h.key[1] == "YZ")  # the range fans turned with the frame
+    session.undo_stack.undo()
+    assert np.array_equal(link.axis_orientation, before)
+
+
+def test_escape_puts_a_dragged_axis_back(qtbot, session, front):
+    session.select_link(1)
+    link = session.puppet.rig.links[1]
+    before = np.array(link.axis_orientation)
+    handle = next(h for h in scene_hub(session).layout().handles_of("link_axis")
+                  if h.key == (1, 1))
+    drag(qtbot, front, px(front, handle.position), px(front, handle.position) + QPoint(40, 25),
+         before_release=lambda: qtbot.keyClick(front, Qt.Key.Key_Escape))
+    assert np.array_equal(link.axis_orientation, before)
+    assert session.undo_stack.count() == 0
+
+
+def element_turn(session, eid):
+    from app.solver.kinematics import element_transforms
+    from app.widgets.scene.layout import current_state
+
+    ids, T = element_transforms(session.puppet.rig, current_state(session.puppet.rig,
+                                                                  session.pose))
+    return T[list(ids).index(eid), :3, :3]
+
+
+def longer_lip(session) -> int:
+    """Two more bones bending down after the lower lip's right bone (5), linked on, and all
+    three joints made ball joints with wide ranges — edits through the undo stack, as the
+    window makes them — so the new tip can be placed and turned at once (with fewer joints
+    its node fixes its direction). Returns the tip's id."""
+    from app.model.edits import AddItem, CompoundEdit, SetAttribute
+    from app.model.rig import Bone, Link
+
+    rig = session.puppet.rig
+    six = Bone(6, np.array(rig.bones[5].end), rig.bones[5].end + [-0.15, -0.1, 0.0])
+    tip = Bone(7, np.array(six.end), six.end + [-0.05, -0.15, 0.0], name="tip")
+    wide = {p: (-2.5, 2.5) for p in rig.links[4].ranges}
+    session.push(CompoundEdit([
+        AddItem("bones", six), AddItem("bones", tip),
+        AddItem("links", Link(5, 5, 6, np.array(six.tail), ranges=dict(wide))),
+        AddItem("links", Link(6, 6, 7, np.array(tip.tail), ranges=dict(wide))),
+        SetAttribute(rig.connections[2], "links", [*rig.connections[2].links, 5, 6]),
+        SetAttribute(rig.links[4], "axes", (True, True, True)),
+        SetAttribute(rig.links[4], "ranges", wide)], text="Longer lip"))
+    return 7
+
+
+def test_the_effector_turn_handle_turns_the_end_and_holds_its_node(qtbot, session, front):
+    hub = scene_hub(session)
+    tip_id = longer_lip(session)
+    session.set_mode(EditMode.KINEMATIC)
+    for layer in ("influence", "magnets", "hand", "ranges"):
+        session.set_layer(layer, False)
+    session.select_element(tip_id)  # the new tip: an end effector
+    handle = next(h for h in hub.layout().handles_of("effector_turn") if h.key == (tip_id,))
+    node = handle.data["node"]
+    before = handle.data["direction"]
+    side = np.cross(before, [0.0, 0.0, 1.0])
+    side /= np.linalg.norm(side)
+    target = node + handle.data["length"] * (0.7 * before + 0.7 * side)
+    drag(qtbot, front, px(front, handle.position), px(front, target), steps=10)
+    assert session.undo_stack.count() == 2
+    turned = element_turn(session, tip_id)
+    bone = session.puppet.rig.bones[tip_id]
+    now = turned @ (np.asarray(bone.end) - bone.tail)
+    now /= np.linalg.norm(now)
+    assert float(now @ before) < 0.9  # the end turned toward the cursor
+    end = hub.layout().nodes[tip_id][1]
+    assert np.linalg.norm(end - node) < 2e-3 * hub.layout().scale  # its node held
+    session.undo_stack.undo()
+    assert session.pose is None
+
+
+def test_keep_direction_holds_the_ends_orientation_while_it_is_dragged(qtbot, session, front):
+    rig = session.puppet.rig
+    tip_id = longer_lip(session)
+    rig.links[6].keep_direction = True
+    session.set_mode(EditMode.KINEMATIC)
+    for layer in ("influence", "magnets", "hand", "ranges"):
+        session.set_layer(layer, False)
+    tip = rig.bones[tip_id].end
+    drag(qtbot, front, px(front, tip), px(front, tip + [0.02, -0.05, 0.0]), steps=10)
+    assert session.undo_stack.count() == 2 and session.pose is not None
+    turned = element_turn(session, tip_id)
+    angle = np.degrees(np.arccos(np.clip((np.trace(turned) - 1) / 2, -1, 1)))
+    end = scene_hub(session).layout().nodes[tip_id][1]
+    assert np.linalg.norm(end - tip) > 0.01  # the end moved ...
+    assert angle < 1.0  # ... and kept its rest direction

@@ -1,11 +1,14 @@
-"""Link Options (THESIS §8, fig. 8.5): end effector; rotation / translation / lock link; the
-constraints (free axes and the valid range per plane); Rotate Link (FK by hand); Apply
-Constraints; the Link Stiffness slider 0..1 — the joint's colour follows it."""
+"""Link Options (THESIS §8, fig. 8.5): end effector and whether it keeps its direction;
+rotation / translation / lock link; the joint's axes (its own frame, turned from the parent's
+— the views' axis gizmo aims them by drag); the constraints (free axes and the valid range
+per plane); Rotate Link (FK by hand); Apply Constraints; the Link Stiffness slider 0..1 —
+the joint's colour follows it."""
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import (
@@ -26,11 +29,35 @@ from PySide6.QtWidgets import (
 )
 
 from app.model.edits import Change, CompoundEdit, Edit, SetAttribute
-from app.model.rig import PLANES, Link, LinkType
+from app.model.geometry import quat_from_matrix, quat_identity, quat_to_matrix
+from app.model.rig import PLANES, Link, LinkType, link_frame
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import EditMode, StudioSession
 
 STIFFNESS_STEPS = 100
+
+
+def axis_turns(q: np.ndarray) -> tuple[float, float, float]:
+    """(a, b, c) in degrees with quaternion q = Rz(c) Ry(b) Rx(a): the link's frame turned
+    about the parent's x, then y, then z."""
+    R = quat_to_matrix(q)
+    b = math.asin(max(-1.0, min(1.0, -float(R[2, 0]))))
+    if abs(math.cos(b)) > 1e-9:
+        a, c = math.atan2(R[2, 1], R[2, 2]), math.atan2(R[1, 0], R[0, 0])
+    else:  # gimbal lock: all of the turn about z
+        a, c = 0.0, math.atan2(-R[0, 1], R[1, 1])
+    return math.degrees(a), math.degrees(b), math.degrees(c)
+
+
+def turns_quaternion(a: float, b: float, c: float) -> np.ndarray:
+    """The inverse of ``axis_turns`` (degrees in, unit quaternion out)."""
+    def about(i: int, angle: float) -> np.ndarray:
+        m = np.eye(3)
+        j, k = (i + 1) % 3, (i + 2) % 3
+        cs, sn = math.cos(math.radians(angle)), math.sin(math.radians(angle))
+        m[j, j], m[j, k], m[k, j], m[k, k] = cs, -sn, sn, cs
+        return m
+    return quat_from_matrix(about(2, c) @ about(1, b) @ about(0, a))
 
 
 def stiffness_color(stiffness: float) -> QColor:
@@ -81,6 +108,13 @@ class LinkOptionsDock(StudioDock):
         self.end_effector_check.setObjectName("endEffectorCheck")
         self.end_effector_check.clicked.connect(self._on_end_effector)
         self.body_layout.addWidget(self.end_effector_check)
+        self.keep_direction_check = explain(
+            QCheckBox(self.tr("Keep end direction"), self),
+            self.tr("While the link's child is dragged as an effector, or held as its chain's "
+                    "fixed end, it keeps its direction as well as its position"))
+        self.keep_direction_check.setObjectName("keepDirectionCheck")
+        self.keep_direction_check.clicked.connect(self._on_keep_direction)
+        self.body_layout.addWidget(self.keep_direction_check)
 
         kinds = QGroupBox(self.tr("Link type"), self)
         explain(kinds, self.tr("How the joint may move"))
@@ -100,6 +134,8 @@ class LinkOptionsDock(StudioDock):
             row.addWidget(radio)
             self.kind_radios[kind] = radio
         self.body_layout.addWidget(kinds)
+
+        self._build_axes()
 
         self.constraints_box = QGroupBox(self.tr("Constraints"), self)
         self.constraints_box.setObjectName("constraintsBox")
@@ -165,6 +201,44 @@ class LinkOptionsDock(StudioDock):
         self.body_layout.addLayout(stiffness)
         self.finish()
 
+    def _build_axes(self) -> None:
+        """The joint's axes: its frame as three turns of the parent's (one undo step per
+        changed value), Reset, and where its free axes point in the puppet."""
+        self.axes_box = QGroupBox(self.tr("Joint axes"), self)
+        self.axes_box.setObjectName("jointAxesBox")
+        explain(self.axes_box, self.tr(
+            "The frame the joint rotates in, turned from its parent's: its X, Y and Z are the "
+            "rotation axes below. In a view, drag the tip of an axis to aim it"))
+        grid = QGridLayout(self.axes_box)
+        self.turn_spins: list[QDoubleSpinBox] = []
+        for column, axis in enumerate("XYZ"):
+            grid.addWidget(QLabel(self.tr("Turn {0}").format(axis), self.axes_box), 0, column)
+            spin = QDoubleSpinBox(self.axes_box)
+            spin.setRange(-180.0, 180.0)
+            spin.setDecimals(1)
+            spin.setSuffix("°")
+            spin.setWrapping(True)
+            spin.setKeyboardTracking(False)  # one change (one undo step) per typed value
+            spin.setObjectName(f"turn{axis}Spin")
+            explain(spin, self.tr("Turn the joint's frame about its parent's {0} axis "
+                                  "(applied X, then Y, then Z)").format(axis))
+            spin.valueChanged.connect(lambda value, i=column: self._on_turn(i, value))
+            grid.addWidget(spin, 1, column)
+            self.turn_spins.append(spin)
+        self.reset_axes_button = explain(
+            QPushButton(self.tr("Reset axes"), self.axes_box),
+            self.tr("Use the parent's own axes again (one undo step)"))
+        self.reset_axes_button.setObjectName("resetAxesButton")
+        self.reset_axes_button.clicked.connect(self.reset_axes)
+        grid.addWidget(self.reset_axes_button, 2, 0, 1, 3)
+        self.axes_label = QLabel(self.axes_box)
+        self.axes_label.setObjectName("axesLabel")
+        self.axes_label.setWordWrap(True)
+        explain(self.axes_label, self.tr("Where the joint's free axes point in the puppet, at "
+                                         "rest"))
+        grid.addWidget(self.axes_label, 3, 0, 1, 3)
+        self.body_layout.addWidget(self.axes_box)
+
     # --- showing the link -----------------------------------------------------------------
     def _on_document_changed(self, topic: str) -> None:
         if topic in ("rig", "link", "connection"):
@@ -172,8 +246,8 @@ class LinkOptionsDock(StudioDock):
 
     def refresh(self) -> None:
         link = current_link(self.session)
-        for widget in (self.end_effector_check, self.constraints_box,
-                       self.rotate_link_button, self.stiffness_slider,
+        for widget in (self.end_effector_check, self.keep_direction_check, self.constraints_box,
+                       self.axes_box, self.rotate_link_button, self.stiffness_slider,
                        *self.kind_radios.values()):
             widget.setEnabled(link is not None)
         if link is None:
@@ -183,7 +257,9 @@ class LinkOptionsDock(StudioDock):
         self.link_label.setText(self.tr("Link {0}: element {1} → {2}")
                                 .format(link.id, link.parent, link.child))
         self.end_effector_check.setChecked(link.end_effector)
+        self.keep_direction_check.setChecked(link.keep_direction)
         self.kind_radios[link.kind].setChecked(True)
+        self._show_axes(link)
         for check, free in zip(self.axis_checks, link.axes, strict=True):
             check.setChecked(free)
         for plane, (low, high) in self.range_spins.items():
@@ -195,6 +271,22 @@ class LinkOptionsDock(StudioDock):
             self.stiffness_slider.setValue(round(link.stiffness * STIFFNESS_STEPS))
             self.stiffness_slider.blockSignals(False)
             self._show_stiffness(link.stiffness)
+
+    def _show_axes(self, link: Link) -> None:
+        for spin, value in zip(self.turn_spins, axis_turns(link.axis_orientation),
+                               strict=True):
+            spin.blockSignals(True)
+            spin.setValue(round(value, 1))
+            spin.blockSignals(False)
+        try:
+            frame = link_frame(self.session.puppet.rig, link)
+        except KeyError:  # the parent is gone (a half-built rig)
+            self.axes_label.setText("")
+            return
+        free = [f"{axis} → ({frame[0, i]:.2f}, {frame[1, i]:.2f}, {frame[2, i]:.2f})"
+                for i, axis in enumerate("XYZ") if link.axes[i]]
+        self.axes_label.setText(self.tr("Free axes: {0}").format("; ".join(free))
+                                if free else self.tr("No free rotation axis"))
 
     def _show_stiffness(self, stiffness: float) -> None:
         color = stiffness_color(stiffness)
@@ -210,6 +302,32 @@ class LinkOptionsDock(StudioDock):
         if link is not None:
             self._push(SetAttribute(link, "end_effector", checked, topic="link",
                                     text="Set end effector"))
+
+    def _on_keep_direction(self, checked: bool) -> None:
+        link = current_link(self.session)
+        if link is not None and link.keep_direction != checked:
+            self._push(SetAttribute(link, "keep_direction", checked, topic="link",
+                                    text="Keep end direction"))
+
+    def _on_turn(self, index: int, value: float) -> None:
+        """Turn ``index`` changed: the link's frame with that turn set and the other two as
+        they are exactly (not as the boxes round them) — one undo step."""
+        link = current_link(self.session)
+        if link is None:
+            return
+        turns = list(axis_turns(link.axis_orientation))
+        turns[index] = value
+        q = turns_quaternion(*turns)
+        if np.allclose(quat_to_matrix(q), quat_to_matrix(link.axis_orientation), atol=1e-12):
+            return
+        self._push(SetAttribute(link, "axis_orientation", q, topic="link",
+                                text="Turn joint axes"))
+
+    def reset_axes(self) -> None:
+        link = current_link(self.session)
+        if link is not None and not np.array_equal(link.axis_orientation, quat_identity()):
+            self._push(SetAttribute(link, "axis_orientation", quat_identity(), topic="link",
+                                    text="Reset joint axes"))
 
     def _on_kind(self, kind: LinkType) -> None:
         link = current_link(self.session)

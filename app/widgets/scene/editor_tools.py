@@ -21,7 +21,15 @@ import numpy as np
 from PySide6.QtCore import QCoreApplication
 
 from app.model.edits import AddItem, Change, CompoundEdit, Edit, RemoveItem
-from app.model.rig import Bone, Box, Connection, Link, Superquadric
+from app.model.rig import (
+    Bone,
+    Box,
+    Connection,
+    Link,
+    Superquadric,
+    aimed_axis_orientation,
+    shortest_turn,
+)
 from app.solver import kinematics
 from app.solver.chain import AXIS_PLANES
 from app.widgets.scene import picking
@@ -48,7 +56,7 @@ ROTATE_LINK_RADIANS_PER_PIXEL = 0.01
 MIN_DRAG_PIXELS = 3.0
 # handles a plain click passes through to the bone or box underneath
 CLICK_THROUGH_KINDS = frozenset({"influence", "range", "cone_axis", "cone_rim", "magnet",
-                                 "rotation_point"})
+                                 "rotation_point", "link_axis"})
 # what one drag step changes (the views rebuild only the items that depend on it); the
 # effector and Rotate Link set the session's pose, which announces itself as a pose change
 MOVE_CHANGES: dict[str, frozenset[str]] = {
@@ -58,9 +66,11 @@ MOVE_CHANGES: dict[str, frozenset[str]] = {
     "range": frozenset({RANGES}),
     "cone_axis": frozenset({RANGES}),
     "cone_rim": frozenset({RANGES}),
+    "link_axis": frozenset({RANGES}),
     "magnet": frozenset({MAGNETS}),
     "rotation_point": frozenset({HAND}),
     "effector": frozenset(),
+    "effector_turn": frozenset(),
     "rotate_link": frozenset(),
 }
 
@@ -192,12 +202,12 @@ class EditorTools:
         layers = self.session.layers
         kinds = {"node", "bone", "box", "pivot"}
         if mode is EditMode.KINEMATIC and layers.get("bones", True):
-            kinds.add("effector")
+            kinds |= {"effector", "effector_turn"}
         if mode is EditMode.EDIT:
             if layers.get("influence", True):
                 kinds.add("influence")
             if layers.get("ranges", True):
-                kinds |= {"range", "cone_axis", "cone_rim"}
+                kinds |= {"range", "cone_axis", "cone_rim", "link_axis"}
             if layers.get("magnets", True):
                 kinds.add("magnet")
             if layers.get("hand", True):
@@ -252,12 +262,10 @@ class EditorTools:
                 drag.data["state"] = current_state(rig, self.session.pose)
             else:
                 drag.kind = "select"
-        elif kind == "effector":
+        elif kind in ("effector", "effector_turn"):
             eid = hit.key[0]
             self.session.select_element(eid)
-            drag.data["before"] = self.session.pose
-            drag.data["state"] = current_state(rig, self.session.pose)
-            drag.data["plane"] = np.array(hit.point)
+            self._start_effector_drag(drag, eid, np.array(hit.point))
         elif kind == "influence":
             bone = rig.bones[hit.key[0]]
             drag.data.update(target=bone.influence, name="radii",
@@ -271,6 +279,10 @@ class EditorTools:
         elif kind == "cone_rim":
             link = rig.links[hit.key[0]]
             drag.data.update(target=link, name="cone_half_angle", before=link.cone_half_angle)
+        elif kind == "link_axis":
+            link = rig.links[hit.key[0]]
+            drag.data.update(target=link, name="axis_orientation",
+                             before=np.array(link.axis_orientation))
         elif kind == "magnet":
             element = rig.element(hit.key[0])
             name = "lower" if hit.key[1] == 0 else "upper"
@@ -348,7 +360,7 @@ class EditorTools:
             setattr(drag.data["target"], drag.data["name"], copy.deepcopy(drag.data["before"]))
         elif drag.kind == "rotation_point":
             self.puppet.hand.rotation_point = drag.data["before"]
-        elif drag.kind in ("effector", "rotate_link"):
+        elif drag.kind in ("effector", "effector_turn", "rotate_link"):
             self.session.pose = drag.data["before"]
         self.hub.request_repaint()  # whatever the drag previewed goes back
         return True
@@ -446,14 +458,25 @@ class EditorTools:
         self.puppet.hand.rotation_point = point
         drag.data["point"] = point
 
-    def _move_effector(self, drag: Drag, ray: Ray, delta) -> None:
-        """Live CCD: the goal is the cursor on the plane through the grabbed effector facing
-        the view; the chain is solved from the last preview pose so it follows smoothly."""
-        goal = self._on_plane(ray, drag.data["plane"], drag.view.forward)
-        eid = drag.hit.key[0]
+    def _start_effector_drag(self, drag: Drag, eid: int, grabbed: np.ndarray) -> None:
+        """What a drag of an effector (or of its turn handle) keeps: the pose to undo to, one
+        Kinematics for the whole gesture (each move then continues from the last preview
+        pose with the solver's caches and live restarts), the element's node and
+        orientation when grabbed (a link flagged Keep direction holds that orientation)."""
+        rig = self.rig
+        state = current_state(rig, self.session.pose)
+        kin = kinematics.Kinematics(rig)
+        ids, T = kin.element_transforms(state)
+        row = int(np.flatnonzero(ids == eid)[0]) if eid in ids else None
+        turned = T[row, :3, :3].copy() if row is not None else np.eye(3)
+        node = kin.element_positions(state).get(eid, (grabbed, grabbed))[1]
+        keep = any(link.keep_direction and link.child == eid for link in rig.links.values())
+        drag.data.update(before=self.session.pose, state=state, kin=kin, plane=grabbed,
+                         node=np.array(node), turned=turned, keep=keep)
+
+    def _solve_drag(self, drag: Drag, goal: kinematics.Goal) -> None:
         try:
-            state, _ = kinematics.solve(self.rig, drag.data["state"],
-                                        [kinematics.Goal(eid, goal)])
+            state, _ = drag.data["kin"].solve(drag.data["state"], [goal])
         except (KeyError, ValueError, IndexError) as error:
             self.message = QCoreApplication.translate(
                 "EditorTools", "The chain cannot follow: {0}").format(str(error))
@@ -461,6 +484,43 @@ class EditorTools:
             return
         drag.data["state"] = state
         self.session.pose = state
+
+    def _move_effector(self, drag: Drag, ray: Ray, delta) -> None:
+        """Live CCD: the goal is the cursor on the plane through the grabbed effector facing
+        the view; the chain is solved from the last preview pose so it follows smoothly. With
+        Keep direction the end keeps the orientation it had when grabbed."""
+        goal = self._on_plane(ray, drag.data["plane"], drag.view.forward)
+        turned = drag.data["turned"] if drag.data["keep"] else None
+        self._solve_drag(drag, kinematics.Goal(drag.hit.key[0], goal, orientation=turned))
+
+    def _move_effector_turn(self, drag: Drag, ray: Ray, delta) -> None:
+        """The effector's orientation handle: the end turns to point at the cursor (on the
+        plane through the handle facing the view) while its node stays where it was — an
+        orientation goal with the position (eqs. 5.6, 5.18-5.20)."""
+        handle = drag.data["handle"]
+        node = drag.data["node"]
+        point = self._on_plane(ray, handle.position, drag.view.forward)
+        direction = point - node
+        if np.linalg.norm(direction) < 1e-9:
+            return
+        turn = shortest_turn(handle.data["direction"], direction / np.linalg.norm(direction))
+        self._solve_drag(drag, kinematics.Goal(drag.hit.key[0], node,
+                                               orientation=turn @ drag.data["turned"]))
+
+    def _move_link_axis(self, drag: Drag, ray: Ray, delta) -> None:
+        """The axis gizmo: the grabbed axis of the link's frame points at the cursor (on the
+        plane through the handle facing the view); the other two turn with it."""
+        handle = drag.data["handle"]
+        point = self._on_plane(ray, handle.position, drag.view.forward)
+        direction = point - handle.data["pivot"]
+        if np.linalg.norm(direction) < 1e-9:
+            return
+        # the view may be posed: the same direction in the rest frame the link is stored in
+        rest = handle.data["rest_frame"] @ (handle.data["frame"].T @ direction)
+        link = drag.data["target"]
+        link.axis_orientation = aimed_axis_orientation(self.rig, link, handle.data["axis"],
+                                                       rest)
+        drag.data["after"] = np.array(link.axis_orientation)
 
     def _move_rotate_link(self, drag: Drag, ray: Ray, delta) -> None:
         """Rotate Link (FK): horizontal mouse motion turns the link's first free axis, vertical
@@ -547,6 +607,12 @@ class EditorTools:
 
     def _commit_effector(self, drag: Drag) -> None:
         self._commit_pose(drag, "Move effector")
+
+    def _commit_effector_turn(self, drag: Drag) -> None:
+        self._commit_pose(drag, "Turn effector")
+
+    def _commit_link_axis(self, drag: Drag) -> None:
+        self._commit_change(drag, "Turn link axes")
 
     def _commit_rotate_link(self, drag: Drag) -> None:
         self._commit_pose(drag, "Rotate link")

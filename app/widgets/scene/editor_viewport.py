@@ -32,7 +32,7 @@ from app.widgets.camera import OrbitCamera, OrthoCamera
 from app.widgets.gl_mesh import GLMesh, as_gl_floats, vertex_normals
 from app.widgets.scene import picking
 from app.widgets.scene.editor_tools import EditorTools, ViewInfo
-from app.widgets.scene.layout import SceneLayout, build_layout
+from app.widgets.scene.layout import SceneLayout, axis_gizmo_link, build_layout
 from app.widgets.scene.pose_preview import PosePreview
 from app.widgets.scene.render_items import (
     ACTIVE_CONNECTION,
@@ -90,8 +90,10 @@ class SceneHub(QObject):
     def layout(self) -> SceneLayout:
         if self._layout is None:
             s = self.session
-            self._layout = build_layout(s.puppet, s.pose, s.selected_element,
-                                        s.active_connection, posed=s.mode is not EditMode.EDIT)
+            self._layout = build_layout(
+                s.puppet, s.pose, s.selected_element, s.active_connection,
+                posed=s.mode is not EditMode.EDIT,
+                axis_link=axis_gizmo_link(s.puppet.rig, s.selected_link, s.selected_element))
         return self._layout
 
     def hull_vertices(self) -> np.ndarray | None:

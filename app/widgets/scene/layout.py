@@ -1,5 +1,6 @@
 """Where every drawable and grabbable thing of the scene is, for one pose: bone nodes, the
-effector tori, the influence handles, the joint range fans and cones, the magnets and the hand
+effector tori (and the turn handle of the selected one), the influence handles, the joint
+range fans and cones, the axis gizmo of the link being edited, the magnets and the hand
 model. Plain numpy (no Qt): the render items draw from it and the picking casts rays at it, so
 what the user sees is exactly what the mouse grabs."""
 
@@ -13,20 +14,23 @@ import numpy as np
 
 from app.model.geometry import quat_to_matrix
 from app.model.puppet import Puppet
-from app.model.rig import PLANES, Rig, bone_frame
+from app.model.rig import PLANES, Rig, link_frame
 from app.solver import kinematics
 
 log = logging.getLogger(__name__)
 
 AXIS_OF_PLANE = {"YZ": 0, "XZ": 1, "XY": 2}  # rotation about local x sweeps the YZ plane...
 INFLUENCE_AXES = ((0, -1.0), (0, 1.0), (1, -1.0), (1, 1.0), (2, -1.0), (2, 1.0))
+AXIS_REACH = 1.35  # the axis gizmo's arms, × the range fans' radius (so they stick out)
 
 
 @dataclass
 class Handle:
     """A grabbable point. ``kind``: "influence" (key: bone, handle 0..5), "range" (link, plane,
-    side 0 = lower / 1 = upper), "cone_axis" / "cone_rim" (link), "magnet" (element,
-    0 = lower / 1 = upper stopper), "rotation_point", "pivot" (link)."""
+    side 0 = lower / 1 = upper), "cone_axis" / "cone_rim" (link), "link_axis" (link, axis
+    0 = x / 1 = y / 2 = z of the link's own frame), "magnet" (element, 0 = lower / 1 = upper
+    stopper), "rotation_point", "pivot" (link), "effector_turn" (element: the direction
+    handle of the selected effector, posed views only)."""
 
     kind: str
     key: tuple
@@ -103,12 +107,17 @@ def scene_scale(puppet: Puppet) -> float:
     return max(float(np.linalg.norm(np.ptp(pts_arr, axis=0))), 1e-3)
 
 
-def element_rest_frame(rig: Rig, element_id: int) -> np.ndarray:
-    """The frame a link's DOF axes are measured in (the parent's, as the chain builder does)."""
-    if element_id in rig.boxes:
-        return quat_to_matrix(rig.boxes[element_id].orientation)
-    bone = rig.bones[element_id]
-    return bone_frame(bone.tail, bone.end)
+def axis_gizmo_link(rig: Rig, selected_link: int | None, selected_element: int | None
+                    ) -> int | None:
+    """The link whose axes the axis gizmo shows: the selected link, else the link ending at
+    the selected element (as Link Options picks the link it edits)."""
+    if selected_link is not None and selected_link in rig.links:
+        return selected_link
+    if selected_element is not None:
+        for link in rig.links.values():
+            if link.child == selected_element:
+                return link.id
+    return None
 
 
 def hand_lateral_axis(puppet: Puppet) -> np.ndarray:
@@ -130,9 +139,9 @@ def _apply(m: np.ndarray, p: np.ndarray) -> np.ndarray:
 
 def build_layout(puppet: Puppet, pose: kinematics.JointState | None = None,
                  selected_element: int | None = None, active_connection: int | None = None,
-                 posed: bool = True) -> SceneLayout:
+                 posed: bool = True, axis_link: int | None = None) -> SceneLayout:
     """Everything the viewports draw and pick, at the current pose (``posed`` False: the rest
-    pose the rig is edited in)."""
+    pose the rig is edited in); ``axis_link``: the link whose axis gizmo is shown."""
     rig = puppet.rig
     scale = scene_scale(puppet)
     state: kinematics.JointState | None = None
@@ -168,6 +177,7 @@ def build_layout(puppet: Puppet, pose: kinematics.JointState | None = None,
     _add_effectors(layout, rig)
     _add_influence_handles(layout, rig)
     _add_link_handles(layout, rig, active_connection)
+    _add_axis_handles(layout, rig, axis_link)
     _add_magnets(layout, puppet)
     layout.handles.append(Handle("rotation_point", (),
                                  np.asarray(puppet.hand.rotation_point, dtype=np.float64)))
@@ -194,6 +204,14 @@ def _add_effectors(layout: SceneLayout, rig: Rig) -> None:
             axis = end - tail
             layout.effectors.append(Effector(eid, cid, end, axis,
                                              active=eid == layout.selected_element))
+            if layout.posed and eid == layout.selected_element and np.linalg.norm(axis) > 0:
+                # the orientation handle: drag it to turn the end, the node held (THESIS
+                # eqs. 5.6, 5.18-5.20)
+                length = min(0.08 * layout.scale, float(np.linalg.norm(axis)))
+                direction = axis / np.linalg.norm(axis)
+                layout.handles.append(Handle("effector_turn", (eid,), end + length * direction,
+                                             {"node": end, "direction": direction,
+                                              "length": length}))
 
 
 def _add_influence_handles(layout: SceneLayout, rig: Rig) -> None:
@@ -220,12 +238,12 @@ def influence_frame(layout: SceneLayout, bone_id: int, rig: Rig) -> np.ndarray:
 
 def link_geometry(layout: SceneLayout, rig: Rig, link_id: int
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
-    """(posed pivot, posed parent frame, child's rest direction posed with the parent,
-    fan radius) of a link."""
+    """(posed pivot, posed link frame — the frame its rotation axes, ranges and cone are
+    measured in —, child's rest direction posed with the parent, fan radius) of a link."""
     link = rig.links[link_id]
     m = _transform(layout.transforms, link.parent)
     pivot = _apply(m, link.pivot)
-    frame = m[:3, :3] @ element_rest_frame(rig, link.parent)
+    frame = m[:3, :3] @ link_frame(rig, link)
     direction = np.array([0.0, 0.0, 1.0])
     length = 0.1 * layout.scale
     if link.child in rig.bones:
@@ -283,6 +301,23 @@ def _add_link_handles(layout: SceneLayout, rig: Rig, active_connection: int | No
                 layout.handles.append(Handle("range", (link_id, plane, side), pos,
                                              {"pivot": pivot, "axis": axis, "reference": ref,
                                               "radius": radius}))
+
+
+def _add_axis_handles(layout: SceneLayout, rig: Rig, link_id: int | None) -> None:
+    """The axis gizmo of one link: a handle at the tip of each axis of its own frame (drag
+    one to aim that axis; the frame turns with it)."""
+    if link_id is None or link_id not in rig.links:
+        return
+    link = rig.links[link_id]
+    if not (rig.has_element(link.parent) and rig.has_element(link.child)):
+        return
+    pivot, frame, _, radius = link_geometry(layout, rig, link_id)
+    rest = link_frame(rig, link)
+    for i in range(3):
+        layout.handles.append(Handle("link_axis", (link_id, i), pivot + AXIS_REACH * radius
+                                     * frame[:, i], {"pivot": pivot, "frame": frame,
+                                                     "rest_frame": rest, "axis": i,
+                                                     "free": bool(link.axes[i])}))
 
 
 def _rotate(v: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:

@@ -17,7 +17,8 @@ PICK_PIXELS = 7.0
 
 # what wins when several things lie under the cursor: small handles before big shapes
 PRIORITY = {"influence": 0, "range": 0, "cone_axis": 0, "cone_rim": 0, "magnet": 0,
-            "rotation_point": 0, "effector": 1, "node": 2, "pivot": 3, "bone": 4, "box": 5}
+            "rotation_point": 0, "link_axis": 0, "effector_turn": 0, "effector": 1, "node": 2,
+            "pivot": 3, "bone": 4, "box": 5}
 
 
 @dataclass

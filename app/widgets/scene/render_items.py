@@ -38,6 +38,8 @@ BOX_EDGE = (0.95, 0.70, 0.20)
 WARNING = (1.00, 0.45, 0.00)
 PLANE_COLORS = {"XY": (0.90, 0.30, 0.75), "XZ": (0.25, 0.90, 0.50), "YZ": (0.95, 0.85, 0.20)}
 CONE = (0.20, 0.85, 0.95)
+AXIS_COLORS = ((0.95, 0.20, 0.20), (0.20, 0.90, 0.25), (0.25, 0.45, 1.00))  # x, y, z
+TURN_HANDLE = (0.85, 0.40, 1.00)
 
 # the kinds of scene change (what a SceneHub emits, what a RenderItem depends on)
 RIG = "rig"  # the document: topology, binding, any committed edit
@@ -319,6 +321,11 @@ class EffectorsItem(RenderItem):
             torus = shapes.torus(ctx.to_rest(eid, e.position), ctx.direction_to_rest(eid, e.axis),
                                  0.035 * s, 0.009 * s)
             out.append(lit([(torus, ACTIVE_BLUE if e.active else EFFECTOR)], eid))
+        for h in ctx.layout.handles_of("effector_turn"):  # the end's orientation handle
+            eid = h.key[0]
+            node, tip = ctx.to_rest(eid, h.data["node"]), ctx.to_rest(eid, h.position)
+            out.append(lines([(np.array([node, tip]), TURN_HANDLE)], element=eid))
+            out.append(lit([(shapes.sphere(tip, 0.012 * s, 6, 8), TURN_HANDLE)], eid))
         return [b for b in out if b is not None]
 
 
@@ -453,6 +460,35 @@ class RangesItem(RenderItem):
         return out
 
 
+class LinkAxesItem(RenderItem):
+    """The axis gizmo of the link being edited: the x, y, z axes of its own frame (red,
+    green, blue; the free ones bright, the locked ones dim), a handle at each tip to aim
+    it. Rigid with the link's parent."""
+
+    layer = "ranges"
+    name = "link axes"
+    depends_on = frozenset({RIG, SELECTION, RANGES})
+
+    def batches(self, ctx: SceneContext) -> list[Batch]:
+        rig = ctx.puppet.rig
+        s = ctx.layout.scale
+        arms, tips = [], []
+        parent = None
+        for h in ctx.layout.handles_of("link_axis"):
+            link = rig.links.get(h.key[0])
+            if link is None:
+                continue
+            parent = link.parent
+            color = AXIS_COLORS[h.key[1]] if h.data["free"] else tuple(
+                0.35 * c for c in AXIS_COLORS[h.key[1]])
+            pivot, tip = ctx.to_rest(parent, h.data["pivot"]), ctx.to_rest(parent, h.position)
+            arms.append((np.array([pivot, tip]), color))
+            tips.append((shapes.sphere(tip, 0.011 * s, 6, 8), color))
+        if parent is None:
+            return []
+        return [b for b in (lines(arms, element=parent), lit(tips, parent)) if b is not None]
+
+
 class MagnetsItem(RenderItem):
     """The two motion stoppers of every hand-driven element as green cubes, joined by the arc
     the element may swing through (fig. 6.12)."""
@@ -505,7 +541,8 @@ class HandItem(RenderItem):
 def default_items() -> list[RenderItem]:
     """Back to front: wire and points first, gizmos last."""
     return [WireframeItem(), InnerPointsItem(), BoundPointsItem(), BoxesItem(), BonesItem(),
-            EffectorsItem(), InfluenceItem(), RangesItem(), MagnetsItem(), HandItem()]
+            EffectorsItem(), InfluenceItem(), RangesItem(), LinkAxesItem(), MagnetsItem(),
+            HandItem()]
 
 
 def angle_in_plane(point: np.ndarray, pivot: np.ndarray, axis: np.ndarray,
