@@ -84,3 +84,27 @@ def test_following_is_optional():
     motion = PuppetMotion(MotionParams(enabled=False))
     motion.transform(_frame((0.0, 0.0, 0.6)))
     assert np.allclose(motion.transform(_frame((0.3, 0.1, 0.2), yaw=1.0)), np.eye(4))
+
+
+def test_a_paw_flagged_keep_end_direction_keeps_its_direction_as_it_follows():
+    puppet, plain = teddy_mouse()
+    link = next(lk for lk in puppet.rig.links.values() if lk.child == LEFT_FOREARM)
+    link.keep_direction = True
+    kept = MultiMouse(puppet, ConnectionMatrix([MatrixEntry(1, TargetKind.EFFECTOR,
+                                                            LEFT_FOREARM)]))
+    goal = kept.goals([0.0, 0.15, 0.0, 0.0, 0.0])[0]
+    assert goal.orientation is not None and np.allclose(goal.orientation, np.eye(3))
+    assert plain.goals([0.0, 0.15, 0.0, 0.0, 0.0])[0].orientation is None
+
+    def turn_of(mouse):
+        state = rest_state(puppet.rig)
+        for _ in range(5):
+            state, errors = mouse.solve(state, mouse.goals([0.0, 0.15, 0.0, 0.0, 0.0]))
+        ids, T = mouse.kinematics.element_transforms(state)
+        R = T[list(ids).index(LEFT_FOREARM), :3, :3]
+        return math.degrees(math.acos(np.clip((np.trace(R) - 1) / 2, -1, 1))), errors
+
+    free_turn, _ = turn_of(plain)
+    kept_turn, errors = turn_of(kept)
+    assert kept_turn < 0.5 * free_turn  # the paw is carried up without tipping over
+    assert errors[LEFT_FOREARM] < 0.05

@@ -3,7 +3,9 @@ the end of a chain, or several effectors of one chain — solved by CCD, up to f
 
 A 3D goal needs three DOF: the finger's bend turns RF_i (rotation point → the effector's rest
 position) about the hand's lateral axis, the hand's yaw turns it about the forearm, and the
-distance glove ↔ receiver stretches it (hand closer to the tower = shorter reach).
+distance glove ↔ receiver stretches it (hand closer to the tower = shorter reach). An
+effector whose link is flagged Keep end direction also gets an orientation goal: its rest
+direction turned with the hand's yaw (eqs. 5.6, 5.18-5.20).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import numpy as np
 from app.control.hand_in_puppet import LATERAL_AXIS, YAW_AXIS, rotation_about
 from app.devices.connection_matrix import ConnectionMatrix, MatrixEntry, TargetKind
 from app.model.puppet import Puppet
-from app.solver.kinematics import Goal, JointState, element_positions, solve
+from app.solver.kinematics import Goal, JointState, Kinematics
 
 
 @dataclass(frozen=True)
@@ -57,6 +59,10 @@ class MultiMouse:
                 self.targets.append(MouseTarget(e.finger, e.target, bone.end.copy(), e))
         self.lateral = np.asarray(self.params.lateral_axis, dtype=np.float64)
         self.yaw_axis = np.asarray(self.params.yaw_axis, dtype=np.float64)
+        # the rig does not change during a performance: one Kinematics keeps its caches
+        self.kinematics = Kinematics(self.rig)
+        self.keeps_direction = {t.element for t in self.targets if any(
+            link.keep_direction and link.child == t.element for link in self.rig.links.values())}
 
     def _in_connection(self, element: int) -> bool:
         return any(element in self.rig.connection_elements(c) for c in self.rig.connections)
@@ -80,19 +86,21 @@ class MultiMouse:
         return self.pivot + turn @ bend @ rf
 
     def goals(self, u: Sequence[float], yaw: float = 0.0, stretch: float = 1.0) -> list[Goal]:
+        turn = rotation_about(np.zeros(3), self.yaw_axis, self.params.yaw_gain * yaw)[:3, :3]
         return [Goal(element_id=t.element, position=self.goal(t, float(u[t.finger]), yaw,
-                                                              stretch))
+                                                              stretch),
+                     orientation=turn if t.element in self.keeps_direction else None)
                 for t in self.targets]
 
     def solve(self, state: JointState, goals: list[Goal]) -> tuple[JointState, dict[int, float]]:
         """CCD on every connection that has goals; the error per effector (distance left)."""
         if not goals:
             return state, {}
-        new, positions = solve(self.rig, state, goals)
+        new, positions = self.kinematics.solve(state, goals)
         errors = {g.element_id: float(np.linalg.norm(positions[g.element_id][1] - g.position))
                   for g in goals}
         return new, errors
 
     def effector_positions(self, state: JointState) -> dict[int, np.ndarray]:
-        pos = element_positions(self.rig, state)
+        pos = self.kinematics.element_positions(state)
         return {t.element: pos[t.element][1] for t in self.targets if t.element in pos}
