@@ -716,27 +716,27 @@
 <context>
     <name>EditorTools</name>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="458"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="481"/>
         <source>The chain cannot follow: {0}</source>
         <translation>Die Kette kann nicht folgen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="492"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="552"/>
         <source>Drag from the tail to the end to draw a bone</source>
         <translation>Vom Anfang zum Ende ziehen, um einen Knochen zu zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="506"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="566"/>
         <source>Drag across the part to span a box</source>
         <translation>Über das Teil ziehen, um eine Box aufzuspannen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="560"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="626"/>
         <source>Shift+click a node of the second bone to link them</source>
         <translation>Umschalt+Klick auf einen Knoten des zweiten Knochens verbindet beide</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="588"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="654"/>
         <source>These bones are already in the same chain</source>
         <translation>Diese Knochen sind schon in derselben Kette</translation>
     </message>
@@ -865,139 +865,194 @@
 <context>
     <name>LinkOptionsDock</name>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="62"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="89"/>
         <source>Link Options</source>
         <translation>Gelenkoptionen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="63"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="90"/>
         <source>Show or hide the options of the selected link</source>
         <translation>Die Optionen des gewählten Gelenks ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="75"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="102"/>
         <source>The link these options apply to</source>
         <translation>Das Gelenk, für das diese Optionen gelten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="79"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="106"/>
         <source>Endeffector</source>
         <translation>Endeffektor</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="80"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="107"/>
         <source>Make the link&apos;s child an end effector that can be dragged (drawn as a torus)</source>
         <translation>Das Kindelement des Gelenks zu einem ziehbaren Endeffektor machen (als Torus gezeichnet)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="85"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="112"/>
+        <source>Keep end direction</source>
+        <translation>Endrichtung halten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="113"/>
+        <source>While the link&apos;s child is dragged as an effector, or held as its chain&apos;s fixed end, it keeps its direction as well as its position</source>
+        <translation>Während das Kind des Links als Effektor gezogen oder als festes Ende seiner Kette gehalten wird, behält es seine Richtung ebenso wie seine Position</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="119"/>
         <source>Link type</source>
         <translation>Gelenkart</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="86"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="120"/>
         <source>How the joint may move</source>
         <translation>Wie sich das Gelenk bewegen darf</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="91"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="125"/>
         <source>Rotation link</source>
         <translation>Drehgelenk</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="91"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="125"/>
         <source>The joint rotates</source>
         <translation>Das Gelenk dreht sich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="92"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="126"/>
         <source>Translation link</source>
         <translation>Schubgelenk</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="93"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="127"/>
         <source>The joint slides along its bone</source>
         <translation>Das Gelenk gleitet entlang seines Knochens</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="94"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="128"/>
         <source>Lock link</source>
         <translation>Festes Gelenk</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="94"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="128"/>
         <source>The joint does not move</source>
         <translation>Das Gelenk bewegt sich nicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="104"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="140"/>
         <source>Constraints</source>
         <translation>Einschränkungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="107"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="143"/>
         <source>Free rotation axes and the valid angle range per plane, in degrees</source>
         <translation>Freie Drehachsen und der gültige Winkelbereich je Ebene, in Grad</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="112"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="148"/>
         <source>The joint may rotate about its local {0} axis</source>
         <translation>Das Gelenk darf sich um seine lokale {0}-Achse drehen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="120"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="156"/>
         <source>Lowest angle in the {0} plane</source>
         <translation>Kleinster Winkel in der {0}-Ebene</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="121"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="157"/>
         <source>Highest angle in the {0} plane</source>
         <translation>Größter Winkel in der {0}-Ebene</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="132"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="168"/>
         <source>Apply Constraints</source>
         <translation>Einschränkungen anwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="133"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="169"/>
         <source>Use these axes and ranges for the joint (one undo step)</source>
         <translation>Diese Achsen und Bereiche für das Gelenk verwenden (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="140"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="176"/>
         <source>Rotate Link</source>
         <translation>Gelenk drehen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="141"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="177"/>
         <source>Turn the link by hand in a viewport (forward kinematics)</source>
         <translation>Das Gelenk in einer Ansicht von Hand drehen (Vorwärtskinematik)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="151"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="187"/>
         <source>Link stiffness 0 (stiff) .. 1 (moves freely) for kinematic animation</source>
         <translation>Gelenksteifigkeit 0 (steif) .. 1 (frei beweglich) für die kinematische Animation</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="157"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="193"/>
         <source>The joint&apos;s colour</source>
         <translation>Die Farbe des Gelenks</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="164"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="200"/>
         <source>Link Stiffness</source>
         <translation>Gelenksteifigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="180"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="207"/>
+        <source>Joint axes</source>
+        <translation>Gelenkachsen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="210"/>
+        <source>The frame the joint rotates in, turned from its parent&apos;s: its X, Y and Z are the rotation axes below. In a view, drag the tip of an axis to aim it</source>
+        <translation>Das Koordinatensystem, in dem sich das Gelenk dreht, gegenüber dem des Elternelements gedreht: seine X-, Y- und Z-Achse sind die Drehachsen unten. In einer Ansicht die Spitze einer Achse ziehen, um sie auszurichten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="215"/>
+        <source>Turn {0}</source>
+        <translation>Drehung {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="223"/>
+        <source>Turn the joint&apos;s frame about its parent&apos;s {0} axis (applied X, then Y, then Z)</source>
+        <translation>Das Koordinatensystem des Gelenks um die {0}-Achse des Elternelements drehen (angewendet X, dann Y, dann Z)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="229"/>
+        <source>Reset axes</source>
+        <translation>Achsen zurücksetzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="230"/>
+        <source>Use the parent&apos;s own axes again (one undo step)</source>
+        <translation>Wieder die Achsen des Elternelements verwenden (ein Rückgängig-Schritt)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="237"/>
+        <source>Where the joint&apos;s free axes point in the puppet, at rest</source>
+        <translation>Wohin die freien Achsen des Gelenks in der Puppe in Ruhelage zeigen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="254"/>
         <source>No link selected</source>
         <translation>Kein Gelenk gewählt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="183"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="257"/>
         <source>Link {0}: element {1} → {2}</source>
         <translation>Gelenk {0}: Element {1} → {2}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="288"/>
+        <source>Free axes: {0}</source>
+        <translation>Freie Achsen: {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="289"/>
+        <source>No free rotation axis</source>
+        <translation>Keine freie Drehachse</translation>
     </message>
 </context>
 <context>
@@ -1697,32 +1752,32 @@
 <context>
     <name>QDockWidget</name>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="554"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="556"/>
         <source>Front View</source>
         <translation>Vorderansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="554"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="556"/>
         <source>Side View</source>
         <translation>Seitenansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="555"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="557"/>
         <source>Top View</source>
         <translation>Draufsicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="556"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="558"/>
         <source>Show or hide the front editing view (looking along -Z)</source>
         <translation>Die vordere Bearbeitungsansicht ein- oder ausblenden (Blick entlang -Z)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="557"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="559"/>
         <source>Show or hide the side editing view (looking along -X)</source>
         <translation>Die seitliche Bearbeitungsansicht ein- oder ausblenden (Blick entlang -X)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="558"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="560"/>
         <source>Show or hide the top editing view (looking down)</source>
         <translation>Die Bearbeitungsansicht von oben ein- oder ausblenden (Blick nach unten)</translation>
     </message>
@@ -1730,12 +1785,12 @@
 <context>
     <name>SceneViewport</name>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="227"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="229"/>
         <source>The final puppet: drag empty space to orbit, Shift+drag or middle-drag to pan, wheel to zoom; click to select; F frames all, Shift+F the selection</source>
         <translation>Die fertige Puppe: freie Fläche ziehen zum Kreisen, Umschalt+Ziehen oder mittlere Taste zum Verschieben, Mausrad zum Zoomen; Klick wählt aus; F zeigt alles, Umschalt+F die Auswahl</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="233"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="235"/>
         <source>Editing view: drag gizmos to edit, empty space to pan, wheel to zoom; Shift+click two nodes to link bones; F frames all, Shift+F the selection, Delete removes the selection, Esc cancels</source>
         <translation>Bearbeitungsansicht: Griffe ziehen zum Bearbeiten, freie Fläche zum Verschieben, Mausrad zum Zoomen; Umschalt+Klick auf zwei Knoten verbindet Knochen; F zeigt alles, Umschalt+F die Auswahl, Entf löscht die Auswahl, Esc bricht ab</translation>
     </message>
