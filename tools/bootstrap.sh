@@ -42,7 +42,8 @@ install_python_environment() {
     if [ ! -f "$stamp" ]; then
         echo "puppet-studio: installing Python packages into .venv"
         .venv/bin/python -m pip install --quiet --upgrade pip
-        .venv/bin/python -m pip install --quiet -e ".[test]"
+        # the camera extra too: the tests of camera hand tracking need it (CI runs them)
+        .venv/bin/python -m pip install --quiet -e ".[test,camera]"
         rm -f .venv/.installed-*
         touch "$stamp"
     fi

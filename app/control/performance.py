@@ -41,7 +41,7 @@ from app.control.puppet_motion import MotionParams, PuppetMotion
 from app.devices.base import DeviceError, DeviceStatus, GloveDevice, open_device
 from app.devices.calibration import Calibrator, hold_then_fade
 from app.devices.connection_matrix import ConnectionMatrix, MatrixEntry
-from app.devices.frame import GloveFrame, Valid
+from app.devices.frame import DROPOUT_EXTRA, GloveFrame, Valid
 from app.devices.one_euro import FilterSettings, GloveFilter, OneEuroParams
 from app.devices.simulated import SimulatedGlove
 from app.devices.takes import ReplayGlove, TakeRecorder
@@ -176,6 +176,7 @@ class Performance:
         self._yaw_ref: float | None = None
         self._dist_ref: float | None = None
         self._transform = np.eye(4)
+        self._dropout: tuple[float, int] | None = None  # (seconds unseen, at frame index)
         self.latest: FrameSnapshot | None = None
 
     def _warm_up(self) -> None:
@@ -200,6 +201,7 @@ class Performance:
         cpu_start = time.thread_time()
         c = self.config
         status = "waiting"
+        frame, lost_for = self._dropout_as_loss(frame, lost_for)
         if frame is not None:
             self._last_raw = frame
             filtered = self.filter.apply(frame)
@@ -246,6 +248,21 @@ class Performance:
         self.index += 1
         self.latest = snap
         return snap
+
+    def _dropout_as_loss(self, frame: GloveFrame | None, lost_for: float
+                         ) -> tuple[GloveFrame | None, float]:
+        """A device that is there but sees no hand (a camera, DROPOUT_EXTRA) is treated like
+        one that is gone: hold, then fade. Between its frames the dropout keeps counting."""
+        seen = frame.extra(DROPOUT_EXTRA) if frame is not None else None
+        if seen is not None:
+            self._dropout = (seen, self.index)
+            return None, max(lost_for, seen)
+        if frame is not None:
+            self._dropout = None
+        elif self._dropout is not None and lost_for == 0:
+            since, index = self._dropout
+            lost_for = since + (self.index - index) * self.dt
+        return frame, lost_for
 
     def _openness(self, bends: tuple[float, ...], rest: tuple[float, ...]) -> tuple[float, ...]:
         u = [0.0] * 5
@@ -373,6 +390,10 @@ def headless_device(spec: str, script: str | None = None) -> GloveDevice:
         if not arg:
             raise DeviceError("take needs a file, e.g. take:performance.take")
         return ReplayGlove(arg, paced=False)
+    if kind == "camera":  # a video or image folder plays on the simulated clock
+        from app.devices.camera import open_camera
+
+        return open_camera(arg, clock_rate=RATE_HZ)
     return open_device(spec)
 
 
@@ -426,8 +447,8 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
     crossings, worst, losses, held = 0, 0.0, 0, 0
     lost_since: float | None = None
     next_try = 0.0
-    pacing = "unpaced, simulated time" if isinstance(device, ClockedSimulatedGlove | ReplayGlove) \
-        and not getattr(device, "paced", True) else "paced by the device"
+    pacing = "unpaced, simulated time" if not getattr(device, "paced", True) \
+        else "paced by the device"
     kept: list[np.ndarray] = []
     wall = time.perf_counter()
     gc_was = gc.isenabled()

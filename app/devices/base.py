@@ -157,10 +157,10 @@ def discover() -> list[DeviceInfo]:
     """What is plugged in now: P5 gloves (HID), serial ports that may be LucidGloves, MIDI
     inputs, and the simulated glove last (always there). Never raises: a missing backend just
     contributes nothing."""
-    from app.devices import lucidgloves, midi, p5, simulated
+    from app.devices import camera, lucidgloves, midi, p5, simulated
 
     found: list[DeviceInfo] = []
-    for finder in (p5.discover, lucidgloves.discover, midi.discover):
+    for finder in (p5.discover, lucidgloves.discover, midi.discover, camera.discover):
         with contextlib.suppress(Exception):
             found.extend(finder())
     found.append(simulated.SimulatedGlove().info)
@@ -179,7 +179,8 @@ def default_device() -> GloveDevice:
 def open_device(spec: str) -> GloveDevice:
     """Build (not open) a device from a spec string:
     ``simulated[:SCRIPT]``, ``p5[:SERIAL]``, ``lucidgloves:PORT``, ``osc[:PORT]``,
-    ``midi[:PORT NAME]``, ``take:PATH``. Raises DeviceError on an unknown spec."""
+    ``midi[:PORT NAME]``, ``take:PATH``, ``camera[:INDEX|:VIDEO|:IMAGE_DIR][?OPTIONS]``.
+    Raises DeviceError on an unknown spec."""
     kind, _, arg = spec.partition(":")
     kind = kind.strip().lower()
     if kind == "simulated":
@@ -214,7 +215,11 @@ def open_device(spec: str) -> GloveDevice:
         if not arg:
             raise DeviceError("take needs a file, e.g. take:performance.take")
         return ReplayGlove(arg)
+    if kind == "camera":
+        from app.devices.camera import open_camera
+
+        return open_camera(arg)
     raise DeviceError(
         f"unknown device {spec!r}; use simulated, p5, lucidgloves:PORT, osc[:PORT], midi, "
-        "or take:PATH"
+        "take:PATH or camera[:INDEX|:FILE|:FOLDER]"
     )

@@ -14,6 +14,10 @@ from enum import IntFlag
 
 FINGERS = ("thumb", "index", "middle", "ring", "pinky")
 N_FINGERS = 5
+# An extra naming a tracking dropout: the device is there but sees no hand (a camera whose
+# performer stepped out of the picture). Its value is the seconds since the hand was last
+# seen; such a frame has no valid channel and the performance holds, then fades to rest.
+DROPOUT_EXTRA = "dropout_s"
 
 Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
