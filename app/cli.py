@@ -20,7 +20,7 @@ from app.model.errors import PuppetFileError
 EXIT_OK = 0
 EXIT_BAD_FILE = 2
 
-COMMANDS = ("open", "validate", "info", "bench", "perform", "export")
+COMMANDS = ("open", "validate", "info", "bench", "perform", "export", "track")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -30,7 +30,7 @@ def _parser() -> argparse.ArgumentParser:
         epilog="commands: open FILE | validate FILE... | info FILE [--json] | bench NAME [--json]"
                " | perform PUPPET --device DEVICE --seconds S [--script NAME] [--record TAKE]"
                " [--json] | export PUPPET --take TAKE --out FILE.glb|.bvh|.mp4 [--fps N]"
-               " [--size WxH]",
+               " [--size WxH] | track [--calibrate OPEN_IMAGE CLOSED_IMAGE] SOURCE... [--json]",
     )
     parser.add_argument("--version", action="version", version=f"Puppet Studio {__version__}")
     parser.add_argument("--screenshot", metavar="PATH", type=Path,
@@ -59,10 +59,15 @@ def _command_parser(command: str) -> argparse.ArgumentParser:
         from app.takes.export_cli import add_arguments
 
         add_arguments(parser)
+    elif command == "track":
+        from app.devices.camera_track import add_arguments as add_track_arguments
+
+        add_track_arguments(parser)
     elif command == "perform":
         parser.add_argument("file", type=Path, help="puppet XML")
         parser.add_argument("--device", default="simulated",
-                            help="simulated[:SCRIPT], take:PATH, p5, lucidgloves:PORT, osc, midi")
+                            help="simulated[:SCRIPT], take:PATH, p5, lucidgloves:PORT, osc, midi, "
+                            "camera[:INDEX|:VIDEO|:IMAGE_DIR]")
         parser.add_argument("--script", help="simulated glove script (talk, open-close, wave, "
                             "idle)")
         parser.add_argument("--seconds", type=float, required=True, help="simulated seconds")
@@ -97,6 +102,10 @@ def _dispatch(args: list[str]) -> int:
             from app.takes.export_cli import run as run_export
 
             return run_export(options)
+        if args[0] == "track":
+            from app.devices.camera_track import run as run_track
+
+            return run_track(options)
         if args[0] == "perform":
             return perform(options.file, options.device, options.seconds, script=options.script,
                            record=options.record, as_json=options.json,
@@ -223,6 +232,8 @@ def perform(path: Path, device_spec: str, seconds: float, script: str | None = N
         print(f"  mouth opening follows the hand: correlation {report.mouth_open_corr:.3f}, "
               f"widest {report.mouth_open_max_deg:.1f}°")
         print(f"  lip crossings: {report.lip_crossings}")
+        if report.ended:
+            print(f"  stopped early: {report.ended}")
         if report.record:
             print(f"  take saved: {report.record}")
     return EXIT_OK

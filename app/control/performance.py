@@ -417,6 +417,7 @@ class PerformanceReport:
     losses: int
     held_frames: int
     record: str | None = None
+    ended: str | None = None  # why the run stopped early: the take or video ended
     vertices: list[np.ndarray] = field(default_factory=list, repr=False)
 
     def to_json(self) -> dict:
@@ -445,6 +446,7 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
     lips = perf.lip_test() if measure and perf.pipe.lip_sides else None
     latencies, cpu, apertures, angles = [], [], [], []
     crossings, worst, losses, held = 0, 0.0, 0, 0
+    ended: str | None = None
     lost_since: float | None = None
     next_try = 0.0
     pacing = "unpaced, simulated time" if not getattr(device, "paced", True) \
@@ -469,6 +471,7 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
                     losses += 1
                     lost_since = t if lost_since is None else lost_since
                 if frame is None and device.status == DeviceStatus.FINISHED:
+                    ended = getattr(device, "ended_message", "") or f"{device.info.name} ended"
                     break
             elif lost_since is None:
                 lost_since = t
@@ -514,4 +517,4 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
         mouth_open_max_deg=float(np.degrees(max(angles))) if angles else 0.0,
         rate_hz=rate, simulated_seconds=len(latencies) / rate,
         wall_seconds=time.perf_counter() - wall, device=device.info.spec, pacing=pacing,
-        losses=losses, held_frames=held, record=saved, vertices=kept)
+        losses=losses, held_frames=held, record=saved, ended=ended, vertices=kept)

@@ -299,7 +299,8 @@ class CameraGlove(GloveDevice):
     @property
     def ended_message(self) -> str:
         """The sentence a user reads when a file has played to its end."""
-        return f"{self.source.name}: the video ended after {self.pictures} pictures"
+        what = "video" if self.source.continuous else "image sequence"
+        return f"{self.source.name}: the {what} ended after {self.pictures} pictures"
 
     # -- open / close ------------------------------------------------------------------------
     def _open(self) -> None:

@@ -203,7 +203,7 @@ class VideoFile(PictureSource):
         capture = cv2.VideoCapture(str(self.path))
         if not capture.isOpened():
             capture.release()
-            raise DeviceError(f"{self.path}: not a video OpenCV can read")
+            raise DeviceError(f"{self.path}: not an image or a video OpenCV can read")
         ok, image = capture.read()
         if not ok or image is None:
             capture.release()
