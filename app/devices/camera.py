@@ -130,10 +130,11 @@ def reading_extras(hand: SeenHand, reading: HandReading) -> tuple[tuple[str, flo
 @dataclass(frozen=True, slots=True)
 class PreviewPicture:
     """What the Data Glove dock shows: a small RGB copy of what the tracker saw with the
-    landmarks drawn in (the driving hand green, others grey), and a caption."""
+    landmarks drawn in (the driving hand green, others grey), and which hand drives."""
 
     rgb: np.ndarray  # (h, w, 3) uint8, contiguous
-    caption: str
+    label: str | None  # the driving hand, "left" | "right"; None: no hand
+    score: float
     hands: int
     seq: int
 
@@ -172,8 +173,8 @@ def draw_preview(tracked: TrackedPicture, seq: int, width: int = PREVIEW_WIDTH
         for p in pts:
             cv2.circle(small, p, 3, (230, 60, 60), -1, cv2.LINE_AA)
     hand = tracked.hand
-    caption = "no hand" if hand is None else f"{hand.label} hand {hand.score:.2f}"
-    return PreviewPicture(np.ascontiguousarray(small), caption, len(tracked.hands), seq)
+    return PreviewPicture(np.ascontiguousarray(small), None if hand is None else hand.label,
+                          0.0 if hand is None else hand.score, len(tracked.hands), seq)
 
 
 # -- the device -------------------------------------------------------------------------------

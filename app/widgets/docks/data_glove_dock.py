@@ -2,6 +2,9 @@
 shows live bend bars per finger (pyqtgraph: the filtered device bend and the calibrated one,
 the rest marker, the captured range); capturing the rest pose and the range; the One Euro
 filter with the lag it adds; and calibration profiles saved per device, imported, exported.
+A camera glove adds a live preview of what its hand tracker sees, landmarks drawn in: the
+device thread draws a small picture only while the preview shows, and the dock takes the
+newest one at display rate (older ones are superseded, never queued).
 
 The dock never reads a device itself: the main window owns the :class:`GloveInput` and the
 frame worker, and hands the dock each displayed :class:`GloveReadout`."""
@@ -12,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Signal
+from PySide6.QtCore import QSize, Qt, QTimer, Signal
+from PySide6.QtGui import QImage, QPixmap
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -42,6 +46,8 @@ from app.widgets.session import StudioSession
 from app.widgets.worker import GloveInput, GloveReadout
 
 BAR_X = np.arange(5, dtype=float)
+PREVIEW_HZ = 30
+PREVIEW_MAX_HEIGHT = 240
 STATUS_COLORS = {DeviceStatus.LIVE: "#2e9d4f", DeviceStatus.OPEN: "#c9a227",
                  DeviceStatus.LOST: "#c0392b", DeviceStatus.ERROR: "#c0392b"}
 
@@ -85,6 +91,9 @@ class DataGloveDock(StudioDock):
         grid.addWidget(self.status_label, 1, 0, 1, 2)
         grid.addWidget(self.connect_button, 1, 2)
         self.body_layout.addWidget(devices)
+
+        self.preview_box = self._build_preview()
+        self.body_layout.addWidget(self.preview_box)
 
         self.fingers_check = explain(
             QCheckBox(self.tr("Glove Fingers"), self),
@@ -170,6 +179,79 @@ class DataGloveDock(StudioDock):
         self.finish()
         self._on_filter_changed()
 
+    def _build_preview(self) -> QGroupBox:
+        box = QGroupBox(self.tr("Camera"), self)
+        box.setObjectName("cameraPreviewBox")
+        explain(box, self.tr("What the hand tracker sees: the driving hand green, others grey"))
+        layout = QGridLayout(box)
+        self.preview_label = explain(
+            QLabel(box), self.tr("Live camera picture with the tracked hand drawn in"))
+        self.preview_label.setObjectName("cameraPreview")
+        self.preview_label.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        self.preview_label.setMinimumSize(160, 120)
+        self.preview_label.setMaximumHeight(PREVIEW_MAX_HEIGHT)
+        self.preview_caption = explain(QLabel(box),
+                                       self.tr("Which hand drives and how sure the tracker is"))
+        self.preview_caption.setObjectName("cameraPreviewCaption")
+        layout.addWidget(self.preview_label, 0, 0)
+        layout.addWidget(self.preview_caption, 1, 0)
+        box.setVisible(False)
+        self.previews_shown = 0
+        self._preview_seq = -1
+        self._preview_timer = QTimer(self)
+        self._preview_timer.setInterval(round(1000 / PREVIEW_HZ))
+        self._preview_timer.timeout.connect(self.show_preview)
+        return box
+
+    def _camera_preview(self):
+        """The camera glove's preview mailbox, or None for any other device."""
+        device = getattr(self.input, "device", None)
+        return getattr(device, "preview", None)
+
+    def _start_preview(self) -> None:
+        preview = self._camera_preview()
+        self.preview_box.setVisible(preview is not None)
+        if preview is None:
+            self._preview_timer.stop()
+            return
+        preview.wanted = True
+        self._preview_seq = -1
+        self.preview_label.clear()
+        self.preview_caption.setText(self.tr("Waiting for the camera…"))
+        self._preview_timer.start()
+
+    def _stop_preview(self) -> None:
+        preview = self._camera_preview()
+        if preview is not None:
+            preview.wanted = False
+        self._preview_timer.stop()
+        self.preview_box.setVisible(False)
+
+    def show_preview(self) -> bool:
+        """Show the newest camera picture if there is a new one (GUI thread). The picture is
+        drawn and scaled on the device thread; here it is only wrapped and shown."""
+        preview = self._camera_preview()
+        picture = preview.latest() if preview is not None else None
+        if picture is None or picture.seq == self._preview_seq:
+            return False
+        self._preview_seq = picture.seq
+        h, w = picture.rgb.shape[:2]
+        image = QImage(picture.rgb.data, w, h, 3 * w, QImage.Format.Format_RGB888)
+        pixmap = QPixmap.fromImage(image)  # copies the pixels
+        room = self.preview_label.contentsRect().size().boundedTo(QSize(w, PREVIEW_MAX_HEIGHT))
+        if room.width() < w or room.height() < h:
+            pixmap = pixmap.scaled(room, Qt.AspectRatioMode.KeepAspectRatio,
+                                   Qt.TransformationMode.FastTransformation)
+        self.preview_label.setPixmap(pixmap)
+        if picture.hands:
+            hand = self.tr("left hand") if picture.label == "left" else self.tr("right hand")
+            self.preview_caption.setText(self.tr("{0}, {1:.0%} sure · {2} in view").format(
+                hand, picture.score, picture.hands))
+        else:
+            self.preview_caption.setText(self.tr("No hand in view"))
+        self.previews_shown += 1
+        return True
+
     def _build_plot(self) -> pg.PlotWidget:
         plot = pg.PlotWidget(self, background=None)
         plot.setObjectName("gloveFingersPlot")
@@ -205,9 +287,16 @@ class DataGloveDock(StudioDock):
         self.device_combo.clear()
         for info in found:
             self.device_combo.addItem(info.name, info.spec)
-            self.device_combo.setItemData(self.device_combo.count() - 1, info.identity, 3)
+            row = self.device_combo.count() - 1
+            self.device_combo.setItemData(row, info.identity, 3)
+            if info.identity == "camera:unavailable":  # the line says how to install it
+                self.device_combo.model().item(row).setEnabled(False)
+                self.device_combo.setItemData(row, info.name, Qt.ItemDataRole.ToolTipRole)
         index = self.device_combo.findData(current)
-        self.device_combo.setCurrentIndex(max(0, index))
+        if index < 0:  # the first device that can be chosen
+            index = next((i for i in range(self.device_combo.count())
+                          if self.device_combo.model().item(i).isEnabled()), 0)
+        self.device_combo.setCurrentIndex(index)
         return found
 
     def _on_connect_clicked(self) -> None:
@@ -218,6 +307,8 @@ class DataGloveDock(StudioDock):
 
     def set_input(self, glove: GloveInput | None) -> None:
         """The glove now read (None: none). Loads the profile kept for it, if any."""
+        if glove is not self.input:
+            self._stop_preview()
         self.input = glove
         connected = glove is not None
         self.connect_button.setText(self.tr("Disconnect") if connected else self.tr("Connect"))
@@ -229,6 +320,7 @@ class DataGloveDock(StudioDock):
             self._show_status(DeviceStatus.CLOSED)
             return
         self._on_filter_changed()
+        self._start_preview()
         try:
             kept = self.store.load(glove.identity)
         except PuppetFileError as error:
@@ -243,7 +335,8 @@ class DataGloveDock(StudioDock):
             DeviceStatus.OPEN: self.tr("Connected, waiting for samples"),
             DeviceStatus.LIVE: self.tr("Live"),
             DeviceStatus.LOST: self.tr("Lost — plug the glove back in"),
-            DeviceStatus.FINISHED: self.tr("Take finished"),
+            DeviceStatus.FINISHED: (self.tr("Video ended") if self._camera_preview() is not None
+                                    else self.tr("Take finished")),
             DeviceStatus.ERROR: self.tr("Cannot be opened"),
         }[status]
 
