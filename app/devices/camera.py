@@ -262,6 +262,7 @@ class CameraGlove(GloveDevice):
         self._reader: HandReader | None = None
         self._start = 0.0
         self._ticks = 0
+        self._last_media = 0.0
         self._held_bend = [0.0] * 5
         self._held_pose: tuple = (None, None)
         self._last_seen: float | None = None
@@ -320,6 +321,7 @@ class CameraGlove(GloveDevice):
             raise
         self._start = time.monotonic()
         self._ticks = 0
+        self._last_media = 0.0
         self._last_seen = None
         self._lost_at = self._start if self.clock_rate is None else 0.0
 
@@ -339,9 +341,9 @@ class CameraGlove(GloveDevice):
         source = self.source
         if source.live:
             return source.wait_picture(timeout)
-        if self.clock_rate is not None:
+        if self.clock_rate is not None:  # read n happens at simulated time n / rate
             self._ticks += 1
-            return source.due_picture(self._ticks / self.clock_rate)
+            return source.due_picture(self._clock())
         if not self._paced:
             return source.next_picture()
         coming = source.peek_time()
@@ -358,12 +360,15 @@ class CameraGlove(GloveDevice):
     def _read(self, timeout: float) -> GloveFrame | None:
         picture = self._next_picture(timeout)
         if picture is None:
-            if self.source.ended:
+            if self.source.ended and self._last_shown_out():
                 self._mark_finished()
                 if self.clock_rate is None:
                     time.sleep(max(0.0, min(timeout, 0.01)))
+            elif self.source.ended and self.clock_rate is None:
+                time.sleep(max(0.0, min(timeout, self.source.frame_interval)))
             return None
         assert self._reader is not None
+        self._last_media = picture.media_time
         tracked = self._reader.read(picture)
         t = picture.media_time if self.clock_rate is not None else time.monotonic()
         self.pictures += 1
@@ -372,6 +377,21 @@ class CameraGlove(GloveDevice):
         if self.preview.wanted:
             self.preview.put(draw_preview(tracked, self.pictures))
         return frame
+
+    def _clock(self) -> float:
+        """Simulated time of the current read (clocked playback)."""
+        assert self.clock_rate is not None
+        return (self._ticks - 1) / self.clock_rate
+
+    def _last_shown_out(self) -> bool:
+        """A file ends when its last picture has had its time on screen (one frame
+        interval), not the moment it appears."""
+        if not self._paced and self.clock_rate is None:
+            return True
+        shown_until = self._last_media + self.source.frame_interval
+        if self.clock_rate is not None:
+            return self._clock() + 1e-9 >= shown_until
+        return time.monotonic() - self._start >= shown_until
 
     def _frame(self, tracked: TrackedPicture, t: float) -> GloveFrame:
         reading, hand = tracked.reading, tracked.hand
