@@ -367,3 +367,15 @@ def test_headless_camera_devices_run_on_the_simulated_clock(backend, tmp_path):
     camera_backend.cv2_module().imwrite(str(shot), coded_image(OPEN))
     device = headless_device(f"camera:{shot}")
     assert isinstance(device, CameraGlove) and not device.paced and device.clock_rate == 120.0
+
+
+@pytest.mark.shared
+def test_the_camera_benchmark_measures_both_models_on_a_followed_hand(backend, photos):
+    from app.bench.devices import camera_latency, camera_pictures
+
+    pictures = camera_pictures(6)
+    assert pictures[0].shape == (480, 640, 3)
+    for model in ("lite", "full"):
+        result = camera_latency(model, pictures)
+        assert result[f"camera_{model}_hand_found"] == 1.0  # every picture gave bends
+        assert 0 < result[f"camera_{model}_p50_ms"] <= result[f"camera_{model}_p99_ms"]

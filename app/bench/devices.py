@@ -3,13 +3,19 @@
 from __future__ import annotations
 
 import json
+import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
-SUMMARY = "glove parsers (P5, LucidGloves, OSC, MIDI, takes) and read→calibrated latency at 120 Hz"
+SUMMARY = ("glove parsers (P5, LucidGloves, OSC, MIDI, takes), read→calibrated latency at "
+           "120 Hz, camera picture→bends latency (lite and full hand model)")
 LATENCY_SECONDS = 2.0
+CAMERA_FRAMES = 150
+CAMERA_SIZE = (640, 480)
+HAND_PHOTOS = Path(__file__).resolve().parents[3] / "shared" / "hands"
 
 
 def _rate(fn: Callable[[], int], min_seconds: float = 0.3) -> float:
@@ -136,10 +142,88 @@ def latency(seconds: float = LATENCY_SECONDS) -> dict[str, float]:
             "latency_p99_ms": float(np.percentile(arr, 99))}
 
 
+def camera_pictures(n: int) -> list[np.ndarray]:
+    """A webcam's view of a performer: 640×480 pictures, the hand (the shared palm and fist
+    photos) drifting a little from picture to picture and opening and closing every half
+    second — a hand the tracker follows, as in a live performance."""
+    from app.devices.camera_sources import decode_image
+
+    shots = [decode_image(HAND_PHOTOS / f"{name}.jpg") for name in ("palm", "fist")]
+    w, h = CAMERA_SIZE
+    out = []
+    for i in range(n):
+        shot = shots[(i // 15) % 2]
+        canvas = np.full((h, w, 3), 200, dtype=np.uint8)
+        sh, sw = shot.shape[:2]
+        x = (w - sw) // 2 + int(40 * np.sin(i / 20.0))
+        y = (h - sh) // 2 + int(20 * np.cos(i / 25.0))
+        canvas[y:y + sh, x:x + sw] = shot
+        out.append(canvas)
+    return out
+
+
+def camera_latency(model: str, pictures: list[np.ndarray]) -> dict[str, float]:
+    """Picture in hand → GloveFrame out (mirror, colour conversion, MediaPipe in video mode,
+    landmarks → bends and pose), per picture, through the camera glove itself."""
+    from app.devices.camera import CameraGlove, CameraOptions
+    from app.devices.camera_sources import ImageSequence, Picture
+
+    class Memory(ImageSequence):
+        continuous = True  # a video: the tracker follows the hand
+
+        def _take(self, n: int) -> Picture:
+            self._next = n + 1
+            return Picture(pictures[n], n / self.fps, n, "bench")
+
+        def open(self) -> None:
+            self._next = 0
+
+    source = Memory([Path("bench")] * len(pictures), name="bench")
+    glove = CameraGlove(CameraOptions(target="bench", model=model, flip=True), paced=False,
+                        source=source)
+    times, cpu, found = [], [], 0
+    with glove:
+        glove.read(1.0)  # the first picture finds the hand (palm detector): not a steady cost
+        while True:
+            start, cpu_start = time.perf_counter(), time.process_time()
+            frame = glove.read(1.0)
+            if frame is None:
+                break
+            times.append((time.perf_counter() - start) * 1000.0)
+            # CPU time of the whole process (MediaPipe works on threads of its own): what the
+            # picture costs here, whatever other programs load the machine with
+            cpu.append((time.process_time() - cpu_start) * 1000.0)
+            found += bool(frame.valid & frame.valid.BENDS)
+    glove.release()
+    arr, cpu_arr = np.array(times), np.array(cpu)
+    return {f"camera_{model}_p50_ms": float(np.percentile(arr, 50)),
+            f"camera_{model}_p99_ms": float(np.percentile(arr, 99)),
+            f"camera_{model}_cpu_p50_ms": float(np.percentile(cpu_arr, 50)),
+            f"camera_{model}_cpu_p99_ms": float(np.percentile(cpu_arr, 99)),
+            f"camera_{model}_hand_found": found / max(1, len(times))}
+
+
+def camera() -> dict[str, float]:
+    from app.devices.camera_backend import MISSING, available
+
+    if not available():
+        print(f"camera latency skipped: {MISSING}", file=sys.stderr)
+        return {}
+    if not (HAND_PHOTOS / "palm.jpg").is_file():
+        print(f"camera latency skipped: no hand photos in {HAND_PHOTOS}", file=sys.stderr)
+        return {}
+    pictures = camera_pictures(CAMERA_FRAMES)
+    result: dict[str, float] = {}
+    for model in ("lite", "full"):
+        result.update(camera_latency(model, pictures))
+    return result
+
+
 def run(as_json: bool) -> int:
     result: dict[str, float] = {}
     result.update(throughput())
     result.update(latency())
+    result.update(camera())
     if as_json:
         print(json.dumps({k: round(v, 3) for k, v in result.items()}))
     else:
