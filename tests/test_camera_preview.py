@@ -60,3 +60,14 @@ def test_other_gloves_show_no_camera_preview(qtbot):
     finally:
         dock.set_input(None)
         inputs.close()
+
+
+def test_the_video_button_asks_for_the_camera_glove_on_that_file(qtbot, tmp_path):
+    camera_or_skip()
+    dock = DataGloveDock(StudioSession())
+    qtbot.addWidget(dock)
+    assert dock.video_button.isEnabled() and dock.video_button.toolTip()
+    clip = tmp_path / "my hand.mp4"
+    with qtbot.waitSignal(dock.device_requested) as signal:
+        dock.choose_video(clip)
+    assert signal.args == [f"camera:{clip}"]

@@ -265,327 +265,397 @@
 <context>
     <name>DataGloveDock</name>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="55"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="63"/>
         <source>Data Glove</source>
         <translation>Datenhandschuh</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="56"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="64"/>
         <source>Show or hide the glove, its calibration and live bends</source>
         <translation>Handschuh, Kalibrierung und Live-Beugungen ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="66"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="74"/>
         <source>Device</source>
         <translation>Gerät</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="67"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="75"/>
         <source>The glove the studio reads</source>
         <translation>Der Handschuh, den das Studio liest</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="70"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="78"/>
         <source>Gloves found on this computer</source>
         <translation>Auf diesem Rechner gefundene Handschuhe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="72"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="80"/>
         <source>Rescan</source>
         <translation>Neu suchen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="73"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="81"/>
         <source>Look again for plugged-in gloves</source>
         <translation>Erneut nach angeschlossenen Handschuhen suchen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="76"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="223"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="84"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="337"/>
         <source>Connect</source>
         <translation>Verbinden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="77"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="85"/>
         <source>Start reading the chosen glove</source>
         <translation>Den gewählten Handschuh lesen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="81"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="89"/>
+        <source>Video…</source>
+        <translation>Video…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="90"/>
+        <source>Perform from a video or a photo of your hand, tracked as by a webcam</source>
+        <translation>Mit einem Video oder Foto Ihrer Hand spielen, verfolgt wie von einer Webcam</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="94"/>
         <source>Whether samples are arriving from the glove</source>
         <translation>Ob Messwerte vom Handschuh ankommen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="90"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="107"/>
         <source>Glove Fingers</source>
         <translation>Handschuhfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="91"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="108"/>
         <source>Show a live bar per finger: raw and calibrated bend, rest and range</source>
         <translation>Einen Live-Balken pro Finger zeigen: rohe und kalibrierte Beugung, Ruhelage und Bereich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="99"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="116"/>
         <source>Calibration</source>
         <translation>Kalibrierung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="100"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="117"/>
         <source>Rest pose and range of this wearer&apos;s fingers</source>
         <translation>Ruhelage und Bereich der Finger dieser Trägerin oder dieses Trägers</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="103"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="120"/>
         <source>Capture Rest</source>
         <translation>Ruhelage aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="104"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="121"/>
         <source>Relax the hand inside the puppet, then click: motion from here drives it</source>
         <translation>Die Hand in der Puppe entspannen, dann klicken: Bewegung von hier aus steuert sie</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="108"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="294"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="125"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="410"/>
         <source>Capture Range</source>
         <translation>Bereich aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="109"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="126"/>
         <source>Click, open and close the hand fully a few times, click again</source>
         <translation>Klicken, die Hand einige Male ganz öffnen und schließen, erneut klicken</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="117"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="134"/>
         <source>Filter</source>
         <translation>Filter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="118"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="135"/>
         <source>One Euro filter: less jitter at rest, little lag in motion</source>
         <translation>One-Euro-Filter: weniger Zittern in Ruhe, wenig Verzögerung in Bewegung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="120"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="137"/>
         <source>Smooth the bends</source>
         <translation>Beugungen glätten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="121"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="138"/>
         <source>Filter the glove&apos;s jitter (adds a little lag)</source>
         <translation>Das Zittern des Handschuhs filtern (verzögert etwas)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="125"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="142"/>
         <source>Lower = steadier at rest but more lag</source>
         <translation>Niedriger = ruhiger im Stillstand, aber mehr Verzögerung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="129"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="146"/>
         <source> Hz</source>
         <translation> Hz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="132"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="149"/>
         <source>Higher = less lag when the fingers move fast</source>
         <translation>Höher = weniger Verzögerung bei schnellen Fingerbewegungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="138"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="155"/>
         <source>The most lag the filter adds (with the hand still)</source>
         <translation>Die größte Verzögerung, die der Filter hinzufügt (bei ruhiger Hand)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="141"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="158"/>
         <source>Minimum cutoff</source>
         <translation>Minimale Grenzfrequenz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="142"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="159"/>
         <source>Speed coefficient</source>
         <translation>Geschwindigkeitskoeffizient</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="143"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="160"/>
         <source>Adds lag</source>
         <translation>Verzögerung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="149"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="166"/>
         <source>Profiles</source>
         <translation>Profile</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="150"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="167"/>
         <source>Calibrations kept per glove</source>
         <translation>Pro Handschuh gespeicherte Kalibrierungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="153"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="170"/>
         <source>Save</source>
         <translation>Speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="154"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="171"/>
         <source>Keep this calibration for this glove</source>
         <translation>Diese Kalibrierung für diesen Handschuh speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="155"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="172"/>
         <source>Load</source>
         <translation>Laden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="156"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="173"/>
         <source>Use the calibration kept for this glove</source>
         <translation>Die für diesen Handschuh gespeicherte Kalibrierung verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="157"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="174"/>
         <source>Import…</source>
         <translation>Importieren…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="158"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="175"/>
         <source>Read a calibration from a file</source>
         <translation>Eine Kalibrierung aus einer Datei lesen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="159"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="176"/>
         <source>Export…</source>
         <translation>Exportieren…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="160"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="177"/>
         <source>Write this calibration to a file</source>
         <translation>Diese Kalibrierung in eine Datei schreiben</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="176"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="191"/>
+        <source>Camera</source>
+        <translation>Kamera</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="193"/>
+        <source>What the hand tracker sees: the driving hand green, others grey</source>
+        <translation>Was die Handverfolgung sieht: die steuernde Hand grün, andere grau</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="196"/>
+        <source>Live camera picture with the tracked hand drawn in</source>
+        <translation>Live-Kamerabild mit der verfolgten Hand eingezeichnet</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="202"/>
+        <source>Which hand drives and how sure the tracker is</source>
+        <translation>Welche Hand steuert und wie sicher die Verfolgung ist</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="228"/>
+        <source>Waiting for the camera…</source>
+        <translation>Warte auf die Kamera…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="255"/>
+        <source>left hand</source>
+        <translation>linke Hand</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="255"/>
+        <source>right hand</source>
+        <translation>rechte Hand</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="256"/>
+        <source>{0}, {1:.0%} sure · {2} in view</source>
+        <translation>{0}, {1:.0%} sicher · {2} im Bild</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="259"/>
+        <source>No hand in view</source>
+        <translation>Keine Hand im Bild</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="266"/>
         <source>Grey: filtered glove bend · green: calibrated · line: rest pose · frame: captured range</source>
         <translation>Grau: gefilterte Beugung · grün: kalibriert · Strich: Ruhelage · Rahmen: aufgenommener Bereich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="184"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="274"/>
         <source>Thumb</source>
         <translation>Daumen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="184"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="274"/>
         <source>Index</source>
         <translation>Zeigefinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="184"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="274"/>
         <source>Middle</source>
         <translation>Mittelfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="184"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="274"/>
         <source>Ring</source>
         <translation>Ringfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="185"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="275"/>
         <source>Pinky</source>
         <translation>Kleiner Finger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="223"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="317"/>
+        <source>Perform from a Video</source>
+        <translation>Mit einem Video spielen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="318"/>
+        <source>Videos and photos ({0})</source>
+        <translation>Videos und Fotos ({0})</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="337"/>
         <source>Disconnect</source>
         <translation>Trennen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="235"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="331"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="350"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="447"/>
         <source>Damaged glove profile</source>
         <translation>Beschädigtes Handschuhprofil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="242"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="357"/>
         <source>Not connected</source>
         <translation>Nicht verbunden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="243"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="358"/>
         <source>Connected, waiting for samples</source>
         <translation>Verbunden, warte auf Messwerte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="244"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="359"/>
         <source>Live</source>
         <translation>Live</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="245"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="360"/>
         <source>Lost — plug the glove back in</source>
         <translation>Verloren — Handschuh wieder anschließen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="246"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="361"/>
+        <source>Video ended</source>
+        <translation>Video zu Ende</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="362"/>
         <source>Take finished</source>
         <translation>Aufnahme zu Ende</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="247"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="363"/>
         <source>Cannot be opened</source>
         <translation>Kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="270"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="306"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="386"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="422"/>
         <source>{0:.0f} ms</source>
         <translation>{0:.0f} ms</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="284"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="400"/>
         <source>Rest pose not captured</source>
         <translation>Ruhelage nicht aufgenommen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="291"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="407"/>
         <source>Stop Range</source>
         <translation>Bereich beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="322"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="438"/>
         <source>Profile not saved</source>
         <translation>Profil nicht gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="334"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="450"/>
         <source>No profile</source>
         <translation>Kein Profil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="335"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="451"/>
         <source>No calibration has been saved for this glove yet.</source>
         <translation>Für diesen Handschuh wurde noch keine Kalibrierung gespeichert.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="344"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="460"/>
         <source>Import Glove Profile</source>
         <translation>Handschuhprofil importieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="345"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="363"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="461"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="479"/>
         <source>Glove profiles (*.json)</source>
         <translation>Handschuhprofile (*.json)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="351"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="467"/>
         <source>Cannot import profile</source>
         <translation>Profil kann nicht importiert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="361"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="477"/>
         <source>Export Glove Profile</source>
         <translation>Handschuhprofil exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="369"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="485"/>
         <source>Cannot export profile</source>
         <translation>Profil kann nicht exportiert werden</translation>
     </message>

@@ -39,6 +39,8 @@ from app.devices.calibration import (
     export_profile,
     import_profile,
 )
+from app.devices.camera_backend import available as camera_available
+from app.devices.camera_sources import IMAGE_SUFFIXES, VIDEO_SUFFIXES
 from app.devices.one_euro import DEFAULT_BEND, FilterSettings, OneEuroParams
 from app.model.errors import PuppetFileError
 from app.widgets.docks.common import StudioDock, explain
@@ -83,12 +85,18 @@ class DataGloveDock(StudioDock):
                                       self.tr("Start reading the chosen glove"))
         self.connect_button.setObjectName("connectButton")
         self.connect_button.clicked.connect(self._on_connect_clicked)
+        self.video_button = explain(
+            QPushButton(self.tr("Video…"), devices),
+            self.tr("Perform from a video or a photo of your hand, tracked as by a webcam"))
+        self.video_button.setObjectName("cameraVideoButton")
+        self.video_button.clicked.connect(self.choose_video)
         self.status_label = explain(QLabel(devices),
                                     self.tr("Whether samples are arriving from the glove"))
         self.status_label.setObjectName("deviceStatusLabel")
         grid.addWidget(self.device_combo, 0, 0, 1, 2)
         grid.addWidget(self.rescan_button, 0, 2)
-        grid.addWidget(self.status_label, 1, 0, 1, 2)
+        grid.addWidget(self.status_label, 1, 0)
+        grid.addWidget(self.video_button, 1, 1)
         grid.addWidget(self.connect_button, 1, 2)
         self.body_layout.addWidget(devices)
 
@@ -292,12 +300,27 @@ class DataGloveDock(StudioDock):
             if info.identity == "camera:unavailable":  # the line says how to install it
                 self.device_combo.model().item(row).setEnabled(False)
                 self.device_combo.setItemData(row, info.name, Qt.ItemDataRole.ToolTipRole)
+        self.video_button.setEnabled(camera_available())
         index = self.device_combo.findData(current)
         if index < 0:  # the first device that can be chosen
             index = next((i for i in range(self.device_combo.count())
                           if self.device_combo.model().item(i).isEnabled()), 0)
         self.device_combo.setCurrentIndex(index)
         return found
+
+    def choose_video(self, path: str | Path | None = None) -> str | None:
+        """Play a video (or one photo) as the camera glove: asks for the file, then
+        requests the device ``camera:PATH``."""
+        if path is None:
+            suffixes = " ".join(f"*{x}" for x in (*VIDEO_SUFFIXES, *IMAGE_SUFFIXES))
+            path, _ = QFileDialog.getOpenFileName(
+                self, self.tr("Perform from a Video"), "",
+                self.tr("Videos and photos ({0})").format(suffixes))
+            if not path:
+                return None
+        spec = f"camera:{path}"
+        self.device_requested.emit(spec)
+        return spec
 
     def _on_connect_clicked(self) -> None:
         if self.input is not None:
