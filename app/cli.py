@@ -1,5 +1,6 @@
 """The command line: ``python -m app [open FILE | validate FILE… | info FILE [--json] |
-bench NAME | perform PUPPET … | export PUPPET … | --screenshot PATH [FILE] | --version]``.
+bench NAME | perform PUPPET … | export PUPPET … | track SOURCE… | --screenshot PATH [FILE] |
+--version]``.
 With no arguments it opens the studio on the frog.
 
 Every command that meets a bad file prints one line ``path:line: what is wrong`` on stderr
