@@ -37,7 +37,7 @@ from app.model.io.puppet_xml import load_puppet
 
 HANDS = REPO.parent / "shared" / "hands"
 FROG = PUPPETS / "frog.xml"
-OPEN, FIST, AWAY, TWO, EDGE = 1, 2, 3, 4, 5
+OPEN, FIST, AWAY, TWO, EDGE, FLIP = 1, 2, 3, 4, 5, 6
 
 
 @pytest.fixture
@@ -137,6 +137,20 @@ def test_the_chosen_hand_drives_when_both_are_in_view(backend):
     assert right.extra("hand_right") == 1.0 and left.extra("hand_right") == 0.0
     lone = read_all(scripted([OPEN], hand="left")[0])[0]  # one hand in view: it drives
     assert lone.valid & Valid.BENDS
+
+
+def test_a_label_that_flickers_for_a_picture_or_two_does_not_turn_the_hand(backend):
+    glove, tracker = scripted([OPEN, FLIP, FLIP, OPEN] + [FLIP] * 6)
+    tracker.video = True  # pictures that follow on from each other
+    tracker.script[FLIP] = [seen(right_hand(0.0), "left")]
+    frames = read_all(glove)
+    hand = [f.extra("hand_right") for f in frames]
+    assert hand[:8] == [1.0] * 8 and hand[8:] == [0.0, 0.0]  # the fifth left one in a row
+    assert frames[2].orientation == pytest.approx(frames[0].orientation)
+    photos, photo_tracker = scripted([OPEN, FLIP])
+    photo_tracker.video = False  # separate photos: each label as the tracker reads it
+    photo_tracker.script[FLIP] = [seen(right_hand(0.0), "left")]
+    assert [f.extra("hand_right") for f in read_all(photos)] == [1.0, 0.0]
 
 
 def test_a_live_camera_is_mirrored_and_files_are_not(backend):

@@ -56,6 +56,7 @@ from app.devices.hand_landmarks import HandReading, hand_position, read_hand
 HANDS = ("any", "left", "right")
 DEFAULT_FOV_DEG = 60.0  # a typical laptop webcam's horizontal field of view
 PREVIEW_WIDTH = 320
+LABEL_SWITCH_PICTURES = 5  # pictures in a row that must disagree before left/right flips
 # the skeleton drawn over the preview: palm outline, then each finger from its base
 HAND_BONES = ((0, 1), (1, 2), (2, 3), (3, 4), (0, 5), (5, 9), (9, 13), (13, 17), (0, 17),
               *((m + i, m + i + 1) for m in (5, 9, 13, 17) for i in range(3)))
@@ -88,9 +89,27 @@ class HandReader:
         self.hand = hand
         self.flip = flip
         self._last_centre: np.ndarray | None = None
+        self._label: str | None = None
+        self._disagree = 0
 
     def reset(self) -> None:
         self._last_centre = None
+        self._label, self._disagree = None, 0
+
+    def _steady_label(self, label: str) -> str:
+        """The followed hand's left/right, steadied: the tracker's label can flicker for a
+        frame or two in poses it finds ambiguous (a thumbs-up), and a flipped label turns the
+        palm's side, so the hand's orientation, by half a turn. In a video the label changes
+        only after LABEL_SWITCH_PICTURES pictures agree; separate photos take it as it is."""
+        if not getattr(self.tracker, "video", True):
+            return label
+        if self._label is None or label == self._label:
+            self._label, self._disagree = label, 0
+        else:
+            self._disagree += 1
+            if self._disagree >= LABEL_SWITCH_PICTURES:
+                self._label, self._disagree = label, 0
+        return self._label
 
     def read(self, picture: Picture) -> TrackedPicture:
         cv2 = cv2_module()
@@ -99,10 +118,16 @@ class HandReader:
         hands = tuple(self.tracker.find(rgb))
         chosen = self._choose(hands)
         reading = None
-        if chosen is not None:
+        if chosen is None:
+            self._label, self._disagree = None, 0  # the next hand may be the other one
+        else:
             h, w = rgb.shape[:2]
             seen = hands[chosen]
-            reading = read_hand(seen.landmarks, w, h, right_handed_view=seen.label == "right")
+            label = self._steady_label(seen.label)
+            if label != seen.label:
+                seen = SeenHand(seen.landmarks, label, seen.score)
+                hands = (*hands[:chosen], seen, *hands[chosen + 1:])
+            reading = read_hand(seen.landmarks, w, h, right_handed_view=label == "right")
             self._last_centre = seen.landmarks[:, :2].mean(axis=0)
         return TrackedPicture(picture, rgb, hands, chosen, reading)
 
