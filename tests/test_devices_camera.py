@@ -170,7 +170,7 @@ def test_an_image_folder_plays_on_the_clock_and_ends_after_its_last_picture(back
     got = [i for i, f in enumerate(reads) if f is not None]
     assert got == [0, 60, 120]  # every half second of simulated time (read 0 is at 1/120 s)
     assert len(reads) == 181  # the last picture has its half second, then the end
-    assert "ended after 3 pictures" in glove.ended_message
+    assert "ended after 1.5 s (3 pictures tracked)" in glove.ended_message
 
 
 def test_paced_files_come_in_real_time(backend):
@@ -304,7 +304,7 @@ def test_perform_the_frog_from_a_video_of_palm_and_fist(backend, photos, tmp_pat
     assert report["mouth_open_corr"] >= 0.9 and report["mouth_open_max_deg"] > 20
     assert report["pacing"] == "unpaced, simulated time"
     assert 6.0 - 0.1 <= report["simulated_seconds"] <= 6.0 + 0.1  # the video's length
-    assert "the video ended after 180 pictures" in report["ended"]
+    assert "the video ended after 6.0 s (180 pictures tracked)" in report["ended"]
 
 
 @pytest.mark.shared
@@ -320,7 +320,7 @@ def test_perform_the_frog_from_a_folder_of_palm_and_fist_photos(backend, photos,
     out = capsys.readouterr().out
     assert ": 720 frames from" in out  # six pictures, a second each
     assert float(re.search(r"correlation (-?[\d.]+)", out).group(1)) >= 0.9
-    assert "stopped early: " in out and "image sequence ended after 6 pictures" in out
+    assert "stopped early: " in out and "image sequence ended after 6.0 s" in out
 
 
 @pytest.mark.shared

@@ -327,7 +327,9 @@ class CameraGlove(GloveDevice):
     def ended_message(self) -> str:
         """The sentence a user reads when a file has played to its end."""
         what = "video" if self.source.continuous else "image sequence"
-        return f"{self.source.name}: the {what} ended after {self.pictures} pictures"
+        length = self._last_media + self.source.frame_interval
+        return (f"{self.source.name}: the {what} ended after {length:.1f} s "
+                f"({self.pictures} pictures tracked)")
 
     # -- open / close ------------------------------------------------------------------------
     def _open(self) -> None:
