@@ -3,8 +3,11 @@ reference of one sweep that the kernel is tested against.
 
 Per sweep, from the effector back to the base, each DOF i maximises Welman's objective
 g(θ) = k1(1 − cos θ) + k2 cos θ + k3 sin θ (eqs. 5.15-5.20) within its allowed interval and
-moves by ε_i θ (eq. 5.21); the pose is updated before the next DOF moves. The error-test loop
-(fig. 5.15) repeats sweeps while the error is above tolerance and still falling.
+moves by ε_i θ (eq. 5.21); the pose is updated before the next DOF moves; a joint's cone and
+twist limits are applied before the next joint moves. The error-test loop (fig. 5.15) repeats
+sweeps while the error is above tolerance and still falling; a Levenberg–Marquardt polish
+helps where CCD is slow, and keep-best restarts (the rest pose, screened random poses, basin
+hops) give a goal beyond reach the best pose they find (``ccd_kernels.ccd_solve``).
 """
 
 from __future__ import annotations
