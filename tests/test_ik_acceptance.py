@@ -70,7 +70,7 @@ def test_ccd_and_dls_never_leave_a_limit(case):
                 assert np.all(np.isfinite(answer)) and limits_respected(chain, answer)
 
 
-@settings(PROFILE, max_examples=60)
+@settings(PROFILE, max_examples=150)
 @given(rigs(joints=(2, 8)))
 def test_every_target_reachable_within_the_limits_is_reached_cold_and_warm(case):
     kin, chain, rng = case
@@ -91,7 +91,7 @@ def best_of_many_starts(chain, goal, rng, starts=24):
                          restarts=0, max_sweeps=400).position_error for _ in range(starts))
 
 
-@settings(PROFILE, max_examples=20)
+@settings(PROFILE, max_examples=40)
 @given(rigs(joints=(2, 4)))
 def test_beyond_reach_the_pose_is_the_best_attainable(case):
     kin, chain, rng = case
@@ -102,7 +102,7 @@ def test_beyond_reach_the_pose_is_the_best_attainable(case):
     assert ours <= best_of_many_starts(chain, goal, rng) + 1e-3 * reach
 
 
-@settings(PROFILE, max_examples=20)
+@settings(PROFILE, max_examples=50)
 @given(rigs(joints=(4, 7), ball_share=0.6))
 def test_orientation_goals_are_met_within_a_degree(case):
     kin, chain, rng = case

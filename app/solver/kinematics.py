@@ -145,7 +145,10 @@ class Goal:
     """Drive the ``node`` ("end" or "tail") of an element to ``position`` and, if
     ``orientation`` is given (a 3x3 rotation or a quaternion w, x, y, z), turn the element to
     that rest-relative orientation with weight ``orientation_weight`` against the position
-    (w_o of eq. 5.4 at the chain's scale; 0 = position only)."""
+    (w_o of eq. 5.4 at the chain's scale; 0 = position only). The orientation is honoured
+    wherever one kernel call solves the goals (a chain's tip, trees, several goals); the
+    interior-node solver drives an interior node's position only (a fixed end keeps its
+    direction there through ``keep_direction``)."""
 
     element_id: int
     position: np.ndarray
