@@ -208,6 +208,7 @@ class _Connection:
         self.cid = cid
         self.chain = chain
         self.rows = np.array([index[int(e)] for e in chain.element_ids], dtype=np.int64)
+        self.element_row = {int(e): i for i, e in enumerate(chain.element_ids)}
         # link id → its DOFs' slice of q (in document order on a forward chain)
         self.index = {int(link): slice(int(f), int(f) + int(c)) for link, f, c in zip(
             chain.joint_link, chain.joint_first, chain.joint_count, strict=True)}
@@ -304,50 +305,61 @@ class _Connection:
 OTOL = angle_tolerance(ANGLE_TOL)
 
 
-def _element_nodes_fast(chain: ChainArrays, q: np.ndarray, base: np.ndarray
-                        ) -> tuple[np.ndarray, np.ndarray]:
-    """``fk.element_nodes`` without the per-element Python loop (same numbers)."""
-    T = _element_matrices_fast(chain, q, base)
-    tails = np.einsum("eij,ej->ei", T[:, :3, :3], chain.element_tail) + T[:, :3, 3]
-    ends = np.einsum("eij,ej->ei", T[:, :3, :3], chain.element_end) + T[:, :3, 3]
-    return tails, ends
-
-
 class ElementPositions(Mapping):
-    """element id → (tail, end) node at a pose, worked out per connection on first access
-    (a solve need not pay for nodes nobody reads)."""
+    """element id → (tail, end) node at a pose, worked out when read: one FK pass per
+    connection on first access, then the element's two nodes (a solve need not pay for nodes
+    nobody reads, a live session reads only its effectors')."""
 
     def __init__(self, kin: Kinematics, state: JointState) -> None:
         self._kin = kin
         self._state = state
         self._done: dict[int, tuple[np.ndarray, np.ndarray]] = {}
-        self._connections: set[int] = set()
+        self._frames: dict[int, tuple | None] = {}
+        self._complete = False
 
-    def _connection(self, cid: int) -> None:
-        if cid in self._connections:
-            return
-        self._connections.add(cid)
-        kin = self._kin
-        cstate = self._state.connections.get(cid)
-        if cstate is None or cid not in kin.connections:
-            return
-        conn = kin.connections[cid]
-        tails, ends = _element_nodes_fast(conn.chain, conn.q(cstate.values), cstate.base)
-        for i, e in enumerate(conn.chain.element_ids.tolist()):
-            self._done.setdefault(e, (tails[i], ends[i]))
+    def _pose(self, cid: int) -> tuple | None:
+        """(chain, R, P, R0, p0) of a connection at the state's pose (None: not posed)."""
+        if cid not in self._frames:
+            cstate = self._state.connections.get(cid)
+            conn = self._kin.connections.get(cid)
+            if cstate is None or conn is None:
+                self._frames[cid] = None
+            else:
+                R, P = frames(conn.chain, conn.q(cstate.values), cstate.base)
+                self._frames[cid] = (conn.chain, R, P, *base_frame(conn.chain, cstate.base))
+        return self._frames[cid]
+
+    def _node_pair(self, cid: int, element_id: int) -> tuple[np.ndarray, np.ndarray] | None:
+        pose = self._pose(cid)
+        if pose is None:
+            return None
+        chain, R, P, R0, p0 = pose
+        i = self._kin.connections[cid].element_row[element_id]
+        f = int(chain.element_frame[i])
+        Rf, Pf, org = (R0, p0, chain.base_origin) if f < 0 else (R[f], P[f],
+                                                                 chain.pivot_rest[f])
+        return Rf @ (chain.element_tail[i] - org) + Pf, Rf @ (chain.element_end[i] - org) + Pf
 
     def _all(self) -> dict[int, tuple[np.ndarray, np.ndarray]]:
-        for cid in self._state.connections:
-            self._connection(cid)
+        if not self._complete:
+            self._complete = True
+            for cid in self._state.connections:
+                conn = self._kin.connections.get(cid)
+                for e in ([] if conn is None else conn.chain.element_ids.tolist()):
+                    if e not in self._done:
+                        pair = self._node_pair(cid, e)
+                        if pair is not None:
+                            self._done[e] = pair
         return self._done
 
     def __getitem__(self, element_id: int) -> tuple[np.ndarray, np.ndarray]:
         if element_id not in self._done:
             cid = self._kin.owner.get(int(element_id))
-            if cid is not None:
-                self._connection(cid)
-            if element_id not in self._done:  # in a connection the state does not pose
-                self._all()
+            pair = None if cid is None or cid not in self._state.connections else \
+                self._node_pair(cid, int(element_id))
+            if pair is None:
+                raise KeyError(element_id)
+            self._done[element_id] = pair
         return self._done[element_id]
 
     def __iter__(self) -> Iterator[int]:
