@@ -1,6 +1,7 @@
 """numba kernels of the kinematics hot path: forward kinematics, the CCD sweep with Welman's
 objective (THESIS §5, eqs. 5.15-5.21), joint constraints, the error-test loop (fig. 5.15) with
-a stall strategy, and damped least squares (ch. 4, Buss & Kim).
+a Levenberg–Marquardt polish and keep-best restarts, and damped least squares with the same
+limits as CCD (ch. 4, Buss & Kim).
 
 All scratch memory is passed in by the caller (``Workspace``), so nothing is allocated inside
 an iteration loop; one sweep is O(n): one FK pass plus one constant-cost update per DOF on the
