@@ -103,10 +103,13 @@ def rich_puppet(mesh: Path | None) -> Puppet:
                         translation_range=(-0.2, 0.45), stiffness=1.0)
     rig.links[3] = Link(3, 5, 6, np.array([0.0, 1.0, 1.5]), kind=LinkType.LOCK,
                         cone_half_angle=1.0)  # a half angle with no cone must survive too
-    rig.links[4] = Link(4, 2, 5, np.array([0.0, 0.0, 0.0]))  # in no connection
+    rig.links[4] = Link(4, 2, 5, np.array([0.0, 0.0, 0.0]))
+    rig.boxes[7] = Box(7, np.array([-1.5, 0.0, 0.0]), np.array([0.1, 0.1, 0.1]))
+    rig.links[5] = Link(5, 6, 7, np.array([-1.2, 0.0, 0.0]))  # in no connection
     rig.connections[1] = Connection(1, links=[1, 2], root=0, name="mouth",
                                     fixed_ends=[2], extern_control=True, conn_matrix_id=3)
-    rig.connections[2] = Connection(2, links=[3, 1], root=5, name="jaw chain")  # shares 1
+    # shares link 2 with the mouth, and lists its links out of tree order
+    rig.connections[2] = Connection(2, links=[3, 2, 4], root=1, name="jaw chain")
     puppet.fingers = [FingerObject(0, 1, 1, True),
                       FingerObject(1, 3, 2, True, gain=-0.5, invert=True, mode="rate"),
                       FingerObject(2), FingerObject(3, 2, 1, False, mode="absolute"),
@@ -157,7 +160,7 @@ def test_round_trip_is_exact_and_saving_twice_gives_identical_bytes(tmp_path: Pa
     assert loaded.rig.bones[0].end[0] == 0.1 + 0.2
     assert loaded.rig.links[3].kind is LinkType.LOCK and loaded.rig.links[3].cone_axis is None
     assert loaded.rig.links[3].cone_half_angle == 1.0
-    assert loaded.rig.connections[2].links == [3, 1]
+    assert loaded.rig.connections[2].links == [3, 2, 4]
     assert loaded.rig.bones[1].magnet is None and loaded.rig.boxes[5].magnet == Magnet()
     assert loaded.skin.constraint_method is ConstraintMethod.CIRCUMSTANCE
     assert loaded.skin.extra_layers == original.skin.extra_layers  # order, names, 1/3 exact
@@ -345,38 +348,50 @@ def test_a_file_from_a_newer_studio_is_refused_by_version(tmp_path: Path) -> Non
 
 # ------------------------------------------------------------------ the bare thesis layout
 
+# Fig. 8.11 of the thesis as printed (../shared/seed, "Abbildung 8.11"): the LINK carries only
+# its ID and LINKMATRIXID, "..." stands in element content, and the tail node is spelled
+# TAINODE. The second bone continues the chain the figure cuts off: it hangs from link 1
+# (its RELATEDLINK), which is all a thesis file says about the link's ends.
 THESIS_FIGURE = """\
 <PUPPET>
   <SKELETONBONES>
     <SKELETONBONE ID="0" CUTMARK="0" RELATEDLINK="-1">
-      <TAINODE X="0.5" Y="1.25" Z="-2"/> <ENDNODE X="1.5" Y="1.25" Z="-2"/>
-      <ELLIPSOID A1="1" A2="1" A3="1"> </ELLIPSOID>  <MAGNET> </MAGNET>
+      <TAINODE X="-1.02899" Y="-0.0086162" Z="1.5" />
+      <ENDNODE X="-0.259763" Y="0.200261" Z="1.5" />
+      <ELLIPSOID A1="1" A2="1" A3="1"> ... </ELLIPSOID>
+      <MAGNET> ... </MAGNET>
     </SKELETONBONE>
     <SKELETONBONE ID="1" NAME="Unterkiefer (Kröte)" CUTMARK="1" RELATEDLINK="1">
-      <TAILNODE X="1.5" Y="1.25" Z="-2"/> <ENDNODE X="2.5" Y="0.25" Z="-2"/>
+      <TAILNODE X="-0.259763" Y="0.200261" Z="1.5"/> <ENDNODE X="0.5" Y="-0.25" Z="1.5"/>
       <ELLIPSOID A1="0.5" A2="0.5" A3="0.75"/>
     </SKELETONBONE>
   </SKELETONBONES>
   <CONNECTIONS>
     <CONNECTION ID="1" EXTERNCONTROL="0" CONNMATRIXID="0">
-      <LINK ID="1" LINKMATRIXID="-1" PARENT="0" CHILD="1"> </LINK>
+      <LINK ID="1" LINKMATRIXID="-1"> ... </LINK>
     </CONNECTION>
   </CONNECTIONS>
-  <FINGEROBJECTS> <FINGER01 RELATEDLINK="0" RELATEDCONN="0" ACTIVE="0"/> </FINGEROBJECTS>
-  <HANDOBJECT> <ROTATEPOINT X="0" Y="-3" Z="0"/> <F01 X="0.25" Y="0.5" Z="0"/> </HANDOBJECT>
+  <FINGEROBJECTS>
+    <FINGER01 RELATEDLINK="0" RELATEDCONN="0" ACTIVE="0" />
+  </FINGEROBJECTS>
+  <HANDOBJECT>
+    <ROTATEPOINT X="0" Y="-3" Z="0" />
+    <F01 X="0.25" Y="0.5" Z="0" />
+  </HANDOBJECT>
 </PUPPET>
 """
 
 
 def check_thesis_puppet(puppet: Puppet) -> None:
     bones = puppet.rig.bones
-    assert list(bones[0].tail) == [0.5, 1.25, -2.0]  # read from the figure's TAINODE
+    assert list(bones[0].tail) == [-1.02899, -0.0086162, 1.5]  # read from the TAINODE
     assert bones[0].magnet == Magnet() and bones[1].influence.radii.tolist() == [0.5, 0.5, 0.75]
     assert bones[1].cutmark and bones[1].related_link == 1
     assert bones[1].name == "Unterkiefer (Kröte)"
     link = puppet.rig.links[1]
+    # inferred: the child names the link as its RELATEDLINK; the parent is the chain's start
     assert (link.parent, link.child) == (0, 1)
-    assert link.pivot.tolist() == [1.5, 1.25, -2.0]  # no PIVOT: the parent bone's end node
+    assert link.pivot.tolist() == [-0.259763, 0.200261, 1.5]  # no PIVOT: the parent's end
     assert puppet.rig.connections[1].links == [1] and puppet.rig.connections[1].root == 0
     assert (puppet.fingers[0].related_link, puppet.fingers[0].active) == (0, False)
     assert puppet.hand.rotation_point.tolist() == [0.0, -3.0, 0.0]
@@ -404,14 +419,51 @@ def test_the_thesis_layout_without_a_single_root_loads(tmp_path: Path) -> None:
 
 def test_errors_in_a_rootless_thesis_file_give_the_file_line(tmp_path: Path) -> None:
     body = "".join(THESIS_FIGURE.splitlines(keepends=True)[1:-1])
-    body = body.replace('CHILD="1"', 'CHILD="7"')
+    body = body.replace('CUTMARK="1" RELATEDLINK="1"', 'CUTMARK="1" RELATEDLINK="7"')
     path = tmp_path / "sections.xml"
     path.write_text(body, encoding="utf-8")
     with pytest.raises(PuppetFileError) as caught:
         load_puppet(path)
-    expected = body.splitlines().index(next(l for l in body.splitlines() if 'CHILD="7"' in l))
-    assert caught.value.line == expected + 1
-    assert "link 1 names child element 7, which does not exist" in caught.value.message
+    lines = body.splitlines()
+    assert caught.value.line == lines.index(next(l for l in lines if 'RELATEDLINK="7"' in l)) + 1
+    assert "element 1 names related link 7, which does not exist" in caught.value.message
+    # and the link it no longer names says what cannot be inferred, on its own line
+    messages = {p.line: p.message for p in validate_file(path)}
+    link_line = lines.index(next(l for l in lines if '<LINK ID="1"' in l)) + 1
+    assert "LINK 1 has no CHILD, and no SKELETONBONE or BOX names it" in messages[link_line]
+    assert len(messages) == 2  # nothing that merely follows from the missing child
+
+
+@pytest.mark.parametrize(("old", "new", "words"), [
+    ('CUTMARK="0" RELATEDLINK="-1"', 'CUTMARK="0" RELATEDLINK="1"',
+     "LINK 1 has no CHILD, and elements 0, 1 all name it as their RELATEDLINK"),
+    # a second chain start whose end node also meets bone 1's tail: either could be its parent
+    ('<SKELETONBONES>', '<SKELETONBONES><SKELETONBONE ID="9"><TAILNODE X="5" Y="5" Z="5"/>'
+     '<ENDNODE X="-0.259763" Y="0.200261" Z="1.5"/></SKELETONBONE>',
+     "LINK 1 has no PARENT, and it cannot be inferred: it is the first link of CONNECTION 1, "
+     "which has no ROOT, and more than one element could be its parent"),
+    ('<FINGEROBJECTS>', '<LINKS><LINK ID="2"/></LINKS><FINGEROBJECTS>',
+     "LINK 2 has no CHILD, and no SKELETONBONE or BOX names it"),
+])
+def test_a_thesis_link_whose_ends_cannot_be_inferred_says_why(
+        tmp_path: Path, old: str, new: str, words: str) -> None:
+    path = tmp_path / "thesis.xml"
+    path.write_text(THESIS_FIGURE.replace(old, new, 1), encoding="utf-8")
+    with pytest.raises(PuppetFileError, match=words):
+        load_puppet(path)
+
+
+def test_a_thesis_chain_takes_each_parent_from_the_link_before(tmp_path: Path) -> None:
+    third = ('<SKELETONBONE ID="2" RELATEDLINK="2"><TAILNODE X="0.5" Y="-0.25" Z="1.5"/>'
+             '<ENDNODE X="1" Y="-0.5" Z="1.5"/></SKELETONBONE></SKELETONBONES>')
+    text = THESIS_FIGURE.replace("</SKELETONBONES>", third).replace(
+        '<LINK ID="1" LINKMATRIXID="-1"> ... </LINK>',
+        '<LINK ID="1" LINKMATRIXID="-1"> ... </LINK><LINK ID="2"/>')
+    path = tmp_path / "chain.xml"
+    path.write_text(text, encoding="utf-8")
+    rig = load_puppet(path).rig
+    assert [(rig.links[i].parent, rig.links[i].child) for i in (1, 2)] == [(0, 1), (1, 2)]
+    assert rig.links[2].pivot.tolist() == [0.5, -0.25, 1.5]  # the parent bone's end node
 
 
 def test_a_root_with_no_puppet_sections_is_not_a_puppet(tmp_path: Path) -> None:

@@ -2,7 +2,26 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
+
+ECHO_LIMIT = 60  # characters of a bad value a message repeats
+_QUOTED = re.compile("'([^']{" + str(ECHO_LIMIT + 1) + ",})'")
+_CONTROL = re.compile(r"[\x00-\x1f\x7f]+")
+
+
+def shown(value: object, limit: int = ECHO_LIMIT) -> str:
+    """A value as a message echoes it: cut to ``limit`` characters with an ellipsis, so a
+    5,000-character attribute never floods the one line the user reads."""
+    text = value if isinstance(value, str) else repr(value)
+    text = _CONTROL.sub(" ", text)
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def cut_quoted(text: str) -> str:
+    """Another library's message with every long quoted value in it cut (lxml repeats a bad
+    attribute value in full)."""
+    return _QUOTED.sub(lambda m: f"'{shown(m.group(1))}'", text)
 
 
 class PuppetFileError(Exception):
@@ -12,7 +31,7 @@ class PuppetFileError(Exception):
 
     def __init__(self, path: str | Path, message: str, line: int | None = None) -> None:
         self.path = str(path)
-        self.message = message
+        self.message = _CONTROL.sub(" ", message).strip()  # always one line
         self.line = line
         super().__init__(str(self))
 

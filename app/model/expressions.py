@@ -5,6 +5,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from app.model.ranges import Range
+
+BEND = Range(0.0, 1.0, label="bend")  # each of a preset's bends: 0 straight .. 1 fully bent
+
 
 @dataclass
 class ExpressionPreset:

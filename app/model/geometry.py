@@ -4,7 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from app.model.ranges import Range
+
 Vec3 = np.ndarray  # shape (3,), float64
+
+# Positions in puppet space (mesh vertices, bone nodes, pivots, the hand). Far beyond any
+# puppet, and small enough that squared distances and float32 rendering never overflow.
+COORDINATE_LIMIT = 1e7
+COORDINATE = Range(-COORDINATE_LIMIT, COORDINATE_LIMIT, label="coordinate")
+SIZE = Range(0.0, 2 * COORDINATE_LIMIT, low_open=True, label="size")  # radii, lengths
 
 
 def vec3(x: float, y: float, z: float) -> Vec3:

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from app.model.ranges import ranged
+
 
 @dataclass
 class FingerCalibration:
@@ -12,9 +14,9 @@ class FingerCalibration:
     puppet; motion relative to it drives the puppet; ``minimum``/``maximum`` bound the range
     the wearer actually reaches."""
 
-    rest: float = 0.0
-    minimum: float = 0.0
-    maximum: float = 1.0
+    rest: float = ranged(0.0, 0.0, 1.0)
+    minimum: float = ranged(0.0, 0.0, 1.0)
+    maximum: float = ranged(1.0, 0.0, 1.0)  # above ``minimum``: an empty range moves nothing
     inverted: bool = False
 
     def normalise(self, bend: float) -> float:

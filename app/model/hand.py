@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from app.model.geometry import Vec3
+from app.model.ranges import ranged
 
 FINGER_NAMES = ("thumb", "index", "middle", "ring", "pinky")
 # How a finger's bend drives its element (the connection matrix's DriveMode values, THESIS §6):
@@ -55,7 +56,7 @@ class FingerObject:
     related_link: int = -1
     related_conn: int = -1
     active: bool = False
-    gain: float = 1.0
+    gain: float = ranged(1.0, -5.0, 5.0)
     invert: bool = False
     mode: str = "relative"
 

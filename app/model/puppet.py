@@ -13,6 +13,7 @@ from app.model.events import DocumentEvents
 from app.model.expressions import ExpressionPreset, default_expressions
 from app.model.glove_profile import GloveProfile
 from app.model.hand import FingerObject, HandModel, default_finger_objects
+from app.model.ranges import ranged
 from app.model.rig import Rig
 from app.model.skin_parameters import SkinParameters
 
@@ -46,8 +47,10 @@ class InnerLayerParameters:
     ``inset`` of the way from the hull toward the medial surface (0 = on the hull,
     1 = on the medial surface)."""
 
-    target_count: int = 400
-    inset: float = 0.7
+    # beyond 10,000 points k-means seeding alone takes minutes on a dense mesh, and the
+    # reduced model is no longer reduced
+    target_count: int = ranged(400, 1, 10_000)
+    inset: float = ranged(0.7, 0.0, 1.0)
 
 
 @dataclass(eq=False)

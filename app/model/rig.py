@@ -14,8 +14,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from app.model.geometry import Vec3, quat_identity, quat_to_matrix, vec3
+from app.model.ranges import INT64_MAX, Range, ranged
 
 PLANES = ("XY", "XZ", "YZ")
+# Joint angles relative to rest (link RANGE and TWIST bounds, magnet stoppers): one turn.
+ANGLE = Range(-math.pi, math.pi, label="angle")
+# Ids of bones, boxes, links and connections are int64 (numpy arrays hold them); -1 = none.
+ID = Range(0, INT64_MAX, label="id")
+REFERENCE = Range(-1, INT64_MAX, label="id")
+# Below this a bone has no direction: its frame, its influence region and a link's twist axis
+# are undefined (``bone_frame`` falls back to +z there).
+MIN_BONE_LENGTH = 1e-12
 
 
 @dataclass(eq=False)
@@ -24,9 +33,11 @@ class Superquadric:
     x (across), y (across) and z (along the bone) axes, shape exponents e and n
     (e = n = 1 is a plain ellipsoid), and an extra orientation relative to the bone frame."""
 
-    radii: Vec3 = field(default_factory=lambda: vec3(1.0, 1.0, 1.0))
-    e: float = 1.0
-    n: float = 1.0
+    radii: Vec3 = field(default_factory=lambda: vec3(1.0, 1.0, 1.0))  # each in SIZE
+    # Barr's exponents: below 0.1 the powers 2/e of eq. 3.1 overflow for ordinary points;
+    # above 4 the region is a spiky star that contains almost nothing.
+    e: float = ranged(1.0, 0.1, 4.0)
+    n: float = ranged(1.0, 0.1, 4.0)
     orientation: np.ndarray = field(default_factory=quat_identity)  # (w, x, y, z)
 
     def __eq__(self, other: object) -> bool:
@@ -46,10 +57,10 @@ class Magnet:
     relative to rest); within ``reach`` of a stopper a repulsive push of ``strength`` opposes
     further motion, like equal magnetic poles."""
 
-    lower: float = -math.radians(5.0)
-    upper: float = math.radians(45.0)
-    strength: float = 0.5
-    reach: float = math.radians(10.0)
+    lower: float = ranged(-math.radians(5.0), -math.pi, math.pi)
+    upper: float = ranged(math.radians(45.0), -math.pi, math.pi)
+    strength: float = ranged(0.5, 0.0, 100.0)
+    reach: float = ranged(math.radians(10.0), 0.0, math.pi)
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Magnet) and (
@@ -158,13 +169,14 @@ class Link:
         default_factory=lambda: {p: (-math.pi, math.pi) for p in PLANES}
     )
     cone_axis: Vec3 | None = None
-    cone_half_angle: float = math.pi
-    twist_range: tuple[float, float] = (-math.pi, math.pi)
-    translation_range: tuple[float, float] = (0.0, 0.0)
-    stiffness: float = 1.0
+    cone_half_angle: float = ranged(math.pi, 0.0, math.pi)
+    twist_range: tuple[float, float] = (-math.pi, math.pi)  # each in ANGLE
+    translation_range: tuple[float, float] = (0.0, 0.0)  # each in COORDINATE
+    stiffness: float = ranged(1.0, 0.0, 1.0)
     end_effector: bool = False
-    max_step: float = math.pi
-    link_matrix_id: int = -1
+    # a step of 0 never moves, a negative one walks CCD past the joint limits
+    max_step: float = ranged(math.pi, 0.0, math.pi, low_open=True)
+    link_matrix_id: int = ranged(-1, -1, INT64_MAX)
 
     @property
     def dof(self) -> int:
@@ -208,7 +220,7 @@ class Connection:
     name: str = ""
     fixed_ends: list[int] = field(default_factory=list)
     extern_control: bool = False
-    conn_matrix_id: int = 0
+    conn_matrix_id: int = ranged(0, -1, INT64_MAX)
 
 
 @dataclass
@@ -263,19 +275,27 @@ class Rig:
         return [conn.root, *leaves]
 
     def validate(self) -> list[str]:
-        """Human sentences for every dangling reference or broken tree; empty when sound."""
+        """Human sentences for every dangling reference or broken tree; empty when sound.
+        Each sentence starts with the subject it is about (``link N``, ``connection N`` or
+        ``element N``), so a reader can point at the element's line."""
+        problems = self._reference_problems()
+        problems += self._link_problems()
+        for conn in self.connections.values():
+            problems += self._tree_problems(conn)
+        problems += self._parent_problems()
+        for bone in self.bones.values():
+            if bone.length <= MIN_BONE_LENGTH:
+                problems.append(f"element {bone.id} is a bone of zero length (its tail and "
+                                "end nodes coincide), so it has no direction to turn about")
+        return problems
+
+    def _reference_problems(self) -> list[str]:
         problems: list[str] = []
         for link in self.links.values():
             for role, element in (("parent", link.parent), ("child", link.child)):
                 if not self.has_element(element):
                     problems.append(f"link {link.id} names {role} element {element}, "
                                     "which does not exist")
-            if not 0.0 <= link.stiffness <= 1.0:
-                problems.append(f"link {link.id} has stiffness {link.stiffness}, "
-                                "outside 0..1")
-            for plane, (lo, hi) in link.ranges.items():
-                if lo > hi:
-                    problems.append(f"link {link.id} has an empty {plane} range {lo}..{hi}")
         for conn in self.connections.values():
             for link_id in conn.links:
                 if link_id not in self.links:
@@ -292,6 +312,76 @@ class Rig:
             if element.related_link != -1 and element.related_link not in self.links:
                 problems.append(f"element {element.id} names related link "
                                 f"{element.related_link}, which does not exist")
+        return problems
+
+    def _link_problems(self) -> list[str]:
+        problems: list[str] = []
+        for link in self.links.values():
+            if link.parent == link.child:
+                problems.append(f"link {link.id} links element {link.child} to itself")
+            for plane, (lo, hi) in link.ranges.items():
+                if lo > hi:
+                    problems.append(f"link {link.id} has an inverted {plane} range "
+                                    f"{lo!r}..{hi!r} (its minimum is above its maximum)")
+            for what, (lo, hi) in (("twist", link.twist_range),
+                                   ("translation", link.translation_range)):
+                if lo > hi:
+                    problems.append(f"link {link.id} has an inverted {what} range "
+                                    f"{lo!r}..{hi!r} (its minimum is above its maximum)")
+        return problems
+
+    def _tree_problems(self, conn: Connection) -> list[str]:
+        """A connection is a tree hanging from its root: every link must be reachable from
+        the root through the connection's own links (kinematics walks it from there and
+        silently leaves out whatever it cannot reach), and no element may be reached twice
+        (a cycle)."""
+        links = [self.links[i] for i in conn.links if i in self.links]
+        if not links or not self.has_element(conn.root):
+            return []
+        problems: list[str] = []
+        seen_ids: set[int] = set()
+        for link in links:
+            if link.id in seen_ids:
+                problems.append(f"connection {conn.id} lists link {link.id} twice")
+            seen_ids.add(link.id)
+        children: dict[int, list[Link]] = {}
+        for link in links:
+            children.setdefault(link.parent, []).append(link)
+        reached, used, queue = {conn.root}, set(), [conn.root]
+        while queue:
+            element = queue.pop(0)
+            for link in children.get(element, []):
+                used.add(link.id)
+                if link.child in reached and link.parent != link.child:
+                    problems.append(f"connection {conn.id} has a cycle: link {link.id} leads "
+                                    f"back to element {link.child}, which the chain already "
+                                    "holds")
+                    continue
+                reached.add(link.child)
+                queue.append(link.child)
+        for link in links:
+            if link.id not in used and link.id in seen_ids:
+                problems.append(f"connection {conn.id} cannot reach link {link.id} from its "
+                                f"root element {conn.root}: the link's parent element "
+                                f"{link.parent} is not in the chain")
+                seen_ids.discard(link.id)
+        return problems
+
+    def _parent_problems(self) -> list[str]:
+        """An element hangs from one parent: two links with the same child make a graph the
+        solvers cannot pose."""
+        parent_link: dict[int, int] = {}
+        problems: list[str] = []
+        for link_id in sorted(self.links):
+            link = self.links[link_id]
+            if link.parent == link.child:
+                continue
+            first = parent_link.setdefault(link.child, link_id)
+            if first != link_id and self.links[first].parent != link.parent:
+                problems.append(f"link {link_id} gives element {link.child} a second parent "
+                                f"(element {link.parent}; link {first} already hangs it from "
+                                f"element {self.links[first].parent}); an element hangs from "
+                                "one parent only")
         return problems
 
 

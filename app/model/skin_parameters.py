@@ -4,8 +4,9 @@ defaults, plus the XPBD solver we add and make the default."""
 from __future__ import annotations
 
 import enum
-import math
 from dataclasses import dataclass, fields
+
+from app.model.ranges import range_problems, ranged
 
 
 class SkinSolver(enum.Enum):
@@ -32,71 +33,44 @@ class SkinLayer:
     ``damping`` of its velocity per 0.1 s. Frozen, so a layer list can be one undo value."""
 
     name: str = "fat"
-    depth: float = -0.5
-    softness: float = 0.5
-    mass: float = 4.0
-    damping: float = 0.1
+    depth: float = ranged(-0.5, -5.0, 5.0)
+    softness: float = ranged(0.5, 0.0, 100.0, low_open=True)
+    mass: float = ranged(4.0, 0.0, 100.0, low_open=True)
+    damping: float = ranged(0.1, 0.0, 1.0)
 
     def problems(self) -> list[str]:
         """Human sentences for unusable values, each naming the layer."""
-        who = f"layer '{self.name}'"
-        numbers = {"depth": self.depth, "softness": self.softness, "mass": self.mass,
-                   "damping": self.damping}
-        out = [f"{who}: {what} must be a finite number, not {value}"
-               for what, value in numbers.items() if not math.isfinite(value)]
-        if out:
-            return out  # the range checks below would only repeat the NaN
-        if self.softness <= 0:
-            out.append(f"{who}: softness must be positive, not {self.softness}")
-        if self.mass <= 0:
-            out.append(f"{who}: mass must be positive, not {self.mass}")
-        if not 0 <= self.damping <= 1:
-            out.append(f"{who}: damping must be 0..1, not {self.damping}")
-        return out
+        return [f"layer '{self.name}': {sentence}" for sentence in range_problems(self)]
 
 
 @dataclass
 class SkinParameters:
     solver: SkinSolver = SkinSolver.XPBD
-    timestep: float = 0.2
-    spring_velocity_damping: float = 0.3
-    spring_constant: float = 0.7
-    bone_spring_length: float = 0.3
+    # The ranges are what the Skin Simulation dock offers; beyond them the explicit solvers
+    # blow up at once and the sub-step / loop counts make a frame take minutes.
+    timestep: float = ranged(0.2, 0.0, 5.0, low_open=True)
+    spring_velocity_damping: float = ranged(0.3, 0.0, 1.0)
+    spring_constant: float = ranged(0.7, 0.0, 100.0)
+    bone_spring_length: float = ranged(0.3, 0.0, 10.0)
     use_constraints: bool = True
     constraint_method: ConstraintMethod = ConstraintMethod.SPRINGS
-    minimum_spring_length: float = 0.2  # relative to rest length
-    maximum_spring_length: float = 1.5  # relative to rest length
-    constraint_loops: int = 2
+    # relative to rest length: a spring may shrink to the minimum and stretch to the maximum
+    minimum_spring_length: float = ranged(0.2, 0.0, 1.0, low_open=True)
+    maximum_spring_length: float = ranged(1.5, 1.0, 10.0)
+    constraint_loops: int = ranged(2, 0, 50)
     apply_gravity: bool = False
-    gravity: float = 9.81
+    gravity: float = ranged(9.81, 0.0, 100.0)
     # XPBD (beyond the thesis): compliance = inverse stiffness, fixed-rate sub-steps.
-    compliance: float = 1e-6
-    substeps: int = 16
-    simulation_rate_hz: float = 120.0
+    compliance: float = ranged(1e-6, 0.0, 1.0)
+    substeps: int = ranged(16, 1, 256)
+    simulation_rate_hz: float = ranged(120.0, 10.0, 1000.0, label="simulation rate (Hz)")
     # extra fat / muscle shells (beyond the thesis): the first hangs on the hull, each next
     # one on the one before; a tuple of frozen layers, so the whole list is one undo value
     extra_layers: tuple[SkinLayer, ...] = ()
 
     def problems(self) -> list[str]:
         """Human sentences for out-of-range values; empty when every value is usable."""
-        out = []
-        if self.timestep <= 0:
-            out.append(f"timestep must be positive, not {self.timestep}")
-        if not 0 <= self.spring_velocity_damping <= 1:
-            out.append(f"spring velocity damping must be 0..1, not {self.spring_velocity_damping}")
-        if self.spring_constant < 0:
-            out.append(f"spring constant must not be negative, not {self.spring_constant}")
-        if not 0 < self.minimum_spring_length <= 1 <= self.maximum_spring_length:
-            out.append("spring lengths need 0 < minimum ≤ 1 ≤ maximum, not "
-                       f"{self.minimum_spring_length}..{self.maximum_spring_length}")
-        if self.constraint_loops < 0:
-            out.append(f"constraint loops must not be negative, not {self.constraint_loops}")
-        if self.compliance < 0:
-            out.append(f"compliance must not be negative, not {self.compliance}")
-        if self.substeps < 1:
-            out.append(f"substeps must be at least 1, not {self.substeps}")
-        if self.simulation_rate_hz <= 0:
-            out.append(f"simulation rate must be positive, not {self.simulation_rate_hz}")
+        out = range_problems(self)
         if len(self.extra_layers) > MAX_EXTRA_LAYERS:
             out.append(f"at most {MAX_EXTRA_LAYERS} extra layers, not {len(self.extra_layers)}")
         for layer in self.extra_layers:

@@ -24,7 +24,7 @@ import math
 import os
 import re
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -32,14 +32,29 @@ from typing import Any
 import numpy as np
 from lxml import etree
 
-from app.model.errors import MeshVolumeError, PuppetFileError
-from app.model.expressions import ExpressionPreset
+from app.model.errors import MeshVolumeError, PuppetFileError, cut_quoted, shown
+from app.model.expressions import BEND, ExpressionPreset
+from app.model.geometry import COORDINATE, SIZE
 from app.model.glove_profile import FingerCalibration, GloveProfile
 from app.model.hand import FINGER_MODES, FingerObject, HandModel, default_finger_objects
 from app.model.io.atomic import atomic_write_bytes
 from app.model.io.xml_safe import parse_xml_bytes, read_file_bytes, safe_parser
 from app.model.puppet import Hull, InnerLayer, InnerLayerParameters, Puppet
-from app.model.rig import PLANES, Bone, Box, Connection, Link, LinkType, Magnet, Rig, Superquadric
+from app.model.ranges import INT64_MAX, Range, range_of
+from app.model.rig import (
+    ANGLE,
+    ID,
+    PLANES,
+    REFERENCE,
+    Bone,
+    Box,
+    Connection,
+    Link,
+    LinkType,
+    Magnet,
+    Rig,
+    Superquadric,
+)
 from app.model.skin_parameters import (
     MAX_EXTRA_LAYERS,
     SKIN_FIELD_NAMES,
@@ -67,6 +82,9 @@ _NON_FINITE = {"nan", "+nan", "-nan", "inf", "+inf", "-inf", "infinity", "+infin
                "-infinity"}
 _TRUE, _FALSE = {"1", "true"}, {"0", "false"}
 _RIG_SUBJECT = re.compile(r"\A(link|connection|element) (-?\d+)\b")
+# A quaternion or cone axis is divided by its norm: below this it is "zero" (a norm that
+# underflows would turn every rotation into NaN).
+_MIN_NORM = 1e-9
 
 
 # ============================================================================ public API
@@ -204,6 +222,7 @@ def _parse(data: bytes, path: Path, problems: _Problems) -> _Parsed:
         raise PuppetFileError(path, f"has a <{extra.tag}> element outside {ROOT_TAG}; "
                                     f"everything must be inside the one {ROOT_TAG} element",
                               extra.sourceline)
+    _refuse_namespace(document.root, path)
     reader = _Reader(path, problems, ours=document.root.tag == ROOT_TAG)
     try:
         parsed = reader.document(document.root, wrapped=document.wrapped)
@@ -211,10 +230,23 @@ def _parse(data: bytes, path: Path, problems: _Problems) -> _Parsed:
         # A safety net: the reader checks what it reads, but a user never sees a traceback.
         raise PuppetFileError(path, f"could not be read: {exc}") from None
     if reader.ours:
+        # the reader's own sentence about a line says it better than lxml's facet message
+        told = {error.line for error in problems.errors}
         for error in _schema_errors(document.root, path):
-            problems.add(error)
+            if error.line is None or error.line not in told:
+                problems.add(error)
     problems.errors.sort(key=lambda e: e.line or 0)
     return parsed
+
+
+def _refuse_namespace(root: etree._Element, path: Path) -> None:
+    """Our root in an XML namespace would be read as a bare thesis file and skip the schema;
+    a file of ours is never in one."""
+    name = etree.QName(root)
+    if name.namespace is not None and name.localname in (ROOT_TAG, *SECTIONS):
+        raise PuppetFileError(path, f"its <{name.localname}> element is in the XML namespace "
+                                    f"'{shown(name.namespace)}'; puppet files use no namespace "
+                                    "(remove the xmlns attribute)", root.sourceline)
 
 
 @dataclass
@@ -336,8 +368,9 @@ def _schema_errors(root: etree._Element, path: Path) -> list[PuppetFileError]:
                                       f"{SCHEMA_PATH} is missing or broken ({exc})")]
     if schema.validate(root):
         return []
-    return [PuppetFileError(path, f"does not follow the puppet file schema: {entry.message}",
-                            entry.line or None) for entry in schema.error_log]
+    return [PuppetFileError(path, "does not follow the puppet file schema: "
+                                  f"{cut_quoted(entry.message)}", entry.line or None)
+            for entry in schema.error_log]
 
 
 def _write_companion_mesh(puppet: Puppet, path: Path) -> None:
@@ -374,6 +407,9 @@ class _Reader:
         self.link_lines: dict[int, int | None] = {}
         self.connection_lines: dict[int, int | None] = {}
         self.pivotless: list[Link] = []
+        # links read without PARENT and/or CHILD: (element, parent missing, child missing)
+        self.open_ends: dict[int, tuple[etree._Element, bool, bool]] = {}
+        self.root_given: dict[int, bool] = {}
 
     # ---------------------------------------------------------------- errors and values
 
@@ -390,27 +426,47 @@ class _Reader:
             raise self.error(el, f"{el.tag} has no {name} attribute")
         return value
 
-    def int_(self, el: etree._Element, name: str, default: Any = _REQUIRED) -> int:
+    def int_(self, el: etree._Element, name: str, default: Any = _REQUIRED,
+             within: Range | None = None) -> int:
+        """A whole number that fits int64 (numpy arrays hold ids and indices) and, when
+        ``within`` is given, lies in that declared range (else a problem is noted)."""
         value = self.raw(el, name, default)
         if value is None:
             return default
-        if not _WHOLE.match(value.strip()):
-            raise self.error(el, f"{el.tag} {name}='{value}' is not a whole number")
-        return int(value)
+        text = value.strip()
+        if not _WHOLE.match(text):
+            raise self.error(el, f"{el.tag} {name}='{shown(value)}' is not a whole number")
+        number = _int64(text)
+        if number is None:
+            raise self.error(el, f"{el.tag} {name}='{shown(value)}' is too large: whole "
+                                 f"numbers in a puppet file stay within ±{INT64_MAX}")
+        self.check_range(el, name, number, within)
+        return number
 
-    def float_(self, el: etree._Element, name: str, default: Any = _REQUIRED) -> float:
+    def float_(self, el: etree._Element, name: str, default: Any = _REQUIRED,
+               within: Range | None = None) -> float:
+        """A finite number; with ``within``, one in that declared range (else a problem is
+        noted and the value kept, so validation goes on to list every problem)."""
         value = self.raw(el, name, default)
         if value is None:
             return float(default)
         text = value.strip()
         if text.lower() in _NON_FINITE:
-            raise self.error(el, f"{el.tag} {name}='{value}' is not a finite number")
+            raise self.error(el, f"{el.tag} {name}='{shown(value)}' is not a finite number")
         if not _REAL.match(text):
-            raise self.error(el, f"{el.tag} {name}='{value}' is not a number")
+            raise self.error(el, f"{el.tag} {name}='{shown(value)}' is not a number")
         number = float(text)
         if not math.isfinite(number):
-            raise self.error(el, f"{el.tag} {name}='{value}' is too large to be a number")
+            raise self.error(el, f"{el.tag} {name}='{shown(value)}' is too large to be a "
+                                 "number")
+        self.check_range(el, name, number, within)
         return number
+
+    def check_range(self, el: etree._Element, name: str, number: float,
+                    within: Range | None) -> None:
+        if within is not None and number not in within:
+            self.problem(el, f"{el.tag} {name}='{shown(el.get(name, ''))}' must be "
+                             f"{within.phrase()}")
 
     def bool_(self, el: etree._Element, name: str, default: Any = _REQUIRED) -> bool:
         value = self.raw(el, name, default)
@@ -420,7 +476,7 @@ class _Reader:
             return True
         if value.strip().lower() in _FALSE:
             return False
-        raise self.error(el, f"{el.tag} {name}='{value}' is not 0 or 1")
+        raise self.error(el, f"{el.tag} {name}='{shown(value)}' is not 0 or 1")
 
     def str_(self, el: etree._Element, name: str, default: Any = _REQUIRED) -> str:
         value = self.raw(el, name, default)
@@ -433,12 +489,16 @@ class _Reader:
         for option in options:
             if value.strip().lower() == option.lower():
                 return option
-        raise self.error(el, f"{el.tag} {name}='{value}' is not one of {', '.join(options)}")
+        raise self.error(el, f"{el.tag} {name}='{shown(value)}' is not one of "
+                             f"{', '.join(options)}")
 
     def vec(self, el: etree._Element, names: tuple[str, ...] = ("X", "Y", "Z"),
-            default: tuple[float, ...] | None = None) -> np.ndarray:
+            default: tuple[float, ...] | None = None, within: Range | None = COORDINATE
+            ) -> np.ndarray:
+        """Named components (a position by default: each within ±COORDINATE_LIMIT)."""
         defaults = default or (0.0,) * len(names)
-        return np.array([self.float_(el, n, d) for n, d in zip(names, defaults, strict=True)])
+        return np.array([self.float_(el, n, d, within)
+                         for n, d in zip(names, defaults, strict=True)])
 
     def optional_vec(self, parent: etree._Element, tag: str, default: np.ndarray,
                      names: tuple[str, ...] = ("X", "Y", "Z")) -> np.ndarray:
@@ -446,6 +506,15 @@ class _Reader:
         if el is None:
             return np.array(default, dtype=np.float64)
         return self.vec(el, names, tuple(float(v) for v in default))
+
+    def declared(self, el: etree._Element, name: str, owner: Any, field_name: str) -> Any:
+        """Attribute ``name`` for dataclass field ``owner.field_name``: its type, its default
+        when absent, and its declared range (:mod:`app.model.ranges`)."""
+        default = getattr(owner, field_name)
+        within = range_of(owner, field_name)
+        if isinstance(default, int) and not isinstance(default, bool):
+            return self.int_(el, name, default, within)
+        return self.float_(el, name, default, within)
 
     def child(self, parent: etree._Element, *tags: str) -> etree._Element | None:
         for el in parent.iterchildren(*tags):
@@ -459,17 +528,19 @@ class _Reader:
             raise self.error(parent, f"{label} has no {tag} element")
         return el
 
-    def numbers(self, el: etree._Element, dtype: type, per_item: int, what: str
-                ) -> np.ndarray:
+    def numbers(self, el: etree._Element, dtype: type, per_item: int, what: str,
+                within: Range | None = None) -> np.ndarray:
         """A whitespace-separated number list (comments inside are ignored), checked against
-        its COUNT; shape (COUNT, per_item), or (COUNT,) when per_item is 1."""
+        its COUNT (and, with ``within``, a declared range); shape (COUNT, per_item), or
+        (COUNT,) when per_item is 1."""
         tokens = " ".join(el.xpath("text()")).split()
         try:
             values = np.array(tokens, dtype=dtype) if tokens else np.zeros(0, dtype=dtype)
         except (ValueError, OverflowError):
             bad = next(t for t in tokens if not _token_ok(t, dtype))
             kind = "whole number" if dtype is np.int64 else "number"
-            raise self.error(el, f"{el.tag} holds '{bad[:40]}', which is not a {kind}") from None
+            raise self.error(el, f"{el.tag} holds '{shown(bad)}', which is not a {kind}"
+                             ) from None
         if dtype is np.float64 and not np.isfinite(values).all():
             position = int(np.flatnonzero(~np.isfinite(values))[0])
             raise self.error(el, f"{el.tag} holds a value that is not a finite number "
@@ -481,6 +552,13 @@ class _Reader:
         count = self.int_(el, "COUNT", None)
         if count is not None and count != items:
             raise self.error(el, f"{el.tag} COUNT='{count}' but it holds {items} {what}")
+        if within is not None and len(values):
+            outside = ~((values >= within.low) & (values <= within.high))
+            if outside.any():
+                position = int(np.flatnonzero(outside)[0])
+                raise self.error(el, f"{el.tag} holds {shown(tokens[position])} (number "
+                                     f"{position + 1} of the list), but its values must be "
+                                     f"{within.phrase()}")
         return values.reshape(-1, per_item) if per_item > 1 else values
 
     # ---------------------------------------------------------------- the document
@@ -514,7 +592,12 @@ class _Reader:
         if "LINKS" in sections:
             for el in sections["LINKS"].iterchildren("LINK"):
                 self.link(el, rig)
-        self.default_pivots(rig)
+        # values out of their range were noted, not refused, so validation can list them
+        # all; the checks below then meet them and must not overflow into warnings
+        with np.errstate(all="ignore"):
+            self.infer_link_ends(rig)
+            self.default_roots(rig)
+            self.default_pivots(rig)
         if "FINGEROBJECTS" in sections:
             puppet.fingers = self.fingers(sections["FINGEROBJECTS"])
         if "HANDOBJECT" in sections:
@@ -525,7 +608,8 @@ class _Reader:
             puppet.skin = self.skin(sections["SKINSIMULATION"])
         if "EXPRESSIONS" in sections:
             puppet.expressions = self.expressions(sections["EXPRESSIONS"])
-        self.check_references(puppet, sections)
+        with np.errstate(all="ignore"):
+            self.check_references(puppet, sections)
         return parsed
 
     def sections(self, root: etree._Element, wrapped: bool) -> dict[str, etree._Element]:
@@ -563,13 +647,9 @@ class _Reader:
 
     def inner_layer(self, el: etree._Element, parsed: _Parsed) -> None:
         defaults = InnerLayerParameters()
-        target = self.int_(el, "TARGETCOUNT", defaults.target_count)
-        inset = self.float_(el, "INSET", defaults.inset)
-        if target < 1:
-            raise self.error(el, f"INNERLAYER TARGETCOUNT='{target}' must be at least 1")
-        if not 0.0 <= inset <= 1.0:
-            raise self.error(el, f"INNERLAYER INSET='{inset}' must be between 0 and 1")
-        parameters = InnerLayerParameters(target_count=target, inset=inset)
+        parameters = InnerLayerParameters(
+            target_count=self.declared(el, "TARGETCOUNT", defaults, "target_count"),
+            inset=self.declared(el, "INSET", defaults, "inset"))
         parsed.inner_parameters, parsed.inner_line = parameters, el.sourceline
         lists = {tag: self.child(el, tag) for tag in ("POINTS", "VERTEXMAP", "OUTEROFFSETS")}
         if not any(v is not None for v in lists.values()):
@@ -578,10 +658,11 @@ class _Reader:
             if found is None:
                 raise self.error(el, f"INNERLAYER has no {tag}; it needs POINTS, VERTEXMAP and "
                                      "OUTEROFFSETS (or none of them, to rebuild the layer)")
-        points = self.numbers(lists["POINTS"], np.float64, 3, "x y z points")
+        points = self.numbers(lists["POINTS"], np.float64, 3, "x y z points", COORDINATE)
         vertex_map_el = lists["VERTEXMAP"]
         vertex_map = self.numbers(vertex_map_el, np.int64, 1, "indices")
-        offsets = self.numbers(lists["OUTEROFFSETS"], np.float64, 3, "x y z offsets")
+        offsets = self.numbers(lists["OUTEROFFSETS"], np.float64, 3, "x y z offsets",
+                               COORDINATE)
         if len(offsets) != len(vertex_map):
             raise self.error(lists["OUTEROFFSETS"], f"OUTEROFFSETS holds {len(offsets)} offsets "
                              f"but VERTEXMAP maps {len(vertex_map)} vertices; they must match")
@@ -610,7 +691,7 @@ class _Reader:
         end = self.vec(self.required_child(el, "ENDNODE", label))
         bone = Bone(id=bone_id, tail=tail, end=end, name=self.str_(el, "NAME", ""),
                     cutmark=self.bool_(el, "CUTMARK", False),
-                    related_link=self.int_(el, "RELATEDLINK", -1))
+                    related_link=self.int_(el, "RELATEDLINK", -1, REFERENCE))
         ellipsoid = self.child(el, "ELLIPSOID")
         if ellipsoid is not None:
             bone.influence = self.superquadric(ellipsoid)
@@ -620,32 +701,39 @@ class _Reader:
 
     def superquadric(self, el: etree._Element) -> Superquadric:
         d = Superquadric()
-        radii = self.vec(el, ("A1", "A2", "A3"), tuple(d.radii))
-        e, n = self.float_(el, "E", d.e), self.float_(el, "N", d.n)
-        orientation = self.vec(el, ("QW", "QX", "QY", "QZ"), tuple(d.orientation))
+        radii = self.vec(el, ("A1", "A2", "A3"), tuple(d.radii), None)
         if (radii <= 0).any():
-            shown = " ".join(map(repr, radii.tolist()))
-            raise self.error(el, f"ELLIPSOID radii A1 A2 A3 must be positive, not {shown}")
-        if e <= 0 or n <= 0:
-            raise self.error(el, f"ELLIPSOID shape exponents E and N must be positive, not "
-                                 f"{e!r} and {n!r}")
-        self.check_quaternion(el, orientation)
+            text = " ".join(map(repr, radii.tolist()))
+            raise self.error(el, f"ELLIPSOID radii A1 A2 A3 must be positive, not {text}")
+        for name in ("A1", "A2", "A3"):
+            self.check_range(el, name, float(el.get(name, 1.0)), SIZE)
+        e, n = self.declared(el, "E", d, "e"), self.declared(el, "N", d, "n")
+        orientation = self.quaternion(el, ("QW", "QX", "QY", "QZ"), d.orientation)
         return Superquadric(radii=radii, e=e, n=n, orientation=orientation)
 
-    def check_quaternion(self, el: etree._Element, q: np.ndarray) -> None:
-        if not np.any(q):
+    def quaternion(self, el: etree._Element, names: tuple[str, ...], default: np.ndarray
+                   ) -> np.ndarray:
+        """Four components, need not be normalised but must be far from zero: its norm is
+        divided by (a norm that underflows to 0 would make every rotation NaN)."""
+        q = self.vec(el, names, tuple(float(v) for v in default))
+        if not np.linalg.norm(q) > _MIN_NORM:
             raise self.error(el, f"{el.tag} orientation is the zero quaternion, which is no "
                                  "rotation at all (the identity is W=1 X=0 Y=0 Z=0)")
+        return q
 
     def magnet(self, parent: etree._Element) -> Magnet | None:
         el = self.child(parent, "MAGNET")
         if el is None:
             return None
         d = Magnet()
-        return Magnet(lower=self.float_(el, "LOWER", d.lower),
-                      upper=self.float_(el, "UPPER", d.upper),
-                      strength=self.float_(el, "STRENGTH", d.strength),
-                      reach=self.float_(el, "REACH", d.reach))
+        magnet = Magnet(lower=self.declared(el, "LOWER", d, "lower"),
+                        upper=self.declared(el, "UPPER", d, "upper"),
+                        strength=self.declared(el, "STRENGTH", d, "strength"),
+                        reach=self.declared(el, "REACH", d, "reach"))
+        if magnet.lower > magnet.upper:
+            self.problem(el, f"MAGNET LOWER='{magnet.lower!r}' is above UPPER="
+                             f"'{magnet.upper!r}': the stoppers are swapped")
+        return magnet
 
     def binding(self, parent: etree._Element, kind: str, element_id: int, parsed: _Parsed
                 ) -> np.ndarray:
@@ -665,51 +753,56 @@ class _Reader:
         box = Box(id=box_id, center=self.vec(self.required_child(el, "CENTER", label)),
                   half_extents=half, name=self.str_(el, "NAME", ""),
                   cutmark=self.bool_(el, "CUTMARK", False),
-                  related_link=self.int_(el, "RELATEDLINK", -1))
+                  related_link=self.int_(el, "RELATEDLINK", -1, REFERENCE))
         orientation = self.child(el, "ORIENTATION")
         if orientation is not None:
-            box.orientation = self.vec(orientation, ("W", "X", "Y", "Z"), (1.0, 0.0, 0.0, 0.0))
-            self.check_quaternion(orientation, box.orientation)
+            box.orientation = self.quaternion(orientation, ("W", "X", "Y", "Z"),
+                                              box.orientation)
         box.magnet = self.magnet(el)
         box.bound_points = self.binding(el, "box", box_id, parsed)
         return box
 
     def connection(self, el: etree._Element, rig: Rig) -> Connection:
-        conn_id = self.int_(el, "ID")
+        conn_id = self.int_(el, "ID", within=ID)
         if conn_id in self.connection_lines:
             raise self.error(el, f"CONNECTION ID='{conn_id}' is already used by the CONNECTION "
                                  f"on line {self.connection_lines[conn_id]}")
         self.connection_lines[conn_id] = el.sourceline
+        d = Connection(id=conn_id)
         conn = Connection(id=conn_id, name=self.str_(el, "NAME", ""),
                           extern_control=self.bool_(el, "EXTERNCONTROL", False),
-                          conn_matrix_id=self.int_(el, "CONNMATRIXID", 0))
-        conn.fixed_ends = [self.int_(end, "ELEMENT") for end in el.iterchildren("FIXEDEND")]
+                          conn_matrix_id=self.declared(el, "CONNMATRIXID", d, "conn_matrix_id"))
+        conn.fixed_ends = [self.int_(end, "ELEMENT", within=ID)
+                           for end in el.iterchildren("FIXEDEND")]
         for child in el.iterchildren("LINK", "LINKREF"):
             if child.tag == "LINK":
                 conn.links.append(self.link(child, rig).id)
             else:
-                conn.links.append(self.int_(child, "ID"))
-        first_parent = rig.links[conn.links[0]].parent if conn.links and \
-            conn.links[0] in rig.links else -1
-        conn.root = self.int_(el, "ROOT", first_parent)
+                conn.links.append(self.int_(child, "ID", within=ID))
+        conn.root = self.int_(el, "ROOT", -1, REFERENCE)
+        self.root_given[conn_id] = el.get("ROOT") is not None
         return conn
 
     def link(self, el: etree._Element, rig: Rig) -> Link:
-        link_id = self.int_(el, "ID")
+        link_id = self.int_(el, "ID", within=ID)
         if link_id in self.link_lines:
             raise self.error(el, f"LINK ID='{link_id}' is already used by the LINK on line "
                                  f"{self.link_lines[link_id]}")
         self.link_lines[link_id] = el.sourceline
         kinds = tuple(k.value for k in LinkType)
         d = Link(id=link_id, parent=-1, child=-1, pivot=np.zeros(3))
+        # the thesis's own figure gives neither PARENT nor CHILD: inferred once all is read
+        parent, child = self.int_(el, "PARENT", None, ID), self.int_(el, "CHILD", None, ID)
+        if parent is None or child is None:
+            self.open_ends[link_id] = (el, parent is None, child is None)
         link = Link(
-            id=link_id, parent=self.int_(el, "PARENT"), child=self.int_(el, "CHILD"),
-            pivot=np.zeros(3),
+            id=link_id, parent=-1 if parent is None else parent,
+            child=-1 if child is None else child, pivot=np.zeros(3),
             kind=LinkType(self.choice(el, "TYPE", kinds, d.kind.value)),
-            stiffness=self.float_(el, "STIFFNESS", d.stiffness),
+            stiffness=self.declared(el, "STIFFNESS", d, "stiffness"),
             end_effector=self.bool_(el, "ENDEFFECTOR", d.end_effector),
-            max_step=self.float_(el, "MAXSTEP", d.max_step),
-            link_matrix_id=self.int_(el, "LINKMATRIXID", d.link_matrix_id),
+            max_step=self.declared(el, "MAXSTEP", d, "max_step"),
+            link_matrix_id=self.declared(el, "LINKMATRIXID", d, "link_matrix_id"),
         )
         pivot = self.child(el, "PIVOT")
         if pivot is None:
@@ -727,15 +820,17 @@ class _Reader:
             if plane in seen:
                 raise self.error(band, f"LINK {link_id} has two RANGE elements for plane {plane}")
             seen.add(plane)
-            link.ranges[plane] = (self.float_(band, "MIN"), self.float_(band, "MAX"))
+            link.ranges[plane] = (self.float_(band, "MIN", within=ANGLE),
+                                  self.float_(band, "MAX", within=ANGLE))
         self.cone(el, link)
         twist = self.child(el, "TWIST")
         if twist is not None:
-            link.twist_range = (self.float_(twist, "MIN"), self.float_(twist, "MAX"))
+            link.twist_range = (self.float_(twist, "MIN", within=ANGLE),
+                                self.float_(twist, "MAX", within=ANGLE))
         translation = self.child(el, "TRANSLATION")
         if translation is not None:
-            link.translation_range = (self.float_(translation, "MIN"),
-                                      self.float_(translation, "MAX"))
+            link.translation_range = (self.float_(translation, "MIN", within=COORDINATE),
+                                      self.float_(translation, "MAX", within=COORDINATE))
         rig.links[link_id] = link
         return link
 
@@ -743,15 +838,79 @@ class _Reader:
         cone = self.child(el, "CONE")
         if cone is None:
             return
-        link.cone_half_angle = self.float_(cone, "HALFANGLE", link.cone_half_angle)
+        link.cone_half_angle = self.declared(cone, "HALFANGLE", link, "cone_half_angle")
         given = [name for name in ("X", "Y", "Z") if cone.get(name) is not None]
         if given and len(given) < 3:
             raise self.error(cone, f"LINK {link.id} CONE gives only {' '.join(given)} of its "
                                    "axis; give X, Y and Z (or none for no cone)")
         if given:
             link.cone_axis = self.vec(cone)
-            if not np.any(link.cone_axis):
+            if not np.linalg.norm(link.cone_axis) > _MIN_NORM:
                 raise self.error(cone, f"LINK {link.id} CONE axis is the zero vector")
+
+    def infer_link_ends(self, rig: Rig) -> None:
+        """The thesis's fig. 8.11 writes a LINK with only its ID: its child is the element
+        that names the link as its RELATEDLINK (the link it hangs from), its parent the child
+        of the link before it in the connection (the chain order) — or, for a connection's
+        first link, its ROOT, else the one element no link hangs from (else the one whose node
+        meets the child's tail node). What cannot be inferred is said, with the LINK's line."""
+        for link_id, (el, _, need_child) in self.open_ends.items():
+            if need_child:
+                self.infer_child(rig, rig.links[link_id], el)
+        for link_id, (el, need_parent, _) in self.open_ends.items():
+            link = rig.links[link_id]
+            if need_parent and link.child != -1:
+                self.infer_parent(rig, link, el)
+
+    def infer_child(self, rig: Rig, link: Link, el: etree._Element) -> None:
+        named = sorted(e.id for e in (*rig.bones.values(), *rig.boxes.values())
+                       if e.related_link == link.id)
+        if len(named) == 1:
+            link.child = named[0]
+        elif not named:
+            self.problem(el, f"LINK {link.id} has no CHILD, and no SKELETONBONE or BOX names "
+                             f"it as its RELATEDLINK, so its child cannot be inferred; give "
+                             "the link a CHILD attribute")
+        else:
+            self.problem(el, f"LINK {link.id} has no CHILD, and elements "
+                             f"{', '.join(map(str, named))} all name it as their RELATEDLINK; "
+                             "give the link a CHILD attribute to say which one hangs from it")
+
+    def infer_parent(self, rig: Rig, link: Link, el: etree._Element) -> None:
+        holder = next((c for c in rig.connections.values() if link.id in c.links), None)
+        if holder is None:
+            self.problem(el, f"LINK {link.id} has no PARENT and belongs to no CONNECTION, so "
+                             "its parent cannot be inferred; give the link a PARENT attribute")
+            return
+        at = holder.links.index(link.id)
+        if at > 0:
+            before = rig.links.get(holder.links[at - 1])
+            if before is not None and before.child != -1:
+                link.parent = before.child
+                return
+        if self.root_given.get(holder.id):
+            link.parent = holder.root
+            return
+        children = {other.child for other in rig.links.values()}
+        free = [e for e in sorted([*rig.bones, *rig.boxes]) if e not in children]
+        if len(free) > 1:  # several chains: the parent is the one the child was snapped to
+            joints = _nodes(rig, link.child)
+            free = [e for e in free if any(np.allclose(node, joint) for node in _nodes(rig, e)
+                                           for joint in joints)]
+        if len(free) == 1:
+            link.parent = free[0]
+            return
+        self.problem(el, f"LINK {link.id} has no PARENT, and it cannot be inferred: it is the "
+                         f"first link of CONNECTION {holder.id}, which has no ROOT, and "
+                         f"{'no element' if not free else 'more than one element'} could be "
+                         "its parent; give the link a PARENT attribute (or the connection a "
+                         "ROOT)")
+
+    def default_roots(self, rig: Rig) -> None:
+        """A CONNECTION without ROOT hangs from the parent of its first link."""
+        for conn in rig.connections.values():
+            if not self.root_given.get(conn.id) and conn.links and conn.links[0] in rig.links:
+                conn.root = rig.links[conn.links[0]].parent
 
     def default_pivots(self, rig: Rig) -> None:
         """Bare thesis files may give no PIVOT: the joint sits at the parent bone's end node
@@ -767,10 +926,10 @@ class _Reader:
         for finger in fingers:
             found = self.child(el, f"FINGER{finger.finger + 1:02d}")
             if found is not None:
-                finger.related_link = self.int_(found, "RELATEDLINK", -1)
-                finger.related_conn = self.int_(found, "RELATEDCONN", -1)
+                finger.related_link = self.int_(found, "RELATEDLINK", -1, REFERENCE)
+                finger.related_conn = self.int_(found, "RELATEDCONN", -1, REFERENCE)
                 finger.active = self.bool_(found, "ACTIVE", False)
-                finger.gain = self.float_(found, "GAIN", finger.gain)
+                finger.gain = self.declared(found, "GAIN", finger, "gain")
                 finger.invert = self.bool_(found, "INVERT", finger.invert)
                 finger.mode = self.choice(found, "MODE", FINGER_MODES, finger.mode)
         return fingers
@@ -789,7 +948,8 @@ class _Reader:
             if finger in seen:
                 raise self.error(curve, f"finger {finger} has two CURVE elements")
             seen.add(finger)
-            hand.curves[finger - 1] = self.numbers(curve, np.float64, 3, "x y z points")
+            hand.curves[finger - 1] = self.numbers(curve, np.float64, 3, "x y z points",
+                                                   COORDINATE)
         return hand
 
     def glove(self, el: etree._Element) -> GloveProfile:
@@ -803,11 +963,17 @@ class _Reader:
                 raise self.error(finger, f"finger {index} is calibrated twice")
             seen.add(index)
             d = FingerCalibration()
-            profile.fingers[index - 1] = FingerCalibration(
-                rest=self.float_(finger, "REST", d.rest),
-                minimum=self.float_(finger, "MIN", d.minimum),
-                maximum=self.float_(finger, "MAX", d.maximum),
+            calibration = FingerCalibration(
+                rest=self.declared(finger, "REST", d, "rest"),
+                minimum=self.declared(finger, "MIN", d, "minimum"),
+                maximum=self.declared(finger, "MAX", d, "maximum"),
                 inverted=self.bool_(finger, "INVERT", d.inverted))
+            if not calibration.minimum < calibration.maximum:
+                self.problem(finger, f"GLOVEPROFILE FINGER {index} has MIN="
+                                     f"'{calibration.minimum!r}' and MAX="
+                                     f"'{calibration.maximum!r}': MIN must be below MAX (the "
+                                     "range the finger bends through)")
+            profile.fingers[index - 1] = calibration
         return profile
 
     def skin(self, el: etree._Element) -> SkinParameters:
@@ -817,21 +983,14 @@ class _Reader:
             attr, default = skin_attribute(name), getattr(defaults, name)
             if isinstance(default, bool):
                 values[name] = self.bool_(el, attr, default)
-            elif isinstance(default, int):
-                values[name] = self.int_(el, attr, default)
-            elif isinstance(default, float):
-                values[name] = self.float_(el, attr, default)
+            elif isinstance(default, int | float):
+                values[name] = self.declared(el, attr, defaults, name)
             else:  # an enum
                 options = tuple(m.value for m in type(default))
                 values[name] = type(default)(self.choice(el, attr, options, default.value))
+        # every number was checked against its declared range as it was read, with its line
         layers = [(self.skin_layer(child), child) for child in el.iterchildren("LAYER")]
         skin = SkinParameters(**values, extra_layers=tuple(layer for layer, _ in layers))
-        # a layer's problems carry its own LAYER line; the rest the SKINSIMULATION line
-        for layer, child in layers:
-            for sentence in layer.problems():
-                self.problem(child, f"SKINSIMULATION LAYER: {sentence}")
-        for sentence in replace(skin, extra_layers=()).problems():
-            self.problem(el, f"SKINSIMULATION: {sentence}")
         if len(layers) > MAX_EXTRA_LAYERS:
             self.problem(layers[MAX_EXTRA_LAYERS][1], f"SKINSIMULATION holds {len(layers)} "
                          f"LAYER elements; at most {MAX_EXTRA_LAYERS} are allowed")
@@ -842,10 +1001,10 @@ class _Reader:
         default."""
         d = SkinLayer()
         return SkinLayer(name=self.str_(el, "NAME", d.name),
-                         depth=self.float_(el, "DEPTH", d.depth),
-                         softness=self.float_(el, "SOFTNESS", d.softness),
-                         mass=self.float_(el, "MASS", d.mass),
-                         damping=self.float_(el, "DAMPING", d.damping))
+                         depth=self.declared(el, "DEPTH", d, "depth"),
+                         softness=self.declared(el, "SOFTNESS", d, "softness"),
+                         mass=self.declared(el, "MASS", d, "mass"),
+                         damping=self.declared(el, "DAMPING", d, "damping"))
 
     def expressions(self, el: etree._Element) -> list[ExpressionPreset]:
         presets = []
@@ -856,9 +1015,14 @@ class _Reader:
                                          "5 (thumb .. pinky)")
             bends = []
             for token in text:
-                if token.lower() in _NON_FINITE or not _REAL.match(token):
-                    raise self.error(preset, f"EXPRESSION BENDS='{token}' is not a finite number")
+                if token.lower() in _NON_FINITE or not _REAL.match(token) or \
+                        not math.isfinite(float(token)):
+                    raise self.error(preset, f"EXPRESSION BENDS='{shown(token)}' is not a "
+                                             "finite number")
                 bends.append(float(token))
+            if not all(b in BEND for b in bends):
+                self.problem(preset, f"EXPRESSION BENDS='{shown(preset.get('BENDS'))}': each "
+                                     f"bend must be {BEND.phrase()} (straight .. fully bent)")
             presets.append(ExpressionPreset(self.str_(preset, "NAME", ""), tuple(bends)))
         return presets
 
@@ -871,6 +1035,8 @@ class _Reader:
                  "element": {i: line for i, (_, line) in self.element_lines.items()}}
         for sentence in puppet.rig.validate():
             subject = _RIG_SUBJECT.match(sentence)
+            if subject and self.follows_from_inference(puppet.rig, subject, sentence):
+                continue
             line = lines[subject.group(1)].get(int(subject.group(2))) if subject else None
             self.problems.add(PuppetFileError(self.path, sentence, line))
         rig, holder = puppet.rig, sections.get("FINGEROBJECTS")
@@ -885,6 +1051,44 @@ class _Reader:
             if finger.related_conn != -1 and finger.related_conn not in rig.connections:
                 self.problem(el, f"{tag} drives connection {finger.related_conn}, which does "
                                  "not exist")
+
+
+    def follows_from_inference(self, rig: Rig, subject: re.Match[str], sentence: str) -> bool:
+        """A link end that was missing and could not be inferred is already reported (with
+        what is missing); the "element -1" sentences it causes would only repeat it."""
+        unresolved = {i for i in self.open_ends if -1 in (rig.links[i].parent,
+                                                           rig.links[i].child)}
+        if not unresolved:
+            return False
+        kind, number = subject.group(1), int(subject.group(2))
+        if kind == "link":
+            return number in unresolved
+        if kind == "connection" and number in rig.connections:
+            conn = rig.connections[number]
+            derived_root = not self.root_given.get(number) and conn.root == -1
+            return (derived_root and "root element -1" in sentence) or any(
+                f"link {i} " in sentence for i in unresolved)
+        return False
+
+
+def _nodes(rig: Rig, element_id: int) -> tuple[np.ndarray, ...]:
+    """Where an element can be joined: a bone's tail and end nodes, a box's centre."""
+    if element_id in rig.bones:
+        return rig.bones[element_id].tail, rig.bones[element_id].end
+    if element_id in rig.boxes:
+        return (rig.boxes[element_id].center,)
+    return ()
+
+
+def _int64(text: str) -> int | None:
+    """A whole-number text (already matched by ``_WHOLE``) as an int, or None when it does
+    not fit int64; the digits are counted first, so 5,000 of them cost nothing (and never
+    hit Python's int-conversion limit)."""
+    digits = text.lstrip("+-").lstrip("0") or "0"
+    if len(digits) > 19:
+        return None
+    number = -int(digits) if text.startswith("-") else int(digits)
+    return number if -INT64_MAX - 1 <= number <= INT64_MAX else None
 
 
 def _token_ok(token: str, dtype: type) -> bool:
