@@ -202,6 +202,92 @@ def test_folder_with_a_mesh_suffix(tmp_path: Path) -> None:
     assert "folder" in str(_fails(folder))
 
 
+def _one_line_of_ours(error: PuppetFileError) -> str:
+    """What the user reads: one line, none of trimesh's or numpy's internals."""
+    text = str(error)
+    assert "\n" not in text
+    for raw in ("index ", "out of bounds", "reshape", "local variable", "axis 0", "Traceback"):
+        assert raw not in text, text
+    return text
+
+
+@pytest.mark.parametrize("kind", ["/dev/zero", "fifo"])
+def test_devices_and_pipes_are_named_and_never_read(tmp_path: Path, kind: str) -> None:
+    path = tmp_path / "model.obj"
+    if kind == "fifo":
+        os.mkfifo(path)  # opening it for reading would wait for a writer forever
+    else:
+        path.symlink_to(kind)
+    assert ("is a pipe" if kind == "fifo" else "is a device") in str(_fails(path))
+
+
+def _icosphere_file(tmp_path: Path, suffix: str, **options) -> Path:
+    path = tmp_path / f"ico{suffix}"
+    trimesh.creation.icosphere(subdivisions=2).export(path, **options)
+    return path
+
+
+@pytest.mark.parametrize(("suffix", "options", "cut", "words"), [
+    (".off", {}, "lines", "its header promises 162 vertices and 320 faces, but only"),
+    (".off", {}, "vertices", "but only 38 lines of them follow: it looks cut short"),
+    (".ply", {"encoding": "ascii"}, "lines", "its header counts 482 elements, but only"),
+    (".ply", {}, "bytes", "this PLY file is shorter than its header says"),
+    (".stl", {}, "bytes", "this binary STL promises 320 triangles but holds only"),
+    (".glb", {}, "bytes", "this GLB file is shorter than its header says"),
+    (".obj", {}, "mid-line", "the face on this line has fewer than three corners"),
+])
+def test_a_file_cut_short_is_refused_not_loaded_in_part(tmp_path: Path, suffix, options, cut,
+                                                        words) -> None:
+    path = _icosphere_file(tmp_path, suffix, **options)
+    data = path.read_bytes()
+    if cut == "lines":
+        data = b"\n".join(data.split(b"\n")[:-60])
+    elif cut == "vertices":
+        data = b"\n".join(data.split(b"\n")[:40])
+    elif cut == "bytes":
+        data = data[: len(data) - 30]
+    else:
+        data = data[:-300]
+    path.write_bytes(data)
+    assert words in _one_line_of_ours(_fails(path))
+
+
+def test_an_obj_whose_count_comments_no_longer_match_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "counted.obj"
+    body = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+    path.write_text("# Vertices: 4\n# Faces: 4\n" + body)
+    assert len(load_mesh(path).faces) == 4
+    path.write_text("# Vertices: 4\n# Faces: 6\n" + body)  # two faces lost on the way
+    error = _fails(path)
+    assert "its header comment says 6 faces, but the file holds 4" in error.message
+    assert error.line == 2
+
+
+def test_a_face_naming_a_missing_vertex_is_said_in_our_words(tmp_path: Path) -> None:
+    path = tmp_path / "badindex.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 693\n")
+    assert "a face refers to a vertex the file does not have" in _one_line_of_ours(_fails(path))
+
+
+@pytest.mark.parametrize("encoding", ["utf-16", "utf-16-le", "utf-16-be", "utf-32", "utf-32-le"])
+def test_utf16_and_utf32_text_meshes_load(tmp_path: Path, encoding: str) -> None:
+    text = _icosphere_file(tmp_path, ".obj").read_text(encoding="utf-8")
+    path = tmp_path / "wide.obj"
+    path.write_bytes(text.encode(encoding))
+    assert len(load_mesh(path).faces) == 320
+
+
+@pytest.mark.parametrize(("scale", "words"), [(1e300, "its coordinates reach 1e+300"),
+                                               (1e8, "scale the model down"),
+                                               (1e-9, "the model is only")])
+def test_absurd_scales_are_refused_without_a_numpy_warning(tmp_path: Path, scale: float,
+                                                           words: str) -> None:
+    sphere = trimesh.creation.icosphere(subdivisions=2)
+    path = tmp_path / "scaled.ply"  # binary float64: the scale survives the file
+    mesh_io.save_mesh(Hull(sphere.vertices * scale, sphere.faces, sphere.vertex_normals), path)
+    assert words in _one_line_of_ours(_fails(path))  # warnings are errors in this suite
+
+
 # -- saving -------------------------------------------------------------------------------------
 
 

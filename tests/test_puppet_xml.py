@@ -283,8 +283,21 @@ def test_a_flat_mesh_without_stored_layer_names_the_mesh(tmp_path: Path) -> None
         encoding="utf-8")
     with pytest.raises(PuppetFileError) as caught:
         load_puppet(tmp_path / "p.xml")
-    assert caught.value.path == str(tmp_path / "flat.obj")
-    assert "volume" in caught.value.message
+    # the file the user opened, the MESH line, then the mesh and its trouble
+    assert (caught.value.path, caught.value.line) == (str(tmp_path / "p.xml"), 1)
+    assert "its mesh flat.obj has no volume" in caught.value.message
+
+
+@pytest.mark.parametrize("target", ["/etc/hostname", "/dev/zero", "."])
+def test_a_mesh_path_naming_no_mesh_names_the_puppet_and_its_line(
+        tmp_path: Path, target: str) -> None:
+    path = tmp_path / "p.xml"
+    path.write_text(f'<PUPPETSTUDIO VERSION="1" NAME="p">\n  <MESH PATH="{target}"/>\n'
+                    '</PUPPETSTUDIO>', encoding="utf-8")
+    problems = validate_file(path)
+    assert [(p.path, p.line) for p in problems] == [(str(path), 2)]
+    assert f"its mesh {tmp_path / target if not target.startswith('/') else target}" in \
+        problems[0].message and "(MESH PATH) cannot be used" in problems[0].message
 
 
 def test_a_missing_mesh_is_named_with_the_line_of_mesh(tmp_path: Path) -> None:

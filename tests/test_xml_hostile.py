@@ -4,6 +4,7 @@ and every refusal is one PuppetFileError naming the file, the line and the probl
 from __future__ import annotations
 
 import codecs
+import os
 import re
 import time
 from pathlib import Path
@@ -146,6 +147,73 @@ def test_a_truncated_file_names_its_line(tmp_path: Path, good: str) -> None:
 def test_files_that_are_not_puppet_xml_get_a_sentence(tmp_path: Path, data: bytes,
                                                       words: str) -> None:
     assert words in refusal(write(tmp_path, data)).message
+
+
+@pytest.mark.parametrize(("data", "words"), [
+    (b'<?xml version="1.0" encoding="base64"?><PUPPETSTUDIO VERSION="1"/>',
+     "declares the encoding 'base64', which is not a text encoding"),
+    (b'<?xml version="1.0" encoding="rot13"?><PUPPETSTUDIO VERSION="1"/>',
+     "which is not a text encoding"),
+    (b'<?xml version="1.0" encoding="' + b"x" * 5000 + b'"?><PUPPETSTUDIO VERSION="1"/>',
+     "unknown text encoding"),
+])
+def test_an_encoding_that_is_no_text_encoding_is_one_sentence(tmp_path: Path, data: bytes,
+                                                              words: str) -> None:
+    message = refusal(write(tmp_path, data)).message
+    assert words in message and "LookupError" not in message and len(message) < 200
+
+
+@pytest.mark.parametrize("encoding", ["utf-16", "utf-16-le", "utf-16-be", "utf-32",
+                                      "utf-32-le", "utf-32-be"])
+def test_utf16_and_utf32_puppet_files_are_read(tmp_path: Path, good: str,
+                                               encoding: str) -> None:
+    mesh = tmp_path / "octa.obj"  # the good file's mesh lies beside it
+    assert mesh.exists()
+    text = good.replace('encoding="UTF-8"', f'encoding="{encoding.upper()}"')
+    puppet = load_puppet(write(tmp_path, text.encode(encoding)))
+    assert puppet.name == "Frög & <friends>" and len(puppet.rig.bones) == 3
+
+
+@pytest.mark.parametrize("tail", ["trailing notes\n", "<!-- end -->\nx", "\n\n  ."])
+def test_text_after_a_complete_file_is_not_called_cut_short(tmp_path: Path, good: str,
+                                                            tail: str) -> None:
+    error = refusal(write(tmp_path, good + tail))
+    assert "cut short" not in error.message
+    assert "there is text after the end of the document" in error.message
+
+
+def test_a_second_top_level_element_left_open_is_cut_short(tmp_path: Path) -> None:
+    error = refusal(write(tmp_path, "<SKELETONBONES/>\n<CONNECTIONS>\n"))
+    assert "cut short" in error.message and "<CONNECTIONS> element opened on line 2" in \
+        error.message and error.line == 2
+
+
+@pytest.mark.parametrize("kind", ["fifo", "/dev/zero", "/dev/null"])
+def test_pipes_and_devices_named_xml_are_refused_at_once(tmp_path: Path, kind: str) -> None:
+    path = tmp_path / "puppet.xml"
+    if kind == "fifo":
+        os.mkfifo(path)  # reading it would wait for a writer forever
+    else:
+        path.symlink_to(kind)
+    started = time.perf_counter()
+    error = refusal(path)
+    assert ("is a pipe (FIFO)" if kind == "fifo" else "is a device") in error.message
+    assert time.perf_counter() - started < 5.0  # the refusal, not a 64 MiB read
+
+
+@pytest.mark.parametrize("root", ['<PUPPETSTUDIO xmlns="urn:frog" VERSION="1">',
+                                  '<p:PUPPETSTUDIO xmlns:p="urn:frog" VERSION="1">'])
+def test_a_namespaced_root_does_not_skip_the_schema(tmp_path: Path, root: str) -> None:
+    end = "</p:PUPPETSTUDIO>" if root.startswith("<p:") else "</PUPPETSTUDIO>"
+    error = refusal(write(tmp_path, f"{root}<SKELETONBONES/><WINGS/>{end}"))
+    assert "in the XML namespace 'urn:frog'; puppet files use no namespace" in error.message
+
+
+def test_a_path_with_a_nul_byte_is_one_line(tmp_path: Path) -> None:
+    with pytest.raises(PuppetFileError) as caught:
+        load_puppet(Path(str(tmp_path / "pup") + "\0pet.xml"))
+    error = caught.value
+    assert "the path contains a NUL byte" in str(error) and "\0" not in str(error)
 
 
 def test_an_element_after_our_root_is_named(tmp_path: Path, good: str) -> None:

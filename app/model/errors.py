@@ -36,7 +36,8 @@ class PuppetFileError(Exception):
         super().__init__(str(self))
 
     def __str__(self) -> str:
-        where = self.path if self.line is None else f"{self.path}:{self.line}"
+        path = _CONTROL.sub("\N{REPLACEMENT CHARACTER}", self.path)  # a NUL byte, a newline
+        where = path if self.line is None else f"{path}:{self.line}"
         return f"{where}: {self.message}"
 
 

@@ -15,17 +15,31 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from app.model.errors import PuppetFileError
+from app.model.errors import PuppetFileError, shown
+from app.model.geometry import COORDINATE_LIMIT
+from app.model.io.files import read_regular_file
+from app.model.io.mesh_checks import (
+    as_utf8_text,
+    check_obj,
+    check_off,
+    check_ply,
+    check_stl,
+    explain,
+)
 from app.model.puppet import Hull
 
 MESH_SUFFIXES: tuple[str, ...] = (".obj", ".ply", ".stl", ".off", ".gltf", ".glb")
 SAVE_SUFFIXES: tuple[str, ...] = (".obj", ".ply")
 MAX_MESH_BYTES = 512 * 1024 * 1024
+# Smaller than this a model's triangle areas underflow (1e-300 squared is 0): every face
+# looks degenerate and the normals are undefined.
+MIN_MODEL_SIZE = 1e-6
 
 # Formats that are (or may be) plain text. We decode them ourselves because trimesh's own
 # fallback for non-UTF-8 text needs an optional package; a Latin-1 comment in an OBJ must not
 # make a good file unreadable.
 _TEXT_SUFFIXES = (".obj", ".off")
+_TEXT_CHECKS = {".obj": check_obj, ".off": check_off, ".ply": check_ply}
 
 
 def _supported() -> str:
@@ -77,6 +91,7 @@ def hull_from_arrays(
         raise PuppetFileError(
             path, "some vertex coordinates are not finite numbers (NaN or infinity)"
         )
+    _check_scale(path, vertices)
     vertices, faces, kept = _merge_by_position(vertices, faces)
     colors = None if colors is None else colors[kept]
     faces = _drop_bad_faces(vertices, faces)
@@ -95,38 +110,14 @@ def hull_from_arrays(
 
 def _read_bytes(path: Path, suffix: str) -> bytes:
     if suffix not in MESH_SUFFIXES:
-        what = f"'{suffix}'" if suffix else "a file without a suffix"
+        what = f"'{shown(suffix)}'" if suffix else "a file without a suffix"
         raise PuppetFileError(
             path, f"{what} is not a mesh format the studio reads; use one of {_supported()}"
         )
-    if not path.exists():
-        raise PuppetFileError(path, "the mesh file does not exist")
-    if not path.is_file():
-        raise PuppetFileError(path, "this is a folder, not a mesh file")
-    try:
-        size = path.stat().st_size
-        if size > MAX_MESH_BYTES:
-            raise PuppetFileError(
-                path,
-                f"the file is {size / 2**20:.0f} MiB; meshes larger than "
-                f"{MAX_MESH_BYTES // 2**20} MiB are refused",
-            )
-        if size == 0:
-            raise PuppetFileError(path, "the file is empty: it contains no triangles")
-        return path.read_bytes()
-    except OSError as error:
-        raise PuppetFileError(
-            path, f"the mesh file could not be read ({error.strerror or error})"
-        ) from error
-
-
-def _as_utf8(data: bytes) -> bytes:
-    """Text formats: UTF-8 as is, anything else read as Latin-1 (which never fails)."""
-    try:
-        data.decode("utf-8")
-        return data
-    except UnicodeDecodeError:
-        return data.decode("latin-1").encode("utf-8")
+    data = read_regular_file(path, MAX_MESH_BYTES, "a mesh file")
+    if not data:
+        raise PuppetFileError(path, "the file is empty: it contains no triangles")
+    return data
 
 
 def _is_binary_stl(data: bytes) -> bool:
@@ -140,8 +131,11 @@ def _is_binary_stl(data: bytes) -> bool:
 def _parse(
     path: Path, suffix: str, data: bytes
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    if suffix == ".stl":
+        check_stl(path, data)
     if suffix in _TEXT_SUFFIXES or (suffix == ".stl" and not _is_binary_stl(data)):
-        data = _as_utf8(data)
+        data = as_utf8_text(path, data)
+    _TEXT_CHECKS.get(suffix, lambda _path, _data: None)(path, data)
     kind = suffix.lstrip(".").upper()
     try:
         # Trimesh reports trouble in optional parts (a missing texture image, an unknown
@@ -157,11 +151,7 @@ def _parse(
             )
             vertices, faces, colors = _flatten(loaded)
     except Exception as error:  # any parser failure at all means "damaged file"
-        detail = str(error).strip().splitlines()[0][:200] if str(error).strip() else ""
-        hint = f" ({detail})" if detail and not isinstance(error, ImportError) else ""
-        raise PuppetFileError(
-            path, f"the file could not be read as a {kind} mesh; it may be damaged{hint}"
-        ) from error
+        raise explain(path, kind, error) from error
     return vertices, faces, colors
 
 
@@ -218,6 +208,21 @@ def _flatten(loaded: object) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]
             for v, c in zip(parts_v, parts_c, strict=True)
         ])
     return np.concatenate(parts_v), np.concatenate(parts_f), colors
+
+
+def _check_scale(path: str | Path, vertices: np.ndarray) -> None:
+    """Coordinates the geometry can be computed with: squared distances and cross products of
+    a model scaled by 1e300 overflow (numpy warns, normals turn NaN), one scaled by 1e-300
+    underflows to a point."""
+    reach = float(np.abs(vertices).max())
+    if reach > COORDINATE_LIMIT:
+        raise PuppetFileError(path, f"its coordinates reach {reach:.3g}; the studio works with "
+                                    f"coordinates within ±{COORDINATE_LIMIT:.0e} (scale the "
+                                    "model down, or move it nearer the origin)")
+    size = float(np.ptp(vertices, axis=0).max())
+    if size < MIN_MODEL_SIZE:
+        raise PuppetFileError(path, f"the model is only {size:.3g} across; the studio needs at "
+                                    f"least {MIN_MODEL_SIZE:g} (scale the model up)")
 
 
 def _merge_by_position(

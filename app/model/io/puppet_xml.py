@@ -271,26 +271,32 @@ def _load_layers(parsed: _Parsed, path: Path, problems: _Problems, progress: Pro
     from app.model.io.mesh_io import load_mesh
 
     mesh_file = path.parent / parsed.mesh_path
-    if not mesh_file.is_file():
+    if not os.path.lexists(mesh_file) or not mesh_file.exists():
         problems.add(PuppetFileError(
-            path, f"MESH PATH='{parsed.mesh_path}' names {mesh_file}, which does not exist "
-            "(the mesh must stay where the puppet file expects it)", parsed.mesh_line))
+            path, f"MESH PATH='{shown(parsed.mesh_path)}' names "
+            f"{shown(str(mesh_file), 200)}, which does not exist (the mesh must stay where "
+            "the puppet file expects it)",
+            parsed.mesh_line))
         return None, None
     _report(progress, 0.2, f"Loading {mesh_file.name}")
     try:
         hull = load_mesh(mesh_file, unit_normalize=parsed.puppet.unit_normalize)
     except PuppetFileError as error:
-        problems.add(error)
+        # the user opened the puppet: name it and its MESH line, then the mesh's trouble
+        problems.add(PuppetFileError(
+            path, f"its mesh {shown(str(mesh_file), 200)} (MESH PATH) cannot be used: "
+            f"{error.message}", parsed.mesh_line))
         return None, None
     if parsed.stored_inner is not None:
         _check_inner_layer(parsed, hull, mesh_file, path, problems)
         return hull, parsed.stored_inner
     return hull, _build_inner_layer(hull, parsed.inner_parameters, mesh_file, problems,
-                                    progress)
+                                    progress, path, parsed.mesh_line)
 
 
 def _build_inner_layer(hull: Hull, parameters: InnerLayerParameters, mesh_file: Path,
-                       problems: _Problems, progress: Progress | None) -> InnerLayer | None:
+                       problems: _Problems, progress: Progress | None, path: Path,
+                       line: int | None) -> InnerLayer | None:
     from app.model.inner_layer import build_inner_layer
 
     def scaled(fraction: float, text: str) -> None:
@@ -300,8 +306,9 @@ def _build_inner_layer(hull: Hull, parameters: InnerLayerParameters, mesh_file: 
     try:
         return build_inner_layer(hull, parameters, progress=scaled if progress else None)
     except MeshVolumeError as exc:
-        problems.add(PuppetFileError(mesh_file, f"has no volume, so no inner layer can be "
-                                                f"built inside it: {exc}"))
+        problems.add(PuppetFileError(path, f"its mesh {mesh_file.name} has no volume, so no "
+                                           f"inner layer can be built inside it: {exc}",
+                                     line))
         return None
 
 
@@ -624,8 +631,9 @@ class _Reader:
             if el.tag in SECTIONS and el.tag not in sections:
                 sections[el.tag] = el
         if not self.ours and not sections:
-            where = "its top-level elements" if wrapped else f"its root <{root.tag}>"
-            raise PuppetFileError(self.path, f"is not a puppet file: {where} hold none of "
+            where = "its top-level elements hold" if wrapped else \
+                f"its root <{shown(etree.QName(root).localname)}> holds"
+            raise PuppetFileError(self.path, f"is not a puppet file: {where} none of "
                                   f"{', '.join(THESIS_SECTIONS)}", root.sourceline)
         return sections
 
