@@ -182,3 +182,41 @@ def test_a_save_killed_while_writing_keeps_the_old_version(tmp_path: Path) -> No
     assert sorted(p.name for p in tmp_path.glob("*.xml")) == ["frog.xml"]
     save_puppet(load_puppet(path), path)
     assert leftovers(tmp_path, path) == []
+
+
+def test_saving_over_a_read_only_file_is_refused_and_keeps_it(tmp_path: Path) -> None:
+    path = tmp_path / "frog.xml"
+    save_puppet(Puppet(name="kept"), path)
+    os.chmod(path, 0o444)
+    before = path.read_bytes()
+    with pytest.raises(PuppetFileError) as caught:
+        save_puppet(Puppet(name="new"), path)
+    assert str(caught.value) == (f"{path}: could not be saved: the file is read-only, so it "
+                                 "was not replaced (make it writable, or save under another "
+                                 "name)")
+    assert path.read_bytes() == before and not Path(f"{path}.bak").exists()
+    assert not leftovers(tmp_path, path)
+
+
+def test_a_missing_folder_is_named(tmp_path: Path) -> None:
+    path = tmp_path / "missing" / "deeper" / "frog.xml"
+    with pytest.raises(PuppetFileError) as caught:
+        save_puppet(Puppet(name="x"), path)
+    assert str(caught.value) == (f"{path}: could not be saved: the folder {tmp_path / 'missing'}"
+                                 " does not exist")
+
+
+def test_a_path_with_a_nul_byte_is_one_line_not_a_value_error(tmp_path: Path) -> None:
+    with pytest.raises(PuppetFileError) as caught:
+        save_puppet(Puppet(name="x"), str(tmp_path / "fr") + "\0og.xml")
+    assert caught.value.message == "could not be saved: the path contains a NUL byte"
+    assert "\0" not in str(caught.value)
+
+
+def test_a_take_into_a_missing_folder_is_one_line(tmp_path: Path) -> None:
+    from app.devices.frame import GloveFrame
+    from app.devices.takes import write_take
+
+    frame = GloveFrame(t=0.0, bend=(0.0,) * 5, bend_norm=(0.0,) * 5)
+    with pytest.raises(PuppetFileError, match=f"the folder {tmp_path / 'nowhere'} does not"):
+        write_take(tmp_path / "nowhere" / "x.take", [frame])

@@ -148,8 +148,18 @@ def decode_take(data: bytes, path: str | Path = "<take>") -> Take:
 
 def write_take(path: str | Path, frames: Sequence[GloveFrame],
                device: DeviceInfo | dict | None = None) -> Path:
-    """Atomic: a crash mid-write leaves the previous file (or none), never half a take."""
-    return atomic_write_bytes(path, encode_take(frames, device), keep_backup=False)
+    """Atomic: a crash mid-write leaves the previous file (or none), never half a take.
+    Raises PuppetFileError naming the file when it cannot be written (a missing folder, a
+    read-only file, a full disk)."""
+    return write_take_bytes(path, encode_take(frames, device))
+
+
+def write_take_bytes(path: str | Path, data: bytes) -> Path:
+    try:
+        return atomic_write_bytes(path, data, keep_backup=False)
+    except OSError as error:
+        raise PuppetFileError(path, f"the take could not be saved: "
+                                    f"{error.strerror or error}") from None
 
 
 def read_take(path: str | Path) -> Take:

@@ -35,9 +35,8 @@ import numpy as np
 
 from app.devices.connection_matrix import ConnectionMatrix, TargetKind
 from app.devices.frame import GloveFrame
-from app.devices.takes import decode_take, encode_take
+from app.devices.takes import decode_take, encode_take, write_take_bytes
 from app.model.errors import PuppetFileError
-from app.model.io.atomic import atomic_write_bytes
 from app.model.puppet import Puppet
 
 MAGIC = b"PSPERF"
@@ -383,7 +382,7 @@ def decode_performance_take(data: bytes, path: str | Path = "<take>") -> Perform
 
 
 def write_performance_take(path: str | Path, take: PerformanceTake) -> Path:
-    return atomic_write_bytes(path, encode_performance_take(take), keep_backup=False)
+    return write_take_bytes(path, encode_performance_take(take))
 
 
 def read_any_take(path: str | Path, rate: float = 120.0) -> PerformanceTake:

@@ -14,6 +14,7 @@ rename leaves one behind; the next save of the same path deletes those whose pro
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import re
 import secrets
@@ -40,7 +41,7 @@ def atomic_write_bytes(path: str | Path, data: bytes, keep_backup: bool = True) 
     """Replace ``path`` by ``data`` atomically; with ``keep_backup`` the previous version (when
     there was one) becomes ``path + ".bak"``. Returns the path written (symlinks resolved, so a
     linked puppet file is updated, not replaced by a plain file). Raises OSError."""
-    target = Path(os.path.realpath(path))
+    target = Path(os.path.realpath(check_target(path)))
     remove_stale_temp_files(target)
     old_mode = _existing_mode(target)
     temp = _write_temp(target, data, old_mode)
@@ -54,6 +55,35 @@ def atomic_write_bytes(path: str | Path, data: bytes, keep_backup: bool = True) 
         raise
     _fsync_folder(target.parent)
     return target
+
+
+def check_target(path: str | Path) -> Path:
+    """Refuse, before anything is written, a save that cannot or must not happen; each as an
+    OSError whose ``strerror`` is the sentence the user reads: a path with a NUL byte, a
+    folder that does not exist, a target that is a folder, a file that is read-only (a save
+    by rename would replace it without a word, since only the folder's permission counts)."""
+    text = os.fspath(path)
+    if "\0" in str(text):
+        raise OSError(errno.EINVAL, "the path contains a NUL byte")
+    target = Path(os.path.realpath(text))
+    folder = target.parent
+    if not folder.exists():
+        missing = folder
+        while not missing.parent.exists() and missing.parent != missing:
+            missing = missing.parent
+        raise FileNotFoundError(errno.ENOENT, f"the folder {missing} does not exist")
+    if not folder.is_dir():
+        raise NotADirectoryError(errno.ENOTDIR, f"{folder} is not a folder")
+    try:
+        info = os.stat(target)
+    except FileNotFoundError:
+        return Path(text)
+    if stat.S_ISDIR(info.st_mode):
+        raise IsADirectoryError(errno.EISDIR, "it is a folder")
+    if not stat.S_IMODE(info.st_mode) & 0o222 or not os.access(target, os.W_OK):
+        raise PermissionError(errno.EACCES, "the file is read-only, so it was not replaced "
+                                            "(make it writable, or save under another name)")
+    return Path(text)
 
 
 def remove_stale_temp_files(target: Path) -> list[Path]:

@@ -37,7 +37,7 @@ from app.model.expressions import BEND, ExpressionPreset
 from app.model.geometry import COORDINATE, SIZE
 from app.model.glove_profile import FingerCalibration, GloveProfile
 from app.model.hand import FINGER_MODES, FingerObject, HandModel, default_finger_objects
-from app.model.io.atomic import atomic_write_bytes
+from app.model.io.atomic import atomic_write_bytes, check_target
 from app.model.io.xml_safe import parse_xml_bytes, read_file_bytes, safe_parser
 from app.model.puppet import Hull, InnerLayer, InnerLayerParameters, Puppet
 from app.model.ranges import INT64_MAX, Range, range_of
@@ -138,6 +138,10 @@ def save_puppet(puppet: Puppet, path: str | Path) -> None:
     ``puppet.path`` (and ``puppet.mesh_path`` as written). A puppet that would not load again
     (dangling references...) is refused with :class:`PuppetFileError`, the old file kept."""
     path = Path(path)
+    try:
+        check_target(path)  # before anything is written, the companion mesh included
+    except OSError as exc:
+        raise PuppetFileError(path, f"could not be saved: {exc.strerror or exc}") from None
     if puppet.hull is not None and not puppet.mesh_path:
         _write_companion_mesh(puppet, path)
     mesh_path = mesh_path_relative_to(puppet, path.parent)
