@@ -98,7 +98,7 @@ def test_damaged_takes_name_the_file(tmp_path: Path) -> None:
         with pytest.raises(PuppetFileError) as err:
             read_take(tmp_path / name)
         assert name in str(err.value)
-    with pytest.raises(PuppetFileError, match="cannot read"):
+    with pytest.raises(PuppetFileError, match="absent.take: does not exist"):
         read_take(tmp_path / "absent.take")
     assert decode_take(good).frames == _frames()[:10]
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -399,10 +400,12 @@ class PerformanceReport:
     vertices: list[np.ndarray] = field(default_factory=list, repr=False)
 
     def to_json(self) -> dict:
+        """The figures as JSON values: a figure that is not a finite number becomes null
+        (a literal NaN is not JSON, and a reader would choke on it)."""
         out = {k: v for k, v in self.__dict__.items() if k != "vertices"}
         for k, v in out.items():
             if isinstance(v, float):
-                out[k] = round(v, 4)
+                out[k] = round(v, 4) if math.isfinite(v) else None
         return out
 
 

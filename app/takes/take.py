@@ -35,14 +35,25 @@ import numpy as np
 
 from app.devices.connection_matrix import ConnectionMatrix, TargetKind
 from app.devices.frame import GloveFrame
-from app.devices.takes import decode_take, encode_take, write_take_bytes
-from app.model.errors import PuppetFileError
+from app.devices.takes import (
+    PERFORMANCE_MAGIC,
+    TAKE_RATE,
+    TAKE_SPEED,
+    decode_take,
+    encode_take,
+    performance_header,
+    split_performance_take,
+    write_take_bytes,
+)
+from app.model.errors import PuppetFileError, shown
+from app.model.io.files import read_regular_file
 from app.model.puppet import Puppet
 
-MAGIC = b"PSPERF"
+MAGIC = PERFORMANCE_MAGIC
 VERSION = 1
 SUFFIX = ".pstake"
-MIN_SPEED, MAX_SPEED = 0.1, 1.0
+MIN_SPEED, MAX_SPEED = TAKE_SPEED.low, TAKE_SPEED.high
+RATE = TAKE_RATE  # ticks per second of a take
 MOTION, BUTTONS, MOUTH = "motion", "buttons", "mouth"
 _U16, _U32 = struct.Struct("<H"), struct.Struct("<I")
 NO_FRAME = -1
@@ -122,8 +133,9 @@ class PerformanceTake:
     def __post_init__(self) -> None:
         self.schedule = np.asarray(self.schedule, dtype=np.int64)
         self.lost_for = np.asarray(self.lost_for, dtype=np.float64)
-        if self.rate <= 0 or not math.isfinite(self.rate):
-            raise ValueError("a take needs a positive tick rate")
+        if self.rate not in RATE:
+            raise ValueError(f"a take's tick rate must be {RATE.phrase()} per second, not "
+                             f"{shown(self.rate)}")
         if len(self.lost_for) != len(self.schedule):
             raise ValueError("schedule and lost_for differ in length")
         if len(self.schedule) and (self.schedule.max() >= len(self.frames)
@@ -330,55 +342,46 @@ def encode_performance_take(take: PerformanceTake) -> bytes:
 
 
 def decode_performance_take(data: bytes, path: str | Path = "<take>") -> PerformanceTake:
+    """Every header value is checked before it sizes anything: a rate of 1e-300 would make an
+    export render forever, ``ticks: 1e999`` is no count, a header that is ``[]`` no header."""
     def bad(message: str) -> PuppetFileError:
         return PuppetFileError(path, f"not a usable take: {message}")
 
     if not data.startswith(MAGIC):
         raise bad("it does not start like a Puppet Studio performance take")
+    header, inner, at = split_performance_take(data, path)
+    device_take = decode_take(inner, path)
+    checked = performance_header(header, path)
+    ticks, preroll, ids = checked.ticks, checked.preroll, checked.element_ids
+    if header.get("columns", list(INPUT_COLUMNS)) != list(INPUT_COLUMNS):
+        raise bad("the header does not match this studio's take layout")
+    has_inputs = checked.has_inputs
+    total = ticks + preroll
+    sizes = [total * 8, total * 8]
+    if has_inputs:
+        sizes += [ticks * len(INPUT_COLUMNS) * 8, ticks * len(ids) * 128]
+    if at + sum(sizes) != len(data):
+        raise bad(f"expected {at + sum(sizes)} bytes for {ticks} ticks, found {len(data)}")
+    arrays = []
+    for size in sizes:
+        arrays.append(np.frombuffer(data, dtype="<f8" if arrays else "<i8",
+                                    count=size // 8, offset=at).copy())
+        at += size
+    if not all(np.isfinite(a).all() for a in arrays[1:]):
+        raise bad("it holds a value that is not a finite number")
+    kw = {}
+    if has_inputs:
+        kw = dict(inputs=arrays[2].reshape(ticks, len(INPUT_COLUMNS)),
+                  element_transforms=arrays[3].reshape(ticks, len(ids), 4, 4))
     try:
-        (version,) = _U16.unpack_from(data, 6)
-        (n,) = _U32.unpack_from(data, 8)
-        if version > VERSION:
-            raise bad(f"format version {version} is newer than this studio reads ({VERSION})")
-        header = json.loads(data[12:12 + n].decode("utf-8"))
-        at = 12 + n
-        (m,) = _U32.unpack_from(data, at)
-        at += 4
-        device_take = decode_take(data[at:at + m], path)
-        at += m
-        preroll = int(header.get("preroll", 0))
-        total = int(header["ticks"]) + preroll
-        ticks = int(header["ticks"])
-        ids = np.asarray(header.get("element_ids", []), dtype=np.int64)
-        if ticks < 0 or header.get("columns", list(INPUT_COLUMNS)) != list(INPUT_COLUMNS):
-            raise bad("the header does not match this studio's take layout")
-        sizes = [total * 8, total * 8]
-        if header.get("has_inputs"):
-            sizes += [ticks * len(INPUT_COLUMNS) * 8, ticks * len(ids) * 128]
-        if at + sum(sizes) != len(data):
-            raise bad(f"expected {at + sum(sizes)} bytes for {ticks} ticks, found {len(data)}")
-        arrays = []
-        for size in sizes:
-            arrays.append(np.frombuffer(data, dtype="<f8" if arrays else "<i8",
-                                        count=size // 8, offset=at).copy())
-            at += size
-        kw = {}
-        if header.get("has_inputs"):
-            kw = dict(inputs=arrays[2].reshape(ticks, len(INPUT_COLUMNS)),
-                      element_transforms=arrays[3].reshape(ticks, len(ids), 4, 4))
         return PerformanceTake(
-            float(header["rate"]), device_take.frames, arrays[0], arrays[1],
-            element_ids=ids, armed=frozenset(str(a) for a in header.get("armed", [])),
-            speed=float(header.get("speed", 1.0)), name=str(header.get("name", "")),
+            checked.rate, device_take.frames, arrays[0], arrays[1],
+            element_ids=np.asarray(ids, dtype=np.int64), armed=frozenset(checked.armed),
+            speed=checked.speed, name=str(header.get("name", "")),
             puppet=str(header.get("puppet", "")), device=device_take.device,
-            created=str(header.get("created", "")), start=float(header.get("start", 0.0)),
-            preroll=preroll, **kw)
-    except PuppetFileError as error:
-        if str(error).startswith(str(path)):
-            raise
+            created=str(header.get("created", "")), start=checked.start, preroll=preroll, **kw)
+    except ValueError as error:  # the take's own consistency checks, in plain words
         raise bad(str(error)) from None
-    except (struct.error, UnicodeDecodeError, ValueError, KeyError, TypeError) as error:
-        raise bad(f"the file is damaged ({error})") from None
 
 
 def write_performance_take(path: str | Path, take: PerformanceTake) -> Path:
@@ -389,11 +392,9 @@ def read_any_take(path: str | Path, rate: float = 120.0) -> PerformanceTake:
     """A performance take, or a raw device take (``perform --record``: one frame per tick at
     ``rate``). Raises PuppetFileError naming the file."""
     from app.devices.takes import MAGIC as DEVICE_MAGIC
+    from app.devices.takes import MAX_TAKE_BYTES
 
-    try:
-        data = Path(path).read_bytes()
-    except OSError as error:
-        raise PuppetFileError(path, f"cannot read the take ({error.strerror or error})") from None
+    data = read_regular_file(path, MAX_TAKE_BYTES, "a take")
     if data.startswith(DEVICE_MAGIC):
         raw = decode_take(data, path)
         if not raw.frames:
