@@ -13,7 +13,14 @@ from devices_support import no_stray_threads  # noqa: F401
 
 from app.devices.base import DeviceStatus
 from app.devices.frame import Button, Valid
-from app.devices.lucidgloves import LineError, LucidDecoder, LucidGlove, parse_line
+from app.devices.lucidgloves import (
+    SCALE_SUSTAIN,
+    SCALE_WINDOW,
+    LineError,
+    LucidDecoder,
+    LucidGlove,
+    parse_line,
+)
 from app.devices.worker import DeviceWorker
 
 
@@ -49,10 +56,46 @@ def test_decoding_normalises_and_detects_the_analog_range() -> None:
     assert f.bend_norm[1] == pytest.approx(511 / 1023) and f.bend_range == (0.0, 1023.0)
     assert f.extra("joy_x") == pytest.approx(1.0) and f.extra("joy_y") == pytest.approx(-1.0)
     assert f.extra("splay_thumb") == pytest.approx(1.0)
-    f = d.decode("A4095B0C0D0E0", 0.0)  # an ESP32 glove: the range latches to 4095
-    assert d.analog_max == 4095 and f.bend_norm[0] == 1.0
-    assert d.decode("oops", 0.0) is None and d.bad_lines == 1
     assert f.valid == Valid.BENDS | Valid.BUTTONS
+    assert d.decode("oops", 0.0) is None and d.bad_lines == 1
+
+
+def test_one_line_above_1023_is_an_outlier_not_a_new_scale() -> None:
+    d = LucidDecoder()
+    full = d.decode("A1023B0C0D0E0", 0.0)
+    assert full.bend_norm[0] == 1.0
+    spike = d.decode("A4095B512C0D0E0", 0.001)  # line noise on an AVR glove
+    assert d.analog_max == 1023 and d.outliers == 1
+    assert not spike.is_valid(Valid.THUMB) and spike.is_valid(Valid.INDEX)
+    assert spike.bend_norm[0] == 1.0  # the thumb keeps its last good bend
+    assert d.decode("A1023B0C0D0E0", 0.002).bend_norm[0] == 1.0  # a full curl stays full
+
+
+def test_a_sustained_range_above_1023_switches_to_the_esp32_scale() -> None:
+    d = LucidDecoder()
+    frames = [d.decode(f"A{2000 + n}B4095C0D0E0", n * 0.001) for n in range(SCALE_WINDOW)]
+    assert d.analog_max == 4095
+    assert not frames[SCALE_SUSTAIN - 2].is_valid(Valid.THUMB)  # held until it is sure
+    last = frames[-1]
+    assert last.is_valid(Valid.BENDS) and last.bend_norm[1] == 1.0
+    assert last.bend_norm[0] == pytest.approx((2000 + SCALE_WINDOW - 1) / 4095)
+
+
+@pytest.mark.parametrize("info", ["(ZV)1", "(ZG)0", "(ZH)1", "(ZV)1(ZG)0(ZH)0"])
+def test_firmware_that_announces_itself_decides_the_scale(info: str) -> None:
+    """The OpenGloves firmware that sends device info encodes curls on 0..4095."""
+    d = LucidDecoder()
+    f = d.decode(f"A1000B0C0D0E0{info}", 0.0)
+    assert d.analog_max == 4095 and f.bend_norm[0] == pytest.approx(1000 / 4095)
+    assert d.decode("A4095B0C0D0E0", 0.001).bend_norm[0] == 1.0
+
+
+@pytest.mark.parametrize("line", ["A" + "9" * 400 + "B0C0D0E0", "1&2&3&4&" + "5" * 400,
+                                  "A1B2C3D4E5F" + "9" * 400, "A-" + "1" * 50 + "B0C0D0E0"])
+def test_a_400_digit_value_is_a_bad_line_not_an_error(line: str) -> None:
+    d = LucidDecoder()
+    assert d.decode(line, 0.0) is None and d.bad_lines == 1
+    assert "digit number, which no glove sends" in d.last_problem
 
 
 class Pty:

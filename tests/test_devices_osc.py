@@ -106,3 +106,41 @@ def test_decoder_survives_random_datagrams() -> None:
 def test_default_port_is_vmc() -> None:
     assert open_device("osc").port == VMC_PORT == 39539
     assert open_device("osc:9000").port == 9000
+
+
+def _typed(address: str, kind: str, *args) -> bytes:
+    """A message with every argument of one OSC type ('d': float64, so ±1e308 survives)."""
+    m = OscMessageBuilder(address)
+    for a in args:
+        m.add_arg(a, kind)
+    return m.build().dgram
+
+
+@pytest.mark.parametrize("bad", [1e308, -1e308, math.nan, math.inf, 2.0, -0.75])
+def test_absurd_bends_never_reach_the_puppet(bad: float) -> None:
+    d = OscDecoder()
+    good = d.feed(_typed("/glove/bend", "d", 0.1, 0.2, 0.3, 0.4, 0.5), 0.0)
+    assert good is not None and good.bend_norm == (0.1, 0.2, 0.3, 0.4, 0.5)
+    assert d.feed(_typed("/glove/bend", "d", 0.1, bad, 0.3, 0.4, 0.5), 0.01) is None
+    finger = OscMessageBuilder("/glove/finger")
+    finger.add_arg(2, "i")
+    finger.add_arg(bad, "d")
+    assert d.feed(finger.build().dgram, 0.02) is None
+    assert d.dropped == 2
+    kept = d.frame(0.03)
+    assert kept.bend == (0.1, 0.2, 0.3, 0.4, 0.5)  # the last good bends, nothing else
+
+
+def test_a_slight_overshoot_is_clamped_not_dropped() -> None:
+    frame = OscDecoder().feed(_typed("/glove/bend", "d", -0.02, 1.03, 0.5, 0.5, 0.5), 0.0)
+    assert frame.bend == (0.0, 1.0, 0.5, 0.5, 0.5) and frame.bend_norm[1] == 1.0
+
+
+@pytest.mark.parametrize("message", [
+    _typed("/glove/position", "d", 0.0, 1e308, 0.0),
+    _typed("/glove/position", "d", 0.0, 102.0, 0.0),
+    _typed("/glove/orientation", "d", 1e308, 0.0, 0.0, 1e308),
+])
+def test_absurd_positions_and_orientations_are_dropped(message: bytes) -> None:
+    d = OscDecoder()
+    assert d.feed(message, 0.0) is None and d.dropped == 1

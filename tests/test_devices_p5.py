@@ -11,7 +11,7 @@ import pytest
 from devices_support import FakeHid, no_stray_threads  # noqa: F401
 
 from app.devices import p5_protocol as proto
-from app.devices.base import DeviceStatus
+from app.devices.base import DeviceLost, DeviceStatus
 from app.devices.frame import Button, Valid, quat_from_yaw_pitch_roll
 from app.devices.one_euro import quat_angle
 from app.devices.p5 import MOUSE_OFF, MOUSE_ON, P5Decoder, P5Glove
@@ -214,3 +214,92 @@ def test_unplug_sets_lost_and_replug_resumes_within_a_second() -> None:
 def test_decoder_drops_what_is_not_a_report(bad: bytes) -> None:
     decoder = P5Decoder()
     assert decoder.decode(bad, 0.0) is None and decoder.invalid_reports == 1
+
+
+def _varied_reports(count: int, seed: int) -> list[bytes]:
+    """Reports whose data bytes are often 1 (bends of 0 and 1, LED values of 1), so a 1 inside
+    a report would be taken for a report start by a naive search."""
+    rng = np.random.default_rng(seed)
+    reports = []
+    for _ in range(count):
+        leds = tuple(proto.LedReading(int(led), int(rng.integers(-3, 4)), 1,
+                                      int(rng.integers(-3, 4)))
+                     for led in rng.permutation(8)[: int(rng.integers(0, 5))])
+        bends = tuple(int(b) for b in rng.choice([0, 1, 4, 16, 63], 5))
+        reports.append(proto.build_report(bends, int(rng.integers(0, 16)), leds))
+    return reports
+
+
+@pytest.mark.parametrize("junk", [*range(1, 26), 47, 48, 49, 100, 1000])
+def test_the_stream_realigns_after_any_number_of_junk_bytes(junk: int) -> None:
+    """Junk of every length between reports: every report but none is lost (the old search
+    looked only 8 and 16 bytes ahead and froze for good after 1, 2, 3, 5 ... junk bytes)."""
+    rng = np.random.default_rng(junk)
+    reports = _varied_reports(1000, junk)
+    noise = rng.integers(0, 256, junk, dtype=np.uint8).tobytes()
+    noise = noise.replace(b"\x01", b"\x02")  # junk that never looks like a start
+    stream = b"".join(reports[:500]) + noise + b"".join(reports[500:])
+    s = proto.ReportStream()
+    got = []
+    for at in range(0, len(stream), 24):  # hidapi reads of 24 bytes, now out of step
+        got += s.feed(stream[at:at + 24])
+    assert got == reports  # not one lost: the junk sits between two reports
+    assert s.dropped_bytes == junk and s.synced
+
+
+def test_junk_full_of_report_ids_costs_at_most_the_reports_it_hits() -> None:
+    rng = np.random.default_rng(11)
+    reports = _varied_reports(600, 11)
+    stream = bytearray()
+    for n, report in enumerate(reports):
+        stream += report
+        if n % 50 == 25:  # junk that does look like starts, and cuts into the next report
+            stream += bytes([1]) * int(rng.integers(1, 30)) + rng.integers(
+                0, 256, int(rng.integers(1, 30)), dtype=np.uint8).tobytes()
+    s = proto.ReportStream()
+    got = [r for at in range(0, len(stream), 17) for r in s.feed(stream[at:at + 17])]
+    assert len(set(got) & set(reports)) >= len(reports) - 2 * 12 - 1
+    assert all(proto.plausible_report(r) or proto.parse_report(r).valid for r in got)
+
+
+class _JunkHid(FakeHid):
+    """A glove whose interface sends only noise (never a pair of report starts)."""
+
+    def read(self, max_length: int, timeout_ms: int = 0) -> list[int]:
+        time.sleep(0.002)
+        return [0x55] * max_length
+
+
+def test_a_stream_that_stays_garbled_is_reported_lost_not_left_open() -> None:
+    glove = P5Glove(handle_factory=_JunkHid)
+    glove.open()
+    try:
+        deadline = time.monotonic() + 5.0
+        while time.monotonic() < deadline:
+            try:
+                assert glove.read(0.05) is None
+            except DeviceLost:
+                break
+            assert "out of step" in glove.last_error
+        assert glove.status == DeviceStatus.LOST
+        assert "held no usable report (the data stream is garbled)" in glove.last_error
+    finally:
+        glove.close()
+
+
+def test_positions_outside_the_usable_volume_are_flagged_invalid() -> None:
+    ref = _hand_reference()
+    decoder = P5Decoder(reference=ref)
+    rot = np.eye(3)
+    for origin, inside in (([0.0, 0.0, 0.6], True), ([0.0, 0.0, 20.0], False),
+                           ([3.0, 0.0, 0.6], False), ([0.0, -1.0, 1.5], False)):
+        leds = []
+        for led in (0, 3, 4, 5):
+            raw = proto.led_raw_for_position(rot @ ref[led] + np.array(origin))
+            leds.append(proto.LedReading(led, *(int(np.clip(round(r), -512, 511)) for r in raw)))
+        decoder.reset()
+        frame = decoder.decode(proto.build_report((1, 2, 3, 4, 5), 0, tuple(leds)), 0.0)
+        assert frame.is_valid(Valid.BENDS)  # the bends stay valid either way
+        assert frame.is_valid(Valid.POSITION) == inside
+        assert (frame.position is not None) == inside
+    assert decoder.implausible_positions == 3

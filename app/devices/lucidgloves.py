@@ -17,6 +17,15 @@ from app.devices.frame import Button, GloveFrame, Valid
 
 BAUD = 115200
 MAX_LINE = 512  # a longer line is noise (no framing), not a sample
+MAX_DIGITS = 6  # no analog value of the firmware has more; a longer number is line noise
+AVR_MAX, ESP32_MAX = 1023, 4095  # 10-bit and 12-bit ADCs (DEVICES.md)
+# The 12-bit scale is taken when the firmware announces itself: the OpenGloves firmware that
+# sends (ZV) firmware / (ZG) device type / (ZH) hand info encodes every analog value on
+# 0..4095 (its AlphaEncoding MAX_ANALOG_VALUE) [unverified on hardware]; or when at least
+# SCALE_SUSTAIN of the last SCALE_WINDOW lines read above 1023. One noisy line must not make
+# a full curl read 0.25 for the rest of the session.
+SCALE_WINDOW, SCALE_SUSTAIN = 60, 30
+_INFO_KEYS = ("ZV", "ZG", "ZH")
 
 # Alpha flags present only when true (Config.h / AlphaEncoding.cpp).
 ALPHA_FLAGS = {
@@ -95,20 +104,20 @@ def parse_alpha(line: str) -> LucidSample:
 
 
 def _int(text: str, key: str) -> int:
+    digits = text.lstrip("+-")
+    if len(digits) > MAX_DIGITS:
+        raise LineError(f"{key} holds a {len(digits)}-digit number, which no glove sends")
     try:
         return int(text)
     except ValueError:
-        raise LineError(f"{key} has no number ({text!r})") from None
+        raise LineError(f"{key} has no number ({text[:12]!r})") from None
 
 
 def parse_legacy(line: str) -> LucidSample:
     parts = line.strip().split("&")
     if len(parts) < 5:
         raise LineError(f"legacy line has {len(parts)} fields, needs at least 5")
-    try:
-        numbers = [int(p) for p in parts]
-    except ValueError:
-        raise LineError("legacy field is not a number") from None
+    numbers = [_int(p.strip(), f"legacy field {n + 1}") for n, p in enumerate(parts)]
     numbers += [0] * (13 - len(numbers))
     buttons = 0
     # fields 7.. are joyClick, trigger(analog), A, B, grab, pinch
@@ -130,15 +139,20 @@ def parse_line(line: str) -> LucidSample:
 
 
 class LucidDecoder:
-    """Lines → frames. ``analog_max`` is 1023 (AVR) or 4095 (ESP32); None detects it: it
-    starts at 1023 and latches 4095 once a larger value is seen."""
+    """Lines → frames. ``analog_max`` is 1023 (AVR) or 4095 (ESP32); None detects it: from
+    the firmware's (ZV) / (ZG) / (ZH) info when it sends any, else from a sustained range (see
+    ``SCALE_SUSTAIN``). A curl outside 0..analog_max is an outlier: the finger keeps its last
+    good bend and is flagged invalid for that frame, never read on the wrong scale."""
 
     def __init__(self, analog_max: int | None = None, source: str = "lucidgloves") -> None:
         self.fixed_max = analog_max
-        self.analog_max = analog_max or 1023
+        self.analog_max = analog_max or AVR_MAX
         self.source = source
         self.bad_lines = 0
+        self.outliers = 0  # finger values flagged invalid
         self.last_problem = ""
+        self._high: deque[bool] = deque(maxlen=SCALE_WINDOW)
+        self._last_norm = [0.0] * 5
 
     def decode(self, line: str, t: float, seq: int = 0) -> GloveFrame | None:
         try:
@@ -149,12 +163,30 @@ class LucidDecoder:
             return None
         return self.frame(sample, t, seq)
 
+    def _learn_scale(self, s: LucidSample) -> None:
+        if self.fixed_max is not None:
+            return
+        if any(key in _INFO_KEYS for key, _ in s.info):
+            self.fixed_max = self.analog_max = ESP32_MAX
+            return
+        if self.analog_max < ESP32_MAX:
+            self._high.append(AVR_MAX < max(s.curls) <= ESP32_MAX)
+            if sum(self._high) >= SCALE_SUSTAIN:
+                self.analog_max = ESP32_MAX
+
     def frame(self, s: LucidSample, t: float, seq: int = 0) -> GloveFrame:
-        if self.fixed_max is None and self.analog_max < 4095 and max(s.curls) > 1023:
-            self.analog_max = 4095
+        self._learn_scale(s)
         top = float(self.analog_max)
         curls = tuple(float(c) for c in s.curls)
-        norm = tuple(min(1.0, max(0.0, c / top)) for c in curls)  # curl = value / max
+        valid = Valid.BUTTONS
+        norm = []
+        for i, c in enumerate(curls):
+            if 0.0 <= c <= top:
+                self._last_norm[i] = c / top  # curl = value / max
+                valid |= Valid.finger(i)
+            else:
+                self.outliers += 1
+            norm.append(self._last_norm[i])
         extras: list[tuple[str, float]] = [
             ("joy_x", 2.0 * s.joystick[0] / top - 1.0),  # joystick = 2·value/max − 1
             ("joy_y", 2.0 * s.joystick[1] / top - 1.0),
@@ -166,8 +198,8 @@ class LucidDecoder:
                        for n, v in zip(names, s.splay, strict=True)]
         if s.joints is not None:
             extras += [(f"joint_{i // 4}_{i % 4}", v / top) for i, v in enumerate(s.joints)]
-        return GloveFrame(t=t, bend=curls, bend_norm=norm, bend_range=(0.0, top),
-                          buttons=int(s.buttons), valid=Valid.BENDS | Valid.BUTTONS, seq=seq,
+        return GloveFrame(t=t, bend=curls, bend_norm=tuple(norm), bend_range=(0.0, top),
+                          buttons=int(s.buttons), valid=valid, seq=seq,
                           source=self.source, extras=tuple(extras))
 
 

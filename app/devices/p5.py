@@ -19,6 +19,9 @@ from app.devices.frame import GloveFrame, Valid, normalise_raw
 
 MOUSE_OFF = [0x05, 0xFF]
 MOUSE_ON = [0x05, 0x01]
+# Bytes arriving for this long without one usable report: the stream is garbled (a glove in a
+# state we cannot read, another device on the interface). Say so and let the worker reopen.
+GARBLED_AFTER_S = 2.0
 
 
 class HidHandle(Protocol):
@@ -42,6 +45,7 @@ class P5Decoder:
         self.unwrapper = proto.LedUnwrapper()
         self._rotation = np.eye(3)  # last solved orientation, to place the hand with 1–2 LEDs
         self.invalid_reports = 0
+        self.implausible_positions = 0  # hand poses outside the towers' usable volume
 
     def decode(self, data: bytes, t: float, seq: int = 0) -> GloveFrame | None:
         report = proto.parse_report(data)
@@ -65,9 +69,13 @@ class P5Decoder:
         position = orientation = None
         if measured:
             position, orientation = self._pose(measured)
-            valid |= Valid.POSITION
-            if orientation is not None:
-                valid |= Valid.ORIENTATION
+            if proto.in_usable_volume(position):
+                valid |= Valid.POSITION
+                if orientation is not None:
+                    valid |= Valid.ORIENTATION
+            else:  # a reflection or a bad match: 102 m from the tower is no hand
+                self.implausible_positions += 1
+                position = orientation = None
         bends = tuple(float(b) for b in report.bends)
         return GloveFrame(
             t=t, bend=bends, bend_norm=normalise_raw(bends, 0.0, proto.BEND_MAX),
@@ -129,6 +137,8 @@ class P5Glove(GloveDevice):
         self._path = path
         self._handle: HidHandle | None = None
         self._stream = proto.ReportStream()
+        self._last_report = 0.0  # monotonic time of the last usable report (or of opening)
+        self._dropped_then = 0  # the stream's dropped bytes at that moment
         self._pending: deque[bytes] = deque()
         self.decoder = P5Decoder(source=self.identity_string())
         self.firmware: tuple[int, int] | None = None
@@ -161,6 +171,7 @@ class P5Glove(GloveDevice):
         handle.open_path(path)
         self._handle = handle
         self._stream.reset()
+        self._last_report, self._dropped_then = time.monotonic(), self._stream.dropped_bytes
         self._pending.clear()
         self.decoder.reset()
         # The glove starts emulating a mouse; the studio reads it as a glove instead.
@@ -210,4 +221,22 @@ class P5Glove(GloveDevice):
             except (OSError, ValueError) as error:
                 raise DeviceLost(f"P5 glove: read failed ({error})") from error
             if chunk:
-                self._pending.extend(self._stream.feed(chunk))
+                self._take(chunk)
+
+    def _take(self, chunk: list[int] | bytes) -> None:
+        """Feed the stream; while it is out of step say so in ``last_error``, and when it
+        stays garbled for ``GARBLED_AFTER_S`` report the glove lost (the worker reopens it)."""
+        reports = self._stream.feed(chunk)
+        now = time.monotonic()
+        if reports:
+            self._pending.extend(reports)
+            self._last_report, self._dropped_then = now, self._stream.dropped_bytes
+            self.last_error = ""
+            return
+        skipped = self._stream.dropped_bytes - self._dropped_then
+        if skipped:
+            self.last_error = (f"P5 glove: the report stream is out of step; {skipped} bytes "
+                               "skipped while looking for the next report")
+        if skipped and now - self._last_report > GARBLED_AFTER_S:
+            raise DeviceLost(f"P5 glove: {skipped} bytes in {now - self._last_report:.1f} s "
+                             "held no usable report (the data stream is garbled)")

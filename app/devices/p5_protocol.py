@@ -28,6 +28,11 @@ _WRAP_NEAR_EDGE = 409
 _WRAP_JUMP = 670
 # Pairwise LED distances may differ this much from the reference before a match is rejected.
 MATCH_TOLERANCE = 0.20
+# Where the towers can see a hand (DEVICES.md: "roughly X −35..43 cm, Y −60..50 cm, Z 38..98
+# cm"), widened by USABLE_MARGIN on every side since the figures are rough: a position beyond
+# is a reflection or a wrong LED match, not a hand.
+USABLE_VOLUME = ((-0.35, 0.43), (-0.60, 0.50), (0.38, 0.98))
+USABLE_MARGIN = 0.25
 
 
 @dataclass(frozen=True, slots=True)
@@ -120,35 +125,71 @@ def build_report(bends: tuple[int, ...], buttons: int = 0,
 
 
 class ReportStream:
-    """Reassembles 24-byte reports from hidapi reads. On Linux the stream can arrive shifted
-    by 8 or 16 bytes (DEVICES.md): when byte 0 is not the report id but byte 8 or 16 is, the
-    report starts there and its tail comes with the next read."""
+    """Reassembles 24-byte reports from hidapi reads, and finds their start again after any
+    number of junk bytes (on Linux the stream can arrive shifted by 8 or 16 bytes, DEVICES.md;
+    a flaky cable inserts or drops single bytes).
+
+    In step, a report starts every 24 bytes with the report id 1 and is taken as soon as it
+    is complete (no latency added). Out of step, a start is a byte 1 whose report is plausible
+    (no LED id twice) and is followed 24 bytes later by the next report id, so a 1 inside a
+    report's data is not taken for a start; the bytes before it are dropped and counted.
+    ``synced`` says honestly which state the stream is in."""
 
     def __init__(self) -> None:
         self._buffer = bytearray()
         self.dropped_bytes = 0
+        self.reports = 0
+        self.synced = False  # no report seen yet: the first one must be confirmed too
 
     def feed(self, chunk: bytes | bytearray | list[int]) -> list[bytes]:
         self._buffer.extend(bytes(chunk))
         reports: list[bytes] = []
         buf = self._buffer
-        while len(buf) >= 8:
-            if buf[0] == REPORT_ID:
-                if len(buf) < REPORT_SIZE:
-                    break
+        while len(buf) >= REPORT_SIZE:
+            if self.synced and buf[0] == REPORT_ID:  # (its LED slots are parse_report's)
                 reports.append(bytes(buf[:REPORT_SIZE]))
                 del buf[:REPORT_SIZE]
                 continue
-            shift = next((s for s in (8, 16) if len(buf) > s and buf[s] == REPORT_ID), 8)
-            del buf[:shift]
-            self.dropped_bytes += shift
-        if len(buf) > 4 * REPORT_SIZE:  # never grows without bound on garbage
-            self.dropped_bytes += len(buf)
-            buf.clear()
+            self.synced = False
+            start, confirmed = self._find_start()
+            self._drop(start)
+            if not confirmed:
+                break  # wait for the bytes that confirm (or refute) the candidate
+            self.synced = True
+        self.reports += len(reports)
         return reports
+
+    def _find_start(self) -> tuple[int, bool]:
+        """Where the next report starts in the buffer and whether that is confirmed; when
+        nothing can start a report, everything but a last partial report may go."""
+        buf = self._buffer
+        at = buf.find(REPORT_ID)
+        while at >= 0:
+            if len(buf) < at + REPORT_SIZE + 1:
+                return at, False  # too few bytes after it to tell yet
+            if plausible_report(buf[at:at + REPORT_SIZE]) and buf[at + REPORT_SIZE] == REPORT_ID:
+                return at, True
+            at = buf.find(REPORT_ID, at + 1)
+        return max(0, len(buf) - REPORT_SIZE), False
+
+    def _drop(self, count: int) -> None:
+        if count:
+            del self._buffer[:count]
+            self.dropped_bytes += count
 
     def reset(self) -> None:
         self._buffer.clear()
+        self.synced = False
+
+
+def plausible_report(data: bytes | bytearray) -> bool:
+    """Could these 24 bytes be a data report? Report id 1 and no LED id in two slots (all
+    other bit patterns are valid bends, buttons and sensor values)."""
+    if len(data) != REPORT_SIZE or data[0] != REPORT_ID:
+        return False
+    ids = [i for i in (data[5] & 0xF, data[6] >> 4, data[6] & 0xF, data[7] >> 4)
+           if not i & 0x8]
+    return len(set(ids)) == len(ids)
 
 
 class LedUnwrapper:
@@ -250,6 +291,14 @@ def led_position(v2: float, v1: float, h: float,
         return None
     zp = d / denom
     return np.array([-math.sin(ah) * zp, math.tan(a1) * zp - d / 2, math.cos(ah) * zp - 2 * d])
+
+
+def in_usable_volume(position: tuple[float, ...] | np.ndarray | None) -> bool:
+    """Is a hand position (m) one the towers can see (with the margin)?"""
+    if position is None:
+        return False
+    return all(math.isfinite(c) and lo - USABLE_MARGIN <= c <= hi + USABLE_MARGIN
+               for c, (lo, hi) in zip(position, USABLE_VOLUME, strict=True))
 
 
 def led_raw_for_position(p: np.ndarray, cal: HeadCalibration = HeadCalibration()

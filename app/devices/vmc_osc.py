@@ -22,6 +22,12 @@ from app.devices.frame import FINGERS, GloveFrame, Valid, normalise_raw
 
 VMC_PORT = 39539
 MAX_DATAGRAM = 65535
+# What a sender may mean by a bend 0..1 (a little over- or undershoot is clamped); beyond is
+# no bend at all, and ±1e308 must never reach the puppet. Positions in metres, components of
+# an orientation quaternion: beyond these limits a message is damage, not a pose.
+BEND_SLACK = 0.5
+POSITION_LIMIT_M = 100.0
+QUATERNION_LIMIT = 1e6
 # Each finger has three VRM bones; a full curl is about 90° at each joint.
 CURL_FULL_DEGREES = 270.0
 _BONE_PARTS = {
@@ -33,16 +39,26 @@ _BONE_PARTS = {
 }
 
 
-def _numbers(params: list, count: int) -> list[float] | None:
-    """``count`` finite numbers, or None (bools and strings are not numbers here)."""
+def _numbers(params: list, count: int, limit: float = QUATERNION_LIMIT) -> list[float] | None:
+    """``count`` finite numbers within ±``limit``, or None (bools and strings are not numbers
+    here)."""
     if len(params) != count:
         return None
     out = []
     for p in params:
-        if isinstance(p, bool) or not isinstance(p, int | float) or not math.isfinite(p):
+        if isinstance(p, bool) or not isinstance(p, int | float) or not math.isfinite(p) \
+                or abs(p) > limit:
             return None
         out.append(float(p))
     return out
+
+
+def _bends(params: list, count: int) -> list[float] | None:
+    """``count`` bends 0..1: slight overshoot is clamped, anything else refused."""
+    values = _numbers(params, count, 1.0 + BEND_SLACK)
+    if values is None or min(values) < -BEND_SLACK:
+        return None
+    return [min(1.0, max(0.0, v)) for v in values]
 
 
 def rotation_angle_degrees(qx: float, qy: float, qz: float, qw: float) -> float:
@@ -109,7 +125,7 @@ class OscDecoder:
             if len(params) < 8 or not isinstance(params[0], str):
                 raise ValueError("bad root message")
             values = _numbers(params[1:8], 7)
-            if values is None:
+            if values is None or max(map(abs, values[:3])) > POSITION_LIMIT_M:
                 raise ValueError("bad root values")
             self._position = (values[0], values[1], values[2])
             qx, qy, qz, qw = values[3:]
@@ -129,25 +145,26 @@ class OscDecoder:
 
     def _apply_glove(self, what: str, params: list) -> bool:
         if what == "bend":
-            values = _numbers(params, 5)
+            values = _bends(params, 5)
             if values is None:
-                raise ValueError("/glove/bend needs five numbers")
+                raise ValueError("/glove/bend needs five bends 0..1")
             self._bend, self._range = values, (0.0, 1.0)
             self._angles.clear()
             self._valid |= Valid.BENDS
         elif what == "finger":
             if len(params) != 2 or not isinstance(params[0], int) or not 0 <= params[0] < 5:
                 raise ValueError("/glove/finger needs a finger 0..4 and a value")
-            value = _numbers(params[1:], 1)
+            value = _bends(params[1:], 1)
             if value is None:
-                raise ValueError("/glove/finger value is not a number")
+                raise ValueError("/glove/finger value is not a bend 0..1")
             self._bend[params[0]] = value[0]
             self._range = (0.0, 1.0)
             self._valid |= Valid.finger(params[0])
         elif what == "position":
-            values = _numbers(params, 3)
+            values = _numbers(params, 3, POSITION_LIMIT_M)
             if values is None:
-                raise ValueError("/glove/position needs three numbers")
+                raise ValueError(f"/glove/position needs three numbers within "
+                                 f"±{POSITION_LIMIT_M:g} m")
             self._position = (values[0], values[1], values[2])
             self._valid |= Valid.POSITION
         elif what == "orientation":
