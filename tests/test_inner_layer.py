@@ -9,9 +9,11 @@ import numpy as np
 import pytest
 import trimesh
 
-from app.model.errors import MeshVolumeError
+from app.model import inner_layer
+from app.model.errors import MeshVolumeError, OperationCancelled
 from app.model.inner_layer import build_inner_layer
 from app.model.io.mesh_io import hull_from_arrays, load_mesh
+from app.model.mesh_edges import first_rows, is_watertight, is_winding_consistent
 from app.model.puppet import Hull, InnerLayer, InnerLayerParameters
 
 
@@ -173,7 +175,7 @@ def test_flat_meshes_are_refused() -> None:
 def test_bad_parameters_are_refused(sphere: trimesh.Trimesh) -> None:
     with pytest.raises(ValueError, match="inset"):
         build_inner_layer(_hull(sphere), InnerLayerParameters(target_count=10, inset=1.5))
-    with pytest.raises(ValueError, match="target_count"):
+    with pytest.raises(ValueError, match="target count must be between 1 and 10000"):
         build_inner_layer(_hull(sphere), InnerLayerParameters(target_count=0, inset=0.5))
 
 
@@ -206,3 +208,111 @@ def test_watertight_cheburashka(shared_meshes: Path) -> None:
     mesh = trimesh.Trimesh(hull.vertices, hull.faces, process=False)
     assert np.all(mesh.contains(layer.points))
     assert np.median(np.bincount(layer.vertex_to_inner)) >= 8  # 6669 vertices / ~400 points
+
+
+# -- dense meshes: a bounded subset is measured ----------------------------------------------
+
+
+@pytest.fixture
+def small_subset(monkeypatch: pytest.MonkeyPatch) -> int:
+    """The dense-mesh path on meshes the test can afford: measure at most 500 vertices."""
+    monkeypatch.setattr(inner_layer, "MAX_BALL_VERTICES", 500)
+    return 500
+
+
+def test_a_dense_sphere_measured_on_a_subset_matches_the_exact_layer(small_subset: int) -> None:
+    fine = trimesh.creation.icosphere(subdivisions=4)  # 2562 vertices: five times the subset
+    hull = _hull(fine)
+    for inset in (0.5, 1.0):
+        layer = build_inner_layer(hull, InnerLayerParameters(target_count=80, inset=inset))
+        _assert_well_formed(layer, hull)
+        assert 0.7 * 80 <= len(layer.points) <= 1.3 * 80
+        # the medial point of every vertex is the centre: points at (1 - inset) of the radius
+        assert np.linalg.norm(layer.points, axis=1).mean() == pytest.approx(1 - inset, abs=0.06)
+        assert np.all(fine.contains(layer.points))
+
+
+def test_a_dense_capsule_keeps_its_medial_axis(small_subset: int,
+                                                capsule: trimesh.Trimesh) -> None:
+    dense = capsule.subdivide()
+    assert len(dense.vertices) > 3 * small_subset
+    hull = _hull(dense)
+    layer = build_inner_layer(hull, InnerLayerParameters(target_count=60, inset=1.0))
+    _assert_well_formed(layer, hull)
+    assert np.linalg.norm(layer.points[:, :2], axis=1).max() < 0.15
+    pole = int(np.argmax(hull.vertices[:, 2]))
+    assert layer.points[layer.vertex_to_inner[pole], 2] > 2.4  # its cap's centre, not z = 0
+
+
+def test_a_measurement_never_crosses_a_gap_to_another_part(small_subset: int) -> None:
+    """Two spheres 1 % of their size apart (lips closed over a mouth slit): a vertex takes
+    its radius and inner point from its own part, never from the subset across the gap."""
+    upper = trimesh.creation.icosphere(subdivisions=4)
+    lower = upper.copy()
+    lower.apply_translation([0.0, 0.0, -2.02])
+    both = trimesh.util.concatenate([upper, lower])
+    hull = _hull(both)
+    layer = build_inner_layer(hull, InnerLayerParameters(target_count=60, inset=0.7))
+    side = hull.vertices[:, 2] > -1.01
+    for point in range(len(layer.points)):
+        members = side[layer.vertex_to_inner == point]
+        assert members.all() or not members.any()
+
+
+def test_a_dense_build_can_be_cancelled_while_it_measures(small_subset: int) -> None:
+    hull = _hull(trimesh.creation.icosphere(subdivisions=4))
+    seen: list[str] = []
+
+    def cancel_at_the_balls(fraction: float, message: str) -> None:
+        seen.append(message)
+        if message == "Fitting medial balls":
+            raise OperationCancelled("test")
+
+    with pytest.raises(OperationCancelled):
+        build_inner_layer(hull, progress=cancel_at_the_balls)
+    assert "Choosing where to measure the dense mesh" in seen
+    assert "Grouping hull vertices into inner points" not in seen
+
+
+def test_the_subset_is_spread_evenly_and_bounded() -> None:
+    mesh = trimesh.creation.icosphere(subdivisions=5)  # 10242 vertices
+    chosen = inner_layer._spread_subset(np.asarray(mesh.vertices), float(mesh.area), 1000)
+    assert 600 <= len(chosen) <= 1150 and np.all(np.diff(chosen) > 0)
+    # every vertex of the sphere has a chosen vertex close by (no bald patch)
+    from scipy.spatial import cKDTree
+    gap, _ = cKDTree(mesh.vertices[chosen]).query(mesh.vertices)
+    assert gap.max() < 4 * np.sqrt(mesh.area / 1000)
+
+
+# -- the mesh bookkeeping agrees with trimesh's -----------------------------------------------
+
+
+def _meshes_to_judge() -> list[trimesh.Trimesh]:
+    closed = trimesh.creation.icosphere(subdivisions=2)
+    flipped = closed.copy()
+    flipped.faces[7] = flipped.faces[7][::-1]
+    holed = closed.copy()
+    holed.faces = holed.faces[5:]
+    tripled = closed.copy()  # one edge shared by three triangles
+    tripled.faces = np.vstack([tripled.faces, [[0, 1, 100]]])
+    return [closed, flipped, holed, tripled, trimesh.creation.box(),
+            trimesh.creation.capsule(count=[8, 8])]
+
+
+@pytest.mark.parametrize("which", range(6))
+def test_watertight_and_winding_are_judged_as_trimesh_does(which: int) -> None:
+    mesh = _meshes_to_judge()[which]
+    faces = np.asarray(mesh.faces)
+    judged = trimesh.Trimesh(mesh.vertices, faces, process=False)
+    assert is_watertight(faces) == judged.is_watertight
+    assert is_winding_consistent(faces) == judged.is_winding_consistent
+
+
+def test_first_rows_is_numpy_unique_of_rows() -> None:
+    rng = np.random.default_rng(4)
+    for rows in (rng.integers(0, 5, (400, 3)), rng.integers(-3, 3, (300, 2)),
+                 rng.integers(0, 2**40, (200, 3)) // 2**30):
+        _, first, inverse = np.unique(rows, axis=0, return_index=True, return_inverse=True)
+        mine_first, mine_inverse = first_rows(rows)
+        assert np.array_equal(mine_first, first)
+        assert np.array_equal(mine_inverse, inverse.reshape(-1))

@@ -385,3 +385,20 @@ def test_a_mesh_without_colour_has_none_even_with_uvs(shared_meshes: Path) -> No
     # spot.obj has UVs but no texture image: trimesh's placeholder is not a colour.
     assert load_mesh(shared_meshes / "spot.obj").colors is None
     assert load_mesh(shared_meshes / "cheburashka.obj").colors is None
+
+
+def test_loading_reports_progress_and_can_be_cancelled(tmp_path: Path) -> None:
+    from app.model.errors import OperationCancelled
+
+    path = _icosphere_file(tmp_path, ".ply")
+    calls: list[tuple[float, str]] = []
+    load_mesh(path, progress=lambda f, text: calls.append((f, text)))
+    fractions = [f for f, _ in calls]
+    assert fractions == sorted(fractions) and fractions[-1] == 1.0 and len(calls) >= 5
+
+    def cancel(fraction: float, text: str) -> None:
+        if text == "Orienting the mesh":
+            raise OperationCancelled(str(path))
+
+    with pytest.raises(OperationCancelled):  # not turned into "damaged file"
+        load_mesh(path, progress=cancel)

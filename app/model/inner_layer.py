@@ -30,6 +30,17 @@ Per hull vertex v with outward unit normal n:
 5. **Outer counterweight rest offset** (THESIS §2, skin): along the outward normal, a quarter of
    the local thickness 2r, clamped to [0.2 %, 5 %] of the bounding-box diagonal, so thin parts
    (ears) get a thin skin and no counterweight sits absurdly far out on thick ones.
+
+**Dense meshes.** Up to ``MAX_BALL_VERTICES`` vertices every vertex gets its own ray and ball.
+A shrinking-ball query near a medial point is close to every surface sample at once (the
+centre of a sphere is), so that step grows with the square of the vertex count: 41k vertices
+took a minute, 164k more than five. A denser mesh is therefore measured on a bounded, evenly
+spread subset — one vertex per cell of a grid sized to give about ``MAX_BALL_VERTICES`` of
+them, tested against about three times as many surface samples — and every other vertex takes
+the medial radius and the cluster of the subset vertex nearest to it *along the surface*
+(multi-source Dijkstra over the edges, so a vertex of the upper lip never takes its radius or
+its inner point from the lower lip across the mouth slit). The inner layer holds a few hundred
+points; a 1.7-million-vertex sculpt then opens in seconds, with progress and cancel.
 """
 
 from __future__ import annotations
@@ -39,11 +50,14 @@ from collections.abc import Callable
 import numpy as np
 import trimesh
 from scipy import sparse
+from scipy.sparse.csgraph import dijkstra
 from scipy.spatial import cKDTree
 
 from app.model.errors import MeshVolumeError
 from app.model.io.mesh_io import vertex_normals
+from app.model.mesh_edges import is_watertight
 from app.model.puppet import Hull, InnerLayer, InnerLayerParameters
+from app.model.ranges import range_problems
 
 ProgressCallback = Callable[[float, str], None]
 
@@ -58,6 +72,10 @@ _LLOYD_ITERATIONS = 30
 _OUTER_FRACTION = 0.25  # outer offset = this times the local thickness
 _OUTER_MIN, _OUTER_MAX = 0.002, 0.05  # ... clamped to these fractions of the diagonal
 _RAY_CHUNKS = 8
+MAX_BALL_VERTICES = 8000  # above this, rays and balls run on an evenly spread subset
+_SAMPLES_PER_BALL = 3  # surface samples per ball vertex (a vertex and two triangle centres)
+_BALL_CHUNK = 2000  # balls per tree query: progress (and cancel) at least this often
+_SUBSET_NEIGHBOURS = 8  # the subset's "mesh neighbours" for filling missed rays
 
 
 class _Progress:
@@ -95,19 +113,23 @@ def build_inner_layer(
     normals = _unit_normals(hull, vertices, faces)
     mesh = trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
 
-    thickness, valid, normals = _ray_thickness(mesh, normals, diagonal, report)
-    thickness = _fill_from_neighbours(thickness, valid, faces, len(vertices))
-    thickness = _clamp_spikes(vertices, thickness)
+    balls, samples, graph = _measured_vertices(mesh, report)
+    thickness, valid, normals = _ray_thickness(mesh, balls, normals, diagonal, report)
+    thickness = _fill_from_neighbours(thickness, valid, graph)
+    thickness = _clamp_spikes(vertices[balls], thickness)
     report(0.45, "Fitting medial balls")
-    radius = _shrink_balls(mesh, normals, 0.5 * thickness)
+    radius = _shrink_balls(vertices[balls], normals[balls], 0.5 * thickness, samples, report)
+    source = _nearest_along_surface(mesh, balls, report)
+    radius = radius[source]
     medial = vertices - normals * radius[:, None]
     inner_positions = vertices + parameters.inset * (medial - vertices)
     report(0.6, "Grouping hull vertices into inner points")
 
-    count = min(parameters.target_count, len(vertices))
+    count = min(parameters.target_count, len(balls))
     features = np.hstack([inner_positions, _HULL_WEIGHT * vertices])
-    labels = _kmeans(features, count, report, start=0.6, stop=0.97)
+    labels = _kmeans(features[balls], count, report, start=0.6, stop=0.97)[source]
     points = _centroids(inner_positions, labels)
+    report(0.98, "Keeping the inner points inside the hull")
     points = _keep_inside(mesh, points, inner_positions, labels)
 
     local_thickness = 2.0 * radius
@@ -129,10 +151,9 @@ def build_inner_layer(
 
 
 def _check_parameters(parameters: InnerLayerParameters) -> None:
-    if int(parameters.target_count) < 1:
-        raise ValueError(f"target_count must be at least 1, not {parameters.target_count}")
-    if not 0.0 <= float(parameters.inset) <= 1.0:
-        raise ValueError(f"inset must lie between 0 and 1, not {parameters.inset}")
+    problems = range_problems(parameters)  # the ranges InnerLayerParameters declares
+    if problems:
+        raise ValueError(problems[0])
 
 
 def _check_volume(vertices: np.ndarray, faces: np.ndarray) -> None:
@@ -162,15 +183,102 @@ def _unit_normals(hull: Hull, vertices: np.ndarray, faces: np.ndarray) -> np.nda
 
 
 # --------------------------------------------------------------------------------------------
+# which vertices are measured
+
+
+def _measured_vertices(mesh: trimesh.Trimesh, report: _Progress
+                       ) -> tuple[np.ndarray, np.ndarray, sparse.csr_matrix]:
+    """The vertices that get a ray and a ball, the surface samples their balls are tested
+    against, and the neighbour graph among them that fills rays which missed: every vertex,
+    every vertex and triangle centre, the mesh's edges — or, for a dense mesh, a spread
+    subset, about three samples per ball, and the subset's nearest neighbours."""
+    vertices = np.asarray(mesh.vertices)
+    n = len(vertices)
+    if n <= MAX_BALL_VERTICES:
+        samples = np.vstack([vertices, np.asarray(mesh.triangles_center)])
+        return np.arange(n), samples, _adjacency(np.asarray(mesh.faces), n)
+    report(0.01, "Choosing where to measure the dense mesh")
+    area = float(mesh.area)
+    balls = _spread_subset(vertices, area, MAX_BALL_VERTICES)
+    report(0.02, "Choosing where to measure the dense mesh")
+    samples = vertices[_spread_subset(vertices, area, _SAMPLES_PER_BALL * MAX_BALL_VERTICES)]
+    graph = _neighbour_graph(vertices[balls], _SUBSET_NEIGHBOURS)
+    report(0.03, "Preparing the ray caster")
+    # one ray builds the ray caster's scene (seconds on a dense mesh) between two reports
+    mesh.ray.intersects_any(vertices[:1], np.array([[0.0, 0.0, 1.0]]))
+    report(0.04, "Measuring thickness")
+    return balls, samples, graph
+
+
+def _spread_subset(vertices: np.ndarray, area: float, target: int) -> np.ndarray:
+    """Sorted indices of about ``target`` vertices spread evenly over the surface: the first
+    vertex in each occupied cell of a cubic grid whose cell size gives that many cells
+    (deterministic: the same mesh always gives the same subset)."""
+    low = vertices.min(axis=0)
+    cell = max(np.sqrt(area / target), 1e-12)
+    for _ in range(6):
+        cells = np.floor((vertices - low) / cell).astype(np.int64)
+        span = cells.max(axis=0) + 1
+        key = (cells[:, 0] * span[1] + cells[:, 1]) * span[2] + cells[:, 2]
+        _, first = np.unique(key, return_index=True)
+        if len(first) <= 1.15 * target:
+            break
+        cell *= np.sqrt(len(first) / target)
+    return np.sort(first)
+
+
+def _neighbour_graph(points: np.ndarray, k: int) -> sparse.csr_matrix:
+    """Symmetric 0/1 graph joining each point to its ``k`` nearest others."""
+    k = min(k + 1, len(points))
+    _, near = cKDTree(points).query(points, k=k)
+    rows = np.repeat(np.arange(len(points)), k - 1)
+    cols = near[:, 1:].reshape(-1)
+    graph = sparse.coo_matrix((np.ones(len(rows)), (rows, cols)),
+                              shape=(len(points), len(points))).tocsr()
+    return ((graph + graph.T) > 0).astype(np.float64).tocsr()
+
+
+def _nearest_along_surface(mesh: trimesh.Trimesh, balls: np.ndarray, report: _Progress
+                           ) -> np.ndarray:
+    """For every vertex the position in ``balls`` of the measured vertex nearest along the
+    mesh's edges (itself when it is measured). Vertices no edge path reaches (a shell without
+    a measured vertex) take the nearest measured vertex in space."""
+    n = len(mesh.vertices)
+    if len(balls) == n:
+        return np.arange(n)
+    report(0.52, "Spreading the measurements over the dense mesh")
+    vertices, faces = np.asarray(mesh.vertices), np.asarray(mesh.faces)
+    rows, cols = np.concatenate([faces[:, 0], faces[:, 1], faces[:, 2]]), \
+        np.concatenate([faces[:, 1], faces[:, 2], faces[:, 0]])
+    lengths = np.linalg.norm(vertices[rows] - vertices[cols], axis=1) + 1e-300
+    edges = sparse.csr_matrix((lengths, (rows, cols)), shape=(n, n))
+    report(0.55, "Spreading the measurements over the dense mesh")
+    distance, _, source = dijkstra(edges, directed=False, indices=balls, min_only=True,
+                                   return_predecessors=True)
+    position = np.full(n, -1, dtype=np.int64)
+    position[balls] = np.arange(len(balls))
+    nearest = np.full(n, -1, dtype=np.int64)
+    reached = np.isfinite(distance) & (source >= 0)
+    nearest[reached] = position[source[reached]]
+    if not reached.all():
+        _, near = cKDTree(vertices[balls]).query(vertices[~reached], k=1)
+        nearest[~reached] = near
+    report(0.58, "Spreading the measurements over the dense mesh")
+    return nearest
+
+
+# --------------------------------------------------------------------------------------------
 # step 1: thickness by inward rays
 
 
 def _cast(
-    mesh: trimesh.Trimesh, directions: np.ndarray, diagonal: float, report: _Progress
+    mesh: trimesh.Trimesh, index: np.ndarray, directions: np.ndarray, diagonal: float,
+    report: _Progress
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Distance from each vertex along its direction to the first triangle not its own (NaN on
-    a miss) and the cosine between that triangle's normal and the ray (NaN on a miss)."""
-    vertices = np.asarray(mesh.vertices)
+    """Distance from each vertex ``index[i]`` along ``directions[i]`` to the first triangle not
+    its own (NaN on a miss) and the cosine between that triangle's normal and the ray (NaN on
+    a miss)."""
+    vertices = np.asarray(mesh.vertices)[index]
     n = len(vertices)
     # Offset the origins a little so a ray does not start on its own triangles; the second
     # term covers single-precision ray engines on models far from the origin.
@@ -187,7 +295,7 @@ def _cast(
                 origins[lo:hi], directions[lo:hi], multiple_hits=False, return_locations=True
             )
             ray = ray + lo
-            foreign = ~np.any(faces[tri] == ray[:, None], axis=1)  # not a triangle of v itself
+            foreign = ~np.any(faces[tri] == index[ray][:, None], axis=1)  # not v's own triangle
             length = np.linalg.norm(location - vertices[ray], axis=1)
             keep = foreign & (length > 2 * epsilon)
             distance[ray[keep]] = length[keep]
@@ -199,19 +307,20 @@ def _cast(
 
 
 def _ray_thickness(
-    mesh: trimesh.Trimesh, normals: np.ndarray, diagonal: float, report: _Progress
+    mesh: trimesh.Trimesh, index: np.ndarray, normals: np.ndarray, diagonal: float,
+    report: _Progress
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Thickness along -n, which rays count as valid, and the normals (turned round when they
-    point inward). A ray is valid when it meets the far wall from the inside: the hit
-    triangle faces the same way as most first hits do (for a well-wound mesh a back face),
-    not grazing. Hits facing the other way are rays that slipped out through a hole or met
-    another shell from outside."""
-    distance, facing = _cast(mesh, -normals, diagonal, report)
+    """Thickness along -n from the vertices ``index``, which rays count as valid, and all the
+    normals (turned round when they point inward). A ray is valid when it meets the far wall
+    from the inside: the hit triangle faces the same way as most first hits do (for a
+    well-wound mesh a back face), not grazing. Hits facing the other way are rays that
+    slipped out through a hole or met another shell from outside."""
+    distance, facing = _cast(mesh, index, -normals[index], diagonal, report)
     hits = np.count_nonzero(~np.isnan(distance))
     if hits < 0.9 * len(distance):
         # Many misses: perhaps the normals point inward. Inward rays from a closed surface
         # always meet it again, outward ones mostly escape, so keep the side that hits more.
-        out_distance, out_facing = _cast(mesh, normals, diagonal, report)
+        out_distance, out_facing = _cast(mesh, index, normals[index], diagonal, report)
         if np.count_nonzero(~np.isnan(out_distance)) > hits:
             normals, distance, facing = -normals, out_distance, out_facing
     measured = ~np.isnan(facing)
@@ -240,14 +349,13 @@ def _adjacency(faces: np.ndarray, n: int) -> sparse.csr_matrix:
 
 
 def _fill_from_neighbours(
-    thickness: np.ndarray, valid: np.ndarray, faces: np.ndarray, n: int
+    thickness: np.ndarray, valid: np.ndarray, graph: sparse.csr_matrix
 ) -> np.ndarray:
     """Vertices whose ray missed (holes) or met a front face take the mean thickness of their
-    measured mesh neighbours, growing ring by ring; a shell with no measured vertex at all
-    takes the median of the whole mesh."""
+    measured neighbours in ``graph`` (mesh edges, or a subset's nearest neighbours), growing
+    ring by ring; a shell with no measured vertex at all takes the median of the whole mesh."""
     thickness = thickness.copy()
     known = valid.copy()
-    graph = _adjacency(faces, n)
     while not np.all(known):
         values = np.where(known, thickness, 0.0)
         total = graph @ values
@@ -273,21 +381,27 @@ def _clamp_spikes(vertices: np.ndarray, thickness: np.ndarray) -> np.ndarray:
 # step 2: medial radius by shrinking balls
 
 
-def _shrink_balls(mesh: trimesh.Trimesh, normals: np.ndarray, radius: np.ndarray) -> np.ndarray:
-    """Shrink each tangent ball at v (centre v - r n) until no surface sample lies strictly
-    inside it. Samples are the vertices and the triangle centroids."""
-    vertices = np.asarray(mesh.vertices)
-    samples = np.vstack([vertices, np.asarray(mesh.triangles_center)])
+def _shrink_balls(points: np.ndarray, normals: np.ndarray, radius: np.ndarray,
+                  samples: np.ndarray, report: _Progress) -> np.ndarray:
+    """Shrink each tangent ball at a point (centre p - r n) until no surface sample lies
+    strictly inside it. The tree is queried ``_BALL_CHUNK`` balls at a time, so a large job
+    reports progress (and can be cancelled) often; the result does not depend on the chunks."""
     tree = cKDTree(samples)
     radius = radius.copy()
     active = np.flatnonzero(radius > 0)
     cos_separation = np.cos(np.radians(_SEPARATION_DEG))
-    for _ in range(_SHRINK_ITERATIONS):
+    for iteration in range(_SHRINK_ITERATIONS):
         if len(active) == 0:
             break
-        p, n, r = vertices[active], normals[active], radius[active]
+        p, n, r = points[active], normals[active], radius[active]
         centre = p - n * r[:, None]
-        distance, nearest = tree.query(centre, k=1)
+        nearest = np.empty(len(active), dtype=np.int64)
+        distance = np.empty(len(active))
+        for lo in range(0, len(active), _BALL_CHUNK):
+            distance[lo:lo + _BALL_CHUNK], nearest[lo:lo + _BALL_CHUNK] = tree.query(
+                centre[lo:lo + _BALL_CHUNK], k=1)
+            report(0.45 + 0.07 * min(1.0, (iteration + lo / len(active)) / 8),
+                   "Fitting medial balls")
         q = samples[nearest]
         inside = distance < r * (1.0 - _BALL_TOLERANCE)
         pq = p - q
@@ -360,7 +474,7 @@ def _keep_inside(
     """On a closed hull, an inner point whose cluster bends round a concave region can have its
     centroid just outside; such a point moves to its member inner position nearest the centroid
     (which is inside: it lies between a hull vertex and its medial point)."""
-    if not mesh.is_watertight:
+    if not is_watertight(np.asarray(mesh.faces)):
         return points  # inside/outside is undefined for open meshes
     outside = np.flatnonzero(~mesh.contains(points))
     points = points.copy()

@@ -46,9 +46,11 @@ def puppet_from_mesh(
     from app.model.io.mesh_io import load_mesh
 
     path = Path(path)
-    hull = load_mesh(path, unit_normalize=unit_normalize)
+    loading = None if progress is None else (lambda f, text: progress(0.3 * f, text))
+    building = None if progress is None else (lambda f, text: progress(0.3 + 0.7 * f, text))
+    hull = load_mesh(path, unit_normalize=unit_normalize, progress=loading)
     try:
-        inner = build_inner_layer(hull, parameters or InnerLayerParameters(), progress=progress)
+        inner = build_inner_layer(hull, parameters or InnerLayerParameters(), progress=building)
     except MeshVolumeError as exc:
         raise PuppetFileError(path, str(exc)) from None
     return Puppet(

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import io
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +27,10 @@ from app.model.io.mesh_checks import (
     check_stl,
     explain,
 )
+from app.model.mesh_edges import cross, first_rows, float_rows_as_keys, is_winding_consistent
 from app.model.puppet import Hull
+
+Progress = Callable[[float, str], None]
 
 MESH_SUFFIXES: tuple[str, ...] = (".obj", ".ply", ".stl", ".off", ".gltf", ".glb")
 SAVE_SUFFIXES: tuple[str, ...] = (".obj", ".ply")
@@ -50,7 +54,8 @@ def _supported() -> str:
 # loading
 
 
-def load_mesh(path: str | Path, unit_normalize: bool = False) -> Hull:
+def load_mesh(path: str | Path, unit_normalize: bool = False,
+              progress: Progress | None = None) -> Hull:
     """Load a triangulated mesh file as a hull.
 
     Vertices at the same position are merged (texture seams split them in OBJ/glTF files, STL
@@ -60,12 +65,17 @@ def load_mesh(path: str | Path, unit_normalize: bool = False) -> Hull:
 
     ``unit_normalize`` moves the bounding-box centre to the origin and scales uniformly so the
     largest bounding-box extent is 1 (the model then fits the unit cube [-0.5, 0.5]^3).
+    ``progress(fraction, text)`` hears of each step (a dense mesh takes seconds); it may
+    raise to cancel.
     """
     path = Path(path)
     suffix = path.suffix.lower()
+    report = progress or (lambda _fraction, _text: None)
+    report(0.0, f"Reading {path.name}")
     data = _read_bytes(path, suffix)
+    report(0.1, f"Reading {path.name}")
     vertices, faces, colors = _parse(path, suffix, data)
-    return hull_from_arrays(path, vertices, faces, unit_normalize, colors)
+    return hull_from_arrays(path, vertices, faces, unit_normalize, colors, progress)
 
 
 def hull_from_arrays(
@@ -74,9 +84,12 @@ def hull_from_arrays(
     faces: np.ndarray,
     unit_normalize: bool = False,
     colors: np.ndarray | None = None,
+    progress: Progress | None = None,
 ) -> Hull:
     """Clean raw vertex/face arrays (and optional (n, 3) uint8 vertex colours) into a hull
     (``path`` only names the source in errors)."""
+    report = progress or (lambda _fraction, _text: None)
+    report(0.5, "Cleaning the mesh")
     vertices = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
     faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
     if colors is not None:
@@ -94,6 +107,7 @@ def hull_from_arrays(
     _check_scale(path, vertices)
     vertices, faces, kept = _merge_by_position(vertices, faces)
     colors = None if colors is None else colors[kept]
+    report(0.6, "Cleaning the mesh")
     faces = _drop_bad_faces(vertices, faces)
     if len(faces) == 0:
         raise PuppetFileError(
@@ -101,11 +115,14 @@ def hull_from_arrays(
         )
     vertices, faces, used = _drop_unreferenced(vertices, faces)
     colors = None if colors is None else colors[used]
+    report(0.75, "Orienting the mesh")
     faces = _orient_outward(vertices, faces)
     if unit_normalize:
         vertices = _unit_normalized(vertices)
-    return Hull(vertices=vertices, faces=faces, normals=vertex_normals(vertices, faces),
-                colors=colors)
+    report(0.85, "Computing normals")
+    normals = vertex_normals(vertices, faces)
+    report(1.0, "Mesh ready")
+    return Hull(vertices=vertices, faces=faces, normals=normals, colors=colors)
 
 
 def _read_bytes(path: Path, suffix: str) -> bytes:
@@ -232,8 +249,7 @@ def _merge_by_position(
     without duplicates keep their numbering; UV seams and STL triangle soups become one
     connected surface). Also returns which input vertex each kept vertex is (its colour)."""
     vertices = vertices + 0.0  # -0.0 and 0.0 are the same place
-    _, first, inverse = np.unique(vertices, axis=0, return_index=True, return_inverse=True)
-    inverse = inverse.reshape(-1)
+    first, inverse = first_rows(float_rows_as_keys(vertices))
     order = np.argsort(first, kind="stable")
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
@@ -248,12 +264,12 @@ def _drop_bad_faces(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     )
     faces = faces[~repeated]
     tri = vertices[faces]
-    doubled_area = np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    doubled_area = np.linalg.norm(cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
     diagonal = float(np.linalg.norm(np.ptp(vertices, axis=0)))
     faces = faces[doubled_area > 1e-14 * max(diagonal, 1e-300) ** 2]
     if len(faces) == 0:
         return faces
-    _, first = np.unique(np.sort(faces, axis=1), axis=0, return_index=True)
+    first, _ = first_rows(np.sort(faces, axis=1))
     return faces[np.sort(first)]
 
 
@@ -269,14 +285,13 @@ def _drop_unreferenced(
 def _orient_outward(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """Turn a consistently wound mesh whose triangles face inward the right way out: the inner
     layer is built along -normal, so inward normals would put it outside the puppet."""
-    mesh = trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
-    if not mesh.is_winding_consistent:
+    if not is_winding_consistent(faces):
         return faces
     # Signed volume about the bounding-box centre: exact for closed meshes and a good vote
     # for meshes with small holes (suzanne).
     centre = 0.5 * (vertices.min(axis=0) + vertices.max(axis=0))
     tri = vertices[faces] - centre
-    signed = float(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum())
+    signed = float(np.einsum("ij,ij->i", tri[:, 0], cross(tri[:, 1], tri[:, 2])).sum())
     return faces[:, ::-1].copy() if signed < 0 else faces
 
 
@@ -287,14 +302,20 @@ def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     -normal. A vertex whose face normals cancel out gets the direction away from the
     bounding-box centre, so every normal is unit length."""
     tri = vertices[faces]
-    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    face_normals = cross / np.maximum(np.linalg.norm(cross, axis=1), 1e-300)[:, None]
-    normals = np.zeros_like(vertices)
+    doubled = cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    face_normals = doubled / np.maximum(np.linalg.norm(doubled, axis=1), 1e-300)[:, None]
+    weighted = []
     for corner in range(3):
         a = tri[:, (corner + 1) % 3] - tri[:, corner]
         b = tri[:, (corner + 2) % 3] - tri[:, corner]
-        angle = np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), np.einsum("ij,ij->i", a, b))
-        np.add.at(normals, faces[:, corner], face_normals * angle[:, None])
+        angle = np.arctan2(np.linalg.norm(cross(a, b), axis=1), np.einsum("ij,ij->i", a, b))
+        weighted.append(face_normals * angle[:, None])
+    # one bincount per axis over corner 0, 1, 2 of every face in turn: the same additions in
+    # the same order as adding corner by corner (bit for bit), without np.add.at's slowness
+    corners = faces.T.reshape(-1)
+    weights = np.concatenate(weighted)
+    normals = np.column_stack([np.bincount(corners, weights[:, k], minlength=len(vertices))
+                               for k in range(3)])
     length = np.linalg.norm(normals, axis=1)
     bad = length <= 1e-12
     if np.any(bad):

@@ -283,8 +283,10 @@ def _load_layers(parsed: _Parsed, path: Path, problems: _Problems, progress: Pro
             parsed.mesh_line))
         return None, None
     _report(progress, 0.2, f"Loading {mesh_file.name}")
+    loading = None if progress is None else (lambda f, text: progress(0.2 + 0.2 * f, text))
     try:
-        hull = load_mesh(mesh_file, unit_normalize=parsed.puppet.unit_normalize)
+        hull = load_mesh(mesh_file, unit_normalize=parsed.puppet.unit_normalize,
+                         progress=loading)
     except PuppetFileError as error:
         # the user opened the puppet: name it and its MESH line, then the mesh's trouble
         problems.add(PuppetFileError(
