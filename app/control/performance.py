@@ -46,8 +46,10 @@ from app.devices.frame import GloveFrame, Valid
 from app.devices.one_euro import FilterSettings, GloveFilter, OneEuroParams
 from app.devices.simulated import SimulatedGlove
 from app.devices.takes import ReplayGlove, TakeRecorder
+from app.model.errors import PuppetFileError
 from app.model.glove_profile import GloveProfile
 from app.model.puppet import Puppet
+from app.model.skin_parameters import SkinSolver
 from app.solver.binding import connection_vertex_mask
 from app.solver.kinematics import element_transforms, rest_state
 from app.solver.pipeline import HandRotation, SkinPipeline, build_pipeline, run_frame
@@ -81,6 +83,25 @@ class PerformanceConfig:
     backend: str = "numba"
     expression_blend: float = 0.25
     extra_entries: tuple[MatrixEntry, ...] = ()  # e.g. EFFECTOR entries for multi-mouse
+
+
+class SkinDiverged(PuppetFileError):
+    """The skin's springs blew up (an explicit solver too stiff for its timestep): no frame
+    with NaN vertices is ever shown, recorded or exported. Names the puppet file, so the
+    command line prints it as its one line and exits 2."""
+
+    def __init__(self, puppet: Puppet, frame: int) -> None:
+        skin = puppet.skin
+        if skin.solver is SkinSolver.XPBD:
+            how = "the XPBD solver"
+            advice = "lower the compliance or the sub-steps"
+        else:
+            how = (f"the {skin.solver.value} solver with spring constant "
+                   f"{skin.spring_constant:g} and timestep {skin.timestep:g}")
+            advice = "lower the spring constant or the timestep, or use the XPBD solver"
+        super().__init__(puppet.path or puppet.name or "puppet",
+                         f"the skin simulation became unstable at frame {frame} ({how}): its "
+                         f"vertices are no longer finite numbers; {advice}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -231,6 +252,8 @@ class Performance:
         goals, errors = self._mouse(u, yaw, stretch)
         T, rotations = self._pose(pose)
         vertices = run_frame(self.pipe, self.ids, T, rotations)
+        if not np.isfinite(vertices).all():
+            raise SkinDiverged(self.puppet, self.index)
         latency = (time.perf_counter() - start) * 1000.0
         cpu = (time.thread_time() - cpu_start) * 1000.0
         if frame is not None or fade_u == 0:

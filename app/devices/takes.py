@@ -108,11 +108,8 @@ def decode_take(data: bytes, path: str | Path = "<take>") -> Take:
     if data.startswith(PERFORMANCE_MAGIC):
         header, inner, at = split_performance_take(data, path)
         take = decode_take(inner, path)
-        total = performance_header(header, path).total_ticks
-        if len(data) < at + 8 * total:
-            raise bad(f"the file is cut short: it holds no schedule for its {total} ticks")
-        schedule = np.frombuffer(data, dtype="<i8", count=total, offset=at).astype(np.int64)
-        if total and (schedule.min() < -1 or schedule.max() >= len(take.frames)):
+        schedule = performance_arrays(data, at, performance_header(header, path), path)[0]
+        if len(schedule) and (schedule.min() < -1 or schedule.max() >= len(take.frames)):
             raise bad("its schedule names a frame the take does not have")
         take.schedule = schedule
         return take
@@ -238,10 +235,21 @@ class PerformanceHeader:
     element_ids: tuple[int, ...]
     armed: tuple[str, ...]
     has_inputs: bool
+    columns: tuple[str, ...]
 
     @property
     def total_ticks(self) -> int:
         return self.ticks + self.preroll
+
+    @property
+    def array_bytes(self) -> list[int]:
+        """Sizes of the arrays after the frames: schedule (i64) and lost-for (f64) per tick
+        with the pre-roll, then inputs (f64 per column) and element transforms (4x4 f64 per
+        element) per tick of the take proper when it has them."""
+        sizes = [8 * self.total_ticks, 8 * self.total_ticks]
+        if self.has_inputs:
+            sizes += [8 * self.ticks * len(self.columns), 128 * self.ticks * len(self.element_ids)]
+        return sizes
 
 
 def performance_header(header: dict, path: str | Path) -> PerformanceHeader:
@@ -255,13 +263,36 @@ def performance_header(header: dict, path: str | Path) -> PerformanceHeader:
     armed = header.get("armed", [])
     if not isinstance(armed, list):
         raise bad("the header's armed channels are not a list")
+    columns = header.get("columns", [])
+    if not isinstance(columns, list) or not all(isinstance(c, str) for c in columns):
+        raise bad("the header's input columns are not a list of names")
     return PerformanceHeader(
         ticks=header_whole(header, "ticks", bad), preroll=header_whole(header, "preroll", bad, 0),
         rate=header_number(header, "rate", TAKE_RATE, bad),
         speed=header_number(header, "speed", TAKE_SPEED, bad, 1.0),
         start=header_number(header, "start", TAKE_START, bad, 0.0),
         element_ids=tuple(ids), armed=tuple(map(str, armed)),
-        has_inputs=header.get("has_inputs") is True)
+        has_inputs=header.get("has_inputs") is True, columns=tuple(columns))
+
+
+def performance_arrays(data: bytes, at: int, header: PerformanceHeader, path: str | Path
+                       ) -> list[np.ndarray]:
+    """The arrays after a performance take's frames, flat, once their sizes match the header
+    and every float in them is finite: schedule (int64), lost-for, then inputs and element
+    transforms when the take has them."""
+    bad = _complaint(path)
+    sizes = header.array_bytes
+    if at + sum(sizes) != len(data):
+        raise bad(f"expected {at + sum(sizes)} bytes for {header.ticks} ticks, found "
+                  f"{len(data)}")
+    arrays = []
+    for size in sizes:
+        arrays.append(np.frombuffer(data, dtype="<f8" if arrays else "<i8", count=size // 8,
+                                    offset=at).astype(np.float64 if arrays else np.int64))
+        at += size
+    if not all(np.isfinite(a).all() for a in arrays[1:]):
+        raise bad("it holds a value that is not a finite number")
+    return arrays
 
 
 def json_header(blob: bytes, path: str | Path) -> dict:

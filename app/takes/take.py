@@ -41,6 +41,7 @@ from app.devices.takes import (
     TAKE_SPEED,
     decode_take,
     encode_take,
+    performance_arrays,
     performance_header,
     split_performance_take,
     write_take_bytes,
@@ -353,22 +354,12 @@ def decode_performance_take(data: bytes, path: str | Path = "<take>") -> Perform
     device_take = decode_take(inner, path)
     checked = performance_header(header, path)
     ticks, preroll, ids = checked.ticks, checked.preroll, checked.element_ids
-    if header.get("columns", list(INPUT_COLUMNS)) != list(INPUT_COLUMNS):
+    if checked.columns and list(checked.columns) != list(INPUT_COLUMNS):
         raise bad("the header does not match this studio's take layout")
+    if checked.has_inputs and not checked.columns:
+        raise bad("the header names no input columns for its inputs")
     has_inputs = checked.has_inputs
-    total = ticks + preroll
-    sizes = [total * 8, total * 8]
-    if has_inputs:
-        sizes += [ticks * len(INPUT_COLUMNS) * 8, ticks * len(ids) * 128]
-    if at + sum(sizes) != len(data):
-        raise bad(f"expected {at + sum(sizes)} bytes for {ticks} ticks, found {len(data)}")
-    arrays = []
-    for size in sizes:
-        arrays.append(np.frombuffer(data, dtype="<f8" if arrays else "<i8",
-                                    count=size // 8, offset=at).copy())
-        at += size
-    if not all(np.isfinite(a).all() for a in arrays[1:]):
-        raise bad("it holds a value that is not a finite number")
+    arrays = performance_arrays(data, at, checked, path)
     kw = {}
     if has_inputs:
         kw = dict(inputs=arrays[2].reshape(ticks, len(INPUT_COLUMNS)),

@@ -229,7 +229,10 @@ def _parse(data: bytes, path: Path, problems: _Problems) -> _Parsed:
     _refuse_namespace(document.root, path)
     reader = _Reader(path, problems, ours=document.root.tag == ROOT_TAG)
     try:
-        parsed = reader.document(document.root, wrapped=document.wrapped)
+        # a value out of its range is noted, not refused at once, so validation can list
+        # every problem; the checks that meet it afterwards must not warn about overflow
+        with np.errstate(all="ignore"):
+            parsed = reader.document(document.root, wrapped=document.wrapped)
     except (ValueError, TypeError, KeyError, IndexError, OverflowError) as exc:
         # A safety net: the reader checks what it reads, but a user never sees a traceback.
         raise PuppetFileError(path, f"could not be read: {exc}") from None
@@ -605,12 +608,9 @@ class _Reader:
         if "LINKS" in sections:
             for el in sections["LINKS"].iterchildren("LINK"):
                 self.link(el, rig)
-        # values out of their range were noted, not refused, so validation can list them
-        # all; the checks below then meet them and must not overflow into warnings
-        with np.errstate(all="ignore"):
-            self.infer_link_ends(rig)
-            self.default_roots(rig)
-            self.default_pivots(rig)
+        self.infer_link_ends(rig)
+        self.default_roots(rig)
+        self.default_pivots(rig)
         if "FINGEROBJECTS" in sections:
             puppet.fingers = self.fingers(sections["FINGEROBJECTS"])
         if "HANDOBJECT" in sections:
@@ -621,8 +621,7 @@ class _Reader:
             puppet.skin = self.skin(sections["SKINSIMULATION"])
         if "EXPRESSIONS" in sections:
             puppet.expressions = self.expressions(sections["EXPRESSIONS"])
-        with np.errstate(all="ignore"):
-            self.check_references(puppet, sections)
+        self.check_references(puppet, sections)
         return parsed
 
     def sections(self, root: etree._Element, wrapped: bool) -> dict[str, etree._Element]:
