@@ -60,6 +60,7 @@ RATE_HZ = 120.0
 # these, while a still hand keeps under 40 % of its raw jitter (the defaults: ~30 %).
 PERFORMANCE_BEND = OneEuroParams(min_cutoff=1.5, beta=8.0, d_cutoff=2.0)
 WARMUP_FRAMES = 3  # compile / warm the skin kernels before the first timed frame
+SKIN_BLOWN_UP = 10.0  # skin vertices this many model sizes from the rest pose: diverged
 
 
 @dataclass(frozen=True)
@@ -87,7 +88,7 @@ class PerformanceConfig:
 
 class SkinDiverged(PuppetFileError):
     """The skin's springs blew up (an explicit solver too stiff for its timestep): no frame
-    with NaN vertices is ever shown, recorded or exported. Names the puppet file, so the
+    with NaN or runaway vertices is ever shown, recorded or exported. Names the puppet file, so the
     command line prints it as its one line and exits 2."""
 
     def __init__(self, puppet: Puppet, frame: int) -> None:
@@ -101,7 +102,7 @@ class SkinDiverged(PuppetFileError):
             advice = "lower the spring constant or the timestep, or use the XPBD solver"
         super().__init__(puppet.path or puppet.name or "puppet",
                          f"the skin simulation became unstable at frame {frame} ({how}): its "
-                         f"vertices are no longer finite numbers; {advice}")
+                         f"springs blew up; {advice}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -169,6 +170,10 @@ class Performance:
             weight[cid] = dense[:, cols].sum(axis=1)
         self.shares = eq61_shares(self.hand, self.pipe.inner_rest.T, weight)
         self._skin_start = self.pipe.skin.system.copy()  # reset() returns the skin here
+        rest = np.asarray(self.pipe.rest_vertices)
+        self._rest_centre = 0.5 * (rest.min(axis=0) + rest.max(axis=0))
+        # no rig moves the skin ten of its sizes away: beyond, the springs have blown up
+        self._blown_up = SKIN_BLOWN_UP * float(np.linalg.norm(np.ptp(rest, axis=0)))
         self._warm_up()
         self.reset()
 
@@ -252,7 +257,8 @@ class Performance:
         goals, errors = self._mouse(u, yaw, stretch)
         T, rotations = self._pose(pose)
         vertices = run_frame(self.pipe, self.ids, T, rotations)
-        if not np.isfinite(vertices).all():
+        # NaN fails the comparison too; far outside is a blow-up on its way to overflow
+        if not np.abs(vertices - self._rest_centre).max() <= self._blown_up:
             raise SkinDiverged(self.puppet, self.index)
         latency = (time.perf_counter() - start) * 1000.0
         cpu = (time.thread_time() - cpu_start) * 1000.0

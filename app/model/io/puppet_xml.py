@@ -223,7 +223,7 @@ def _parse(data: bytes, path: Path, problems: _Problems) -> _Parsed:
         ours = document.root.find(ROOT_TAG)
         extra = next(el for el in document.root.iterchildren(tag=etree.Element)
                      if el is not ours)
-        raise PuppetFileError(path, f"has a <{extra.tag}> element outside {ROOT_TAG}; "
+        raise PuppetFileError(path, f"has a <{shown(str(extra.tag))}> element outside {ROOT_TAG}; "
                                     f"everything must be inside the one {ROOT_TAG} element",
                               extra.sourceline)
     _refuse_namespace(document.root, path)
@@ -718,8 +718,8 @@ class _Reader:
         if (radii <= 0).any():
             text = " ".join(map(repr, radii.tolist()))
             raise self.error(el, f"ELLIPSOID radii A1 A2 A3 must be positive, not {text}")
-        for name in ("A1", "A2", "A3"):
-            self.check_range(el, name, float(el.get(name, 1.0)), SIZE)
+        for name, radius in zip(("A1", "A2", "A3"), radii.tolist(), strict=True):
+            self.check_range(el, name, radius, SIZE)
         e, n = self.declared(el, "E", d, "e"), self.declared(el, "N", d, "n")
         orientation = self.quaternion(el, ("QW", "QX", "QY", "QZ"), d.orientation)
         return Superquadric(radii=radii, e=e, n=n, orientation=orientation)
