@@ -335,3 +335,11 @@ def test_the_command_line_gives_one_line_and_exit_2_or_works(sample_folder: Path
                   "--seconds", "0.2")
     assert result.returncode == 2 and len(result.stderr.splitlines()) == 1
     assert "not a usable take" in result.stderr and "Traceback" not in result.stderr
+    (n,) = struct.unpack_from("<I", damaged.read_bytes(), 8)
+    good = encode_performance_take(take)
+    damaged.write_bytes(good[:8] + struct.pack("<I", 2) + b"[]" + good[12 + n:])  # header []
+    result = _cli("export", str(PUPPETS / "egg.xml"), "--take", str(damaged), "--out",
+                  str(tmp_path / "egg.glb"))
+    assert result.returncode == 2 and len(result.stderr.splitlines()) == 1, result.stderr
+    assert "the header is damaged (it is not a JSON object)" in result.stderr
+    assert not (tmp_path / "egg.glb").exists()
