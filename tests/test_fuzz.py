@@ -63,13 +63,23 @@ def _range_ends() -> tuple[str, ...]:
 VALUES = HOSTILE + _range_ends()
 
 
+LINK_ENDS = re.compile(r'PARENT="(\d+)" CHILD="(\d+)"')
+
+
 def _mutant(text: str, rng: np.random.Generator) -> str:
     """One to three edits: an attribute's value replaced (a hostile value, a range end, or
-    another attribute's value), an attribute dropped, a line repeated or deleted."""
+    another attribute's value), a link turned round or onto itself, an attribute dropped, a
+    line repeated or deleted."""
     for _ in range(int(rng.integers(1, 4))):
         found = list(ATTRIBUTE.finditer(text))
         kind = rng.random()
-        if kind < 0.75:
+        links = list(LINK_ENDS.finditer(text))
+        if kind < 0.1 and links:
+            m = links[int(rng.integers(len(links)))]
+            parent, child = m.group(1), m.group(2)
+            ends = (child, parent) if rng.random() < 0.5 else (child, child)
+            text = text[:m.start()] + 'PARENT="{}" CHILD="{}"'.format(*ends) + text[m.end():]
+        elif kind < 0.75:
             m = found[int(rng.integers(len(found)))]
             value = (VALUES[int(rng.integers(len(VALUES)))] if rng.random() < 0.6
                      else found[int(rng.integers(len(found)))].group(2))

@@ -368,6 +368,9 @@ BROKEN = [
     ('PARENT="5" CHILD="6"', 'PARENT="5" CHILD="1"', "connection 2 has a cycle: link 3 leads "
      "back to element 1", '<CONNECTION ID="2"'),
     ('PARENT="6" CHILD="7"', 'PARENT="6" CHILD="6"', "link 5 links element 6 to itself", None),
+    ('PARENT="1" CHILD="2"', 'PARENT="2" CHILD="2"', "link 2 links element 2 to itself", None),
+    ('PARENT="0" CHILD="1"', 'PARENT="1" CHILD="0"', "connection 1 cannot reach link 1",
+     '<CONNECTION ID="1"'),
     ('PARENT="6" CHILD="7"', 'PARENT="6" CHILD="2"', "link 5 gives element 2 a second parent",
      None),
     ('PARENT="5" CHILD="6"', 'PARENT="0" CHILD="6"', "connection 2 cannot reach link 3 from "

@@ -352,7 +352,9 @@ class Rig:
             element = queue.pop(0)
             for link in children.get(element, []):
                 used.add(link.id)
-                if link.child in reached and link.parent != link.child:
+                if link.child == link.parent:
+                    continue  # a link to itself is said by _link_problems
+                if link.child in reached:
                     problems.append(f"connection {conn.id} has a cycle: link {link.id} leads "
                                     f"back to element {link.child}, which the chain already "
                                     "holds")
@@ -360,7 +362,7 @@ class Rig:
                 reached.add(link.child)
                 queue.append(link.child)
         for link in links:
-            if link.id not in used and link.id in seen_ids:
+            if link.id not in used and link.id in seen_ids and link.parent != link.child:
                 problems.append(f"connection {conn.id} cannot reach link {link.id} from its "
                                 f"root element {conn.root}: the link's parent element "
                                 f"{link.parent} is not in the chain")
