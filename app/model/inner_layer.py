@@ -118,7 +118,8 @@ def build_inner_layer(
     thickness = _fill_from_neighbours(thickness, valid, graph)
     thickness = _clamp_spikes(vertices[balls], thickness)
     report(0.45, "Fitting medial balls")
-    radius = _shrink_balls(vertices[balls], normals[balls], 0.5 * thickness, samples, report)
+    radius = _shrink_balls(vertices[balls], normals[balls], 0.5 * thickness, samples, report,
+                           bounded=len(balls) < len(vertices))
     source = _nearest_along_surface(mesh, balls, report)
     radius = radius[source]
     medial = vertices - normals * radius[:, None]
@@ -382,11 +383,16 @@ def _clamp_spikes(vertices: np.ndarray, thickness: np.ndarray) -> np.ndarray:
 
 
 def _shrink_balls(points: np.ndarray, normals: np.ndarray, radius: np.ndarray,
-                  samples: np.ndarray, report: _Progress) -> np.ndarray:
+                  samples: np.ndarray, report: _Progress, bounded: bool = False) -> np.ndarray:
     """Shrink each tangent ball at a point (centre p - r n) until no surface sample lies
     strictly inside it. The tree is queried ``_BALL_CHUNK`` balls at a time, so a large job
-    reports progress (and can be cancelled) often; the result does not depend on the chunks."""
-    tree = cKDTree(samples)
+    reports progress (and can be cancelled) often; the result does not depend on the chunks.
+
+    ``bounded`` (the dense-mesh subset) asks the tree only for samples inside the ball: the
+    centre of a round part is near every sample at once, and a bounded search on an uncompacted
+    tree skips most of them (5x on a sphere). Ties between equally near samples may then fall
+    differently, so the exact path keeps the plain query and its layers stay as they were."""
+    tree = cKDTree(samples, compact_nodes=not bounded)
     radius = radius.copy()
     active = np.flatnonzero(radius > 0)
     cos_separation = np.cos(np.radians(_SEPARATION_DEG))
@@ -397,13 +403,18 @@ def _shrink_balls(points: np.ndarray, normals: np.ndarray, radius: np.ndarray,
         centre = p - n * r[:, None]
         nearest = np.empty(len(active), dtype=np.int64)
         distance = np.empty(len(active))
+        reach = r * (1.0 - _BALL_TOLERANCE)  # a sample nearer than this shrinks the ball
+        order = np.argsort(reach, kind="stable") if bounded else np.arange(len(active))
         for lo in range(0, len(active), _BALL_CHUNK):
-            distance[lo:lo + _BALL_CHUNK], nearest[lo:lo + _BALL_CHUNK] = tree.query(
-                centre[lo:lo + _BALL_CHUNK], k=1)
+            chunk = order[lo:lo + _BALL_CHUNK]
+            bound = float(reach[chunk].max()) if bounded else np.inf
+            distance[chunk], nearest[chunk] = tree.query(centre[chunk], k=1,
+                                                         distance_upper_bound=bound)
             report(0.45 + 0.07 * min(1.0, (iteration + lo / len(active)) / 8),
                    "Fitting medial balls")
+        inside = distance < reach
+        nearest[~inside] = 0  # (no sample within the bound: the tree answers len(samples))
         q = samples[nearest]
-        inside = distance < r * (1.0 - _BALL_TOLERANCE)
         pq = p - q
         along = np.einsum("ij,ij->i", n, pq)
         shrink = inside & (along > 0)
