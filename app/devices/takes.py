@@ -9,7 +9,10 @@ File format (little-endian), version 1::
               u16 extras, extras × (u8 name length, name, f64 value)
 
 ``flags`` bit 0: position present, bit 1: orientation present, bit 2: calibrated. Files are
-written atomically; a damaged or foreign file raises PuppetFileError naming it.
+written atomically; a damaged or foreign file raises PuppetFileError naming it, and every
+value is checked before it is used (a header that is ``[]`` or nested 100,000 deep, a NaN
+bend). The studio's performance takes (``PSPERF``, :mod:`app.takes.take`) embed a device take
+and a schedule: :func:`read_take` reads those too, so every take replays as a device.
 """
 
 from __future__ import annotations
