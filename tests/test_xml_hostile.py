@@ -4,6 +4,7 @@ and every refusal is one PuppetFileError naming the file, the line and the probl
 from __future__ import annotations
 
 import codecs
+import os
 import re
 import time
 from pathlib import Path
@@ -148,6 +149,73 @@ def test_files_that_are_not_puppet_xml_get_a_sentence(tmp_path: Path, data: byte
     assert words in refusal(write(tmp_path, data)).message
 
 
+@pytest.mark.parametrize(("data", "words"), [
+    (b'<?xml version="1.0" encoding="base64"?><PUPPETSTUDIO VERSION="1"/>',
+     "declares the encoding 'base64', which is not a text encoding"),
+    (b'<?xml version="1.0" encoding="rot13"?><PUPPETSTUDIO VERSION="1"/>',
+     "which is not a text encoding"),
+    (b'<?xml version="1.0" encoding="' + b"x" * 5000 + b'"?><PUPPETSTUDIO VERSION="1"/>',
+     "unknown text encoding"),
+])
+def test_an_encoding_that_is_no_text_encoding_is_one_sentence(tmp_path: Path, data: bytes,
+                                                              words: str) -> None:
+    message = refusal(write(tmp_path, data)).message
+    assert words in message and "LookupError" not in message and len(message) < 200
+
+
+@pytest.mark.parametrize("encoding", ["utf-16", "utf-16-le", "utf-16-be", "utf-32",
+                                      "utf-32-le", "utf-32-be"])
+def test_utf16_and_utf32_puppet_files_are_read(tmp_path: Path, good: str,
+                                               encoding: str) -> None:
+    mesh = tmp_path / "octa.obj"  # the good file's mesh lies beside it
+    assert mesh.exists()
+    text = good.replace('encoding="UTF-8"', f'encoding="{encoding.upper()}"')
+    puppet = load_puppet(write(tmp_path, text.encode(encoding)))
+    assert puppet.name == "Frög & <friends>" and len(puppet.rig.bones) == 3
+
+
+@pytest.mark.parametrize("tail", ["trailing notes\n", "<!-- end -->\nx", "\n\n  ."])
+def test_text_after_a_complete_file_is_not_called_cut_short(tmp_path: Path, good: str,
+                                                            tail: str) -> None:
+    error = refusal(write(tmp_path, good + tail))
+    assert "cut short" not in error.message
+    assert "there is text after the end of the document" in error.message
+
+
+def test_a_second_top_level_element_left_open_is_cut_short(tmp_path: Path) -> None:
+    error = refusal(write(tmp_path, "<SKELETONBONES/>\n<CONNECTIONS>\n"))
+    assert "cut short" in error.message and "<CONNECTIONS> element opened on line 2" in \
+        error.message and error.line == 2
+
+
+@pytest.mark.parametrize("kind", ["fifo", "/dev/zero", "/dev/null"])
+def test_pipes_and_devices_named_xml_are_refused_at_once(tmp_path: Path, kind: str) -> None:
+    path = tmp_path / "puppet.xml"
+    if kind == "fifo":
+        os.mkfifo(path)  # reading it would wait for a writer forever
+    else:
+        path.symlink_to(kind)
+    started = time.perf_counter()
+    error = refusal(path)
+    assert ("is a pipe (FIFO)" if kind == "fifo" else "is a device") in error.message
+    assert time.perf_counter() - started < 5.0  # the refusal, not a 64 MiB read
+
+
+@pytest.mark.parametrize("root", ['<PUPPETSTUDIO xmlns="urn:frog" VERSION="1">',
+                                  '<p:PUPPETSTUDIO xmlns:p="urn:frog" VERSION="1">'])
+def test_a_namespaced_root_does_not_skip_the_schema(tmp_path: Path, root: str) -> None:
+    end = "</p:PUPPETSTUDIO>" if root.startswith("<p:") else "</PUPPETSTUDIO>"
+    error = refusal(write(tmp_path, f"{root}<SKELETONBONES/><WINGS/>{end}"))
+    assert "in the XML namespace 'urn:frog'; puppet files use no namespace" in error.message
+
+
+def test_a_path_with_a_nul_byte_is_one_line(tmp_path: Path) -> None:
+    with pytest.raises(PuppetFileError) as caught:
+        load_puppet(Path(str(tmp_path / "pup") + "\0pet.xml"))
+    error = caught.value
+    assert "the path contains a NUL byte" in str(error) and "\0" not in str(error)
+
+
 def test_an_element_after_our_root_is_named(tmp_path: Path, good: str) -> None:
     text = good + "<SKELETONBONES/>\n"
     error = refusal(write(tmp_path, text))
@@ -192,10 +260,11 @@ BROKEN = [
     ('TYPE="lock"', 'TYPE="spring"', "TYPE='spring' is not one of rotation, translation, lock",
      None),
     ('SOLVER="verlet"', 'SOLVER="rk4"', "SOLVER='rk4' is not one of xpbd, euler, verlet", None),
-    ('TIMESTEP="0.05"', 'TIMESTEP="-1.0"', "timestep must be positive", None),
+    ('TIMESTEP="0.05"', 'TIMESTEP="-1.0"', "TIMESTEP='-1.0' must be positive and at most 5",
+     None),
     ('<LAYER NAME="fat" DEPTH="-0.4" SOFTNESS="0.75" MASS="3.5"',
      '<LAYER NAME="fat" DEPTH="-0.4" SOFTNESS="0.75" MASS="-3.5"',
-     "layer 'fat': mass must be positive, not -3.5", None),
+     "LAYER MASS='-3.5' must be positive and at most 100", None),
     ('SOFTNESS="2.0" MASS="0.3333333333333333" DAMPING="0.0"',
      'SOFTNESS="2.0" MASS="0.3333333333333333" DAMPING="NaN"',
      "LAYER DAMPING='NaN' is not a finite number", None),
@@ -211,7 +280,7 @@ BROKEN = [
     # unknown ids
     ('PARENT="1" CHILD="2"', 'PARENT="1" CHILD="12"',
      "link 2 names child element 12, which does not exist", None),
-    ('<LINKREF ID="1"/>', '<LINKREF ID="9"/>',
+    ('<LINKREF ID="2"/>', '<LINKREF ID="9"/>',
      "connection 2 names link 9, which does not exist", '<CONNECTION ID="2"'),
     ('<FIXEDEND ELEMENT="2"/>', '<FIXEDEND ELEMENT="77"/>',
      "connection 1 fixes element 77, which does not exist", '<CONNECTION ID="1"'),
@@ -219,8 +288,8 @@ BROKEN = [
      'RELATEDLINK="8"', "element 0 names related link 8, which does not exist", None),
     ('<FINGER02 RELATEDLINK="3" RELATEDCONN="2"', '<FINGER02 RELATEDLINK="3" RELATEDCONN="6"',
      "FINGER02 drives connection 6, which does not exist", None),
-    ('<FINGER01 RELATEDLINK="1"', '<FINGER01 RELATEDLINK="5"',
-     "FINGER01 drives link 5, which does not exist", None),
+    ('<FINGER01 RELATEDLINK="1"', '<FINGER01 RELATEDLINK="55"',
+     "FINGER01 drives link 55, which does not exist", None),
     ('GAIN="-0.5"', 'GAIN="NaN"', "FINGER02 GAIN='NaN' is not a finite number", None),
     ('MODE="rate"', 'MODE="sideways"',
      "FINGER02 MODE='sideways' is not one of absolute, relative, rate", None),
@@ -252,6 +321,72 @@ BROKEN = [
      "AXISORIENTATION W='inf' is not a finite number", None),
     ('KEEPDIRECTION="1"', 'KEEPDIRECTION="maybe"', "KEEPDIRECTION='maybe' is not 0 or 1",
      None),
+    ('<AXISORIENTATION W="0.8"', '<AXISORIENTATION W="1e8"',
+     "AXISORIENTATION W='1e8' must be between", None),
+    # numbers the solvers would crash, overflow or hang on (the declared ranges)
+    ('SIMULATIONRATEHZ="240.0"', 'SIMULATIONRATEHZ="1e300"',
+     "SIMULATIONRATEHZ='1e300' must be between 10 and 1000", None),
+    ('SUBSTEPS="8"', 'SUBSTEPS="100000000"', "SUBSTEPS='100000000' must be between 1 and 256",
+     None),
+    ('CONSTRAINTLOOPS="5"', 'CONSTRAINTLOOPS="100000"',
+     "CONSTRAINTLOOPS='100000' must be between 0 and 50", None),
+    ('SPRINGCONSTANT="12.5"', 'SPRINGCONSTANT="1e9"',
+     "SPRINGCONSTANT='1e9' must be between 0 and 100", None),
+    ('<SKELETONBONE ID="1"', '<SKELETONBONE ID="99999999999999999999"',
+     "SKELETONBONE ID='99999999999999999999' is too large", None),
+    ('<LINK ID="2"', '<LINK ID="' + "9" * 5000 + '"', "LINK ID='99999", None),
+    ('<TAILNODE X="0.1"', '<TAILNODE X="1e308"',
+     "TAILNODE X='1e308' must be between -10000000 and 10000000", None),
+    ('HALFANGLE="0.4"', 'HALFANGLE="4"', "CONE HALFANGLE='4' must be between 0 and π", None),
+    ('HALFANGLE="0.4"', 'HALFANGLE="-0.1"', "CONE HALFANGLE='-0.1' must be between 0 and π",
+     None),
+    ('MAXSTEP="0.05"', 'MAXSTEP="-1"', "LINK MAXSTEP='-1' must be positive and at most π", None),
+    ('MAXSTEP="0.05"', 'MAXSTEP="0"', "LINK MAXSTEP='0' must be positive and at most π", None),
+    ('STIFFNESS="0.35"', 'STIFFNESS="2"', "LINK STIFFNESS='2' must be between 0 and 1", None),
+    ('<RANGE PLANE="XY" MIN="-0.5"', '<RANGE PLANE="XY" MIN="-7"',
+     "RANGE MIN='-7' must be between -π and π", None),
+    ('<RANGE PLANE="XY" MIN="-0.5" MAX="0.7"', '<RANGE PLANE="XY" MIN="0.9" MAX="0.7"',
+     "link 1 has an inverted XY range 0.9..0.7", '<LINK ID="1"'),
+    ('<TRANSLATION MIN="-0.2" MAX="0.45"', '<TRANSLATION MIN="0.5" MAX="0.45"',
+     "link 2 has an inverted translation range", '<LINK ID="2"'),
+    ('E="0.7" N="1.3"', 'E="1e-9" N="1.3"', "ELLIPSOID E='1e-9' must be between 0.1 and 4",
+     None),
+    ('A1="0.3"', 'A1="1e300"', "ELLIPSOID A1='1e300' must be positive and at most 20000000",
+     None),
+    ('QW="0.9" QX="0.1" QY="-0.2" QZ="0.3"', 'QW="1e-300" QX="0" QY="0" QZ="0"',
+     "ELLIPSOID orientation is the zero quaternion", None),
+    ('UPPER="0.8726646259971648"', 'UPPER="-0.5"', "MAGNET LOWER='-0.1' is above UPPER='-0.5'",
+     None),
+    ('STRENGTH="0.25"', 'STRENGTH="-3"', "MAGNET STRENGTH='-3' must be between 0 and 100", None),
+    ('<FINGER INDEX="1" REST="0.1" MIN="0.05" MAX="0.9"',
+     '<FINGER INDEX="1" REST="0.1" MIN="0.95" MAX="0.9"',
+     "GLOVEPROFILE FINGER 1 has MIN='0.95' and MAX='0.9': MIN must be below MAX", None),
+    ('<FINGER INDEX="1" REST="0.1" MIN="0.05" MAX="0.9"',
+     '<FINGER INDEX="1" REST="0.1" MIN="0.9" MAX="0.9"', "MIN must be below MAX", None),
+    ('<FINGER INDEX="1" REST="0.1"', '<FINGER INDEX="1" REST="7"',
+     "FINGER REST='7' must be between 0 and 1", None),
+    ('GAIN="-0.5"', 'GAIN="1e6"', "FINGER02 GAIN='1e6' must be between -5 and 5", None),
+    ('BENDS="0.1 0.9 0.9 0.9 0.1"', 'BENDS="0.1 0.9 1e999 0.9 0.1"',
+     "EXPRESSION BENDS='1e999' is not a finite number", None),
+    ('BENDS="0.1 0.9 0.9 0.9 0.1"', 'BENDS="0.1 0.9 3 0.9 0.1"',
+     "each bend must be between 0 and 1", None),
+    ('<INNERLAYER TARGETCOUNT="4"', '<INNERLAYER TARGETCOUNT="1000000000"',
+     "INNERLAYER TARGETCOUNT='1000000000' must be between 1 and 10000", None),
+    ('<CENTER X="1.0"', '<CENTER X="-1e12"', "CENTER X='-1e12' must be between", None),
+    # connections that are no tree
+    ('PARENT="5" CHILD="6"', 'PARENT="5" CHILD="1"', "connection 2 has a cycle: link 3 leads "
+     "back to element 1", '<CONNECTION ID="2"'),
+    ('PARENT="6" CHILD="7"', 'PARENT="6" CHILD="6"', "link 5 links element 6 to itself", None),
+    ('PARENT="1" CHILD="2"', 'PARENT="2" CHILD="2"', "link 2 links element 2 to itself", None),
+    ('PARENT="0" CHILD="1"', 'PARENT="1" CHILD="0"', "connection 1 cannot reach link 1",
+     '<CONNECTION ID="1"'),
+    ('PARENT="6" CHILD="7"', 'PARENT="6" CHILD="2"', "link 5 gives element 2 a second parent",
+     None),
+    ('PARENT="5" CHILD="6"', 'PARENT="0" CHILD="6"', "connection 2 cannot reach link 3 from "
+     "its root element 1", '<CONNECTION ID="2"'),
+    ('<TAILNODE X="0.5" Y="0.1" Z="3.0"/>\n      <ENDNODE X="0.6" Y="0.2" Z="3.5"/>',
+     '<TAILNODE X="0.5" Y="0.1" Z="3.0"/>\n      <ENDNODE X="0.5" Y="0.1" Z="3.0"/>',
+     "element 2 is a bone of zero length", '<SKELETONBONE ID="2"'),
     # what only the schema forbids
     ('<SKELETONBONE ID="1" ', '<SKELETONBONE ', "SKELETONBONE has no ID attribute", None),
     ('<TAILNODE X="0.3"', '<WINGS/><TAILNODE X="0.3"', "Element 'WINGS': This element is "

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -45,8 +46,10 @@ from app.devices.frame import DROPOUT_EXTRA, GloveFrame, Valid
 from app.devices.one_euro import FilterSettings, GloveFilter, OneEuroParams
 from app.devices.simulated import SimulatedGlove
 from app.devices.takes import ReplayGlove, TakeRecorder
+from app.model.errors import PuppetFileError
 from app.model.glove_profile import GloveProfile
 from app.model.puppet import Puppet
+from app.model.skin_parameters import SkinSolver
 from app.solver.binding import connection_vertex_mask
 from app.solver.kinematics import element_transforms, rest_state
 from app.solver.pipeline import HandRotation, SkinPipeline, build_pipeline, run_frame
@@ -57,6 +60,7 @@ RATE_HZ = 120.0
 # these, while a still hand keeps under 40 % of its raw jitter (the defaults: ~30 %).
 PERFORMANCE_BEND = OneEuroParams(min_cutoff=1.5, beta=8.0, d_cutoff=2.0)
 WARMUP_FRAMES = 3  # compile / warm the skin kernels before the first timed frame
+SKIN_BLOWN_UP = 10.0  # skin vertices this many model sizes from the rest pose: diverged
 
 
 @dataclass(frozen=True)
@@ -80,6 +84,25 @@ class PerformanceConfig:
     backend: str = "numba"
     expression_blend: float = 0.25
     extra_entries: tuple[MatrixEntry, ...] = ()  # e.g. EFFECTOR entries for multi-mouse
+
+
+class SkinDiverged(PuppetFileError):
+    """The skin's springs blew up (an explicit solver too stiff for its timestep): no frame
+    with NaN or runaway vertices is ever shown, recorded or exported. Names the puppet file, so the
+    command line prints it as its one line and exits 2."""
+
+    def __init__(self, puppet: Puppet, frame: int) -> None:
+        skin = puppet.skin
+        if skin.solver is SkinSolver.XPBD:
+            how = "the XPBD solver"
+            advice = "lower the compliance or the sub-steps"
+        else:
+            how = (f"the {skin.solver.value} solver with spring constant "
+                   f"{skin.spring_constant:g} and timestep {skin.timestep:g}")
+            advice = "lower the spring constant or the timestep, or use the XPBD solver"
+        super().__init__(puppet.path or puppet.name or "puppet",
+                         f"the skin simulation became unstable at frame {frame} ({how}): its "
+                         f"springs blew up; {advice}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,6 +170,10 @@ class Performance:
             weight[cid] = dense[:, cols].sum(axis=1)
         self.shares = eq61_shares(self.hand, self.pipe.inner_rest.T, weight)
         self._skin_start = self.pipe.skin.system.copy()  # reset() returns the skin here
+        rest = np.asarray(self.pipe.rest_vertices)
+        self._rest_centre = 0.5 * (rest.min(axis=0) + rest.max(axis=0))
+        # no rig moves the skin ten of its sizes away: beyond, the springs have blown up
+        self._blown_up = SKIN_BLOWN_UP * float(np.linalg.norm(np.ptp(rest, axis=0)))
         self._warm_up()
         self.reset()
 
@@ -232,6 +259,9 @@ class Performance:
         goals, errors = self._mouse(u, yaw, stretch)
         T, rotations = self._pose(pose)
         vertices = run_frame(self.pipe, self.ids, T, rotations)
+        # NaN fails the comparison too; far outside is a blow-up on its way to overflow
+        if not np.abs(vertices - self._rest_centre).max() <= self._blown_up:
+            raise SkinDiverged(self.puppet, self.index)
         latency = (time.perf_counter() - start) * 1000.0
         cpu = (time.thread_time() - cpu_start) * 1000.0
         if frame is not None or fade_u == 0:
@@ -421,10 +451,12 @@ class PerformanceReport:
     vertices: list[np.ndarray] = field(default_factory=list, repr=False)
 
     def to_json(self) -> dict:
+        """The figures as JSON values: a figure that is not a finite number becomes null
+        (a literal NaN is not JSON, and a reader would choke on it)."""
         out = {k: v for k, v in self.__dict__.items() if k != "vertices"}
         for k, v in out.items():
             if isinstance(v, float):
-                out[k] = round(v, 4)
+                out[k] = round(v, 4) if math.isfinite(v) else None
         return out
 
 
