@@ -86,6 +86,8 @@ class Workspace:
         self.cons = np.zeros((joints, 2, 3))
         self.ncons = np.zeros(joints, dtype=np.int64)
         self.pool, self.pool_e = np.zeros((K.POOL, n)), np.zeros(K.POOL)
+        # the Newton polish's system: Hessian, right-hand side, scratch, axes and columns
+        self.H = np.zeros((k, k + 8))
         self.n, self.m = n, m
         self.sweep_args = (self.R, self.P, self.M, self.T, self.Rj, self.Rk, self.qtmp, self.E,
                            self.Ue, self.parts)
@@ -93,7 +95,7 @@ class Workspace:
                            self.qtmp, self.E, self.Ue, self.best, self.gbest, self.start, self.J,
                            self.A, self.rhs, self.y, self.active, self.history, self.mask,
                            self.parts, self.trial, self.pool, self.pool_e, self.step,
-                           self.cons, self.ncons)
+                           self.cons, self.ncons, self.H)
         self.dls_args = (self.R0, self.p0, self.R, self.P, self.M, self.T, self.Rj, self.E,
                          self.Ue, self.best, self.J, self.A, self.rhs, self.y, self.active,
                          self.mask, self.qtmp, self.parts, self.step, self.cons, self.ncons)

@@ -33,8 +33,8 @@ TWO_PI = 2.0 * math.pi
 MIN_GAIN = 1e-7  # relative gain a sweep must bring to be accepted (see _descend)
 KEEP_MARGIN = 1e-6  # relative gain a restart must bring to replace the best pose
 LM_RANGE = 1e5  # how far the polish's damping may grow above the chain's base damping
-SCREEN_SWEEPS = 24  # the short descent a random restart is screened by
-POOL = 3  # screened restarts run down in full (the most promising ones)
+SCREEN_SWEEPS = 12  # the short descent a random restart is screened by
+POOL = 4  # screened restarts run down in full (the most promising ones)
 LIMIT_ACTIVE = 1e-9  # how close to a cone rim or twist limit counts as touching it
 SWEEP_GAIN = 1e-3  # a sweep must move the effector by this share of the tolerance (_gains)
 POLISH_GAIN = 0.05  # a polish must do more: it costs several sweeps' time
@@ -46,6 +46,9 @@ PATIENCE = 6  # basin hops in a row that find nothing better end the hopping
 HOPS = 16  # basin hops at most
 HOP = 0.1  # basin hopping: kick size, as a share of each DOF's range
 POLISH_REST = 8  # sweeps without a polish after a slow sweep's polish did not help
+NEWTON_FAR = 30.0  # a position-only polish this many tolerances from the goal is Newton's
+NEWTON_TRIES = 12  # fourfold damping increases a Newton step may try
+FLIP_SCREEN = 1.02  # a screened limit flip within this factor of the best error is run down
 
 
 def _jit_options() -> dict:
@@ -794,10 +797,200 @@ def _prepare(base, base_origin, R0, p0, q, lo, hi, paths, mask, axis, jf, jc, co
 
 
 @njit(**_JIT)
+def _newton_system(parent, axis, kind, pivot_rest, base_origin, R0, p0, eff_frame, eff_point,
+                   eff_U0, goal_p, R, P, E, Ue, H, active):
+    """The Newton system of f = ½ Σ ||G − E||² at the current frames, in ``H`` (n, n + 8):
+    H[:, :n] = ∇²f = Σ (JᵀJ − Σ_c e_c ∇²E_c), H[:, n] = −∇f = Σ Jᵀe, with e = G − E, over
+    the active DOFs; columns n + 2.. hold each DOF's world axis a_k and Jacobian column J_k.
+    For a serial path the second derivatives are closed form: rotating about DOF i (an
+    ancestor of j, or j itself) turns the column J_j with everything after it, so
+    ∂J_j/∂q_i = a_i × J_j (0 for a slider i). Beyond reach the e-term is what Gauss–Newton
+    and DLS leave out — and why they only creep there (the residual never vanishes)."""
+    n = parent.shape[0]
+    for i in range(n):
+        for c in range(n + 1):
+            H[i, c] = 0.0
+    for m in range(eff_frame.shape[0]):
+        f = eff_frame[m]
+        _effector(f, eff_point[m], eff_U0[m], R0, p0, base_origin, pivot_rest, R, P, E, Ue)
+        ex, ey, ez = goal_p[m, 0] - E[0], goal_p[m, 1] - E[1], goal_p[m, 2] - E[2]
+        k = f
+        while k >= 0:
+            if active[k] == 1:
+                pa = parent[k]
+                Rp = R0 if pa < 0 else R[pa]
+                ax = Rp[0, 0] * axis[k, 0] + Rp[0, 1] * axis[k, 1] + Rp[0, 2] * axis[k, 2]
+                ay = Rp[1, 0] * axis[k, 0] + Rp[1, 1] * axis[k, 1] + Rp[1, 2] * axis[k, 2]
+                az = Rp[2, 0] * axis[k, 0] + Rp[2, 1] * axis[k, 1] + Rp[2, 2] * axis[k, 2]
+                H[k, n + 2], H[k, n + 3], H[k, n + 4] = ax, ay, az
+                if kind[k] == 1:
+                    jx, jy, jz = ax, ay, az
+                else:
+                    vx, vy, vz = E[0] - P[k, 0], E[1] - P[k, 1], E[2] - P[k, 2]
+                    jx, jy, jz = ay * vz - az * vy, az * vx - ax * vz, ax * vy - ay * vx
+                H[k, n + 5], H[k, n + 6], H[k, n + 7] = jx, jy, jz
+                H[k, n] += jx * ex + jy * ey + jz * ez
+            k = parent[k]
+        # pairs (i ancestor-or-self of j) on this effector's path
+        j = f
+        while j >= 0:
+            if active[j] == 1:
+                jx, jy, jz = H[j, n + 5], H[j, n + 6], H[j, n + 7]
+                # e · (a_i × J_j) = a_i · (J_j × e)
+                cx, cy, cz = jy * ez - jz * ey, jz * ex - jx * ez, jx * ey - jy * ex
+                i = j
+                while i >= 0:
+                    if active[i] == 1:
+                        h = H[i, n + 5] * jx + H[i, n + 6] * jy + H[i, n + 7] * jz
+                        if kind[i] == 0:
+                            h -= H[i, n + 2] * cx + H[i, n + 3] * cy + H[i, n + 4] * cz
+                        H[i, j] += h
+                    i = parent[i]
+            j = parent[j]
+    for i in range(n):  # the pairs filled H[i, j] with i ≤ j (ancestors first)
+        for j in range(i + 1, n):
+            H[j, i] = H[i, j]
+
+
+@njit(**_JIT)
+def _project_system(H, n, f, c, cons_j, count):
+    """H[:, :n] ← P H P and H[:, n] ← P (−∇f) with P the projector off the ``count``
+    constraint rows of one joint (on its DOFs f..f+c; orthonormalized first), so the step
+    slides along the limits it touches: P H P + μI has the rows' directions as eigenvectors
+    with a zero right-hand side there, so the step has no part along them."""
+    _tangent_columns(H, 0, f, c, cons_j, count)  # Gram–Schmidt of the rows only
+    for a in range(count):
+        s = 0.0
+        for r in range(n):  # v = H ĉ, its column n + 1
+            v = 0.0
+            for i in range(c):
+                v += H[r, f + i] * cons_j[a, i]
+            H[r, n + 1] = v
+        for i in range(c):
+            s += cons_j[a, i] * H[f + i, n + 1]
+        for r in range(n):
+            for i in range(c):
+                H[r, f + i] -= H[r, n + 1] * cons_j[a, i]
+        for r in range(n):  # symmetric half, then the ĉ ĉᵀ term
+            for i in range(c):
+                H[f + i, r] -= cons_j[a, i] * H[r, n + 1]
+        for i in range(c):
+            for i2 in range(c):
+                H[f + i, f + i2] += s * cons_j[a, i] * cons_j[a, i2]
+        g = 0.0
+        for i in range(c):
+            g += cons_j[a, i] * H[f + i, n]
+        for i in range(c):
+            H[f + i, n] -= g * cons_j[a, i]
+
+
+@njit(**_JIT)
+def _cholesky_solve(H, n, mu, x):
+    """x = (H[:, :n] + μI)⁻¹ H[:, n] by Cholesky in place (lower triangle, the matrix read
+    from the upper one); False when the damped matrix is not positive definite (a direction
+    of negative curvature) — then H is restored for another μ (its diagonal was kept in
+    column n + 1)."""
+    for j in range(n):
+        H[j, n + 1] = H[j, j]
+    for j in range(n):
+        s = H[j, n + 1] + mu
+        for k in range(j):
+            s -= H[j, k] * H[j, k]
+        if not s > 0.0:
+            for i in range(n):
+                H[i, i] = H[i, n + 1]
+                for k in range(i):
+                    H[i, k] = H[k, i]
+            return False
+        d = math.sqrt(s)
+        H[j, j] = d
+        for i in range(j + 1, n):
+            t = H[j, i]  # the upper triangle still holds the matrix
+            for k in range(j):
+                t -= H[i, k] * H[j, k]
+            H[i, j] = t / d
+    for i in range(n):
+        t = H[i, n]
+        for k in range(i):
+            t -= H[i, k] * x[k]
+        x[i] = t / H[i, i]
+    for i in range(n - 1, -1, -1):
+        t = x[i]
+        for k in range(i + 1, n):
+            t -= H[k, i] * x[k]
+        x[i] = t / H[i, i]
+    return True
+
+
+@njit(**_JIT)
+def newton_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
+                cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
+                eff_frame, eff_point, eff_U0, goal_p, mu, R, P, M, T, Rj, E, Ue, active, mask,
+                qtmp, step, cons, ncons, H):
+    """One damped Newton step on the position error f = ½ Σ ||G − E||² with the full
+    Hessian (``_newton_system``): (∇²f + μI) Δq = −∇f, under the same limits and active set
+    as ``dls_step`` (DOFs pinned at a range end and pushed outward drop out; joints on a cone
+    rim or twist limit step along its tangent, ``_project_system``), then clamped to max_step
+    and the ranges and projected onto the cones and twist limits. For goals out of reach,
+    where the residual stays and Gauss–Newton's model is poor: Newton converges to the
+    closest attainable pose in a few steps where CCD and DLS creep. μ ≤ 0 starts from
+    1e-3 of the Hessian's largest diagonal entry; μ grows fourfold until H + μI is positive
+    definite (up to ``NEWTON_TRIES`` times). Returns the μ used, or −1 (q unchanged) when
+    none was found."""
+    n = parent.shape[0]
+    fk_frames(parent, offset, axis, kind, q, R0, p0, R, P, M)
+    for c in range(n):
+        active[c] = mask[c]
+    for j in range(jf.shape[0]):
+        ncons[j] = 0
+    for rnd in range(2):
+        _newton_system(parent, axis, kind, pivot_rest, base_origin, R0, p0, eff_frame,
+                       eff_point, eff_U0, goal_p, R, P, E, Ue, H, active)
+        for j in range(jf.shape[0]):
+            if ncons[j] > 0:
+                _project_system(H, n, jf[j], jc[j], cons[j], ncons[j])
+        if mu <= 0.0:
+            top = 0.0
+            for k in range(n):
+                top = max(top, H[k, k])
+            mu = max(1e-3 * top, 1e-300)
+        tries = 0
+        while not _cholesky_solve(H, n, mu, step):
+            tries += 1
+            if tries >= NEWTON_TRIES:
+                return -1.0
+            mu *= 4.0
+        for k in range(n):
+            if active[k] == 0:
+                step[k] = 0.0
+        if rnd == 1:
+            break
+        changed = False
+        for k in range(n):
+            if active[k] == 1 and ((q[k] >= hi[k] and step[k] > 0.0)
+                                   or (q[k] <= lo[k] and step[k] < 0.0)):
+                active[k] = 0
+                changed = True
+        for j in range(jf.shape[0]):
+            ncons[j] = _limit_rows(j, q, step, axis, jf, jc, cone_axis, cone_cos, twist_lo,
+                                   twist_hi, rest_dir, jrev, M, T, Rj, cons)
+            changed = changed or ncons[j] > 0
+        if not changed:
+            break
+    for k in range(n):
+        if active[k] == 1:
+            dq = min(max(step[k], -max_step[k]), max_step[k])
+            q[k] = min(max(q[k] + dq, lo[k]), hi[k])
+    _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
+                 jrev, M, T, Rj, qtmp)
+    return mu
+
+
+@njit(**_JIT)
 def _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
             cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q, eff_frame,
             eff_point, eff_U0, goal_p, goal_U, w_o, iters, damping, e, tol2, R, P, M, T, Rj, E,
-            Ue, J, A, rhs, y, active, mask, qtmp, parts, trial, step, cons, ncons):
+            Ue, J, A, rhs, y, active, mask, qtmp, parts, trial, step, cons, ncons, H):
     """Levenberg–Marquardt on the limited DLS step, from q with error e: up to ``iters``
     steps, each kept only if it lowers the exact error; the damping shrinks after a kept step
     (down to ``damping``) and grows after a rejected one. Near the goal that is Gauss–Newton;
@@ -806,13 +999,29 @@ def _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, co
     at q (the best pose met); ``parts`` are q's."""
     lam = damping
     fresh = True
+    # far from a position-only goal (out of reach, most often) the step is Newton's with the
+    # full Hessian; near it, or with an orientation goal, the DLS step (Gauss–Newton)
+    newton = e > NEWTON_FAR * NEWTON_FAR * tol2
+    mu, mu_first = 0.0, -1.0  # Newton's damping: chosen by the first step
+    for m in range(w_o.shape[0]):
+        newton = newton and w_o[m] == 0.0
     for _ in range(iters):
         for k in range(q.shape[0]):
             trial[k] = q[k]
-        dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
-                 cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
-                 eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, lam, 1e300, R, P, M, T,
-                 Rj, E, Ue, J, A, rhs, y, active, mask, qtmp, step, cons, ncons)
+        if newton:
+            mu = newton_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc,
+                             cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
+                             base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, mu,
+                             R, P, M, T, Rj, E, Ue, active, mask, qtmp, step, cons, ncons, H)
+            if mu < 0.0:  # no damping makes the Hessian positive definite: done
+                break
+            if mu_first < 0.0:
+                mu_first = mu
+        else:
+            dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc,
+                     cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0,
+                     p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, lam, 1e300, R,
+                     P, M, T, Rj, E, Ue, J, A, rhs, y, active, mask, qtmp, step, cons, ncons)
         e_new = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
                             eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue,
                             parts)
@@ -820,6 +1029,7 @@ def _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, co
             small = not _gains(e_new, e, tol2, POLISH_GAIN)
             e = e_new
             lam = max(0.3 * lam, damping)
+            mu *= 0.3
             fresh = True
             if small:  # creeping: more of it is not worth its time
                 break
@@ -828,7 +1038,8 @@ def _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, co
                 q[k] = trial[k]
             fresh = False
             lam *= 4.0
-            if lam > LM_RANGE * damping:
+            mu *= 4.0
+            if lam > LM_RANGE * damping or (newton and mu > LM_RANGE * LM_RANGE * mu_first):
                 break
     if not fresh:  # the parts are the rejected step's
         e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
@@ -861,7 +1072,7 @@ def _descend(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, join
              eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
              budget, polish_iters, polish_damping, hist_off, e_global, own, R, P, M, T, Rj, Rk,
              qtmp, E, Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons,
-             ncons):
+             ncons, H):
     """One descent from q: the error-test loop of fig. 5.15 around ``ccd_sweep`` — sweep while
     the error is above the tolerances and still falling; a sweep that does not lower the
     error is rejected (the best pose is kept), so the accepted error never grows. A slow sweep
@@ -902,7 +1113,7 @@ def _descend(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, join
                             base_origin, R0, p0, q, eff_frame, eff_point, eff_U0, goal_p,
                             goal_U, w_o, polish_iters, polish_damping, e_best, tol2, R, P, M,
                             T, Rj, E, Ue, J, A, rhs, y, active, mask, qtmp, parts, trial, step,
-                            cons, ncons)
+                            cons, ncons, H)
                 if _gains(e, e_best, tol2, POLISH_GAIN):
                     e_best = e
                     conv = _converged(parts, tol2, otol)
@@ -925,7 +1136,7 @@ def _descend(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, join
                         cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin,
                         R0, p0, q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o,
                         8 * polish_iters, polish_damping, e_best, tol2, R, P, M, T, Rj, E, Ue,
-                        J, A, rhs, y, active, mask, qtmp, parts, trial, step, cons, ncons)
+                        J, A, rhs, y, active, mask, qtmp, parts, trial, step, cons, ncons, H)
             if _gains(e, e_best, tol2, POLISH_GAIN):
                 e_best = e
                 conv = _converged(parts, tol2, otol)
@@ -1002,12 +1213,42 @@ def _pool_best(pool_e):
 
 
 @njit(**_JIT)
+def _flip(f, cnt, j, qbest, q, kind, lo, hi, axis, jf, jc, cone_axis, cone_cos, rest_dir, jrev,
+          M, T, Rj):
+    """q = qbest with joint j flipped (see ``ccd_solve``): a 1-DOF hinge at a range end moved
+    to the other end, a joint on its cone's rim mirrored (its DOFs negated, the rotation
+    turned back through rest). False when the joint is at neither (nothing to flip)."""
+    for k in range(q.shape[0]):
+        q[k] = qbest[k]
+    if cnt == 1 and kind[f] == 0 and hi[f] - lo[f] < TWO_PI:
+        if qbest[f] - lo[f] < LIMIT_ACTIVE:
+            q[f] = hi[f]
+            return True
+        if hi[f] - qbest[f] < LIMIT_ACTIVE:
+            q[f] = lo[f]
+            return True
+        return False
+    if cone_cos[j] < -1.5:
+        return False
+    _joint_rotation(jf[j], jc[j], axis, qbest, jrev[j] == 1, M, T, Rj)
+    dot = 0.0
+    for i in range(3):
+        dot += (Rj[i, 0] * rest_dir[j, 0] + Rj[i, 1] * rest_dir[j, 1]
+                + Rj[i, 2] * rest_dir[j, 2]) * cone_axis[j, i]
+    if dot - cone_cos[j] > 1e-6:
+        return False
+    for k in range(f, f + cnt):
+        q[k] = min(max(-qbest[k], lo[k]), hi[k])
+    return True
+
+
+@njit(**_JIT)
 def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
               cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, base, q,
               eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start,
               tol2, otol, max_sweeps, polish_iters, polish_damping, restarts, seed, reach,
               R0, p0, R, P, M, T, Rj, Rk, qtmp, E, Ue, best, gbest, start, J, A, rhs, y,
-              active, history, mask, parts, trial, pool, pool_e, step, cons, ncons):
+              active, history, mask, parts, trial, pool, pool_e, step, cons, ncons, H):
     """CCD from the start pose q (the base at the 4x4 ``base``), then — unless it converged
     — keep-best restarts: the rest pose, run down by ``_descend``; then ``restarts`` seeded
     random poses within the limits, each screened by a short descent, the ``POOL`` most
@@ -1038,7 +1279,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
         cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
         eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
         max_sweeps, polish_iters, polish_damping, 0, 1e300, True, R, P, M, T, Rj, Rk, qtmp, E, Ue,
-        best, J, A, rhs, y, active, history, mask, parts, trial, step, cons, ncons)
+        best, J, A, rhs, y, active, history, mask, parts, trial, step, cons, ncons, H)
     for k in range(n):
         gbest[k] = q[k]
     state = np.uint64(seed) * np.uint64(2654435761) + np.uint64(88172645463325252)
@@ -1079,7 +1320,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
             cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
             eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
             budget, polish, polish_damping, sweeps, e_best, not screen, R, P, M, T, Rj, Rk, qtmp, E,
-            Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons, ncons)
+            Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons, ncons, H)
         sweeps += s
         if c or (not screen and e < e_best * (1.0 - KEEP_MARGIN)):
             e_best, conv = e, c
@@ -1100,13 +1341,50 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
             eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
             max_sweeps, polish_iters, polish_damping, sweeps, e_best, True, R, P, M, T, Rj, Rk,
             qtmp, E, Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons,
-            ncons)
+            ncons, H)
         sweeps += s
         # a restart must win clearly, so a held goal does not make the pose wander
         if c or e < e_best * (1.0 - KEEP_MARGIN):
             e_best, conv = e, c
             for k in range(n):
                 gbest[k] = q[k]
+    j = 0
+    flips = 0
+    while restarts > 0 and not conv and j < jf.shape[0]:
+        # limit flips: beyond reach, the local bests differ mostly in which side of its
+        # limits a joint bends to; a hinge pinned at one end of its range is tried at the
+        # other, a ball on its cone's rim mirrored, the rest of the best pose kept; each is
+        # screened and run down in full only if it looks better
+        f, cnt = jf[j], jc[j]
+        j += 1
+        if mask[f] == 0 or not _flip(f, cnt, j - 1, gbest, q, kind, lo, hi, axis, jf, jc,
+                                     cone_axis, cone_cos, rest_dir, jrev, M, T, Rj):
+            continue
+        _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi,
+                     rest_dir, jrev, M, T, Rj, qtmp)
+        s, e, c = _descend(
+            parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
+            cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
+            eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
+            SCREEN_SWEEPS, 1, polish_damping, sweeps, e_best, False, R, P, M, T, Rj, Rk, qtmp, E,
+            Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons, ncons, H)
+        sweeps += s
+        if not c and e < e_best * FLIP_SCREEN:  # promising: run it down in full
+            s, e, c = _descend(
+                parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
+                cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0,
+                q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2,
+                otol, max_sweeps, polish_iters, polish_damping, sweeps, e_best, True, R, P, M, T,
+                Rj, Rk, qtmp, E, Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step,
+                cons, ncons, H)
+            sweeps += s
+        if c or e < e_best * (1.0 - KEEP_MARGIN):
+            e_best, conv = e, c
+            for k in range(n):
+                gbest[k] = q[k]
+            if flips < 2 * jf.shape[0]:
+                j = 0  # a new best pose: its joints are flipped in turn again
+        flips += 1
     hop = 0
     idle = 0
     while restarts > 0 and not conv and hop < min(restarts, HOPS) and idle < PATIENCE:
@@ -1128,7 +1406,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
             cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
             eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
             SCREEN_SWEEPS, 0, polish_damping, sweeps, e_best, False, R, P, M, T, Rj, Rk, qtmp, E,
-            Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons, ncons)
+            Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons, ncons, H)
         sweeps += s
         if not c and e < e_best:  # promising: run it down in full
             s, e, c = _descend(
@@ -1137,7 +1415,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
                 q, eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2,
                 otol, max_sweeps, polish_iters, polish_damping, sweeps, e_best, True, R, P, M, T,
                 Rj, Rk, qtmp, E, Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step,
-                cons, ncons)
+                cons, ncons, H)
             sweeps += s
         if c or e < e_best * (1.0 - KEEP_MARGIN):
             e_best, conv = e, c

@@ -159,6 +159,86 @@ def dls_step(chain: ChainArrays, q: np.ndarray, effectors: list[Effector], dampi
     return out
 
 
+def newton_step_reference(chain: ChainArrays, q: np.ndarray, effectors: list[Effector],
+                          mu: float, base: np.ndarray | None = None) -> np.ndarray | None:
+    """Numpy damped Newton step on f = ½ Σ ||G − E||² mirroring ``ccd_kernels.newton_step``:
+    the Hessian Σ (JᵀJ − Σ_c e_c ∇²E_c) with ∇²E_c by central differences of the
+    geometric Jacobian (slow and obviously right), the same active set as
+    ``dls_step_reference`` (pinned DOFs dropped, joints on a limit moved along its tangent by
+    the projector P: (P H P + μI) Δq = P Jᵀe), then the same clamps and projection. None
+    when H + μI is not positive definite."""
+    R, P = frames_reference(chain, q, base)
+    R0, p0 = base_frame(chain, base)
+    n = chain.n
+    moving = np.zeros(n, dtype=bool)
+    for eff in effectors:
+        moving[chain.path_to_base(eff.frame)] = True
+    H, g = np.zeros((n, n)), np.zeros(n)
+    h = 1e-6
+    for eff in effectors:
+        E, _ = effector_pose(chain, R, P, R0, p0, eff)
+        J = geometric_jacobian(chain, q, eff, base)
+        e = eff.goal - E
+        g += J.T @ e
+        H += J.T @ J
+        for i in range(n):
+            up, down = np.array(q, dtype=np.float64), np.array(q, dtype=np.float64)
+            up[i] += h
+            down[i] -= h
+            dJ = (geometric_jacobian(chain, up, eff, base)
+                  - geometric_jacobian(chain, down, eff, base)) / (2 * h)
+            H[i] -= e @ dJ
+    H = 0.5 * (H + H.T)
+
+    def solve(free: np.ndarray, limits: dict[int, list[np.ndarray]]) -> np.ndarray | None:
+        Pm = np.diag(free.astype(np.float64))
+        for j, rows in limits.items():
+            f = int(chain.joint_first[j])
+            c = len(rows[0])
+            block = np.eye(c)
+            tangent_columns_reference(block, 0, rows)  # I projected off the rows
+            Pm[f:f + c, f:f + c] = block * free[f:f + c]
+        A = Pm @ H @ Pm + mu * np.eye(n)
+        try:
+            np.linalg.cholesky(A)
+        except np.linalg.LinAlgError:
+            return None
+        return np.linalg.solve(A, Pm @ g)
+
+    dq = solve(moving, {})
+    if dq is None:
+        return None
+    pinned = moving & (((q >= chain.hi) & (dq > 0)) | ((q <= chain.lo) & (dq < 0)))
+    limits = {j: limit_rows_reference(chain, j, q, dq) for j in range(len(chain.joint_first))}
+    limits = {j: r for j, r in limits.items() if r}
+    if pinned.any() or limits:
+        dq = solve(moving & ~pinned, limits)
+        if dq is None:
+            return None
+    dq = np.clip(dq, -chain.max_step, chain.max_step)
+    return project_limits_reference(chain, q + dq)
+
+
+def newton_step(chain: ChainArrays, q: np.ndarray, effectors: list[Effector], mu: float,
+                base: np.ndarray | None = None) -> np.ndarray | None:
+    """One kernel Newton step (``ccd_kernels.newton_step``) on all DOFs of the effectors'
+    paths; None when the damped Hessian is not positive definite."""
+    ws = Workspace(chain.n, len(effectors), 1)
+    pk = cached_pack(chain, effectors)
+    R0, p0 = base_frame(chain, base)
+    ws.mask[:] = 0
+    ws.mask[pk.paths] = 1
+    c = chain
+    out = np.array(q, dtype=np.float64)
+    ok = K.newton_step(c.parent, c.offset, c.pivot_rest, c.axis, c.kind, c.lo, c.hi,
+                       c.max_step, c.joint_first, c.joint_count, c.cone_axis, c.cone_cos,
+                       c.twist_lo, c.twist_hi, c.rest_dir, c.joint_reversed, c.base_origin, R0,
+                       p0, out, pk.frame, pk.point, pk.axes, pk.goal, mu, ws.R, ws.P, ws.M,
+                       ws.T, ws.Rj, ws.E, ws.Ue, ws.active, ws.mask, ws.qtmp, ws.step, ws.cons,
+                       ws.ncons, ws.H)
+    return out if ok > 0.0 else None
+
+
 @dataclass
 class DLSResult:
     q: np.ndarray
