@@ -8,11 +8,17 @@ import pytest
 from app.model.io.puppet_xml import load_puppet
 from app.model.rig import Bone, Connection, Link, Rig
 from app.solver import ccd_kernels as K
-from app.solver.ccd import Effector, sweep, sweep_reference
+from app.solver.ccd import Effector, solve_ccd, sweep, sweep_reference
 from app.solver.chain import build_chain, synthetic_chain
 from app.solver.constraints import limits_respected, project_joint_reference
 from app.solver.fk import frames, frames_reference
-from app.solver.jacobian import dls_step, dls_step_reference, project_limits_reference
+from app.solver.jacobian import (
+    dls_step,
+    dls_step_reference,
+    newton_step,
+    newton_step_reference,
+    project_limits_reference,
+)
 
 
 def random_chain(seed, n=7):
@@ -102,3 +108,41 @@ def test_dls_step_kernel_matches_reference(seed):
     qk = dls_step(chain, q, effs, 0.3, 0.8)
     assert np.allclose(qk, dls_step_reference(chain, q, effs, 0.3, 0.8), atol=1e-8)
     assert limits_respected(chain, qk)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_newton_step_kernel_matches_reference(seed):
+    """The Newton polish's step (closed-form Hessian, active set of ranges, cones, twist)
+    against the numpy step whose Hessian is central differences of the Jacobian, for goals
+    out of reach (two effectors on a tree-free chain: the tip and a middle node)."""
+    chain = random_chain(seed, n=6) if seed < 3 else cone_rig_chain(seed)
+    rng = np.random.default_rng(seed)
+    q = np.clip(rng.uniform(chain.lo, chain.hi) * 1.3, chain.lo, chain.hi)
+    if seed >= 3:
+        q = project_limits_reference(chain, q)
+    far = 3.0 * float(np.sum(np.linalg.norm(chain.offset, axis=1)) + 1.0)
+    effs = [Effector(chain.n - 1, chain.element_end[-1], far * np.array([0.3, 0.9, 0.2])),
+            Effector(min(2, chain.n - 2), chain.element_end[2], rng.normal(size=3))]
+    for mu in (0.5 * far * far, 5.0 * far * far):
+        qk, qr = newton_step(chain, q, effs, mu), newton_step_reference(chain, q, effs, mu)
+        assert qk is not None and qr is not None
+        assert np.allclose(qk, qr, atol=1e-6)
+        assert limits_respected(chain, qk) and not np.allclose(qk, q)
+    # an undamped step at a random pose meets negative curvature: the kernel reports it
+    # when even its largest damping fails only if the reference says the matrix is not PD
+    if newton_step(chain, q, effs, 1e-12) is None:
+        assert newton_step_reference(chain, q, effs, 1e-12 * 4.0 ** (K.NEWTON_TRIES - 1)) is None
+
+
+def test_newton_polish_reaches_the_closest_pose_where_ccd_creeps():
+    """Beyond reach on a chain of cone-limited balls the Newton polish ends each descent at
+    its local best in a few sweeps; CCD alone is still creeping after its whole budget."""
+    from app.bench.ik import ball_case
+    case = ball_case(6)
+    chain = case.chain
+    goal = chain.base_origin + np.array([0.2, 1.0, 0.4]) * 1.3 * case.reach
+    effs = [Effector(chain.n - 1, case.tip, goal)]
+    newton = solve_ccd(chain, np.zeros(chain.n), effs, case.tol, restarts=0)
+    ccd = solve_ccd(chain, np.zeros(chain.n), effs, case.tol, restarts=0, polish_iters=0)
+    assert newton.sweeps < 0.5 * ccd.sweeps
+    assert newton.position_error <= ccd.position_error + 1e-9 * case.reach

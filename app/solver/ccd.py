@@ -56,10 +56,13 @@ IDENTITY4.setflags(write=False)
 
 
 def history_length(max_sweeps: int, restarts: int) -> int:
-    """Sweeps one solve may take: whole descents from the start, from rest and from the
-    pooled restarts, and a short screening descent per restart (``ccd_kernels.ccd_solve``)."""
+    """Sweeps one solve may take: whole descents from the start, from rest, from the pooled
+    restarts, the basin hops and the limit flips, and a short screening descent per restart,
+    hop and flip (``ccd_kernels.ccd_solve``); the history buffer must hold them all."""
     most = K.NEAR_FACTOR * restarts
-    return max(1, max_sweeps) * (2 + K.POOL + min(most, K.HOPS)) + most * K.SCREEN_SWEEPS
+    flips = K.FLIPS if restarts > 0 else 0  # each screened, and perhaps run down in full
+    return (max(1, max_sweeps) * (2 + K.POOL + min(most, K.HOPS) + flips)
+            + (most + 1 + min(most, K.HOPS) + flips) * K.SCREEN_SWEEPS)
 
 
 class Workspace:

@@ -48,6 +48,7 @@ HOP = 0.1  # basin hopping: kick size, as a share of each DOF's range
 POLISH_REST = 8  # sweeps without a polish after a slow sweep's polish did not help
 NEWTON_FAR = 30.0  # a position-only polish this many tolerances from the goal is Newton's
 NEWTON_TRIES = 12  # fourfold damping increases a Newton step may try
+FLIPS = 24  # limit flips tried at most per solve
 FLIP_SCREEN = 1.02  # a screened limit flip within this factor of the best error is run down
 
 
@@ -1092,6 +1093,8 @@ def _descend(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, join
         best[k] = q[k]
     sweeps = 0
     rest = 0  # sweeps left before a slow sweep is polished again (after a polish failed)
+    # (the history bounds every descent too: nothing is ever written past its end)
+    budget = min(budget, history.shape[0] - hist_off)
     while sweeps < budget and not conv:
         e = ccd_sweep(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint,
                       jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev,
@@ -1350,7 +1353,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
                 gbest[k] = q[k]
     j = 0
     flips = 0
-    while restarts > 0 and not conv and j < jf.shape[0]:
+    while restarts > 0 and not conv and j < jf.shape[0] and flips < FLIPS:
         # limit flips: beyond reach, the local bests differ mostly in which side of its
         # limits a joint bends to; a hinge pinned at one end of its range is tried at the
         # other, a ball on its cone's rim mirrored, the rest of the best pose kept; each is
@@ -1382,8 +1385,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
             e_best, conv = e, c
             for k in range(n):
                 gbest[k] = q[k]
-            if flips < 2 * jf.shape[0]:
-                j = 0  # a new best pose: its joints are flipped in turn again
+            j = 0  # a new best pose: its joints are flipped in turn again
         flips += 1
     hop = 0
     idle = 0
@@ -1405,7 +1407,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
             parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joint, jf, jc,
             cone_axis, cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q,
             eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, paths, path_start, tol2, otol,
-            SCREEN_SWEEPS, 0, polish_damping, sweeps, e_best, False, R, P, M, T, Rj, Rk, qtmp, E,
+            SCREEN_SWEEPS, 1, polish_damping, sweeps, e_best, False, R, P, M, T, Rj, Rk, qtmp, E,
             Ue, best, J, A, rhs, y, active, history, mask, parts, trial, step, cons, ncons, H)
         sweeps += s
         if not c and e < e_best:  # promising: run it down in full
