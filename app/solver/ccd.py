@@ -90,7 +90,7 @@ class Workspace:
         self.ncons = np.zeros(joints, dtype=np.int64)
         self.pool, self.pool_e = np.zeros((K.POOL, n)), np.zeros(K.POOL)
         # the Newton polish's system: Hessian, right-hand side, scratch, axes and columns
-        self.H = np.zeros((k, k + 8))
+        self.H = np.zeros((k, k + 9))
         self.n, self.m = n, m
         self.sweep_args = (self.R, self.P, self.M, self.T, self.Rj, self.Rk, self.qtmp, self.E,
                            self.Ue, self.parts)

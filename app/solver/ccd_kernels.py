@@ -48,6 +48,7 @@ HOP = 0.1  # basin hopping: kick size, as a share of each DOF's range
 POLISH_REST = 8  # sweeps without a polish after a slow sweep's polish did not help
 NEWTON_FAR = 30.0  # a position-only polish this many tolerances from the goal is Newton's
 NEWTON_TRIES = 12  # fourfold damping increases a Newton step may try
+NEWTON_REJECTS = 3  # Newton steps in a row that do not lower the error end the polish
 FLIPS = 24  # limit flips tried at most per solve
 FLIP_SCREEN = 1.02  # a screened limit flip within this factor of the best error is run down
 
@@ -800,9 +801,10 @@ def _prepare(base, base_origin, R0, p0, q, lo, hi, paths, mask, axis, jf, jc, co
 @njit(**_JIT)
 def _newton_system(parent, axis, kind, pivot_rest, base_origin, R0, p0, eff_frame, eff_point,
                    eff_U0, goal_p, R, P, E, Ue, H, active):
-    """The Newton system of f = ½ Σ ||G − E||² at the current frames, in ``H`` (n, n + 8):
+    """The Newton system of f = ½ Σ ||G − E||² at the current frames, in ``H`` (n, n + 9):
     H[:, :n] = ∇²f = Σ (JᵀJ − Σ_c e_c ∇²E_c), H[:, n] = −∇f = Σ Jᵀe, with e = G − E, over
-    the active DOFs; columns n + 2.. hold each DOF's world axis a_k and Jacobian column J_k.
+    the active DOFs; columns n + 2.. hold each DOF's world axis a_k and Jacobian column J_k
+    (column n + 1 is scratch; H[0, n + 8] keeps the damping between polishes, ``_polish``).
     For a serial path the second derivatives are closed form: rotating about DOF i (an
     ancestor of j, or j itself) turns the column J_j with everything after it, so
     ∂J_j/∂q_i = a_i × J_j (0 for a slider i). Beyond reach the e-term is what Gauss–Newton
@@ -1003,7 +1005,11 @@ def _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, co
     # far from a position-only goal (out of reach, most often) the step is Newton's with the
     # full Hessian; near it, or with an orientation goal, the DLS step (Gauss–Newton)
     newton = e > NEWTON_FAR * NEWTON_FAR * tol2
-    mu, mu_first = 0.0, -1.0  # Newton's damping: chosen by the first step
+    n = q.shape[0]
+    # Newton's damping starts where the last Newton polish of this solve left it (the first
+    # step of a solve chooses it, ``newton_step``): it then seldom needs raising
+    mu, mu_first = H[0, n + 8], -1.0
+    rejected = 0
     for m in range(w_o.shape[0]):
         newton = newton and w_o[m] == 0.0
     for _ in range(iters):
@@ -1031,6 +1037,7 @@ def _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, co
             e = e_new
             lam = max(0.3 * lam, damping)
             mu *= 0.3
+            rejected = 0
             fresh = True
             if small:  # creeping: more of it is not worth its time
                 break
@@ -1040,8 +1047,11 @@ def _polish(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, co
             fresh = False
             lam *= 4.0
             mu *= 4.0
-            if lam > LM_RANGE * damping or (newton and mu > LM_RANGE * LM_RANGE * mu_first):
-                break
+            rejected += 1
+            if lam > LM_RANGE * damping or (newton and rejected >= NEWTON_REJECTS):
+                break  # (Newton failing again and again: the pose is a local best)
+    if newton and mu_first > 0.0:
+        H[0, n + 8] = mu
     if not fresh:  # the parts are the rejected step's
         e = total_error(parent, offset, pivot_rest, axis, kind, base_origin, R0, p0, q,
                         eff_frame, eff_point, eff_U0, goal_p, goal_U, w_o, R, P, M, E, Ue,
@@ -1267,6 +1277,7 @@ def ccd_solve(parent, offset, pivot_rest, axis, kind, lo, hi, eps, max_step, joi
     n = q.shape[0]
     _prepare(base, base_origin, R0, p0, q, lo, hi, paths, mask, axis, jf, jc, cone_axis,
              cone_cos, twist_lo, twist_hi, rest_dir, jrev, M, T, Rj, qtmp)
+    H[0, n + 8] = 0.0  # the Newton polish's damping: chosen afresh per solve
     for k in range(n):
         start[k] = q[k]
     # goals within the reach sphere about the base may be reachable: a stall there is worth
