@@ -103,11 +103,11 @@ def best_of_many_starts(chain, goal, rng, starts=24):
 
 
 @settings(PROFILE, max_examples=40)
-@given(rigs(joints=(3, 12)))
+@given(rigs(joints=(3, 16)))
 def test_beyond_reach_the_pose_is_the_best_attainable(case):
-    """Beyond reach the answer is within 1e-3 · reach of the best of 24 long descents. Up to
-    12 joints: on 13..16-joint chains of cone-limited balls some goals still miss by up to
-    ~6e-3 · reach (measured, not yet met)."""
+    """Beyond reach (goals 1.05..1.6 × reach from the base) the answer is within 1e-3 · reach
+    of the best of 24 long descents from random poses within the limits, on chains of 3..16
+    hinges about random axes and cone- and twist-limited balls."""
     kin, chain, rng = case
     reach = chain.reach()
     goal = random_goal(chain, rng, 1.05, 1.6)  # outside the reach sphere
