@@ -257,15 +257,19 @@ def limit_violations(cases: list[Case], rng: np.random.Generator) -> dict:
 
 
 def unreachable_gaps(case: Case, rng: np.random.Generator, targets: int = 16,
-                     starts: int = 64) -> list[float]:
+                     starts: int = 64, times: list[float] | None = None) -> list[float]:
     """Goals 1.05..1.6 × reach from the base: (Kinematics.solve's distance − the best of
-    ``starts`` long descents from random poses within the limits) / reach, per goal."""
+    ``starts`` long descents from random poses within the limits) / reach, per goal; the
+    cold solves' times (s) are appended to ``times``."""
     chain, kin = case.chain, case.kin
     gaps = []
     for _ in range(targets):
         d = rng.normal(size=3)
         goal = chain.base_origin + d / np.linalg.norm(d) * case.reach * rng.uniform(1.05, 1.6)
+        t0 = time.perf_counter()
         _, pos = kin.solve(kin.rest_state(), [Goal(case.tip_id, goal)])
+        if times is not None:
+            times.append(time.perf_counter() - t0)
         ours = float(np.linalg.norm(pos[case.tip_id][1] - goal))
         eff = [Effector(chain.n - 1, case.tip, goal)]
         best = min(solve_ccd(chain, admissible_pose(chain, rng), eff, case.tol, restarts=0,
@@ -425,8 +429,10 @@ def run(as_json: bool) -> int:
     warm = run_warm(make_case(10, targets=200))
     balls = ball_case(10)
     violations = limit_violations([balls, make_case(10, targets=20)], rng)
-    gaps = unreachable_gaps(case, rng)
-    ball_gaps = unreachable_gaps(balls, rng, targets=8)
+    hinge_times: list[float] = []
+    ball_times: list[float] = []
+    gaps = unreachable_gaps(case, rng, times=hinge_times)
+    ball_gaps = unreachable_gaps(balls, rng, targets=8, times=ball_times)
     random_chains = random_chain_stats(rng)
     sweeps = {"hinge": sweep_times(lambda n: make_case(n, targets=1)),
               "ball": sweep_times(ball_case)}
@@ -454,6 +460,9 @@ def run(as_json: bool) -> int:
         "limit_checks": violations,
         "unreachable_gap_max_over_reach": float(max(gaps)),
         "unreachable_gap_max_over_reach_balls": float(max(ball_gaps)),
+        "unreachable_solve_ms": {
+            kind: {"median": float(np.median(t) * 1e3), "max": float(np.max(t) * 1e3)}
+            for kind, t in (("hinge", hinge_times), ("ball", ball_times))},
         "random_chains": random_chains,
         "sweep_us": sweeps,
         "sweep_measure": SWEEP_MEASURE,
@@ -504,6 +513,9 @@ def _print(out: dict, rows: list[dict], goals_met: dict[str, bool]) -> None:
                 "unreachable_gap_max_over_reach", "unreachable_gap_max_over_reach_balls"):
         v = out[key]
         print(f"{key}: {'missing peer' if v is None else f'{v:.4g}'}")
+    print("cold solves beyond reach (ms): " + ", ".join(
+        f"{kind} median {t['median']:.1f} max {t['max']:.1f}"
+        for kind, t in out["unreachable_solve_ms"].items()))
     print(f"random chains: {out['random_chains']}")
     print(f"CCD sweep time — {SWEEP_MEASURE}:")
     for kind, times in out["sweep_us"].items():

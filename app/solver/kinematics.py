@@ -146,9 +146,15 @@ class Goal:
     ``orientation`` is given (a 3x3 rotation or a quaternion w, x, y, z), turn the element to
     that rest-relative orientation with weight ``orientation_weight`` against the position
     (w_o of eq. 5.4 at the chain's scale; 0 = position only). The orientation is honoured
-    wherever one kernel call solves the goals (a chain's tip, trees, several goals); the
-    interior-node solver drives an interior node's position only (a fixed end keeps its
-    direction there through ``keep_direction``)."""
+    wherever one kernel call solves the goals (a chain's tip, trees, several goals). A single
+    goal on an interior node of a serial chain is not: the interior-node solver (THESIS
+    §5.1.2, ``interior.solve_interior``) splits the chain at the node into two position-only
+    CCD problems — the range test and the substitute goal of eqs. 5.22-5.24 and fig. 5.17
+    are defined for a point, and with the end fixed the half beyond the node must keep that
+    end where it is, so the node's element has no free DOFs of its own to turn to an
+    orientation without moving the node. There the orientation is ignored; a fixed end keeps
+    its direction through ``keep_direction`` instead. (Give the node's goal together with
+    another goal — several goals go to one kernel call — to have it oriented.)"""
 
     element_id: int
     position: np.ndarray
