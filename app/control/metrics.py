@@ -32,8 +32,12 @@ def aperture(frame: GloveFrame) -> float:
 
 
 def correlation(a: Sequence[float], b: Sequence[float]) -> float:
-    """Pearson correlation; 0 when either series is constant or too short."""
+    """Pearson correlation of the pairs where both are finite; 0 when either series is
+    constant or too short."""
     x, y = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    if len(x) == len(y):
+        keep = np.isfinite(x) & np.isfinite(y)
+        x, y = x[keep], y[keep]
     if len(x) < 3 or len(x) != len(y) or x.std() < 1e-12 or y.std() < 1e-12:
         return 0.0
     return float(np.corrcoef(x, y)[0, 1])
@@ -72,9 +76,17 @@ def closest_points(p: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray) -
 def signed_gaps(vertices: np.ndarray, queries: np.ndarray, tris: np.ndarray, radius: float,
                 k: int = K_NEAREST) -> np.ndarray:
     """Signed distance of each query vertex in front of the nearest triangle (outward normal)
-    within ``radius``; +inf where none is that close."""
+    within ``radius``; +inf where none is that close. Non-finite vertices (a skin that blew
+    up) take no part: such a query gets +inf, such a triangle is never the nearest."""
     out = np.full(len(queries), np.inf)
     if len(tris) == 0 or len(queries) == 0:
+        return out
+    finite = np.isfinite(vertices).all(axis=1)
+    if not finite.all():
+        tris = tris[finite[tris].all(axis=1)]
+        keep = finite[queries]
+        if len(tris) and keep.any():
+            out[keep] = signed_gaps(vertices, queries[keep], tris, radius, k)
         return out
     a, b, c = (vertices[tris[:, j]] for j in range(3))
     centroid = (a + b + c) / 3.0

@@ -536,8 +536,8 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
         with contextlib.suppress(Exception):
             device.close()
     saved = None
-    if recorder is not None and record is not None:
-        saved = str(recorder.save(record))
+    if recorder is not None and record is not None and recorder.frames:
+        saved = str(recorder.save(record))  # a device that sent nothing leaves no empty take
     lat = np.asarray(latencies) if latencies else np.zeros(1)
     cpu_ms = np.asarray(cpu) if cpu else np.zeros(1)
     return PerformanceReport(

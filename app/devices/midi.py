@@ -7,7 +7,9 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -88,6 +90,34 @@ def _mido():
 
 
 ALSA_SEQUENCER = "/dev/snd/seq"
+_ALSA_PREFIX = re.compile(r"^ALSA lib [^:]*:\d+:\([^)]*\)\s*")
+
+
+@contextlib.contextmanager
+def _c_stderr_captured(said: list[str]):
+    """Collect what C libraries write to file descriptor 2 while the block runs: ALSA
+    prints its own raw line (``ALSA lib seq_hw.c:466:(snd_seq_hw_open) open /dev/snd/seq
+    failed``) before rtmidi raises, and the studio's one line must be the only one. The
+    lines land in ``said``, ALSA's location prefix cut off."""
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError):  # no usable fd 2 (embedded): nothing to hide
+        yield
+        return
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield
+        finally:
+            with contextlib.suppress(OSError, ValueError):
+                sys.stderr.flush()
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            text = sink.read(8192).decode(errors="replace")
+            said.extend(_ALSA_PREFIX.sub("", line).strip() for line in text.splitlines()
+                        if line.strip())
 
 
 def discover() -> list[DeviceInfo]:
@@ -96,7 +126,8 @@ def discover() -> list[DeviceInfo]:
     if sys.platform.startswith("linux") and not os.path.exists(ALSA_SEQUENCER):
         return []
     try:
-        names = _mido().get_input_names()
+        with _c_stderr_captured([]):
+            names = _mido().get_input_names()
     except Exception:  # no backend (python-rtmidi absent) or no MIDI subsystem
         return []
     return [DeviceInfo("midi", f"midi:{n}", f"MIDI {n}", f"midi:{n}") for n in names]
@@ -125,13 +156,16 @@ class MidiGlove(GloveDevice):
         if self._factory is not None:
             self._port = self._factory(self.port_name)
             return
+        said: list[str] = []
         try:
-            self._port = _mido().open_input(self.port_name)
+            with _c_stderr_captured(said):
+                self._port = _mido().open_input(self.port_name)
         except (ImportError, ModuleNotFoundError) as error:
             raise DeviceError(f"MIDI: no backend ({error}); install python-rtmidi") from error
-        except OSError as error:
+        except Exception as error:  # rtmidi's SystemError/OSError; ALSA's reason in `said`
+            reason = said[-1] if said else str(error)
             raise DeviceLost(f"MIDI: cannot open {self.port_name or 'the default input'} "
-                             f"({error})") from error
+                             f"({reason[:200]})") from error
 
     def _close(self) -> None:
         port, self._port = self._port, None

@@ -79,12 +79,24 @@ def run(options: argparse.Namespace) -> int:
         return _bad(f"--size {options.size}: MP4 needs an even width and height")
     if not out.parent.is_dir():
         return _bad(f"{out}: the folder {out.parent} does not exist")
+    if suffix in (".mp4", ".png"):
+        from app.widgets.virtual_display import NoDisplayError, prepare_display
+
+        try:  # before the bake: a missing display or Xvfb is known in a moment
+            prepare_display()
+        except NoDisplayError as error:
+            return _bad(f"{out}: cannot render: {error}")
     try:
         puppet = open_document(options.file)
         take_path = resolve_take(options.file, options.take)
         take = read_any_take(take_path)
     except PuppetFileError as error:
         return _bad(str(error))
+    from app.cli import unperformable
+
+    why = unperformable(puppet)
+    if why is not None:  # a still puppet exported from a take is no export
+        return _bad(f"{options.file}: cannot export a take: {why}")
     if take.ticks == 0:
         return _bad(f"{take_path}: the take has no frames")
     start = time.perf_counter()
@@ -103,6 +115,8 @@ def run(options: argparse.Namespace) -> int:
             from app.widgets.video_export import export_video
 
             export_video(out, puppet, bake, size, progress)
+    except PuppetFileError as error:  # SkinDiverged: the springs blew up, nothing written
+        return _bad(str(error))
     except ValueError as error:
         return _bad(f"{options.file}: cannot export: {error}")
     except OSError as error:
