@@ -338,11 +338,6 @@ def perform(path: Path, device_spec: str, seconds: float, script: str | None = N
     Every argument (the record file's folder, the VMC target, the device) is checked before
     the puppet is loaded, which takes seconds; a puppet no finger moves and a device that
     sent nothing are refused with one line and exit 2."""
-    from app.control.performance import Performance, headless_device
-    from app.control.performance import perform as run_perform
-    from app.devices.base import DeviceError
-    from app.model.io.documents import open_document
-
     if not (math.isfinite(seconds) and 0 < seconds <= MAX_SECONDS):
         print(f"{path}: --seconds {seconds:g}: must be above 0 and at most {MAX_SECONDS:g}",
               file=sys.stderr)
@@ -359,6 +354,12 @@ def perform(path: Path, device_spec: str, seconds: float, script: str | None = N
         except ValueError as error:
             print(f"--vmc-out {vmc_out[:80]}: {error}", file=sys.stderr)
             return EXIT_BAD_FILE
+    # the pipeline's imports take seconds (numba, scipy): after the checks that need none
+    from app.control.performance import Performance, headless_device
+    from app.control.performance import perform as run_perform
+    from app.devices.base import DeviceError
+    from app.model.io.documents import open_document
+
     try:
         device = headless_device(device_spec, script)
         device.open()  # fail early and clearly on a bad device or take

@@ -20,6 +20,7 @@ import os
 import re
 import select
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -28,6 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 STARTUP_SECONDS = 10.0
+PR_SET_PDEATHSIG = 1  # linux/prctl.h
 XVFB_PACKAGE = "xvfb"
 
 
@@ -89,7 +91,7 @@ def start_xvfb(timeout: float = STARTUP_SECONDS) -> XServer:
             process = subprocess.Popen(
                 [xvfb, "-displayfd", str(write_end), "-screen", "0", "1920x1200x24",
                  "-nolisten", "tcp"], pass_fds=(write_end,), stdin=subprocess.DEVNULL,
-                stdout=subprocess.DEVNULL, stderr=log)
+                stdout=subprocess.DEVNULL, stderr=log, preexec_fn=_die_with_parent)
         except OSError as error:
             os.close(read_end)
             raise NoDisplayError(f"there is no display and {xvfb} could not be started: "
@@ -108,6 +110,16 @@ def start_xvfb(timeout: float = STARTUP_SECONDS) -> XServer:
             raise NoDisplayError("there is no display and the private Xvfb did not start"
                                  + (f": {why}" if why else f" within {timeout:g} s"))
     return XServer(f":{number}", process, read_end)
+
+
+def _die_with_parent() -> None:
+    """In the Xvfb child before exec: the kernel sends it SIGTERM when the studio dies, even
+    by a signal that skips atexit (``kill``, a crash), so no server outlives the studio."""
+    with contextlib.suppress(Exception):
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
 def _read_display_number(fd: int, process: subprocess.Popen, timeout: float) -> str | None:
