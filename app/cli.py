@@ -16,6 +16,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 import traceback
 from collections.abc import Sequence
 from pathlib import Path
@@ -60,7 +61,9 @@ def _parser(with_commands: bool = False) -> argparse.ArgumentParser:
         usages = []
         for command in COMMANDS:
             usage = " ".join(_command_parser(command).format_usage().split())
-            usages.append("  " + usage.removeprefix("usage: "))
+            usages.append(textwrap.fill(usage.removeprefix("usage: "), width=96,
+                                        initial_indent="  ", subsequent_indent=" " * 8,
+                                        break_on_hyphens=False))
         epilog = ("commands (puppet-studio COMMAND --help says what each option means):\n"
                   + "\n".join(usages)
                   + f"\n\nA bad file or option: one line on stderr, exit {EXIT_BAD_FILE}. A bug in "
@@ -82,11 +85,12 @@ def _parser(with_commands: bool = False) -> argparse.ArgumentParser:
 def _command_parser(command: str) -> argparse.ArgumentParser:
     parser = _Parser(prog=f"puppet-studio {command}")
     if command == "open":
-        parser.add_argument("file", type=Path, help="puppet XML or mesh to open")
+        parser.add_argument("file", type=Path, metavar="FILE", help="puppet XML or mesh to open")
     elif command == "validate":
-        parser.add_argument("files", nargs="+", type=Path, help="puppet XML or mesh files")
+        parser.add_argument("files", nargs="+", type=Path, metavar="FILE",
+                            help="puppet XML or mesh files")
     elif command == "info":
-        parser.add_argument("file", type=Path, help="puppet XML or mesh")
+        parser.add_argument("file", type=Path, metavar="FILE", help="puppet XML or mesh")
         parser.add_argument("--json", action="store_true", help="print one JSON object")
     elif command == "bench":
         from app.bench import available
@@ -104,15 +108,17 @@ def _command_parser(command: str) -> argparse.ArgumentParser:
 
         add_track_arguments(parser)
     elif command == "perform":
-        parser.add_argument("file", type=Path, help="puppet XML")
+        parser.add_argument("file", type=Path, metavar="PUPPET", help="puppet XML")
         parser.add_argument("--device", default=DEFAULT_DEVICE,
                             help="simulated[:SCRIPT], take:PATH, p5, lucidgloves:PORT, "
                                  "osc[:PORT], midi[:PORT NAME], camera[:INDEX|:VIDEO|:IMAGE_DIR] "
                                  f"(default {DEFAULT_DEVICE})")
-        parser.add_argument("--script", help="simulated glove script (talk, open-close, wave, "
-                            "idle)")
-        parser.add_argument("--seconds", type=float, required=True, help="simulated seconds")
-        parser.add_argument("--record", type=Path, help="save the raw glove frames as a take")
+        parser.add_argument("--script", metavar="NAME",
+                            help="simulated glove script (talk, open-close, wave, idle)")
+        parser.add_argument("--seconds", type=float, required=True, metavar="S",
+                            help="simulated seconds")
+        parser.add_argument("--record", type=Path, metavar="TAKE",
+                            help="save the raw glove frames as a take")
         parser.add_argument("--vmc-out", metavar="HOST:PORT",
                             help="also stream every frame over VMC/OSC (UDP) to HOST:PORT")
         parser.add_argument("--json", action="store_true", help="print one JSON object")

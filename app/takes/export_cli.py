@@ -16,14 +16,15 @@ FORMATS = (".glb", ".bvh", ".mp4", ".png")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", type=Path, help="puppet XML")
+    parser.add_argument("file", type=Path, metavar="PUPPET", help="puppet XML")
     parser.add_argument("--take", required=True,
                         help="a take file (.pstake, or a .take from perform --record) or the "
                              "name of a take in PUPPET.takes/")
-    parser.add_argument("--out", required=True, type=Path,
+    parser.add_argument("--out", required=True, type=Path, metavar="FILE",
                         help="FILE.glb | FILE.bvh | FILE.mp4 | NAME.png (PNG sequence folder)")
-    parser.add_argument("--fps", type=float, default=30.0, help="frames per second (30)")
-    parser.add_argument("--size", default="640x360", help="video size WxH (640x360)")
+    parser.add_argument("--fps", type=float, default=30.0, metavar="N",
+                        help="frames per second (30)")
+    parser.add_argument("--size", default="640x360", metavar="WxH", help="video size WxH (640x360)")
 
 
 class _StderrProgress:
