@@ -24,6 +24,7 @@ from app.cli import COMMANDS
 
 FROG = PUPPETS / "frog.xml"
 NEEDS_XVFB = pytest.mark.skipif(shutil.which("Xvfb") is None, reason="Xvfb is not installed")
+PROGRESS = re.compile(r"[\w .-]+: \d+%")
 QT_ABORT = ("qt.qpa", "could not connect to display", "xcb", "Aborted")
 
 
@@ -42,8 +43,10 @@ def run_cli(*args: str | Path, timeout: float = 300, **env: str
 
 
 def one_line(result: subprocess.CompletedProcess[str], code: int = 2) -> str:
-    """The single stderr line of a command that exits ``code``."""
-    lines = result.stderr.strip().splitlines()
+    """The single stderr line of a command that exits ``code`` (export's progress lines,
+    ``simulating: 10%``, are not messages and are left out)."""
+    lines = [line for line in result.stderr.strip().splitlines()
+             if not PROGRESS.fullmatch(line)]
     assert result.returncode == code, (result.returncode, result.stderr)
     assert len(lines) == 1, result.stderr
     assert "Traceback" not in result.stderr
