@@ -339,3 +339,31 @@ def test_top_level_help_and_the_readme_list_every_option_of_every_command() -> N
         assert option in result.stdout and option in readme_all, option
     assert re.search(r"\[--device DEVICE\]", synopsis["perform"])
     assert "default simulated" in synopsis["perform"]
+
+
+def test_bench_ik_without_the_peers_says_not_measured_and_how_to_install(monkeypatch) -> None:
+    """The whole ``bench ik`` runs for minutes: its verdicts are checked on the peers' own
+    runners with the peers made unimportable, as on a machine without the bench extras."""
+    from app.bench import ik
+
+    for name in ("ikpy", "ikpy.chain", "ikpy.link", "pybullet"):
+        monkeypatch.setitem(sys.modules, name, None)  # import raises ImportError
+    chain_case = ik.make_case(3, targets=2)
+    ikpy = ik.run_ikpy(chain_case.chain, chain_case.goals, chain_case.tol, chain_case.tip)
+    bullet = ik.run_pybullet(chain_case.chain, chain_case.goals, chain_case.tol,
+                             chain_case.tip)
+    assert ikpy.get("missing") and bullet.get("missing")
+    out = {"kinematics_vs_ikpy_speedup": None, "dls_vs_pybullet_time_ratio": None}
+    goals = ik.peer_goals(out, {"success_rate": 1.0}, bullet)
+    assert set(goals.values()) == {None}
+    lines = ik.goal_lines({**goals, "success >= 99%": True, "t40/t10 <= 4.5": False})
+    assert "  [not measured] kinematics vs ikpy >= 500x" in lines
+    assert "  [not measured] dls time <= pybullet (equal accuracy)" in lines
+    assert "  [met] success >= 99%" in lines and "  [NOT met] t40/t10 <= 4.5" in lines
+    assert lines[-1].endswith('pip install -e ".[bench]"')
+    measured = ik.peer_goals({"kinematics_vs_ikpy_speedup": 800.0,
+                              "dls_vs_pybullet_time_ratio": 1.5},
+                             {"success_rate": 1.0}, {"success_rate": 1.0})
+    assert measured == {"kinematics vs ikpy >= 500x": True,
+                        "dls time <= pybullet (equal accuracy)": False}
+    assert not any("not measured" in line for line in ik.goal_lines(measured))

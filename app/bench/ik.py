@@ -460,9 +460,8 @@ def run(as_json: bool) -> int:
         "sweep_t40_over_t10": sweeps["hinge"]["40"] / sweeps["hinge"]["10"],
         "sweep_ball_t40_over_t10": sweeps["ball"]["40"] / sweeps["ball"]["10"],
     }
-    goals_met = {
-        "kinematics vs ikpy >= 500x": bool(out["kinematics_vs_ikpy_speedup"]
-                                           and out["kinematics_vs_ikpy_speedup"] >= 500),
+    goals_met: dict[str, bool | None] = {
+        **peer_goals(out, dls, bullet),
         "Kinematics.solve <= 1.5 x kernel": out["kinematics_over_kernel"] <= 1.5,
         "solve_ccd <= 1.5 x kernel": out["solve_ccd_over_kernel"] <= 1.5,
         "sweep(10 hinges) <= 1 us": sweeps["hinge"]["10"] <= 1.0,
@@ -472,10 +471,6 @@ def run(as_json: bool) -> int:
         "DLS and pseudo-inverse keep every limit": out["dls_limit_violations"] == 0,
         "beyond reach within 1e-3 reach of 64 starts": out["unreachable_gap_max_over_reach"]
         <= 1e-3,
-        "dls time <= pybullet (equal accuracy)": bool(
-            out["dls_vs_pybullet_time_ratio"] is not None
-            and out["dls_vs_pybullet_time_ratio"] <= 1.0
-            and dls["success_rate"] >= bullet.get("success_rate", 1.0)),
     }
     out["goals_met"] = goals_met
     if as_json:
@@ -485,14 +480,40 @@ def run(as_json: bool) -> int:
     return 0
 
 
-def _print(out: dict, rows: list[dict], goals_met: dict[str, bool]) -> None:
+PEERS_INSTALL = '.venv/bin/pip install -e ".[bench]"'
+
+
+def peer_goals(out: dict, dls: dict, bullet: dict) -> dict[str, bool | None]:
+    """The goals measured against ikpy and pybullet: None (not measured) without the peer —
+    a goal never measured is neither met nor missed."""
+    speedup = out["kinematics_vs_ikpy_speedup"]
+    ratio = out["dls_vs_pybullet_time_ratio"]
+    return {
+        "kinematics vs ikpy >= 500x": None if speedup is None else bool(speedup >= 500),
+        "dls time <= pybullet (equal accuracy)": None if ratio is None else bool(
+            ratio <= 1.0 and dls["success_rate"] >= bullet.get("success_rate", 1.0)),
+    }
+
+
+def goal_lines(goals_met: dict[str, bool | None]) -> list[str]:
+    """``[met]``, ``[NOT met]`` or ``[not measured]`` per goal, and how to get the peers
+    when a goal was not measured for want of them."""
+    lines = [f"  [{'not measured' if ok is None else 'met' if ok else 'NOT met'}] {goal}"
+             for goal, ok in goals_met.items()]
+    if any(ok is None for ok in goals_met.values()):
+        lines.append(f"  not measured: the peer libraries (ikpy, pybullet) are not installed; "
+                     f"install them with {PEERS_INSTALL}")
+    return lines
+
+
+def _print(out: dict, rows: list[dict], goals_met: dict[str, bool | None]) -> None:
     print(out["case"], f"({out['targets']} targets)")
     print(f"headline: {out['headline']}")
     print(f"{'solver':11s} {'solves/s':>10s} {'median us':>10s} {'med it':>7s} "
           f"{'success':>8s} {'med err':>10s}")
     for r in rows:
         if r.get("missing"):
-            print(f"{r['name']:11s} MISSING (pip install '.[bench]')")
+            print(f"{r['name']:11s} not installed, not measured ({PEERS_INSTALL})")
             continue
         med = "n/a" if r["median_iters"] is None else f"{r['median_iters']:.1f}"
         us = f"{r['median_us']:.1f}" if "median_us" in r else "-"
@@ -503,12 +524,12 @@ def _print(out: dict, rows: list[dict], goals_met: dict[str, bool]) -> None:
                 "warm_failures", "cold_failures", "dls_limit_violations",
                 "unreachable_gap_max_over_reach", "unreachable_gap_max_over_reach_balls"):
         v = out[key]
-        print(f"{key}: {'missing peer' if v is None else f'{v:.4g}'}")
+        print(f"{key}: {'not measured (peer not installed)' if v is None else f'{v:.4g}'}")
     print(f"random chains: {out['random_chains']}")
     print(f"CCD sweep time — {SWEEP_MEASURE}:")
     for kind, times in out["sweep_us"].items():
         print(f"  {kind}: " + ", ".join(f"{n} links {t:.3f} us" for n, t in times.items()))
     print(f"t40/t10 = {out['sweep_t40_over_t10']:.2f} (hinges), "
           f"{out['sweep_ball_t40_over_t10']:.2f} (balls)")
-    for goal, ok in goals_met.items():
-        print(f"  [{'met' if ok else 'NOT met'}] {goal}")
+    for line in goal_lines(goals_met):
+        print(line)
