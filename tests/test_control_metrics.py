@@ -45,3 +45,26 @@ def test_aperture_and_correlation():
     x = np.sin(np.linspace(0, 10, 200))
     assert correlation(x, 2 * x + 1) > 0.999 and correlation(x, -x) < -0.999
     assert correlation(x, np.ones(200)) == 0.0
+
+
+def test_every_metric_takes_a_blown_up_skin_without_raising():
+    """NaN or infinite vertices (a skin whose springs blew up) are measured where finite and
+    never raise — it once ended ``perform`` in a scipy traceback."""
+    from app.control.metrics import MouthGauge
+
+    pipe = build_pipeline(load_puppet(PUPPETS / "frog.xml"), collision=False)
+    lips = LipCrossingTest(pipe.rest_vertices, pipe.faces, pipe.lip_sides)
+    broken = np.array(pipe.rest_vertices, dtype=np.float64)
+    broken[::7] = np.nan
+    broken[3::11] = np.inf
+    depth = lips.penetration(broken)
+    assert np.isfinite(depth) and depth == 0.0  # what is left is the shut mouth at rest
+    assert lips.penetration(np.full_like(broken, np.nan)) == 0.0
+    assert not lips.crosses(broken)
+    upper, lower = (np.zeros(len(broken), bool) for _ in range(2))
+    upper[pipe.lip_sides[0][0]] = True
+    lower[pipe.lip_sides[0][1]] = True
+    gauge = MouthGauge(pipe.rest_vertices, np.zeros(3), np.array([1.0, 0, 0]), upper, lower)
+    assert isinstance(gauge.angle(broken), float)
+    assert correlation([0.1, np.nan, 0.3, 0.5, 0.2], [1.0, 2.0, np.inf, 4.0, 1.5]) == \
+        correlation([0.1, 0.5, 0.2], [1.0, 4.0, 1.5])

@@ -6,9 +6,13 @@ import os
 import shutil
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import pytest
 from conftest import REPO
+
+from app.widgets import virtual_display
 
 PROBE = (
     "import os\n"
@@ -17,9 +21,27 @@ PROBE = (
     "ensure_gui_app()\n"
     "c = QOpenGLContext(); print(os.environ['DISPLAY'], c.create())\n"
 )
+NEEDS_XVFB = pytest.mark.skipif(shutil.which("Xvfb") is None, reason="Xvfb is not installed")
+
+# An "Xvfb" that answers -displayfd the way the real one may: the digits, a pause, then the
+# newline in a second write; it dies (as Xvfb does) when that write fails, and otherwise
+# serves until terminated.
+SLOW_XVFB = """#!{python}
+import os, signal, sys, time
+fd = int(sys.argv[sys.argv.index("-displayfd") + 1])
+os.write(fd, b"57")
+time.sleep(0.4)
+try:
+    os.write(fd, b"\\n")
+except OSError:
+    sys.exit("Cannot write display number to fd %d" % fd)
+signal.signal(signal.SIGTERM, lambda *a: sys.exit(0))
+while True:
+    time.sleep(0.1)
+"""
 
 
-@pytest.mark.skipif(shutil.which("Xvfb") is None, reason="Xvfb is not installed")
+@NEEDS_XVFB
 def test_without_a_display_a_private_xvfb_gives_opengl() -> None:
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     result = subprocess.run([sys.executable, "-c", PROBE], cwd=REPO, env=env,
@@ -30,10 +52,68 @@ def test_without_a_display_a_private_xvfb_gives_opengl() -> None:
 
 
 def test_without_a_display_or_xvfb_the_error_says_what_to_install(monkeypatch) -> None:
-    from app.widgets import virtual_display
-
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.delenv("QT_QPA_PLATFORM", raising=False)
     monkeypatch.setattr(virtual_display.shutil, "which", lambda name: None)
-    with pytest.raises(virtual_display.NoDisplayError, match="install Xvfb"):
+    with pytest.raises(virtual_display.NoDisplayError, match="apt-get install xvfb"):
         virtual_display.ensure_display()
+
+
+def test_a_number_written_in_two_parts_is_read_to_the_newline_and_the_server_lives(
+        tmp_path: Path, monkeypatch) -> None:
+    fake = tmp_path / "Xvfb"
+    fake.write_text(SLOW_XVFB.format(python=sys.executable), encoding="utf-8")
+    fake.chmod(0o755)
+    monkeypatch.setenv("PATH", str(tmp_path))
+    server = virtual_display.start_xvfb(timeout=20)
+    try:
+        assert server.display == ":57"
+        time.sleep(0.8)  # past the second write: a closed pipe would have killed it
+        assert server.running()
+    finally:
+        server.stop()
+    assert not server.running()
+
+
+def test_an_xvfb_that_dies_at_start_is_one_sentence_with_its_reason(tmp_path: Path,
+                                                                    monkeypatch) -> None:
+    fake = tmp_path / "Xvfb"
+    fake.write_text("#!/bin/sh\necho '(EE) Fatal server error: no screens found' >&2\nexit 1\n",
+                    encoding="utf-8")
+    fake.chmod(0o755)
+    monkeypatch.setenv("PATH", str(tmp_path))
+    with pytest.raises(virtual_display.NoDisplayError, match="no screens found") as caught:
+        virtual_display.start_xvfb(timeout=20)
+    assert "\n" not in str(caught.value)
+
+
+@NEEDS_XVFB
+def test_five_starts_in_a_row_all_come_up() -> None:
+    """The old launcher lost 3 of 5 starts here ("Cannot write display number to fd 4")."""
+    for _ in range(5):
+        server = virtual_display.start_xvfb()
+        try:
+            time.sleep(0.3)
+            assert server.running()
+            number = server.display.removeprefix(":")
+            assert Path(f"/tmp/.X11-unix/X{number}").exists() or _abstract_socket(number)
+        finally:
+            server.stop()
+
+
+def _abstract_socket(number: str) -> bool:
+    try:
+        return f"@/tmp/.X11-unix/X{number}" in Path("/proc/net/unix").read_text()
+    except OSError:
+        return False
+
+
+def test_debian_packages_of_missing_libraries() -> None:
+    package = virtual_display._debian_package
+    assert package("libxcb-cursor.so.0") == "libxcb-cursor0"
+    assert package("libxkbcommon-x11.so.0") == "libxkbcommon-x11-0"
+    assert package("libxcb-icccm.so.4") == "libxcb-icccm4"
+    assert package("libX11-xcb.so.1") == "libx11-xcb1"
+    assert package("libglib-2.0.so.0") == "libglib2.0-0"
+    assert package("libEGL.so.1") == "libegl1"

@@ -84,10 +84,17 @@ def signed_gaps(vertices: np.ndarray, queries: np.ndarray, tris: np.ndarray, rad
     finite = np.isfinite(vertices).all(axis=1)
     if not finite.all():
         tris = tris[finite[tris].all(axis=1)]
-        keep = finite[queries]
-        if len(tris) and keep.any():
-            out[keep] = signed_gaps(vertices, queries[keep], tris, radius, k)
+        keep = np.flatnonzero(finite[queries])
+        if len(tris) and len(keep):
+            out[keep] = _finite_gaps(vertices, queries[keep], tris, radius, k)
         return out
+    return _finite_gaps(vertices, queries, tris, radius, k)
+
+
+def _finite_gaps(vertices: np.ndarray, queries: np.ndarray, tris: np.ndarray, radius: float,
+                 k: int) -> np.ndarray:
+    """:func:`signed_gaps` where every query vertex and triangle corner is finite."""
+    out = np.full(len(queries), np.inf)
     a, b, c = (vertices[tris[:, j]] for j in range(3))
     centroid = (a + b + c) / 3.0
     tree = cKDTree(centroid)
