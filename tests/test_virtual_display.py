@@ -117,3 +117,32 @@ def test_debian_packages_of_missing_libraries() -> None:
     assert package("libX11-xcb.so.1") == "libx11-xcb1"
     assert package("libglib-2.0.so.0") == "libglib2.0-0"
     assert package("libEGL.so.1") == "libegl1"
+
+
+def _unused_display() -> str:
+    for number in range(917, 999):
+        if not Path(f"/tmp/.X11-unix/X{number}").exists() and not _abstract_socket(str(number)):
+            return f":{number}"
+    pytest.skip("no unused display number")
+
+
+@NEEDS_XVFB
+def test_a_display_is_checked_before_qt_would_abort_on_it(tmp_path: Path) -> None:
+    server = virtual_display.start_xvfb()
+    try:
+        assert virtual_display._display_answers(server.display) is True
+    finally:
+        server.stop()
+    dead = _unused_display()
+    if virtual_display._display_answers(dead) is None:
+        pytest.skip("libxcb is not installed")
+    assert virtual_display._display_answers(dead) is False
+    env = {k: v for k, v in os.environ.items() if k not in ("WAYLAND_DISPLAY", "QT_QPA_PLATFORM")}
+    shot = tmp_path / "unused.png"
+    result = subprocess.run([sys.executable, "-m", "app", "--screenshot", str(shot)],
+                            cwd=REPO, env={**env, "DISPLAY": dead}, capture_output=True,
+                            text=True, timeout=120)
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and dead in lines[0] and "unset DISPLAY" in lines[0]
+    assert not shot.exists()

@@ -254,4 +254,33 @@ def prepare_display() -> None:
             f"Qt's X11 platform plugin cannot load: {', '.join(missing)} "
             f"{'is' if len(missing) == 1 else 'are'} missing; install them "
             f"(Debian/Ubuntu: apt-get install {packages})")
+    display = os.environ.get("DISPLAY")
+    if display and _display_answers(display) is False:
+        raise NoDisplayError(
+            f"DISPLAY is {display[:40]!r}, but no X server answers there (an SSH session "
+            f"without X forwarding?); unset DISPLAY to render on a private Xvfb")
     ensure_display()
+
+
+def _display_answers(display: str) -> bool | None:
+    """Whether an X server accepts a connection on ``display`` (None: cannot tell, libxcb
+    is not there). Qt aborts with exit 134 when it does not."""
+    import ctypes
+    import ctypes.util
+
+    name = ctypes.util.find_library("xcb") or "libxcb.so.1"
+    try:
+        xcb = ctypes.CDLL(name)
+    except OSError:
+        return None
+    xcb.xcb_connect.restype = ctypes.c_void_p
+    xcb.xcb_connect.argtypes = [ctypes.c_char_p, ctypes.c_void_p]
+    xcb.xcb_connection_has_error.argtypes = [ctypes.c_void_p]
+    xcb.xcb_disconnect.argtypes = [ctypes.c_void_p]
+    connection = xcb.xcb_connect(display.encode(errors="replace"), None)
+    if not connection:
+        return False
+    try:
+        return xcb.xcb_connection_has_error(connection) == 0
+    finally:
+        xcb.xcb_disconnect(connection)  # also frees the error object xcb returns on failure
