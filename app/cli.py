@@ -145,6 +145,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("puppet-studio: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:  # `puppet-studio info … | head`: the reader left, nothing to say
+        with open(os.devnull, "w") as sink:
+            os.dup2(sink.fileno(), sys.stdout.fileno())
+        return EXIT_INTERNAL
     except OSError as error:
         if debug:
             traceback.print_exc()
