@@ -213,8 +213,12 @@ def _dispatch(args: list[str]) -> int:
     wants_help = any(a in ("-h", "--help") for a in args)
     options = _parser(with_commands=wants_help).parse_args(args)
     if options.file is not None and not options.file.exists():
-        print(f"puppet-studio: {str(options.file)!r} is neither a command "
-              f"({', '.join(COMMANDS)}) nor a file (see puppet-studio --help)", file=sys.stderr)
+        import difflib
+
+        near = difflib.get_close_matches(str(options.file), COMMANDS, n=1)
+        hint = f"; did you mean {near[0]!r}?" if near else " (see puppet-studio --help)"
+        print(f"puppet-studio: {str(options.file)[:200]!r} is neither a command "
+              f"({', '.join(COMMANDS)}) nor a file{hint}", file=sys.stderr)
         return EXIT_BAD_FILE
     if options.screenshot is not None:
         problem = _output_problem(options.screenshot, "the screenshot")
