@@ -210,15 +210,18 @@ def _dispatch(args: list[str]) -> int:
             print(f"{options.file}: no such file", file=sys.stderr)
             return EXIT_BAD_FILE
         return _studio(options.file, screenshot=None)
+    if args and not args[0].startswith("-") and not Path(args[0]).exists():
+        import difflib
+
+        near = difflib.get_close_matches(args[0], COMMANDS, n=1)
+        hint = f"; did you mean {near[0]!r}?" if near else " (see puppet-studio --help)"
+        print(f"puppet-studio: {args[0][:200]!r} is neither a command "
+              f"({', '.join(COMMANDS)}) nor a file{hint}", file=sys.stderr)
+        return EXIT_BAD_FILE
     wants_help = any(a in ("-h", "--help") for a in args)
     options = _parser(with_commands=wants_help).parse_args(args)
     if options.file is not None and not options.file.exists():
-        import difflib
-
-        near = difflib.get_close_matches(str(options.file), COMMANDS, n=1)
-        hint = f"; did you mean {near[0]!r}?" if near else " (see puppet-studio --help)"
-        print(f"puppet-studio: {str(options.file)[:200]!r} is neither a command "
-              f"({', '.join(COMMANDS)}) nor a file{hint}", file=sys.stderr)
+        print(f"{options.file}: no such file", file=sys.stderr)
         return EXIT_BAD_FILE
     if options.screenshot is not None:
         problem = _output_problem(options.screenshot, "the screenshot")

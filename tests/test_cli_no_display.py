@@ -216,6 +216,8 @@ def test_arguments_are_checked_before_anything_is_loaded(tmp_path: Path) -> None
     assert "--seconds" in line and "--help" in line
     line = one_line(run_cli("frobnicate"))
     assert "neither a command" in line and "frobnicate" in line
+    line = one_line(run_cli("perfom", FROG, "--seconds", "1"))
+    assert "neither a command" in line and "did you mean 'perform'" in line
     line = one_line(run_cli("--screenshot", "/missing-dir/s.png"))
     assert "/missing-dir" in line
     line = one_line(run_cli("open", tmp_path / "nowhere.xml"))
