@@ -156,7 +156,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(internal_error_line(error), file=sys.stderr)
             return EXIT_INTERNAL
         # the machine said no (a full disk, a permission, a vanished folder): not a bug
-        print(f"{error.filename}: {error.strerror or error}", file=sys.stderr)
+        name = " ".join(str(error.filename).split())[:MAX_ECHO]
+        print(f"{name}: {error.strerror or error}", file=sys.stderr)
         return EXIT_BAD_FILE
     except Exception as error:  # the last resort: a bug never shows as a traceback
         if debug:

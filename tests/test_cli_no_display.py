@@ -285,6 +285,12 @@ def test_an_internal_error_is_one_line_and_exit_1_and_debug_shows_the_traceback(
                             text=True, timeout=120)
     assert result.returncode == 1 and "Traceback" in result.stderr
     assert result.stderr.strip().splitlines()[-1] == line
+    # the machine refusing a file is the user's to fix, not a bug: exit 2, still one line
+    refused = probe.replace("return 1 / 0", "raise PermissionError(13, 'Permission denied', "
+                                            "'/srv/puppets/frog.xml')")
+    result = subprocess.run([sys.executable, "-c", refused, "validate", str(FROG)], cwd=REPO,
+                            env=_env(), capture_output=True, text=True, timeout=120)
+    assert one_line(result) == "/srv/puppets/frog.xml: Permission denied"
 
 
 # -- help and README ----------------------------------------------------------------------------
