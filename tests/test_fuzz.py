@@ -148,15 +148,17 @@ def test_puppet_mutants_are_refused_in_one_line_or_perform_finite(sample_folder:
     assert outcomes["refused"] and outcomes["performed"], outcomes  # both paths exercised
 
 
-def test_an_explicit_skin_too_stiff_for_its_timestep_is_refused_in_one_line() -> None:
+def test_an_explicit_skin_at_the_docks_stiffest_performs_finite() -> None:
+    """Once refused as unstable (SkinDiverged), now cut into stable pieces (issue 13)."""
     puppet = load_puppet(PUPPETS / "frog.xml")
     puppet.skin.solver = type(puppet.skin.solver)("verlet")
-    puppet.skin.spring_constant = 50.0  # within the dock's range; the solver blows up
-    with pytest.raises(SkinDiverged) as caught:
-        perform(puppet, ClockedSimulatedGlove("talk"), 1.0, performance=Performance(puppet),
-                measure=False)
-    assert "the skin simulation became unstable at frame" in _one_line(caught.value)
-    assert str(caught.value).startswith(str(PUPPETS / "frog.xml"))
+    puppet.skin.spring_constant = 50.0  # within the dock's range
+    performance = Performance(puppet)
+    report = perform(puppet, ClockedSimulatedGlove("talk"), 0.5, performance=performance,
+                     keep_vertices=True, measure=False)
+    assert report.frames > 0
+    assert all(np.isfinite(v).all() for v in report.vertices)
+    assert performance.pipe.recoveries == 0
 
 
 # -- takes -----------------------------------------------------------------------------------

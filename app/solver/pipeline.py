@@ -76,8 +76,20 @@ class SkinPipeline:
     ffd_joints: list[FFDJoint] = field(default_factory=list)
     backend: str = "numba"
 
+    # frames whose skin came out non-finite or blown up and were put back to the last good
+    # state (the status bar says so); ``recovered`` is whether the latest frame was one
+    recoveries: int = 0
+    recovered: bool = False
+
     def __post_init__(self) -> None:
         e = len(self.weights.element_ids)
+        system = self.skin.system
+        self._good = tuple(np.array(a, copy=True) for a in _state(system))
+        self._rest_centre = self.rest_vertices.mean(axis=0)[:, None] if len(
+            self.rest_vertices) else np.zeros((3, 1))
+        size = float(np.linalg.norm(np.ptp(self.rest_vertices, axis=0))) if len(
+            self.rest_vertices) else 1.0
+        self._blown_up = SKIN_BLOWN_UP * max(size, 1e-9)
         self._mats = np.zeros((e + 1, 3, 4))
         self._mats[:, :, :3] = np.eye(3)
         self._column = {int(eid): i for i, eid in enumerate(self.weights.element_ids)}
@@ -90,6 +102,30 @@ class SkinPipeline:
 
     def hull_vertices(self) -> np.ndarray:
         return self.skin.hull_vertices()
+
+
+SKIN_BLOWN_UP = 10.0  # a particle this many model sizes from the rest centre: diverged
+
+
+def _state(system) -> tuple[np.ndarray, ...]:
+    """The arrays a sub-step changes: what a recovery puts back."""
+    return (system.pos, system.prev, system.vel, system.anchor_target, system.explicit_h)
+
+
+def _keep_or_restore(pipe: SkinPipeline) -> None:
+    """After a frame: a sane state becomes the last good one; a non-finite or blown-up one
+    (NaN fails the comparison too) is replaced by it, so no frame ever shows NaN."""
+    system = pipe.skin.system
+    state = _state(system)
+    if np.abs(system.pos - pipe._rest_centre).max(initial=0.0) <= pipe._blown_up:
+        for keep, now in zip(pipe._good, state, strict=True):
+            np.copyto(keep, now)
+        pipe.recovered = False
+        return
+    for keep, now in zip(pipe._good, state, strict=True):
+        np.copyto(now, keep)
+    pipe.recoveries += 1
+    pipe.recovered = True
 
 
 def spring_layers(params: SkinParameters) -> list[SpringLayer]:
@@ -210,6 +246,7 @@ def run_frame(pipe: SkinPipeline, element_ids: np.ndarray, transforms: np.ndarra
     vertices (n, 3), a fresh array the caller may keep (e.g. in a frame snapshot)."""
     targets = inner_targets(pipe, element_ids, transforms, hand_rotations)
     step_frame(pipe.skin.system, targets, pipe.params, pipe.collision, backend=pipe.backend)
+    _keep_or_restore(pipe)
     return pipe.skin.hull_vertices()
 
 

@@ -35,6 +35,7 @@ distance from the hull: 0.3 (the default) puts them at the inner layer's ``outer
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -176,6 +177,12 @@ class SpringSystem:
     damping: np.ndarray = None  # type: ignore[assignment]
     damp: np.ndarray = None  # type: ignore[assignment]
     damp_key: np.ndarray = field(default_factory=lambda: np.full(2, -1.0))
+    # explicit solvers: (1,) the sub-step length the last frame ran at (0: none yet), so
+    # Verlet's implicit velocity survives a change of it
+    explicit_h: np.ndarray = field(default_factory=lambda: np.zeros(1))
+    # (1,) Gershgorin bound of the mass-weighted stiffness (and damping) matrix per unit spring
+    # constant: the fastest the free particles can oscillate (< 0: not worked out yet)
+    unit_rate: np.ndarray = field(default_factory=lambda: np.full(1, -1.0))
 
     def __post_init__(self) -> None:
         n = self.pos.shape[1]
@@ -183,6 +190,20 @@ class SpringSystem:
             self.damping = np.full(n, -1.0)
         if self.damp is None:
             self.damp = np.ones(n)
+
+    def stiffness_rate(self) -> float:
+        """An upper bound of the largest eigenvalue of M^-1/2 K M^-1/2 for spring constant 1:
+        the Gershgorin row sums sum_s (w_p + sqrt(w_p w_q)) over the springs s = (p, q) at p.
+        The same bound holds for the damping matrix with damping constant 1."""
+        if self.unit_rate[0] < 0.0:
+            w = self.inv_mass
+            i = self.spring_i.astype(np.int64)
+            j = self.spring_j.astype(np.int64)
+            both = np.sqrt(w[i] * w[j])
+            n = len(w)
+            rows = np.bincount(i, w[i] + both, n) + np.bincount(j, w[j] + both, n)
+            self.unit_rate[0] = float(rows.max(initial=0.0))
+        return float(self.unit_rate[0])
 
     @classmethod
     def build(cls, positions: np.ndarray, inv_mass: np.ndarray, springs: np.ndarray,
@@ -251,6 +272,48 @@ class SpringSystem:
         return SpringSystem(**{k: np.array(v, copy=True) for k, v in vars(self).items()})
 
 
+STABILITY_MARGIN = 0.9  # explicit sub-steps are this fraction of the stability limit
+MAX_EXPLICIT_PIECES = 4096  # beyond this a thesis timestep is not cut further (never reached
+# within the dock's ranges: 330 pieces at spring constant 100, timestep 5, damping 1 on the frog)
+
+
+def explicit_pieces(system: SpringSystem, params: SkinParameters) -> int:
+    """Into how many equal pieces each thesis timestep is cut so the explicit solver stays
+    stable: semi-implicit Euler on x'' = -w^2 x - g x' is stable while h^2 w^2 + 2 h g < 4
+    (the eigenvalues of its step matrix stay inside the unit circle), and position Verlet
+    with its lagged velocity damping needs the same. w^2 and g are bounded by the system's
+    Gershgorin rate times the spring constant (plus the limit springs' when "use springs" can
+    engage them) and the damping. The artist's timestep and sub-steps stay what they set:
+    the simulated time per frame is unchanged, only cut finer."""
+    rate = system.stiffness_rate()
+    if rate <= 0.0:
+        return 1
+    k = params.spring_constant
+    if params.use_constraints and params.constraint_method is ConstraintMethod.SPRINGS:
+        k = k * (1.0 + LIMIT_STIFFNESS_FACTOR)
+    omega2 = k * rate
+    gamma = params.spring_velocity_damping * rate
+    if omega2 > 0.0:
+        h_limit = (math.sqrt(gamma * gamma + 4.0 * omega2) - gamma) / omega2
+    elif gamma > 0.0:
+        h_limit = 2.0 / gamma
+    else:
+        return 1
+    pieces = math.ceil(params.timestep / (STABILITY_MARGIN * h_limit))
+    return int(min(max(pieces, 1), MAX_EXPLICIT_PIECES))
+
+
+def _rescale_verlet_history(system: SpringSystem, h: float) -> None:
+    """Position Verlet keeps its velocity as x - x_prev over the last step; when the step
+    length changes, x_prev moves so that velocity is kept."""
+    old = system.explicit_h[0]
+    if old > 0.0 and old != h:
+        moving = system.inv_mass > 0.0
+        system.prev[:, moving] = system.pos[:, moving] - (
+            system.pos[:, moving] - system.prev[:, moving]) * (h / old)
+    system.explicit_h[0] = h
+
+
 def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinParameters,
                collision: CollisionSet | None = None, backend: str = "numba",
                gravity_direction: tuple[float, float, float] = (0.0, -1.0, 0.0)) -> None:
@@ -288,17 +351,21 @@ def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinPar
         k = params.spring_constant
         k_limit = LIMIT_STIFFNESS_FACTOR * k
         c = params.spring_velocity_damping
+        pieces = explicit_pieces(system, params)
+        steps, h = substeps * pieces, params.timestep / pieces
+        if verlet:
+            _rescale_verlet_history(system, h)
         if backend == "numba":
             K.explicit_frame_kernel(system.pos, system.prev, system.vel, system.inv_mass,
                                     system.anchors, a0, a1, system.spring_i, system.spring_j,
-                                    system.rest, substeps, params.timestep, g[0], g[1], g[2],
+                                    system.rest, steps, h, g[0], g[1], g[2],
                                     k, c, verlet, by_springs, by_projection,
                                     int(params.constraint_loops), lo, hi, k_limit,
                                     system.force, *surface)
         else:
             R.explicit_frame(system.pos, system.prev, system.vel, system.inv_mass,
                              system.anchors, a0, a1, system.spring_i, system.spring_j,
-                             system.rest, system.color_offsets, substeps, params.timestep, g,
+                             system.rest, system.color_offsets, steps, h, g,
                              k, c, verlet, by_springs, by_projection,
                              int(params.constraint_loops), lo, hi, k_limit, surface)
     system.anchor_target = np.array(a1, copy=True)

@@ -453,7 +453,9 @@ def explicit_frame_kernel(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, res
                 _project_limits(pos, inv_mass, si, sj, rest, lo, hi)
         separate_kernel(pos, vel, inv_mass, col_queries, col_sign, col_margins, col_f0, col_f1,
                         col_n0, col_n1, (s + 1.0) / substeps, not verlet)
-        if verlet:
+        # a projected Euler step takes its velocity from the move, as position-based dynamics
+        # does: keeping the unprojected velocity feeds energy back every step and blows up
+        if verlet or project_limits:
             for p in range(n):
                 if inv_mass[p] == 0.0:
                     continue

@@ -205,5 +205,5 @@ def explicit_frame(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, colo
             for _loop in range(loops):
                 project_limits(pos, inv_mass, si, sj, rest, lo, hi, color_offsets)
         separate(pos, vel, inv_mass, *collision, (_ + 1.0) / substeps, not verlet)
-        if verlet:
+        if verlet or project:  # projected Euler: velocity from the move (see the kernel)
             vel[:, free] = (pos[:, free] - prev[:, free]) / dt
