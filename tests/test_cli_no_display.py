@@ -7,6 +7,7 @@ outputs go to tmp_path. Puppet loads are slow, so checks that share one are grou
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -225,8 +226,10 @@ def test_arguments_are_checked_before_anything_is_loaded(tmp_path: Path) -> None
     assert list(tmp_path.iterdir()) == []
 
 
-def test_an_unstable_euler_skin_is_one_line_in_perform_and_export(take: Path,
+def test_an_euler_skin_at_spring_constant_7_performs_and_exports(take: Path,
                                                                   tmp_path: Path) -> None:
+    """Once NaN at frame 15 and a scipy traceback; the explicit solvers now cut their timestep
+    into stable pieces (issue 13), so the dock's values simply work."""
     puppet = tmp_path / "frog.xml"
     text = FROG.read_text(encoding="utf-8")
     text, solvers = re.subn(r'SOLVER="\w+"', 'SOLVER="euler"', text)
@@ -234,12 +237,16 @@ def test_an_unstable_euler_skin_is_one_line_in_perform_and_export(take: Path,
     assert solvers == springs == 1
     puppet.write_text(text, encoding="utf-8")
     shutil.copy(PUPPETS / "frog.obj", tmp_path / "frog.obj")
-    line = one_line(run_cli("perform", puppet, "--seconds", "1", "--record",
-                            tmp_path / "x.take"))
-    assert "became unstable" in line and "spring constant 7" in line
-    line = one_line(run_cli("export", puppet, "--take", take, "--out", tmp_path / "x.glb"))
-    assert "became unstable" in line
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["frog.obj", "frog.xml"]
+    result = run_cli("perform", puppet, "--seconds", "1", "--json", "--record",
+                     tmp_path / "x.take")
+    assert result.returncode == 0 and "Traceback" not in result.stderr, result.stderr
+    report = json.loads(result.stdout)
+    for key in ("mouth_open_corr", "mouth_open_max_deg", "max_penetration"):
+        assert isinstance(report[key], float), (key, report[key])  # a number, not null
+    assert report["mouth_open_max_deg"] > 10.0  # the glove still talks through the skin
+    result = run_cli("export", puppet, "--take", take, "--out", tmp_path / "x.glb")
+    assert result.returncode == 0 and "Traceback" not in result.stderr, result.stderr
+    assert (tmp_path / "x.glb").stat().st_size > 0
 
 
 def test_a_puppet_no_finger_can_move_is_refused(take: Path, tmp_path: Path) -> None:
