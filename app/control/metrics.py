@@ -17,7 +17,8 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from app.devices.frame import GloveFrame
-from app.solver.collision import side_triangles
+from app.solver.collision import lip_triangles, side_triangles
+from app.solver.triangle_intersection import count_crossings
 
 K_NEAREST = 8
 RADIUS_EDGES = 2.5  # search radius in mean edge lengths (as the collision uses)
@@ -163,6 +164,27 @@ class LipCrossingTest:
 
     def crosses(self, vertices: np.ndarray) -> bool:
         return self.penetration(vertices) > self.tolerance
+
+
+class LipIntersections:
+    """Exact (issue 13): per frame, how many triangles of one lip pass through a triangle of
+    the other (triangle–triangle crossings, see ``app.solver.triangle_intersection``), summed
+    over the puppet's lip pairs; ``rest`` is the count in the rest pose (0 for a clean mesh).
+    Each lip is its whole surface (``lip_triangles``), inner mouth faces included."""
+
+    def __init__(self, rest_vertices: np.ndarray, faces: np.ndarray,
+                 sides: Sequence[tuple[np.ndarray, np.ndarray]]) -> None:
+        faces = np.asarray(faces, dtype=np.int64)
+        self.pairs = [(lip_triangles(faces, a, b), lip_triangles(faces, b, a))
+                      for a, b in sides]
+        self.rest = self.count(np.asarray(rest_vertices, dtype=np.float64))
+
+    def count(self, vertices: np.ndarray) -> int:
+        """Crossing pairs now; a frame with non-finite vertices counts none (it is never
+        shown: the skin puts its last good state back)."""
+        if not np.isfinite(vertices).all():
+            return 0
+        return sum(count_crossings(vertices, upper, lower) for upper, lower in self.pairs)
 
 
 class MouthGauge:
