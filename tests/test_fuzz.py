@@ -321,7 +321,9 @@ def _cli(*args: str) -> subprocess.CompletedProcess[str]:
 def test_the_command_line_gives_one_line_and_exit_2_or_works(sample_folder: Path,
                                                               tmp_path: Path) -> None:
     rng = np.random.default_rng(12)
-    original = (PUPPETS / "egg.xml").read_text(encoding="utf-8")
+    # the frog: the one sample a glove performs (the others have no finger connected, and
+    # perform refuses them in one line before a frame is made)
+    original = (PUPPETS / "frog.xml").read_text(encoding="utf-8")
     refused = accepted = None
     while refused is None or accepted is None:
         text = _mutant(original, rng)
@@ -338,8 +340,8 @@ def test_the_command_line_gives_one_line_and_exit_2_or_works(sample_folder: Path
     if result.returncode == 0:
         report = json.loads(result.stdout, parse_constant=lambda name: pytest.fail(name))
         assert report["frames"] > 0
-    else:  # a skin too stiff for its timestep: said in one line
-        assert result.returncode == 2 and len(result.stderr.splitlines()) == 1
+    else:  # a mutant no finger can move any more: said in one line
+        assert result.returncode == 2 and len(result.stderr.splitlines()) == 1, result.stderr
     take, _ = recorded_take(1.0)
     damaged = tmp_path / "damaged.pstake"
     damaged.write_bytes(encode_performance_take(take)[:-500])
