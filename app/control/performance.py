@@ -18,12 +18,11 @@ puppet holds its last pose for ``grace`` seconds, then fades to rest over ``fade
 
 from __future__ import annotations
 
-import contextlib
 import gc
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -39,7 +38,7 @@ from app.control.hand_in_puppet import (
 from app.control.metrics import LipCrossingTest, MouthGauge, aperture, correlation
 from app.control.multi_mouse import MouseParams, MultiMouse
 from app.control.puppet_motion import MotionParams, PuppetMotion
-from app.devices.base import DeviceError, DeviceStatus, GloveDevice, open_device
+from app.devices.base import DeviceError, GloveDevice, open_device
 from app.devices.calibration import Calibrator, hold_then_fade
 from app.devices.connection_matrix import ConnectionMatrix, MatrixEntry
 from app.devices.frame import DROPOUT_EXTRA, GloveFrame, Valid
@@ -127,6 +126,15 @@ class FrameSnapshot:
     lost_for: float
     latency_ms: float  # sample in hand → hull vertices out, wall time
     cpu_ms: float  # the same span in this thread's CPU time (immune to other processes)
+    # filled by the live session (app.control.live_session): unit vertex normals of
+    # ``vertices``, the Data Glove dock's readout, and which calibration drove the frame
+    normals: np.ndarray | None = None
+    glove: object | None = None  # app.control.live_session.GloveReadout
+    calibration_version: int = 0
+
+    @property
+    def hull_vertices(self) -> np.ndarray:
+        return self.vertices
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -199,6 +207,9 @@ class Performance:
                                               self.calibrator.profile.fingers)):
             self.rest = self.calibrator.rest_norm()
         self._last: GloveFrame | None = None  # last filtered, calibrated sample
+        self.last_filtered: GloveFrame | None = None  # last filtered sample (not calibrated)
+        self._valid_bend: list[float | None] = [None] * 5  # last valid calibrated bends
+        self._invalid_since: list[int | None] = [None] * 5  # frame index a finger went invalid
         self._last_raw: GloveFrame | None = None
         self._yaw_ref: float | None = None
         self._dist_ref: float | None = None
@@ -232,8 +243,10 @@ class Performance:
         if frame is not None:
             self._last_raw = frame
             filtered = self.filter.apply(frame)
+            self.last_filtered = filtered
             # a sample calibrated upstream (e.g. a take of calibrated frames) is used as is
             cooked = filtered if filtered.calibrated else self.calibrator.apply(filtered)
+            cooked = self._hold_invalid(cooked)
             if self.rest is None:
                 self.rest = tuple(cooked.bend_norm)
             self._last = cooked
@@ -278,6 +291,37 @@ class Performance:
         self.index += 1
         self.latest = snap
         return snap
+
+    def _hold_invalid(self, cooked: GloveFrame) -> GloveFrame:
+        """A finger the device flags invalid holds its last valid bend for ``grace`` s, then
+        fades to its rest over ``fade`` s — the per-finger form of a device dropout; before
+        any valid value it sits at rest. Whatever number an invalid channel carries is
+        never used."""
+        if cooked.valid & Valid.BENDS == Valid.BENDS:
+            if any(s is not None for s in self._invalid_since):
+                self._invalid_since = [None] * 5
+            self._valid_bend = list(cooked.bend_norm)
+            return cooked
+        c = self.config
+        rest = self.rest if self.rest is not None else self.calibrator.rest_norm()
+        bends = list(cooked.bend_norm)
+        for i in range(5):
+            if cooked.valid & Valid.finger(i):
+                self._valid_bend[i] = bends[i]
+                self._invalid_since[i] = None
+                continue
+            since = self._invalid_since[i]
+            if since is None:
+                since = self._invalid_since[i] = self.index
+            last = self._valid_bend[i]
+            if last is None:
+                bends[i] = rest[i]
+                continue
+            gone = (self.index - since) * self.dt
+            u = 0.0 if gone <= c.grace else (
+                1.0 if c.fade <= 0 else min(1.0, (gone - c.grace) / c.fade))
+            bends[i] = last + (rest[i] - last) * u
+        return replace(cooked, bend_norm=tuple(bends))
 
     def _dropout_as_loss(self, frame: GloveFrame | None, lost_for: float
                          ) -> tuple[GloveFrame | None, float]:
@@ -464,11 +508,15 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
             config: PerformanceConfig | None = None, record: str | Path | None = None,
             measure: bool = True, keep_vertices: bool = False,
             reconnect_interval: float = 0.2, performance: Performance | None = None,
-            on_snapshot: Callable[[FrameSnapshot], None] | None = None) -> PerformanceReport:
-    """Run ``seconds`` of simulated time (rate × seconds frames) synchronously: read one sample
-    per frame (none when the device is gone: hold, then fade; reopened every
-    ``reconnect_interval`` s of simulated time), step, measure (off the latency path).
-    A replayed take that ends stops the run. Never raises for device trouble."""
+            on_snapshot: Callable[[FrameSnapshot], None] | None = None,
+            live_out: object | None = None) -> PerformanceReport:
+    """Run ``seconds`` of simulated time (rate × seconds frames) synchronously through the
+    live session the studio runs (:class:`app.control.live_session.LiveSession`, read one
+    sample per tick: none when the device is gone — hold, then fade; reopened every
+    ``reconnect_interval`` s of simulated time), measuring off the latency path. A replayed
+    take that ends stops the run. Never raises for device trouble."""
+    from app.control.live_session import LiveSession, SteppedReader
+
     perf = performance or Performance(puppet, config)
     perf.reset()
     rate = perf.config.rate_hz
@@ -476,65 +524,53 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
     recorder = TakeRecorder(device.info) if record is not None else None
     gauge = perf.mouth_gauge() if measure else None
     lips = perf.lip_test() if measure and perf.pipe.lip_sides else None
-    latencies, cpu, apertures, angles = [], [], [], []
-    crossings, worst, losses, held = 0, 0.0, 0, 0
-    ended: str | None = None
-    lost_since: float | None = None
-    next_try = 0.0
+    latencies: list[float] = []
+    cpu: list[float] = []
+    apertures: list[float] = []
+    angles: list[float] = []
+    counts = {"crossings": 0, "held": 0}
+    worst = [0.0]
     pacing = "unpaced, simulated time" if not getattr(device, "paced", True) \
         else "paced by the device"
     kept: list[np.ndarray] = []
+
+    def metrics(frame: GloveFrame | None, snap: FrameSnapshot) -> None:
+        if frame is not None:
+            if recorder is not None:
+                recorder.add(frame)
+        else:
+            counts["held"] += 1
+        latencies.append(snap.latency_ms)
+        cpu.append(snap.cpu_ms)
+        if on_snapshot is not None:
+            on_snapshot(snap)
+        if keep_vertices:
+            kept.append(snap.vertices)
+        if measure:
+            apertures.append(snap.aperture)
+            if gauge is not None:
+                angles.append(gauge.angle(snap.vertices))
+            if lips is not None:
+                depth = lips.penetration(snap.vertices)
+                worst[0] = max(worst[0], depth)
+                counts["crossings"] += depth > lips.tolerance
+
+    reader = SteppedReader(device, rate, reconnect_interval)
+    # the calibration is the performance's own (the puppet's profile, or the one given)
+    session = LiveSession(puppet, device, reader=reader, performance=perf, taps=[metrics],
+                          live_out=live_out, stop_at_end=True)
     wall = time.perf_counter()
     gc_was = gc.isenabled()
     gc.disable()  # no collector pauses inside timed frames; nothing here makes cycles
     try:
-        for n in range(frames):
-            t = n / rate
-            frame = None
-            if not device.is_open and t >= next_try:
-                next_try = t + reconnect_interval
-                with contextlib.suppress(Exception):  # not there (yet): hold, retry later
-                    device.open()
-            if device.is_open:
-                try:
-                    frame = device.read(timeout=1.0 / rate)
-                except Exception:  # unplugged mid-read
-                    frame = None
-                    losses += 1
-                    lost_since = t if lost_since is None else lost_since
-                if frame is None and device.status == DeviceStatus.FINISHED:
-                    ended = getattr(device, "ended_message", "") or f"{device.info.name} ended"
-                    break
-            elif lost_since is None:
-                lost_since = t
-            received = time.perf_counter()
-            if frame is not None:
-                lost_since = None
-                if recorder is not None:
-                    recorder.add(frame)
-            else:
-                held += 1
-            lost_for = 0.0 if lost_since is None else t - lost_since + 1.0 / rate
-            snap = perf.step(frame, lost_for, received=received)
-            latencies.append(snap.latency_ms)
-            cpu.append(snap.cpu_ms)
-            if on_snapshot is not None:
-                on_snapshot(snap)
-            if keep_vertices:
-                kept.append(snap.vertices)
-            if measure:
-                apertures.append(snap.aperture)
-                if gauge is not None:
-                    angles.append(gauge.angle(snap.vertices))
-                if lips is not None:
-                    depth = lips.penetration(snap.vertices)
-                    worst = max(worst, depth)
-                    crossings += depth > lips.tolerance
+        for _ in range(frames):
+            if session.tick() is None:  # the take or video ended
+                break
     finally:
         if gc_was:
             gc.enable()
-        with contextlib.suppress(Exception):
-            device.close()
+        session.live_out = None  # the caller owns the sender
+        session.close()
     saved = None
     if recorder is not None and record is not None:
         saved = str(recorder.save(record))
@@ -545,8 +581,9 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
         latency_p99_ms=float(np.percentile(lat, 99)), latency_max_ms=float(lat.max()),
         cpu_p50_ms=float(np.percentile(cpu_ms, 50)), cpu_p99_ms=float(np.percentile(cpu_ms, 99)),
         mouth_open_corr=correlation(apertures, angles) if angles else 0.0,
-        lip_crossings=int(crossings), max_penetration=worst,
+        lip_crossings=int(counts["crossings"]), max_penetration=worst[0],
         mouth_open_max_deg=float(np.degrees(max(angles))) if angles else 0.0,
         rate_hz=rate, simulated_seconds=len(latencies) / rate,
         wall_seconds=time.perf_counter() - wall, device=device.info.spec, pacing=pacing,
-        losses=losses, held_frames=held, record=saved, ended=ended, vertices=kept)
+        losses=reader.losses, held_frames=counts["held"], record=saved, ended=reader.ended,
+        vertices=kept)
