@@ -430,8 +430,8 @@ class ClockedSimulatedGlove(SimulatedGlove):
     stamped with its script time n / rate instead of the wall clock, so filters see the
     nominal 120 Hz and two runs (or a run and its recorded take) are identical."""
 
-    def __init__(self, script: str = "talk", rate: float = RATE_HZ) -> None:
-        super().__init__(script=script, rate=rate, paced=False)
+    def __init__(self, script: str = "talk", rate: float = RATE_HZ, noise: float = 0.0) -> None:
+        super().__init__(script=script, rate=rate, paced=False, noise=noise)
         self._count = 0
 
     def _open(self) -> None:

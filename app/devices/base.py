@@ -186,7 +186,18 @@ def open_device(spec: str) -> GloveDevice:
     if kind == "simulated":
         from app.devices.simulated import SimulatedGlove
 
-        return SimulatedGlove(script=arg or "talk")
+        script, _, query = arg.partition("?")  # simulated:idle?noise=0.03
+        noise = 0.0
+        for option in filter(None, query.split("&")):
+            key, _, text = option.partition("=")
+            if key != "noise":
+                raise DeviceError(f"simulated glove: unknown option {key!r} (noise=SD)")
+            try:
+                noise = float(text)
+            except ValueError:
+                raise DeviceError(f"simulated glove: noise must be a number, not {text!r}") \
+                    from None
+        return SimulatedGlove(script=script or "talk", noise=noise)
     if kind == "p5":
         from app.devices.p5 import P5Glove
 

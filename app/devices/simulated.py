@@ -10,6 +10,8 @@ import threading
 import time
 from collections.abc import Callable
 
+import numpy as np
+
 from app.devices.base import DeviceError, DeviceInfo, GloveDevice
 from app.devices.frame import GloveFrame, Quat, Valid, Vec3, quat_from_yaw_pitch_roll
 
@@ -79,8 +81,14 @@ class SimulatedGlove(GloveDevice):
 
     kind = "simulated"
 
-    def __init__(self, script: str = "talk", rate: float = RATE_HZ, paced: bool = True) -> None:
+    def __init__(self, script: str = "talk", rate: float = RATE_HZ, paced: bool = True,
+                 noise: float = 0.0) -> None:
         super().__init__()
+        if not 0.0 <= noise <= 0.5:
+            raise DeviceError("simulated glove: noise must be between 0 and 0.5")
+        # sensor jitter (normalised bend units, standard deviation), seeded by the sample
+        # number so a noisy run is still reproducible
+        self.noise = float(noise)
         if script not in SCRIPTS:
             raise DeviceError(f"simulated glove: no script {script!r}; choose one of "
                               f"{', '.join(SCRIPTS)}")
@@ -97,8 +105,8 @@ class SimulatedGlove(GloveDevice):
 
     @property
     def info(self) -> DeviceInfo:
-        return DeviceInfo("simulated", "simulated", f"Simulated glove ({self.script})",
-                          f"simulated:{self.script}")
+        spec = f"simulated:{self.script}" + (f"?noise={self.noise:g}" if self.noise else "")
+        return DeviceInfo("simulated", "simulated", f"Simulated glove ({self.script})", spec)
 
     # -- sliders (thread-safe: the GUI sets them while the worker reads) ----------------------
     def set_slider(self, finger: int, value: float | None) -> None:
@@ -152,6 +160,9 @@ class SimulatedGlove(GloveDevice):
                 if value is not None:
                     bends[i] = value
             buttons = self._buttons
+        if self.noise > 0:
+            jitter = np.random.default_rng(n).normal(0.0, self.noise, 5)
+            bends = [b + float(j) for b, j in zip(bends, jitter, strict=True)]
         bend = tuple(min(1.0, max(0.0, b)) for b in bends)
         return GloveFrame(t=t, bend=bend, bend_norm=bend, bend_range=(0.0, 1.0),
                           position=position, orientation=orientation, buttons=buttons,
