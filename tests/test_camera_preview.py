@@ -7,11 +7,12 @@ import numpy as np
 from camera_support import MemoryPictures, ScriptedTracker, camera_or_skip, right_hand, seen
 from PySide6.QtGui import QImage
 
+from app.control.live_session import LiveSession
 from app.devices.camera import CameraGlove, CameraOptions
 from app.devices.simulated import SimulatedGlove
+from app.model.puppet import Puppet
 from app.widgets.docks.data_glove_dock import DataGloveDock
 from app.widgets.session import StudioSession
-from app.widgets.worker import GloveInput
 
 
 def green_pixels(image: QImage) -> int:
@@ -33,7 +34,7 @@ def test_a_camera_glove_shows_its_picture_with_the_hand_drawn_in(qtbot):
     source = MemoryPictures([1] * 600, fps=60.0)
     glove = CameraGlove(CameraOptions(target="memory"), clock_rate=None, source=source,
                         tracker_factory=lambda _o: tracker)
-    inputs = GloveInput(glove)
+    inputs = LiveSession(Puppet(), glove, glove_only=True)
     try:
         dock.set_input(inputs)
         assert dock.preview_box.isVisible() and glove.preview.wanted
@@ -53,7 +54,7 @@ def test_other_gloves_show_no_camera_preview(qtbot):
     dock = DataGloveDock(StudioSession())
     qtbot.addWidget(dock)
     dock.show()
-    inputs = GloveInput(SimulatedGlove("idle"))
+    inputs = LiveSession(Puppet(), SimulatedGlove("idle"), glove_only=True)
     try:
         dock.set_input(inputs)
         assert not dock.preview_box.isVisible() and not dock.show_preview()

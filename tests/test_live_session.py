@@ -229,14 +229,22 @@ def test_whole_puppet_motion_is_applied_when_switched_on(frog_performance):
     session.close()
 
 
-def test_snapshots_carry_unit_normals_of_their_own_vertices(frog_performance):
-    from app.model.io.mesh_io import vertex_normals
+def _reference_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Area-weighted normals the slow, obvious way (face by face)."""
+    out = np.zeros_like(vertices)
+    for a, b, c in faces:
+        n = np.cross(vertices[b] - vertices[a], vertices[c] - vertices[a])
+        out[[a, b, c]] += n
+    return out / np.linalg.norm(out, axis=1, keepdims=True)
 
+
+def test_snapshots_carry_unit_normals_of_their_own_vertices(frog_performance):
     session = session_for(frog_performance, ClockedSimulatedGlove("talk"))
     snap = run(session, 30)[-1]
     assert snap.normals is not None and snap.normals.shape == snap.vertices.shape
     np.testing.assert_allclose(np.linalg.norm(snap.normals, axis=1), 1.0, atol=1e-9)
-    np.testing.assert_array_equal(snap.normals,
-                                  vertex_normals(snap.vertices, frog_performance.pipe.faces))
+    np.testing.assert_allclose(
+        snap.normals, _reference_normals(snap.vertices, frog_performance.pipe.faces),
+        atol=1e-9)
     assert not snap.normals.flags.writeable
     session.close()

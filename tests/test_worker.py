@@ -3,14 +3,25 @@ stopping leaves no thread running."""
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 
 import numpy as np
 import pytest
 from PySide6.QtCore import QThread
 
+from app.control.live_session import CaptureRest, GloveOnly, LiveSession
+from app.control.performance import PerformanceConfig
 from app.devices.simulated import SimulatedGlove
-from app.widgets.worker import FrameSnapshot, GloveInput, PipelineThread, frozen
+from app.model.glove_profile import GloveProfile
+from app.model.puppet import Puppet
+from app.widgets.worker import FrameSnapshot, PipelineThread, frozen
+
+
+def snapshot(index: int, vertices: np.ndarray) -> FrameSnapshot:
+    """A snapshot with only its index and vertices meaning anything."""
+    snap = GloveOnly(PerformanceConfig(), GloveProfile()).step(None)
+    return dataclasses.replace(snap, index=index, vertices=vertices)
 
 
 @pytest.fixture(autouse=True)
@@ -29,10 +40,10 @@ class CountingSource:
         self.closed = False
         self.thread: QThread | None = None
 
-    def step(self) -> FrameSnapshot:
+    def tick(self) -> FrameSnapshot:
         self.steps += 1
         self.thread = QThread.currentThread()
-        return FrameSnapshot(0, 0.0, hull_vertices=frozen(np.full((4, 3), self.steps)))
+        return snapshot(self.steps, frozen(np.full((4, 3), self.steps)))
 
     def close(self) -> None:
         self.closed = True
@@ -52,7 +63,7 @@ def test_snapshots_come_from_the_worker_thread_rate_limited(qtbot):
     assert source.thread is not None and source.thread is not QThread.currentThread()
     # the GUI saw fewer frames than were computed: old ones were dropped, never queued
     assert pipeline.frames_received > len(shown) * 2
-    seqs = [s.seq for s in shown]
+    seqs = [s.index for s in shown]
     assert seqs == sorted(set(seqs))
     with pytest.raises(ValueError):
         shown[-1].hull_vertices[0, 0] = 1.0  # read-only: neither thread can change it
@@ -62,7 +73,7 @@ def test_snapshots_come_from_the_worker_thread_rate_limited(qtbot):
 
 def test_a_failing_pipeline_reports_and_stops_cleanly(qtbot):
     class Broken(CountingSource):
-        def step(self):
+        def tick(self):
             raise RuntimeError("kaboom")
 
     pipeline = PipelineThread(Broken(), rate_hz=100)
@@ -73,17 +84,17 @@ def test_a_failing_pipeline_reports_and_stops_cleanly(qtbot):
 
 
 def test_the_simulated_glove_gives_moving_calibrated_readouts(qtbot):
-    glove = GloveInput(SimulatedGlove("talk"))
+    glove = LiveSession(Puppet(), SimulatedGlove("talk"), glove_only=True)
     pipeline = PipelineThread(glove, rate_hz=120, display_hz=30)
     readouts = []
     pipeline.snapshot_ready.connect(lambda s: readouts.append(s.glove))
     pipeline.start()
     try:
         qtbot.waitUntil(lambda: len(readouts) >= 12, timeout=8000)
-        glove.capture_rest()
+        glove.submit(CaptureRest()).done.result(timeout=5)
     finally:
         assert pipeline.stop()
     raws = np.array([r.raw for r in readouts])
     assert np.ptp(raws[:, 1]) > 0.02  # the index finger talks
-    assert glove.profile().fingers[1].rest > 0  # captured from the recent samples
-    assert not glove.reader.running
+    assert glove.profile_copy.fingers[1].rest > 0  # captured from the recent samples
+    assert not glove.reader.worker.running

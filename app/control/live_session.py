@@ -44,7 +44,6 @@ from app.devices.one_euro import FilterSettings
 from app.devices.worker import DeviceWorker
 from app.model.errors import PuppetFileError
 from app.model.glove_profile import GloveProfile
-from app.model.io.mesh_io import vertex_normals
 from app.model.puppet import Puppet
 from app.model.skin_parameters import SkinParameters
 
@@ -273,6 +272,55 @@ def reader_for(device: GloveDevice, rate_hz: float) -> Reader:
 Tap = Callable[[GloveFrame | None, FrameSnapshot], None]
 
 
+class GloveOnly:
+    """The filter and calibration of a performance without the puppet — a rig that cannot be
+    performed still shows the glove in the Data Glove dock. Steps like a Performance; its
+    snapshots have no vertices."""
+
+    def __init__(self, config: PerformanceConfig, profile: GloveProfile) -> None:
+        from app.control.expressions import ExpressionState
+        from app.devices.calibration import Calibrator
+        from app.devices.one_euro import GloveFilter
+
+        self.config = config
+        self.dt = 1.0 / config.rate_hz
+        self.filter = GloveFilter(config.filters)
+        self.calibrator = Calibrator(profile)
+        self.pipe = None
+        self.index = 0
+        self.rest: tuple[float, ...] | None = None
+        self.last_filtered: GloveFrame | None = None
+        self._last: GloveFrame | None = None
+        self._still = ExpressionState(None, 0.0)
+
+    def reset(self) -> None:
+        self.index = 0
+        self.filter.reset()
+
+    def trigger_expression(self, name: str) -> None:
+        pass
+
+    def release_expression(self) -> None:
+        pass
+
+    def step(self, frame: GloveFrame | None, lost_for: float = 0.0, *,
+             received: float | None = None) -> FrameSnapshot:
+        if frame is not None:
+            self.last_filtered = self.filter.apply(frame)
+            self._last = self.calibrator.apply(self.last_filtered)
+        bends = self._last.bend_norm if self._last is not None else (0.0,) * 5
+        empty = np.zeros((0, 3))
+        snap = FrameSnapshot(
+            index=self.index, t=self.index * self.dt, vertices=empty,
+            puppet_transform=np.eye(4), element_ids=np.zeros(0, np.int64),
+            element_transforms=np.zeros((0, 4, 4)), hand=None, goals={}, effector_errors={},
+            bends=tuple(bends), openness=(0.0,) * 5, aperture=0.0, mouth_angle=0.0,
+            expression=self._still, device="live" if self._last is not None else "waiting",
+            lost_for=float(lost_for), latency_ms=0.0, cpu_ms=0.0)
+        self.index += 1
+        return snap
+
+
 # -- the session -----------------------------------------------------------------------------
 class LiveSession:
     """One puppet performed from one device. ``tick()`` runs one fixed-rate frame (call it
@@ -290,17 +338,24 @@ class LiveSession:
                  profile_store: ProfileStore | None = None,
                  reader: Reader | None = None, live_out: object | None = None,
                  taps: list[Tap] | None = None, normals: bool = True,
-                 performance: Performance | None = None, stop_at_end: bool = False) -> None:
+                 performance: Performance | None = None, stop_at_end: bool = False,
+                 glove_only: bool = False) -> None:
         self.profile_store = profile_store
         self.messages: deque[str] = deque(maxlen=20)  # refusals and warnings the GUI may show
         config = config or PerformanceConfig()
         if filter_settings is not None:
             config = replace(config, filters=filter_settings)
-        self.performance = performance if performance is not None else Performance(
-            puppet, config, matrix=matrix, profile=self._starting_profile(puppet, device))
+        self.performance: Performance | GloveOnly
+        if performance is not None:
+            self.performance = performance
+        elif glove_only:
+            self.performance = GloveOnly(config, self._starting_profile(puppet, device))
+        else:
+            self.performance = Performance(puppet, config, matrix=matrix,
+                                           profile=self._starting_profile(puppet, device))
+        self.puppet = puppet
         if performance is not None and filter_settings is not None:
             performance.filter.configure(filter_settings)  # its calibration is kept as is
-        self.puppet = self.performance.puppet
         self.reader = reader if reader is not None else reader_for(device, self.rate_hz)
         self.live_out = live_out
         self.live_out_error: str | None = None
@@ -372,7 +427,8 @@ class LiveSession:
             case SetFilter(settings=settings):
                 perf.filter.configure(settings)
             case SetSkinParams(skin=skin):
-                perf.pipe.params = copy.deepcopy(skin)
+                if perf.pipe is not None:
+                    perf.pipe.params = copy.deepcopy(skin)
             case CaptureRest():
                 perf.calibrator.capture_rest(list(self._recent))
                 self._calibration_changed()
@@ -391,6 +447,8 @@ class LiveSession:
             case ReleaseExpression():
                 perf.release_expression()
             case StartRecording(make=make):
+                if not isinstance(perf, Performance):
+                    raise ValueError("this puppet cannot be performed, so nothing is recorded")
                 self.recording = make(perf)
                 return self.recording
             case StopRecording():
@@ -403,8 +461,9 @@ class LiveSession:
                     with contextlib.suppress(OSError):
                         previous.close()  # type: ignore[attr-defined]
             case SetMotion(params=params):
-                perf.motion = PuppetMotion(params, pivot=perf.hand.pivot)
                 perf.config = replace(perf.config, motion=params)
+                if isinstance(perf, Performance):
+                    perf.motion = PuppetMotion(params, pivot=perf.hand.pivot)
             case SwapPuppet(puppet=puppet, matrix=matrix):
                 profile = perf.calibrator.profile
                 settings = perf.filter.settings
@@ -456,8 +515,8 @@ class LiveSession:
             self._recent.append(filtered)
             while self._recent and filtered.t - self._recent[0].t > CAPTURE_SECONDS:
                 self._recent.popleft()
-        normals = (vertex_normals(snap.vertices, perf.pipe.faces) if self.with_normals
-                   else None)
+        normals = (area_normals(snap.vertices, perf.pipe.faces)
+                   if self.with_normals and perf.pipe is not None else None)
         snap = replace(snap, normals=None if normals is None else _readonly(normals),
                        glove=self._readout(snap), calibration_version=self.calibration_version)
         self._send_live(snap)
@@ -495,6 +554,24 @@ class LiveSession:
             with contextlib.suppress(OSError):
                 self.live_out.close()  # type: ignore[attr-defined]
         self.reader.close()
+
+
+def area_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Area-weighted unit vertex normals — the shading normals the views draw (a vertex on no
+    face gets +Y). One bincount per axis instead of np.add.at: a few times faster, which
+    matters at 120 frames a second on the worker thread."""
+    v = np.asarray(vertices, dtype=np.float64)
+    f = np.asarray(faces, dtype=np.int64)
+    tri = v[f]
+    face_normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])  # |n| = 2·area
+    corners = f.T.reshape(-1)
+    weights = np.tile(face_normals, (3, 1))
+    normals = np.column_stack([np.bincount(corners, weights[:, k], minlength=len(v))
+                               for k in range(3)])
+    length = np.linalg.norm(normals, axis=1, keepdims=True)
+    unit = np.divide(normals, length, out=np.zeros_like(normals), where=length > 1e-30)
+    unit[length[:, 0] <= 1e-30] = (0.0, 1.0, 0.0)
+    return unit
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:

@@ -10,12 +10,12 @@ anything itself: loading goes through ``app.model.io.documents``, saving through
 from __future__ import annotations
 
 import copy
-import dataclasses
 import logging
 import os
 import time
 from pathlib import Path
 
+import numpy as np
 from PySide6.QtCore import QMimeData, QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
@@ -37,9 +37,17 @@ from PySide6.QtWidgets import (
 )
 
 from app import __version__
+from app.control.live_session import (
+    ApplyExpression,
+    LiveSession,
+    ReleaseExpression,
+    SetLiveOut,
+    SetMotion,
+    SetSkinParams,
+)
 from app.devices.base import DeviceStatus
+from app.model.edits import SetAttribute
 from app.model.errors import OperationCancelled, PuppetFileError
-from app.model.events import DocumentEvents
 from app.model.puppet import Puppet
 from app.widgets import app_settings
 from app.widgets.docks import (
@@ -58,7 +66,8 @@ from app.widgets.recovery import (
 )
 from app.widgets.scene.editor_viewport import create_editor_docks, create_main_view
 from app.widgets.session import EditMode, StudioSession
-from app.widgets.worker import FrameSnapshot, GloveInput, PerformanceSource, PipelineThread
+from app.widgets.take_jobs import puppet_for_thread
+from app.widgets.worker import FrameSnapshot, PipelineThread
 
 log = logging.getLogger(__name__)
 
@@ -120,7 +129,8 @@ class MainWindow(QMainWindow):
         self.offer_recovery_on_show = True
         self._shown_once = False
         self.pipeline: PipelineThread | None = None
-        self.glove: GloveInput | None = None
+        self.live: LiveSession | None = None  # the session the worker thread ticks
+        self._calibration_seen = 0
         self._lost_warned = False
 
         self._create_central_view()
@@ -398,6 +408,13 @@ class MainWindow(QMainWindow):
         self.live_out_action.setChecked(
             bool(app_settings.value(self.settings, app_settings.LIVE_OUT_ENABLED)))
         options_menu.addAction(self.live_out_action)
+        self.motion_action = self._action(
+            "puppetMotionAction", self.tr("Whole-puppet &motion"),
+            self.tr("While performing, the glove's position and orientation move and turn the "
+                    "whole puppet"), self._on_motion_toggled, checkable=True)
+        self.motion_action.setChecked(
+            bool(app_settings.value(self.settings, app_settings.PUPPET_MOTION)))
+        options_menu.addAction(self.motion_action)
         language = QMenu(self.tr("&Language"), self)
         language.setObjectName("languageMenu")
         self._describe_menu(language, self.tr("The language of the studio (after a restart)"))
@@ -617,31 +634,33 @@ class MainWindow(QMainWindow):
             self.stop_performance()
 
     def start_performance(self, spec: str) -> bool:
-        """Open the glove ``spec`` and run the frame pipeline on the worker thread. Without
+        """Open the glove ``spec`` and run the live session on the worker thread. Without
         a rig that can be performed the bars still move (glove input only)."""
+        from app.control.performance import headless_device
         from app.devices.base import DeviceError, open_device
 
         self.stop_performance()
         try:
-            device = open_device(spec)
+            # a take plays one recorded frame per tick of the worker (not on the device's own
+            # clock), so it gives the studio the same hull as ``perform`` bit for bit
+            device = headless_device(spec) if spec.startswith("take:") else open_device(spec)
         except DeviceError as error:
             QMessageBox.critical(self, self.tr("Cannot use the glove"), str(error))
             return False
-        self.glove = GloveInput(device, filter_settings=self.glove_dock.filter_settings())
-        source: object = self.glove
-        performance, problem = self._build_performance()
-        if performance is not None:
-            source = PerformanceSource(self.glove, performance, self._live_out_sender())
-            self.timeline_dock.attach_source(source)
-        elif problem:
+        session, problem = self._build_session(device)
+        if problem:
             self.statusBar().showMessage(
                 self.tr("Reading the glove only: {0}").format(problem), 8000)
+        self.live = session
+        self._calibration_seen = session.calibration_version
+        if not problem:
+            self.timeline_dock.attach_source(session)
         rate = float(app_settings.value(self.settings, app_settings.PIPELINE_RATE_HZ))
         display = float(app_settings.value(self.settings, app_settings.DISPLAY_RATE_HZ))
-        self.pipeline = PipelineThread(source, rate, display, self)  # type: ignore[arg-type]
+        self.pipeline = PipelineThread(session, rate, display, self)
         self.pipeline.snapshot_ready.connect(self._on_snapshot)
         self.pipeline.failed.connect(self._on_pipeline_failed)
-        self.glove_dock.set_input(self.glove)
+        self.glove_dock.set_input(session)
         self.settings.setValue(app_settings.GLOVE_DEVICE, spec)
         self._lost_warned = False
         self.pipeline.start()
@@ -650,6 +669,31 @@ class MainWindow(QMainWindow):
         self._latency_timer.start()
         self.perform_action.setChecked(True)
         return True
+
+    def _build_session(self, device) -> tuple[LiveSession, str]:
+        """The live session for ``device``: performing the puppet, or (with the reason why
+        it cannot be performed) reading the glove only."""
+        from app.control.performance import PerformanceConfig
+        from app.control.puppet_motion import MotionParams
+
+        config = PerformanceConfig(motion=MotionParams(enabled=self.motion_action.isChecked()))
+        common = dict(filter_settings=self.glove_dock.filter_settings(),
+                      profile_store=self.glove_dock.store, config=config)
+        puppet = self.puppet
+        problem = ""
+        if puppet.hull is None or puppet.inner_layer is None:
+            problem = self.tr("the puppet has no hull to move")
+        else:
+            try:
+                # the worker thread gets its own rig, hand and skin (GUI edits cannot race
+                # it); hull and inner layer are only read
+                return LiveSession(puppet_for_thread(puppet), device,
+                                   matrix=self.matrix_dock.matrix(),
+                                   live_out=self._live_out_sender(), **common), ""
+            except (ValueError, KeyError, IndexError) as error:
+                problem = str(error)
+        return LiveSession(puppet_for_thread(puppet), device, glove_only=True,
+                           **common), problem
 
     def _live_out_sender(self):
         """A VMC/OSC sender for the performance when streaming is on, else None."""
@@ -668,32 +712,15 @@ class MainWindow(QMainWindow):
 
     def _on_live_out_toggled(self, on: bool) -> None:
         self.settings.setValue(app_settings.LIVE_OUT_ENABLED, on)
-        source = None if self.pipeline is None else self.pipeline.source
-        if isinstance(source, PerformanceSource):
-            with source.glove.lock:  # the worker thread reads live_out inside this lock
-                previous, source.live_out = source.live_out, self._live_out_sender()
-            if previous is not None:
-                previous.close()
+        if self.live is not None:  # the session closes the sender it had
+            self.live.submit(SetLiveOut(self._live_out_sender()))
 
-    def _build_performance(self):
-        """(Performance, None) or (None, why not)."""
-        try:
-            from app.control.performance import Performance
-        except ImportError as error:
-            return None, str(error)
-        puppet = self.puppet
-        if puppet.hull is None or puppet.inner_layer is None:
-            return None, self.tr("the puppet has no hull to move")
-        try:
-            # the worker thread gets its own rig, hand and skin (GUI edits cannot race it);
-            # hull and inner layer are only read
-            snapshot = dataclasses.replace(
-                puppet, rig=copy.deepcopy(puppet.rig), hand=copy.deepcopy(puppet.hand),
-                fingers=copy.deepcopy(puppet.fingers), skin=copy.deepcopy(puppet.skin),
-                glove_profile=copy.deepcopy(puppet.glove_profile), events=DocumentEvents())
-            return Performance(snapshot, matrix=self.matrix_dock.matrix()), None
-        except (ValueError, KeyError, IndexError) as error:
-            return None, str(error)
+    def _on_motion_toggled(self, on: bool) -> None:
+        from app.control.puppet_motion import MotionParams
+
+        self.settings.setValue(app_settings.PUPPET_MOTION, on)
+        if self.live is not None:
+            self.live.submit(SetMotion(MotionParams(enabled=on)))
 
     def stop_performance(self) -> None:
         self.timeline_dock.attach_source(None)  # a take being recorded is kept
@@ -704,18 +731,35 @@ class MainWindow(QMainWindow):
             if not pipeline.stop():
                 log.error("the frame pipeline thread did not stop")
             pipeline.deleteLater()
-        self.glove = None
+        self.live = None
         self.glove_dock.set_input(None)
         self.perform_action.setChecked(False)
         if self.puppet.hull is not None:  # back to the rest pose of the edited puppet
             self.main_view.set_frame(self.puppet.hull.vertices)
 
     def _on_snapshot(self, snapshot: FrameSnapshot) -> None:
-        self.glove_dock.show_readout(snapshot.glove)
-        if snapshot.glove is not None:
-            self._check_device(snapshot.glove.status)
-        if snapshot.hull_vertices is not None and not self.timeline_dock.playing:
-            self.main_view.set_frame(snapshot.hull_vertices)
+        readout = snapshot.glove
+        self.glove_dock.show_readout(readout)  # type: ignore[arg-type]
+        if readout is not None:
+            self._check_device(readout.status)  # type: ignore[attr-defined]
+        if snapshot.calibration_version != self._calibration_seen and self.live is not None:
+            self._calibration_seen = snapshot.calibration_version
+            self._store_calibration(self.live.profile_copy)
+        if snapshot.vertices.size and not self.timeline_dock.playing:
+            vertices, normals = snapshot.vertices, snapshot.normals
+            T = snapshot.puppet_transform
+            if not np.array_equal(T, np.eye(4)):  # whole-puppet motion, drawn on top
+                vertices = vertices @ T[:3, :3].T + T[:3, 3]
+                normals = None if normals is None else normals @ T[:3, :3].T
+            self.main_view.set_frame(vertices, normals)
+
+    def _store_calibration(self, profile) -> None:
+        """A calibration captured while performing goes into the puppet (its GLOVEPROFILE),
+        one undo step per capture."""
+        if profile == self.puppet.glove_profile:
+            return
+        self.session.push(SetAttribute(self.puppet, "glove_profile", profile,
+                                       topic="glove", text=self.tr("Capture glove calibration")))
 
     def _check_device(self, status: DeviceStatus) -> None:
         if status is DeviceStatus.LOST and not self._lost_warned:
@@ -750,28 +794,25 @@ class MainWindow(QMainWindow):
         self.latency_label.setText(self.tr("Latency p50 {0:.1f} ms · p99 {1:.1f} ms")
                                    .format(1000 * p50, 1000 * p99))
 
-    def _performance(self):
-        source = None if self.pipeline is None else self.pipeline.source
-        return getattr(source, "performance", None)
-
     def _apply_skin_live(self) -> None:
         """Skin parameters take effect in the running performance at once."""
-        performance = self._performance()
-        if performance is None or self.glove is None:
-            return
-        with self.glove.lock:
-            performance.pipe.params = copy.deepcopy(self.puppet.skin)
+        if self.live is not None:
+            self.live.submit(SetSkinParams(copy.deepcopy(self.puppet.skin)))
 
     def _on_expression_chosen(self, preset) -> None:
-        performance = self._performance()
-        if performance is not None and self.glove is not None:
-            with self.glove.lock:
-                performance.trigger_expression(preset.name)
+        """An expression latches until another is chosen; "Normal" (or the dock's Live
+        Glove button, ``preset`` None) hands the mouth back to the glove."""
+        if preset is None or preset.name.lower() == "normal":
+            if self.live is not None:
+                self.live.submit(ReleaseExpression())
+            self.statusBar().showMessage(self.tr("Expression: the live glove"), 3000)
+            return
+        if self.live is not None:
+            self.live.submit(ApplyExpression(preset.name))
         self.statusBar().showMessage(self.tr("Expression: {0}").format(preset.name), 3000)
 
     def _on_matrix_changed(self, matrix) -> None:
-        performance = self._performance()
-        if performance is not None and self.glove is not None:
+        if self.live is not None:
             self.statusBar().showMessage(
                 self.tr("The new connection matrix is used from the next performance."), 4000)
 

@@ -1,11 +1,10 @@
 """The studio's take machinery off the GUI thread: recording inside the live frame worker, and
 background jobs (re-simulating a take for playback, baking one for export).
 
-Recording: :class:`RecordingTap` stands in for the live ``Performance`` inside the worker's
-:class:`~app.widgets.worker.PerformanceSource`. While a :class:`TakeRecording` is armed, every
-worker tick goes through ``TakeRecording.step`` on the worker thread; the GUI starts and stops
-it under the glove lock the worker holds around each frame, so the finished take changes
-hands on the GUI thread and no Python object travels through a queued signal (PYSIDE-3124).
+Recording: :class:`SessionRecorder` sends the live session StartRecording / StopRecording
+commands; the session steps the armed :class:`TakeRecording` in place of its performance on
+the worker thread, and the finished take comes back through the command's future (no Python
+object travels through a queued signal, PYSIDE-3124).
 
 Jobs: :class:`BackgroundJob` is a plain ``threading.Thread`` the GUI polls (progress, result,
 error) with a cancel flag; it never touches Qt. ``stop()`` joins it, so none is left running.
@@ -22,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from app.control.live_session import LiveSession, StartRecording, StopRecording
 from app.model.events import DocumentEvents
 from app.model.puppet import Puppet
 from app.takes.bake import Bake, Cancelled
@@ -40,53 +40,37 @@ def puppet_for_thread(puppet: Puppet) -> Puppet:
 
 
 # -- recording on the worker thread ---------------------------------------------------------
-class RecordingTap:
-    """The live performance, with a recording switched in and out. Attribute reads fall
-    through to the performance, so the window's live skin and expression hooks still work."""
+RECORD_WAIT = 5.0  # s the GUI waits for the worker to start or stop a recording
 
-    def __init__(self, performance, lock) -> None:
-        self.performance = performance
-        self.lock = lock  # the RLock PerformanceSource holds around every step
-        self.recording: TakeRecording | None = None
 
-    def __getattr__(self, name: str):
-        return getattr(self.performance, name)
+class SessionRecorder:
+    """Records takes from a running live session by commands: the recording is built and
+    stepped on the worker thread, and the finished take comes back through the command's
+    future, so no object of the worker is swapped or proxied from the GUI thread."""
 
-    def step(self, frame, lost_for: float = 0.0, **kw):
-        recording = self.recording
-        if recording is None:
-            return self.performance.step(frame, lost_for, **kw)
-        return recording.step(frame, lost_for, **kw)
+    def __init__(self, session: LiveSession) -> None:
+        self.session = session
 
     def begin(self, **options) -> TakeRecording:
-        """Start a recording (GUI thread): the performance restarts from rest."""
-        with self.lock:
-            self.recording = TakeRecording(self.performance, **options)
-            return self.recording
+        """Start a recording (the performance restarts from rest). ValueError when the
+        options are refused (no such channel, a bad speed)."""
+        command = self.session.submit(
+            StartRecording(lambda performance: TakeRecording(performance, **options)))
+        try:
+            recording = command.done.result(timeout=RECORD_WAIT)
+        except TimeoutError:
+            raise ValueError("the performance is not running") from None
+        assert isinstance(recording, TakeRecording)
+        return recording
 
     def finish(self) -> PerformanceTake | None:
         """Stop and return the take (None when nothing was recording or no tick was kept)."""
-        with self.lock:
-            recording, self.recording = self.recording, None
-        if recording is None:
+        command = self.session.submit(StopRecording())
+        try:
+            take = command.done.result(timeout=RECORD_WAIT)
+        except TimeoutError:
             return None
-        # outside the lock: the worker no longer sees this recording
-        take = recording.stop()
-        return take if take.ticks > 0 else None
-
-
-def install_tap(source) -> RecordingTap | None:
-    """Put a :class:`RecordingTap` into a PerformanceSource (None for glove-only sources)."""
-    performance = getattr(source, "performance", None)
-    glove = getattr(source, "glove", None)
-    if performance is None or glove is None:
-        return None
-    if isinstance(performance, RecordingTap):
-        return performance
-    tap = RecordingTap(performance, glove.lock)
-    with glove.lock:
-        source.performance = tap
-    return tap
+        return take if take is not None and take.ticks > 0 else None
 
 
 # -- background jobs -------------------------------------------------------------------------

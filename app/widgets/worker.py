@@ -1,65 +1,30 @@
-"""The frame worker: a ``QThread`` running the frame pipeline at a fixed rate (ARCHITECTURE
-"One frame, one direction"). Each tick asks a *frame source* for the next frame and emits an
-immutable :class:`FrameSnapshot`; the GUI side (:class:`PipelineThread`) keeps only the newest
-one and hands it to the views at display rate, so a slow repaint never queues frames up and a
-slow frame never blocks the GUI.
+"""The frame worker: a ``QThread`` running the live session
+(:class:`app.control.live_session.LiveSession`) at a fixed rate (ARCHITECTURE "One frame, one
+direction"). Each tick calls the session's ``tick()``, which drains the commands the docks
+submitted and returns the newest :class:`~app.control.performance.FrameSnapshot`; the GUI side
+(:class:`PipelineThread`) keeps only the newest one and hands it to the views at display rate,
+so a slow repaint never queues frames up and a slow frame never blocks the GUI.
 
-A frame source is any object with ``step() -> FrameSnapshot | None`` and ``close()``; the
-studio uses :class:`GloveInput` (device → One Euro filter → calibration, for the Data Glove
-dock) wrapped with the performance pipeline when there is one.
+This module is only the thread and the timers: everything a frame does lives in the Qt-free
+session, which ``python -m app perform`` runs the same way without a window.
 """
 
 from __future__ import annotations
 
 import contextlib
 import threading
-import time
 from collections import deque
-from collections.abc import Callable
-from dataclasses import dataclass, replace
 from typing import Protocol
 
 import numpy as np
 from PySide6.QtCore import QObject, Qt, QThread, QTimer, Signal, Slot
 
-from app.devices.base import DeviceStatus, GloveDevice
-from app.devices.calibration import Calibrator
-from app.devices.frame import GloveFrame
-from app.devices.one_euro import FilterSettings, GloveFilter
-from app.devices.worker import DeviceWorker
-from app.model.glove_profile import GloveProfile
+from app.control.live_session import GloveReadout
+from app.control.performance import FrameSnapshot
 
-CAPTURE_SECONDS = 0.5  # how much recent input a "capture rest" averages over
+__all__ = ["FrameSnapshot", "GloveReadout", "PipelineThread", "SnapshotMailbox"]
+
 LATENCY_WINDOW = 240  # frames the p50/p99 readout is computed over (2 s at 120 Hz)
-
-
-@dataclass(frozen=True, slots=True)
-class GloveReadout:
-    """What the Data Glove dock shows for one frame: per finger the filtered device bend
-    (before calibration), the calibrated one, and the calibration (rest, range)."""
-
-    identity: str
-    status: DeviceStatus
-    raw: tuple[float, ...]
-    calibrated: tuple[float, ...]
-    rest: tuple[float, ...]
-    minimum: tuple[float, ...]
-    maximum: tuple[float, ...]
-    filter_lag: float  # seconds the filter adds right now (the slowest finger)
-
-
-@dataclass(frozen=True, slots=True)
-class FrameSnapshot:
-    """One finished frame. Arrays are read-only copies: the GUI may keep them."""
-
-    seq: int
-    time: float  # time.monotonic() when the frame was finished
-    glove: GloveReadout | None = None
-    hull_vertices: np.ndarray | None = None
-    normals: np.ndarray | None = None
-    compute_seconds: float = 0.0  # how long the pipeline took for this frame
-    latency_seconds: float = 0.0  # device sample → finished frame
-    performance: object | None = None  # app.control.performance.FrameSnapshot, if performing
 
 
 def frozen(array: np.ndarray | None) -> np.ndarray | None:
@@ -72,165 +37,11 @@ def frozen(array: np.ndarray | None) -> np.ndarray | None:
 
 
 class FrameSource(Protocol):
-    def step(self) -> FrameSnapshot | None: ...
+    """What the worker ticks: a LiveSession (tests use small stand-ins)."""
+
+    def tick(self) -> FrameSnapshot | None: ...
 
     def close(self) -> None: ...
-
-
-class GloveInput:
-    """device → filter → calibration, thread-safe. The device is read on its own thread by
-    :class:`DeviceWorker`; :meth:`step` (worker thread) takes the newest sample; the capture
-    methods (GUI thread) average the recent samples under the same lock."""
-
-    def __init__(self, device: GloveDevice, profile: GloveProfile | None = None,
-                 filter_settings: FilterSettings | None = None) -> None:
-        self.device = device
-        self.reader = DeviceWorker(device)
-        self.filter = GloveFilter(filter_settings)
-        self.calibrator = Calibrator(profile or GloveProfile(device=device.identity))
-        self.lock = threading.RLock()  # also held by PerformanceSource around a frame
-        self._lock = self.lock
-        self._recent: deque[GloveFrame] = deque()
-        self._seen = 0
-        self._last_filtered: GloveFrame | None = None
-        self._last_calibrated: GloveFrame | None = None
-        self.reader.start()
-
-    @property
-    def identity(self) -> str:
-        return self.device.identity
-
-    def next_frames(self) -> tuple[GloveFrame, GloveFrame] | None:
-        """(filtered, calibrated) for the newest sample, or the last pair when none is new."""
-        count = self.reader.frame_count
-        frame = self.reader.latest()
-        with self._lock:
-            if frame is not None and count != self._seen:
-                self._seen = count
-                filtered = self.filter.apply(frame)
-                self._recent.append(filtered)
-                while self._recent and filtered.t - self._recent[0].t > CAPTURE_SECONDS:
-                    self._recent.popleft()
-                self._last_filtered = filtered
-                self._last_calibrated = self.calibrator.apply(filtered)
-            if self._last_filtered is None or self._last_calibrated is None:
-                return None
-            return self._last_filtered, self._last_calibrated
-
-    def readout(self) -> GloveReadout | None:
-        frames = self.next_frames()
-        if frames is None:
-            return GloveReadout(self.identity, self.reader.status, (0.0,) * 5, (0.0,) * 5,
-                                *self._calibration(), 0.0)
-        filtered, calibrated = frames
-        with self._lock:
-            lag = max(self.filter.lag().values(), default=0.0)
-        return GloveReadout(self.identity, self.reader.status, filtered.bend_norm,
-                            calibrated.bend_norm, *self._calibration(), lag)
-
-    def _calibration(self) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
-        with self._lock:
-            fingers = self.calibrator.profile.fingers
-            return (tuple(f.rest for f in fingers), tuple(f.minimum for f in fingers),
-                    tuple(f.maximum for f in fingers))
-
-    def step(self) -> FrameSnapshot | None:
-        readout = self.readout()
-        return FrameSnapshot(0, time.monotonic(), glove=readout)
-
-    # --- from the GUI thread ---------------------------------------------------------------
-    def capture_rest(self) -> None:
-        """The relaxed hand: the average of the last CAPTURE_SECONDS of input."""
-        with self._lock:
-            self.calibrator.capture_rest(list(self._recent))
-        self.calibration_changed()
-
-    def start_range(self) -> None:
-        """Range capture by tracking: open and close the hand fully until :meth:`stop_range`."""
-        with self._lock:
-            self.calibrator.start_tracking()
-
-    def stop_range(self) -> None:
-        with self._lock:
-            self.calibrator.stop_tracking()
-
-    @property
-    def tracking(self) -> bool:
-        return self.calibrator.tracking
-
-    def configure_filter(self, settings: FilterSettings) -> None:
-        with self._lock:
-            self.filter.configure(settings)
-
-    def set_profile(self, profile: GloveProfile) -> None:
-        with self._lock:
-            self.calibrator.profile = profile
-        self.calibration_changed()
-
-    def calibration_changed(self) -> None:
-        """Hook: the calibration was replaced or captured (the performance re-reads it)."""
-
-    def profile(self) -> GloveProfile:
-        with self._lock:
-            return self.calibrator.profile
-
-    def close(self) -> None:
-        self.reader.stop()
-        with contextlib.suppress(Exception):
-            self.device.close()
-
-
-class PerformanceSource:
-    """The whole performance per frame: the newest sample from the glove's reader thread →
-    :class:`app.control.performance.Performance` (filter, calibration, matrix, control,
-    solver, skin) → a snapshot with the hull and the glove readout for the bars. The glove
-    input shares the performance's calibrator, so captures in the dock drive the puppet."""
-
-    def __init__(self, glove: GloveInput, performance, live_out=None) -> None:
-        self.glove = glove
-        self.performance = performance
-        # a sender with send_snapshot(snapshot) (app.devices.vmc_out.VmcSender), or None;
-        # it runs here on the worker thread, right after the frame is finished
-        self.live_out = live_out
-        self.live_out_error: str | None = None
-        glove.calibrator = performance.calibrator
-        glove.calibration_changed = self._on_calibration_changed  # type: ignore[method-assign]
-        self._seen = 0
-
-    def _on_calibration_changed(self) -> None:
-        with self.glove.lock:
-            self.performance.rest = self.performance.calibrator.rest_norm()
-
-    def step(self) -> FrameSnapshot | None:
-        reader = self.glove.reader
-        received = time.perf_counter()
-        with self.glove.lock:
-            count, frame = reader.frame_count, reader.latest()
-            new = frame if count != self._seen else None
-            self._seen = count
-            lost_since = reader.lost_since
-            lost_for = 0.0 if lost_since is None else time.monotonic() - lost_since
-            snap = self.performance.step(new, lost_for, received=received)
-            self._send_live(snap)  # under the lock: the GUI may swap the sender
-        readout = self.glove.readout()
-        return FrameSnapshot(0, time.monotonic(), glove=readout, hull_vertices=snap.vertices,
-                             latency_seconds=snap.latency_ms / 1000.0, performance=snap)
-
-    def _send_live(self, snap) -> None:
-        sender = self.live_out
-        if sender is None:
-            return
-        try:
-            sender.send_snapshot(snap)
-        except OSError as error:  # receiver gone, network down: stop streaming, keep performing
-            self.live_out = None
-            self.live_out_error = f"{type(error).__name__}: {error}"
-
-    def close(self) -> None:
-        if self.live_out is not None:
-            with contextlib.suppress(OSError):
-                self.live_out.close()
-        self.glove.close()
 
 
 class SnapshotMailbox:
@@ -251,11 +62,16 @@ class SnapshotMailbox:
         with self._lock:
             self._latest = snapshot
             self._received += 1
-            self._compute.append(snapshot.latency_seconds or snapshot.compute_seconds)
+            self._compute.append(snapshot.latency_ms / 1000.0)
 
     def latest(self) -> FrameSnapshot | None:
         with self._lock:
             return self._latest
+
+    def newest(self) -> tuple[int, FrameSnapshot | None]:
+        """(how many frames have arrived, the newest) in one look."""
+        with self._lock:
+            return self._received, self._latest
 
     @property
     def received(self) -> int:
@@ -280,7 +96,6 @@ class FrameWorker(QObject):
         self.rate_hz = rate_hz
         self.mailbox = mailbox
         self._timer: QTimer | None = None
-        self._seq = 0
 
     @Slot()
     def start(self) -> None:
@@ -304,20 +119,15 @@ class FrameWorker(QObject):
 
     @Slot()
     def _tick(self) -> None:
-        started = time.monotonic()
         try:
-            snapshot = self.source.step()
+            snapshot = self.source.tick()
         except Exception as error:  # a pipeline bug must not kill the thread silently
             if self._timer is not None:
                 self._timer.stop()
             self.failed.emit(f"{type(error).__name__}: {error}")
             return
-        if snapshot is None:
-            return
-        self._seq += 1
-        finished = time.monotonic()
-        self.mailbox.put(replace(snapshot, seq=self._seq, time=finished,
-                                 compute_seconds=finished - started))
+        if snapshot is not None:
+            self.mailbox.put(snapshot)
 
 
 class PipelineThread(QObject):
@@ -369,9 +179,9 @@ class PipelineThread(QObject):
 
     @Slot()
     def _deliver(self) -> None:
-        snapshot = self._mailbox.latest()
-        if snapshot is not None and snapshot.seq != self._delivered:
-            self._delivered = snapshot.seq
+        count, snapshot = self._mailbox.newest()
+        if snapshot is not None and count != self._delivered:
+            self._delivered = count
             self.snapshot_ready.emit(snapshot)
 
     def latency(self) -> tuple[float, float] | None:
@@ -395,17 +205,3 @@ class PipelineThread(QObject):
             self._thread.quit()
             ended = self._thread.wait(timeout_ms)
         return ended
-
-
-def run_synchronously(source: FrameSource, frames: int,
-                      on_frame: Callable[[FrameSnapshot], None] | None = None
-                      ) -> FrameSnapshot | None:
-    """The same pipeline without a thread (headless runs, tests)."""
-    last = None
-    for n in range(frames):
-        snapshot = source.step()
-        if snapshot is not None:
-            last = replace(snapshot, seq=n + 1)
-            if on_frame is not None:
-                on_frame(last)
-    return last

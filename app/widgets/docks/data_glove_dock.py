@@ -6,8 +6,9 @@ A camera glove adds a live preview of what its hand tracker sees, landmarks draw
 device thread draws a small picture only while the preview shows, and the dock takes the
 newest one at display rate (older ones are superseded, never queued).
 
-The dock never reads a device itself: the main window owns the :class:`GloveInput` and the
-frame worker, and hands the dock each displayed :class:`GloveReadout`."""
+The dock never reads a device itself, nor reaches into the worker thread: it sends commands to
+the live session (:mod:`app.control.live_session`: set the filter, capture rest and range, use a
+profile) and the main window hands it each displayed :class:`GloveReadout`."""
 
 from __future__ import annotations
 
@@ -32,6 +33,17 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from app.control.live_session import (
+    CaptureRest,
+    Command,
+    GloveReadout,
+    LiveSession,
+    SetFilter,
+    SetProfile,
+    StartRange,
+    StopRange,
+)
+from app.control.performance import PERFORMANCE_BEND
 from app.devices.base import DeviceInfo, DeviceStatus, discover
 from app.devices.calibration import (
     CalibrationError,
@@ -41,11 +53,11 @@ from app.devices.calibration import (
 )
 from app.devices.camera_backend import available as camera_available
 from app.devices.camera_sources import IMAGE_SUFFIXES, VIDEO_SUFFIXES
-from app.devices.one_euro import DEFAULT_BEND, FilterSettings, OneEuroParams
+from app.devices.one_euro import FilterSettings, OneEuroParams
 from app.model.errors import PuppetFileError
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
-from app.widgets.worker import GloveInput, GloveReadout
+from app.widgets.worker import PipelineThread
 
 BAR_X = np.arange(5, dtype=float)
 PREVIEW_HZ = 30
@@ -63,7 +75,7 @@ class DataGloveDock(StudioDock):
         super().__init__("dataGloveDock", self.tr("Data Glove"), session, parent)
         self.describe_toggle(self.tr("Show or hide the glove, its calibration and live bends"))
         self.store = store or ProfileStore()
-        self.input: GloveInput | None = None
+        self.input: LiveSession | None = None
         self.readouts_shown = 0
         self._build()
         self.refresh_devices()
@@ -144,13 +156,13 @@ class DataGloveDock(StudioDock):
         self.cutoff_spin.setRange(0.05, 30.0)
         self.cutoff_spin.setSingleStep(0.1)
         self.cutoff_spin.setSuffix(self.tr(" Hz"))
-        self.cutoff_spin.setValue(DEFAULT_BEND.min_cutoff)
+        self.cutoff_spin.setValue(PERFORMANCE_BEND.min_cutoff)
         self.beta_spin = explain(QDoubleSpinBox(filtering),
                                  self.tr("Higher = less lag when the fingers move fast"))
         self.beta_spin.setObjectName("betaSpin")
         self.beta_spin.setRange(0.0, 50.0)
         self.beta_spin.setSingleStep(0.1)
-        self.beta_spin.setValue(DEFAULT_BEND.beta)
+        self.beta_spin.setValue(PERFORMANCE_BEND.beta)
         self.lag_label = explain(QLabel(filtering),
                                  self.tr("The most lag the filter adds (with the hand still)"))
         self.lag_label.setObjectName("filterLagLabel")
@@ -328,8 +340,9 @@ class DataGloveDock(StudioDock):
         elif self.device_combo.currentData():
             self.device_requested.emit(str(self.device_combo.currentData()))
 
-    def set_input(self, glove: GloveInput | None) -> None:
-        """The glove now read (None: none). Loads the profile kept for it, if any."""
+    def set_input(self, glove: LiveSession | None) -> None:
+        """The live session now running (None: none). It starts from the profile kept for
+        its glove, if any."""
         if glove is not self.input:
             self._stop_preview()
         self.input = glove
@@ -344,13 +357,28 @@ class DataGloveDock(StudioDock):
             return
         self._on_filter_changed()
         self._start_preview()
-        try:
-            kept = self.store.load(glove.identity)
-        except PuppetFileError as error:
-            self._warn(self.tr("Damaged glove profile"), str(error))
-            kept = None
-        if kept is not None:
-            glove.set_profile(kept)
+        for message in list(glove.messages):  # e.g. a damaged saved profile
+            self._warn(self.tr("Damaged glove profile"), message)
+        glove.messages.clear()
+
+    def _send(self, command: Command, wait: float = 0.0) -> Command:
+        """Queue a command for the session's next tick; ``wait`` > 0 waits that long for it
+        to be carried out (its error then raises here). Without a ticking thread (the
+        performance stopped) the session carries it out at once."""
+        assert self.input is not None
+        self.input.submit(command)
+        window = self.window()
+        pipeline = getattr(window, "pipeline", None)
+        if not isinstance(pipeline, PipelineThread) or not pipeline.running:
+            self.input.drain()
+        if wait > 0:
+            try:
+                error = command.done.exception(timeout=wait)
+            except TimeoutError:  # the worker is busy: it is carried out all the same
+                return command
+            if error is not None:
+                raise error
+        return command
 
     def _status_text(self, status: DeviceStatus) -> str:
         return {
@@ -395,7 +423,7 @@ class DataGloveDock(StudioDock):
         if self.input is None:
             return
         try:
-            self.input.capture_rest()
+            self._send(CaptureRest(), wait=2.0)
         except CalibrationError as error:
             self._warn(self.tr("Rest pose not captured"), str(error))
 
@@ -403,15 +431,17 @@ class DataGloveDock(StudioDock):
         if self.input is None:
             return
         if tracking:
-            self.input.start_range()
+            self._send(StartRange())
             self.range_button.setText(self.tr("Stop Range"))
         else:
-            self.input.stop_range()
+            self._send(StopRange())
             self.range_button.setText(self.tr("Capture Range"))
 
     def filter_settings(self) -> FilterSettings:
+        # the dock starts from the performance's own bend filter, so the puppet is filtered
+        # exactly as ``perform`` filters it until the user changes something
         params = OneEuroParams(self.cutoff_spin.value(), self.beta_spin.value(),
-                               DEFAULT_BEND.d_cutoff)
+                               PERFORMANCE_BEND.d_cutoff)
         return FilterSettings(bends=(params,) * 5, enabled=self.filter_check.isChecked())
 
     def _on_filter_changed(self, *_args) -> None:
@@ -421,7 +451,7 @@ class DataGloveDock(StudioDock):
         lag = max(settings.bends[i].lag() for i in range(5)) if settings.enabled else 0.0
         self.lag_label.setText(self.tr("{0:.0f} ms").format(1000 * lag))
         if self.input is not None:
-            self.input.configure_filter(settings)
+            self._send(SetFilter(settings))
 
     # --- profiles -------------------------------------------------------------------------
     def _warn(self, title: str, text: str) -> None:
@@ -430,7 +460,7 @@ class DataGloveDock(StudioDock):
     def save_profile(self) -> Path | None:
         if self.input is None:
             return None
-        profile = self.input.profile()
+        profile = self.input.profile_copy
         profile.device = self.input.identity
         try:
             return self.store.save(profile)
@@ -450,7 +480,7 @@ class DataGloveDock(StudioDock):
             self._warn(self.tr("No profile"),
                        self.tr("No calibration has been saved for this glove yet."))
             return False
-        self.input.set_profile(profile)
+        self._send(SetProfile(profile))
         return True
 
     def import_profile(self, path: str | Path | None = None) -> bool:
@@ -467,7 +497,7 @@ class DataGloveDock(StudioDock):
             self._warn(self.tr("Cannot import profile"), str(error))
             return False
         profile.device = self.input.identity
-        self.input.set_profile(profile)
+        self._send(SetProfile(profile))
         return True
 
     def export_profile(self, path: str | Path | None = None) -> Path | None:
@@ -480,7 +510,7 @@ class DataGloveDock(StudioDock):
             if not path:
                 return None
         try:
-            return export_profile(self.input.profile(), path)
+            return export_profile(self.input.profile_copy, path)
         except (OSError, PuppetFileError) as error:
             self._warn(self.tr("Cannot export profile"), str(error))
             return None

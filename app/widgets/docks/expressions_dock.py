@@ -1,5 +1,6 @@
 """The Expressions palette (THESIS fig. 3.10): the puppet's mouth presets — Normal, Happy,
-Sad, Funny — called up with a click or Ctrl+1..9 while performing."""
+Sad, Funny — called up with a click or Ctrl+1..9 while performing. An expression stays until
+"Normal" or "Live Glove" (Ctrl+0) gives the mouth back to the glove."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from app.widgets.session import StudioSession
 
 
 class ExpressionsDock(StudioDock):
-    expression_chosen = Signal(object)  # ExpressionPreset
+    expression_chosen = Signal(object)  # ExpressionPreset, or None: back to the live glove
 
     def __init__(self, session: StudioSession, parent: QWidget | None = None) -> None:
         super().__init__("expressionsDock", self.tr("Expressions"), session, parent)
@@ -21,6 +22,13 @@ class ExpressionsDock(StudioDock):
         self.buttons: list[QPushButton] = []
         self._grid = QGridLayout()
         self.body_layout.addLayout(self._grid)
+        self.release_button = explain(
+            QPushButton(self.tr("Live Glove"), self),
+            self.tr("Release the expression: the glove drives the mouth again"))
+        self.release_button.setObjectName("releaseExpressionButton")
+        self.release_button.setShortcut(QKeySequence("Ctrl+0"))
+        self.release_button.clicked.connect(lambda: self.expression_chosen.emit(None))
+        self.body_layout.addWidget(self.release_button)
         self.finish()
         session.puppet_replaced.connect(self.refresh)
         session.document_changed.connect(

@@ -4,7 +4,7 @@ channels it drives and a punch-in range).
 
 Takes live in ``PUPPET.takes/`` (:class:`~app.takes.take.TakeLibrary`); a puppet that has no
 file yet keeps them in memory until it is saved. Recording runs on the frame worker's thread
-(:class:`~app.widgets.take_jobs.RecordingTap`); playback re-simulates the take on a background
+(:class:`~app.widgets.take_jobs.SessionRecorder`); playback re-simulates the take on a background
 thread and shows the frames in the main view as they become ready.
 """
 
@@ -40,8 +40,7 @@ from app.widgets.session import StudioSession
 from app.widgets.take_jobs import (
     BackgroundJob,
     PlaybackFrames,
-    RecordingTap,
-    install_tap,
+    SessionRecorder,
     puppet_for_thread,
     simulate_for_playback,
 )
@@ -84,7 +83,7 @@ class TimelineDock(StudioDock):
         self.clock: PlaybackClock | None = None
         self.frames: PlaybackFrames | None = None
         self._sim_job: BackgroundJob | None = None
-        self._tap: RecordingTap | None = None
+        self._tap: SessionRecorder | None = None
         self._recording = None
         self._shown: int | None = None
         self._last_wall = time.monotonic()
@@ -640,13 +639,13 @@ class TimelineDock(StudioDock):
 
     # --- recording ------------------------------------------------------------------------
     def attach_source(self, source) -> None:
-        """The live performance started (``PerformanceSource``) or stopped (None)."""
+        """The live performance started (its ``LiveSession``) or stopped (None)."""
         if source is None:
             if self._recording is not None:
                 self.stop_recording()
             self._tap = None
         else:
-            self._tap = install_tap(source)
+            self._tap = SessionRecorder(source)
 
     @property
     def can_record(self) -> bool:
