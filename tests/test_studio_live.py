@@ -1,0 +1,106 @@
+"""The studio performs through the same live session as ``perform``: the Data Glove dock's
+filter reaches the puppet (its frame-to-frame jitter with a noisy glove changes when the
+filter is switched), and a take gives the studio the very hull vertices ``perform`` gives."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import PUPPETS
+from PySide6.QtWidgets import QMessageBox
+
+from app.control.performance import headless_device, perform
+from app.model.io.puppet_xml import load_puppet
+from app.widgets.main_window import MainWindow
+
+
+@pytest.fixture(autouse=True)
+def no_questions(monkeypatch):
+    monkeypatch.setattr("app.widgets.main_window.QMessageBox.question",
+                        lambda *a, **k: QMessageBox.StandardButton.Discard)
+
+
+@pytest.fixture
+def window(qtbot):
+    w = MainWindow()
+    qtbot.addWidget(w)
+    w.set_puppet(load_puppet(PUPPETS / "frog.xml"))
+    w.show()
+    yield w
+    w.stop_performance()
+
+
+class EveryFrame:
+    """A tap on the running session (worker thread): every tick's index, vertices and
+    whether the filter was on."""
+
+    def __init__(self) -> None:
+        self.log: list[tuple[int, np.ndarray, bool]] = []
+
+    def __call__(self, frame, snap) -> None:
+        self.log.append((snap.index, snap.vertices, snap.glove.filter_lag > 0))
+
+    def frames(self) -> dict[int, np.ndarray]:
+        return {i: v for i, v, _ in list(self.log)}
+
+    def phases(self) -> list[tuple[bool, list[np.ndarray]]]:
+        """Consecutive ticks with the filter in one state: (on, vertices)."""
+        out: list[tuple[bool, list[np.ndarray]]] = []
+        last = None
+        for i, v, on in list(self.log):
+            if not out or on != out[-1][0] or i != last + 1:
+                out.append((on, []))
+            out[-1][1].append(v)
+            last = i
+        return out
+
+
+def jitter(frames: list[np.ndarray]) -> float:
+    """Mean over frame pairs of the largest vertex move between consecutive frames."""
+    v = np.asarray(frames)
+    return float(np.abs(np.diff(v, axis=0)).max(axis=(1, 2)).mean())
+
+
+def test_the_dock_filter_changes_the_puppets_jitter_with_a_noisy_glove(window, qtbot):
+    dock = window.glove_dock
+    dock.cutoff_spin.setValue(0.5)  # steady: a low cutoff and no speed term
+    dock.beta_spin.setValue(0.0)
+    assert window.start_performance("simulated:idle?noise=0.04")
+    tap = EveryFrame()
+    window.live.taps.append(tap)
+
+    def last_phase(on: bool) -> bool:
+        phases = tap.phases()
+        return bool(phases) and phases[-1][0] == on and len(phases[-1][1]) >= 90
+
+    qtbot.waitUntil(lambda: last_phase(True), timeout=120000)
+    dock.filter_check.setChecked(False)  # the user switches smoothing off mid-performance
+    qtbot.waitUntil(lambda: last_phase(False), timeout=120000)
+    dock.filter_check.setChecked(True)
+    qtbot.waitUntil(lambda: last_phase(True), timeout=120000)
+    window.stop_performance()
+    # the three phases (on, off, on again); the first 30 frames of each let the skin settle
+    phases = [p for p in tap.phases() if len(p[1]) >= 60]
+    assert [on for on, _ in phases[-3:]] == [True, False, True]
+    on1, off, on2 = (jitter(frames[30:]) for _, frames in phases[-3:])
+    assert off > 3.0 * max(on1, on2), (on1, off, on2)
+
+
+def test_a_take_gives_the_studio_the_hull_vertices_perform_gives_bit_for_bit(
+        window, qtbot, tmp_path):
+    take = tmp_path / "talk.take"
+    perform(load_puppet(PUPPETS / "frog.xml"), headless_device("simulated", "talk"), 1.0,
+            record=take, measure=False)
+    headless = perform(load_puppet(PUPPETS / "frog.xml"), headless_device(f"take:{take}"),
+                       1.0, measure=False, keep_vertices=True).vertices
+    assert len(headless) == 120
+    assert window.start_performance(f"take:{take}")
+    tap = EveryFrame()
+    window.live.taps.append(tap)
+    qtbot.waitUntil(lambda: max(tap.frames(), default=0) >= 119, timeout=120000)
+    window.stop_performance()
+    frames = tap.frames()
+    compared = [i for i in sorted(frames) if i < 120]
+    assert len(compared) >= 100  # the tap joined a few ticks in
+    for i in compared:
+        np.testing.assert_array_equal(frames[i], headless[i])
