@@ -8,6 +8,7 @@ directory and the real user configuration is never read or written.
 
 from __future__ import annotations
 
+import copy
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -86,21 +87,39 @@ def settings_directory(settings: QSettings) -> Path:
     return Path(settings.fileName()).parent
 
 
+TRUE_WORDS = frozenset({"true", "1", "yes", "on"})
+FALSE_WORDS = frozenset({"false", "0", "no", "off"})
+
+
 def value(settings: QSettings, key: str) -> object:
-    """The stored value of a declared key as its declared type, or its default."""
+    """The stored value of a declared key as its declared type, or its default. INI files
+    (and some platform stores) give every value back as a string — ``'false'`` for a bool,
+    which ``bool()`` would read as True — so each type is parsed; a stored value that is
+    not of its type reads as the default."""
     setting = SETTINGS[key]
     raw = settings.value(key)
     if raw is None or raw == "" and setting.type is not str:
-        return setting.default
+        return copy.copy(setting.default)
     if setting.type is list:
         return _as_list(raw)
+    if setting.type is bool:
+        if isinstance(raw, bool):
+            return raw
+        word = str(raw).strip().lower()
+        if word in TRUE_WORDS:
+            return True
+        return False if word in FALSE_WORDS else setting.default
     if setting.type is int:
+        if isinstance(raw, bool):
+            return setting.default
         try:
-            return int(raw)  # type: ignore[arg-type]
+            return int(str(raw).strip())
         except (TypeError, ValueError):
             return setting.default
     if setting.type is str:
         return str(raw)
+    if setting.type is QByteArray:
+        return raw if isinstance(raw, QByteArray) else setting.default
     return raw
 
 
