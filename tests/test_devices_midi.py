@@ -66,3 +66,33 @@ def test_device_reads_a_port_and_reports_loss() -> None:
     assert glove.status == DeviceStatus.LOST and port.closed
     glove.close()
     assert glove.identity == "midi:nanoKONTROL"
+
+
+def test_learn_gives_a_finger_the_next_controller_that_moves() -> None:
+    d = MidiDecoder()
+    d.learn(2)  # "move the control you want" for the middle finger
+    assert d.feed(mido.Message("note_on", note=60), 0.0) is not None  # notes do not learn
+    f = d.feed(mido.Message("control_change", control=74, value=127), 0.1)
+    assert d.learned == (2, 74) and d.learning is None
+    assert d.mapping.finger_cc == (16, 17, 74, 19, 20)
+    assert f.bend_norm[2] == 1.0  # the learning move already drives the finger
+    f = d.feed(mido.Message("control_change", control=18, value=127), 0.2)
+    assert f is None  # the middle finger's old controller is free now
+    # taking a controller another finger has swaps them: no two fingers share one
+    d.learn(0)
+    d.feed(mido.Message("control_change", control=74, value=10), 0.3)
+    assert d.mapping.finger_cc == (74, 17, 16, 19, 20)
+
+
+def test_a_learned_mapping_is_kept_in_the_device_spec() -> None:
+    from app.devices.base import DeviceError, open_device
+
+    glove = MidiGlove("pads", port_factory=lambda name: FakePort([]))
+    glove.learn(4)
+    glove.decoder.feed(mido.Message("control_change", control=7, value=1), 0.0)
+    assert glove.info.spec == "midi:pads?cc=16,17,18,19,7"
+    assert glove.identity == "midi:pads"  # the calibration profile stays the same
+    again = open_device(glove.info.spec)
+    assert again.decoder.mapping.finger_cc == (16, 17, 18, 19, 7)
+    with pytest.raises(DeviceError, match="five"):
+        open_device("midi:pads?cc=1,2,3")

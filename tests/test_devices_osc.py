@@ -144,3 +144,38 @@ def test_a_slight_overshoot_is_clamped_not_dropped() -> None:
 def test_absurd_positions_and_orientations_are_dropped(message: bytes) -> None:
     d = OscDecoder()
     assert d.feed(message, 0.0) is None and d.dropped == 1
+
+
+def test_loopback_by_default_all_interfaces_on_request() -> None:
+    local = open_device("osc:9000")
+    assert local.host == "127.0.0.1" and local.info.spec == "osc:9000"
+    anywhere = open_device("osc:0.0.0.0:9000")
+    assert anywhere.host == "0.0.0.0" and anywhere.port == 9000
+    assert "all interfaces" in anywhere.info.name
+    # the spec round-trips, so the studio reopens the same listener next time
+    again = open_device(anywhere.info.spec)
+    assert (again.host, again.port) == ("0.0.0.0", 9000)
+
+
+def test_listening_on_all_interfaces_takes_packets_sent_to_this_machines_address() -> None:
+    glove = open_device("osc:0.0.0.0:0")
+    glove.open()
+    try:
+        assert glove._socket.getsockname()[0] == "0.0.0.0"
+        _send(glove.bound_port, _msg("/glove/bend", 0.1, 0.2, 0.3, 0.4, 0.5))
+        frame = None
+        for _ in range(50):
+            frame = glove.read(0.05)
+            if frame is not None:
+                break
+        assert frame is not None and frame.bend_norm[2] == pytest.approx(0.3)
+    finally:
+        glove.close()
+
+
+@pytest.mark.parametrize("spec", ["osc:port", "osc:0.0.0.0:70000"])
+def test_bad_osc_specs_say_why(spec: str) -> None:
+    from app.devices.base import DeviceError
+
+    with pytest.raises(DeviceError, match="port"):
+        open_device(spec)

@@ -178,8 +178,9 @@ def default_device() -> GloveDevice:
 
 def open_device(spec: str) -> GloveDevice:
     """Build (not open) a device from a spec string:
-    ``simulated[:SCRIPT]``, ``p5[:SERIAL]``, ``lucidgloves:PORT``, ``osc[:PORT]``,
-    ``midi[:PORT NAME]``, ``take:PATH``, ``camera[:INDEX|:VIDEO|:IMAGE_DIR][?OPTIONS]``.
+    ``simulated[:SCRIPT][?noise=SD]``, ``p5[:SERIAL]``, ``lucidgloves:PORT``,
+    ``osc[:[BIND_ADDRESS:]PORT]``, ``midi[:PORT NAME][?cc=T,I,M,R,P]``, ``take:PATH``,
+    ``camera[:INDEX|:VIDEO|:IMAGE_DIR][?OPTIONS]``.
     Raises DeviceError on an unknown spec."""
     kind, _, arg = spec.partition(":")
     kind = kind.strip().lower()
@@ -211,15 +212,21 @@ def open_device(spec: str) -> GloveDevice:
     if kind in ("osc", "vmc"):
         from app.devices.vmc_osc import OscGlove
 
+        # osc[:PORT] listens on loopback; osc:HOST:PORT binds HOST (0.0.0.0: every interface)
+        host, _, port_text = arg.rpartition(":")
         try:
-            port = int(arg) if arg else None
+            port = int(port_text) if port_text else None
         except ValueError:
-            raise DeviceError(f"osc: port must be a number, not {arg!r}") from None
-        return OscGlove() if port is None else OscGlove(port=port)
+            raise DeviceError(f"osc: port must be a number, not {port_text!r}") from None
+        if port is not None and not 0 <= port <= 65535:
+            raise DeviceError(f"osc: port {port} is not between 0 and 65535")
+        kw: dict = {} if port is None else {"port": port}
+        return OscGlove(host=host, **kw) if host else OscGlove(**kw)
     if kind == "midi":
-        from app.devices.midi import MidiGlove
+        from app.devices.midi import MidiGlove, mapping_from_query
 
-        return MidiGlove(port_name=arg or None)
+        name, _, query = arg.partition("?")
+        return MidiGlove(port_name=name or None, mapping=mapping_from_query(query))
     if kind == "take":
         from app.devices.takes import ReplayGlove
 

@@ -33,6 +33,30 @@ class MidiMapping:
     })
     channel: int | None = None
 
+    def __post_init__(self) -> None:
+        if len(self.finger_cc) != 5 or not all(0 <= c <= 127 for c in self.finger_cc):
+            raise DeviceError("MIDI: five controller numbers 0..127 are needed, thumb..pinky")
+
+
+DEFAULT_CC = MidiMapping().finger_cc
+
+
+def mapping_from_query(query: str) -> MidiMapping:
+    """``cc=21,22,23,24,25`` (thumb..pinky) → a mapping; empty → the default one."""
+    mapping = MidiMapping()
+    for option in filter(None, query.split("&")):
+        key, _, text = option.partition("=")
+        if key != "cc":
+            raise DeviceError(f"MIDI: unknown option {key!r} (cc=T,I,M,R,P)")
+        try:
+            numbers = tuple(int(v) for v in text.split(","))
+        except ValueError:
+            raise DeviceError(f"MIDI: cc needs five numbers, not {text!r}") from None
+        if len(numbers) != 5:
+            raise DeviceError(f"MIDI: cc needs five numbers (thumb..pinky), not {text!r}")
+        mapping = MidiMapping(finger_cc=numbers)  # type: ignore[arg-type]
+    return mapping
+
 
 class MidiDecoder:
     def __init__(self, mapping: MidiMapping | None = None, source: str = "midi") -> None:
@@ -42,6 +66,18 @@ class MidiDecoder:
         self._buttons = 0
         self._valid = Valid.BUTTONS  # buttons are known (all up) from the start
         self.ignored = 0
+        # learn: the finger waiting for "move the control you want" (set from another thread,
+        # read here on the device's; one attribute, so no lock is needed)
+        self.learning: int | None = None
+        self.learned: tuple[int, int] | None = None  # (finger, controller) learned last
+
+    def learn(self, finger: int | None) -> None:
+        """The next controller that moves drives ``finger`` (0 thumb .. 4 pinky); None
+        cancels."""
+        if finger is not None and not 0 <= finger < 5:
+            raise ValueError("finger must be 0 (thumb) .. 4 (pinky)")
+        self.learned = None
+        self.learning = finger
 
     def feed(self, message: Any, t: float, seq: int = 0) -> GloveFrame | None:
         """One mido message; a frame when it changed a finger or a button."""
@@ -56,6 +92,9 @@ class MidiDecoder:
         if self.mapping.channel is not None and channel != self.mapping.channel:
             return False
         if kind == "control_change":
+            learning = self.learning
+            if learning is not None:
+                self._learn(learning, int(message.control))
             if message.control not in self.mapping.finger_cc:
                 return False
             finger = self.mapping.finger_cc.index(message.control)
@@ -73,6 +112,20 @@ class MidiDecoder:
                 self._buttons &= ~int(bit)
             return True
         return False
+
+    def _learn(self, finger: int, control: int) -> None:
+        """Give ``control`` to ``finger``; a finger that had it takes the learner's old one,
+        so no two fingers ever share a controller."""
+        cc = list(self.mapping.finger_cc)
+        if control in cc:
+            other = cc.index(control)
+            cc[other] = cc[finger]
+            self._bend[other], self._bend[finger] = self._bend[finger], self._bend[other]
+        cc[finger] = control
+        self.mapping = MidiMapping(tuple(cc), dict(self.mapping.note_buttons),  # type: ignore[arg-type]
+                                   self.mapping.channel)
+        self.learning = None
+        self.learned = (finger, control)
 
     def frame(self, t: float, seq: int = 0) -> GloveFrame:
         bend = tuple(self._bend)
@@ -119,7 +172,14 @@ class MidiGlove(GloveDevice):
     @property
     def info(self) -> DeviceInfo:
         name = self.port_name or "default"
-        return DeviceInfo("midi", f"midi:{name}", f"MIDI {name}", f"midi:{self.port_name or ''}")
+        cc = self.decoder.mapping.finger_cc
+        query = "" if cc == DEFAULT_CC else "?cc=" + ",".join(str(c) for c in cc)
+        return DeviceInfo("midi", f"midi:{name}", f"MIDI {name}",
+                          f"midi:{self.port_name or ''}{query}")
+
+    def learn(self, finger: int | None) -> None:
+        """Move the control you want: the next controller that moves drives ``finger``."""
+        self.decoder.learn(finger)
 
     def _open(self) -> None:
         if self._factory is not None:

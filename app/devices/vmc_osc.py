@@ -21,6 +21,8 @@ from app.devices.base import DeviceInfo, DeviceLost, GloveDevice
 from app.devices.frame import FINGERS, GloveFrame, Valid, normalise_raw
 
 VMC_PORT = 39539
+LOOPBACK = "127.0.0.1"  # the default: only programs on this computer can send
+ANY_INTERFACE = "0.0.0.0"  # on request: a phone or a second computer on the network too
 MAX_DATAGRAM = 65535
 # What a sender may mean by a bend 0..1 (a little over- or undershoot is clamped); beyond is
 # no bend at all, and ±1e308 must never reach the puppet. Positions in metres, components of
@@ -203,7 +205,7 @@ class OscGlove(GloveDevice):
 
     kind = "osc"
 
-    def __init__(self, host: str = "127.0.0.1", port: int = VMC_PORT, hand: str = "Right") -> None:
+    def __init__(self, host: str = LOOPBACK, port: int = VMC_PORT, hand: str = "Right") -> None:
         super().__init__()
         self.host = host
         self.port = port
@@ -213,8 +215,10 @@ class OscGlove(GloveDevice):
 
     @property
     def info(self) -> DeviceInfo:
-        return DeviceInfo("osc", f"osc:{self.port}", f"OSC / VMC on UDP {self.host}:{self.port}",
-                          f"osc:{self.port}")
+        where = "all interfaces" if self.host == ANY_INTERFACE else self.host
+        spec = f"osc:{self.port}" if self.host == LOOPBACK else f"osc:{self.host}:{self.port}"
+        return DeviceInfo("osc", f"osc:{self.port}",
+                          f"OSC / VMC on UDP port {self.port} ({where})", spec)
 
     def _open(self) -> None:
         sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
