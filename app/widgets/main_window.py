@@ -169,6 +169,8 @@ class MainWindow(QMainWindow):
         glove = self.glove_dock
         glove.device_requested.connect(self.start_performance)
         glove.disconnect_requested.connect(self.stop_performance)
+        glove.device_spec_changed.connect(
+            lambda spec: self.settings.setValue(app_settings.GLOVE_DEVICE, spec))
         self.expressions_dock.expression_chosen.connect(self._on_expression_chosen)
         self.matrix_dock.matrix_changed.connect(self._on_matrix_changed)
         timeline = self.timeline_dock
@@ -626,7 +628,7 @@ class MainWindow(QMainWindow):
 
     def _on_perform_toggled(self, on: bool) -> None:
         if on:
-            spec = self.glove_dock.device_combo.currentData() or str(
+            spec = self.glove_dock.chosen_spec() or str(
                 app_settings.value(self.settings, app_settings.GLOVE_DEVICE))
             if not self.start_performance(str(spec)):
                 self.perform_action.setChecked(False)
@@ -826,7 +828,7 @@ class MainWindow(QMainWindow):
     def _on_record_requested(self) -> None:
         """Record: connect the glove chosen in the Data Glove dock first when needed."""
         if not self.timeline_dock.can_record:
-            spec = self.glove_dock.device_combo.currentData() or str(
+            spec = self.glove_dock.chosen_spec() or str(
                 app_settings.value(self.settings, app_settings.GLOVE_DEVICE))
             if not self.start_performance(str(spec)):
                 return

@@ -30,6 +30,7 @@ from PySide6.QtWidgets import (
     QLabel,
     QMessageBox,
     QPushButton,
+    QSpinBox,
     QWidget,
 )
 
@@ -54,6 +55,7 @@ from app.devices.calibration import (
 from app.devices.camera_backend import available as camera_available
 from app.devices.camera_sources import IMAGE_SUFFIXES, VIDEO_SUFFIXES
 from app.devices.one_euro import FilterSettings, OneEuroParams
+from app.devices.vmc_osc import ANY_INTERFACE, VMC_PORT, OscGlove
 from app.model.errors import PuppetFileError
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
@@ -68,6 +70,7 @@ STATUS_COLORS = {DeviceStatus.LIVE: "#2e9d4f", DeviceStatus.OPEN: "#c9a227",
 
 class DataGloveDock(StudioDock):
     device_requested = Signal(str)  # spec to open (app.devices.base.open_device)
+    device_spec_changed = Signal(str)  # the connected device now reopens as this spec
     disconnect_requested = Signal()
 
     def __init__(self, session: StudioSession, parent: QWidget | None = None,
@@ -110,6 +113,11 @@ class DataGloveDock(StudioDock):
         grid.addWidget(self.status_label, 1, 0)
         grid.addWidget(self.video_button, 1, 1)
         grid.addWidget(self.connect_button, 1, 2)
+        self.osc_options = self._build_osc_options(devices)
+        grid.addWidget(self.osc_options, 2, 0, 1, 3)
+        self.midi_learn = self._build_midi_learn(devices)
+        grid.addWidget(self.midi_learn, 3, 0, 1, 3)
+        self.device_combo.currentIndexChanged.connect(self._on_device_chosen)
         self.body_layout.addWidget(devices)
 
         self.preview_box = self._build_preview()
@@ -301,8 +309,106 @@ class DataGloveDock(StudioDock):
         return plot
 
     # --- devices --------------------------------------------------------------------------
+    def _build_osc_options(self, parent: QWidget) -> QWidget:
+        """Port and bind address of the OSC / VMC listener (shown when it is chosen)."""
+        box = QWidget(parent)
+        box.setObjectName("oscOptions")
+        row = QHBoxLayout(box)
+        row.setContentsMargins(0, 0, 0, 0)
+        row.addWidget(QLabel(self.tr("UDP port"), box))
+        self.osc_port_spin = explain(QSpinBox(box),
+                                     self.tr("The UDP port OSC / VMC senders send to"))
+        self.osc_port_spin.setObjectName("oscPortSpin")
+        self.osc_port_spin.setRange(1, 65535)
+        self.osc_port_spin.setValue(VMC_PORT)
+        self.osc_all_check = explain(
+            QCheckBox(self.tr("Listen on all interfaces"), box),
+            self.tr("Also take packets from other devices on the network (a phone, a second "
+                    "computer); off: only programs on this computer can send"))
+        self.osc_all_check.setObjectName("oscAllInterfacesCheck")
+        row.addWidget(self.osc_port_spin)
+        row.addWidget(self.osc_all_check)
+        row.addStretch(1)
+        box.hide()
+        return box
+
+    def _build_midi_learn(self, parent: QWidget) -> QWidget:
+        """Learn: the next MIDI control that moves drives the chosen finger."""
+        box = QWidget(parent)
+        box.setObjectName("midiLearn")
+        grid = QGridLayout(box)
+        grid.setContentsMargins(0, 0, 0, 0)
+        names = (self.tr("Thumb"), self.tr("Index"), self.tr("Middle"), self.tr("Ring"),
+                 self.tr("Pinky"))
+        self.learn_buttons: list[QPushButton] = []
+        for i, name in enumerate(names):
+            button = explain(QPushButton(name, box),
+                             self.tr("Learn: click, then move the MIDI control that should "
+                                     "drive this finger"))
+            button.setObjectName(f"midiLearn{i}Button")
+            button.clicked.connect(lambda _=False, f=i: self.learn_midi(f))
+            grid.addWidget(button, 0, i)
+            self.learn_buttons.append(button)
+        self.learn_label = explain(QLabel(self.tr("Choose each finger's control by moving it"),
+                                          box),
+                                   self.tr("Which MIDI control drives which finger"))
+        self.learn_label.setObjectName("midiLearnLabel")
+        grid.addWidget(self.learn_label, 1, 0, 1, 5)
+        self._learn_timer = QTimer(self)
+        self._learn_timer.setInterval(100)
+        self._learn_timer.timeout.connect(self._poll_learn)
+        box.hide()
+        return box
+
+    def chosen_spec(self) -> str | None:
+        """The device the Connect button opens: the chosen entry, with the OSC listener's
+        port and bind address filled in."""
+        spec = self.device_combo.currentData()
+        if not spec:
+            return None
+        if str(spec).startswith("osc"):
+            port = self.osc_port_spin.value()
+            return (f"osc:{ANY_INTERFACE}:{port}" if self.osc_all_check.isChecked()
+                    else f"osc:{port}")
+        return str(spec)
+
+    def _on_device_chosen(self, *_args) -> None:
+        self.osc_options.setVisible(str(self.device_combo.currentData() or "").startswith(
+            "osc"))
+
+    # --- MIDI learn -----------------------------------------------------------------------
+    def _midi_device(self):
+        device = getattr(self.input, "device", None)
+        return device if hasattr(device, "learn") and hasattr(device, "decoder") else None
+
+    def learn_midi(self, finger: int) -> None:
+        """"Move the control you want": the next controller that moves drives ``finger``."""
+        device = self._midi_device()
+        if device is None:
+            return
+        device.learn(finger)
+        self.learn_label.setText(self.tr("Move the control you want for the {0}…")
+                                 .format(self.learn_buttons[finger].text().lower()))
+        self._learn_timer.start()
+
+    def _poll_learn(self) -> None:
+        device = self._midi_device()
+        if device is None:
+            self._learn_timer.stop()
+            return
+        learned = device.decoder.learned
+        if learned is None:
+            return
+        self._learn_timer.stop()
+        finger, control = learned
+        self.learn_label.setText(self.tr("{0} follows control {1}")
+                                 .format(self.learn_buttons[finger].text(), control))
+        self.device_spec_changed.emit(device.info.spec)  # reopened with this mapping
+
     def refresh_devices(self) -> list[DeviceInfo]:
         found = discover()
+        # an OSC / VMC listener can always be started (senders: phones, trackers, tools)
+        found.append(OscGlove().info)
         current = self.device_combo.currentData()
         self.device_combo.clear()
         for info in found:
@@ -337,8 +443,8 @@ class DataGloveDock(StudioDock):
     def _on_connect_clicked(self) -> None:
         if self.input is not None:
             self.disconnect_requested.emit()
-        elif self.device_combo.currentData():
-            self.device_requested.emit(str(self.device_combo.currentData()))
+        elif self.chosen_spec():
+            self.device_requested.emit(str(self.chosen_spec()))
 
     def set_input(self, glove: LiveSession | None) -> None:
         """The live session now running (None: none). It starts from the profile kept for
@@ -347,6 +453,7 @@ class DataGloveDock(StudioDock):
             self._stop_preview()
         self.input = glove
         connected = glove is not None
+        self.midi_learn.setVisible(self._midi_device() is not None)
         self.connect_button.setText(self.tr("Disconnect") if connected else self.tr("Connect"))
         for widget in (self.rest_button, self.range_button, *self.profile_buttons.values()):
             widget.setEnabled(connected)
