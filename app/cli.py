@@ -57,7 +57,7 @@ def _command_parser(command: str) -> argparse.ArgumentParser:
                             help="; ".join(f"{k}: {v}" for k, v in sorted(names.items())))
         parser.add_argument("--json", action="store_true", help="print one JSON object")
     elif command == "export":
-        from app.takes.export_cli import add_arguments
+        from app.export_cli import add_arguments
 
         add_arguments(parser)
     elif command == "track":
@@ -100,7 +100,7 @@ def _dispatch(args: list[str]) -> int:
 
             return run(options.name, as_json=options.json)
         if args[0] == "export":
-            from app.takes.export_cli import run as run_export
+            from app.export_cli import run as run_export
 
             return run_export(options)
         if args[0] == "track":

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 from conftest import PUPPETS
 
+from app.control.connection_matrix import DriveMode, MatrixEntry
 from app.control.hand_in_puppet import HandInPuppet, HandParams, openness, stopper
 from app.control.performance import Performance
-from app.devices.connection_matrix import DriveMode, MatrixEntry
 from app.devices.frame import GloveFrame, Valid
 from app.model.io.puppet_xml import load_puppet
 from app.solver.kinematics import element_transforms, rest_state
@@ -123,7 +123,7 @@ def test_the_bends_rate_of_change_sets_how_fast_the_lip_moves():
 
 def test_rate_mode_integrates_the_bend_change():
     entry = MatrixEntry(1, target=1, connection=UPPER, mode=DriveMode.RATE)
-    from app.devices.connection_matrix import ConnectionMatrix
+    from app.control.connection_matrix import ConnectionMatrix
 
     hand = HandInPuppet(frog(), HandParams(latex=0.0), ConnectionMatrix([entry]))
     for u in np.linspace(0, 0.5, 30):

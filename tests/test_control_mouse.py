@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from conftest import PUPPETS
 
+from app.control.connection_matrix import ConnectionMatrix, MatrixEntry, TargetKind
 from app.control.multi_mouse import MouseParams, MultiMouse
 from app.control.puppet_motion import MotionParams, PuppetMotion
-from app.devices.connection_matrix import ConnectionMatrix, MatrixEntry, TargetKind
 from app.devices.frame import GloveFrame, Valid, quat_from_yaw_pitch_roll
 from app.model.io.puppet_xml import load_puppet
 from app.solver.kinematics import rest_state

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from app.devices.connection_matrix import (
+from app.control.connection_matrix import (
     ConnectionMatrix,
     DriveMode,
     MatrixEntry,

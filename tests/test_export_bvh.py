@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from takes_support import baked, frog
 
-from app.model.io.export_bvh import bvh_joints, export_bvh
+from app.takes.export_bvh import bvh_joints, export_bvh
 
 with warnings.catch_warnings():  # bvhio's PyGLM import warns about its own future
     warnings.simplefilter("ignore", PendingDeprecationWarning)

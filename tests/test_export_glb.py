@@ -15,8 +15,8 @@ import trimesh
 from conftest import REPO
 from takes_support import baked, frog
 
-from app.model.io.export_glb import export_glb
 from app.takes.bake import Bake, Cancelled
+from app.takes.export_glb import export_glb
 
 VALIDATOR_ENV = "GLTF_VALIDATOR_NODE_PATH"  # a folder holding node_modules/gltf-validator
 

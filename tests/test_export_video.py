@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from takes_support import baked, frog
 
-from app.model.io.export_video import parse_size
 from app.takes.bake import Cancelled
+from app.takes.export_video import parse_size
 from app.widgets.video_export import export_video
 
 pytestmark = pytest.mark.gl

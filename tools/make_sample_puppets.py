@@ -32,7 +32,6 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:  # run as a plain script from the repository
     sys.path.insert(0, str(ROOT))
 
-from app.model.cut import cut_bones  # noqa: E402
 from app.model.geometry import vec3  # noqa: E402
 from app.model.hand import FingerObject, HandModel, default_finger_objects  # noqa: E402
 from app.model.inner_layer import build_inner_layer  # noqa: E402
@@ -48,6 +47,7 @@ from app.model.rig import (  # noqa: E402
     Superquadric,
     bone_frame,
 )
+from app.solver.cut import cut_bones  # noqa: E402
 
 OUT_DIR = ROOT / "resources" / "puppets"
 GRID = 1e-5  # vertices are rounded to this grid so the OBJ text is stable across platforms

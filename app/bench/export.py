@@ -32,9 +32,9 @@ def _frog_take(seconds: float):
 
 
 def run(as_json: bool) -> int:
-    from app.model.io.export_bvh import export_bvh
-    from app.model.io.export_glb import export_glb
     from app.takes.bake import bake_take
+    from app.takes.export_bvh import export_bvh
+    from app.takes.export_glb import export_glb
 
     puppet, take = _frog_take(SECONDS)
     results: dict[str, dict] = {}

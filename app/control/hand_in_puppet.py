@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from app.devices.connection_matrix import ConnectionMatrix, DriveMode, MatrixEntry, TargetKind
+from app.control.connection_matrix import ConnectionMatrix, DriveMode, MatrixEntry, TargetKind
 from app.model.puppet import Puppet
 from app.model.rig import Magnet, Rig
 

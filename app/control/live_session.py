@@ -34,11 +34,11 @@ from typing import Protocol
 
 import numpy as np
 
+from app.control.connection_matrix import ConnectionMatrix
 from app.control.performance import FrameSnapshot, Performance, PerformanceConfig
 from app.control.puppet_motion import MotionParams, PuppetMotion
 from app.devices.base import DeviceStatus, GloveDevice
 from app.devices.calibration import CalibrationError, ProfileStore
-from app.devices.connection_matrix import ConnectionMatrix
 from app.devices.frame import GloveFrame
 from app.devices.one_euro import FilterSettings
 from app.devices.worker import DeviceWorker

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from app.control.connection_matrix import ConnectionMatrix, MatrixEntry, TargetKind
 from app.control.hand_in_puppet import LATERAL_AXIS, YAW_AXIS, rotation_about
-from app.devices.connection_matrix import ConnectionMatrix, MatrixEntry, TargetKind
 from app.model.puppet import Puppet
 from app.solver.kinematics import Goal, JointState, Kinematics
 

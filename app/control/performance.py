@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from app.control.connection_matrix import ConnectionMatrix, MatrixEntry
 from app.control.expressions import ExpressionBlender, ExpressionState
 from app.control.hand_in_puppet import (
     HandInPuppet,
@@ -40,7 +41,6 @@ from app.control.multi_mouse import MouseParams, MultiMouse
 from app.control.puppet_motion import MotionParams, PuppetMotion
 from app.devices.base import DeviceError, GloveDevice, open_device
 from app.devices.calibration import Calibrator, hold_then_fade
-from app.devices.connection_matrix import ConnectionMatrix, MatrixEntry
 from app.devices.frame import DROPOUT_EXTRA, GloveFrame, Valid
 from app.devices.one_euro import FilterSettings, GloveFilter, OneEuroParams
 from app.devices.simulated import SimulatedGlove

@@ -119,8 +119,7 @@ class VmcSender:
 
 def part_names_for(rig) -> dict[int, str]:
     """OSC-safe unique names for every bone and box (spaces become ``_``)."""
-    from app.model.io.export_bvh import bvh_names
-    from app.model.io.export_glb import element_names
+    from app.model.part_names import bvh_names, element_names
 
     ids = sorted([*rig.bones, *rig.boxes])
     return dict(zip(ids, bvh_names(element_names(rig, ids)), strict=True))

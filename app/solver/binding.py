@@ -15,9 +15,9 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse.csgraph import dijkstra
 
-from app.model.cut import bone_influence_r
 from app.model.geometry import quat_to_matrix
 from app.model.rig import Bone, Box, Rig
+from app.solver.cut import bone_influence_r
 
 UNBOUND = -1  # element id of the points no element holds: they keep their rest pose
 BEYOND_TOLERANCE = 0.25  # a region may reach this fraction of half the bone past each end

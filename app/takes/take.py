@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from app.devices.connection_matrix import ConnectionMatrix, TargetKind
+from app.control.connection_matrix import ConnectionMatrix, TargetKind
 from app.devices.frame import GloveFrame
 from app.devices.takes import (
     PERFORMANCE_MAGIC,

@@ -230,12 +230,12 @@ def bake_and_write(puppet: Puppet, make_take: Callable[[], PerformanceTake],
 
         bake = bake_take(puppet, take, options.fps, progress=baking)
         if options.kind == "glb":
-            from app.model.io.export_glb import export_glb
+            from app.takes.export_glb import export_glb
 
             export_glb(options.path, puppet, bake, writing)
             return options.path
         if options.kind == "bvh":
-            from app.model.io.export_bvh import export_bvh
+            from app.takes.export_bvh import export_bvh
 
             export_bvh(options.path, puppet, bake, writing)
             return options.path

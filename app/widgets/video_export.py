@@ -1,6 +1,6 @@
 """Video and PNG-sequence export of a baked take: frames rendered offscreen with the main
 view's look (``app.widgets.offscreen_render``, OpenGL through Qt) and written by the Qt-free
-writers in ``app.model.io.export_video``."""
+writers in ``app.takes.export_video``."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from app.model.io.export_video import write_mp4, write_png_sequence
 from app.takes.bake import Bake, Progress
+from app.takes.export_video import write_mp4, write_png_sequence
 from app.widgets.offscreen_render import OffscreenRenderer, take_bounds
 
 

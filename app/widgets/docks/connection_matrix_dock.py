@@ -26,7 +26,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.devices.connection_matrix import ConnectionMatrix, DriveMode, TargetKind
+from app.control.connection_matrix import ConnectionMatrix, DriveMode, TargetKind
 from app.model.edits import Change, SetAttribute
 from app.model.hand import FingerObject
 from app.widgets.docks.common import StudioDock, explain

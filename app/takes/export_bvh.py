@@ -15,7 +15,6 @@ Written atomically.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,10 +22,11 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from app.model.io.atomic import atomic_write_bytes
-from app.model.io.export_glb import element_names, element_parents, element_rest_frames
+from app.model.part_names import bvh_names, element_names
 from app.model.puppet import Puppet
 from app.model.rig import LinkType, Rig
 from app.takes.bake import Bake, Progress, check_cancel
+from app.takes.export_glb import element_parents, element_rest_frames
 
 ROTATION_CHANNELS = ("Zrotation", "Xrotation", "Yrotation")
 POSITION_CHANNELS = ("Xposition", "Yposition", "Zposition")
@@ -40,18 +40,6 @@ class BvhJoint:
     head: np.ndarray  # rest position in the puppet frame
     positions: bool  # 6 channels (True) or 3
     end: np.ndarray | None = None  # End Site (rest position) for leaves
-
-
-def bvh_names(names: list[str]) -> list[str]:
-    """BVH names are single tokens: spaces and punctuation become ``_``, kept unique."""
-    out: list[str] = ["puppet"]
-    for name in names:
-        base = re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_") or "joint"
-        token, n = base, 2
-        while token in out:
-            token, n = f"{base}_{n}", n + 1
-        out.append(token)
-    return out[1:]
 
 
 def bvh_joints(rig: Rig, ids: list[int]) -> list[BvhJoint]:

@@ -60,8 +60,8 @@ def resolve_take(puppet_path: Path, take: str) -> Path:
 
 def run(options: argparse.Namespace) -> int:
     from app.model.io.documents import open_document
-    from app.model.io.export_video import parse_size
     from app.takes.bake import bake_take
+    from app.takes.export_video import parse_size
     from app.takes.take import read_any_take
 
     out: Path = options.out
@@ -92,11 +92,11 @@ def run(options: argparse.Namespace) -> int:
         bake = bake_take(puppet, take, options.fps, progress=_StderrProgress("simulating"))
         progress = _StderrProgress(f"writing {out.name}")
         if suffix == ".glb":
-            from app.model.io.export_glb import export_glb
+            from app.takes.export_glb import export_glb
 
             export_glb(out, puppet, bake, progress)
         elif suffix == ".bvh":
-            from app.model.io.export_bvh import export_bvh
+            from app.takes.export_bvh import export_bvh
 
             export_bvh(out, puppet, bake, progress)
         else:

@@ -35,6 +35,7 @@ from scipy.spatial.transform import Rotation
 from app.model.geometry import quat_to_matrix
 from app.model.io.atomic import atomic_write_bytes
 from app.model.io.mesh_io import vertex_normals
+from app.model.part_names import element_names
 from app.model.puppet import Puppet
 from app.model.rig import Rig, bone_frame
 from app.takes.bake import Bake, Progress, check_cancel
@@ -185,18 +186,6 @@ def element_parents(rig: Rig, ids: Sequence[int]) -> dict[int, int]:
             if p != link.child:
                 parent[link.child] = link.parent
     return {int(e): parent.get(int(e), -1) for e in ids}
-
-
-def element_names(rig: Rig, ids: Sequence[int]) -> list[str]:
-    names: list[str] = []
-    for eid in ids:
-        element = rig.element(int(eid))
-        base = element.name.strip() or f"{'bone' if eid in rig.bones else 'box'}_{eid}"
-        name, n = base, 2
-        while name in names:  # joint names must be unique for BVH and most importers
-            name, n = f"{base}_{n}", n + 1
-        names.append(name)
-    return names
 
 
 def joint_locals(bake: Bake, rest: np.ndarray, parents: Sequence[int]) -> np.ndarray:
