@@ -120,13 +120,6 @@ def region_beyond_bone(bone: Bone, points: np.ndarray,
     return BeyondBoneWarning(bone.id, overshoot, beyond.astype(np.int64))
 
 
-def beyond_bone_warnings(rig: Rig, points: np.ndarray,
-                         tolerance: float = BEYOND_TOLERANCE) -> list[BeyondBoneWarning]:
-    found = (region_beyond_bone(b, points, tolerance) for b in
-             sorted(rig.bones.values(), key=lambda b: b.id))
-    return [w for w in found if w is not None]
-
-
 # ------------------------------------------------------------------------------ smooth weights
 
 

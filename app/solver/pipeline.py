@@ -211,12 +211,3 @@ def run_frame(pipe: SkinPipeline, element_ids: np.ndarray, transforms: np.ndarra
     targets = inner_targets(pipe, element_ids, transforms, hand_rotations)
     step_frame(pipe.skin.system, targets, pipe.params, pipe.collision, backend=pipe.backend)
     return pipe.skin.hull_vertices()
-
-
-def settle(pipe: SkinPipeline, element_ids: np.ndarray, transforms: np.ndarray,
-           frames: int) -> np.ndarray:
-    """Hold one pose for ``frames`` frames (tests, previews) and return the hull."""
-    out = pipe.hull_vertices()
-    for _ in range(frames):
-        out = run_frame(pipe, element_ids, transforms)
-    return out

@@ -9,7 +9,7 @@ sub-steps); only every k-th state is kept when the export rate is lower.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -81,46 +81,6 @@ def export_steps(rate: float, fps: float, ticks: int) -> list[int]:
     duration = ticks / rate
     count = max(1, int(math.floor(duration * fps + 1e-9)))
     return [min(ticks - 1, int(math.floor(f * rate / fps + 1e-9))) for f in range(count)]
-
-
-def bake_poses(puppet: Puppet, poses: Iterable[tuple[np.ndarray, np.ndarray, Sequence]],
-               rate: float, fps: float, ticks: int, blends: dict[str, np.ndarray] | None = None,
-               progress: Progress | None = None, backend: str = "numba",
-               collision: bool = False) -> Bake:
-    """Run the skin over ``ticks`` poses ``(element ids, transforms, hand rotations)`` given at
-    ``rate`` Hz and keep the frames shown at ``fps``. ``blends`` are per tick too."""
-    from app.solver.pipeline import build_pipeline, run_frame
-
-    if puppet.hull is None:
-        raise ValueError("the puppet has no hull to bake")
-    pipe = build_pipeline(puppet, backend=backend, collision=collision)
-    keep = export_steps(rate, fps, ticks)
-    wanted: dict[int, list[int]] = {}
-    for f, tick in enumerate(keep):
-        wanted.setdefault(tick, []).append(f)
-    verts = np.zeros((len(keep), pipe.vertex_count, 3), dtype=np.float32)
-    ids_out: np.ndarray | None = None
-    mats: np.ndarray | None = None
-    last = max(keep)
-    for tick, (ids, transforms, rotations) in enumerate(poses):
-        if tick > last:
-            break
-        hull = run_frame(pipe, ids, transforms, rotations)
-        if tick in wanted:
-            if mats is None:
-                ids_out = np.asarray(ids, dtype=np.int64).copy()
-                mats = np.tile(np.eye(4), (len(keep), len(ids_out), 1, 1))
-            for f in wanted[tick]:
-                verts[f] = hull
-                mats[f] = transforms
-        check_cancel(progress, tick + 1, last + 1)
-    if mats is None or ids_out is None:
-        raise ValueError("the take has no frames to bake")
-    picked = {k: np.asarray(v, dtype=np.float64)[keep] for k, v in (blends or {}).items()}
-    return Bake(fps=fps, element_ids=ids_out, transforms=mats, vertices=verts,
-                faces=np.asarray(puppet.hull.faces, dtype=np.int64),
-                rest_vertices=np.asarray(puppet.hull.vertices, dtype=np.float64),
-                blends=picked, name=puppet.name or "puppet")
 
 
 # -- takes -----------------------------------------------------------------------------------
