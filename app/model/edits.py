@@ -7,6 +7,7 @@ import copy
 from dataclasses import dataclass, field
 from typing import Any
 
+from app.model.events import Topic
 from app.model.puppet import Puppet
 
 
@@ -14,7 +15,7 @@ class Edit:
     """Base class: ``apply`` then ``revert`` leaves the document exactly as it was."""
 
     text: str = "Edit"
-    topic: str = "rig"
+    topic: Topic = Topic.RIG
 
     def apply(self, puppet: Puppet) -> None:
         self._do(puppet)
@@ -39,7 +40,7 @@ class SetAttribute(Edit):
     target: Any
     name: str
     value: Any
-    topic: str = "rig"
+    topic: Topic = Topic.RIG
     text: str = ""
     _old: Any = field(default=None, init=False, repr=False)
 
@@ -64,7 +65,7 @@ class Change(Edit):
     name: str
     before: Any
     after: Any
-    topic: str = "rig"
+    topic: Topic = Topic.RIG
     text: str = ""
 
     def __post_init__(self) -> None:
@@ -87,7 +88,7 @@ class AddItem(Edit):
 
     def __post_init__(self) -> None:
         self.text = self.text or f"Add {self.table[:-1]}"
-        self.topic = self.table[:-1] if self.table != "boxes" else "box"
+        self.topic = Topic(self.table[:-1] if self.table != "boxes" else "box")
 
     def _do(self, puppet: Puppet) -> None:
         items = getattr(puppet.rig, self.table)
@@ -110,7 +111,7 @@ class RemoveItem(Edit):
 
     def __post_init__(self) -> None:
         self.text = self.text or f"Remove {self.table[:-1]}"
-        self.topic = self.table[:-1] if self.table != "boxes" else "box"
+        self.topic = Topic(self.table[:-1] if self.table != "boxes" else "box")
 
     def _do(self, puppet: Puppet) -> None:
         self._removed = getattr(puppet.rig, self.table).pop(self.item_id)

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from app.model.events import DocumentEvents
+from app.model.events import DocumentEvents, Topic
 from app.model.expressions import ExpressionPreset, default_expressions
 from app.model.glove_profile import GloveProfile
 from app.model.hand import FingerObject, HandModel, default_finger_objects
@@ -114,5 +114,6 @@ class Puppet:
             and self.unit_normalize == other.unit_normalize
         )
 
-    def notify(self, topic: str) -> None:
-        self.events.changed.emit(topic)
+    def notify(self, topic: Topic | str) -> None:
+        """Tell the views what changed (ValueError for a topic that does not exist)."""
+        self.events.changed.emit(Topic(topic))

@@ -48,6 +48,7 @@ from app.control.live_session import (
 from app.devices.base import DeviceStatus
 from app.model.edits import SetAttribute
 from app.model.errors import OperationCancelled, PuppetFileError
+from app.model.events import Topic
 from app.model.puppet import Puppet
 from app.widgets import app_settings
 from app.widgets.docks import (
@@ -589,7 +590,7 @@ class MainWindow(QMainWindow):
                 self.tr("This puppet has no hull (rig only): the 3D view stays empty."))
 
     def _on_document_changed(self, topic: str) -> None:
-        if topic == "skin" and self.pipeline is not None:
+        if topic == Topic.SKIN and self.pipeline is not None:
             self._apply_skin_live()
         self._refresh_document_views()
 
@@ -761,7 +762,8 @@ class MainWindow(QMainWindow):
         if profile == self.puppet.glove_profile:
             return
         self.session.push(SetAttribute(self.puppet, "glove_profile", profile,
-                                       topic="glove", text=self.tr("Capture glove calibration")))
+                                       topic=Topic.GLOVE_PROFILE,
+                                       text=self.tr("Capture glove calibration")))
 
     def _check_device(self, status: DeviceStatus) -> None:
         if status is DeviceStatus.LOST and not self._lost_warned:

@@ -33,6 +33,7 @@ import numpy as np
 from lxml import etree
 
 from app.model.errors import MeshVolumeError, PuppetFileError, cut_quoted, shown
+from app.model.events import Topic
 from app.model.expressions import BEND, ExpressionPreset
 from app.model.geometry import COORDINATE, SIZE, quat_identity
 from app.model.glove_profile import FingerCalibration, GloveProfile
@@ -153,7 +154,7 @@ def save_puppet(puppet: Puppet, path: str | Path) -> None:
         raise PuppetFileError(path, f"could not be saved: {exc.strerror or exc}") from None
     puppet.mesh_path = mesh_path
     puppet.path = path
-    puppet.notify("path")
+    puppet.notify(Topic.PATH)
     puppet.events.saved.emit(str(path))
 
 

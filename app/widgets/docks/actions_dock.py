@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (
 )
 
 from app.model.edits import SetAttribute
+from app.model.events import Topic
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.docks.link_options_dock import current_link
 from app.widgets.session import EditMode, StudioSession
@@ -111,11 +112,11 @@ class ActionsDock(StudioDock):
             return
         axes = list(link.axes)
         axes[index] = self.axis_checks[index].isChecked()
-        self.session.push(SetAttribute(link, "axes", tuple(axes), topic="link",
+        self.session.push(SetAttribute(link, "axes", tuple(axes), topic=Topic.LINK,
                                        text="Switch rotation axis"))
 
     def _on_working_range(self, degrees: float) -> None:
         link = current_link(self.session)
         if link is not None and not math.isclose(math.degrees(link.max_step), degrees):
             self.session.push(SetAttribute(link, "max_step", math.radians(degrees),
-                                           topic="link", text="Set working range"))
+                                           topic=Topic.LINK, text="Set working range"))

@@ -28,6 +28,7 @@ from PySide6.QtWidgets import (
 
 from app.control.connection_matrix import ConnectionMatrix, DriveMode, TargetKind
 from app.model.edits import Change, SetAttribute
+from app.model.events import Topic
 from app.model.hand import FingerObject
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
@@ -152,7 +153,7 @@ class ConnectionMatrixDock(StudioDock):
 
     # --- showing --------------------------------------------------------------------------
     def _on_document_changed(self, topic: str) -> None:
-        if topic in ("fingers", "hand", "rig", "connection", "link"):
+        if topic in (Topic.FINGERS, Topic.HAND, Topic.RIG, Topic.CONNECTION, Topic.LINK):
             self.refresh()
 
     def _targets(self) -> list[tuple[str, int, int]]:
@@ -224,7 +225,7 @@ class ConnectionMatrixDock(StudioDock):
                    for o in fingers]
         if fingers != self.session.puppet.fingers:
             self.session.push(SetAttribute(self.session.puppet, "fingers", fingers,
-                                           topic="fingers", text=text))
+                                           topic=Topic.FINGERS, text=text))
 
     def _on_finger_edited(self, finger: int) -> None:
         cid, lid = self.target_list[max(0, self.target_combos[finger].currentIndex())]
@@ -252,4 +253,4 @@ class ConnectionMatrixDock(StudioDock):
         point = np.array([spin.value() for spin in self.point_spins])
         if not np.allclose(point, hand.rotation_point):
             self.session.push(Change(hand, "rotation_point", hand.rotation_point.copy(), point,
-                                     topic="hand", text="Move rotation point"))
+                                     topic=Topic.HAND, text="Move rotation point"))

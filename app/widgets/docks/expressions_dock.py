@@ -8,6 +8,7 @@ from PySide6.QtCore import Signal
 from PySide6.QtGui import QKeySequence
 from PySide6.QtWidgets import QGridLayout, QPushButton, QWidget
 
+from app.model.events import Topic
 from app.model.expressions import ExpressionPreset
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
@@ -32,7 +33,7 @@ class ExpressionsDock(StudioDock):
         self.finish()
         session.puppet_replaced.connect(self.refresh)
         session.document_changed.connect(
-            lambda topic: self.refresh() if topic == "expressions" else None)
+            lambda topic: self.refresh() if topic == Topic.EXPRESSIONS else None)
         self.refresh()
 
     def refresh(self) -> None:

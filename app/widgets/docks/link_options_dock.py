@@ -29,6 +29,7 @@ from PySide6.QtWidgets import (
 )
 
 from app.model.edits import Change, CompoundEdit, Edit, SetAttribute
+from app.model.events import Topic
 from app.model.geometry import quat_from_matrix, quat_identity, quat_to_matrix
 from app.model.rig import PLANES, Link, LinkType, link_frame
 from app.widgets.docks.common import StudioDock, explain
@@ -241,7 +242,7 @@ class LinkOptionsDock(StudioDock):
 
     # --- showing the link -----------------------------------------------------------------
     def _on_document_changed(self, topic: str) -> None:
-        if topic in ("rig", "link", "connection"):
+        if topic in (Topic.RIG, Topic.LINK, Topic.CONNECTION):
             self.refresh()
 
     def refresh(self) -> None:
@@ -300,13 +301,13 @@ class LinkOptionsDock(StudioDock):
     def _on_end_effector(self, checked: bool) -> None:
         link = current_link(self.session)
         if link is not None:
-            self._push(SetAttribute(link, "end_effector", checked, topic="link",
+            self._push(SetAttribute(link, "end_effector", checked, topic=Topic.LINK,
                                     text="Set end effector"))
 
     def _on_keep_direction(self, checked: bool) -> None:
         link = current_link(self.session)
         if link is not None and link.keep_direction != checked:
-            self._push(SetAttribute(link, "keep_direction", checked, topic="link",
+            self._push(SetAttribute(link, "keep_direction", checked, topic=Topic.LINK,
                                     text="Keep end direction"))
 
     def _on_turn(self, index: int, value: float) -> None:
@@ -320,19 +321,19 @@ class LinkOptionsDock(StudioDock):
         q = turns_quaternion(*turns)
         if np.allclose(quat_to_matrix(q), quat_to_matrix(link.axis_orientation), atol=1e-12):
             return
-        self._push(SetAttribute(link, "axis_orientation", q, topic="link",
+        self._push(SetAttribute(link, "axis_orientation", q, topic=Topic.LINK,
                                 text="Turn joint axes"))
 
     def reset_axes(self) -> None:
         link = current_link(self.session)
         if link is not None and not np.array_equal(link.axis_orientation, quat_identity()):
-            self._push(SetAttribute(link, "axis_orientation", quat_identity(), topic="link",
+            self._push(SetAttribute(link, "axis_orientation", quat_identity(), topic=Topic.LINK,
                                     text="Reset joint axes"))
 
     def _on_kind(self, kind: LinkType) -> None:
         link = current_link(self.session)
         if link is not None and link.kind is not kind:
-            self._push(SetAttribute(link, "kind", kind, topic="link", text="Set link type"))
+            self._push(SetAttribute(link, "kind", kind, topic=Topic.LINK, text="Set link type"))
 
     def apply_constraints(self) -> None:
         link = current_link(self.session)
@@ -345,9 +346,9 @@ class LinkOptionsDock(StudioDock):
             ranges[plane] = (lo, hi)
         edits: list[Edit] = []
         if axes != link.axes:
-            edits.append(SetAttribute(link, "axes", axes, topic="link"))
+            edits.append(SetAttribute(link, "axes", axes, topic=Topic.LINK))
         if ranges != link.ranges:
-            edits.append(SetAttribute(link, "ranges", ranges, topic="link"))
+            edits.append(SetAttribute(link, "ranges", ranges, topic=Topic.LINK))
         if edits:
             self._push(CompoundEdit(edits, text="Apply constraints"))
 
@@ -370,7 +371,7 @@ class LinkOptionsDock(StudioDock):
             link.stiffness = value  # live preview while dragging; one undo step on release
             return
         if value != link.stiffness:  # keyboard or click on the groove: one step each
-            self._push(Change(link, "stiffness", link.stiffness, value, topic="link",
+            self._push(Change(link, "stiffness", link.stiffness, value, topic=Topic.LINK,
                               text="Change link stiffness"))
 
     def _on_stiffness_released(self) -> None:
@@ -380,5 +381,5 @@ class LinkOptionsDock(StudioDock):
             return
         after = self.stiffness_slider.value() / STIFFNESS_STEPS
         if after != before:
-            self._push(Change(link, "stiffness", before, after, topic="link",
+            self._push(Change(link, "stiffness", before, after, topic=Topic.LINK,
                               text="Change link stiffness"))

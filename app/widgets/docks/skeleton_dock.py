@@ -21,6 +21,7 @@ from PySide6.QtWidgets import (
 )
 
 from app.model.edits import CompoundEdit, Edit, SetAttribute
+from app.model.events import Topic
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.scene.editor_viewport import scene_tools
 from app.widgets.session import StructureMode, StudioSession
@@ -42,9 +43,9 @@ def cut_edit(session: StudioSession, element_ids: list[int] | None) -> Edit | No
             new = getattr(trial, table)[eid]
             if not np.array_equal(new.bound_points, element.bound_points):
                 edits.append(SetAttribute(element, "bound_points", new.bound_points,
-                                          topic="binding"))
+                                          topic=Topic.BINDING))
             if new.cutmark != element.cutmark:
-                edits.append(SetAttribute(element, "cutmark", new.cutmark, topic="binding"))
+                edits.append(SetAttribute(element, "cutmark", new.cutmark, topic=Topic.BINDING))
     return CompoundEdit(edits, text="Cut") if edits else None
 
 
@@ -138,7 +139,7 @@ class SkeletonDock(StudioDock):
         self.connection_list.blockSignals(False)
 
     def _on_document_changed(self, topic: str) -> None:
-        if topic in ("rig", "connection", "link", "bone", "box"):
+        if topic in (Topic.RIG, Topic.CONNECTION, Topic.LINK, Topic.BONE, Topic.BOX):
             self._refresh_connections()
 
     def _on_list_selection(self, item: QListWidgetItem | None, _previous) -> None:

@@ -24,6 +24,7 @@ from PySide6.QtWidgets import (
 )
 
 from app.model.edits import SetAttribute
+from app.model.events import Topic
 from app.model.skin_parameters import (
     MAX_EXTRA_LAYERS,
     ConstraintMethod,
@@ -226,7 +227,7 @@ class SkinDock(StudioDock):
 
     # --- showing and editing --------------------------------------------------------------
     def _on_document_changed(self, topic: str) -> None:
-        if topic == "skin":
+        if topic == Topic.SKIN:
             self.refresh()
 
     def refresh(self) -> None:
@@ -288,7 +289,7 @@ class SkinDock(StudioDock):
             return False
         self.problem_label.clear()
         self._layer_wanted = choose  # the rebuilt list shows the layer just edited
-        self.session.push(SetAttribute(skin, "extra_layers", layers, topic="skin", text=text))
+        self.session.push(SetAttribute(skin, "extra_layers", layers, topic=Topic.SKIN, text=text))
         return True
 
     def add_layer(self) -> bool:
@@ -331,11 +332,11 @@ class SkinDock(StudioDock):
             return False
         self.problem_label.clear()
         label = name.replace("_", " ")
-        self.session.push(SetAttribute(skin, name, value, topic="skin",
+        self.session.push(SetAttribute(skin, name, value, topic=Topic.SKIN,
                                        text=f"Set skin {label}"))
         return True
 
     def reset_to_defaults(self) -> None:
         if self.session.puppet.skin != SkinParameters():
             self.session.push(SetAttribute(self.session.puppet, "skin", SkinParameters(),
-                                           topic="skin", text="Reset skin parameters"))
+                                           topic=Topic.SKIN, text="Reset skin parameters"))

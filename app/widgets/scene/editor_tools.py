@@ -21,6 +21,7 @@ import numpy as np
 from PySide6.QtCore import QCoreApplication
 
 from app.model.edits import AddItem, Change, CompoundEdit, Edit, RemoveItem
+from app.model.events import Topic
 from app.model.rig import (
     Bone,
     Box,
@@ -597,13 +598,13 @@ class EditorTools:
         if np.array_equal(before, after):
             return
         self.session.push(Change(self.puppet.hand, "rotation_point", before, after,
-                                 topic="hand", text="Place rotation point"))
+                                 topic=Topic.HAND, text="Place rotation point"))
 
     def _commit_pose(self, drag: Drag, text: str) -> None:
         if not drag.moved:
             return
         self.session.push(Change(self.session, "pose", drag.data["before"],
-                                 self.session.pose, topic="pose", text=text))
+                                 self.session.pose, topic=Topic.POSE, text=text))
 
     def _commit_effector(self, drag: Drag) -> None:
         self._commit_pose(drag, "Move effector")

@@ -28,6 +28,7 @@ from PySide6.QtCore import QObject, QPointF, Qt, Signal
 from PySide6.QtGui import QKeyEvent, QMouseEvent
 from PySide6.QtWidgets import QDockWidget, QWidget
 
+from app.model.events import Topic
 from app.widgets.camera import OrbitCamera, OrthoCamera
 from app.widgets.gl_mesh import GLMesh, as_gl_floats, vertex_normals
 from app.widgets.scene import picking
@@ -155,11 +156,11 @@ class SceneHub(QObject):
         self.notify(ALL_CHANGES)
 
     def _on_document_changed(self, topic: str) -> None:
-        if topic != "pose":
+        if topic != Topic.POSE:
             self._pose_preview.invalidate()  # the binding or the rig may have changed
         self._update_posed_hull()
         # undo / redo of a pose moves the rig only; any other edit may change anything
-        self.notify({POSE} if topic == "pose" else ALL_CHANGES)
+        self.notify({POSE} if topic == Topic.POSE else ALL_CHANGES)
 
     def _on_pose_changed(self) -> None:
         self._update_posed_hull()
