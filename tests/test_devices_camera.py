@@ -28,10 +28,11 @@ from devices_support import no_stray_threads  # noqa: F401 - autouse fixture
 from app.cli import main
 from app.control.performance import headless_device, perform
 from app.devices import camera, camera_backend, camera_track
-from app.devices.base import DeviceError, DeviceLost, DeviceStatus, discover, open_device
+from app.devices.base import DeviceError, DeviceLost, DeviceStatus
 from app.devices.camera import CameraGlove, CameraOptions, parse_camera_spec
 from app.devices.camera_sources import LiveCamera
 from app.devices.frame import DROPOUT_EXTRA, Valid
+from app.devices.registry import discover, open_device
 from app.devices.worker import DeviceWorker
 from app.model.io.puppet_xml import load_puppet
 

@@ -85,7 +85,8 @@ def test_learn_gives_a_finger_the_next_controller_that_moves() -> None:
 
 
 def test_a_learned_mapping_is_kept_in_the_device_spec() -> None:
-    from app.devices.base import DeviceError, open_device
+    from app.devices.base import DeviceError
+    from app.devices.registry import open_device
 
     glove = MidiGlove("pads", port_factory=lambda name: FakePort([]))
     glove.learn(4)

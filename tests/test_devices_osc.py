@@ -11,8 +11,8 @@ from devices_support import no_stray_threads  # noqa: F401
 from pythonosc.osc_bundle_builder import IMMEDIATELY, OscBundleBuilder
 from pythonosc.osc_message_builder import OscMessageBuilder
 
-from app.devices.base import open_device
 from app.devices.frame import Valid
+from app.devices.registry import open_device
 from app.devices.vmc_osc import VMC_PORT, OscDecoder, OscGlove
 
 

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 from devices_support import no_stray_threads  # noqa: F401
 
-from app.devices.base import DeviceError, default_device, discover, open_device
+from app.devices.base import DeviceError
 from app.devices.frame import Valid
+from app.devices.registry import default_device, discover, open_device
 from app.devices.simulated import SCRIPTS, SimulatedGlove, talk_aperture
 
 

@@ -9,11 +9,12 @@ from pathlib import Path
 import pytest
 from devices_support import no_stray_threads  # noqa: F401
 
-from app.devices.base import DeviceStatus, open_device
+from app.devices.base import DeviceStatus
 from app.devices.calibration import Calibrator
 from app.devices.frame import GloveFrame, Valid
 from app.devices.lucidgloves import LucidDecoder
 from app.devices.one_euro import GloveFilter
+from app.devices.registry import open_device
 from app.devices.simulated import SimulatedGlove
 from app.devices.takes import (
     ReplayGlove,

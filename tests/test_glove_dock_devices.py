@@ -9,8 +9,8 @@ import mido
 from devices_support import no_stray_threads  # noqa: F401
 
 from app.control.live_session import LiveSession
-from app.devices.base import open_device
 from app.devices.midi import MidiGlove
+from app.devices.registry import open_device
 from app.model.puppet import Puppet
 from app.widgets.docks.data_glove_dock import DataGloveDock
 from app.widgets.session import StudioSession

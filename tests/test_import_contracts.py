@@ -1,7 +1,8 @@
 """The layers hold (pyproject [tool.importlinter], also run by .ci/run): model below solver
-below control below takes below widgets; devices import no solver, control, takes or widgets;
-nothing outside the widgets imports Qt. import-linter walks every module's imports, lazy ones
-inside functions included, not only what happens to be imported at load time."""
+below control below takes below widgets; devices import no solver, control, takes or
+widgets; the device interface knows no driver (the registry does); nothing outside the
+widgets imports Qt. import-linter walks every module's imports, lazy ones inside functions
+included, not only what happens to be imported at load time."""
 
 from __future__ import annotations
 
@@ -17,4 +18,4 @@ def test_the_import_contracts_are_kept() -> None:
     result = subprocess.run([str(lint), "--no-cache"], cwd=REPO, capture_output=True,
                             text=True, timeout=300)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-2000:]
-    assert "Contracts: 3 kept, 0 broken." in result.stdout
+    assert "Contracts: 4 kept, 0 broken." in result.stdout

@@ -39,10 +39,11 @@ from app.control.hand_in_puppet import (
 from app.control.metrics import LipCrossingTest, MouthGauge, aperture, correlation
 from app.control.multi_mouse import MouseParams, MultiMouse
 from app.control.puppet_motion import MotionParams, PuppetMotion
-from app.devices.base import DeviceError, GloveDevice, open_device
+from app.devices.base import DeviceError, GloveDevice
 from app.devices.calibration import Calibrator, hold_then_fade
 from app.devices.frame import DROPOUT_EXTRA, GloveFrame, Valid
 from app.devices.one_euro import FilterSettings, GloveFilter, OneEuroParams
+from app.devices.registry import open_device
 from app.devices.simulated import SimulatedGlove
 from app.devices.takes import ReplayGlove, TakeRecorder
 from app.model.errors import PuppetFileError

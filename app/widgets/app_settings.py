@@ -69,7 +69,7 @@ LIVE_OUT_PORT = _declare("output/vmc_port", int, 39540,
 PUPPET_MOTION = _declare("performance/puppet_motion", bool, False,
                          "the glove's position and orientation move the whole puppet")
 GLOVE_DEVICE = _declare("input/device", str, "simulated",
-                        "spec of the glove opened last (see app.devices.base.open_device)")
+                        "spec of the glove opened last (see app.devices.registry.open_device)")
 
 
 def open_settings() -> QSettings:

@@ -640,7 +640,8 @@ class MainWindow(QMainWindow):
         """Open the glove ``spec`` and run the live session on the worker thread. Without
         a rig that can be performed the bars still move (glove input only)."""
         from app.control.performance import headless_device
-        from app.devices.base import DeviceError, open_device
+        from app.devices.base import DeviceError
+        from app.devices.registry import open_device
 
         self.stop_performance()
         try:

@@ -45,7 +45,7 @@ from app.control.live_session import (
     StopRange,
 )
 from app.control.performance import PERFORMANCE_BEND
-from app.devices.base import DeviceInfo, DeviceStatus, discover
+from app.devices.base import DeviceInfo, DeviceStatus
 from app.devices.calibration import (
     CalibrationError,
     ProfileStore,
@@ -55,6 +55,7 @@ from app.devices.calibration import (
 from app.devices.camera_backend import available as camera_available
 from app.devices.camera_sources import IMAGE_SUFFIXES, VIDEO_SUFFIXES
 from app.devices.one_euro import FilterSettings, OneEuroParams
+from app.devices.registry import discover
 from app.devices.vmc_osc import ANY_INTERFACE, VMC_PORT, OscGlove
 from app.model.errors import PuppetFileError
 from app.widgets.docks.common import StudioDock, explain
@@ -69,7 +70,7 @@ STATUS_COLORS = {DeviceStatus.LIVE: "#2e9d4f", DeviceStatus.OPEN: "#c9a227",
 
 
 class DataGloveDock(StudioDock):
-    device_requested = Signal(str)  # spec to open (app.devices.base.open_device)
+    device_requested = Signal(str)  # spec to open (app.devices.registry.open_device)
     device_spec_changed = Signal(str)  # the connected device now reopens as this spec
     disconnect_requested = Signal()
 
