@@ -104,3 +104,27 @@ def test_a_take_gives_the_studio_the_hull_vertices_perform_gives_bit_for_bit(
     assert len(compared) >= 100  # the tap joined a few ticks in
     for i in compared:
         np.testing.assert_array_equal(frames[i], headless[i])
+
+
+def test_docks_drive_the_session_by_commands_calibration_and_expressions(window, qtbot):
+    from app.devices.calibration import ProfileStore
+
+    assert window.start_performance("simulated:idle")
+    live = window.live
+    qtbot.waitUntil(lambda: live.latest is not None and live.latest.index > 80, timeout=120000)
+    # Capture Rest: the session captures on its tick, the puppet keeps it as one undo step
+    window.glove_dock.rest_button.click()
+    qtbot.waitUntil(lambda: window.puppet.glove_profile.fingers[1].rest > 0.2, timeout=20000)
+    captured = [f.rest for f in window.puppet.glove_profile.fingers]
+    assert window.session.undo_stack.undoText() == "Capture glove calibration"
+    assert [f.rest for f in ProfileStore().load("simulated").fingers] == captured
+    # Happy, then Normal: the mouth is the glove's again (nothing latched)
+    window.expressions_dock.choose(window.puppet.expressions[1])
+    qtbot.waitUntil(lambda: live.latest.expression.weight == 1.0, timeout=20000)
+    window.expressions_dock.choose(window.puppet.expressions[0])  # "Normal"
+    qtbot.waitUntil(lambda: live.latest.expression.weight == 0.0, timeout=20000)
+    assert live.latest.expression.name is None
+    # disconnect, connect: the new session starts from the captured calibration
+    window.stop_performance()
+    assert window.start_performance("simulated:idle")
+    assert [f.rest for f in window.live.performance.calibrator.profile.fingers] == captured
