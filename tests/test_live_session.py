@@ -248,3 +248,29 @@ def test_snapshots_carry_unit_normals_of_their_own_vertices(frog_performance):
         atol=1e-9)
     assert not snap.normals.flags.writeable
     session.close()
+
+
+def test_swapping_the_puppet_keeps_calibration_and_filter_and_skin_params_apply(
+        frog_performance):
+    import copy
+
+    from app.control.live_session import SetSkinParams, SwapPuppet
+
+    perf = frog_performance
+    session = session_for(perf, ClockedSimulatedGlove("idle"))
+    session.submit(SetFilter(settings(min_cutoff=0.7, beta=1.0)))
+    run(session, 70)
+    session.submit(CaptureRest())
+    skin = copy.deepcopy(perf.puppet.skin)
+    skin.spring_velocity_damping = 0.15
+    session.submit(SetSkinParams(skin))
+    session.tick()
+    assert perf.pipe.params.spring_velocity_damping == 0.15  # the next frame steps with them
+    captured = copy.deepcopy(perf.calibrator.profile)
+    session.submit(SwapPuppet(load_puppet(PUPPETS / "frog.xml")))
+    snap = session.tick()
+    assert session.performance is not perf and snap.index == 0  # a fresh performance
+    assert session.performance.calibrator.profile == captured
+    assert session.performance.filter.settings == settings(min_cutoff=0.7, beta=1.0)
+    assert session.puppet.glove_profile == captured
+    session.close()

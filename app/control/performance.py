@@ -558,8 +558,9 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
 
     reader = SteppedReader(device, rate, reconnect_interval)
     # the calibration is the performance's own (the puppet's profile, or the one given)
+    # headless, nothing draws the frames: no shading normals (they are for the views)
     session = LiveSession(puppet, device, reader=reader, performance=perf, taps=[metrics],
-                          live_out=live_out, stop_at_end=True)
+                          live_out=live_out, stop_at_end=True, normals=False)
     wall = time.perf_counter()
     gc_was = gc.isenabled()
     gc.disable()  # no collector pauses inside timed frames; nothing here makes cycles
