@@ -574,8 +574,8 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
         session.live_out = None  # the caller owns the sender
         session.close()
     saved = None
-    if recorder is not None and record is not None:
-        saved = str(recorder.save(record))
+    if recorder is not None and record is not None and recorder.frames:
+        saved = str(recorder.save(record))  # a device that sent nothing leaves no empty take
     lat = np.asarray(latencies) if latencies else np.zeros(1)
     cpu_ms = np.asarray(cpu) if cpu else np.zeros(1)
     return PerformanceReport(
