@@ -38,7 +38,7 @@ class DeviceLost(DeviceError):
 class DeviceInfo:
     """``identity`` is stable across sessions (calibration profiles are keyed by it), e.g.
     ``p5:SERIAL``, ``lucidgloves:/dev/ttyUSB0``, ``osc:39539``, ``simulated``. ``spec`` reopens
-    it with :func:`open_device`."""
+    it with :func:`app.devices.registry.open_device`."""
 
     kind: str
     identity: str
@@ -150,76 +150,3 @@ class GloveDevice(ABC):
 
     def _mark_finished(self) -> None:
         self._status = DeviceStatus.FINISHED
-
-
-# -- discovery --------------------------------------------------------------------------------
-def discover() -> list[DeviceInfo]:
-    """What is plugged in now: P5 gloves (HID), serial ports that may be LucidGloves, MIDI
-    inputs, and the simulated glove last (always there). Never raises: a missing backend just
-    contributes nothing."""
-    from app.devices import camera, lucidgloves, midi, p5, simulated
-
-    found: list[DeviceInfo] = []
-    for finder in (p5.discover, lucidgloves.discover, midi.discover, camera.discover):
-        with contextlib.suppress(Exception):
-            found.extend(finder())
-    found.append(simulated.SimulatedGlove().info)
-    return found
-
-
-def default_device() -> GloveDevice:
-    """The first real glove plugged in, else the simulated glove (so the studio performs out of
-    the box). Serial ports are not guessed as gloves: they must be chosen explicitly."""
-    for info in discover():
-        if info.kind in ("p5",):
-            return open_device(info.spec)
-    return open_device("simulated")
-
-
-def open_device(spec: str) -> GloveDevice:
-    """Build (not open) a device from a spec string:
-    ``simulated[:SCRIPT]``, ``p5[:SERIAL]``, ``lucidgloves:PORT``, ``osc[:PORT]``,
-    ``midi[:PORT NAME]``, ``take:PATH``, ``camera[:INDEX|:VIDEO|:IMAGE_DIR][?OPTIONS]``.
-    Raises DeviceError on an unknown spec."""
-    kind, _, arg = spec.partition(":")
-    kind = kind.strip().lower()
-    if kind == "simulated":
-        from app.devices.simulated import SimulatedGlove
-
-        return SimulatedGlove(script=arg or "talk")
-    if kind == "p5":
-        from app.devices.p5 import P5Glove
-
-        return P5Glove(serial=arg or None)
-    if kind in ("lucidgloves", "serial", "opengloves"):
-        from app.devices.lucidgloves import LucidGlove
-
-        if not arg:
-            raise DeviceError("lucidgloves needs a serial port, e.g. lucidgloves:/dev/ttyUSB0")
-        return LucidGlove(arg)
-    if kind in ("osc", "vmc"):
-        from app.devices.vmc_osc import OscGlove
-
-        try:
-            port = int(arg) if arg else None
-        except ValueError:
-            raise DeviceError(f"osc: port must be a number, not {arg!r}") from None
-        return OscGlove() if port is None else OscGlove(port=port)
-    if kind == "midi":
-        from app.devices.midi import MidiGlove
-
-        return MidiGlove(port_name=arg or None)
-    if kind == "take":
-        from app.devices.takes import ReplayGlove
-
-        if not arg:
-            raise DeviceError("take needs a file, e.g. take:performance.take")
-        return ReplayGlove(arg)
-    if kind == "camera":
-        from app.devices.camera import open_camera
-
-        return open_camera(arg)
-    raise DeviceError(
-        f"unknown device {spec!r}; use simulated, p5, lucidgloves:PORT, osc[:PORT], midi, "
-        "take:PATH or camera[:INDEX|:FILE|:FOLDER]"
-    )

@@ -15,9 +15,9 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse.csgraph import dijkstra
 
-from app.model.cut import bone_influence_r
 from app.model.geometry import quat_to_matrix
 from app.model.rig import Bone, Box, Rig
+from app.solver.cut import bone_influence_r
 
 UNBOUND = -1  # element id of the points no element holds: they keep their rest pose
 BEYOND_TOLERANCE = 0.25  # a region may reach this fraction of half the bone past each end
@@ -118,13 +118,6 @@ def region_beyond_bone(bone: Bone, points: np.ndarray,
     along = (pts - bone.midpoint) @ axis
     beyond = np.flatnonzero(inside & (np.abs(along) > half * (1.0 + tolerance)))
     return BeyondBoneWarning(bone.id, overshoot, beyond.astype(np.int64))
-
-
-def beyond_bone_warnings(rig: Rig, points: np.ndarray,
-                         tolerance: float = BEYOND_TOLERANCE) -> list[BeyondBoneWarning]:
-    found = (region_beyond_bone(b, points, tolerance) for b in
-             sorted(rig.bones.values(), key=lambda b: b.id))
-    return [w for w in found if w is not None]
 
 
 # ------------------------------------------------------------------------------ smooth weights

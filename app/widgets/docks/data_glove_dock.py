@@ -6,8 +6,9 @@ A camera glove adds a live preview of what its hand tracker sees, landmarks draw
 device thread draws a small picture only while the preview shows, and the dock takes the
 newest one at display rate (older ones are superseded, never queued).
 
-The dock never reads a device itself: the main window owns the :class:`GloveInput` and the
-frame worker, and hands the dock each displayed :class:`GloveReadout`."""
+The dock never reads a device itself, nor reaches into the worker thread: it sends commands to
+the live session (:mod:`app.control.live_session`: set the filter, capture rest and range, use a
+profile) and the main window hands it each displayed :class:`GloveReadout`."""
 
 from __future__ import annotations
 
@@ -29,10 +30,22 @@ from PySide6.QtWidgets import (
     QLabel,
     QMessageBox,
     QPushButton,
+    QSpinBox,
     QWidget,
 )
 
-from app.devices.base import DeviceInfo, DeviceStatus, discover
+from app.control.live_session import (
+    CaptureRest,
+    Command,
+    GloveReadout,
+    LiveSession,
+    SetFilter,
+    SetProfile,
+    StartRange,
+    StopRange,
+)
+from app.control.performance import PERFORMANCE_BEND
+from app.devices.base import DeviceInfo, DeviceStatus
 from app.devices.calibration import (
     CalibrationError,
     ProfileStore,
@@ -41,11 +54,13 @@ from app.devices.calibration import (
 )
 from app.devices.camera_backend import available as camera_available
 from app.devices.camera_sources import IMAGE_SUFFIXES, VIDEO_SUFFIXES
-from app.devices.one_euro import DEFAULT_BEND, FilterSettings, OneEuroParams
+from app.devices.one_euro import FilterSettings, OneEuroParams
+from app.devices.registry import discover
+from app.devices.vmc_osc import ANY_INTERFACE, VMC_PORT, OscGlove
 from app.model.errors import PuppetFileError
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
-from app.widgets.worker import GloveInput, GloveReadout
+from app.widgets.worker import PipelineThread
 
 BAR_X = np.arange(5, dtype=float)
 PREVIEW_HZ = 30
@@ -55,7 +70,8 @@ STATUS_COLORS = {DeviceStatus.LIVE: "#2e9d4f", DeviceStatus.OPEN: "#c9a227",
 
 
 class DataGloveDock(StudioDock):
-    device_requested = Signal(str)  # spec to open (app.devices.base.open_device)
+    device_requested = Signal(str)  # spec to open (app.devices.registry.open_device)
+    device_spec_changed = Signal(str)  # the connected device now reopens as this spec
     disconnect_requested = Signal()
 
     def __init__(self, session: StudioSession, parent: QWidget | None = None,
@@ -63,7 +79,7 @@ class DataGloveDock(StudioDock):
         super().__init__("dataGloveDock", self.tr("Data Glove"), session, parent)
         self.describe_toggle(self.tr("Show or hide the glove, its calibration and live bends"))
         self.store = store or ProfileStore()
-        self.input: GloveInput | None = None
+        self.input: LiveSession | None = None
         self.readouts_shown = 0
         self._build()
         self.refresh_devices()
@@ -98,6 +114,11 @@ class DataGloveDock(StudioDock):
         grid.addWidget(self.status_label, 1, 0)
         grid.addWidget(self.video_button, 1, 1)
         grid.addWidget(self.connect_button, 1, 2)
+        self.osc_options = self._build_osc_options(devices)
+        grid.addWidget(self.osc_options, 2, 0, 1, 3)
+        self.midi_learn = self._build_midi_learn(devices)
+        grid.addWidget(self.midi_learn, 3, 0, 1, 3)
+        self.device_combo.currentIndexChanged.connect(self._on_device_chosen)
         self.body_layout.addWidget(devices)
 
         self.preview_box = self._build_preview()
@@ -144,13 +165,13 @@ class DataGloveDock(StudioDock):
         self.cutoff_spin.setRange(0.05, 30.0)
         self.cutoff_spin.setSingleStep(0.1)
         self.cutoff_spin.setSuffix(self.tr(" Hz"))
-        self.cutoff_spin.setValue(DEFAULT_BEND.min_cutoff)
+        self.cutoff_spin.setValue(PERFORMANCE_BEND.min_cutoff)
         self.beta_spin = explain(QDoubleSpinBox(filtering),
                                  self.tr("Higher = less lag when the fingers move fast"))
         self.beta_spin.setObjectName("betaSpin")
         self.beta_spin.setRange(0.0, 50.0)
         self.beta_spin.setSingleStep(0.1)
-        self.beta_spin.setValue(DEFAULT_BEND.beta)
+        self.beta_spin.setValue(PERFORMANCE_BEND.beta)
         self.lag_label = explain(QLabel(filtering),
                                  self.tr("The most lag the filter adds (with the hand still)"))
         self.lag_label.setObjectName("filterLagLabel")
@@ -289,8 +310,106 @@ class DataGloveDock(StudioDock):
         return plot
 
     # --- devices --------------------------------------------------------------------------
+    def _build_osc_options(self, parent: QWidget) -> QWidget:
+        """Port and bind address of the OSC / VMC listener (shown when it is chosen)."""
+        box = QWidget(parent)
+        box.setObjectName("oscOptions")
+        row = QHBoxLayout(box)
+        row.setContentsMargins(0, 0, 0, 0)
+        row.addWidget(QLabel(self.tr("UDP port"), box))
+        self.osc_port_spin = explain(QSpinBox(box),
+                                     self.tr("The UDP port OSC / VMC senders send to"))
+        self.osc_port_spin.setObjectName("oscPortSpin")
+        self.osc_port_spin.setRange(1, 65535)
+        self.osc_port_spin.setValue(VMC_PORT)
+        self.osc_all_check = explain(
+            QCheckBox(self.tr("Listen on all interfaces"), box),
+            self.tr("Also take packets from other devices on the network (a phone, a second "
+                    "computer); off: only programs on this computer can send"))
+        self.osc_all_check.setObjectName("oscAllInterfacesCheck")
+        row.addWidget(self.osc_port_spin)
+        row.addWidget(self.osc_all_check)
+        row.addStretch(1)
+        box.hide()
+        return box
+
+    def _build_midi_learn(self, parent: QWidget) -> QWidget:
+        """Learn: the next MIDI control that moves drives the chosen finger."""
+        box = QWidget(parent)
+        box.setObjectName("midiLearn")
+        grid = QGridLayout(box)
+        grid.setContentsMargins(0, 0, 0, 0)
+        names = (self.tr("Thumb"), self.tr("Index"), self.tr("Middle"), self.tr("Ring"),
+                 self.tr("Pinky"))
+        self.learn_buttons: list[QPushButton] = []
+        for i, name in enumerate(names):
+            button = explain(QPushButton(name, box),
+                             self.tr("Learn: click, then move the MIDI control that should "
+                                     "drive this finger"))
+            button.setObjectName(f"midiLearn{i}Button")
+            button.clicked.connect(lambda _=False, f=i: self.learn_midi(f))
+            grid.addWidget(button, 0, i)
+            self.learn_buttons.append(button)
+        self.learn_label = explain(QLabel(self.tr("Choose each finger's control by moving it"),
+                                          box),
+                                   self.tr("Which MIDI control drives which finger"))
+        self.learn_label.setObjectName("midiLearnLabel")
+        grid.addWidget(self.learn_label, 1, 0, 1, 5)
+        self._learn_timer = QTimer(self)
+        self._learn_timer.setInterval(100)
+        self._learn_timer.timeout.connect(self._poll_learn)
+        box.hide()
+        return box
+
+    def chosen_spec(self) -> str | None:
+        """The device the Connect button opens: the chosen entry, with the OSC listener's
+        port and bind address filled in."""
+        spec = self.device_combo.currentData()
+        if not spec:
+            return None
+        if str(spec).startswith("osc"):
+            port = self.osc_port_spin.value()
+            return (f"osc:{ANY_INTERFACE}:{port}" if self.osc_all_check.isChecked()
+                    else f"osc:{port}")
+        return str(spec)
+
+    def _on_device_chosen(self, *_args) -> None:
+        self.osc_options.setVisible(str(self.device_combo.currentData() or "").startswith(
+            "osc"))
+
+    # --- MIDI learn -----------------------------------------------------------------------
+    def _midi_device(self):
+        device = getattr(self.input, "device", None)
+        return device if hasattr(device, "learn") and hasattr(device, "decoder") else None
+
+    def learn_midi(self, finger: int) -> None:
+        """"Move the control you want": the next controller that moves drives ``finger``."""
+        device = self._midi_device()
+        if device is None:
+            return
+        device.learn(finger)
+        self.learn_label.setText(self.tr("Move the control you want for the {0}…")
+                                 .format(self.learn_buttons[finger].text().lower()))
+        self._learn_timer.start()
+
+    def _poll_learn(self) -> None:
+        device = self._midi_device()
+        if device is None:
+            self._learn_timer.stop()
+            return
+        learned = device.decoder.learned
+        if learned is None:
+            return
+        self._learn_timer.stop()
+        finger, control = learned
+        self.learn_label.setText(self.tr("{0} follows control {1}")
+                                 .format(self.learn_buttons[finger].text(), control))
+        self.device_spec_changed.emit(device.info.spec)  # reopened with this mapping
+
     def refresh_devices(self) -> list[DeviceInfo]:
         found = discover()
+        # an OSC / VMC listener can always be started (senders: phones, trackers, tools)
+        found.append(OscGlove().info)
         current = self.device_combo.currentData()
         self.device_combo.clear()
         for info in found:
@@ -325,15 +444,17 @@ class DataGloveDock(StudioDock):
     def _on_connect_clicked(self) -> None:
         if self.input is not None:
             self.disconnect_requested.emit()
-        elif self.device_combo.currentData():
-            self.device_requested.emit(str(self.device_combo.currentData()))
+        elif self.chosen_spec():
+            self.device_requested.emit(str(self.chosen_spec()))
 
-    def set_input(self, glove: GloveInput | None) -> None:
-        """The glove now read (None: none). Loads the profile kept for it, if any."""
+    def set_input(self, glove: LiveSession | None) -> None:
+        """The live session now running (None: none). It starts from the profile kept for
+        its glove, if any."""
         if glove is not self.input:
             self._stop_preview()
         self.input = glove
         connected = glove is not None
+        self.midi_learn.setVisible(self._midi_device() is not None)
         self.connect_button.setText(self.tr("Disconnect") if connected else self.tr("Connect"))
         for widget in (self.rest_button, self.range_button, *self.profile_buttons.values()):
             widget.setEnabled(connected)
@@ -344,13 +465,28 @@ class DataGloveDock(StudioDock):
             return
         self._on_filter_changed()
         self._start_preview()
-        try:
-            kept = self.store.load(glove.identity)
-        except PuppetFileError as error:
-            self._warn(self.tr("Damaged glove profile"), str(error))
-            kept = None
-        if kept is not None:
-            glove.set_profile(kept)
+        for message in list(glove.messages):  # e.g. a damaged saved profile
+            self._warn(self.tr("Damaged glove profile"), message)
+        glove.messages.clear()
+
+    def _send(self, command: Command, wait: float = 0.0) -> Command:
+        """Queue a command for the session's next tick; ``wait`` > 0 waits that long for it
+        to be carried out (its error then raises here). Without a ticking thread (the
+        performance stopped) the session carries it out at once."""
+        assert self.input is not None
+        self.input.submit(command)
+        window = self.window()
+        pipeline = getattr(window, "pipeline", None)
+        if not isinstance(pipeline, PipelineThread) or not pipeline.running:
+            self.input.drain()
+        if wait > 0:
+            try:
+                error = command.done.exception(timeout=wait)
+            except TimeoutError:  # the worker is busy: it is carried out all the same
+                return command
+            if error is not None:
+                raise error
+        return command
 
     def _status_text(self, status: DeviceStatus) -> str:
         return {
@@ -395,7 +531,7 @@ class DataGloveDock(StudioDock):
         if self.input is None:
             return
         try:
-            self.input.capture_rest()
+            self._send(CaptureRest(), wait=2.0)
         except CalibrationError as error:
             self._warn(self.tr("Rest pose not captured"), str(error))
 
@@ -403,15 +539,17 @@ class DataGloveDock(StudioDock):
         if self.input is None:
             return
         if tracking:
-            self.input.start_range()
+            self._send(StartRange())
             self.range_button.setText(self.tr("Stop Range"))
         else:
-            self.input.stop_range()
+            self._send(StopRange())
             self.range_button.setText(self.tr("Capture Range"))
 
     def filter_settings(self) -> FilterSettings:
+        # the dock starts from the performance's own bend filter, so the puppet is filtered
+        # exactly as ``perform`` filters it until the user changes something
         params = OneEuroParams(self.cutoff_spin.value(), self.beta_spin.value(),
-                               DEFAULT_BEND.d_cutoff)
+                               PERFORMANCE_BEND.d_cutoff)
         return FilterSettings(bends=(params,) * 5, enabled=self.filter_check.isChecked())
 
     def _on_filter_changed(self, *_args) -> None:
@@ -421,7 +559,7 @@ class DataGloveDock(StudioDock):
         lag = max(settings.bends[i].lag() for i in range(5)) if settings.enabled else 0.0
         self.lag_label.setText(self.tr("{0:.0f} ms").format(1000 * lag))
         if self.input is not None:
-            self.input.configure_filter(settings)
+            self._send(SetFilter(settings))
 
     # --- profiles -------------------------------------------------------------------------
     def _warn(self, title: str, text: str) -> None:
@@ -430,7 +568,7 @@ class DataGloveDock(StudioDock):
     def save_profile(self) -> Path | None:
         if self.input is None:
             return None
-        profile = self.input.profile()
+        profile = self.input.profile_copy
         profile.device = self.input.identity
         try:
             return self.store.save(profile)
@@ -450,7 +588,7 @@ class DataGloveDock(StudioDock):
             self._warn(self.tr("No profile"),
                        self.tr("No calibration has been saved for this glove yet."))
             return False
-        self.input.set_profile(profile)
+        self._send(SetProfile(profile))
         return True
 
     def import_profile(self, path: str | Path | None = None) -> bool:
@@ -467,7 +605,7 @@ class DataGloveDock(StudioDock):
             self._warn(self.tr("Cannot import profile"), str(error))
             return False
         profile.device = self.input.identity
-        self.input.set_profile(profile)
+        self._send(SetProfile(profile))
         return True
 
     def export_profile(self, path: str | Path | None = None) -> Path | None:
@@ -480,7 +618,7 @@ class DataGloveDock(StudioDock):
             if not path:
                 return None
         try:
-            return export_profile(self.input.profile(), path)
+            return export_profile(self.input.profile_copy, path)
         except (OSError, PuppetFileError) as error:
             self._warn(self.tr("Cannot export profile"), str(error))
             return None
