@@ -1,15 +1,24 @@
-"""Shared fixtures: paths of the repository, its sample puppets and the third-party meshes in
-../shared/meshes (tests that need those skip when ../shared is absent)."""
+"""Shared fixtures: paths of the repository, its sample puppets and the third-party meshes and
+hand photos in ../shared (tests that need those skip when ../shared is absent).
+
+PUPPET_STUDIO_SHARED names another ../shared (a path that does not exist runs the suite as a
+fresh clone without one would)."""
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 PUPPETS = REPO / "resources" / "puppets"
-SHARED_MESHES = REPO.parent / "shared" / "meshes"
+SHARED = Path(os.environ.get("PUPPET_STUDIO_SHARED") or REPO.parent / "shared")
+SHARED_MESHES = SHARED / "meshes"
+SHARED_HANDS = SHARED / "hands"
+# Fixtures that hand out ../shared: a test using one must carry @pytest.mark.shared, so that
+# `-m "not shared"` really runs without it (checked at collection below).
+SHARED_FIXTURES = frozenset({"shared_meshes", "shared_hands"})
 
 
 @pytest.fixture
@@ -17,6 +26,22 @@ def shared_meshes() -> Path:
     if not SHARED_MESHES.is_dir():
         pytest.skip("../shared/meshes is absent")
     return SHARED_MESHES
+
+
+@pytest.fixture
+def shared_hands() -> Path:
+    if not (SHARED_HANDS / "labels.json").is_file():
+        pytest.skip("../shared/hands is absent")
+    return SHARED_HANDS
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    unmarked = [item.nodeid for item in items
+                if SHARED_FIXTURES & set(getattr(item, "fixturenames", ()))
+                and item.get_closest_marker("shared") is None]
+    if unmarked:
+        raise pytest.UsageError("tests that use ../shared without @pytest.mark.shared: "
+                                + ", ".join(unmarked))
 
 
 @pytest.fixture

@@ -22,7 +22,7 @@ from camera_support import (
     right_hand,
     seen,
 )
-from conftest import PUPPETS, REPO
+from conftest import PUPPETS
 from devices_support import no_stray_threads  # noqa: F401 - autouse fixture
 
 from app.cli import main
@@ -35,7 +35,6 @@ from app.devices.frame import DROPOUT_EXTRA, Valid
 from app.devices.worker import DeviceWorker
 from app.model.io.puppet_xml import load_puppet
 
-HANDS = REPO.parent / "shared" / "hands"
 FROG = PUPPETS / "frog.xml"
 OPEN, FIST, AWAY, TWO, EDGE, FLIP = 1, 2, 3, 4, 5, 6
 
@@ -46,10 +45,8 @@ def backend() -> None:
 
 
 @pytest.fixture
-def photos() -> Path:
-    if not (HANDS / "labels.json").is_file():
-        pytest.skip("../shared/hands is absent")
-    return HANDS
+def photos(shared_hands: Path) -> Path:
+    return shared_hands
 
 
 def scripted(codes: list[int], *, hand: str = "any", fps: float = 30.0,

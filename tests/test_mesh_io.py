@@ -381,6 +381,7 @@ def test_glb_vertex_colours_load(tmp_path: Path) -> None:
     assert np.all(hull.colors[top] == [40, 160, 60])
 
 
+@pytest.mark.shared
 def test_a_mesh_without_colour_has_none_even_with_uvs(shared_meshes: Path) -> None:
     # spot.obj has UVs but no texture image: trimesh's placeholder is not a colour.
     assert load_mesh(shared_meshes / "spot.obj").colors is None
