@@ -1,17 +1,22 @@
 """The bundled sample puppets (resources/puppets/, made by tools/make_sample_puppets.py): each
-opens rigged and cut, the frog's mouth really opens, and the committed files are exactly what
-the generator makes."""
+opens rigged and cut, the frog's mouth really opens, and the committed files are what the
+generator makes: the same structure, ids and bindings, every float within the generator's
+tolerance (another CPU's last bits are no difference, a stale sample is)."""
 
 from __future__ import annotations
 
 import importlib.util
+import math
+import re
 import sys
+from pathlib import Path
 from types import ModuleType
 
 import numpy as np
 import pytest
 import trimesh
 from conftest import PUPPETS, REPO
+from lxml import etree
 
 from app.model.io.puppet_xml import load_puppet, puppet_to_bytes
 from app.model.puppet import Puppet
@@ -188,13 +193,124 @@ def test_generating_twice_writes_identical_bytes(generator, tmp_path):
         assert a.read_bytes() == b.read_bytes()
 
 
+@pytest.fixture(scope="module")
+def fresh(generator, tmp_path_factory) -> dict[str, tuple[Path, Path]]:
+    out = tmp_path_factory.mktemp("fresh")
+    return {name: generator.write_puppet(name, out) for name in SAMPLES}
+
+
 @pytest.mark.parametrize("name", SAMPLES)
-def test_committed_files_are_a_fresh_generation(generator, tmp_path, name):
-    for fresh in generator.write_puppet(name, tmp_path):
-        committed = PUPPETS / fresh.name
-        assert fresh.read_bytes() == committed.read_bytes(), (
-            f"{committed} is stale: run .venv/bin/python tools/make_sample_puppets.py"
+def test_committed_files_are_a_fresh_generation(generator, fresh, name):
+    for made in fresh[name]:
+        problems = generator.stale_differences(made, PUPPETS / made.name)
+        assert not problems, (
+            f"{made.name} is stale ({len(problems)} differences, first: {problems[0]}): "
+            "run .venv/bin/python tools/make_sample_puppets.py"
         )
+
+
+_NUMBER = re.compile(r"(?<![\w.+-])[-+]?\d+\.\d*(?:[eE][-+]?\d+)?(?![\w.])")
+
+
+def _nudged(text: str, ulps: int, seed: int) -> tuple[str, int]:
+    """``text`` with every float moved by 1..``ulps`` units in the last place (either way),
+    as another CPU's arithmetic might leave it; and how many floats were moved."""
+    rng = np.random.default_rng(seed)
+    count = 0
+
+    def nudge(match: re.Match[str]) -> str:
+        nonlocal count
+        count += 1
+        value = float(match.group())
+        toward = np.inf if rng.random() < 0.5 else -np.inf
+        for _ in range(int(rng.integers(1, ulps + 1))):
+            value = float(np.nextafter(value, toward))
+        return repr(value)
+
+    head, declaration, body = text.rpartition("?>")  # <?xml version="1.0"?> is no float
+    return head + declaration + _NUMBER.sub(nudge, body), count
+
+
+@pytest.mark.parametrize("name", SAMPLES)
+def test_the_staleness_check_ignores_a_few_ulps_in_every_float(generator, fresh, tmp_path,
+                                                                name):
+    for made in fresh[name]:
+        text = made.read_text(encoding="utf-8")
+        nudged, count = _nudged(text, ulps=4, seed=len(name))
+        assert count > 1000 and nudged != text
+        other_cpu = tmp_path / made.name
+        other_cpu.write_text(nudged, encoding="utf-8")
+        assert generator.stale_differences(made, other_cpu) == []
+        assert generator.stale_differences(other_cpu, PUPPETS / made.name) == []
+
+
+def _edited(path: Path, tmp_path: Path, old: str, new: str) -> Path:
+    text = path.read_text(encoding="utf-8")
+    assert text.count(old) >= 1, old
+    stale = tmp_path / path.name
+    stale.write_text(text.replace(old, new, 1), encoding="utf-8")
+    return stale
+
+
+def test_the_staleness_check_catches_a_moved_node(generator, fresh, tmp_path):
+    _, xml = fresh["sheet"]
+    stale = _edited(xml, tmp_path, '<ENDNODE X="0.4" Y="0.7"', '<ENDNODE X="0.4001" Y="0.7"')
+    problems = generator.stale_differences(xml, stale)
+    assert len(problems) == 1 and "ENDNODE@X" in problems[0]
+
+
+def test_the_staleness_check_catches_a_changed_binding(generator, fresh, tmp_path):
+    _, xml = fresh["sheet"]
+    binding = etree.parse(str(xml)).find(".//SKELETONBONE/BINDING").text.split()
+    start = f'<BINDING COUNT="{len(binding)}">\n        '
+    stale = _edited(xml, tmp_path, f"{start}{binding[0]} ", f"{start}{int(binding[0]) + 1} ")
+    problems = generator.stale_differences(xml, stale)
+    assert problems and "BINDING" in problems[0]
+
+
+def test_the_staleness_check_catches_a_moved_inner_point_and_hull_vertex(generator, fresh,
+                                                                         tmp_path):
+    obj, xml = fresh["egg"]
+    points = etree.parse(str(xml)).find(".//INNERLAYER/POINTS").text.split()
+    moved = repr(float(points[4]) + 1e-4)
+    stale = _edited(xml, tmp_path, f" {points[4]} ", f" {moved} ")
+    assert any("POINTS" in p for p in generator.stale_differences(xml, stale))
+    vertex = obj.read_text().splitlines()[1]  # "v x y z r g b"
+    x = vertex.split()[1]
+    stale_obj = _edited(obj, tmp_path, vertex, vertex.replace(x, repr(float(x) + 1e-3), 1))
+    assert generator.stale_differences(obj, stale_obj) == [
+        f"egg.obj line 2, value 2: {repr(float(x) + 1e-3)} (fresh: {x})"]
+
+
+def test_the_staleness_check_catches_a_changed_structure(generator, fresh, tmp_path):
+    obj, xml = fresh["lamp"]
+    stale = _edited(xml, tmp_path, "<FIXEDEND", "<!-- --><FIXEDEND")
+    assert generator.stale_differences(xml, stale) == []  # a comment is no content
+    stale = _edited(xml, tmp_path, 'CUTMARK="1"', 'CUTMARK="0"')
+    assert any("CUTMARK" in p for p in generator.stale_differences(xml, stale))
+    lines = obj.read_text().splitlines()
+    (tmp_path / "short.obj").write_text("\n".join(lines[:-1]) + "\n")
+    assert "lines" in generator.stale_differences(obj, tmp_path / "short.obj")[0]
+
+
+def test_the_check_command_says_the_samples_are_up_to_date(generator, capsys):
+    assert generator.main(["--check", "egg"]) == 0
+    assert "up to date" in capsys.readouterr().out
+
+
+def test_written_floats_have_at_most_the_fixed_decimals(fresh, generator):
+    for made in fresh["frog"]:
+        for token in _NUMBER.findall(made.read_text()):
+            digits = token.split("e")[0].partition(".")[2]
+            assert "e" in token.lower() or len(digits) <= generator.DECIMALS, token
+
+
+def test_fixed_precision_keeps_values_within_the_bounds_the_reader_checks(generator):
+    assert generator.fixed_precision(math.pi) <= math.pi
+    assert generator.fixed_precision(-math.pi) >= -math.pi
+    assert generator.fixed_precision(0.30000000000000004) == 0.3
+    assert generator.fixed_precision(0.29999999999999993) == 0.3
+    assert repr(generator.fixed_precision(-1.7e-18)) == "0.0"
 
 
 @pytest.mark.parametrize("name", SAMPLES)

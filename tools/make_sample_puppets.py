@@ -7,9 +7,14 @@ layer built by the studio's own ``build_inner_layer``, and a rig whose bones are
     .venv/bin/python tools/make_sample_puppets.py            # all puppets
     .venv/bin/python tools/make_sample_puppets.py frog egg   # some of them
 
-The output is deterministic: no randomness, vertices rounded to a fixed grid, so running the
-script twice writes identical bytes and the committed files can be checked against a fresh
-generation.
+The output is deterministic: no randomness, vertices rounded to a fixed grid, every float
+written at a fixed precision, inner points in a canonical order, so running the script twice
+writes identical bytes. Another CPU's arithmetic differs in the last bits (SIMD and FMA paths in
+numpy, BLAS and the single-precision ray engine), so the committed files are checked against a
+fresh generation by structure, with floats within ``TOLERANCE`` (``stale_differences``;
+``--check`` runs it from the command line):
+
+    .venv/bin/python tools/make_sample_puppets.py --check    # exit 1 when a sample is stale
 
 Puppets: ``frog`` (the flagship hand puppet: wide mouth slit, upper/lower lip chains, hand
 model with four fingers on the upper lip and the thumb on the lower lip), ``teddy`` (arms and
@@ -20,7 +25,9 @@ ears as chains), and the thesis's small CCD demos of figs. 5.19-5.23: ``sheet`` 
 from __future__ import annotations
 
 import math
+import re
 import sys
+import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -37,7 +44,7 @@ from app.model.geometry import vec3  # noqa: E402
 from app.model.hand import FingerObject, HandModel, default_finger_objects  # noqa: E402
 from app.model.inner_layer import build_inner_layer  # noqa: E402
 from app.model.io.mesh_io import hull_from_arrays, save_mesh  # noqa: E402
-from app.model.puppet import InnerLayerParameters, Puppet  # noqa: E402
+from app.model.puppet import InnerLayer, InnerLayerParameters, Puppet  # noqa: E402
 from app.model.rig import (  # noqa: E402
     Bone,
     Connection,
@@ -50,7 +57,15 @@ from app.model.rig import (  # noqa: E402
 )
 
 OUT_DIR = ROOT / "resources" / "puppets"
-GRID = 1e-5  # vertices are rounded to this grid so the OBJ text is stable across platforms
+VERTEX_DECIMALS = 5  # hull vertices are rounded to this many decimals (a 1e-5 grid)
+# Every float in the written files is rounded to this many decimals: a last-bit difference in
+# another CPU's arithmetic then changes no digit (except for a value that lies right on a
+# rounding boundary, which moves one unit: far inside TOLERANCE).
+DECIMALS = 9
+# A committed sample is stale when a float differs from a fresh generation's by more than this
+# (a moved node, a changed radius), or anything else differs at all (structure, counts, ids,
+# bindings). 1e-6 of a unit is 1 µm on a puppet 1-2 units tall and 1,000 rounding units.
+TOLERANCE = 1e-6
 LOCKED = (0.0, 0.0)  # a plane range shrunk to zero removes that DOF (THESIS §4)
 
 
@@ -168,7 +183,8 @@ def pupil(eye_center: Sequence[float], eye_radius: float, look: Sequence[float],
 
 def finish(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
     """Round to the grid, drop what rounding made degenerate, check it is a clean solid."""
-    mesh = trimesh.Trimesh(np.round(mesh.vertices / GRID) * GRID, mesh.faces, process=True)
+    # decimal rounding (not k * 1e-5, whose products print as 0.30000000000000004)
+    mesh = trimesh.Trimesh(np.round(mesh.vertices, VERTEX_DECIMALS), mesh.faces, process=True)
     mesh.update_faces(mesh.nondegenerate_faces())
     mesh.remove_unreferenced_vertices()
     mesh.fix_normals()
@@ -707,43 +723,181 @@ DESIGNS: dict[str, Callable[[], Design]] = {
 # --------------------------------------------------------------------------- build + write
 
 
+def _canonical_order(inner: InnerLayer) -> InnerLayer:
+    """The inner points sorted by their rounded coordinates (x, then y, then z). k-means
+    numbers its clusters in the order its seeds were found, and a near-tie in the seeding can
+    fall differently on another CPU; sorted, the same points get the same indices (and the
+    bindings the same numbers) on every machine."""
+    keys = np.round(inner.points, 6)
+    order = np.lexsort((keys[:, 2], keys[:, 1], keys[:, 0]))
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return InnerLayer(points=inner.points[order], vertex_to_inner=rank[inner.vertex_to_inner],
+                      outer_offsets=inner.outer_offsets, parameters=inner.parameters)
+
+
 def build_puppet(name: str) -> Puppet:
-    """The complete puppet ``name``: hull, inner layer, cut rig, hand model; not yet saved."""
+    """The puppet ``name``: hull, inner layer (canonical order, rounded), rig, hand model; not
+    cut yet (``write_puppet`` cuts it on the values the file holds) and not yet saved."""
     design = DESIGNS[name]()
     mesh_name = f"{name}.obj"
     hull = hull_from_arrays(mesh_name, design.mesh.vertices, design.mesh.faces)
     if design.paint is not None:
         hull.colors = design.paint(hull.vertices, hull.normals)
-    inner = build_inner_layer(hull, design.inner)
-    cut_bones(design.rig, inner.points)
+    inner = _canonical_order(build_inner_layer(hull, design.inner))
     return Puppet(hull=hull, inner_layer=inner, rig=design.rig, hand=design.hand,
                   fingers=design.fingers, name=name, mesh_path=mesh_name)
+
+
+_FLOAT = re.compile(rb"(?<![\w.+-])[-+]?(?:\d+\.\d*(?:[eE][-+]?\d+)?|\d+[eE][-+]?\d+)(?![\w.])")
+
+
+def fixed_precision(value: float) -> float:
+    """``value`` at ``DECIMALS`` decimals. A value within arithmetic noise of such a decimal
+    (0.30000000000000004) goes to it; any other is cut toward zero, so a value on a bound the
+    reader checks (a cone half-angle of π, a quaternion component of 1) stays within it."""
+    nearest = round(value, DECIMALS)
+    if abs(nearest) - abs(value) > 1e-12:
+        nearest = round(nearest - math.copysign(10.0 ** -DECIMALS, value), DECIMALS)
+    return nearest + 0.0  # no -0.0
+
+
+def at_fixed_precision(text: bytes) -> bytes:
+    """``text`` with every float at ``fixed_precision``, written as the shortest text that
+    reads back to it (-1.7e-18 becomes 0.0); integers (ids, indices, counts) are left alone."""
+    def fixed(match: re.Match[bytes]) -> bytes:
+        return repr(fixed_precision(float(match.group()))).encode("ascii")
+
+    return _FLOAT.sub(fixed, text)
 
 
 def write_puppet(name: str, out_dir: Path = OUT_DIR) -> tuple[Path, Path]:
     """Build ``name``, write ``NAME.obj`` and ``NAME.xml`` into ``out_dir`` (atomically, and
     without the ``.bak`` an interactive save keeps: these are generated files), then read
-    them back to prove the files hold exactly the puppet that was built."""
+    them back to prove the files hold exactly what was written.
+
+    The bones are cut on the puppet as read back from the rounded file, so a binding is decided
+    on exactly the numbers a user's studio will see."""
     from app.model.io.atomic import atomic_write_bytes
     from app.model.io.puppet_xml import load_puppet, puppet_to_bytes
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    puppet = build_puppet(name)
-    mesh_path, xml_path = out_dir / puppet.mesh_path, out_dir / f"{name}.xml"
-    save_mesh(puppet.hull, mesh_path)
-    atomic_write_bytes(xml_path, puppet_to_bytes(puppet, out_dir), keep_backup=False)
-    if not load_puppet(xml_path).same_content(puppet):
-        raise RuntimeError(f"{xml_path} does not read back as the puppet that was built")
+    built = build_puppet(name)
+    mesh_path, xml_path = out_dir / built.mesh_path, out_dir / f"{name}.xml"
+    with tempfile.TemporaryDirectory() as scratch:
+        raw = Path(scratch) / mesh_path.name
+        save_mesh(built.hull, raw)
+        atomic_write_bytes(mesh_path, at_fixed_precision(raw.read_bytes()), keep_backup=False)
+    atomic_write_bytes(xml_path, at_fixed_precision(puppet_to_bytes(built, out_dir)),
+                       keep_backup=False)
+    puppet = load_puppet(xml_path)
+    cut_bones(puppet.rig, puppet.inner_layer.points)
+    data = at_fixed_precision(puppet_to_bytes(puppet, out_dir))
+    atomic_write_bytes(xml_path, data, keep_backup=False)
+    if puppet_to_bytes(load_puppet(xml_path), out_dir) != data:
+        raise RuntimeError(f"{xml_path} does not read back as the puppet that was written")
     return mesh_path, xml_path
 
 
+# --------------------------------------------------------------------------- staleness check
+
+
+def _tokens(text: str) -> list[str]:
+    return text.split()
+
+
+def _is_float(token: str) -> bool:
+    return _FLOAT.fullmatch(token.encode("ascii", "replace")) is not None
+
+
+def _compare_tokens(where: str, fresh: list[str], committed: list[str], tolerance: float,
+                    out: list[str]) -> None:
+    if len(fresh) != len(committed):
+        out.append(f"{where}: {len(committed)} values, a fresh generation has {len(fresh)}")
+        return
+    for i, (a, b) in enumerate(zip(fresh, committed, strict=True)):
+        if _is_float(a) and _is_float(b):
+            if not abs(float(a) - float(b)) <= tolerance:
+                out.append(f"{where}, value {i + 1}: {b} (fresh: {a})")
+        elif a != b:
+            out.append(f"{where}, value {i + 1}: {b!r} (fresh: {a!r})")
+
+
+def _xml_differences(fresh: Path, committed: Path, tolerance: float) -> list[str]:
+    from lxml import etree
+
+    out: list[str] = []
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, remove_comments=True)
+    a, b = etree.parse(str(fresh), parser).getroot(), etree.parse(str(committed), parser).getroot()
+    fresh_elements, committed_elements = list(a.iter()), list(b.iter())
+    if [e.tag for e in fresh_elements] != [e.tag for e in committed_elements]:
+        return [f"{committed.name}: the element structure differs from a fresh generation"]
+    tree = b.getroottree()
+    for x, y in zip(fresh_elements, committed_elements, strict=True):
+        where = f"{committed.name} {tree.getpath(y)}"
+        if sorted(x.attrib) != sorted(y.attrib):
+            out.append(f"{where}: attributes {sorted(y.attrib)} (fresh: {sorted(x.attrib)})")
+            continue
+        for key in x.attrib:
+            _compare_tokens(f"{where}@{key}", _tokens(x.attrib[key]), _tokens(y.attrib[key]),
+                            tolerance, out)
+        _compare_tokens(where, _tokens(x.text or ""), _tokens(y.text or ""), tolerance, out)
+    return out
+
+
+def _text_differences(fresh: Path, committed: Path, tolerance: float) -> list[str]:
+    out: list[str] = []
+    a = fresh.read_text(encoding="utf-8").splitlines()
+    b = committed.read_text(encoding="utf-8").splitlines()
+    if len(a) != len(b):
+        return [f"{committed.name}: {len(b)} lines, a fresh generation has {len(a)}"]
+    for number, (x, y) in enumerate(zip(a, b, strict=True), start=1):
+        _compare_tokens(f"{committed.name} line {number}", _tokens(x), _tokens(y), tolerance,
+                        out)
+    return out
+
+
+def stale_differences(fresh: Path, committed: Path, tolerance: float = TOLERANCE) -> list[str]:
+    """What in ``committed`` differs from the ``fresh`` generation of the same file: element
+    structure, attribute names, every integer and word exactly, every float within
+    ``tolerance`` (another CPU's last bits are no difference; a moved node or a changed
+    binding is). Empty when the committed file is up to date."""
+    if not committed.is_file():
+        return [f"{committed} is missing"]
+    if fresh.suffix.lower() == ".xml":
+        return _xml_differences(fresh, committed, tolerance)
+    return _text_differences(fresh, committed, tolerance)
+
+
+def check(names: Sequence[str], out_dir: Path = OUT_DIR) -> list[str]:
+    """Differences between the files in ``out_dir`` and a fresh generation of ``names``."""
+    problems: list[str] = []
+    with tempfile.TemporaryDirectory() as scratch:
+        for name in names:
+            for fresh in write_puppet(name, Path(scratch)):
+                problems += stale_differences(fresh, out_dir / fresh.name)
+    return problems
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    names = list(argv if argv is not None else sys.argv[1:]) or list(DESIGNS)
+    args = list(argv if argv is not None else sys.argv[1:])
+    checking = "--check" in args
+    names = [a for a in args if a != "--check"] or list(DESIGNS)
     unknown = [n for n in names if n not in DESIGNS]
     if unknown:
         print(f"unknown puppet(s): {', '.join(unknown)}; choose from {', '.join(DESIGNS)}",
               file=sys.stderr)
         return 2
+    if checking:
+        problems = check(names)
+        for line in problems[:20]:
+            print(line, file=sys.stderr)
+        if problems:
+            print(f"{len(problems)} differences: the samples are stale; run "
+                  f".venv/bin/python tools/make_sample_puppets.py", file=sys.stderr)
+            return 1
+        print(f"{len(names)} sample puppet(s) up to date")
+        return 0
     for name in names:
         for path in write_puppet(name):
             print(path.relative_to(ROOT) if path.is_relative_to(ROOT) else path)

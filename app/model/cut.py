@@ -26,7 +26,10 @@ def cut_bones(rig: Rig, inner_points: np.ndarray) -> None:
     bones = sorted(rig.bones.values(), key=lambda b: b.id)
     if not bones:
         return
-    r = np.stack([bone_influence_r(inner_points, bone) for bone in bones])
+    # Rounded before comparing: a point on the joint between two mirror-image regions is
+    # equally deep in both, and last-bit differences between CPUs must not pick the bone
+    # (the tie goes to the lower id on every machine).
+    r = np.round(np.stack([bone_influence_r(inner_points, bone) for bone in bones]), 9)
     deepest = np.argmin(r, axis=0)
     for row, bone in enumerate(bones):
         bone.bound_points = np.flatnonzero((deepest == row) & (r[row] < 1.0)).astype(np.int64)

@@ -110,12 +110,18 @@ def build_inner_layer(
     faces = np.asarray(hull.faces, dtype=np.int64)
     _check_volume(vertices, faces)
     diagonal = float(np.linalg.norm(np.ptp(vertices, axis=0)))
-    normals = _unit_normals(hull, vertices, faces)
+    # Computed values that feed a decision (a threshold, a nearest sample, a nearest centre)
+    # are snapped to a grid far finer than any feature size and far coarser than the last bits
+    # in which another CPU's arithmetic differs (SIMD sums, FMA, the single-precision ray
+    # engine): a symmetric model has exact ties (two vertices equally far from a seed, one
+    # vertex equally near two centres), and they must fall the same way on every machine.
+    unit = _grid_unit(diagonal)
+    normals = _snap(_unit_normals(hull, vertices, faces), _grid_unit(1.0))
     mesh = trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
 
     balls, samples, graph = _measured_vertices(mesh, report)
     thickness, valid, normals = _ray_thickness(mesh, balls, normals, diagonal, report)
-    thickness = _fill_from_neighbours(thickness, valid, graph)
+    thickness = _snap(_fill_from_neighbours(thickness, valid, graph), unit)
     thickness = _clamp_spikes(vertices[balls], thickness)
     report(0.45, "Fitting medial balls")
     radius = _shrink_balls(vertices[balls], normals[balls], 0.5 * thickness, samples, report,
@@ -127,8 +133,8 @@ def build_inner_layer(
     report(0.6, "Grouping hull vertices into inner points")
 
     count = min(parameters.target_count, len(balls))
-    features = np.hstack([inner_positions, _HULL_WEIGHT * vertices])
-    labels = _kmeans(features[balls], count, report, start=0.6, stop=0.97)[source]
+    features = _snap(np.hstack([inner_positions, _HULL_WEIGHT * vertices]), unit)
+    labels = _kmeans(features[balls], count, report, start=0.6, stop=0.97, unit=unit)[source]
     points = _centroids(inner_positions, labels)
     report(0.98, "Keeping the inner points inside the hull")
     points = _keep_inside(mesh, points, inner_positions, labels)
@@ -437,26 +443,52 @@ def _shrink_balls(points: np.ndarray, normals: np.ndarray, radius: np.ndarray,
 # step 4: clustering
 
 
-def _farthest_point_seeds(features: np.ndarray, count: int) -> np.ndarray:
+_GRID_BITS = 26  # the snapping grid is 2^-26 (1.5e-8) of the model's size
+
+
+def _grid_unit(size: float) -> float:
+    """A power of two near ``size`` * 2^-_GRID_BITS: snapping to it is exact arithmetic."""
+    return float(2.0 ** (np.floor(np.log2(max(size, 1e-300))) - _GRID_BITS))
+
+
+def _snap(values: np.ndarray, unit: float) -> np.ndarray:
+    return np.round(np.asarray(values, dtype=np.float64) / unit) * unit
+
+
+def _squared_distances(features: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    # column by column, not einsum: the same additions in the same order on every CPU
+    step = features - centre
+    total = step[:, 0] * step[:, 0]
+    for column in range(1, step.shape[1]):
+        total = total + step[:, column] * step[:, column]
+    return total
+
+
+def _farthest_point_seeds(features: np.ndarray, count: int, unit: float = 0.0) -> np.ndarray:
     """Deterministic k-means seeding: start next to the mean, then keep taking the point
-    farthest from every seed so far (ties go to the lowest index)."""
-    centred = features - features.mean(axis=0)
-    first = int(np.argmin(np.einsum("ij,ij->i", centred, centred)))
+    farthest from every seed so far (ties go to the lowest index). With a grid ``unit`` the
+    distances are compared rounded to it, so near-ties are ties on every CPU."""
+    def rounded(d: np.ndarray) -> np.ndarray:
+        return _snap(d, unit * unit * 2.0 ** 8) if unit > 0 else d
+
+    centre = _snap(features.mean(axis=0), unit) if unit > 0 else features.mean(axis=0)
+    first = int(np.argmin(rounded(_squared_distances(features, centre))))
     seeds = [first]
-    distance = np.einsum("ij,ij->i", features - features[first], features - features[first])
+    distance = rounded(_squared_distances(features, features[first]))
     for _ in range(1, count):
         nxt = int(np.argmax(distance))
         seeds.append(nxt)
-        step = features - features[nxt]
-        distance = np.minimum(distance, np.einsum("ij,ij->i", step, step))
+        distance = np.minimum(distance, rounded(_squared_distances(features, features[nxt])))
     return np.asarray(seeds, dtype=np.int64)
 
 
 def _kmeans(
-    features: np.ndarray, count: int, report: _Progress, start: float, stop: float
+    features: np.ndarray, count: int, report: _Progress, start: float, stop: float,
+    unit: float = 0.0
 ) -> np.ndarray:
-    """Labels 0..k-1 (k <= count, every label used) from Lloyd iterations."""
-    centres = features[_farthest_point_seeds(features, count)].copy()
+    """Labels 0..k-1 (k <= count, every label used) from Lloyd iterations; with a grid
+    ``unit`` every centre is snapped to it (see ``build_inner_layer``)."""
+    centres = features[_farthest_point_seeds(features, count, unit)].copy()
     report(start + 0.2 * (stop - start), "Grouping hull vertices into inner points")
     labels = np.full(len(features), -1, dtype=np.int64)
     for iteration in range(_LLOYD_ITERATIONS):
@@ -470,6 +502,8 @@ def _kmeans(
         np.add.at(sums, labels, features)
         used = sizes > 0
         centres[used] = sums[used] / sizes[used, None]  # an emptied centre stays where it was
+        if unit > 0:
+            centres = _snap(centres, unit)
         fraction = 0.2 + 0.8 * (iteration + 1) / _LLOYD_ITERATIONS
         report(start + fraction * (stop - start), "Grouping hull vertices into inner points")
     # Renumber so every inner point has members, in order of first appearance of a centre.
