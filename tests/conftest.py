@@ -7,6 +7,7 @@ fresh clone without one would)."""
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -49,6 +50,30 @@ def sample_puppets() -> list[Path]:
     found = sorted(PUPPETS.glob("*.xml"))
     assert found, f"no sample puppets in {PUPPETS}"
     return found
+
+
+@pytest.fixture(scope="session", autouse=True)
+def qt_application() -> Iterator[object | None]:
+    """One QApplication for the whole session, made before the first test the way the studio
+    makes it. Code under test creates a bare QGuiApplication when none exists (an offscreen
+    render for a video export); had one such test run first, every later test needing widgets
+    would find the wrong kind of application and fail. Without a display (no Xvfb for
+    pytest-xvfb) nothing is created here, and the tests that need one say so themselves."""
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+            or os.environ.get("QT_QPA_PLATFORM")):
+        yield None
+        return
+    from PySide6.QtGui import QSurfaceFormat
+    from PySide6.QtWidgets import QApplication
+
+    from app.widgets.viewport import default_surface_format
+
+    app = QApplication.instance()
+    if app is None:
+        QSurfaceFormat.setDefaultFormat(default_surface_format())
+        app = QApplication(["pytest"])
+    assert isinstance(app, QApplication), f"{app!r} was made before the session started"
+    yield app
 
 
 @pytest.fixture(autouse=True)
