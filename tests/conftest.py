@@ -7,6 +7,7 @@ fresh clone without one would)."""
 from __future__ import annotations
 
 import os
+import types
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -85,3 +86,56 @@ def private_user_dirs(tmp_path_factory: pytest.TempPathFactory,
     monkeypatch.setenv("PUPPET_STUDIO_SETTINGS_DIR", str(home / "settings"))
     monkeypatch.setenv("PUPPET_STUDIO_CONFIG_DIR", str(home / "config"))
     monkeypatch.setenv("PUPPET_STUDIO_LANGUAGE", "en")
+
+
+# ------------------------------------------------------------------ tracebacks pytest can show
+
+
+def line_numbered(tb: types.TracebackType | None) -> types.TracebackType | None:
+    """``tb`` again, with a line number on every entry, or ``None`` when it had them all.
+
+    On Python 3.11 an entry's ``tb_lineno`` is None when the frame stood on an instruction the
+    compiler gave no line (cleanup code it generated itself); pytest's long report subtracts 1
+    from it and the whole session ends in an INTERNALERROR (exit 3) at the first such failing
+    test, hiding every result after it. Such an entry gets its frame's current line, else the
+    first line of its function."""
+    entries = []
+    while tb is not None:
+        entries.append(tb)
+        tb = tb.tb_next
+    if all(entry.tb_lineno is not None for entry in entries):
+        return None
+    rebuilt = None
+    for entry in reversed(entries):
+        line = entry.tb_lineno
+        if line is None:
+            line = entry.tb_frame.f_lineno or entry.tb_frame.f_code.co_firstlineno
+        rebuilt = types.TracebackType(rebuilt, entry.tb_frame, entry.tb_lasti, line)
+    return rebuilt
+
+
+def _repair_chain(error: BaseException, seen: set[int]) -> None:
+    if id(error) in seen:
+        return
+    seen.add(id(error))
+    repaired = line_numbered(error.__traceback__)
+    if repaired is not None:
+        error.__traceback__ = repaired
+    for linked in (error.__cause__, error.__context__,
+                   *getattr(error, "exceptions", ())):
+        if isinstance(linked, BaseException):
+            _repair_chain(linked, seen)
+
+
+@pytest.hookimpl(wrapper=True, tryfirst=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo[None]):
+    """Before any report is made, every traceback of a failing test (its exception and the
+    chain behind it) has line numbers, so pytest's report of it cannot crash."""
+    excinfo = call.excinfo
+    if excinfo is not None and isinstance(excinfo.value, BaseException):
+        _repair_chain(excinfo.value, set())
+        repaired = line_numbered(excinfo.tb)
+        if repaired is not None:
+            call.excinfo = pytest.ExceptionInfo.from_exc_info(
+                (excinfo.type, excinfo.value, repaired))
+    return (yield)
