@@ -80,12 +80,21 @@ def qt_application() -> Iterator[object | None]:
 @pytest.fixture(autouse=True)
 def private_user_dirs(tmp_path_factory: pytest.TempPathFactory,
                       monkeypatch: pytest.MonkeyPatch) -> None:
-    """No test ever reads or writes the real user's settings or glove profiles, and every
-    test sees the English UI whatever the machine's locale (tests that want German ask)."""
+    """No test ever reads or writes the real user's settings, glove profiles or data, and
+    every test sees the English UI whatever the machine's locale (tests that want German
+    ask)."""
     home = tmp_path_factory.mktemp("user")
     monkeypatch.setenv("PUPPET_STUDIO_SETTINGS_DIR", str(home / "settings"))
     monkeypatch.setenv("PUPPET_STUDIO_CONFIG_DIR", str(home / "config"))
     monkeypatch.setenv("PUPPET_STUDIO_LANGUAGE", "en")
+    # ... nor anything else in the user's home: the data folder (takes of the bundled
+    # puppets), platformdirs' XDG folders, and a dialog's home-folder default all point into
+    # this test's folder (subprocesses inherit it)
+    monkeypatch.setenv("HOME", str(home))
+    for variable, folder in (("XDG_DATA_HOME", "data"), ("XDG_CONFIG_HOME", "xdg-config"),
+                             ("XDG_STATE_HOME", "state"), ("XDG_CACHE_HOME", "cache")):
+        monkeypatch.setenv(variable, str(home / folder))
+    monkeypatch.delenv("PUPPET_STUDIO_DATA_DIR", raising=False)
 
 
 # ------------------------------------------------------------------ tracebacks pytest can show
@@ -139,3 +148,44 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo[None]):
             call.excinfo = pytest.ExceptionInfo.from_exc_info(
                 (excinfo.type, excinfo.value, repaired))
     return (yield)
+
+
+# ------------------------------------------------------------------ the checkout stays clean
+
+
+def _checkout_status() -> str | None:
+    """``git status --porcelain`` of the checkout (ignored files aside), or None without git."""
+    import subprocess
+
+    try:
+        result = subprocess.run(["git", "status", "--porcelain", "--untracked-files=all"],
+                                cwd=REPO, capture_output=True, text=True, timeout=60)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return result.stdout if result.returncode == 0 else None
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    session.config.stash[_STATUS_BEFORE] = _checkout_status()
+
+
+def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
+    """Nothing a test or a command it runs does may write into the checkout: a file that
+    appeared or changed there during the run fails the session, named."""
+    before = session.config.stash.get(_STATUS_BEFORE, None)
+    after = _checkout_status()
+    if before is None or after is None or after == before:
+        return
+    new = sorted(set(after.splitlines()) - set(before.splitlines()))
+    if not new:
+        return
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    lines = ["the tests wrote into the checkout (git status):", *new]
+    if reporter is not None:
+        reporter.write_sep("=", "checkout changed", red=True)
+        for line in lines:
+            reporter.write_line(line)
+    session.exitstatus = pytest.ExitCode.TESTS_FAILED
+
+
+_STATUS_BEFORE = pytest.StashKey[str | None]()

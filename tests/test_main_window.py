@@ -284,3 +284,32 @@ def test_cancelling_a_slow_open_keeps_the_open_document(window, tmp_path, errors
     assert not window.open_file(write_mesh(tmp_path / "second.obj", subdivisions=3))
     assert window.puppet is first and errors == []
     assert "cancelled" in window.statusBar().currentMessage()
+
+
+def test_saving_a_bundled_sample_asks_where_instead_of_writing_into_the_install_folder(
+        window, tmp_path, monkeypatch, errors):
+    from conftest import PUPPETS
+
+    from app.model.io.puppet_xml import load_puppet
+
+    sample = PUPPETS / "teddy.xml"
+    before = sample.read_bytes()
+    window.set_puppet(load_puppet(sample))
+    window.session.push(SetAttribute(window.puppet.rig.bones[0], "name", "my teddy"))
+    asked: list[str] = []
+
+    def save_dialog(parent, title, start, *args, **kwargs):
+        asked.append(start)
+        return str(tmp_path / "my teddy.xml"), ""
+
+    monkeypatch.setattr("app.widgets.main_window.QFileDialog.getSaveFileName", save_dialog)
+    assert window.save()
+    assert len(asked) == 1 and not Path(asked[0]).resolve().is_relative_to(PUPPETS.parent)
+    assert Path(asked[0]).parent == Path.home()  # the test's own home (conftest)
+    assert sample.read_bytes() == before and errors == []
+    assert (tmp_path / "my teddy.xml").is_file()
+    assert window.puppet.path == (tmp_path / "my teddy.xml").resolve()
+    assert not window.isWindowModified()
+    asked.clear()
+    assert window.save()  # the user's own copy now: saved in place, no question
+    assert asked == []

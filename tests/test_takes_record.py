@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import numpy as np
 import pytest
 from takes_support import frog, recorded_take
@@ -131,3 +134,20 @@ def test_recorded_inputs_follow_the_mouth():
     angle = take.column("mouth_angle")
     assert np.corrcoef(aperture, angle)[0, 1] > 0.5  # the mouth opens with the hand
     assert len(snapshot_inputs(next(resimulate(frog(), take)))) == take.inputs.shape[1]
+
+
+def test_takes_of_a_bundled_puppet_go_to_the_user_data_folder(monkeypatch, tmp_path):
+    from conftest import PUPPETS
+
+    take, _ = recorded_take(0.5)
+    library = TakeLibrary(PUPPETS / "frog.xml")
+    data = Path(os.environ["XDG_DATA_HOME"]) / "puppet-studio"  # conftest points it at tmp
+    assert library.folder == data / "takes" / "frog.takes"
+    saved = library.save(take)
+    assert saved.is_file() and saved.is_relative_to(data)
+    assert not (PUPPETS / "frog.takes").exists()
+    assert TakeLibrary(PUPPETS / "frog.xml").names() == [saved.stem]
+    monkeypatch.setenv("PUPPET_STUDIO_DATA_DIR", str(tmp_path / "mine"))
+    assert TakeLibrary(PUPPETS / "frog.xml").folder == tmp_path / "mine" / "takes" / "frog.takes"
+    # a copy of the frog outside the install folder keeps its takes beside it
+    assert TakeLibrary(tmp_path / "frog.xml").folder == tmp_path / "frog.takes"

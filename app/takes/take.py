@@ -17,7 +17,9 @@ Slow-motion recording (speed ½ .. 1/10): the performer acts slowly in real time
 timeline runs ``speed`` times as fast as the wall clock, so it plays back at normal speed.
 
 Takes live next to their puppet in ``NAME.takes/`` (:class:`TakeLibrary`), one ``.pstake``
-file each, written atomically; a damaged file raises PuppetFileError naming it.
+file each, written atomically; a damaged file raises PuppetFileError naming it. The takes of a
+bundled sample puppet go to the user's data folder instead (``takes/NAME.takes/`` there, see
+:mod:`app.model.io.locations`): the install folder is never written to.
 """
 
 from __future__ import annotations
@@ -397,11 +399,17 @@ def read_any_take(path: str | Path, rate: float = 120.0) -> PerformanceTake:
 
 # -- several takes per puppet -----------------------------------------------------------------
 class TakeLibrary:
-    """The takes of one puppet: ``PUPPET.takes/NAME.pstake`` next to ``PUPPET.xml``."""
+    """The takes of one puppet: ``PUPPET.takes/NAME.pstake`` next to ``PUPPET.xml``, or in
+    the user's data folder for a puppet bundled with the studio."""
 
     def __init__(self, puppet_path: str | Path) -> None:
+        from app.model.io.locations import data_dir, is_bundled
+
         p = Path(puppet_path)
-        self.folder = p.with_name(p.stem + ".takes")
+        if is_bundled(p):
+            self.folder = data_dir() / "takes" / (p.stem + ".takes")
+        else:
+            self.folder = p.with_name(p.stem + ".takes")
 
     def names(self) -> list[str]:
         if not self.folder.is_dir():

@@ -40,6 +40,7 @@ from app import __version__
 from app.devices.base import DeviceStatus
 from app.model.errors import OperationCancelled, PuppetFileError
 from app.model.events import DocumentEvents
+from app.model.io.locations import is_bundled
 from app.model.puppet import Puppet
 from app.widgets import app_settings
 from app.widgets.docks import (
@@ -904,13 +905,17 @@ class MainWindow(QMainWindow):
 
     # --- saving -------------------------------------------------------------------------
     def save(self) -> bool:
-        if self.puppet.path is None:
+        # A bundled sample lives in the install folder: saving asks where the user's copy
+        # goes instead of writing there.
+        if self.puppet.path is None or is_bundled(self.puppet.path):
             return self.save_as()
         return self._save_to(Path(self.puppet.path))
 
     def save_as(self, path: str | Path | None = None) -> bool:
         if path is None:
-            start = str(self.puppet.path or self._suggested_save_path())
+            bundled = self.puppet.path is not None and is_bundled(self.puppet.path)
+            start = str(self._suggested_save_path() if bundled or self.puppet.path is None
+                        else self.puppet.path)
             name, _ = QFileDialog.getSaveFileName(
                 self, self.tr("Save Puppet As"), start, self.tr("Puppets (*.xml)"))
             if not name:
@@ -922,7 +927,8 @@ class MainWindow(QMainWindow):
         return self._save_to(path)
 
     def _suggested_save_path(self) -> Path:
-        folder = self._source_path.parent if self._source_path else Path.home()
+        source = self._source_path
+        folder = source.parent if source and not is_bundled(source) else Path.home()
         return folder / f"{self._document_name()}.xml"
 
     def _save_to(self, path: Path) -> bool:
