@@ -57,9 +57,12 @@ def test_performing_the_frog_with_the_talk_script_moves_its_mouth_and_the_bars(q
     try:
         assert window.pipeline is not None
         window.pipeline.snapshot_ready.connect(frames.append)
-        qtbot.waitUntil(lambda: len(frames) >= 40, timeout=40000)
+        # Shown frames, not computed ones: the view shows only the newest, so a slow machine
+        # (software OpenGL drawing four views under load: about one a second) shows few of
+        # them, each a later moment of the script. A dozen span seconds of talking.
+        qtbot.waitUntil(lambda: len(frames) >= 8, timeout=60000)
         bars = window.glove_dock.bar_heights()
-        qtbot.waitUntil(lambda: len(frames) >= 60, timeout=40000)
+        qtbot.waitUntil(lambda: len(frames) >= 14, timeout=60000)
         later = window.glove_dock.bar_heights()
         assert "Latency" in window.latency_label.text()
     finally:
