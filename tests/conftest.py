@@ -6,18 +6,31 @@ fresh clone without one would)."""
 
 from __future__ import annotations
 
+import getpass
 import os
+import tempfile
 import types
 from collections.abc import Iterator
 from pathlib import Path
 
+import hypothesis
 import pytest
+from hypothesis.configuration import set_hypothesis_home_dir
+from hypothesis.database import DirectoryBasedExampleDatabase
 
 REPO = Path(__file__).resolve().parents[1]
 PUPPETS = REPO / "resources" / "puppets"
 SHARED = Path(os.environ.get("PUPPET_STUDIO_SHARED") or REPO.parent / "shared")
 SHARED_MESHES = SHARED / "meshes"
 SHARED_HANDS = SHARED / "hands"
+# Hypothesis keeps its example database and caches in a .hypothesis folder of the current
+# directory (the checkout) unless told otherwise: a folder of the user's temp directory instead.
+HYPOTHESIS_HOME = Path(tempfile.gettempdir()) / f"puppet-studio-hypothesis-{getpass.getuser()}"
+set_hypothesis_home_dir(HYPOTHESIS_HOME)
+hypothesis.settings.register_profile(
+    "puppet-studio", database=DirectoryBasedExampleDatabase(HYPOTHESIS_HOME / "examples"))
+hypothesis.settings.load_profile("puppet-studio")
+
 # Fixtures that hand out ../shared: a test using one must carry @pytest.mark.shared, so that
 # `-m "not shared"` really runs without it (checked at collection below).
 SHARED_FIXTURES = frozenset({"shared_meshes", "shared_hands"})
