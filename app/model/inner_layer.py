@@ -76,6 +76,7 @@ MAX_BALL_VERTICES = 8000  # above this, rays and balls run on an evenly spread s
 _SAMPLES_PER_BALL = 3  # surface samples per ball vertex (a vertex and two triangle centres)
 _BALL_CHUNK = 2000  # balls per tree query: progress (and cancel) at least this often
 _SUBSET_NEIGHBOURS = 8  # the subset's "mesh neighbours" for filling missed rays
+_GRID_BITS = 26  # values a decision reads are snapped to 2^-26 (1.5e-8) of the model's size
 
 
 class _Progress:
@@ -101,7 +102,8 @@ def build_inner_layer(
     ``parameters.target_count`` inner points (see the module docstring for the method).
 
     Raises :class:`MeshVolumeError` for a flat mesh or one that encloses no volume, and
-    ``ValueError`` for parameters out of range. Same input gives the identical layer."""
+    ``ValueError`` for parameters out of range. Same input gives the identical layer, and on
+    another CPU the same layer up to the last bits of its floats (see the snapping below)."""
     parameters = parameters if parameters is not None else InnerLayerParameters()
     _check_parameters(parameters)
     report = _Progress(progress)
@@ -441,9 +443,6 @@ def _shrink_balls(points: np.ndarray, normals: np.ndarray, radius: np.ndarray,
 
 # --------------------------------------------------------------------------------------------
 # step 4: clustering
-
-
-_GRID_BITS = 26  # the snapping grid is 2^-26 (1.5e-8) of the model's size
 
 
 def _grid_unit(size: float) -> float:
