@@ -332,3 +332,32 @@ def test_the_frog_is_painted_like_a_frog() -> None:
     assert green.mean() > 0.6
     assert ((r > g + 60) & (r > b + 40)).sum() > 50  # the mouth inside
     assert (colors.max(axis=1) < 40).sum() > 20  # the pupils
+
+
+def _jiggled(function, rng: np.random.Generator, ulps: int):
+    """``function`` whose float results are moved by up to ``ulps`` units in the last place,
+    as another CPU's SIMD sums, FMA or ray engine might leave them."""
+    def wrapped(*args, **kwargs):
+        values = np.array(function(*args, **kwargs), dtype=np.float64)
+        steps = rng.integers(-ulps, ulps + 1, size=values.shape)
+        for k in range(1, ulps + 1):
+            values = np.where(steps >= k, np.nextafter(values, np.inf), values)
+            values = np.where(steps <= -k, np.nextafter(values, -np.inf), values)
+        return values
+
+    return wrapped
+
+
+@pytest.mark.parametrize("name", ["sheet", "frog", "teddy"])
+def test_a_generation_with_last_bit_noise_in_the_inner_layer_is_no_stale_sample(
+        generator, tmp_path, monkeypatch, name):
+    """The sheet (a box: exact ties everywhere), the frog and the teddy (mirror images) made
+    with the normals, thicknesses and medial radii a few ulps off still match the committed
+    files: ties fall the same way, so no inner point, index or binding changes."""
+    from app.model import inner_layer
+
+    rng = np.random.default_rng(7)
+    for step in ("_unit_normals", "_fill_from_neighbours", "_shrink_balls"):
+        monkeypatch.setattr(inner_layer, step, _jiggled(getattr(inner_layer, step), rng, 8))
+    for made in generator.write_puppet(name, tmp_path):
+        assert generator.stale_differences(made, PUPPETS / made.name) == []
