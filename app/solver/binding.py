@@ -179,6 +179,7 @@ def smooth_vertex_weights(
     bound: dict[int, np.ndarray], vertices: np.ndarray, faces: np.ndarray,
     vertex_to_inner: np.ndarray, falloff: float | None = None,
     rigid: Iterable[int] = (), max_influences: int = MAX_INFLUENCES,
+    apart: Iterable[tuple[Iterable[int], Iterable[int]]] = (),
 ) -> VertexWeights:
     """Weights that blend smoothly across element borders (no staircase, fig. 6.7).
 
@@ -187,7 +188,12 @@ def smooth_vertex_weights(
     nearest member vertex is measured (so the upper lip never leaks across the mouth slit into
     the lower one); the raw weight is a smooth kernel (1 - (d_e / falloff)^2)^2, then the
     largest ``max_influences`` are kept and normalised. Vertices of a ``rigid`` element keep
-    weight 1 on it, and it reaches no other vertex: a rigid section where the artist asks."""
+    weight 1 on it, and it reaches no other vertex: a rigid section where the artist asks.
+
+    ``apart`` lists pairs of element groups that never blend into each other's vertices (a
+    mouth's two jaws): a vertex owned by one group takes no weight from the other. Where the
+    lips of a closed mouth touch (no slit between them) the geodesic kernel would otherwise
+    hand each lip half the other's motion, and the mouth could hardly open."""
     verts = np.asarray(vertices, dtype=np.float64)
     n = len(verts)
     if falloff is None:
@@ -213,6 +219,14 @@ def smooth_vertex_weights(
         members = owner == col
         raw[members] = 0.0
         raw[members, col] = 1.0
+    column_of = {int(eid): col for col, eid in enumerate(element_ids)}
+    for group_a, group_b in apart:
+        cols_a = [column_of[e] for e in group_a if e in column_of]
+        cols_b = [column_of[e] for e in group_b if e in column_of]
+        if not cols_a or not cols_b:
+            continue
+        raw[np.ix_(np.isin(owner, cols_a), cols_b)] = 0.0
+        raw[np.ix_(np.isin(owner, cols_b), cols_a)] = 0.0
     m = min(max_influences, raw.shape[1])
     columns = np.argsort(-raw, axis=1, kind="stable")[:, :m]
     weights = np.take_along_axis(raw, columns, axis=1)

@@ -124,13 +124,17 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
     verts = np.asarray(hull.vertices, dtype=np.float64)
     faces = np.asarray(hull.faces, dtype=np.int64)
     inner_rest = verts  # inner mass points at rest: see app.solver.skin
+    pairs = lip_pairs_from_rig(puppet.rig) if lip_pairs is None else list(lip_pairs)
     if weights is None:
+        # the jaws of a mouth do not blend into each other (closed mouths have no slit)
+        apart = [(puppet.rig.connection_elements(a), puppet.rig.connection_elements(b))
+                 for a, b in pairs]
         weights = smooth_vertex_weights(bound_sets(puppet.rig), verts, faces,
-                                        layer.vertex_to_inner, falloff=falloff, rigid=rigid)
+                                        layer.vertex_to_inner, falloff=falloff, rigid=rigid,
+                                        apart=apart)
     if layers is None:
         layers = spring_layers(params)
     skin = build_puppet_skin(verts, faces, layer.outer_offsets, params, layers)
-    pairs = lip_pairs_from_rig(puppet.rig) if lip_pairs is None else list(lip_pairs)
     sides = [(connection_vertex_mask(weights, puppet.rig, a),
               connection_vertex_mask(weights, puppet.rig, b)) for a, b in pairs]
     coll = (build_lip_collision(skin, verts, faces, sides) if collision and sides
