@@ -290,6 +290,11 @@ class MainWindow(QMainWindow):
             "aboutAction", self.tr("&About Puppet Studio"),
             self.tr("Version and OpenGL information"), self._on_about)
         self.about_action.setMenuRole(QAction.MenuRole.AboutRole)
+        self.mouth_assistant_action = self._action(
+            "mouthAssistantAction", self.tr("&Mouth Puppet Assistant…"),
+            self.tr("Rig a talking mouth puppet in one step: click the two mouth corners in "
+                    "the front view, look at the proposal, accept"),
+            lambda: self.open_mouth_assistant())
         self.mode_actions: dict[EditMode, QAction] = {}
         group = QActionGroup(self)
         for mode, name, text, tip, key in (
@@ -417,6 +422,8 @@ class MainWindow(QMainWindow):
                                  self.tr("What a drag in the viewports does"))
         for action in self.mode_actions.values():
             action_menu.addAction(action)
+        action_menu.addSeparator()
+        action_menu.addAction(self.mouth_assistant_action)
         action_menu.addSeparator()
         action_menu.addAction(self.docks["actionsDock"].toggleViewAction())
 
@@ -555,6 +562,24 @@ class MainWindow(QMainWindow):
     @property
     def source_path(self) -> Path | None:
         return self._source_path
+
+    def open_mouth_assistant(self):
+        """Show the front view and the mouth-puppet assistant beside it (non-modal)."""
+        from app.widgets.mouth_assistant_dialog import MouthAssistantDialog
+
+        if self.session.puppet.hull is None:
+            self.statusBar().showMessage(
+                self.tr("Open a mesh first: the assistant rigs the puppet's mouth"), 6000)
+            return None
+        dock = next(d for d in self.editor_docks if d.objectName() == "frontViewDock")
+        dock.show()
+        dock.raise_()
+        dialog = MouthAssistantDialog(self.session, dock.widget().scene_view, self)
+        dialog.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        dialog.accepted_rig.connect(lambda text: self.statusBar().showMessage(text, 8000))
+        self.mouth_assistant = dialog
+        dialog.show()
+        return dialog
 
     def set_puppet(self, puppet: Puppet, source: Path | None = None) -> None:
         """Make ``puppet`` the open document (unmodified, with a fresh undo history)."""
