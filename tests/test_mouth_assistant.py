@@ -5,6 +5,7 @@ which must open its mouth about as far as the hand-made bundled frog."""
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -91,12 +92,13 @@ def test_one_undo_step_adds_two_glove_driven_jaws_that_split_at_the_mouth(bare_f
     assert tips[0, 1] < 0.95 < tips[1:, 1].min()
     assert np.all(tips[1:-1, 0] > tips[2:, 0])  # index..pinky from the puppet's left
     # magnets: the upper jaw opens up (negative about +X), the lower down
-    assert all(rig.bones[e].magnet.lower < -0.5 for e in rig.connection_elements(upper_id))
-    assert all(rig.bones[e].magnet.upper > 0.5 for e in rig.connection_elements(lower_id))
+    wide = math.radians(20.0)
+    assert all(rig.bones[e].magnet.lower < -wide for e in rig.connection_elements(upper_id))
+    assert all(rig.bones[e].magnet.upper > wide for e in rig.connection_elements(lower_id))
     # one undo step takes it all back, redo brings it again
     assert history.undo()
     assert not puppet.rig.bones and not puppet.rig.connections
-    assert puppet.hand is before[1] and puppet.fingers == before[2]
+    assert puppet.hand == before[1] and puppet.fingers == before[2]
     assert history.redo() and len(puppet.rig.bones) == 6
 
 
@@ -149,3 +151,19 @@ def test_the_frog_rigged_by_the_assistant_opens_like_the_bundled_frog(bare_frog)
         assert report.mouth_open_corr >= 0.9
         widest.append(report.mouth_open_max_deg)
     assert abs(widest[0] - widest[1]) <= 0.1 * widest[1], widest
+
+
+def test_a_new_puppets_inner_layer_density_scales_with_its_hull():
+    from app.model.puppet import default_inner_parameters
+
+    assert default_inner_parameters(60_000).target_count > 400
+    assert default_inner_parameters(500).target_count < 500
+    counts = [default_inner_parameters(n).target_count for n in (100, 1_000, 10_000, 100_000)]
+    assert counts == sorted(counts) and len(set(counts)) == 4
+
+
+@pytest.mark.shared
+def test_suzanne_opened_as_a_new_puppet_gets_fewer_inner_points_than_vertices(shared_meshes):
+    puppet = puppet_from_mesh(shared_meshes / "suzanne.obj")
+    assert len(puppet.inner_layer.points) < len(puppet.hull.vertices) // 2
+    assert puppet.inner_layer.parameters.target_count < 400

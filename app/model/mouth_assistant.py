@@ -48,7 +48,10 @@ from app.model.rig import Bone, Connection, Link, LinkType, Magnet, Rig, Superqu
 # does not import the control layer, a test checks the two agree).
 KNUCKLE_AXIS = (1.0, 0.0, 0.0)
 FRONT = (0.0, 0.0, 1.0)  # the front view looks down -Z: +Z points at the viewer
-UPPER_OPEN_DEG, LOWER_OPEN_DEG, PRESS_DEG = 40.0, 30.0, 3.0  # magnet stoppers (frog's)
+# magnet stoppers: the frog's are 40° / 30°, but its small lip regions lose about a fifth of
+# that in the skin; the assistant's jaws move whole, so 4/5 of the frog's stoppers open the
+# re-rigged frog as wide as the hand-made one (and press 3° as it does)
+UPPER_OPEN_DEG, LOWER_OPEN_DEG, PRESS_DEG = 32.0, 24.0, 3.0
 MAGNET_STRENGTH = 0.5
 UPPER_REACH_DEG, LOWER_REACH_DEG = 10.0, 8.0
 LOWER_JAW_FRACTION = 0.3  # lower jaw depth below the mouth, as a fraction of its width
@@ -289,7 +292,16 @@ def propose_mouth(puppet: Puppet, left: Vec3, right: Vec3, hinge: Vec3 | None = 
     for j, (name, low, high, mask, sign, open_deg, reach_deg) in enumerate(jaws):
         mid_h = 0.5 * (low + high)
         half_h = 0.5 * (high - low)
-        nodes = [to_world(x, mid_h, depth_at(x, mid_h, mask)) for x in thirds]
+        hinge_depth = float((hinge_point - centre) @ f)
+        # the lower jaw ends at the hinge: a part of it behind the hinge would swing up into
+        # the upper jaw's back as the mouth opens; its region reaches from the hinge to past
+        # the lips' front, its bones a third of the way in from the front
+        behind = j == 1 and hinge_depth < front_at
+        if behind:
+            span = front_at - hinge_depth
+            nodes = [to_world(x, mid_h, front_at - span / 3.0) for x in thirds]
+        else:
+            nodes = [to_world(x, mid_h, depth_at(x, mid_h, mask)) for x in thirds]
         specs = [("left", nodes[1], nodes[0]), ("middle", nodes[1], nodes[2]),
                  ("right", nodes[2], nodes[3])]
         jaw_local = local_p[mask]
@@ -299,7 +311,8 @@ def propose_mouth(puppet: Puppet, left: Vec3, right: Vec3, hinge: Vec3 | None = 
             mid = 0.5 * (tail + end)
             mid_local = (mid - centre) @ frame
             across = GENEROUS * float(np.abs(jaw_local[:, 0] - mid_local[0]).max())
-            along = GENEROUS * float(np.abs(jaw_local[:, 2] - mid_local[2]).max())
+            along = (2.0 * span / 3.0 if behind else
+                     GENEROUS * float(np.abs(jaw_local[:, 2] - mid_local[2]).max()))
             # region axes: x across the mouth, y front-back, z vertical (the sharp slab)
             world_axes = np.column_stack([a, np.cross(up, a), up])
             orientation = quat_from_matrix(bone_frame(tail, end).T @ world_axes)
@@ -335,7 +348,7 @@ def propose_mouth(puppet: Puppet, left: Vec3, right: Vec3, hinge: Vec3 | None = 
     for b in bones[3:]:  # a point the slabs share (exactly on the plane) stays upper
         b.bound_points = np.setdiff1d(b.bound_points, clash)
     upper_points, lower_points = bound_sets[0], np.setdiff1d(bound_sets[1], clash)
-    missed = int(upper_mask.sum() - len(upper_points) + lower_mask.sum() - len(lower_points))
+    missed = int(np.count_nonzero(taken & (upper_mask | lower_mask)))
     if missed > 0:
         notes.append(f"{missed} jaw points are bound elsewhere already and stay with their "
                      "bones")

@@ -53,6 +53,20 @@ class InnerLayerParameters:
     inset: float = ranged(0.7, 0.0, 1.0)
 
 
+# The inner layer's size for a new puppet grows with the square root of the hull's vertex
+# count (a reduced model: a 500-vertex hull keeps about a quarter of its vertices, a
+# 60k-vertex sculpt gets about 1,500 points); a saved puppet keeps the count it was built with
+DENSITY_PER_SQRT_VERTEX = 6.0
+DEFAULT_COUNT_RANGE = (16, 2000)
+
+
+def default_inner_parameters(vertex_count: int) -> InnerLayerParameters:
+    """The inner-layer settings a new puppet from a mesh of ``vertex_count`` vertices gets."""
+    low, high = DEFAULT_COUNT_RANGE
+    count = round(DENSITY_PER_SQRT_VERTEX * float(np.sqrt(max(vertex_count, 0))))
+    return InnerLayerParameters(target_count=int(min(high, max(low, count))))
+
+
 @dataclass(eq=False)
 class InnerLayer:
     """The reduced model (THESIS §2): rigid points inside the hull near its medial surface.

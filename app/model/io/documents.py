@@ -7,7 +7,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from app.model.errors import MeshVolumeError, PuppetFileError
-from app.model.puppet import InnerLayerParameters, Puppet
+from app.model.puppet import InnerLayerParameters, Puppet, default_inner_parameters
 
 Progress = Callable[[float, str], None]
 
@@ -41,7 +41,8 @@ def puppet_from_mesh(
     unit_normalize: bool = False,
     progress: Progress | None = None,
 ) -> Puppet:
-    """A new puppet from a mesh file: the hull, its inner layer, an empty rig."""
+    """A new puppet from a mesh file: the hull, its inner layer (``parameters``, default:
+    :func:`default_inner_parameters` for the hull's size), an empty rig."""
     from app.model.inner_layer import build_inner_layer
     from app.model.io.mesh_io import load_mesh
 
@@ -50,7 +51,9 @@ def puppet_from_mesh(
     building = None if progress is None else (lambda f, text: progress(0.3 + 0.7 * f, text))
     hull = load_mesh(path, unit_normalize=unit_normalize, progress=loading)
     try:
-        inner = build_inner_layer(hull, parameters or InnerLayerParameters(), progress=building)
+        if parameters is None:  # a new puppet: the default density scales with the hull
+            parameters = default_inner_parameters(len(hull.vertices))
+        inner = build_inner_layer(hull, parameters, progress=building)
     except MeshVolumeError as exc:
         raise PuppetFileError(path, str(exc)) from None
     return Puppet(
