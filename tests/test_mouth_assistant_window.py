@@ -10,7 +10,7 @@ import json
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
-from PySide6.QtGui import QGuiApplication
+from PySide6.QtGui import QPainter
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QMessageBox
 from scene_support import needs_gl
@@ -52,8 +52,14 @@ def test_two_clicks_and_accept_make_suzanne_talk(qtbot, shared_meshes, tmp_path,
     def shot(name: str) -> None:
         qtbot.wait(100)
         path = tmp_path / f"assistant-{len(shots)}-{name}.png"
-        # the whole screen: the assistant is a window of its own, on top of the studio
-        assert QGuiApplication.primaryScreen().grabWindow(0).save(str(path))
+        # the studio (its GL views rendered) with the assistant, a window of its own, on top
+        image = window.grab().toImage()
+        if dialog.isVisible():
+            painter = QPainter(image)
+            painter.drawPixmap(dialog.geometry().topLeft() - window.geometry().topLeft(),
+                               dialog.grab())
+            painter.end()
+        assert image.save(str(path))
         shots.append(path)
 
     menu_action = window.findChild(type(window.mouth_assistant_action), "mouthAssistantAction")

@@ -166,6 +166,8 @@ class MainWindow(QMainWindow):
         timeline.matrix_provider = self.matrix_dock.matrix
         timeline.record_requested.connect(self._on_record_requested)
         timeline.status_message.connect(lambda text: self.statusBar().showMessage(text, 6000))
+        self.docks["skeletonDock"].status_message.connect(
+            lambda text: self.statusBar().showMessage(text, 10000))
 
     @property
     def glove_dock(self) -> DataGloveDock:

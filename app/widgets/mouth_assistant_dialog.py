@@ -43,6 +43,7 @@ class MouthAssistantDialog(QDialog):
         self.setObjectName("mouthAssistantDialog")
         self.setWindowTitle(self.tr("Mouth Puppet Assistant"))
         self.setModal(False)
+        self.setMinimumWidth(460)
         self.session = session
         self.view = front_view
         self.picks: list[np.ndarray] = []
@@ -112,6 +113,7 @@ class MouthAssistantDialog(QDialog):
                 "The proposal is shown in the views. Accept adds it as one undo step."))
         self.accept_button.setEnabled(self.proposal is not None)
         self.restart_button.setEnabled(bool(self.picks))
+        self.adjustSize()  # the wrapped texts change length: show them whole
 
     def _on_hinge_toggled(self, _checked: bool) -> None:
         self.picks = self.picks[:2]

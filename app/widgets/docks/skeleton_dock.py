@@ -7,6 +7,7 @@ from __future__ import annotations
 import copy
 
 import numpy as np
+from PySide6.QtCore import Signal
 from PySide6.QtWidgets import (
     QButtonGroup,
     QGridLayout,
@@ -49,6 +50,8 @@ def cut_edit(session: StudioSession, element_ids: list[int] | None) -> Edit | No
 
 
 class SkeletonDock(StudioDock):
+    status_message = Signal(str)  # what Show Cut / Cut found, for the status bar
+
     def __init__(self, session: StudioSession, parent: QWidget | None = None) -> None:
         super().__init__("skeletonDock", self.tr("Skeleton"), session, parent)
         self.describe_toggle(self.tr("Show or hide the skeleton and its connection list"))
@@ -184,10 +187,30 @@ class SkeletonDock(StudioDock):
     def _on_show_cut(self, shown: bool) -> None:
         self.session.set_layer("influence", shown or self.session.layers["influence"])
         self.session.set_layer("inner_points", shown)
+        plan = self.cut_plan() if shown else None
+        if plan is not None:  # the views highlight exactly these points (CutPlanItem)
+            self.status_message.emit(self.tr("Show Cut: {0}").format(plan.message()))
+
+    def cut_plan(self):
+        """What Cut would bind now: to the selected element, or to all (None: no layer)."""
+        from app.model.cut_report import plan_cut
+
+        puppet = self.session.puppet
+        if puppet.inner_layer is None:
+            return None
+        selected = self.session.selected_element
+        chosen = [selected] if selected is not None and puppet.rig.has_element(selected) \
+            else None
+        return plan_cut(puppet.rig, puppet.inner_layer.points, chosen)
 
     def cut(self) -> None:
-        """Bind the selected element (all elements when none is selected), one undo step."""
+        """Bind the selected element (all elements when none is selected), one undo step;
+        the status bar says how many points went to which bone, and warns when none did or
+        when points lie in two regions."""
+        plan = self.cut_plan()
         selected = self.session.selected_element
         edit = cut_edit(self.session, None if selected is None else [selected])
         if edit is not None:
             self.session.push(edit)
+        if plan is not None:
+            self.status_message.emit(plan.message())

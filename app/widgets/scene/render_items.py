@@ -225,6 +225,38 @@ class InnerPointsItem(RenderItem):
         return rigid_points(pts, _colors(INNER_POINT, len(pts)), point_owners(ctx.puppet), 4.0)
 
 
+CUT_PLAN = (0.20, 1.00, 0.45)  # Show Cut: a point Cut will bind
+CUT_CONTESTED = (1.00, 0.55, 0.10)  # ... one that lies in two regions (goes to the deepest)
+
+
+class CutPlanItem(RenderItem):
+    """Show Cut: exactly the points Cut will bind — to the selected element, or to every
+    element when none is selected (what the Cut button then does) — larger and bright, the
+    ones lying in two regions orange (:func:`app.model.cut_report.plan_cut`)."""
+
+    layer = "inner_points"
+    name = "cut plan"
+    depends_on = frozenset({RIG, SELECTION, INFLUENCE})
+
+    def batches(self, ctx: SceneContext) -> list[Batch]:
+        from app.model.cut_report import plan_cut
+
+        layer = ctx.puppet.inner_layer
+        rig = ctx.puppet.rig
+        if layer is None or not len(layer.points) or not (rig.bones or rig.boxes):
+            return []
+        selected = ctx.layout.selected_element
+        chosen = [selected] if selected is not None and rig.has_element(selected) else None
+        plan = plan_cut(rig, layer.points, chosen)
+        idx = plan.points
+        if not idx.size:
+            return []
+        pts = np.asarray(layer.points, dtype=np.float64)[idx]
+        colors = _colors(CUT_PLAN, len(idx))
+        colors[np.isin(idx, plan.contested)] = CUT_CONTESTED
+        return rigid_points(pts, colors, point_owners(ctx.puppet)[idx], 8.0)
+
+
 class BoundPointsItem(RenderItem):
     """Bound points coloured by their element (a stable palette by element id)."""
 
@@ -540,7 +572,8 @@ class HandItem(RenderItem):
 
 def default_items() -> list[RenderItem]:
     """Back to front: wire and points first, gizmos last."""
-    return [WireframeItem(), InnerPointsItem(), BoundPointsItem(), BoxesItem(), BonesItem(),
+    return [WireframeItem(), InnerPointsItem(), CutPlanItem(), BoundPointsItem(), BoxesItem(),
+            BonesItem(),
             EffectorsItem(), InfluenceItem(), RangesItem(), LinkAxesItem(), MagnetsItem(),
             HandItem()]
 
