@@ -49,12 +49,12 @@ def test_two_clicks_and_accept_make_suzanne_talk(qtbot, shared_meshes, tmp_path,
     qtbot.waitExposed(window)
     shots = []
 
-    def shot(name: str) -> None:
+    def shot(name: str, with_dialog: bool = True) -> None:
         qtbot.wait(100)
         path = tmp_path / f"assistant-{len(shots)}-{name}.png"
         # the studio (its GL views rendered) with the assistant, a window of its own, on top
         image = window.grab().toImage()
-        if dialog.isVisible():
+        if with_dialog:  # (accepted, the dialog is gone)
             painter = QPainter(image)
             painter.drawPixmap(dialog.geometry().topLeft() - window.geometry().topLeft(),
                                dialog.grab())
@@ -91,7 +91,7 @@ def test_two_clicks_and_accept_make_suzanne_talk(qtbot, shared_meshes, tmp_path,
     click(qtbot, dialog.accept_button, 5, 5)
     assert stack.count() == 1 and len(window.session.puppet.rig.bones) == 6
     assert "upper jaw" in window.statusBar().currentMessage()
-    shot("accepted")
+    shot("accepted", with_dialog=False)
 
     saved = tmp_path / "suzanne.xml"
     assert window.save_as(saved)

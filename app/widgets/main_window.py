@@ -395,6 +395,11 @@ class MainWindow(QMainWindow):
         self.session.layer_toggled.connect(
             lambda n, shown: self.layer_actions[n].setChecked(shown))
         options_menu.addAction(self.docks["skinSimulationDock"].toggleViewAction())
+        self.inner_layer_action = self._action(
+            "innerLayerAction", self.tr("&Inner Layer…"),
+            self.tr("The inner layer's density and inset, and a rebuild with them"),
+            lambda: self.open_inner_layer_dialog())
+        options_menu.addAction(self.inner_layer_action)
         self.live_out_action = self._action(
             "liveOutAction", self.tr("Stream over &VMC/OSC"),
             self.tr("While performing, send every frame to {0}:{1} over VMC/OSC (UDP) so other "
@@ -564,6 +569,15 @@ class MainWindow(QMainWindow):
     @property
     def source_path(self) -> Path | None:
         return self._source_path
+
+    def open_inner_layer_dialog(self):
+        from app.widgets.inner_layer_dialog import InnerLayerDialog
+
+        dialog = InnerLayerDialog(self.session, self)
+        dialog.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        self.inner_layer_dialog = dialog
+        dialog.show()
+        return dialog
 
     def open_mouth_assistant(self):
         """Show the front view and the mouth-puppet assistant beside it (non-modal)."""
