@@ -144,8 +144,12 @@ class MouthAssistantDialog(QDialog):
                 self.summary_label.setText(self.proposal.summary() + (f". {notes}" if notes
                                                                       else "."))
         elif self.picks:
-            self.summary_label.setText(self.tr("{0} of {1} points picked.").format(
-                len(self.picks), self.wanted))
+            names = [self.tr("left corner"), self.tr("right corner"), self.tr("hinge")]
+            where = "; ".join(
+                self.tr("{0} at ({1:.3g}, {2:.3g}, {3:.3g})").format(names[i], *p)
+                for i, p in enumerate(self.picks))
+            self.summary_label.setText(self.tr("{0} of {1} points picked: {2}.").format(
+                len(self.picks), self.wanted, where))
         else:
             self.summary_label.setText("")
         self._refresh()
