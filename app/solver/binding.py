@@ -180,6 +180,7 @@ def smooth_vertex_weights(
     vertex_to_inner: np.ndarray, falloff: float | None = None,
     rigid: Iterable[int] = (), max_influences: int = MAX_INFLUENCES,
     apart: Iterable[tuple[Iterable[int], Iterable[int]]] = (),
+    apart_keep: np.ndarray | None = None,
 ) -> VertexWeights:
     """Weights that blend smoothly across element borders (no staircase, fig. 6.7).
 
@@ -190,10 +191,12 @@ def smooth_vertex_weights(
     largest ``max_influences`` are kept and normalised. Vertices of a ``rigid`` element keep
     weight 1 on it, and it reaches no other vertex: a rigid section where the artist asks.
 
-    ``apart`` lists pairs of element groups that never blend into each other's vertices (a
-    mouth's two jaws): a vertex owned by one group takes no weight from the other. Where the
-    lips of a closed mouth touch (no slit between them) the geodesic kernel would otherwise
-    hand each lip half the other's motion, and the mouth could hardly open."""
+    ``apart`` lists pairs of element groups that do not blend into each other's vertices (a
+    mouth's two jaws): a vertex owned by one group keeps only ``apart_keep[v]`` (0..1,
+    default 0) of the weight the other would give it. Where the lips of a closed mouth touch
+    (no slit between them) the geodesic kernel would otherwise hand each lip half the other's
+    motion, and the mouth could hardly open; at the hinge, where the jaws are joined, they
+    should still blend (keep 1 there)."""
     verts = np.asarray(vertices, dtype=np.float64)
     n = len(verts)
     if falloff is None:
@@ -225,8 +228,10 @@ def smooth_vertex_weights(
         cols_b = [column_of[e] for e in group_b if e in column_of]
         if not cols_a or not cols_b:
             continue
-        raw[np.ix_(np.isin(owner, cols_a), cols_b)] = 0.0
-        raw[np.ix_(np.isin(owner, cols_b), cols_a)] = 0.0
+        keep = np.zeros(n) if apart_keep is None else np.asarray(apart_keep, dtype=np.float64)
+        for mine, other in ((cols_a, cols_b), (cols_b, cols_a)):
+            rows = np.flatnonzero(np.isin(owner, mine))
+            raw[np.ix_(rows, other)] *= keep[rows, None]
     m = min(max_influences, raw.shape[1])
     columns = np.argsort(-raw, axis=1, kind="stable")[:, :m]
     weights = np.take_along_axis(raw, columns, axis=1)

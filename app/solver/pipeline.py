@@ -126,12 +126,15 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
     inner_rest = verts  # inner mass points at rest: see app.solver.skin
     pairs = lip_pairs_from_rig(puppet.rig) if lip_pairs is None else list(lip_pairs)
     if weights is None:
-        # the jaws of a mouth do not blend into each other (closed mouths have no slit)
+        # the jaws of a mouth do not blend into each other near the lips (a closed mouth has
+        # no slit between them), only near the hinge
         apart = [(puppet.rig.connection_elements(a), puppet.rig.connection_elements(b))
                  for a, b in pairs]
+        keep = lip_blend_keep(puppet, verts, {c for pair in pairs for c in pair})
         weights = smooth_vertex_weights(bound_sets(puppet.rig), verts, faces,
                                         layer.vertex_to_inner, falloff=falloff, rigid=rigid,
-                                        apart=apart)
+                                        apart=apart if keep is not None else (),
+                                        apart_keep=keep)
     if layers is None:
         layers = spring_layers(params)
     skin = build_puppet_skin(verts, faces, layer.outer_offsets, params, layers)
@@ -143,6 +146,47 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
                         inner_rest=np.ascontiguousarray(inner_rest.T), skin=skin,
                         collision=coll, lip_sides=sides, ffd_joints=list(ffd_joints),
                         backend=backend)
+
+
+LIPS_APART = (0.6, 0.9)  # lip blending fades out between these fractions of the way to the lips
+
+
+def lip_blend_keep(puppet: Puppet, vertices: np.ndarray, connections: set[int]
+                   ) -> np.ndarray | None:
+    """Per hull vertex, how much of the other jaw's weight it keeps (1 blends as anywhere
+    else, 0 not at all): measured along the line from the hand's rotation point (the hinge)
+    to the mean fingertip of the fingers driving the jaws, full up to 60 % of the way to the
+    lips, none from 90 % on, smooth between. None without a hand model on those jaws."""
+    tips = [puppet.hand.fingertips[f.finger] for f in puppet.fingers
+            if f.active and f.related_conn in connections]
+    if not tips:
+        return None
+    pivot = np.asarray(puppet.hand.rotation_point, dtype=np.float64)
+    reach = np.mean(np.asarray(tips, dtype=np.float64), axis=0) - pivot
+    length = float(np.linalg.norm(reach))
+    if length < 1e-12:
+        return None
+    v = np.asarray(vertices, dtype=np.float64)
+    along = (v - pivot) @ (reach / length) / length
+    lo, hi = LIPS_APART
+    t = _smoothstep((along - lo) / (hi - lo))
+    # ... and only between the fingers across the mouth: beyond its corners the jaws are
+    # joined (cheeks) and blend as anywhere else
+    tips_arr = np.asarray(tips, dtype=np.float64)
+    lateral = np.asarray(puppet.hand.fingertips[1] - puppet.hand.fingertips[4], np.float64)
+    if np.linalg.norm(lateral) > 1e-12:
+        axis = lateral / np.linalg.norm(lateral)
+        centre = float(tips_arr.mean(axis=0) @ axis)
+        span = max(float(np.abs(tips_arr @ axis - centre).max()), 1e-9)
+        side = np.abs(v @ axis - centre) / span
+        t = t * (1.0 - _smoothstep((side - 0.9) / 0.4))
+    return 1.0 - t
+
+
+def _smoothstep(x: np.ndarray) -> np.ndarray:
+    """0 below 0, 1 above 1, smooth between (no crease where a fade starts or ends)."""
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
 
 
 def finger_hand_rotation(pipe: SkinPipeline, connection_mask: np.ndarray,
