@@ -56,10 +56,13 @@ IDENTITY4.setflags(write=False)
 
 
 def history_length(max_sweeps: int, restarts: int) -> int:
-    """Sweeps one solve may take: whole descents from the start, from rest and from the
-    pooled restarts, and a short screening descent per restart (``ccd_kernels.ccd_solve``)."""
+    """Sweeps one solve may take: whole descents from the start, from rest, from the pooled
+    restarts, the basin hops and the limit flips, and a short screening descent per restart,
+    hop and flip (``ccd_kernels.ccd_solve``); the history buffer must hold them all."""
     most = K.NEAR_FACTOR * restarts
-    return max(1, max_sweeps) * (2 + K.POOL + min(most, K.HOPS)) + most * K.SCREEN_SWEEPS
+    flips = K.FLIPS if restarts > 0 else 0  # each screened, and perhaps run down in full
+    return (max(1, max_sweeps) * (2 + K.POOL + min(most, K.HOPS) + flips)
+            + (most + 1 + min(most, K.HOPS) + flips) * K.SCREEN_SWEEPS)
 
 
 class Workspace:
@@ -86,6 +89,8 @@ class Workspace:
         self.cons = np.zeros((joints, 2, 3))
         self.ncons = np.zeros(joints, dtype=np.int64)
         self.pool, self.pool_e = np.zeros((K.POOL, n)), np.zeros(K.POOL)
+        # the Newton polish's system: Hessian, right-hand side, scratch, axes and columns
+        self.H = np.zeros((k, k + 8))
         self.n, self.m = n, m
         self.sweep_args = (self.R, self.P, self.M, self.T, self.Rj, self.Rk, self.qtmp, self.E,
                            self.Ue, self.parts)
@@ -93,7 +98,7 @@ class Workspace:
                            self.qtmp, self.E, self.Ue, self.best, self.gbest, self.start, self.J,
                            self.A, self.rhs, self.y, self.active, self.history, self.mask,
                            self.parts, self.trial, self.pool, self.pool_e, self.step,
-                           self.cons, self.ncons)
+                           self.cons, self.ncons, self.H)
         self.dls_args = (self.R0, self.p0, self.R, self.P, self.M, self.T, self.Rj, self.E,
                          self.Ue, self.best, self.J, self.A, self.rhs, self.y, self.active,
                          self.mask, self.qtmp, self.parts, self.step, self.cons, self.ncons)
