@@ -8,7 +8,7 @@ import copy
 import numpy as np
 from conftest import PUPPETS
 
-from app.model.cut_report import plan_cut
+from app.solver.cut_report import plan_cut
 from app.model.io.puppet_xml import load_puppet
 from app.model.rig import Bone, Superquadric
 from app.solver.binding import cut

@@ -8,7 +8,7 @@ import numpy as np
 from conftest import PUPPETS
 
 from app.model.edits import EditHistory
-from app.model.inner_layer_edit import rebuild_inner_layer_edit
+from app.solver.inner_layer_edit import rebuild_inner_layer_edit
 from app.model.io.puppet_xml import load_puppet, save_puppet
 from app.model.puppet import InnerLayerParameters
 from app.solver.binding import element_r

@@ -194,7 +194,7 @@ class SkeletonDock(StudioDock):
 
     def cut_plan(self):
         """What Cut would bind now: to the selected element, or to all (None: no layer)."""
-        from app.model.cut_report import plan_cut
+        from app.solver.cut_report import plan_cut
 
         puppet = self.session.puppet
         if puppet.inner_layer is None:

@@ -232,14 +232,14 @@ CUT_CONTESTED = (1.00, 0.55, 0.10)  # ... one that lies in two regions (goes to 
 class CutPlanItem(RenderItem):
     """Show Cut: exactly the points Cut will bind — to the selected element, or to every
     element when none is selected (what the Cut button then does) — larger and bright, the
-    ones lying in two regions orange (:func:`app.model.cut_report.plan_cut`)."""
+    ones lying in two regions orange (:func:`app.solver.cut_report.plan_cut`)."""
 
     layer = "inner_points"
     name = "cut plan"
     depends_on = frozenset({RIG, SELECTION, INFLUENCE})
 
     def batches(self, ctx: SceneContext) -> list[Batch]:
-        from app.model.cut_report import plan_cut
+        from app.solver.cut_report import plan_cut
 
         layer = ctx.puppet.inner_layer
         rig = ctx.puppet.rig
