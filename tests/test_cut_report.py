@@ -8,10 +8,10 @@ import copy
 import numpy as np
 from conftest import PUPPETS
 
-from app.solver.cut_report import plan_cut
 from app.model.io.puppet_xml import load_puppet
 from app.model.rig import Bone, Superquadric
 from app.solver.binding import cut
+from app.solver.cut_report import plan_cut
 from app.widgets.scene.layout import SceneLayout
 from app.widgets.scene.render_items import CUT_CONTESTED, CUT_PLAN, CutPlanItem, SceneContext
 

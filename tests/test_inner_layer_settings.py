@@ -8,10 +8,10 @@ import numpy as np
 from conftest import PUPPETS
 
 from app.model.edits import EditHistory
-from app.solver.inner_layer_edit import rebuild_inner_layer_edit
 from app.model.io.puppet_xml import load_puppet, save_puppet
 from app.model.puppet import InnerLayerParameters
 from app.solver.binding import element_r
+from app.solver.inner_layer_edit import rebuild_inner_layer_edit
 
 
 def test_rebuild_changes_the_density_recuts_and_undoes_in_one_step(tmp_path):

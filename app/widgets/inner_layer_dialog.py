@@ -17,9 +17,9 @@ from PySide6.QtWidgets import (
 )
 
 from app.model.errors import MeshVolumeError
-from app.solver.inner_layer_edit import rebuild_inner_layer_edit
 from app.model.puppet import InnerLayerParameters
 from app.model.ranges import range_of
+from app.solver.inner_layer_edit import rebuild_inner_layer_edit
 from app.widgets.session import StudioSession
 
 
