@@ -416,7 +416,12 @@ def perform(path: Path, device_spec: str, seconds: float, script: str | None = N
         print(f"  latency p50 {report.latency_p50_ms:.2f} ms, p99 {report.latency_p99_ms:.2f} ms")
         print(f"  mouth opening follows the hand: correlation {report.mouth_open_corr:.3f}, "
               f"widest {report.mouth_open_max_deg:.1f}°")
-        print(f"  lip crossings: {report.lip_crossings}")
+        print(f"  lip crossings: {report.lip_crossings} checked frames "
+              f"(at most {report.lip_intersections_max} triangle pairs through each other)")
+        print(f"  skin folds: at most {report.self_intersections_max} crossing triangle pairs "
+              f"({report.self_intersections_rest} at rest)")
+        if report.skin_recoveries:
+            print(f"  skin put back to its last good state {report.skin_recoveries} times")
         if report.ended:
             print(f"  stopped early: {report.ended}")
         if report.record:

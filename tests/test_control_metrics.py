@@ -7,7 +7,13 @@ import numpy as np
 from conftest import PUPPETS
 
 from app.control.hand_in_puppet import rotation_about
-from app.control.metrics import LipCrossingTest, aperture, closest_points, correlation
+from app.control.metrics import (
+    LipCrossingTest,
+    LipIntersections,
+    aperture,
+    closest_points,
+    correlation,
+)
 from app.devices.frame import GloveFrame
 from app.model.io.puppet_xml import load_puppet
 from app.solver.collision import max_penetration
@@ -28,6 +34,22 @@ def test_the_lip_test_sees_lips_driven_through_each_other_and_agrees_with_the_so
     reference = max_penetration(verts, pipe.rest_vertices, pipe.faces, upper, lower,
                                 radius=lips.radius)
     assert 0.5 * reference < depth < 2.0 * reference  # same finding, its own search
+
+
+def test_the_exact_lip_count_sees_a_jaw_driven_through_the_other_and_none_at_rest():
+    pipe = build_pipeline(load_puppet(PUPPETS / "frog.xml"), collision=False)
+    lips = LipIntersections(pipe.rest_vertices, pipe.faces, pipe.lip_sides)
+    assert lips.rest == 0  # shut at rest, touching is not crossing
+    hinge = np.array([0.0, 0.95, -0.14])
+    jaw = rotation_about(hinge, np.array([1.0, 0.0, 0.0]), -np.radians(25))  # lower jaw up
+    for _ in range(24):
+        verts = run_frame(pipe, np.array([3, 4, 5]), np.repeat(jaw[None], 3, 0))
+    assert lips.count(verts) > 10
+    opened = rotation_about(hinge, np.array([1.0, 0.0, 0.0]), np.radians(25))  # and open
+    for _ in range(24):
+        verts = run_frame(pipe, np.array([3, 4, 5]), np.repeat(opened[None], 3, 0))
+    assert lips.count(verts) == 0
+    assert lips.count(np.full_like(verts, np.nan)) == 0  # a blown-up frame is never counted
 
 
 def test_closest_points_on_triangles():

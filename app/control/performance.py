@@ -36,7 +36,13 @@ from app.control.hand_in_puppet import (
     eq61_shares,
     openness,
 )
-from app.control.metrics import LipCrossingTest, MouthGauge, aperture, correlation
+from app.control.metrics import (
+    LipCrossingTest,
+    LipIntersections,
+    MouthGauge,
+    aperture,
+    correlation,
+)
 from app.control.multi_mouse import MouseParams, MultiMouse
 from app.control.puppet_motion import MotionParams, PuppetMotion
 from app.devices.base import DeviceError, GloveDevice
@@ -52,7 +58,14 @@ from app.model.puppet import Puppet
 from app.model.skin_parameters import SkinSolver
 from app.solver.binding import connection_vertex_mask
 from app.solver.kinematics import element_transforms, rest_state
-from app.solver.pipeline import HandRotation, SkinPipeline, build_pipeline, run_frame
+from app.solver.pipeline import (
+    HandRotation,
+    SkinPipeline,
+    build_pipeline,
+    remember_good_state,
+    run_frame,
+)
+from app.solver.triangle_intersection import count_crossings
 
 RATE_HZ = 120.0
 # Bends for performing (DEVICES.md "Filtering": raise beta until fast moves stop lagging):
@@ -60,6 +73,8 @@ RATE_HZ = 120.0
 # these, while a still hand keeps under 40 % of its raw jitter (the defaults: ~30 %).
 PERFORMANCE_BEND = OneEuroParams(min_cutoff=1.5, beta=8.0, d_cutoff=2.0)
 WARMUP_FRAMES = 3  # compile / warm the skin kernels before the first timed frame
+LIP_CHECK_HZ = 30.0  # perform's exact lip test runs on this many frames a second
+FOLD_CHECK_HZ = 10.0  # ... and the whole hull's self-intersection count on this many
 SKIN_BLOWN_UP = 10.0  # skin vertices this many model sizes from the rest pose: diverged
 
 
@@ -197,6 +212,7 @@ class Performance:
                 current[...] = value
             else:
                 setattr(system, name, np.array(value, copy=True))
+        remember_good_state(self.pipe)
         self.index = 0
         self.filter.reset()
         self.hand.reset()
@@ -481,7 +497,7 @@ class PerformanceReport:
     cpu_p50_ms: float
     cpu_p99_ms: float
     mouth_open_corr: float
-    lip_crossings: int
+    lip_crossings: int  # checked frames in which a lip triangle passes through the other lip
     max_penetration: float
     mouth_open_max_deg: float
     rate_hz: float
@@ -493,6 +509,10 @@ class PerformanceReport:
     held_frames: int
     record: str | None = None
     ended: str | None = None  # why the run stopped early: the take or video ended
+    lip_intersections_max: int = 0  # most lip-through-lip triangle pairs in a checked frame
+    self_intersections_rest: int = 0  # the hull's crossing triangle pairs at rest
+    self_intersections_max: int = 0  # ... and the most in a checked frame
+    skin_recoveries: int = 0  # frames whose skin was put back to its last good state
     vertices: list[np.ndarray] = field(default_factory=list, repr=False)
 
     def to_json(self) -> dict:
@@ -525,11 +545,19 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
     recorder = TakeRecorder(device.info) if record is not None else None
     gauge = perf.mouth_gauge() if measure else None
     lips = perf.lip_test() if measure and perf.pipe.lip_sides else None
+    exact_lips = (LipIntersections(perf.pipe.rest_vertices, perf.pipe.faces, perf.pipe.lip_sides)
+                  if lips is not None else None)
+    faces = perf.pipe.faces
+    folds_at_rest = count_crossings(perf.pipe.rest_vertices, faces) if measure else 0
+    # the exact tests cost milliseconds a frame: lips are checked at 30 Hz, the whole hull at
+    # 10 Hz (as a viewer would see the frames; the latency path never pays for either)
+    lip_every = max(1, round(rate / LIP_CHECK_HZ))
+    fold_every = max(1, round(rate / FOLD_CHECK_HZ))
     latencies: list[float] = []
     cpu: list[float] = []
     apertures: list[float] = []
     angles: list[float] = []
-    counts = {"crossings": 0, "held": 0}
+    counts = {"crossings": 0, "held": 0, "lip_pairs": 0, "folds": 0, "seen": 0}
     worst = [0.0]
     pacing = "unpaced, simulated time" if not getattr(device, "paced", True) \
         else "paced by the device"
@@ -552,9 +580,15 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
             if gauge is not None:
                 angles.append(gauge.angle(snap.vertices))
             if lips is not None:
-                depth = lips.penetration(snap.vertices)
-                worst[0] = max(worst[0], depth)
-                counts["crossings"] += depth > lips.tolerance
+                worst[0] = max(worst[0], lips.penetration(snap.vertices))
+            seen = counts["seen"]
+            counts["seen"] += 1
+            if exact_lips is not None and seen % lip_every == 0:
+                pairs = exact_lips.count(snap.vertices)
+                counts["crossings"] += pairs > exact_lips.rest
+                counts["lip_pairs"] = max(counts["lip_pairs"], pairs)
+            if seen % fold_every == 0 and np.isfinite(snap.vertices).all():
+                counts["folds"] = max(counts["folds"], count_crossings(snap.vertices, faces))
 
     reader = SteppedReader(device, rate, reconnect_interval)
     # the calibration is the performance's own (the puppet's profile, or the one given)
@@ -588,4 +622,6 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
         rate_hz=rate, simulated_seconds=len(latencies) / rate,
         wall_seconds=time.perf_counter() - wall, device=device.info.spec, pacing=pacing,
         losses=reader.losses, held_frames=counts["held"], record=saved, ended=reader.ended,
+        lip_intersections_max=counts["lip_pairs"], self_intersections_rest=folds_at_rest,
+        self_intersections_max=counts["folds"], skin_recoveries=perf.pipe.recoveries,
         vertices=kept)

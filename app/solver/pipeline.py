@@ -112,6 +112,15 @@ def _state(system) -> tuple[np.ndarray, ...]:
     return (system.pos, system.prev, system.vel, system.anchor_target, system.explicit_h)
 
 
+def remember_good_state(pipe: SkinPipeline) -> None:
+    """The skin's present state is the one a blow-up goes back to (after a reset), and the
+    recovery count starts again."""
+    for keep, now in zip(pipe._good, _state(pipe.skin.system), strict=True):
+        np.copyto(keep, now)
+    pipe.recoveries = 0
+    pipe.recovered = False
+
+
 def _keep_or_restore(pipe: SkinPipeline) -> None:
     """After a frame: a sane state becomes the last good one; a non-finite or blown-up one
     (NaN fails the comparison too) is replaced by it, so no frame ever shows NaN."""
