@@ -18,9 +18,9 @@ from app.control.performance import ClockedSimulatedGlove, Performance, perform
 from app.model.edits import EditHistory
 from app.model.io.documents import puppet_from_mesh
 from app.model.io.puppet_xml import load_puppet, save_puppet
-from app.model.mouth_assistant import KNUCKLE_AXIS, MouthAssistantError, propose_mouth
 from app.model.puppet import Puppet
 from app.solver.binding import smooth_vertex_weights
+from app.solver.mouth_assistant import KNUCKLE_AXIS, MouthAssistantError, propose_mouth
 
 SUZANNE_CORNERS = ((-2.74, 0.435), (-2.25, 0.435))  # front-view x, y of the mouth corners
 FROG_CORNERS = ((0.52, 0.95), (-0.52, 0.95))
@@ -78,7 +78,7 @@ def test_one_undo_step_adds_two_glove_driven_jaws_that_split_at_the_mouth(bare_f
     assert heights[upper].min() > 0.9 and heights[lower].max() < 1.0
     assert len(upper) > 100 and len(lower) > 50
     # pressing Cut again binds the same points: the regions alone say where the jaws are
-    from app.model.cut import cut_bones
+    from app.solver.cut import cut_bones
 
     kept = {b.id: b.bound_points.copy() for b in rig.bones.values()}
     cut_bones(rig, puppet.inner_layer.points)

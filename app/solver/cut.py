@@ -18,6 +18,14 @@ def bone_influence_r(points: np.ndarray, bone: Bone) -> np.ndarray:
     return superquadric_r(local, region.radii, region.e, region.n)
 
 
+def region_depths(inner_points: np.ndarray, bones: list[Bone]) -> np.ndarray:
+    """(bones, points) eq. 3.1 depth of every point in every bone's region (< 1 inside).
+    Rounded before anyone compares them: a point on the joint between two mirror-image regions
+    is equally deep in both, and last-bit differences between CPUs must not pick the bone (the
+    tie goes to the first bone on every machine)."""
+    return np.round(np.stack([bone_influence_r(inner_points, bone) for bone in bones]), 9)
+
+
 def cut_bones(rig: Rig, inner_points: np.ndarray) -> None:
     """Bind every bone's points and set its CUTMARK.
 
@@ -26,10 +34,7 @@ def cut_bones(rig: Rig, inner_points: np.ndarray) -> None:
     bones = sorted(rig.bones.values(), key=lambda b: b.id)
     if not bones:
         return
-    # Rounded before comparing: a point on the joint between two mirror-image regions is
-    # equally deep in both, and last-bit differences between CPUs must not pick the bone
-    # (the tie goes to the lower id on every machine).
-    r = np.round(np.stack([bone_influence_r(inner_points, bone) for bone in bones]), 9)
+    r = region_depths(inner_points, bones)
     deepest = np.argmin(r, axis=0)
     for row, bone in enumerate(bones):
         bone.bound_points = np.flatnonzero((deepest == row) & (r[row] < 1.0)).astype(np.int64)

@@ -10,6 +10,7 @@ import copy
 import numpy as np
 
 from app.model.edits import CompoundEdit, Edit, SetAttribute
+from app.model.events import Topic
 from app.model.inner_layer import ProgressCallback, build_inner_layer
 from app.model.puppet import InnerLayerParameters, Puppet
 from app.solver.binding import cut
@@ -29,12 +30,12 @@ def rebuild_inner_layer_edit(puppet: Puppet, parameters: InnerLayerParameters,
         e.bound_points = np.zeros(0, dtype=np.int64)
     if was_cut:
         cut(trial, layer.points, was_cut)
-    edits: list[Edit] = [SetAttribute(puppet, "inner_layer", layer, topic="binding",
+    edits: list[Edit] = [SetAttribute(puppet, "inner_layer", layer, topic=Topic.BINDING,
                                       text="Rebuild inner layer")]
     for table in ("bones", "boxes"):
         for eid, element in getattr(puppet.rig, table).items():
             new = getattr(trial, table)[eid]
             if not np.array_equal(new.bound_points, element.bound_points):
                 edits.append(SetAttribute(element, "bound_points", new.bound_points,
-                                          topic="binding"))
+                                          topic=Topic.BINDING))
     return CompoundEdit(edits, text="Rebuild inner layer")

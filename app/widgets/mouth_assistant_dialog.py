@@ -24,7 +24,7 @@ from PySide6.QtWidgets import (
 )
 
 from app.model.edits import Edit
-from app.model.mouth_assistant import MouthAssistantError, MouthProposal, propose_mouth
+from app.solver.mouth_assistant import MouthAssistantError, MouthProposal, propose_mouth
 from app.widgets.scene import picking
 from app.widgets.scene.editor_viewport import SceneViewport
 from app.widgets.session import StudioSession

@@ -37,12 +37,13 @@ from dataclasses import dataclass, field
 import numpy as np
 import trimesh
 
-from app.model.cut import bone_influence_r
 from app.model.edits import AddItem, CompoundEdit, Edit, SetAttribute
+from app.model.events import Topic
 from app.model.geometry import Vec3, quat_from_matrix
 from app.model.hand import FingerObject, HandModel
 from app.model.puppet import Puppet
 from app.model.rig import Bone, Connection, Link, LinkType, Magnet, Rig, Superquadric, bone_frame
+from app.solver.cut import region_depths
 
 # The hand's knuckle line: the jaws hinge about it (hand_in_puppet.LATERAL_AXIS; the model
 # does not import the control layer, a test checks the two agree).
@@ -118,9 +119,9 @@ class MouthProposal:
         edits: list[Edit] = [AddItem("bones", b) for b in self.bones]
         edits += [AddItem("links", link) for link in self.links]
         edits += [AddItem("connections", c) for c in self.connections]
-        edits.append(SetAttribute(puppet, "hand", self.hand, topic="hand",
+        edits.append(SetAttribute(puppet, "hand", self.hand, topic=Topic.HAND,
                                   text="Place the hand model"))
-        edits.append(SetAttribute(puppet, "fingers", self.fingers, topic="fingers",
+        edits.append(SetAttribute(puppet, "fingers", self.fingers, topic=Topic.FINGERS,
                                   text="Connect the fingers"))
         return CompoundEdit(edits, text="Mouth puppet assistant")
 
@@ -337,7 +338,7 @@ def propose_mouth(puppet: Puppet, left: Vec3, right: Vec3, hinge: Vec3 | None = 
                                 name=name, extern_control=True,
                                 conn_matrix_id=len(rig.connections) + j))
         # "Cut" on these three bones: each point to the region it lies deepest in
-        r = np.stack([bone_influence_r(points, b) for b in jaw])
+        r = region_depths(points, jaw)  # exactly as Cut compares them
         deepest = np.argmin(r, axis=0)
         inside = (r.min(axis=0) < 1.0) & ~taken
         for row, b in enumerate(jaw):
