@@ -4,92 +4,92 @@
 <context>
     <name>ActionsDock</name>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="30"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="31"/>
         <source>Actions</source>
         <translation>Aktionen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="31"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="32"/>
         <source>Show or hide the animation modes and rotation switch</source>
         <translation>Animationsmodi und Rotationsschalter ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="41"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="42"/>
         <source>Mode</source>
         <translation>Modus</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="42"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="43"/>
         <source>What a drag in the viewports does</source>
         <translation>Was ein Ziehen in den Ansichten bewirkt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="47"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="48"/>
         <source>Edit Rig</source>
         <translation>Rig bearbeiten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="48"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="49"/>
         <source>Drags edit bones, handles and ranges</source>
         <translation>Ziehen bearbeitet Knochen, Griffe und Bereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="49"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="50"/>
         <source>Animation Mode</source>
         <translation>Animationsmodus</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="50"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="51"/>
         <source>Moves go to the puppet: drag a part to pose it</source>
         <translation>Bewegungen gehen an die Puppe: ein Teil ziehen, um es zu posieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="51"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="52"/>
         <source>Kinematic Animation</source>
         <translation>Kinematische Animation</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="52"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="53"/>
         <source>Drag an end effector and the whole chain follows (CCD)</source>
         <translation>Einen Endeffektor ziehen, die ganze Kette folgt (CCD)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="63"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="64"/>
         <source>Rotation switch</source>
         <translation>Rotationsschalter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="64"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="65"/>
         <source>The rotation axes of the current effector&apos;s joint</source>
         <translation>Die Drehachsen des Gelenks des aktuellen Effektors</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="70"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="71"/>
         <source>Let the joint turn about its {0} axis</source>
         <translation>Das Gelenk um seine {0}-Achse drehen lassen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="75"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="76"/>
         <source>Axes</source>
         <translation>Achsen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="76"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="77"/>
         <source>Degrees of freedom of the joint</source>
         <translation>Freiheitsgrade des Gelenks</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="78"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="79"/>
         <source>DOF</source>
         <translation>FG</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="81"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="82"/>
         <source>Working range: the most the joint turns in one solver step</source>
         <translation>Arbeitsbereich: wie weit sich das Gelenk höchstens in einem Löserschritt dreht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/actions_dock.py" line="87"/>
+        <location filename="../app/widgets/docks/actions_dock.py" line="88"/>
         <source>Working range</source>
         <translation>Arbeitsbereich</translation>
     </message>
@@ -97,167 +97,167 @@
 <context>
     <name>ConnectionMatrixDock</name>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="43"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="44"/>
         <source>Connection Matrix</source>
         <translation>Verbindungsmatrix</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="44"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="45"/>
         <source>Show or hide which finger drives which element</source>
         <translation>Anzeigen oder ausblenden, welcher Finger welches Element bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="52"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="53"/>
         <source>Thumb</source>
         <translation>Daumen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="52"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="53"/>
         <source>Index</source>
         <translation>Zeigefinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="52"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="53"/>
         <source>Middle</source>
         <translation>Mittelfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="52"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="53"/>
         <source>Ring</source>
         <translation>Ringfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="53"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="54"/>
         <source>Pinky</source>
         <translation>Kleiner Finger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="57"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="58"/>
         <source>Absolute</source>
         <translation>Absolut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="58"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="59"/>
         <source>Relative</source>
         <translation>Relativ</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="59"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="60"/>
         <source>Rate</source>
         <translation>Geschwindigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="62"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="63"/>
         <source>Hand model</source>
         <translation>Handmodell</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="63"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="64"/>
         <source>How the glove drives the puppet</source>
         <translation>Wie der Handschuh die Puppe bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="67"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="68"/>
         <source>Hand in the puppet</source>
         <translation>Hand in der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="68"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="69"/>
         <source>Each finger rotates its element about the rotation point (THESIS 6.2.2)</source>
         <translation>Jeder Finger dreht sein Element um den Drehpunkt (Arbeit 6.2.2)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="71"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="72"/>
         <source>Glove as multi-mouse</source>
         <translation>Handschuh als Mehrfachmaus</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="72"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="73"/>
         <source>Each fingertip drags an end effector solved by CCD (THESIS 6.2.1)</source>
         <translation>Jede Fingerspitze zieht einen per CCD gelösten Endeffektor (Arbeit 6.2.1)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="82"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="83"/>
         <source>Fingers (rows) and the elements they drive</source>
         <translation>Finger (Zeilen) und die Elemente, die sie bewegen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="85"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="86"/>
         <source>Active</source>
         <translation>Aktiv</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="85"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="86"/>
         <source>Element</source>
         <translation>Element</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="85"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="86"/>
         <source>Gain</source>
         <translation>Verstärkung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="85"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="86"/>
         <source>Invert</source>
         <translation>Umkehren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="86"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="87"/>
         <source>Mode</source>
         <translation>Modus</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="97"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="98"/>
         <source>{0} drives its element</source>
         <translation>{0} bewegt sein Element</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="101"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="102"/>
         <source>The link of a connection the {0} drives</source>
         <translation>Das Gelenk einer Verbindung, das der {0} bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="105"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="106"/>
         <source>How strongly the {0} drives it</source>
         <translation>Wie stark der {0} es bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="113"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="114"/>
         <source>Bending the {0} moves the element the other way</source>
         <translation>Beugen des {0} bewegt das Element in die andere Richtung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="118"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="119"/>
         <source>How the {0}&apos;s bend drives the element</source>
         <translation>Wie die Beugung des {0} das Element bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="133"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="134"/>
         <source>Rotation point</source>
         <translation>Drehpunkt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="134"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="135"/>
         <source>The wrist of the virtual hand inside the puppet</source>
         <translation>Das Handgelenk der virtuellen Hand in der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="140"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="141"/>
         <source>{0} of the rotation point</source>
         <translation>{0} des Drehpunkts</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="161"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="162"/>
         <source>— nothing —</source>
         <translation>— nichts —</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="164"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="165"/>
         <source>Connection {0}</source>
         <translation>Verbindung {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="166"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="167"/>
         <source>{0}: link {1}</source>
         <translation>{0}: Gelenk {1}</translation>
     </message>
@@ -265,397 +265,447 @@
 <context>
     <name>DataGloveDock</name>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="63"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="79"/>
         <source>Data Glove</source>
         <translation>Datenhandschuh</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="64"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="80"/>
         <source>Show or hide the glove, its calibration and live bends</source>
         <translation>Handschuh, Kalibrierung und Live-Beugungen ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="74"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="90"/>
         <source>Device</source>
         <translation>Gerät</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="75"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="91"/>
         <source>The glove the studio reads</source>
         <translation>Der Handschuh, den das Studio liest</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="78"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="94"/>
         <source>Gloves found on this computer</source>
         <translation>Auf diesem Rechner gefundene Handschuhe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="80"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="96"/>
         <source>Rescan</source>
         <translation>Neu suchen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="81"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="97"/>
         <source>Look again for plugged-in gloves</source>
         <translation>Erneut nach angeschlossenen Handschuhen suchen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="84"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="337"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="100"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="458"/>
         <source>Connect</source>
         <translation>Verbinden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="85"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="101"/>
         <source>Start reading the chosen glove</source>
         <translation>Den gewählten Handschuh lesen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="89"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="105"/>
         <source>Video…</source>
         <translation>Video…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="90"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="106"/>
         <source>Perform from a video or a photo of your hand, tracked as by a webcam</source>
         <translation>Mit einem Video oder Foto Ihrer Hand spielen, verfolgt wie von einer Webcam</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="94"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="110"/>
         <source>Whether samples are arriving from the glove</source>
         <translation>Ob Messwerte vom Handschuh ankommen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="107"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="128"/>
         <source>Glove Fingers</source>
         <translation>Handschuhfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="108"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="129"/>
         <source>Show a live bar per finger: raw and calibrated bend, rest and range</source>
         <translation>Einen Live-Balken pro Finger zeigen: rohe und kalibrierte Beugung, Ruhelage und Bereich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="116"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="137"/>
         <source>Calibration</source>
         <translation>Kalibrierung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="117"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="138"/>
         <source>Rest pose and range of this wearer&apos;s fingers</source>
         <translation>Ruhelage und Bereich der Finger dieser Trägerin oder dieses Trägers</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="120"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="141"/>
         <source>Capture Rest</source>
         <translation>Ruhelage aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="121"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="142"/>
         <source>Relax the hand inside the puppet, then click: motion from here drives it</source>
         <translation>Die Hand in der Puppe entspannen, dann klicken: Bewegung von hier aus steuert sie</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="125"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="410"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="146"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="546"/>
         <source>Capture Range</source>
         <translation>Bereich aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="126"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="147"/>
         <source>Click, open and close the hand fully a few times, click again</source>
         <translation>Klicken, die Hand einige Male ganz öffnen und schließen, erneut klicken</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="134"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="155"/>
         <source>Filter</source>
         <translation>Filter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="135"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="156"/>
         <source>One Euro filter: less jitter at rest, little lag in motion</source>
         <translation>One-Euro-Filter: weniger Zittern in Ruhe, wenig Verzögerung in Bewegung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="137"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="158"/>
         <source>Smooth the bends</source>
         <translation>Beugungen glätten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="138"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="159"/>
         <source>Filter the glove&apos;s jitter (adds a little lag)</source>
         <translation>Das Zittern des Handschuhs filtern (verzögert etwas)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="142"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="163"/>
         <source>Lower = steadier at rest but more lag</source>
         <translation>Niedriger = ruhiger im Stillstand, aber mehr Verzögerung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="146"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="167"/>
         <source> Hz</source>
         <translation> Hz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="149"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="170"/>
         <source>Higher = less lag when the fingers move fast</source>
         <translation>Höher = weniger Verzögerung bei schnellen Fingerbewegungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="155"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="176"/>
         <source>The most lag the filter adds (with the hand still)</source>
         <translation>Die größte Verzögerung, die der Filter hinzufügt (bei ruhiger Hand)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="158"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="179"/>
         <source>Minimum cutoff</source>
         <translation>Minimale Grenzfrequenz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="159"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="180"/>
         <source>Speed coefficient</source>
         <translation>Geschwindigkeitskoeffizient</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="160"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="181"/>
         <source>Adds lag</source>
         <translation>Verzögerung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="166"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="187"/>
         <source>Profiles</source>
         <translation>Profile</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="167"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="188"/>
         <source>Calibrations kept per glove</source>
         <translation>Pro Handschuh gespeicherte Kalibrierungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="170"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="191"/>
         <source>Save</source>
         <translation>Speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="171"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="192"/>
         <source>Keep this calibration for this glove</source>
         <translation>Diese Kalibrierung für diesen Handschuh speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="172"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="193"/>
         <source>Load</source>
         <translation>Laden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="173"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="194"/>
         <source>Use the calibration kept for this glove</source>
         <translation>Die für diesen Handschuh gespeicherte Kalibrierung verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="174"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="195"/>
         <source>Import…</source>
         <translation>Importieren…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="175"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="196"/>
         <source>Read a calibration from a file</source>
         <translation>Eine Kalibrierung aus einer Datei lesen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="176"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="197"/>
         <source>Export…</source>
         <translation>Exportieren…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="177"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="198"/>
         <source>Write this calibration to a file</source>
         <translation>Diese Kalibrierung in eine Datei schreiben</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="191"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="212"/>
         <source>Camera</source>
         <translation>Kamera</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="193"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="214"/>
         <source>What the hand tracker sees: the driving hand green, others grey</source>
         <translation>Was die Handverfolgung sieht: die steuernde Hand grün, andere grau</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="196"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="217"/>
         <source>Live camera picture with the tracked hand drawn in</source>
         <translation>Live-Kamerabild mit der verfolgten Hand eingezeichnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="202"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="223"/>
         <source>Which hand drives and how sure the tracker is</source>
         <translation>Welche Hand steuert und wie sicher die Verfolgung ist</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="228"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="249"/>
         <source>Waiting for the camera…</source>
         <translation>Warte auf die Kamera…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="255"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="276"/>
         <source>left hand</source>
         <translation>linke Hand</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="255"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="276"/>
         <source>right hand</source>
         <translation>rechte Hand</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="256"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="277"/>
         <source>{0}, {1:.0%} sure · {2} in view</source>
         <translation>{0}, {1:.0%} sicher · {2} im Bild</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="259"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="280"/>
         <source>No hand in view</source>
         <translation>Keine Hand im Bild</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="266"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="287"/>
         <source>Grey: filtered glove bend · green: calibrated · line: rest pose · frame: captured range</source>
         <translation>Grau: gefilterte Beugung · grün: kalibriert · Strich: Ruhelage · Rahmen: aufgenommener Bereich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="274"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="295"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="342"/>
         <source>Thumb</source>
         <translation>Daumen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="274"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="295"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="342"/>
         <source>Index</source>
         <translation>Zeigefinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="274"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="295"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="342"/>
         <source>Middle</source>
         <translation>Mittelfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="274"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="295"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="342"/>
         <source>Ring</source>
         <translation>Ringfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="275"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="296"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="343"/>
         <source>Pinky</source>
         <translation>Kleiner Finger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="317"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="319"/>
+        <source>UDP port</source>
+        <translation>UDP-Port</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="321"/>
+        <source>The UDP port OSC / VMC senders send to</source>
+        <translation>Der UDP-Port, an den OSC-/VMC-Sender senden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="326"/>
+        <source>Listen on all interfaces</source>
+        <translation>Auf allen Netzwerkschnittstellen empfangen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="327"/>
+        <source>Also take packets from other devices on the network (a phone, a second computer); off: only programs on this computer can send</source>
+        <translation>Auch Pakete von anderen Geräten im Netzwerk annehmen (ein Telefon, ein zweiter Computer); aus: nur Programme auf diesem Computer können senden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="347"/>
+        <source>Learn: click, then move the MIDI control that should drive this finger</source>
+        <translation>Lernen: klicken, dann den MIDI-Regler bewegen, der diesen Finger steuern soll</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="353"/>
+        <source>Choose each finger&apos;s control by moving it</source>
+        <translation>Den Regler jedes Fingers durch Bewegen wählen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="355"/>
+        <source>Which MIDI control drives which finger</source>
+        <translation>Welcher MIDI-Regler welchen Finger steuert</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="391"/>
+        <source>Move the control you want for the {0}…</source>
+        <translation>Bewegen Sie den gewünschten Regler für den {0}…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="405"/>
+        <source>{0} follows control {1}</source>
+        <translation>{0} folgt Regler {1}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="436"/>
         <source>Perform from a Video</source>
         <translation>Mit einem Video spielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="318"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="437"/>
         <source>Videos and photos ({0})</source>
         <translation>Videos und Fotos ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="337"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="458"/>
         <source>Disconnect</source>
         <translation>Trennen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="350"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="447"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="469"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="585"/>
         <source>Damaged glove profile</source>
         <translation>Beschädigtes Handschuhprofil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="357"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="493"/>
         <source>Not connected</source>
         <translation>Nicht verbunden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="358"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="494"/>
         <source>Connected, waiting for samples</source>
         <translation>Verbunden, warte auf Messwerte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="359"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="495"/>
         <source>Live</source>
         <translation>Live</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="360"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="496"/>
         <source>Lost — plug the glove back in</source>
         <translation>Verloren — Handschuh wieder anschließen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="361"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="497"/>
         <source>Video ended</source>
         <translation>Video zu Ende</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="362"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="498"/>
         <source>Take finished</source>
         <translation>Aufnahme zu Ende</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="363"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="499"/>
         <source>Cannot be opened</source>
         <translation>Kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="386"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="422"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="522"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="560"/>
         <source>{0:.0f} ms</source>
         <translation>{0:.0f} ms</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="400"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="536"/>
         <source>Rest pose not captured</source>
         <translation>Ruhelage nicht aufgenommen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="407"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="543"/>
         <source>Stop Range</source>
         <translation>Bereich beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="438"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="576"/>
         <source>Profile not saved</source>
         <translation>Profil nicht gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="450"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="588"/>
         <source>No profile</source>
         <translation>Kein Profil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="451"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="589"/>
         <source>No calibration has been saved for this glove yet.</source>
         <translation>Für diesen Handschuh wurde noch keine Kalibrierung gespeichert.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="460"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="598"/>
         <source>Import Glove Profile</source>
         <translation>Handschuhprofil importieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="461"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="479"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="599"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="617"/>
         <source>Glove profiles (*.json)</source>
         <translation>Handschuhprofile (*.json)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="467"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="605"/>
         <source>Cannot import profile</source>
         <translation>Profil kann nicht importiert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="477"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="615"/>
         <source>Export Glove Profile</source>
         <translation>Handschuhprofil exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="485"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="623"/>
         <source>Cannot export profile</source>
         <translation>Profil kann nicht exportiert werden</translation>
     </message>
@@ -786,27 +836,27 @@
 <context>
     <name>EditorTools</name>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="481"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="482"/>
         <source>The chain cannot follow: {0}</source>
         <translation>Die Kette kann nicht folgen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="552"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="553"/>
         <source>Drag from the tail to the end to draw a bone</source>
         <translation>Vom Anfang zum Ende ziehen, um einen Knochen zu zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="566"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="567"/>
         <source>Drag across the part to span a box</source>
         <translation>Über das Teil ziehen, um eine Box aufzuspannen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="626"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="627"/>
         <source>Shift+click a node of the second bone to link them</source>
         <translation>Umschalt+Klick auf einen Knoten des zweiten Knochens verbindet beide</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="654"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="655"/>
         <source>These bones are already in the same chain</source>
         <translation>Diese Knochen sind schon in derselben Kette</translation>
     </message>
@@ -917,210 +967,278 @@
 <context>
     <name>ExpressionsDock</name>
     <message>
-        <location filename="../app/widgets/docks/expressions_dock.py" line="19"/>
+        <location filename="../app/widgets/docks/expressions_dock.py" line="21"/>
         <source>Expressions</source>
         <translation>Ausdrücke</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/expressions_dock.py" line="20"/>
+        <location filename="../app/widgets/docks/expressions_dock.py" line="22"/>
         <source>Show or hide the palette of mouth expressions</source>
         <translation>Die Palette der Mundausdrücke ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/expressions_dock.py" line="39"/>
+        <location filename="../app/widgets/docks/expressions_dock.py" line="27"/>
+        <source>Live Glove</source>
+        <translation>Live-Handschuh</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/expressions_dock.py" line="28"/>
+        <source>Release the expression: the glove drives the mouth again</source>
+        <translation>Ausdruck lösen: der Handschuh steuert den Mund wieder</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/expressions_dock.py" line="48"/>
         <source>Call up the “{0}” mouth (finger bends {1})</source>
         <translation>Den Mund „{0}“ aufrufen (Fingerbeugungen {1})</translation>
     </message>
 </context>
 <context>
+    <name>InnerLayerDialog</name>
+    <message>
+        <location filename="../app/widgets/inner_layer_dialog.py" line="30"/>
+        <source>Inner Layer</source>
+        <translation>Innere Schicht</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/inner_layer_dialog.py" line="41"/>
+        <source>About how many inner points the reduced model has: more follow the shape more closely, fewer make the skin cheaper (never more than the hull&apos;s vertices)</source>
+        <translation>Etwa wie viele innere Punkte das reduzierte Modell hat: mehr folgen der Form genauer, weniger machen die Haut günstiger (nie mehr als die Eckpunkte der Hülle)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/inner_layer_dialog.py" line="43"/>
+        <source>Density (points)</source>
+        <translation>Dichte (Punkte)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/inner_layer_dialog.py" line="52"/>
+        <source>How far the inner points sit from the hull toward its middle: 0 on the hull, 1 on the medial surface</source>
+        <translation>Wie weit die inneren Punkte von der Hülle zur Mitte hin liegen: 0 auf der Hülle, 1 auf der Mittelfläche</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/inner_layer_dialog.py" line="54"/>
+        <source>Inset</source>
+        <translation>Einzug</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/inner_layer_dialog.py" line="58"/>
+        <source>The inner layer the puppet has now</source>
+        <translation>Die innere Schicht, die die Puppe jetzt hat</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/inner_layer_dialog.py" line="61"/>
+        <source>Rebuild</source>
+        <translation>Neu aufbauen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/inner_layer_dialog.py" line="65"/>
+        <source>Build the inner layer again with these settings and cut the cut bones and boxes again (one undo step)</source>
+        <translation>Die innere Schicht mit diesen Einstellungen neu aufbauen und die geschnittenen Knochen und Boxen erneut schneiden (ein Rückgängig-Schritt)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/inner_layer_dialog.py" line="69"/>
+        <source>Close without rebuilding</source>
+        <translation>Schließen, ohne neu aufzubauen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/inner_layer_dialog.py" line="77"/>
+        <source>The puppet has no hull yet.</source>
+        <translation>Die Puppe hat noch keine Hülle.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/inner_layer_dialog.py" line="80"/>
+        <source>Now: {0} inner points for {1} hull vertices.</source>
+        <translation>Jetzt: {0} innere Punkte für {1} Eckpunkte der Hülle.</translation>
+    </message>
+</context>
+<context>
     <name>LinkOptionsDock</name>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="89"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="90"/>
         <source>Link Options</source>
         <translation>Gelenkoptionen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="90"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="91"/>
         <source>Show or hide the options of the selected link</source>
         <translation>Die Optionen des gewählten Gelenks ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="102"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="103"/>
         <source>The link these options apply to</source>
         <translation>Das Gelenk, für das diese Optionen gelten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="106"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="107"/>
         <source>Endeffector</source>
         <translation>Endeffektor</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="107"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="108"/>
         <source>Make the link&apos;s child an end effector that can be dragged (drawn as a torus)</source>
         <translation>Das Kindelement des Gelenks zu einem ziehbaren Endeffektor machen (als Torus gezeichnet)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="112"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="113"/>
         <source>Keep end direction</source>
         <translation>Endrichtung halten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="113"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="114"/>
         <source>While the link&apos;s child is dragged as an effector, or held as its chain&apos;s fixed end, it keeps its direction as well as its position</source>
         <translation>Während das Kind des Links als Effektor gezogen oder als festes Ende seiner Kette gehalten wird, behält es seine Richtung ebenso wie seine Position</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="119"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="120"/>
         <source>Link type</source>
         <translation>Gelenkart</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="120"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="121"/>
         <source>How the joint may move</source>
         <translation>Wie sich das Gelenk bewegen darf</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="125"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="126"/>
         <source>Rotation link</source>
         <translation>Drehgelenk</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="125"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="126"/>
         <source>The joint rotates</source>
         <translation>Das Gelenk dreht sich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="126"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="127"/>
         <source>Translation link</source>
         <translation>Schubgelenk</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="127"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="128"/>
         <source>The joint slides along its bone</source>
         <translation>Das Gelenk gleitet entlang seines Knochens</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="128"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="129"/>
         <source>Lock link</source>
         <translation>Festes Gelenk</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="128"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="129"/>
         <source>The joint does not move</source>
         <translation>Das Gelenk bewegt sich nicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="140"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="141"/>
         <source>Constraints</source>
         <translation>Einschränkungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="143"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="144"/>
         <source>Free rotation axes and the valid angle range per plane, in degrees</source>
         <translation>Freie Drehachsen und der gültige Winkelbereich je Ebene, in Grad</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="148"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="149"/>
         <source>The joint may rotate about its local {0} axis</source>
         <translation>Das Gelenk darf sich um seine lokale {0}-Achse drehen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="156"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="157"/>
         <source>Lowest angle in the {0} plane</source>
         <translation>Kleinster Winkel in der {0}-Ebene</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="157"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="158"/>
         <source>Highest angle in the {0} plane</source>
         <translation>Größter Winkel in der {0}-Ebene</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="168"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="169"/>
         <source>Apply Constraints</source>
         <translation>Einschränkungen anwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="169"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="170"/>
         <source>Use these axes and ranges for the joint (one undo step)</source>
         <translation>Diese Achsen und Bereiche für das Gelenk verwenden (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="176"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="177"/>
         <source>Rotate Link</source>
         <translation>Gelenk drehen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="177"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="178"/>
         <source>Turn the link by hand in a viewport (forward kinematics)</source>
         <translation>Das Gelenk in einer Ansicht von Hand drehen (Vorwärtskinematik)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="187"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="188"/>
         <source>Link stiffness 0 (stiff) .. 1 (moves freely) for kinematic animation</source>
         <translation>Gelenksteifigkeit 0 (steif) .. 1 (frei beweglich) für die kinematische Animation</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="193"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="194"/>
         <source>The joint&apos;s colour</source>
         <translation>Die Farbe des Gelenks</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="200"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="201"/>
         <source>Link Stiffness</source>
         <translation>Gelenksteifigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="207"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="208"/>
         <source>Joint axes</source>
         <translation>Gelenkachsen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="210"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="211"/>
         <source>The frame the joint rotates in, turned from its parent&apos;s: its X, Y and Z are the rotation axes below. In a view, drag the tip of an axis to aim it</source>
         <translation>Das Koordinatensystem, in dem sich das Gelenk dreht, gegenüber dem des Elternelements gedreht: seine X-, Y- und Z-Achse sind die Drehachsen unten. In einer Ansicht die Spitze einer Achse ziehen, um sie auszurichten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="215"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="216"/>
         <source>Turn {0}</source>
         <translation>Drehung {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="223"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="224"/>
         <source>Turn the joint&apos;s frame about its parent&apos;s {0} axis (applied X, then Y, then Z)</source>
         <translation>Das Koordinatensystem des Gelenks um die {0}-Achse des Elternelements drehen (angewendet X, dann Y, dann Z)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="229"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="230"/>
         <source>Reset axes</source>
         <translation>Achsen zurücksetzen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="230"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="231"/>
         <source>Use the parent&apos;s own axes again (one undo step)</source>
         <translation>Wieder die Achsen des Elternelements verwenden (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="237"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="238"/>
         <source>Where the joint&apos;s free axes point in the puppet, at rest</source>
         <translation>Wohin die freien Achsen des Gelenks in der Puppe in Ruhelage zeigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="254"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="255"/>
         <source>No link selected</source>
         <translation>Kein Gelenk gewählt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="257"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="258"/>
         <source>Link {0}: element {1} → {2}</source>
         <translation>Gelenk {0}: Element {1} → {2}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="288"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="289"/>
         <source>Free axes: {0}</source>
         <translation>Freie Achsen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="289"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="290"/>
         <source>No free rotation axis</source>
         <translation>Keine freie Drehachse</translation>
     </message>
@@ -1128,488 +1246,528 @@
 <context>
     <name>MainWindow</name>
     <message>
-        <location filename="../app/widgets/main_window.py" line="237"/>
+        <location filename="../app/widgets/main_window.py" line="253"/>
         <source>&amp;Open…</source>
         <translation>Ö&amp;ffnen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="238"/>
+        <location filename="../app/widgets/main_window.py" line="254"/>
         <source>Open a puppet file, or a mesh to make a new puppet from it</source>
         <translation>Eine Puppendatei öffnen oder ein Mesh, aus dem eine neue Puppe wird</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="241"/>
+        <location filename="../app/widgets/main_window.py" line="257"/>
         <source>&amp;Save</source>
         <translation>&amp;Speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="241"/>
+        <location filename="../app/widgets/main_window.py" line="257"/>
         <source>Save the puppet with its rig</source>
         <translation>Die Puppe mit ihrem Rig speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="244"/>
+        <location filename="../app/widgets/main_window.py" line="260"/>
         <source>Save &amp;As…</source>
         <translation>Speichern &amp;unter…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="244"/>
+        <location filename="../app/widgets/main_window.py" line="260"/>
         <source>Save the puppet under a new name</source>
         <translation>Die Puppe unter neuem Namen speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="247"/>
+        <location filename="../app/widgets/main_window.py" line="263"/>
         <source>&amp;Clear List</source>
         <translation>Liste &amp;leeren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="247"/>
+        <location filename="../app/widgets/main_window.py" line="263"/>
         <source>Forget the recent files</source>
         <translation>Die zuletzt geöffneten Dateien vergessen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="250"/>
+        <location filename="../app/widgets/main_window.py" line="266"/>
         <source>&amp;Quit</source>
         <translation>&amp;Beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="250"/>
+        <location filename="../app/widgets/main_window.py" line="266"/>
         <source>Close the studio</source>
         <translation>Das Studio schließen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="265"/>
+        <location filename="../app/widgets/main_window.py" line="281"/>
         <source>&amp;Frame All</source>
         <translation>&amp;Alles zeigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="266"/>
+        <location filename="../app/widgets/main_window.py" line="282"/>
         <source>Move the camera so the whole puppet is in view</source>
         <translation>Die Kamera so bewegen, dass die ganze Puppe zu sehen ist</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="290"/>
+        <location filename="../app/widgets/main_window.py" line="306"/>
         <source>&amp;About Puppet Studio</source>
         <translation>Ü&amp;ber Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="291"/>
+        <location filename="../app/widgets/main_window.py" line="307"/>
         <source>Version and OpenGL information</source>
         <translation>Version und OpenGL-Informationen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="324"/>
+        <location filename="../app/widgets/main_window.py" line="345"/>
         <source>&amp;File</source>
         <translation>&amp;Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="325"/>
+        <location filename="../app/widgets/main_window.py" line="346"/>
         <source>Open, save and recent puppets</source>
         <translation>Öffnen, Speichern und zuletzt verwendete Puppen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="327"/>
+        <location filename="../app/widgets/main_window.py" line="348"/>
         <source>Open &amp;Recent</source>
         <translation>&amp;Zuletzt geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="330"/>
+        <location filename="../app/widgets/main_window.py" line="351"/>
         <source>Open one of the last puppets</source>
         <translation>Eine der letzten Puppen öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="345"/>
+        <location filename="../app/widgets/main_window.py" line="366"/>
         <source>&amp;View</source>
         <translation>&amp;Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="423"/>
+        <location filename="../app/widgets/main_window.py" line="458"/>
         <source>&amp;Help</source>
         <translation>&amp;Hilfe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="423"/>
+        <location filename="../app/widgets/main_window.py" line="458"/>
         <source>About the studio</source>
         <translation>Über das Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="448"/>
+        <location filename="../app/widgets/main_window.py" line="483"/>
         <source>The file the puppet was opened from</source>
         <translation>Die Datei, aus der die Puppe geöffnet wurde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="452"/>
+        <location filename="../app/widgets/main_window.py" line="487"/>
         <source>Hull vertices, inner-layer points and bones of the puppet</source>
         <translation>Hüllenpunkte, Punkte der inneren Schicht und Knochen der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="570"/>
+        <location filename="../app/widgets/main_window.py" line="632"/>
         <source>This puppet has no hull (rig only): the 3D view stays empty.</source>
         <translation>Diese Puppe hat keine Hülle (nur ein Rig): die 3D-Ansicht bleibt leer.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="517"/>
-        <location filename="../app/widgets/main_window.py" line="585"/>
+        <location filename="../app/widgets/main_window.py" line="552"/>
+        <location filename="../app/widgets/main_window.py" line="647"/>
         <source>Untitled</source>
         <translation>Unbenannt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="143"/>
+        <location filename="../app/widgets/main_window.py" line="155"/>
         <source>Autosave failed: {0}</source>
         <translation>Automatisches Speichern fehlgeschlagen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="254"/>
+        <location filename="../app/widgets/main_window.py" line="270"/>
         <source>&amp;Undo</source>
         <translation>&amp;Rückgängig</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="257"/>
+        <location filename="../app/widgets/main_window.py" line="273"/>
         <source>&amp;Redo</source>
         <translation>&amp;Wiederherstellen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="260"/>
+        <location filename="../app/widgets/main_window.py" line="276"/>
         <source>Take back the last edit</source>
         <translation>Die letzte Bearbeitung zurücknehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="261"/>
+        <location filename="../app/widgets/main_window.py" line="277"/>
         <source>Do the edit you took back again</source>
         <translation>Die zurückgenommene Bearbeitung erneut ausführen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="269"/>
+        <location filename="../app/widgets/main_window.py" line="285"/>
         <source>&amp;Reset Layout</source>
         <translation>Anordnung &amp;zurücksetzen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="270"/>
+        <location filename="../app/widgets/main_window.py" line="286"/>
         <source>Put every dock back where it was at the first start</source>
         <translation>Jedes Fenster dorthin zurücksetzen, wo es beim ersten Start war</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="273"/>
+        <location filename="../app/widgets/main_window.py" line="289"/>
         <source>&amp;Perform with Glove</source>
         <translation>Mit Handschuh &amp;spielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="274"/>
+        <location filename="../app/widgets/main_window.py" line="290"/>
         <source>Drive the puppet live from the chosen glove</source>
         <translation>Die Puppe live mit dem gewählten Handschuh spielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="277"/>
+        <location filename="../app/widgets/main_window.py" line="293"/>
         <source>&amp;Export…</source>
         <translation>&amp;Exportieren…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="278"/>
+        <location filename="../app/widgets/main_window.py" line="294"/>
         <source>Write the take the timeline plays as GLB, BVH, MP4 or a PNG sequence</source>
         <translation>Die Aufnahme, die die Zeitleiste abspielt, als GLB, BVH, MP4 oder PNG-Sequenz schreiben</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="281"/>
+        <location filename="../app/widgets/main_window.py" line="297"/>
         <source>&amp;Record Take</source>
         <translation>Aufnahme &amp;starten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="282"/>
+        <location filename="../app/widgets/main_window.py" line="298"/>
         <source>Record a take from the glove (with the timeline&apos;s countdown and armed channels); again to stop</source>
         <translation>Eine Aufnahme vom Handschuh machen (mit Countdown und scharfgeschalteten Kanälen der Zeitleiste); erneut zum Beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="286"/>
+        <location filename="../app/widgets/main_window.py" line="302"/>
         <source>&amp;Play / Pause Take</source>
         <translation>Aufnahme &amp;abspielen / anhalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="287"/>
+        <location filename="../app/widgets/main_window.py" line="303"/>
         <source>Play or pause the take in the timeline</source>
         <translation>Die Aufnahme in der Zeitleiste abspielen oder anhalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="296"/>
+        <location filename="../app/widgets/main_window.py" line="310"/>
+        <source>&amp;Mouth Puppet Assistant…</source>
+        <translation>&amp;Mundpuppen-Assistent…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="311"/>
+        <source>Rig a talking mouth puppet in one step: click the two mouth corners in the front view, look at the proposal, accept</source>
+        <translation>Eine sprechende Mundpuppe in einem Schritt riggen: die beiden Mundwinkel in der Vorderansicht anklicken, den Vorschlag ansehen, annehmen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="317"/>
         <source>&amp;Edit Rig</source>
         <translation>Rig &amp;bearbeiten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="297"/>
+        <location filename="../app/widgets/main_window.py" line="318"/>
         <source>Drags edit bones, handles and ranges</source>
         <translation>Ziehen bearbeitet Knochen, Griffe und Bereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="298"/>
+        <location filename="../app/widgets/main_window.py" line="319"/>
         <source>&amp;Animation Mode</source>
         <translation>&amp;Animationsmodus</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="299"/>
+        <location filename="../app/widgets/main_window.py" line="320"/>
         <source>Moves go to the puppet: drag a part to pose it</source>
         <translation>Bewegungen gehen an die Puppe: ein Teil ziehen, um es zu posieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="300"/>
+        <location filename="../app/widgets/main_window.py" line="321"/>
         <source>&amp;Kinematic Animation</source>
         <translation>&amp;Kinematische Animation</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="301"/>
+        <location filename="../app/widgets/main_window.py" line="322"/>
         <source>Drag an end effector and the whole chain follows (CCD)</source>
         <translation>Einen Endeffektor ziehen, die ganze Kette folgt (CCD)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="313"/>
+        <location filename="../app/widgets/main_window.py" line="334"/>
         <source>&amp;Hull</source>
         <translation>&amp;Hülle</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="313"/>
+        <location filename="../app/widgets/main_window.py" line="334"/>
         <source>&amp;Wireframe</source>
         <translation>&amp;Drahtgitter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="314"/>
+        <location filename="../app/widgets/main_window.py" line="335"/>
         <source>&amp;Inner Layer Points</source>
         <translation>&amp;Innere Schichtpunkte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="315"/>
+        <location filename="../app/widgets/main_window.py" line="336"/>
         <source>&amp;Bound Points</source>
         <translation>&amp;Gebundene Punkte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="315"/>
+        <location filename="../app/widgets/main_window.py" line="336"/>
         <source>B&amp;ones</source>
         <translation>&amp;Knochen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="316"/>
+        <location filename="../app/widgets/main_window.py" line="337"/>
         <source>In&amp;fluence Regions</source>
         <translation>&amp;Einflussbereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="316"/>
+        <location filename="../app/widgets/main_window.py" line="337"/>
         <source>Bo&amp;xes</source>
         <translation>&amp;Quader</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="317"/>
+        <location filename="../app/widgets/main_window.py" line="338"/>
         <source>Link &amp;Ranges</source>
         <translation>Gelenk&amp;bereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="317"/>
+        <location filename="../app/widgets/main_window.py" line="338"/>
         <source>&amp;Magnets</source>
         <translation>&amp;Magnete</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="318"/>
+        <location filename="../app/widgets/main_window.py" line="339"/>
         <source>Hand &amp;Model</source>
         <translation>Hand&amp;modell</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="319"/>
+        <location filename="../app/widgets/main_window.py" line="340"/>
         <source>Rig in the Main &amp;View</source>
         <translation>Rig in der &amp;Hauptansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="341"/>
+        <location filename="../app/widgets/main_window.py" line="362"/>
         <source>&amp;Edit</source>
         <translation>&amp;Bearbeiten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="341"/>
+        <location filename="../app/widgets/main_window.py" line="362"/>
         <source>Undo and redo</source>
         <translation>Rückgängig und Wiederherstellen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="346"/>
+        <location filename="../app/widgets/main_window.py" line="367"/>
         <source>Camera, viewports and docks</source>
         <translation>Kamera, Ansichten und Fenster</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="352"/>
+        <location filename="../app/widgets/main_window.py" line="373"/>
         <source>Show or hide the {0}</source>
         <translation>{0} ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="363"/>
+        <location filename="../app/widgets/main_window.py" line="384"/>
         <source>&amp;Input</source>
         <translation>&amp;Eingabe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="364"/>
+        <location filename="../app/widgets/main_window.py" line="385"/>
         <source>The data glove and what it drives</source>
         <translation>Der Datenhandschuh und was er bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="373"/>
+        <location filename="../app/widgets/main_window.py" line="394"/>
         <source>&amp;Options</source>
         <translation>&amp;Optionen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="374"/>
+        <location filename="../app/widgets/main_window.py" line="395"/>
         <source>What is drawn, the skin, the language</source>
         <translation>Was gezeichnet wird, die Haut, die Sprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="375"/>
+        <location filename="../app/widgets/main_window.py" line="396"/>
         <source>Puppet &amp;Visualization</source>
         <translation>Puppen&amp;darstellung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="377"/>
+        <location filename="../app/widgets/main_window.py" line="398"/>
         <source>Choose the layers the views draw</source>
         <translation>Die Schichten wählen, die die Ansichten zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="383"/>
+        <location filename="../app/widgets/main_window.py" line="404"/>
         <source>Show or hide this layer in the views</source>
         <translation>Diese Schicht in den Ansichten ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="392"/>
+        <location filename="../app/widgets/main_window.py" line="413"/>
+        <source>&amp;Inner Layer…</source>
+        <translation>&amp;Innere Schicht…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="414"/>
+        <source>The inner layer&apos;s density and inset, and a rebuild with them</source>
+        <translation>Dichte und Einzug der inneren Schicht und ein Neuaufbau damit</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="418"/>
         <source>Stream over &amp;VMC/OSC</source>
         <translation>Über &amp;VMC/OSC senden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="393"/>
+        <location filename="../app/widgets/main_window.py" line="419"/>
         <source>While performing, send every frame to {0}:{1} over VMC/OSC (UDP) so other tools can receive the performance</source>
         <translation>Beim Spielen jedes Bild über VMC/OSC (UDP) an {0}:{1} senden, damit andere Programme die Darbietung empfangen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="401"/>
+        <location filename="../app/widgets/main_window.py" line="428"/>
+        <source>Whole-puppet &amp;motion</source>
+        <translation>&amp;Bewegung der ganzen Puppe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="429"/>
+        <source>While performing, the glove&apos;s position and orientation move and turn the whole puppet</source>
+        <translation>Beim Spielen bewegen und drehen Position und Ausrichtung des Handschuhs die ganze Puppe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="434"/>
         <source>&amp;Language</source>
         <translation>&amp;Sprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="403"/>
+        <location filename="../app/widgets/main_window.py" line="436"/>
         <source>The language of the studio (after a restart)</source>
         <translation>Die Sprache des Studios (nach einem Neustart)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="407"/>
+        <location filename="../app/widgets/main_window.py" line="440"/>
         <source>System Language</source>
         <translation>Systemsprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="410"/>
+        <location filename="../app/widgets/main_window.py" line="443"/>
         <source>Use this language from the next start</source>
         <translation>Diese Sprache ab dem nächsten Start verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="416"/>
+        <location filename="../app/widgets/main_window.py" line="449"/>
         <source>&amp;Action</source>
         <translation>&amp;Aktion</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="417"/>
+        <location filename="../app/widgets/main_window.py" line="450"/>
         <source>What a drag in the viewports does</source>
         <translation>Was ein Ziehen in den Ansichten bewirkt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="444"/>
+        <location filename="../app/widgets/main_window.py" line="479"/>
         <source>Time from a glove sample to the skin drawn: median and 99th percentile</source>
         <translation>Zeit vom Handschuh-Messwert bis zur gezeichneten Haut: Median und 99. Perzentil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="467"/>
+        <location filename="../app/widgets/main_window.py" line="502"/>
         <source>The language changes when the studio starts next time.</source>
         <translation>Die Sprache ändert sich beim nächsten Start des Studios.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="519"/>
+        <location filename="../app/widgets/main_window.py" line="554"/>
         <source>Recover unsaved work?</source>
         <translation>Ungesicherte Arbeit wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="520"/>
+        <location filename="../app/widgets/main_window.py" line="555"/>
         <source>The studio did not close properly last time. Unsaved changes to {0} were kept at {1}. Recover them?</source>
         <translation>Das Studio wurde beim letzten Mal nicht ordnungsgemäß beendet. Ungesicherte Änderungen an {0} wurden um {1} aufbewahrt. Wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="530"/>
+        <location filename="../app/widgets/main_window.py" line="565"/>
         <source>Cannot recover</source>
         <translation>Wiederherstellung nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="536"/>
+        <location filename="../app/widgets/main_window.py" line="571"/>
         <source>Recovered {0}: save it to keep it.</source>
         <translation>{0} wiederhergestellt: speichern, um es zu behalten.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="588"/>
+        <location filename="../app/widgets/main_window.py" line="609"/>
+        <source>Open a mesh first: the assistant rigs the puppet&apos;s mouth</source>
+        <translation>Öffnen Sie zuerst ein Netz: der Assistent riggt den Mund der Puppe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="650"/>
         <source>{0}[*] — Puppet Studio</source>
         <translation>{0}[*] — Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="591"/>
+        <location filename="../app/widgets/main_window.py" line="653"/>
         <source>No file</source>
         <translation>Keine Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="593"/>
+        <location filename="../app/widgets/main_window.py" line="655"/>
         <source>{0} (new puppet, not saved yet)</source>
         <translation>{0} (neue Puppe, noch nicht gespeichert)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="602"/>
+        <location filename="../app/widgets/main_window.py" line="664"/>
         <source>{0} vertices · {1} inner points · {2} bones</source>
         <translation>{0} Punkte · {1} innere Punkte · {2} Knochen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="628"/>
+        <location filename="../app/widgets/main_window.py" line="694"/>
         <source>Cannot use the glove</source>
         <translation>Der Handschuh kann nicht verwendet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="638"/>
+        <location filename="../app/widgets/main_window.py" line="699"/>
         <source>Reading the glove only: {0}</source>
         <translation>Nur der Handschuh wird gelesen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="648"/>
+        <location filename="../app/widgets/main_window.py" line="713"/>
         <source>Latency: measuring…</source>
         <translation>Latenz: wird gemessen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="666"/>
+        <location filename="../app/widgets/main_window.py" line="756"/>
         <source>Cannot stream to {0}:{1}: {2}</source>
         <translation>Senden an {0}:{1} nicht möglich: {2}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="686"/>
+        <location filename="../app/widgets/main_window.py" line="731"/>
         <source>the puppet has no hull to move</source>
         <translation>die Puppe hat keine Hülle, die sich bewegen könnte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="723"/>
+        <location filename="../app/widgets/main_window.py" line="809"/>
+        <source>Capture glove calibration</source>
+        <translation>Handschuh-Kalibrierung erfassen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="814"/>
         <source>The glove was lost; waiting for it…</source>
         <translation>Der Handschuh ist verloren gegangen; warte auf ihn…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="724"/>
+        <location filename="../app/widgets/main_window.py" line="815"/>
         <source>Glove lost</source>
         <translation>Handschuh verloren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="725"/>
+        <location filename="../app/widgets/main_window.py" line="816"/>
         <source>The glove stopped sending. The puppet holds its pose, then returns to rest; plug the glove back in to go on.</source>
         <translation>Der Handschuh sendet nicht mehr. Die Puppe hält ihre Pose und kehrt dann in die Ruhelage zurück; den Handschuh wieder anschließen, um weiterzumachen.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="734"/>
+        <location filename="../app/widgets/main_window.py" line="825"/>
         <source>The glove is back.</source>
         <translation>Der Handschuh ist wieder da.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="739"/>
+        <location filename="../app/widgets/main_window.py" line="830"/>
         <source>Performance stopped</source>
         <translation>Vorstellung angehalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="740"/>
+        <location filename="../app/widgets/main_window.py" line="831"/>
         <source>The performance stopped because of an error:
 
 {0}</source>
@@ -1618,172 +1776,280 @@
 {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="750"/>
+        <location filename="../app/widgets/main_window.py" line="841"/>
         <source>Latency p50 {0:.1f} ms · p99 {1:.1f} ms</source>
         <translation>Latenz p50 {0:.1f} ms · p99 {1:.1f} ms</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="770"/>
+        <location filename="../app/widgets/main_window.py" line="855"/>
+        <source>Expression: the live glove</source>
+        <translation>Ausdruck: der Live-Handschuh</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="859"/>
         <source>Expression: {0}</source>
         <translation>Ausdruck: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="776"/>
+        <location filename="../app/widgets/main_window.py" line="864"/>
         <source>The new connection matrix is used from the next performance.</source>
         <translation>Die neue Verbindungsmatrix gilt ab der nächsten Vorstellung.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="793"/>
+        <location filename="../app/widgets/main_window.py" line="881"/>
         <source>Cannot record</source>
         <translation>Aufnahme nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="794"/>
+        <location filename="../app/widgets/main_window.py" line="882"/>
         <source>This puppet cannot be performed, so there is nothing to record (it needs a hull and a rig).</source>
         <translation>Diese Puppe kann nicht gespielt werden, also gibt es nichts aufzunehmen (sie braucht eine Hülle und ein Rig).</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="807"/>
+        <location filename="../app/widgets/main_window.py" line="895"/>
         <source>Nothing to export</source>
         <translation>Nichts zu exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="808"/>
+        <location filename="../app/widgets/main_window.py" line="896"/>
         <source>Record a take or select one in the timeline first.</source>
         <translation>Zuerst eine Aufnahme machen oder eine in der Zeitleiste auswählen.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="828"/>
+        <location filename="../app/widgets/main_window.py" line="916"/>
         <source>Exported {0}</source>
         <translation>{0} exportiert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="842"/>
+        <location filename="../app/widgets/main_window.py" line="930"/>
         <source>Opening {0} was cancelled; nothing changed</source>
         <translation>Öffnen von {0} abgebrochen; nichts wurde geändert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="846"/>
+        <location filename="../app/widgets/main_window.py" line="934"/>
         <source>Cannot open puppet</source>
         <translation>Puppe kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="852"/>
+        <location filename="../app/widgets/main_window.py" line="940"/>
         <source>Opened {0}</source>
         <translation>{0} geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="858"/>
+        <location filename="../app/widgets/main_window.py" line="946"/>
         <source>Opening {0}</source>
         <translation>{0} wird geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="859"/>
+        <location filename="../app/widgets/main_window.py" line="947"/>
         <source>Opening {0}…</source>
         <translation>{0} wird geöffnet…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="860"/>
+        <location filename="../app/widgets/main_window.py" line="948"/>
         <source>Cancel</source>
         <translation>Abbrechen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="883"/>
+        <location filename="../app/widgets/main_window.py" line="971"/>
         <source>The file {0} could not be used.</source>
         <translation>Die Datei {0} konnte nicht verwendet werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="886"/>
+        <location filename="../app/widgets/main_window.py" line="974"/>
         <source>Line {0}: {1}</source>
         <translation>Zeile {0}: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="894"/>
+        <location filename="../app/widgets/main_window.py" line="982"/>
         <source>Puppets and meshes ({0})</source>
         <translation>Puppen und Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="895"/>
-        <location filename="../app/widgets/main_window.py" line="915"/>
+        <location filename="../app/widgets/main_window.py" line="983"/>
+        <location filename="../app/widgets/main_window.py" line="1007"/>
         <source>Puppets (*.xml)</source>
         <translation>Puppen (*.xml)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="896"/>
+        <location filename="../app/widgets/main_window.py" line="984"/>
         <source>Meshes ({0})</source>
         <translation>Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="897"/>
+        <location filename="../app/widgets/main_window.py" line="985"/>
         <source>All files (*)</source>
         <translation>Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="900"/>
+        <location filename="../app/widgets/main_window.py" line="988"/>
         <source>Open Puppet</source>
         <translation>Puppe öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="915"/>
+        <location filename="../app/widgets/main_window.py" line="1007"/>
         <source>Save Puppet As</source>
         <translation>Puppe speichern unter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="932"/>
-        <location filename="../app/widgets/main_window.py" line="936"/>
+        <location filename="../app/widgets/main_window.py" line="1025"/>
+        <location filename="../app/widgets/main_window.py" line="1029"/>
         <source>Cannot save puppet</source>
         <translation>Puppe kann nicht gespeichert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="947"/>
+        <location filename="../app/widgets/main_window.py" line="1040"/>
         <source>Saved {0}</source>
         <translation>{0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="955"/>
+        <location filename="../app/widgets/main_window.py" line="1048"/>
         <source>Unsaved changes</source>
         <translation>Ungespeicherte Änderungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="956"/>
+        <location filename="../app/widgets/main_window.py" line="1049"/>
         <source>{0} has unsaved changes. Save them first?</source>
         <translation>{0} hat ungespeicherte Änderungen. Zuerst speichern?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="978"/>
+        <location filename="../app/widgets/main_window.py" line="1071"/>
         <source>Removed from the recent files because they no longer exist: {0}</source>
         <translation>Aus den zuletzt geöffneten Dateien entfernt, weil sie nicht mehr existieren: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="991"/>
+        <location filename="../app/widgets/main_window.py" line="1084"/>
         <source>Open {0}</source>
         <translation>{0} öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="996"/>
+        <location filename="../app/widgets/main_window.py" line="1089"/>
         <source>No recent files</source>
         <translation>Keine zuletzt geöffneten Dateien</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="999"/>
-        <location filename="../app/widgets/main_window.py" line="1000"/>
+        <location filename="../app/widgets/main_window.py" line="1092"/>
+        <location filename="../app/widgets/main_window.py" line="1093"/>
         <source>Files you open or save appear here</source>
         <translation>Dateien, die Sie öffnen oder speichern, erscheinen hier</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1047"/>
+        <location filename="../app/widgets/main_window.py" line="1140"/>
         <source>OpenGL 3.3 core view</source>
         <translation>OpenGL-3.3-Core-Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1049"/>
+        <location filename="../app/widgets/main_window.py" line="1142"/>
         <source>About Puppet Studio</source>
         <translation>Über Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1050"/>
+        <location filename="../app/widgets/main_window.py" line="1143"/>
         <source>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Rig any 3D puppet model and perform it live with the mouse or a data glove, with a physical skin.&lt;br&gt;&lt;br&gt;After D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</source>
         <translation>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Jedes 3D-Puppenmodell riggen und live mit der Maus oder einem Datenhandschuh spielen, mit physikalischer Haut.&lt;br&gt;&lt;br&gt;Nach D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</translation>
+    </message>
+</context>
+<context>
+    <name>MouthAssistantDialog</name>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="44"/>
+        <source>Mouth Puppet Assistant</source>
+        <translation>Mundpuppen-Assistent</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="58"/>
+        <source>What to click next in the front view</source>
+        <translation>Was als Nächstes in der Vorderansicht anzuklicken ist</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="60"/>
+        <source>I will also click the hinge</source>
+        <translation>Ich klicke auch das Gelenk an</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="63"/>
+        <source>After the corners, click where the jaws should hinge (the wrist of the hand inside); without it the hinge goes behind and a little below the mouth</source>
+        <translation>Nach den Mundwinkeln dorthin klicken, wo sich die Kiefer drehen sollen (das Handgelenk der Hand darin); ohne diesen Klick liegt das Gelenk hinter und etwas unter dem Mund</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="70"/>
+        <source>The proposed rig, shown in the views</source>
+        <translation>Das vorgeschlagene Rig, in den Ansichten gezeigt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="73"/>
+        <source>Accept</source>
+        <translation>Annehmen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="77"/>
+        <source>Add the proposed jaws, magnets, fingertips and finger connections as one undo step</source>
+        <translation>Die vorgeschlagenen Kiefer, Magnete, Fingerspitzen und Fingerverbindungen als einen Rückgängig-Schritt hinzufügen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="79"/>
+        <source>Start Over</source>
+        <translation>Neu beginnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="81"/>
+        <source>Forget the clicks and the proposal</source>
+        <translation>Die Klicks und den Vorschlag verwerfen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="84"/>
+        <source>Close the assistant and leave the puppet as it was</source>
+        <translation>Den Assistenten schließen und die Puppe lassen, wie sie war</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="106"/>
+        <source>Step 1: click the left corner of the mouth in the front view.</source>
+        <translation>Schritt 1: den linken Mundwinkel in der Vorderansicht anklicken.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="107"/>
+        <source>Step 2: click the right corner of the mouth in the front view.</source>
+        <translation>Schritt 2: den rechten Mundwinkel in der Vorderansicht anklicken.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="108"/>
+        <source>Step 3: click the hinge (where the jaws turn) in the front view.</source>
+        <translation>Schritt 3: das Gelenk (wo sich die Kiefer drehen) in der Vorderansicht anklicken.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="113"/>
+        <source>The proposal is shown in the views. Accept adds it as one undo step.</source>
+        <translation>Der Vorschlag wird in den Ansichten gezeigt. Annehmen fügt ihn als einen Rückgängig-Schritt hinzu.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="147"/>
+        <source>left corner</source>
+        <translation>linker Mundwinkel</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="147"/>
+        <source>right corner</source>
+        <translation>rechter Mundwinkel</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="147"/>
+        <source>hinge</source>
+        <translation>Gelenk</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="149"/>
+        <source>{0} at ({1:.3g}, {2:.3g}, {3:.3g})</source>
+        <translation>{0} bei ({1:.3g}, {2:.3g}, {3:.3g})</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="151"/>
+        <source>{0} of {1} points picked: {2}.</source>
+        <translation>{0} von {1} Punkten gewählt: {2}.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/mouth_assistant_dialog.py" line="211"/>
+        <source>That click missed the puppet: click on the mouth</source>
+        <translation>Dieser Klick hat die Puppe verfehlt: auf den Mund klicken</translation>
     </message>
 </context>
 <context>
@@ -1822,32 +2088,32 @@
 <context>
     <name>QDockWidget</name>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="556"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="557"/>
         <source>Front View</source>
         <translation>Vorderansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="556"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="557"/>
         <source>Side View</source>
         <translation>Seitenansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="557"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="558"/>
         <source>Top View</source>
         <translation>Draufsicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="558"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="559"/>
         <source>Show or hide the front editing view (looking along -Z)</source>
         <translation>Die vordere Bearbeitungsansicht ein- oder ausblenden (Blick entlang -Z)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="559"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="560"/>
         <source>Show or hide the side editing view (looking along -X)</source>
         <translation>Die seitliche Bearbeitungsansicht ein- oder ausblenden (Blick entlang -X)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="560"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="561"/>
         <source>Show or hide the top editing view (looking down)</source>
         <translation>Die Bearbeitungsansicht von oben ein- oder ausblenden (Blick nach unten)</translation>
     </message>
@@ -1855,12 +2121,12 @@
 <context>
     <name>SceneViewport</name>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="229"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="230"/>
         <source>The final puppet: drag empty space to orbit, Shift+drag or middle-drag to pan, wheel to zoom; click to select; F frames all, Shift+F the selection</source>
         <translation>Die fertige Puppe: freie Fläche ziehen zum Kreisen, Umschalt+Ziehen oder mittlere Taste zum Verschieben, Mausrad zum Zoomen; Klick wählt aus; F zeigt alles, Umschalt+F die Auswahl</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="235"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="236"/>
         <source>Editing view: drag gizmos to edit, empty space to pan, wheel to zoom; Shift+click two nodes to link bones; F frames all, Shift+F the selection, Delete removes the selection, Esc cancels</source>
         <translation>Bearbeitungsansicht: Griffe ziehen zum Bearbeiten, freie Fläche zum Verschieben, Mausrad zum Zoomen; Umschalt+Klick auf zwei Knoten verbindet Knochen; F zeigt alles, Umschalt+F die Auswahl, Entf löscht die Auswahl, Esc bricht ab</translation>
     </message>
@@ -1868,463 +2134,468 @@
 <context>
     <name>SkeletonDock</name>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="53"/>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="67"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="57"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="71"/>
         <source>Skeleton</source>
         <translation>Skelett</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="54"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="58"/>
         <source>Show or hide the skeleton and its connection list</source>
         <translation>Das Skelett und seine Verbindungsliste ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="64"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="68"/>
         <source>Structure</source>
         <translation>Struktur</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="65"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="69"/>
         <source>Mark the movable parts with bones or with boxes</source>
         <translation>Die beweglichen Teile mit Knochen oder mit Quadern markieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="68"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="72"/>
         <source>Rig the puppet with bones and links</source>
         <translation>Die Puppe mit Knochen und Gelenken riggen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="69"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="73"/>
         <source>Boxes</source>
         <translation>Quader</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="70"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="74"/>
         <source>Rig the puppet with boxes around its parts</source>
         <translation>Die Puppe mit Quadern um ihre Teile riggen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="82"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="86"/>
         <source>Connection List</source>
         <translation>Verbindungsliste</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="83"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="87"/>
         <source>The chains of the rig; the active one is drawn blue</source>
         <translation>Die Ketten des Rigs; die aktive wird blau gezeichnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="87"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="91"/>
         <source>Select a connection to make it the active chain (drawn blue)</source>
         <translation>Eine Verbindung wählen, um sie zur aktiven Kette zu machen (blau gezeichnet)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="95"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="99"/>
         <source>New</source>
         <translation>Neu</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="96"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="100"/>
         <source>Draw a new bone (or box) in an editing viewport</source>
         <translation>Einen neuen Knochen (oder Quader) in einer Bearbeitungsansicht zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="100"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="104"/>
         <source>Show Cut</source>
         <translation>Schnitt zeigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="101"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="105"/>
         <source>Show the influence region of the selected bone and the points inside it</source>
         <translation>Den Einflussbereich des gewählten Knochens und die Punkte darin zeigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="106"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="110"/>
         <source>Cut</source>
         <translation>Schneiden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="107"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="111"/>
         <source>Bind the inner points inside the influence regions to their bones</source>
         <translation>Die inneren Punkte in den Einflussbereichen an ihre Knochen binden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="111"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="115"/>
         <source>Link Range</source>
         <translation>Gelenkbereich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="112"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="116"/>
         <source>Show the joints&apos; valid ranges as fans you can drag open or closed</source>
         <translation>Die gültigen Bereiche der Gelenke als Fächer zeigen, die sich auf- und zuziehen lassen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="131"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="135"/>
         <source>Connection {0}</source>
         <translation>Verbindung {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="132"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="136"/>
         <source>{0} — {1} links</source>
         <translation>{0} — {1} Gelenke</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="135"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="139"/>
         <source>Make “{0}” the active chain</source>
         <translation>„{0}“ zur aktiven Kette machen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="165"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="169"/>
         <source>Draw a new bone in an editing viewport</source>
         <translation>Einen neuen Knochen in einer Bearbeitungsansicht zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="167"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="171"/>
         <source>Draw a new box in an editing viewport</source>
         <translation>Einen neuen Quader in einer Bearbeitungsansicht zeichnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="193"/>
+        <source>Show Cut: {0}</source>
+        <translation>Schnitt zeigen: {0}</translation>
     </message>
 </context>
 <context>
     <name>SkinDock</name>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="40"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="41"/>
         <source>Skin Simulation</source>
         <translation>Hautsimulation</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="41"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="42"/>
         <source>Show or hide the skin simulation parameters</source>
         <translation>Die Parameter der Hautsimulation ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="86"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="87"/>
         <source>Solver</source>
         <translation>Löser</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="87"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="88"/>
         <source>How the skin&apos;s springs are integrated</source>
         <translation>Wie die Federn der Haut integriert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="89"/>
-        <location filename="../app/widgets/docks/skin_dock.py" line="113"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="90"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="114"/>
         <source>Method</source>
         <translation>Verfahren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="90"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="91"/>
         <source>XPBD (stable)</source>
         <translation>XPBD (stabil)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="91"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="92"/>
         <source>Euler</source>
         <translation>Euler</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="92"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="93"/>
         <source>Verlet</source>
         <translation>Verlet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="93"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="94"/>
         <source>XPBD stays stable at any stiffness; Euler and Verlet are the thesis&apos;s</source>
         <translation>XPBD bleibt bei jeder Steifigkeit stabil; Euler und Verlet sind die der Arbeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="94"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="95"/>
         <source>Timestep</source>
         <translation>Zeitschritt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="95"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="96"/>
         <source>Integration step of the Euler and Verlet solvers</source>
         <translation>Integrationsschritt der Euler- und Verlet-Löser</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="96"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="97"/>
         <source>Spring velocity damping</source>
         <translation>Geschwindigkeitsdämpfung der Federn</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="98"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="99"/>
         <source>0 = springs swing freely, 1 = every swing is damped at once</source>
         <translation>0 = Federn schwingen frei, 1 = jede Schwingung wird sofort gedämpft</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="99"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="100"/>
         <source>Spring constant</source>
         <translation>Federkonstante</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="101"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="102"/>
         <source>Stiffness of the springs between the skin&apos;s masses</source>
         <translation>Steifigkeit der Federn zwischen den Massen der Haut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="102"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="103"/>
         <source>Bone-spring length</source>
         <translation>Knochenfederlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="104"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="105"/>
         <source>Rest length of the springs that hang the skin on the inner layer</source>
         <translation>Ruhelänge der Federn, an denen die Haut an der inneren Schicht hängt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="107"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="108"/>
         <source>Constraints</source>
         <translation>Einschränkungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="108"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="109"/>
         <source>Keep every spring&apos;s length within a range</source>
         <translation>Die Länge jeder Feder in einem Bereich halten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="111"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="112"/>
         <source>Use constraints</source>
         <translation>Einschränkungen verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="112"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="113"/>
         <source>Keep spring lengths between the minimum and maximum below</source>
         <translation>Federlängen zwischen dem Minimum und Maximum unten halten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="115"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="116"/>
         <source>Use springs</source>
         <translation>Federn verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="116"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="117"/>
         <source>Use circumstance</source>
         <translation>Umstand verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="117"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="118"/>
         <source>Extra stiff springs push lengths back, or positions are projected</source>
         <translation>Zusätzliche steife Federn drücken die Längen zurück, oder die Positionen werden projiziert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="118"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="119"/>
         <source>Minimum spring length</source>
         <translation>Minimale Federlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="120"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="121"/>
         <source>Shortest allowed spring, relative to its rest length</source>
         <translation>Kürzeste erlaubte Feder, relativ zu ihrer Ruhelänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="121"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="122"/>
         <source>Maximum spring length</source>
         <translation>Maximale Federlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="123"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="124"/>
         <source>Longest allowed spring, relative to its rest length</source>
         <translation>Längste erlaubte Feder, relativ zu ihrer Ruhelänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="124"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="125"/>
         <source>Constraint loops</source>
         <translation>Einschränkungsdurchläufe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="126"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="127"/>
         <source>How often per step the lengths are corrected</source>
         <translation>Wie oft pro Schritt die Längen korrigiert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="129"/>
-        <location filename="../app/widgets/docks/skin_dock.py" line="134"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="130"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="135"/>
         <source>Gravity</source>
         <translation>Schwerkraft</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="130"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="131"/>
         <source>Let the skin sag under its weight</source>
         <translation>Die Haut unter ihrem Gewicht durchhängen lassen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="133"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="134"/>
         <source>Apply gravity</source>
         <translation>Schwerkraft anwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="133"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="134"/>
         <source>Pull the skin&apos;s masses down</source>
         <translation>Die Massen der Haut nach unten ziehen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="135"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="136"/>
         <source>Acceleration of gravity, units per second squared</source>
         <translation>Erdbeschleunigung, Einheiten pro Quadratsekunde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="138"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="139"/>
         <source>XPBD</source>
         <translation>XPBD</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="139"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="140"/>
         <source>Parameters of the stable solver (beyond the thesis)</source>
         <translation>Parameter des stabilen Lösers (über die Arbeit hinaus)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="141"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="142"/>
         <source>Compliance</source>
         <translation>Nachgiebigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="143"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="144"/>
         <source>Inverse stiffness: 0 = rigid springs, larger = softer skin</source>
         <translation>Kehrwert der Steifigkeit: 0 = starre Federn, größer = weichere Haut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="144"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="145"/>
         <source>Sub-steps</source>
         <translation>Teilschritte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="145"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="146"/>
         <source>Solver steps per frame; more = stiffer and slower</source>
         <translation>Löserschritte pro Bild; mehr = steifer und langsamer</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="146"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="147"/>
         <source>Simulation rate</source>
         <translation>Simulationsrate</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="148"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="149"/>
         <source>Fixed rate of the physics, frames per second</source>
         <translation>Feste Rate der Physik, Bilder pro Sekunde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="149"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="150"/>
         <source> Hz</source>
         <translation> Hz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="159"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="160"/>
         <source>Thesis Defaults</source>
         <translation>Vorgaben der Arbeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="160"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="161"/>
         <source>Reset every parameter to the thesis&apos;s defaults (one undo step)</source>
         <translation>Jeden Parameter auf die Vorgaben der Arbeit zurücksetzen (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="181"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="182"/>
         <source>Extra layers</source>
         <translation>Zusätzliche Schichten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="183"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="184"/>
         <source>Fat or muscle shells of masses under the skin that lag behind a fast move and make the skin wobble (beyond the thesis); used from the next performance on</source>
         <translation>Fett- oder Muskelschichten aus Massen unter der Haut, die einer schnellen Bewegung nachhängen und die Haut wabbeln lassen (über die Arbeit hinaus); gilt ab der nächsten Aufführung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="188"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="189"/>
         <source>The extra layer to edit; the first hangs on the skin, each next one on the one before</source>
         <translation>Die zu bearbeitende Schicht; die erste hängt an der Haut, jede weitere an der davor</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="192"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="193"/>
         <source>Layer</source>
         <translation>Schicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="194"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="195"/>
         <source>Add Layer</source>
         <translation>Schicht hinzufügen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="195"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="196"/>
         <source>Add an extra layer of masses under the skin (one undo step)</source>
         <translation>Eine zusätzliche Schicht aus Massen unter der Haut hinzufügen (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="198"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="199"/>
         <source>Remove Layer</source>
         <translation>Schicht entfernen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="199"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="200"/>
         <source>Remove the chosen layer (one undo step)</source>
         <translation>Die gewählte Schicht entfernen (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="205"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="206"/>
         <source>A name for the layer, such as fat or muscle</source>
         <translation>Ein Name für die Schicht, etwa Fett oder Muskel</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="209"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="210"/>
         <source>Name</source>
         <translation>Name</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="210"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="211"/>
         <source>Depth</source>
         <translation>Tiefe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="211"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="212"/>
         <source> × offset</source>
         <translation> × Abstand</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="212"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="213"/>
         <source>Where the layer&apos;s masses sit, in counterweight offsets from the skin; negative = under the skin</source>
         <translation>Wo die Massen der Schicht liegen, in Gegengewicht-Abständen von der Haut; negativ = unter der Haut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="214"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="215"/>
         <source>Softness</source>
         <translation>Weichheit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="215"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="216"/>
         <source> ×</source>
         <translation> ×</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="216"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="217"/>
         <source>How much softer the layer&apos;s springs are than the bone springs</source>
         <translation>Wie viel weicher die Federn der Schicht sind als die Knochenfedern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="217"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="218"/>
         <source>Mass</source>
         <translation>Masse</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="218"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="219"/>
         <source> × skin mass</source>
         <translation> × Hautmasse</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="219"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="220"/>
         <source>Weight of each of the layer&apos;s masses, in skin-vertex masses; heavier = more wobble</source>
         <translation>Gewicht jeder Masse der Schicht, in Hautpunkt-Massen; schwerer = mehr Wabbeln</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="221"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="222"/>
         <source>Damping</source>
         <translation>Dämpfung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="222"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="223"/>
         <source> per 0.1 s</source>
         <translation> pro 0,1 s</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="223"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="224"/>
         <source>Share of the layer&apos;s velocity lost per 0.1 s: 0 = wobbles long, 1 = no wobble</source>
         <translation>Anteil der Geschwindigkeit der Schicht, der pro 0,1 s verloren geht: 0 = wabbelt lange, 1 = kein Wabbeln</translation>
     </message>
@@ -2332,288 +2603,288 @@
 <context>
     <name>TimelineDock</name>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="75"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="74"/>
         <source>Timeline</source>
         <translation>Zeitleiste</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="76"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="75"/>
         <source>Show or hide the timeline: takes, playback, recording</source>
         <translation>Die Zeitleiste zeigen oder verbergen: Aufnahmen, Wiedergabe, Aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="113"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="256"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="709"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="112"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="255"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="708"/>
         <source>Record</source>
         <translation>Aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="114"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="113"/>
         <source>Layering</source>
         <translation>Ebenen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="115"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="114"/>
         <source>Record a take from the live performance</source>
         <translation>Eine Aufnahme von der Live-Performance machen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="116"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="115"/>
         <source>What the selected take drives when takes are layered</source>
         <translation>Was die ausgewählte Aufnahme steuert, wenn Aufnahmen übereinandergelegt werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="122"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="626"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="121"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="625"/>
         <source>Play</source>
         <translation>Abspielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="125"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="124"/>
         <source>Play or pause the take (re-simulated from what was recorded)</source>
         <translation>Die Aufnahme abspielen oder anhalten (aus dem Aufgenommenen neu simuliert)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="128"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="127"/>
         <source>To Start</source>
         <translation>Zum Anfang</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="130"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="129"/>
         <source>Go back to the start of the take</source>
         <translation>Zurück zum Anfang der Aufnahme</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="134"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="133"/>
         <source>Scrub through the take</source>
         <translation>Durch die Aufnahme scrubben</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="138"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="137"/>
         <source>Time in the take / its length; while the take is still being simulated, how much is ready</source>
         <translation>Zeit in der Aufnahme / ihre Länge; solange die Aufnahme noch simuliert wird, wie viel fertig ist</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="140"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="139"/>
         <source>Loop</source>
         <translation>Schleife</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="142"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="141"/>
         <source>Start again from the beginning at the end</source>
         <translation>Am Ende wieder von vorn beginnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="147"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="146"/>
         <source>{0:g}×</source>
         <translation>{0:g}×</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="149"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="148"/>
         <source>Playback speed</source>
         <translation>Wiedergabegeschwindigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="168"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="167"/>
         <source>Takes</source>
         <translation>Aufnahmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="170"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="169"/>
         <source>The takes of this puppet</source>
         <translation>Die Aufnahmen dieser Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="174"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="173"/>
         <source>Select a take to play and export it; tick several to play them layered (top of the list at the bottom of the stack)</source>
         <translation>Eine Aufnahme auswählen, um sie abzuspielen und zu exportieren; mehrere ankreuzen, um sie übereinandergelegt abzuspielen (oben in der Liste liegt unten im Stapel)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="184"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="183"/>
         <source>Where the takes are kept</source>
         <translation>Wo die Aufnahmen aufbewahrt werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="198"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="197"/>
         <source>Punch in</source>
         <translation>Einstanzen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="200"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="199"/>
         <source>Use the selected take only between the two times</source>
         <translation>Die ausgewählte Aufnahme nur zwischen den beiden Zeiten verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="204"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="203"/>
         <source>Punch in from this second</source>
         <translation>Ab dieser Sekunde einstanzen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="206"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="205"/>
         <source>Punch out at this second</source>
         <translation>Bei dieser Sekunde aussteigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="210"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="238"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="209"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="237"/>
         <source> s</source>
         <translation> s</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="237"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="236"/>
         <source>Countdown </source>
         <translation>Countdown </translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="239"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="238"/>
         <source>Seconds to get ready before recording starts (the puppet goes back to rest meanwhile)</source>
         <translation>Sekunden zum Bereitmachen, bevor die Aufnahme beginnt (die Puppe kehrt währenddessen in die Ruhelage zurück)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="244"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="243"/>
         <source>Normal speed</source>
         <translation>Normale Geschwindigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="244"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="243"/>
         <source>Slow motion 1/{0}</source>
         <translation>Zeitlupe 1/{0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="246"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="245"/>
         <source>Act slowly, play back at normal speed: at 1/2 a second of take takes two seconds to perform</source>
         <translation>Langsam spielen, mit normaler Geschwindigkeit wiedergeben: bei 1/2 dauert eine Sekunde Aufnahme zwei Sekunden Spiel</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="259"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="258"/>
         <source>Start recording the armed channels from the glove (it is connected if it is not yet); press again to stop</source>
         <translation>Die scharfgeschalteten Kanäle vom Handschuh aufnehmen (er wird verbunden, falls er es noch nicht ist); erneut drücken zum Beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="263"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="710"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="262"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="709"/>
         <source>Not recording</source>
         <translation>Keine Aufnahme</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="265"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="264"/>
         <source>Countdown and recorded take time</source>
         <translation>Countdown und aufgenommene Zeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="307"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="306"/>
         <source>Record “{0}” in the next take</source>
         <translation>„{0}“ in der nächsten Aufnahme aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="309"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="308"/>
         <source>The selected take drives “{0}” when layered</source>
         <translation>Die ausgewählte Aufnahme steuert „{0}“, wenn Aufnahmen übereinanderliegen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="323"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="322"/>
         <source>{0} (damaged)</source>
         <translation>{0} (beschädigt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="328"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="327"/>
         <source>, slow motion 1/{0:g}</source>
         <translation>, Zeitlupe 1/{0:g}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="330"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="329"/>
         <source>, not saved</source>
         <translation>, nicht gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="331"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="330"/>
         <source>{0} · {1:.1f} s{2}{3}</source>
         <translation>{0} · {1:.1f} s{2}{3}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="333"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="332"/>
         <source>Recorded {0}; drives {1}</source>
         <translation>Aufgenommen {0}; steuert {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="348"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="347"/>
         <source>This puppet has no file yet: takes are kept in memory until you save the puppet.</source>
         <translation>Diese Puppe hat noch keine Datei: Aufnahmen bleiben im Speicher, bis Sie die Puppe speichern.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="351"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="350"/>
         <source>Takes are saved in {0}</source>
         <translation>Aufnahmen werden in {0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="394"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="393"/>
         <source>The take {0} could not be saved: {1}</source>
         <translation>Die Aufnahme {0} konnte nicht gespeichert werden: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="426"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="425"/>
         <source>Some takes could not be saved: {0}</source>
         <translation>Einige Aufnahmen konnten nicht gespeichert werden: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="520"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="591"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="519"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="590"/>
         <source>The take cannot be played: {0}</source>
         <translation>Die Aufnahme kann nicht abgespielt werden: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="625"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="624"/>
         <source>Pause</source>
         <translation>Pause</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="629"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="628"/>
         <source>No take</source>
         <translation>Keine Aufnahme gewählt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="633"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="632"/>
         <source>{0:.2f} / {1:.2f} s</source>
         <translation>{0:.2f} / {1:.2f} s</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="635"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="634"/>
         <source> (simulating {0}%)</source>
         <translation> (wird simuliert: {0} %)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="683"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="682"/>
         <source>Arm at least one channel to record.</source>
         <translation>Mindestens einen Kanal zum Aufnehmen scharfschalten.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="692"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="691"/>
         <source>Cannot record: {0}</source>
         <translation>Aufnahme nicht möglich: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="695"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="694"/>
         <source>Stop</source>
         <translation>Stopp</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="713"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="712"/>
         <source>Nothing was recorded (stopped in the countdown).</source>
         <translation>Nichts wurde aufgenommen (im Countdown beendet).</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="716"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="715"/>
         <source>Recorded {0} ({1:.1f} s)</source>
         <translation>{0} aufgenommen ({1:.1f} s)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="724"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="723"/>
         <source>Recording in {0}…</source>
         <translation>Aufnahme in {0}…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="727"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="726"/>
         <source>● Recording {0:.1f} s</source>
         <translation>● Aufnahme {0:.1f} s</translation>
     </message>
