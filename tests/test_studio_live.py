@@ -128,3 +128,22 @@ def test_docks_drive_the_session_by_commands_calibration_and_expressions(window,
     window.stop_performance()
     assert window.start_performance("simulated:idle")
     assert [f.rest for f in window.live.performance.calibrator.profile.fingers] == captured
+
+
+def test_a_skin_that_blows_up_is_put_back_and_the_status_bar_says_so(window, qtbot,
+                                                                      monkeypatch):
+    from app.model.skin_parameters import SkinSolver
+    from app.solver import skin as skin_module
+
+    puppet = window.puppet
+    puppet.skin.solver = SkinSolver.EULER
+    puppet.skin.spring_constant = 100.0
+    puppet.skin.timestep = 1.0
+    # uncut, the thesis's explicit step at this stiffness diverges in a frame or two
+    monkeypatch.setattr(skin_module, "explicit_pieces", lambda system, params: 1)
+    assert window.start_performance("simulated:talk")
+    qtbot.waitUntil(lambda: "last good state" in window.statusBar().currentMessage(),
+                    timeout=120000)
+    latest = window.live.latest
+    assert latest.skin_recoveries > 0
+    assert np.isfinite(latest.vertices).all()  # what the views are given is never NaN

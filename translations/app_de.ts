@@ -1246,528 +1246,533 @@
 <context>
     <name>MainWindow</name>
     <message>
-        <location filename="../app/widgets/main_window.py" line="253"/>
+        <location filename="../app/widgets/main_window.py" line="254"/>
         <source>&amp;Open…</source>
         <translation>Ö&amp;ffnen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="254"/>
+        <location filename="../app/widgets/main_window.py" line="255"/>
         <source>Open a puppet file, or a mesh to make a new puppet from it</source>
         <translation>Eine Puppendatei öffnen oder ein Mesh, aus dem eine neue Puppe wird</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="257"/>
+        <location filename="../app/widgets/main_window.py" line="258"/>
         <source>&amp;Save</source>
         <translation>&amp;Speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="257"/>
+        <location filename="../app/widgets/main_window.py" line="258"/>
         <source>Save the puppet with its rig</source>
         <translation>Die Puppe mit ihrem Rig speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="260"/>
+        <location filename="../app/widgets/main_window.py" line="261"/>
         <source>Save &amp;As…</source>
         <translation>Speichern &amp;unter…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="260"/>
+        <location filename="../app/widgets/main_window.py" line="261"/>
         <source>Save the puppet under a new name</source>
         <translation>Die Puppe unter neuem Namen speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="263"/>
+        <location filename="../app/widgets/main_window.py" line="264"/>
         <source>&amp;Clear List</source>
         <translation>Liste &amp;leeren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="263"/>
+        <location filename="../app/widgets/main_window.py" line="264"/>
         <source>Forget the recent files</source>
         <translation>Die zuletzt geöffneten Dateien vergessen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="266"/>
+        <location filename="../app/widgets/main_window.py" line="267"/>
         <source>&amp;Quit</source>
         <translation>&amp;Beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="266"/>
+        <location filename="../app/widgets/main_window.py" line="267"/>
         <source>Close the studio</source>
         <translation>Das Studio schließen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="281"/>
+        <location filename="../app/widgets/main_window.py" line="282"/>
         <source>&amp;Frame All</source>
         <translation>&amp;Alles zeigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="282"/>
+        <location filename="../app/widgets/main_window.py" line="283"/>
         <source>Move the camera so the whole puppet is in view</source>
         <translation>Die Kamera so bewegen, dass die ganze Puppe zu sehen ist</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="306"/>
+        <location filename="../app/widgets/main_window.py" line="307"/>
         <source>&amp;About Puppet Studio</source>
         <translation>Ü&amp;ber Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="307"/>
+        <location filename="../app/widgets/main_window.py" line="308"/>
         <source>Version and OpenGL information</source>
         <translation>Version und OpenGL-Informationen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="345"/>
+        <location filename="../app/widgets/main_window.py" line="346"/>
         <source>&amp;File</source>
         <translation>&amp;Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="346"/>
+        <location filename="../app/widgets/main_window.py" line="347"/>
         <source>Open, save and recent puppets</source>
         <translation>Öffnen, Speichern und zuletzt verwendete Puppen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="348"/>
+        <location filename="../app/widgets/main_window.py" line="349"/>
         <source>Open &amp;Recent</source>
         <translation>&amp;Zuletzt geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="351"/>
+        <location filename="../app/widgets/main_window.py" line="352"/>
         <source>Open one of the last puppets</source>
         <translation>Eine der letzten Puppen öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="366"/>
+        <location filename="../app/widgets/main_window.py" line="367"/>
         <source>&amp;View</source>
         <translation>&amp;Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="458"/>
+        <location filename="../app/widgets/main_window.py" line="459"/>
         <source>&amp;Help</source>
         <translation>&amp;Hilfe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="458"/>
+        <location filename="../app/widgets/main_window.py" line="459"/>
         <source>About the studio</source>
         <translation>Über das Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="483"/>
+        <location filename="../app/widgets/main_window.py" line="484"/>
         <source>The file the puppet was opened from</source>
         <translation>Die Datei, aus der die Puppe geöffnet wurde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="487"/>
+        <location filename="../app/widgets/main_window.py" line="488"/>
         <source>Hull vertices, inner-layer points and bones of the puppet</source>
         <translation>Hüllenpunkte, Punkte der inneren Schicht und Knochen der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="632"/>
+        <location filename="../app/widgets/main_window.py" line="633"/>
         <source>This puppet has no hull (rig only): the 3D view stays empty.</source>
         <translation>Diese Puppe hat keine Hülle (nur ein Rig): die 3D-Ansicht bleibt leer.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="552"/>
-        <location filename="../app/widgets/main_window.py" line="647"/>
+        <location filename="../app/widgets/main_window.py" line="553"/>
+        <location filename="../app/widgets/main_window.py" line="648"/>
         <source>Untitled</source>
         <translation>Unbenannt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="155"/>
+        <location filename="../app/widgets/main_window.py" line="156"/>
         <source>Autosave failed: {0}</source>
         <translation>Automatisches Speichern fehlgeschlagen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="270"/>
+        <location filename="../app/widgets/main_window.py" line="271"/>
         <source>&amp;Undo</source>
         <translation>&amp;Rückgängig</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="273"/>
+        <location filename="../app/widgets/main_window.py" line="274"/>
         <source>&amp;Redo</source>
         <translation>&amp;Wiederherstellen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="276"/>
+        <location filename="../app/widgets/main_window.py" line="277"/>
         <source>Take back the last edit</source>
         <translation>Die letzte Bearbeitung zurücknehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="277"/>
+        <location filename="../app/widgets/main_window.py" line="278"/>
         <source>Do the edit you took back again</source>
         <translation>Die zurückgenommene Bearbeitung erneut ausführen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="285"/>
+        <location filename="../app/widgets/main_window.py" line="286"/>
         <source>&amp;Reset Layout</source>
         <translation>Anordnung &amp;zurücksetzen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="286"/>
+        <location filename="../app/widgets/main_window.py" line="287"/>
         <source>Put every dock back where it was at the first start</source>
         <translation>Jedes Fenster dorthin zurücksetzen, wo es beim ersten Start war</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="289"/>
+        <location filename="../app/widgets/main_window.py" line="290"/>
         <source>&amp;Perform with Glove</source>
         <translation>Mit Handschuh &amp;spielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="290"/>
+        <location filename="../app/widgets/main_window.py" line="291"/>
         <source>Drive the puppet live from the chosen glove</source>
         <translation>Die Puppe live mit dem gewählten Handschuh spielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="293"/>
+        <location filename="../app/widgets/main_window.py" line="294"/>
         <source>&amp;Export…</source>
         <translation>&amp;Exportieren…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="294"/>
+        <location filename="../app/widgets/main_window.py" line="295"/>
         <source>Write the take the timeline plays as GLB, BVH, MP4 or a PNG sequence</source>
         <translation>Die Aufnahme, die die Zeitleiste abspielt, als GLB, BVH, MP4 oder PNG-Sequenz schreiben</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="297"/>
+        <location filename="../app/widgets/main_window.py" line="298"/>
         <source>&amp;Record Take</source>
         <translation>Aufnahme &amp;starten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="298"/>
+        <location filename="../app/widgets/main_window.py" line="299"/>
         <source>Record a take from the glove (with the timeline&apos;s countdown and armed channels); again to stop</source>
         <translation>Eine Aufnahme vom Handschuh machen (mit Countdown und scharfgeschalteten Kanälen der Zeitleiste); erneut zum Beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="302"/>
+        <location filename="../app/widgets/main_window.py" line="303"/>
         <source>&amp;Play / Pause Take</source>
         <translation>Aufnahme &amp;abspielen / anhalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="303"/>
+        <location filename="../app/widgets/main_window.py" line="304"/>
         <source>Play or pause the take in the timeline</source>
         <translation>Die Aufnahme in der Zeitleiste abspielen oder anhalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="310"/>
+        <location filename="../app/widgets/main_window.py" line="311"/>
         <source>&amp;Mouth Puppet Assistant…</source>
         <translation>&amp;Mundpuppen-Assistent…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="311"/>
+        <location filename="../app/widgets/main_window.py" line="312"/>
         <source>Rig a talking mouth puppet in one step: click the two mouth corners in the front view, look at the proposal, accept</source>
         <translation>Eine sprechende Mundpuppe in einem Schritt riggen: die beiden Mundwinkel in der Vorderansicht anklicken, den Vorschlag ansehen, annehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="317"/>
+        <location filename="../app/widgets/main_window.py" line="318"/>
         <source>&amp;Edit Rig</source>
         <translation>Rig &amp;bearbeiten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="318"/>
+        <location filename="../app/widgets/main_window.py" line="319"/>
         <source>Drags edit bones, handles and ranges</source>
         <translation>Ziehen bearbeitet Knochen, Griffe und Bereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="319"/>
+        <location filename="../app/widgets/main_window.py" line="320"/>
         <source>&amp;Animation Mode</source>
         <translation>&amp;Animationsmodus</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="320"/>
+        <location filename="../app/widgets/main_window.py" line="321"/>
         <source>Moves go to the puppet: drag a part to pose it</source>
         <translation>Bewegungen gehen an die Puppe: ein Teil ziehen, um es zu posieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="321"/>
+        <location filename="../app/widgets/main_window.py" line="322"/>
         <source>&amp;Kinematic Animation</source>
         <translation>&amp;Kinematische Animation</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="322"/>
+        <location filename="../app/widgets/main_window.py" line="323"/>
         <source>Drag an end effector and the whole chain follows (CCD)</source>
         <translation>Einen Endeffektor ziehen, die ganze Kette folgt (CCD)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="334"/>
+        <location filename="../app/widgets/main_window.py" line="335"/>
         <source>&amp;Hull</source>
         <translation>&amp;Hülle</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="334"/>
+        <location filename="../app/widgets/main_window.py" line="335"/>
         <source>&amp;Wireframe</source>
         <translation>&amp;Drahtgitter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="335"/>
+        <location filename="../app/widgets/main_window.py" line="336"/>
         <source>&amp;Inner Layer Points</source>
         <translation>&amp;Innere Schichtpunkte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="336"/>
+        <location filename="../app/widgets/main_window.py" line="337"/>
         <source>&amp;Bound Points</source>
         <translation>&amp;Gebundene Punkte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="336"/>
+        <location filename="../app/widgets/main_window.py" line="337"/>
         <source>B&amp;ones</source>
         <translation>&amp;Knochen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="337"/>
+        <location filename="../app/widgets/main_window.py" line="338"/>
         <source>In&amp;fluence Regions</source>
         <translation>&amp;Einflussbereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="337"/>
+        <location filename="../app/widgets/main_window.py" line="338"/>
         <source>Bo&amp;xes</source>
         <translation>&amp;Quader</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="338"/>
+        <location filename="../app/widgets/main_window.py" line="339"/>
         <source>Link &amp;Ranges</source>
         <translation>Gelenk&amp;bereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="338"/>
+        <location filename="../app/widgets/main_window.py" line="339"/>
         <source>&amp;Magnets</source>
         <translation>&amp;Magnete</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="339"/>
+        <location filename="../app/widgets/main_window.py" line="340"/>
         <source>Hand &amp;Model</source>
         <translation>Hand&amp;modell</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="340"/>
+        <location filename="../app/widgets/main_window.py" line="341"/>
         <source>Rig in the Main &amp;View</source>
         <translation>Rig in der &amp;Hauptansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="362"/>
+        <location filename="../app/widgets/main_window.py" line="363"/>
         <source>&amp;Edit</source>
         <translation>&amp;Bearbeiten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="362"/>
+        <location filename="../app/widgets/main_window.py" line="363"/>
         <source>Undo and redo</source>
         <translation>Rückgängig und Wiederherstellen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="367"/>
+        <location filename="../app/widgets/main_window.py" line="368"/>
         <source>Camera, viewports and docks</source>
         <translation>Kamera, Ansichten und Fenster</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="373"/>
+        <location filename="../app/widgets/main_window.py" line="374"/>
         <source>Show or hide the {0}</source>
         <translation>{0} ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="384"/>
+        <location filename="../app/widgets/main_window.py" line="385"/>
         <source>&amp;Input</source>
         <translation>&amp;Eingabe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="385"/>
+        <location filename="../app/widgets/main_window.py" line="386"/>
         <source>The data glove and what it drives</source>
         <translation>Der Datenhandschuh und was er bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="394"/>
+        <location filename="../app/widgets/main_window.py" line="395"/>
         <source>&amp;Options</source>
         <translation>&amp;Optionen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="395"/>
+        <location filename="../app/widgets/main_window.py" line="396"/>
         <source>What is drawn, the skin, the language</source>
         <translation>Was gezeichnet wird, die Haut, die Sprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="396"/>
+        <location filename="../app/widgets/main_window.py" line="397"/>
         <source>Puppet &amp;Visualization</source>
         <translation>Puppen&amp;darstellung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="398"/>
+        <location filename="../app/widgets/main_window.py" line="399"/>
         <source>Choose the layers the views draw</source>
         <translation>Die Schichten wählen, die die Ansichten zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="404"/>
+        <location filename="../app/widgets/main_window.py" line="405"/>
         <source>Show or hide this layer in the views</source>
         <translation>Diese Schicht in den Ansichten ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="413"/>
+        <location filename="../app/widgets/main_window.py" line="414"/>
         <source>&amp;Inner Layer…</source>
         <translation>&amp;Innere Schicht…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="414"/>
+        <location filename="../app/widgets/main_window.py" line="415"/>
         <source>The inner layer&apos;s density and inset, and a rebuild with them</source>
         <translation>Dichte und Einzug der inneren Schicht und ein Neuaufbau damit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="418"/>
+        <location filename="../app/widgets/main_window.py" line="419"/>
         <source>Stream over &amp;VMC/OSC</source>
         <translation>Über &amp;VMC/OSC senden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="419"/>
+        <location filename="../app/widgets/main_window.py" line="420"/>
         <source>While performing, send every frame to {0}:{1} over VMC/OSC (UDP) so other tools can receive the performance</source>
         <translation>Beim Spielen jedes Bild über VMC/OSC (UDP) an {0}:{1} senden, damit andere Programme die Darbietung empfangen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="428"/>
+        <location filename="../app/widgets/main_window.py" line="429"/>
         <source>Whole-puppet &amp;motion</source>
         <translation>&amp;Bewegung der ganzen Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="429"/>
+        <location filename="../app/widgets/main_window.py" line="430"/>
         <source>While performing, the glove&apos;s position and orientation move and turn the whole puppet</source>
         <translation>Beim Spielen bewegen und drehen Position und Ausrichtung des Handschuhs die ganze Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="434"/>
+        <location filename="../app/widgets/main_window.py" line="435"/>
         <source>&amp;Language</source>
         <translation>&amp;Sprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="436"/>
+        <location filename="../app/widgets/main_window.py" line="437"/>
         <source>The language of the studio (after a restart)</source>
         <translation>Die Sprache des Studios (nach einem Neustart)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="440"/>
+        <location filename="../app/widgets/main_window.py" line="441"/>
         <source>System Language</source>
         <translation>Systemsprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="443"/>
+        <location filename="../app/widgets/main_window.py" line="444"/>
         <source>Use this language from the next start</source>
         <translation>Diese Sprache ab dem nächsten Start verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="449"/>
+        <location filename="../app/widgets/main_window.py" line="450"/>
         <source>&amp;Action</source>
         <translation>&amp;Aktion</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="450"/>
+        <location filename="../app/widgets/main_window.py" line="451"/>
         <source>What a drag in the viewports does</source>
         <translation>Was ein Ziehen in den Ansichten bewirkt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="479"/>
+        <location filename="../app/widgets/main_window.py" line="480"/>
         <source>Time from a glove sample to the skin drawn: median and 99th percentile</source>
         <translation>Zeit vom Handschuh-Messwert bis zur gezeichneten Haut: Median und 99. Perzentil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="502"/>
+        <location filename="../app/widgets/main_window.py" line="503"/>
         <source>The language changes when the studio starts next time.</source>
         <translation>Die Sprache ändert sich beim nächsten Start des Studios.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="554"/>
+        <location filename="../app/widgets/main_window.py" line="555"/>
         <source>Recover unsaved work?</source>
         <translation>Ungesicherte Arbeit wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="555"/>
+        <location filename="../app/widgets/main_window.py" line="556"/>
         <source>The studio did not close properly last time. Unsaved changes to {0} were kept at {1}. Recover them?</source>
         <translation>Das Studio wurde beim letzten Mal nicht ordnungsgemäß beendet. Ungesicherte Änderungen an {0} wurden um {1} aufbewahrt. Wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="565"/>
+        <location filename="../app/widgets/main_window.py" line="566"/>
         <source>Cannot recover</source>
         <translation>Wiederherstellung nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="571"/>
+        <location filename="../app/widgets/main_window.py" line="572"/>
         <source>Recovered {0}: save it to keep it.</source>
         <translation>{0} wiederhergestellt: speichern, um es zu behalten.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="609"/>
+        <location filename="../app/widgets/main_window.py" line="610"/>
         <source>Open a mesh first: the assistant rigs the puppet&apos;s mouth</source>
         <translation>Öffnen Sie zuerst ein Netz: der Assistent riggt den Mund der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="650"/>
+        <location filename="../app/widgets/main_window.py" line="651"/>
         <source>{0}[*] — Puppet Studio</source>
         <translation>{0}[*] — Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="653"/>
+        <location filename="../app/widgets/main_window.py" line="654"/>
         <source>No file</source>
         <translation>Keine Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="655"/>
+        <location filename="../app/widgets/main_window.py" line="656"/>
         <source>{0} (new puppet, not saved yet)</source>
         <translation>{0} (neue Puppe, noch nicht gespeichert)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="664"/>
+        <location filename="../app/widgets/main_window.py" line="665"/>
         <source>{0} vertices · {1} inner points · {2} bones</source>
         <translation>{0} Punkte · {1} innere Punkte · {2} Knochen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="694"/>
+        <location filename="../app/widgets/main_window.py" line="695"/>
         <source>Cannot use the glove</source>
         <translation>Der Handschuh kann nicht verwendet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="699"/>
+        <location filename="../app/widgets/main_window.py" line="700"/>
         <source>Reading the glove only: {0}</source>
         <translation>Nur der Handschuh wird gelesen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="713"/>
+        <location filename="../app/widgets/main_window.py" line="715"/>
         <source>Latency: measuring…</source>
         <translation>Latenz: wird gemessen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="756"/>
+        <location filename="../app/widgets/main_window.py" line="758"/>
         <source>Cannot stream to {0}:{1}: {2}</source>
         <translation>Senden an {0}:{1} nicht möglich: {2}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="731"/>
+        <location filename="../app/widgets/main_window.py" line="733"/>
         <source>the puppet has no hull to move</source>
         <translation>die Puppe hat keine Hülle, die sich bewegen könnte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="809"/>
+        <location filename="../app/widgets/main_window.py" line="798"/>
+        <source>The skin simulation blew up and was put back to its last good state ({0} times): lower the spring constant or the timestep in Skin Simulation</source>
+        <translation>Die Hautsimulation ist explodiert und wurde auf ihren letzten guten Zustand zurückgesetzt ({0}-mal): Federkonstante oder Zeitschritt in der Hautsimulation verringern</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="817"/>
         <source>Capture glove calibration</source>
         <translation>Handschuh-Kalibrierung erfassen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="814"/>
+        <location filename="../app/widgets/main_window.py" line="822"/>
         <source>The glove was lost; waiting for it…</source>
         <translation>Der Handschuh ist verloren gegangen; warte auf ihn…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="815"/>
+        <location filename="../app/widgets/main_window.py" line="823"/>
         <source>Glove lost</source>
         <translation>Handschuh verloren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="816"/>
+        <location filename="../app/widgets/main_window.py" line="824"/>
         <source>The glove stopped sending. The puppet holds its pose, then returns to rest; plug the glove back in to go on.</source>
         <translation>Der Handschuh sendet nicht mehr. Die Puppe hält ihre Pose und kehrt dann in die Ruhelage zurück; den Handschuh wieder anschließen, um weiterzumachen.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="825"/>
+        <location filename="../app/widgets/main_window.py" line="833"/>
         <source>The glove is back.</source>
         <translation>Der Handschuh ist wieder da.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="830"/>
+        <location filename="../app/widgets/main_window.py" line="838"/>
         <source>Performance stopped</source>
         <translation>Vorstellung angehalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="831"/>
+        <location filename="../app/widgets/main_window.py" line="839"/>
         <source>The performance stopped because of an error:
 
 {0}</source>
@@ -1776,175 +1781,175 @@
 {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="841"/>
+        <location filename="../app/widgets/main_window.py" line="849"/>
         <source>Latency p50 {0:.1f} ms · p99 {1:.1f} ms</source>
         <translation>Latenz p50 {0:.1f} ms · p99 {1:.1f} ms</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="855"/>
+        <location filename="../app/widgets/main_window.py" line="863"/>
         <source>Expression: the live glove</source>
         <translation>Ausdruck: der Live-Handschuh</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="859"/>
+        <location filename="../app/widgets/main_window.py" line="867"/>
         <source>Expression: {0}</source>
         <translation>Ausdruck: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="864"/>
+        <location filename="../app/widgets/main_window.py" line="872"/>
         <source>The new connection matrix is used from the next performance.</source>
         <translation>Die neue Verbindungsmatrix gilt ab der nächsten Vorstellung.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="881"/>
+        <location filename="../app/widgets/main_window.py" line="889"/>
         <source>Cannot record</source>
         <translation>Aufnahme nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="882"/>
+        <location filename="../app/widgets/main_window.py" line="890"/>
         <source>This puppet cannot be performed, so there is nothing to record (it needs a hull and a rig).</source>
         <translation>Diese Puppe kann nicht gespielt werden, also gibt es nichts aufzunehmen (sie braucht eine Hülle und ein Rig).</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="895"/>
+        <location filename="../app/widgets/main_window.py" line="903"/>
         <source>Nothing to export</source>
         <translation>Nichts zu exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="896"/>
+        <location filename="../app/widgets/main_window.py" line="904"/>
         <source>Record a take or select one in the timeline first.</source>
         <translation>Zuerst eine Aufnahme machen oder eine in der Zeitleiste auswählen.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="916"/>
+        <location filename="../app/widgets/main_window.py" line="924"/>
         <source>Exported {0}</source>
         <translation>{0} exportiert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="930"/>
+        <location filename="../app/widgets/main_window.py" line="938"/>
         <source>Opening {0} was cancelled; nothing changed</source>
         <translation>Öffnen von {0} abgebrochen; nichts wurde geändert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="934"/>
+        <location filename="../app/widgets/main_window.py" line="942"/>
         <source>Cannot open puppet</source>
         <translation>Puppe kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="940"/>
+        <location filename="../app/widgets/main_window.py" line="948"/>
         <source>Opened {0}</source>
         <translation>{0} geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="946"/>
+        <location filename="../app/widgets/main_window.py" line="954"/>
         <source>Opening {0}</source>
         <translation>{0} wird geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="947"/>
+        <location filename="../app/widgets/main_window.py" line="955"/>
         <source>Opening {0}…</source>
         <translation>{0} wird geöffnet…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="948"/>
+        <location filename="../app/widgets/main_window.py" line="956"/>
         <source>Cancel</source>
         <translation>Abbrechen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="971"/>
+        <location filename="../app/widgets/main_window.py" line="979"/>
         <source>The file {0} could not be used.</source>
         <translation>Die Datei {0} konnte nicht verwendet werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="974"/>
+        <location filename="../app/widgets/main_window.py" line="982"/>
         <source>Line {0}: {1}</source>
         <translation>Zeile {0}: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="982"/>
+        <location filename="../app/widgets/main_window.py" line="990"/>
         <source>Puppets and meshes ({0})</source>
         <translation>Puppen und Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="983"/>
-        <location filename="../app/widgets/main_window.py" line="1007"/>
+        <location filename="../app/widgets/main_window.py" line="991"/>
+        <location filename="../app/widgets/main_window.py" line="1015"/>
         <source>Puppets (*.xml)</source>
         <translation>Puppen (*.xml)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="984"/>
+        <location filename="../app/widgets/main_window.py" line="992"/>
         <source>Meshes ({0})</source>
         <translation>Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="985"/>
+        <location filename="../app/widgets/main_window.py" line="993"/>
         <source>All files (*)</source>
         <translation>Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="988"/>
+        <location filename="../app/widgets/main_window.py" line="996"/>
         <source>Open Puppet</source>
         <translation>Puppe öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1007"/>
+        <location filename="../app/widgets/main_window.py" line="1015"/>
         <source>Save Puppet As</source>
         <translation>Puppe speichern unter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1025"/>
-        <location filename="../app/widgets/main_window.py" line="1029"/>
+        <location filename="../app/widgets/main_window.py" line="1033"/>
+        <location filename="../app/widgets/main_window.py" line="1037"/>
         <source>Cannot save puppet</source>
         <translation>Puppe kann nicht gespeichert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1040"/>
+        <location filename="../app/widgets/main_window.py" line="1048"/>
         <source>Saved {0}</source>
         <translation>{0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1048"/>
+        <location filename="../app/widgets/main_window.py" line="1056"/>
         <source>Unsaved changes</source>
         <translation>Ungespeicherte Änderungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1049"/>
+        <location filename="../app/widgets/main_window.py" line="1057"/>
         <source>{0} has unsaved changes. Save them first?</source>
         <translation>{0} hat ungespeicherte Änderungen. Zuerst speichern?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1071"/>
+        <location filename="../app/widgets/main_window.py" line="1079"/>
         <source>Removed from the recent files because they no longer exist: {0}</source>
         <translation>Aus den zuletzt geöffneten Dateien entfernt, weil sie nicht mehr existieren: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1084"/>
+        <location filename="../app/widgets/main_window.py" line="1092"/>
         <source>Open {0}</source>
         <translation>{0} öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1089"/>
+        <location filename="../app/widgets/main_window.py" line="1097"/>
         <source>No recent files</source>
         <translation>Keine zuletzt geöffneten Dateien</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1092"/>
-        <location filename="../app/widgets/main_window.py" line="1093"/>
+        <location filename="../app/widgets/main_window.py" line="1100"/>
+        <location filename="../app/widgets/main_window.py" line="1101"/>
         <source>Files you open or save appear here</source>
         <translation>Dateien, die Sie öffnen oder speichern, erscheinen hier</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1140"/>
+        <location filename="../app/widgets/main_window.py" line="1148"/>
         <source>OpenGL 3.3 core view</source>
         <translation>OpenGL-3.3-Core-Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1142"/>
+        <location filename="../app/widgets/main_window.py" line="1150"/>
         <source>About Puppet Studio</source>
         <translation>Über Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1143"/>
+        <location filename="../app/widgets/main_window.py" line="1151"/>
         <source>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Rig any 3D puppet model and perform it live with the mouse or a data glove, with a physical skin.&lt;br&gt;&lt;br&gt;After D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</source>
         <translation>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Jedes 3D-Puppenmodell riggen und live mit der Maus oder einem Datenhandschuh spielen, mit physikalischer Haut.&lt;br&gt;&lt;br&gt;Nach D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</translation>
     </message>

@@ -142,6 +142,9 @@ class FrameSnapshot:
     lost_for: float
     latency_ms: float  # sample in hand → hull vertices out, wall time
     cpu_ms: float  # the same span in this thread's CPU time (immune to other processes)
+    # frames so far whose skin blew up and was put back to its last good state (the status
+    # bar says so when it grows)
+    skin_recoveries: int = 0
     # filled by the live session (app.control.live_session): unit vertex normals of
     # ``vertices``, the Data Glove dock's readout, and which calibration drove the frame
     normals: np.ndarray | None = None
@@ -304,7 +307,8 @@ class Performance:
             bends=tuple(float(b) for b in bends), openness=tuple(u),
             aperture=aperture(self._last_raw) if self._last_raw is not None else 0.0,
             mouth_angle=self._mouth_angle(pose), expression=self.expressions.state,
-            device=status, lost_for=float(lost_for), latency_ms=latency, cpu_ms=cpu)
+            device=status, lost_for=float(lost_for), latency_ms=latency, cpu_ms=cpu,
+            skin_recoveries=self.pipe.recoveries)
         self.index += 1
         self.latest = snap
         return snap

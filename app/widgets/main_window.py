@@ -133,6 +133,7 @@ class MainWindow(QMainWindow):
         self.pipeline: PipelineThread | None = None
         self.live: LiveSession | None = None  # the session the worker thread ticks
         self._calibration_seen = 0
+        self._skin_recoveries_seen = 0  # the live performance's, when the status bar last said
         self._lost_warned = False
 
         self._create_central_view()
@@ -699,6 +700,7 @@ class MainWindow(QMainWindow):
                 self.tr("Reading the glove only: {0}").format(problem), 8000)
         self.live = session
         self._calibration_seen = session.calibration_version
+        self._skin_recoveries_seen = 0
         if not problem:
             self.timeline_dock.attach_source(session)
         rate = float(app_settings.value(self.settings, app_settings.PIPELINE_RATE_HZ))
@@ -791,6 +793,12 @@ class MainWindow(QMainWindow):
         if snapshot.calibration_version != self._calibration_seen and self.live is not None:
             self._calibration_seen = snapshot.calibration_version
             self._store_calibration(self.live.profile_copy)
+        if snapshot.skin_recoveries > self._skin_recoveries_seen:
+            self.statusBar().showMessage(self.tr(
+                "The skin simulation blew up and was put back to its last good state "
+                "({0} times): lower the spring constant or the timestep in Skin Simulation")
+                .format(snapshot.skin_recoveries), 8000)
+        self._skin_recoveries_seen = snapshot.skin_recoveries
         if snapshot.vertices.size and not self.timeline_dock.playing:
             vertices, normals = snapshot.vertices, snapshot.normals
             T = snapshot.puppet_transform
