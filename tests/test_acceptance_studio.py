@@ -169,7 +169,9 @@ def test_a_new_user_rigs_the_sheet_poses_it_and_undoes_and_redoes_everything(qtb
     box = changed[int(y0 * ratio):int(y1 * ratio), int(x0 * ratio):int(x1 * ratio)]
     assert box.mean() > 0.02, "the screenshot of the front view did not change"
     main_changed = np.abs(render(window.viewport) - before_main).sum(axis=-1) > 60
-    assert main_changed.sum() > 400, "the main view's puppet did not move"
+    # A still view changes no pixel; the raised corner of the sheet changes some 350-450 of
+    # the main view's 600x370 (how many depends on the inner layer's clustering and the skin)
+    assert main_changed.sum() > 150, "the main view's puppet did not move"
     pose = session.pose
 
     # Edit → Undo, one gesture at a time, back to the empty rig and the resting hull
