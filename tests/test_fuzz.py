@@ -148,15 +148,17 @@ def test_puppet_mutants_are_refused_in_one_line_or_perform_finite(sample_folder:
     assert outcomes["refused"] and outcomes["performed"], outcomes  # both paths exercised
 
 
-def test_an_explicit_skin_too_stiff_for_its_timestep_is_refused_in_one_line() -> None:
+def test_an_explicit_skin_at_the_docks_stiffest_performs_finite() -> None:
+    """Once refused as unstable (SkinDiverged), now cut into stable pieces (issue 13)."""
     puppet = load_puppet(PUPPETS / "frog.xml")
     puppet.skin.solver = type(puppet.skin.solver)("verlet")
-    puppet.skin.spring_constant = 50.0  # within the dock's range; the solver blows up
-    with pytest.raises(SkinDiverged) as caught:
-        perform(puppet, ClockedSimulatedGlove("talk"), 1.0, performance=Performance(puppet),
-                measure=False)
-    assert "the skin simulation became unstable at frame" in _one_line(caught.value)
-    assert str(caught.value).startswith(str(PUPPETS / "frog.xml"))
+    puppet.skin.spring_constant = 50.0  # within the dock's range
+    performance = Performance(puppet)
+    report = perform(puppet, ClockedSimulatedGlove("talk"), 0.5, performance=performance,
+                     keep_vertices=True, measure=False)
+    assert report.frames > 0
+    assert all(np.isfinite(v).all() for v in report.vertices)
+    assert performance.pipe.recoveries == 0
 
 
 # -- takes -----------------------------------------------------------------------------------
@@ -319,7 +321,9 @@ def _cli(*args: str) -> subprocess.CompletedProcess[str]:
 def test_the_command_line_gives_one_line_and_exit_2_or_works(sample_folder: Path,
                                                               tmp_path: Path) -> None:
     rng = np.random.default_rng(12)
-    original = (PUPPETS / "egg.xml").read_text(encoding="utf-8")
+    # the frog: the one sample a glove performs (the others have no finger connected, and
+    # perform refuses them in one line before a frame is made)
+    original = (PUPPETS / "frog.xml").read_text(encoding="utf-8")
     refused = accepted = None
     while refused is None or accepted is None:
         text = _mutant(original, rng)
@@ -336,8 +340,8 @@ def test_the_command_line_gives_one_line_and_exit_2_or_works(sample_folder: Path
     if result.returncode == 0:
         report = json.loads(result.stdout, parse_constant=lambda name: pytest.fail(name))
         assert report["frames"] > 0
-    else:  # a skin too stiff for its timestep: said in one line
-        assert result.returncode == 2 and len(result.stderr.splitlines()) == 1
+    else:  # a mutant no finger can move any more: said in one line
+        assert result.returncode == 2 and len(result.stderr.splitlines()) == 1, result.stderr
     take, _ = recorded_take(1.0)
     damaged = tmp_path / "damaged.pstake"
     damaged.write_bytes(encode_performance_take(take)[:-500])

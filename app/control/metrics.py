@@ -17,7 +17,8 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from app.devices.frame import GloveFrame
-from app.solver.collision import side_triangles
+from app.solver.collision import lip_triangles, side_triangles
+from app.solver.triangle_intersection import count_crossings
 
 K_NEAREST = 8
 RADIUS_EDGES = 2.5  # search radius in mean edge lengths (as the collision uses)
@@ -32,8 +33,12 @@ def aperture(frame: GloveFrame) -> float:
 
 
 def correlation(a: Sequence[float], b: Sequence[float]) -> float:
-    """Pearson correlation; 0 when either series is constant or too short."""
+    """Pearson correlation of the pairs where both are finite; 0 when either series is
+    constant or too short."""
     x, y = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    if len(x) == len(y):
+        keep = np.isfinite(x) & np.isfinite(y)
+        x, y = x[keep], y[keep]
     if len(x) < 3 or len(x) != len(y) or x.std() < 1e-12 or y.std() < 1e-12:
         return 0.0
     return float(np.corrcoef(x, y)[0, 1])
@@ -72,10 +77,25 @@ def closest_points(p: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray) -
 def signed_gaps(vertices: np.ndarray, queries: np.ndarray, tris: np.ndarray, radius: float,
                 k: int = K_NEAREST) -> np.ndarray:
     """Signed distance of each query vertex in front of the nearest triangle (outward normal)
-    within ``radius``; +inf where none is that close."""
+    within ``radius``; +inf where none is that close. Non-finite vertices (a skin that blew
+    up) take no part: such a query gets +inf, such a triangle is never the nearest."""
     out = np.full(len(queries), np.inf)
     if len(tris) == 0 or len(queries) == 0:
         return out
+    finite = np.isfinite(vertices).all(axis=1)
+    if not finite.all():
+        tris = tris[finite[tris].all(axis=1)]
+        keep = np.flatnonzero(finite[queries])
+        if len(tris) and len(keep):
+            out[keep] = _finite_gaps(vertices, queries[keep], tris, radius, k)
+        return out
+    return _finite_gaps(vertices, queries, tris, radius, k)
+
+
+def _finite_gaps(vertices: np.ndarray, queries: np.ndarray, tris: np.ndarray, radius: float,
+                 k: int) -> np.ndarray:
+    """:func:`signed_gaps` where every query vertex and triangle corner is finite."""
+    out = np.full(len(queries), np.inf)
     a, b, c = (vertices[tris[:, j]] for j in range(3))
     centroid = (a + b + c) / 3.0
     tree = cKDTree(centroid)
@@ -144,6 +164,27 @@ class LipCrossingTest:
 
     def crosses(self, vertices: np.ndarray) -> bool:
         return self.penetration(vertices) > self.tolerance
+
+
+class LipIntersections:
+    """Exact (issue 13): per frame, how many triangles of one lip pass through a triangle of
+    the other (triangle–triangle crossings, see ``app.solver.triangle_intersection``), summed
+    over the puppet's lip pairs; ``rest`` is the count in the rest pose (0 for a clean mesh).
+    Each lip is its whole surface (``lip_triangles``), inner mouth faces included."""
+
+    def __init__(self, rest_vertices: np.ndarray, faces: np.ndarray,
+                 sides: Sequence[tuple[np.ndarray, np.ndarray]]) -> None:
+        faces = np.asarray(faces, dtype=np.int64)
+        self.pairs = [(lip_triangles(faces, a, b), lip_triangles(faces, b, a))
+                      for a, b in sides]
+        self.rest = self.count(np.asarray(rest_vertices, dtype=np.float64))
+
+    def count(self, vertices: np.ndarray) -> int:
+        """Crossing pairs now; a frame with non-finite vertices counts none (it is never
+        shown: the skin puts its last good state back)."""
+        if not np.isfinite(vertices).all():
+            return 0
+        return sum(count_crossings(vertices, upper, lower) for upper, lower in self.pairs)
 
 
 class MouthGauge:

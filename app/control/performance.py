@@ -18,16 +18,16 @@ puppet holds its last pose for ``grace`` seconds, then fades to rest over ``fade
 
 from __future__ import annotations
 
-import contextlib
 import gc
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
+from app.control.connection_matrix import ConnectionMatrix, MatrixEntry
 from app.control.expressions import ExpressionBlender, ExpressionState
 from app.control.hand_in_puppet import (
     HandInPuppet,
@@ -36,14 +36,20 @@ from app.control.hand_in_puppet import (
     eq61_shares,
     openness,
 )
-from app.control.metrics import LipCrossingTest, MouthGauge, aperture, correlation
+from app.control.metrics import (
+    LipCrossingTest,
+    LipIntersections,
+    MouthGauge,
+    aperture,
+    correlation,
+)
 from app.control.multi_mouse import MouseParams, MultiMouse
 from app.control.puppet_motion import MotionParams, PuppetMotion
-from app.devices.base import DeviceError, DeviceStatus, GloveDevice, open_device
+from app.devices.base import DeviceError, GloveDevice
 from app.devices.calibration import Calibrator, hold_then_fade
-from app.devices.connection_matrix import ConnectionMatrix, MatrixEntry
 from app.devices.frame import DROPOUT_EXTRA, GloveFrame, Valid
 from app.devices.one_euro import FilterSettings, GloveFilter, OneEuroParams
+from app.devices.registry import open_device
 from app.devices.simulated import SimulatedGlove
 from app.devices.takes import ReplayGlove, TakeRecorder
 from app.model.errors import PuppetFileError
@@ -52,7 +58,14 @@ from app.model.puppet import Puppet
 from app.model.skin_parameters import SkinSolver
 from app.solver.binding import connection_vertex_mask
 from app.solver.kinematics import element_transforms, rest_state
-from app.solver.pipeline import HandRotation, SkinPipeline, build_pipeline, run_frame
+from app.solver.pipeline import (
+    HandRotation,
+    SkinPipeline,
+    build_pipeline,
+    remember_good_state,
+    run_frame,
+)
+from app.solver.triangle_intersection import count_crossings
 
 RATE_HZ = 120.0
 # Bends for performing (DEVICES.md "Filtering": raise beta until fast moves stop lagging):
@@ -60,6 +73,8 @@ RATE_HZ = 120.0
 # these, while a still hand keeps under 40 % of its raw jitter (the defaults: ~30 %).
 PERFORMANCE_BEND = OneEuroParams(min_cutoff=1.5, beta=8.0, d_cutoff=2.0)
 WARMUP_FRAMES = 3  # compile / warm the skin kernels before the first timed frame
+LIP_CHECK_HZ = 30.0  # perform's exact lip test runs on this many frames a second
+FOLD_CHECK_HZ = 10.0  # ... and the whole hull's self-intersection count on this many
 SKIN_BLOWN_UP = 10.0  # skin vertices this many model sizes from the rest pose: diverged
 
 
@@ -127,6 +142,18 @@ class FrameSnapshot:
     lost_for: float
     latency_ms: float  # sample in hand → hull vertices out, wall time
     cpu_ms: float  # the same span in this thread's CPU time (immune to other processes)
+    # frames so far whose skin blew up and was put back to its last good state (the status
+    # bar says so when it grows)
+    skin_recoveries: int = 0
+    # filled by the live session (app.control.live_session): unit vertex normals of
+    # ``vertices``, the Data Glove dock's readout, and which calibration drove the frame
+    normals: np.ndarray | None = None
+    glove: object | None = None  # app.control.live_session.GloveReadout
+    calibration_version: int = 0
+
+    @property
+    def hull_vertices(self) -> np.ndarray:
+        return self.vertices
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -188,6 +215,7 @@ class Performance:
                 current[...] = value
             else:
                 setattr(system, name, np.array(value, copy=True))
+        remember_good_state(self.pipe)
         self.index = 0
         self.filter.reset()
         self.hand.reset()
@@ -199,6 +227,9 @@ class Performance:
                                               self.calibrator.profile.fingers)):
             self.rest = self.calibrator.rest_norm()
         self._last: GloveFrame | None = None  # last filtered, calibrated sample
+        self.last_filtered: GloveFrame | None = None  # last filtered sample (not calibrated)
+        self._valid_bend: list[float | None] = [None] * 5  # last valid calibrated bends
+        self._invalid_since: list[int | None] = [None] * 5  # frame index a finger went invalid
         self._last_raw: GloveFrame | None = None
         self._yaw_ref: float | None = None
         self._dist_ref: float | None = None
@@ -232,8 +263,10 @@ class Performance:
         if frame is not None:
             self._last_raw = frame
             filtered = self.filter.apply(frame)
+            self.last_filtered = filtered
             # a sample calibrated upstream (e.g. a take of calibrated frames) is used as is
             cooked = filtered if filtered.calibrated else self.calibrator.apply(filtered)
+            cooked = self._hold_invalid(cooked)
             if self.rest is None:
                 self.rest = tuple(cooked.bend_norm)
             self._last = cooked
@@ -274,10 +307,42 @@ class Performance:
             bends=tuple(float(b) for b in bends), openness=tuple(u),
             aperture=aperture(self._last_raw) if self._last_raw is not None else 0.0,
             mouth_angle=self._mouth_angle(pose), expression=self.expressions.state,
-            device=status, lost_for=float(lost_for), latency_ms=latency, cpu_ms=cpu)
+            device=status, lost_for=float(lost_for), latency_ms=latency, cpu_ms=cpu,
+            skin_recoveries=self.pipe.recoveries)
         self.index += 1
         self.latest = snap
         return snap
+
+    def _hold_invalid(self, cooked: GloveFrame) -> GloveFrame:
+        """A finger the device flags invalid holds its last valid bend for ``grace`` s, then
+        fades to its rest over ``fade`` s — the per-finger form of a device dropout; before
+        any valid value it sits at rest. Whatever number an invalid channel carries is
+        never used."""
+        if cooked.valid & Valid.BENDS == Valid.BENDS:
+            if any(s is not None for s in self._invalid_since):
+                self._invalid_since = [None] * 5
+            self._valid_bend = list(cooked.bend_norm)
+            return cooked
+        c = self.config
+        rest = self.rest if self.rest is not None else self.calibrator.rest_norm()
+        bends = list(cooked.bend_norm)
+        for i in range(5):
+            if cooked.valid & Valid.finger(i):
+                self._valid_bend[i] = bends[i]
+                self._invalid_since[i] = None
+                continue
+            since = self._invalid_since[i]
+            if since is None:
+                since = self._invalid_since[i] = self.index
+            last = self._valid_bend[i]
+            if last is None:
+                bends[i] = rest[i]
+                continue
+            gone = (self.index - since) * self.dt
+            u = 0.0 if gone <= c.grace else (
+                1.0 if c.fade <= 0 else min(1.0, (gone - c.grace) / c.fade))
+            bends[i] = last + (rest[i] - last) * u
+        return replace(cooked, bend_norm=tuple(bends))
 
     def _dropout_as_loss(self, frame: GloveFrame | None, lost_for: float
                          ) -> tuple[GloveFrame | None, float]:
@@ -386,8 +451,8 @@ class ClockedSimulatedGlove(SimulatedGlove):
     stamped with its script time n / rate instead of the wall clock, so filters see the
     nominal 120 Hz and two runs (or a run and its recorded take) are identical."""
 
-    def __init__(self, script: str = "talk", rate: float = RATE_HZ) -> None:
-        super().__init__(script=script, rate=rate, paced=False)
+    def __init__(self, script: str = "talk", rate: float = RATE_HZ, noise: float = 0.0) -> None:
+        super().__init__(script=script, rate=rate, paced=False, noise=noise)
         self._count = 0
 
     def _open(self) -> None:
@@ -436,7 +501,7 @@ class PerformanceReport:
     cpu_p50_ms: float
     cpu_p99_ms: float
     mouth_open_corr: float
-    lip_crossings: int
+    lip_crossings: int  # checked frames in which a lip triangle passes through the other lip
     max_penetration: float
     mouth_open_max_deg: float
     rate_hz: float
@@ -448,6 +513,10 @@ class PerformanceReport:
     held_frames: int
     record: str | None = None
     ended: str | None = None  # why the run stopped early: the take or video ended
+    lip_intersections_max: int = 0  # most lip-through-lip triangle pairs in a checked frame
+    self_intersections_rest: int = 0  # the hull's crossing triangle pairs at rest
+    self_intersections_max: int = 0  # ... and the most in a checked frame
+    skin_recoveries: int = 0  # frames whose skin was put back to its last good state
     vertices: list[np.ndarray] = field(default_factory=list, repr=False)
 
     def to_json(self) -> dict:
@@ -464,11 +533,15 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
             config: PerformanceConfig | None = None, record: str | Path | None = None,
             measure: bool = True, keep_vertices: bool = False,
             reconnect_interval: float = 0.2, performance: Performance | None = None,
-            on_snapshot: Callable[[FrameSnapshot], None] | None = None) -> PerformanceReport:
-    """Run ``seconds`` of simulated time (rate × seconds frames) synchronously: read one sample
-    per frame (none when the device is gone: hold, then fade; reopened every
-    ``reconnect_interval`` s of simulated time), step, measure (off the latency path).
-    A replayed take that ends stops the run. Never raises for device trouble."""
+            on_snapshot: Callable[[FrameSnapshot], None] | None = None,
+            live_out: object | None = None) -> PerformanceReport:
+    """Run ``seconds`` of simulated time (rate × seconds frames) synchronously through the
+    live session the studio runs (:class:`app.control.live_session.LiveSession`, read one
+    sample per tick: none when the device is gone — hold, then fade; reopened every
+    ``reconnect_interval`` s of simulated time), measuring off the latency path. A replayed
+    take that ends stops the run. Never raises for device trouble."""
+    from app.control.live_session import LiveSession, SteppedReader
+
     perf = performance or Performance(puppet, config)
     perf.reset()
     rate = perf.config.rate_hz
@@ -476,68 +549,71 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
     recorder = TakeRecorder(device.info) if record is not None else None
     gauge = perf.mouth_gauge() if measure else None
     lips = perf.lip_test() if measure and perf.pipe.lip_sides else None
-    latencies, cpu, apertures, angles = [], [], [], []
-    crossings, worst, losses, held = 0, 0.0, 0, 0
-    ended: str | None = None
-    lost_since: float | None = None
-    next_try = 0.0
+    exact_lips = (LipIntersections(perf.pipe.rest_vertices, perf.pipe.faces, perf.pipe.lip_sides)
+                  if lips is not None else None)
+    faces = perf.pipe.faces
+    folds_at_rest = count_crossings(perf.pipe.rest_vertices, faces) if measure else 0
+    # the exact tests cost milliseconds a frame: lips are checked at 30 Hz, the whole hull at
+    # 10 Hz (as a viewer would see the frames; the latency path never pays for either)
+    lip_every = max(1, round(rate / LIP_CHECK_HZ))
+    fold_every = max(1, round(rate / FOLD_CHECK_HZ))
+    latencies: list[float] = []
+    cpu: list[float] = []
+    apertures: list[float] = []
+    angles: list[float] = []
+    counts = {"crossings": 0, "held": 0, "lip_pairs": 0, "folds": 0, "seen": 0}
+    worst = [0.0]
     pacing = "unpaced, simulated time" if not getattr(device, "paced", True) \
         else "paced by the device"
     kept: list[np.ndarray] = []
+
+    def metrics(frame: GloveFrame | None, snap: FrameSnapshot) -> None:
+        if frame is not None:
+            if recorder is not None:
+                recorder.add(frame)
+        else:
+            counts["held"] += 1
+        latencies.append(snap.latency_ms)
+        cpu.append(snap.cpu_ms)
+        if on_snapshot is not None:
+            on_snapshot(snap)
+        if keep_vertices:
+            kept.append(snap.vertices)
+        if measure:
+            apertures.append(snap.aperture)
+            if gauge is not None:
+                angles.append(gauge.angle(snap.vertices))
+            if lips is not None:
+                worst[0] = max(worst[0], lips.penetration(snap.vertices))
+            seen = counts["seen"]
+            counts["seen"] += 1
+            if exact_lips is not None and seen % lip_every == 0:
+                pairs = exact_lips.count(snap.vertices)
+                counts["crossings"] += pairs > exact_lips.rest
+                counts["lip_pairs"] = max(counts["lip_pairs"], pairs)
+            if seen % fold_every == 0 and np.isfinite(snap.vertices).all():
+                counts["folds"] = max(counts["folds"], count_crossings(snap.vertices, faces))
+
+    reader = SteppedReader(device, rate, reconnect_interval)
+    # the calibration is the performance's own (the puppet's profile, or the one given)
+    # headless, nothing draws the frames: no shading normals (they are for the views)
+    session = LiveSession(puppet, device, reader=reader, performance=perf, taps=[metrics],
+                          live_out=live_out, stop_at_end=True, normals=False)
     wall = time.perf_counter()
     gc_was = gc.isenabled()
     gc.disable()  # no collector pauses inside timed frames; nothing here makes cycles
     try:
-        for n in range(frames):
-            t = n / rate
-            frame = None
-            if not device.is_open and t >= next_try:
-                next_try = t + reconnect_interval
-                with contextlib.suppress(Exception):  # not there (yet): hold, retry later
-                    device.open()
-            if device.is_open:
-                try:
-                    frame = device.read(timeout=1.0 / rate)
-                except Exception:  # unplugged mid-read
-                    frame = None
-                    losses += 1
-                    lost_since = t if lost_since is None else lost_since
-                if frame is None and device.status == DeviceStatus.FINISHED:
-                    ended = getattr(device, "ended_message", "") or f"{device.info.name} ended"
-                    break
-            elif lost_since is None:
-                lost_since = t
-            received = time.perf_counter()
-            if frame is not None:
-                lost_since = None
-                if recorder is not None:
-                    recorder.add(frame)
-            else:
-                held += 1
-            lost_for = 0.0 if lost_since is None else t - lost_since + 1.0 / rate
-            snap = perf.step(frame, lost_for, received=received)
-            latencies.append(snap.latency_ms)
-            cpu.append(snap.cpu_ms)
-            if on_snapshot is not None:
-                on_snapshot(snap)
-            if keep_vertices:
-                kept.append(snap.vertices)
-            if measure:
-                apertures.append(snap.aperture)
-                if gauge is not None:
-                    angles.append(gauge.angle(snap.vertices))
-                if lips is not None:
-                    depth = lips.penetration(snap.vertices)
-                    worst = max(worst, depth)
-                    crossings += depth > lips.tolerance
+        for _ in range(frames):
+            if session.tick() is None:  # the take or video ended
+                break
     finally:
         if gc_was:
             gc.enable()
-        with contextlib.suppress(Exception):
-            device.close()
+        session.live_out = None  # the caller owns the sender
+        session.close()
     saved = None
-    if recorder is not None and record is not None:
-        saved = str(recorder.save(record))
+    if recorder is not None and record is not None and recorder.frames:
+        saved = str(recorder.save(record))  # a device that sent nothing leaves no empty take
     lat = np.asarray(latencies) if latencies else np.zeros(1)
     cpu_ms = np.asarray(cpu) if cpu else np.zeros(1)
     return PerformanceReport(
@@ -545,8 +621,11 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
         latency_p99_ms=float(np.percentile(lat, 99)), latency_max_ms=float(lat.max()),
         cpu_p50_ms=float(np.percentile(cpu_ms, 50)), cpu_p99_ms=float(np.percentile(cpu_ms, 99)),
         mouth_open_corr=correlation(apertures, angles) if angles else 0.0,
-        lip_crossings=int(crossings), max_penetration=worst,
+        lip_crossings=int(counts["crossings"]), max_penetration=worst[0],
         mouth_open_max_deg=float(np.degrees(max(angles))) if angles else 0.0,
         rate_hz=rate, simulated_seconds=len(latencies) / rate,
         wall_seconds=time.perf_counter() - wall, device=device.info.spec, pacing=pacing,
-        losses=losses, held_frames=held, record=saved, ended=ended, vertices=kept)
+        losses=reader.losses, held_frames=counts["held"], record=saved, ended=reader.ended,
+        lip_intersections_max=counts["lip_pairs"], self_intersections_rest=folds_at_rest,
+        self_intersections_max=counts["folds"], skin_recoveries=perf.pipe.recoveries,
+        vertices=kept)

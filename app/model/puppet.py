@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from app.model.events import DocumentEvents
+from app.model.events import DocumentEvents, Topic
 from app.model.expressions import ExpressionPreset, default_expressions
 from app.model.glove_profile import GloveProfile
 from app.model.hand import FingerObject, HandModel, default_finger_objects
@@ -51,6 +51,20 @@ class InnerLayerParameters:
     # reduced model is no longer reduced
     target_count: int = ranged(400, 1, 10_000)
     inset: float = ranged(0.7, 0.0, 1.0)
+
+
+# The inner layer's size for a new puppet grows with the square root of the hull's vertex
+# count (a reduced model: a 500-vertex hull keeps about a quarter of its vertices, a
+# 60k-vertex sculpt gets about 1,500 points); a saved puppet keeps the count it was built with
+DENSITY_PER_SQRT_VERTEX = 6.0
+DEFAULT_COUNT_RANGE = (16, 2000)
+
+
+def default_inner_parameters(vertex_count: int) -> InnerLayerParameters:
+    """The inner-layer settings a new puppet from a mesh of ``vertex_count`` vertices gets."""
+    low, high = DEFAULT_COUNT_RANGE
+    count = round(DENSITY_PER_SQRT_VERTEX * float(np.sqrt(max(vertex_count, 0))))
+    return InnerLayerParameters(target_count=int(min(high, max(low, count))))
 
 
 @dataclass(eq=False)
@@ -114,5 +128,6 @@ class Puppet:
             and self.unit_normalize == other.unit_normalize
         )
 
-    def notify(self, topic: str) -> None:
-        self.events.changed.emit(topic)
+    def notify(self, topic: Topic | str) -> None:
+        """Tell the views what changed (ValueError for a topic that does not exist)."""
+        self.events.changed.emit(Topic(topic))

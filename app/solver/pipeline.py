@@ -76,8 +76,20 @@ class SkinPipeline:
     ffd_joints: list[FFDJoint] = field(default_factory=list)
     backend: str = "numba"
 
+    # frames whose skin came out non-finite or blown up and were put back to the last good
+    # state (the status bar says so); ``recovered`` is whether the latest frame was one
+    recoveries: int = 0
+    recovered: bool = False
+
     def __post_init__(self) -> None:
         e = len(self.weights.element_ids)
+        system = self.skin.system
+        self._good = tuple(np.array(a, copy=True) for a in _state(system))
+        self._rest_centre = self.rest_vertices.mean(axis=0)[:, None] if len(
+            self.rest_vertices) else np.zeros((3, 1))
+        size = float(np.linalg.norm(np.ptp(self.rest_vertices, axis=0))) if len(
+            self.rest_vertices) else 1.0
+        self._blown_up = SKIN_BLOWN_UP * max(size, 1e-9)
         self._mats = np.zeros((e + 1, 3, 4))
         self._mats[:, :, :3] = np.eye(3)
         self._column = {int(eid): i for i, eid in enumerate(self.weights.element_ids)}
@@ -90,6 +102,39 @@ class SkinPipeline:
 
     def hull_vertices(self) -> np.ndarray:
         return self.skin.hull_vertices()
+
+
+SKIN_BLOWN_UP = 10.0  # a particle this many model sizes from the rest centre: diverged
+
+
+def _state(system) -> tuple[np.ndarray, ...]:
+    """The arrays a sub-step changes: what a recovery puts back."""
+    return (system.pos, system.prev, system.vel, system.anchor_target, system.explicit_h)
+
+
+def remember_good_state(pipe: SkinPipeline) -> None:
+    """The skin's present state is the one a blow-up goes back to (after a reset), and the
+    recovery count starts again."""
+    for keep, now in zip(pipe._good, _state(pipe.skin.system), strict=True):
+        np.copyto(keep, now)
+    pipe.recoveries = 0
+    pipe.recovered = False
+
+
+def _keep_or_restore(pipe: SkinPipeline) -> None:
+    """After a frame: a sane state becomes the last good one; a non-finite or blown-up one
+    (NaN fails the comparison too) is replaced by it, so no frame ever shows NaN."""
+    system = pipe.skin.system
+    state = _state(system)
+    if np.abs(system.pos - pipe._rest_centre).max(initial=0.0) <= pipe._blown_up:
+        for keep, now in zip(pipe._good, state, strict=True):
+            np.copyto(keep, now)
+        pipe.recovered = False
+        return
+    for keep, now in zip(pipe._good, state, strict=True):
+        np.copyto(now, keep)
+    pipe.recoveries += 1
+    pipe.recovered = True
 
 
 def spring_layers(params: SkinParameters) -> list[SpringLayer]:
@@ -124,13 +169,20 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
     verts = np.asarray(hull.vertices, dtype=np.float64)
     faces = np.asarray(hull.faces, dtype=np.int64)
     inner_rest = verts  # inner mass points at rest: see app.solver.skin
+    pairs = lip_pairs_from_rig(puppet.rig) if lip_pairs is None else list(lip_pairs)
     if weights is None:
+        # the jaws of a mouth do not blend into each other near the lips (a closed mouth has
+        # no slit between them), only near the hinge
+        apart = [(puppet.rig.connection_elements(a), puppet.rig.connection_elements(b))
+                 for a, b in pairs]
+        keep = lip_blend_keep(puppet, verts, {c for pair in pairs for c in pair})
         weights = smooth_vertex_weights(bound_sets(puppet.rig), verts, faces,
-                                        layer.vertex_to_inner, falloff=falloff, rigid=rigid)
+                                        layer.vertex_to_inner, falloff=falloff, rigid=rigid,
+                                        apart=apart if keep is not None else (),
+                                        apart_keep=keep)
     if layers is None:
         layers = spring_layers(params)
     skin = build_puppet_skin(verts, faces, layer.outer_offsets, params, layers)
-    pairs = lip_pairs_from_rig(puppet.rig) if lip_pairs is None else list(lip_pairs)
     sides = [(connection_vertex_mask(weights, puppet.rig, a),
               connection_vertex_mask(weights, puppet.rig, b)) for a, b in pairs]
     coll = (build_lip_collision(skin, verts, faces, sides) if collision and sides
@@ -139,6 +191,47 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
                         inner_rest=np.ascontiguousarray(inner_rest.T), skin=skin,
                         collision=coll, lip_sides=sides, ffd_joints=list(ffd_joints),
                         backend=backend)
+
+
+LIPS_APART = (0.6, 0.9)  # lip blending fades out between these fractions of the way to the lips
+
+
+def lip_blend_keep(puppet: Puppet, vertices: np.ndarray, connections: set[int]
+                   ) -> np.ndarray | None:
+    """Per hull vertex, how much of the other jaw's weight it keeps (1 blends as anywhere
+    else, 0 not at all): measured along the line from the hand's rotation point (the hinge)
+    to the mean fingertip of the fingers driving the jaws, full up to 60 % of the way to the
+    lips, none from 90 % on, smooth between. None without a hand model on those jaws."""
+    tips = [puppet.hand.fingertips[f.finger] for f in puppet.fingers
+            if f.active and f.related_conn in connections]
+    if not tips:
+        return None
+    pivot = np.asarray(puppet.hand.rotation_point, dtype=np.float64)
+    reach = np.mean(np.asarray(tips, dtype=np.float64), axis=0) - pivot
+    length = float(np.linalg.norm(reach))
+    if length < 1e-12:
+        return None
+    v = np.asarray(vertices, dtype=np.float64)
+    along = (v - pivot) @ (reach / length) / length
+    lo, hi = LIPS_APART
+    t = _smoothstep((along - lo) / (hi - lo))
+    # ... and only between the fingers across the mouth: beyond its corners the jaws are
+    # joined (cheeks) and blend as anywhere else
+    tips_arr = np.asarray(tips, dtype=np.float64)
+    lateral = np.asarray(puppet.hand.fingertips[1] - puppet.hand.fingertips[4], np.float64)
+    if np.linalg.norm(lateral) > 1e-12:
+        axis = lateral / np.linalg.norm(lateral)
+        centre = float(tips_arr.mean(axis=0) @ axis)
+        span = max(float(np.abs(tips_arr @ axis - centre).max()), 1e-9)
+        side = np.abs(v @ axis - centre) / span
+        t = t * (1.0 - _smoothstep((side - 0.9) / 0.4))
+    return 1.0 - t
+
+
+def _smoothstep(x: np.ndarray) -> np.ndarray:
+    """0 below 0, 1 above 1, smooth between (no crease where a fade starts or ends)."""
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
 
 
 def finger_hand_rotation(pipe: SkinPipeline, connection_mask: np.ndarray,
@@ -210,13 +303,5 @@ def run_frame(pipe: SkinPipeline, element_ids: np.ndarray, transforms: np.ndarra
     vertices (n, 3), a fresh array the caller may keep (e.g. in a frame snapshot)."""
     targets = inner_targets(pipe, element_ids, transforms, hand_rotations)
     step_frame(pipe.skin.system, targets, pipe.params, pipe.collision, backend=pipe.backend)
+    _keep_or_restore(pipe)
     return pipe.skin.hull_vertices()
-
-
-def settle(pipe: SkinPipeline, element_ids: np.ndarray, transforms: np.ndarray,
-           frames: int) -> np.ndarray:
-    """Hold one pose for ``frames`` frames (tests, previews) and return the hull."""
-    out = pipe.hull_vertices()
-    for _ in range(frames):
-        out = run_frame(pipe, element_ids, transforms)
-    return out

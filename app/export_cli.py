@@ -16,14 +16,15 @@ FORMATS = (".glb", ".bvh", ".mp4", ".png")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", type=Path, help="puppet XML")
+    parser.add_argument("file", type=Path, metavar="PUPPET", help="puppet XML")
     parser.add_argument("--take", required=True,
                         help="a take file (.pstake, or a .take from perform --record) or the "
                              "name of a take in PUPPET.takes/")
-    parser.add_argument("--out", required=True, type=Path,
+    parser.add_argument("--out", required=True, type=Path, metavar="FILE",
                         help="FILE.glb | FILE.bvh | FILE.mp4 | NAME.png (PNG sequence folder)")
-    parser.add_argument("--fps", type=float, default=30.0, help="frames per second (30)")
-    parser.add_argument("--size", default="640x360", help="video size WxH (640x360)")
+    parser.add_argument("--fps", type=float, default=30.0, metavar="N",
+                        help="frames per second (30)")
+    parser.add_argument("--size", default="640x360", metavar="WxH", help="video size WxH (640x360)")
 
 
 class _StderrProgress:
@@ -60,8 +61,8 @@ def resolve_take(puppet_path: Path, take: str) -> Path:
 
 def run(options: argparse.Namespace) -> int:
     from app.model.io.documents import open_document
-    from app.model.io.export_video import parse_size
     from app.takes.bake import bake_take
+    from app.takes.export_video import parse_size
     from app.takes.take import read_any_take
 
     out: Path = options.out
@@ -79,12 +80,24 @@ def run(options: argparse.Namespace) -> int:
         return _bad(f"--size {options.size}: MP4 needs an even width and height")
     if not out.parent.is_dir():
         return _bad(f"{out}: the folder {out.parent} does not exist")
+    if suffix in (".mp4", ".png"):
+        from app.widgets.virtual_display import NoDisplayError, prepare_display
+
+        try:  # before the bake: a missing display or Xvfb is known in a moment
+            prepare_display()
+        except NoDisplayError as error:
+            return _bad(f"{out}: cannot render: {error}")
     try:
         puppet = open_document(options.file)
         take_path = resolve_take(options.file, options.take)
         take = read_any_take(take_path)
     except PuppetFileError as error:
         return _bad(str(error))
+    from app.cli import unperformable
+
+    why = unperformable(puppet)
+    if why is not None:  # a still puppet exported from a take is no export
+        return _bad(f"{options.file}: cannot export a take: {why}")
     if take.ticks == 0:
         return _bad(f"{take_path}: the take has no frames")
     start = time.perf_counter()
@@ -92,17 +105,19 @@ def run(options: argparse.Namespace) -> int:
         bake = bake_take(puppet, take, options.fps, progress=_StderrProgress("simulating"))
         progress = _StderrProgress(f"writing {out.name}")
         if suffix == ".glb":
-            from app.model.io.export_glb import export_glb
+            from app.takes.export_glb import export_glb
 
             export_glb(out, puppet, bake, progress)
         elif suffix == ".bvh":
-            from app.model.io.export_bvh import export_bvh
+            from app.takes.export_bvh import export_bvh
 
             export_bvh(out, puppet, bake, progress)
         else:
             from app.widgets.video_export import export_video
 
             export_video(out, puppet, bake, size, progress)
+    except PuppetFileError as error:  # SkinDiverged: the springs blew up, nothing written
+        return _bad(str(error))
     except ValueError as error:
         return _bad(f"{options.file}: cannot export: {error}")
     except OSError as error:
