@@ -57,7 +57,6 @@ from app.model.glove_profile import GloveProfile
 from app.model.puppet import Puppet
 from app.model.skin_parameters import SkinSolver
 from app.solver.binding import connection_vertex_mask
-from app.solver.kinematics import element_transforms, rest_state
 from app.solver.pipeline import (
     HandRotation,
     SkinPipeline,
@@ -221,7 +220,8 @@ class Performance:
         self.hand.reset()
         self.motion.reset()
         self.expressions.reset()
-        self.state = rest_state(self.puppet.rig)
+        # the multi-mouse's Kinematics: its cached chains, and a state it copies, not rebuilds
+        self.state = self.mouse.kinematics.rest_state()
         self.rest: tuple[float, ...] | None = None
         if not (self.config.auto_rest and all(f.rest == 0.0 for f in
                                               self.calibrator.profile.fingers)):
@@ -397,7 +397,7 @@ class Performance:
         links stay at rest, so every element of one gets the connection's transform) and the
         eq. 6.1 rotations carrying each finger's deviation from its connection's mean."""
         if self.mouse.active:
-            _, T = element_transforms(self.puppet.rig, self.state)
+            _, T = self.mouse.kinematics.element_transforms(self.state)  # cached chains
         else:
             T = np.tile(np.eye(4), (len(self.ids), 1, 1))
         rotations: list[HandRotation] = []
