@@ -13,7 +13,8 @@ import numpy as np
 SUMMARY = ("glove parsers (P5, LucidGloves, OSC, MIDI, takes), read→calibrated latency at "
            "120 Hz, camera picture→bends latency (lite and full hand model)")
 LATENCY_SECONDS = 2.0
-CAMERA_FRAMES = 150
+CAMERA_FRAMES = 330  # pictures a run: the first CAMERA_WARMUP are not timed
+CAMERA_WARMUP = 30
 CAMERA_SIZE = (640, 480)
 HAND_PHOTOS = Path(__file__).resolve().parents[3] / "shared" / "hands"
 
@@ -183,7 +184,11 @@ def camera_latency(model: str, pictures: list[np.ndarray]) -> dict[str, float]:
                         source=source)
     times, cpu, found = [], [], 0
     with glove:
-        glove.read(1.0)  # the first picture finds the hand (palm detector): not a steady cost
+        # the first pictures find the hand (palm detector) and warm MediaPipe's threads and
+        # caches (the slowest dozen pictures of a run are all among its first thirty): not a
+        # steady cost, as a performer's camera runs long before the show
+        for _ in range(min(CAMERA_WARMUP, len(pictures) // 2)):
+            glove.read(1.0)
         while True:
             start, cpu_start = time.perf_counter(), time.process_time()
             frame = glove.read(1.0)

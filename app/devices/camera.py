@@ -339,8 +339,11 @@ class CameraGlove(GloveDevice):
         source.open()
         try:
             if self._tracker is None:  # the model loads once; a reopened camera keeps it
+                # following any hand, MediaPipe looks for one: with room for a second it runs
+                # its palm detector on every picture (about twice the cost) in case one comes
                 factory = self._tracker_factory or (lambda o: HandTracker(
-                    o.model, video=self.source.continuous, min_confidence=o.confidence))
+                    o.model, video=self.source.continuous, min_confidence=o.confidence,
+                    max_hands=1 if o.hand == "any" else 2))
                 self._tracker = factory(self.options)
             self._reader = HandReader(self._tracker, self.options.hand, self.mirrored)
         except Exception:

@@ -25,6 +25,7 @@ from app.devices.base import DeviceError
 INSTALL_HINT = '.venv/bin/pip install -e ".[camera]"'
 MISSING = f"camera hand tracking is not installed; install it with: {INSTALL_HINT}"
 MODELS = {"lite": 0, "full": 1}  # MediaPipe's model_complexity
+TRACKING_WIDTH = 320  # a live video's pictures are tracked at most this wide
 _QT_VARIABLES = ("QT_QPA_PLATFORM_PLUGIN_PATH", "QT_QPA_FONTDIR")
 _import_lock = threading.Lock()
 _modules: dict[str, ModuleType] = {}
@@ -142,6 +143,7 @@ class HandTracker:
 
     def find(self, rgb: np.ndarray) -> list[SeenHand]:
         """The hands in one RGB picture (uint8, contiguous)."""
+        rgb = self._tracking_picture(rgb)
         if not self._warm:  # the first run and the first hand log notes: keep them quiet
             with quiet_native_stderr():
                 result = self._hands.process(rgb)
@@ -156,6 +158,19 @@ class HandTracker:
             best = side.classification[0]
             out.append(SeenHand(points, best.label.lower(), float(best.score)))
         return out
+
+    def _tracking_picture(self, rgb: np.ndarray) -> np.ndarray:
+        """A video's pictures are tracked at most TRACKING_WIDTH wide: the landmark model looks
+        at a 224-pixel crop of the hand either way, and the palm search costs much less on the
+        smaller picture (lite model here: p99 about 20 ms instead of 23–37 ms at 640×480).
+        Landmarks are fractions of the picture, so they hold for the full-size one. Photos
+        keep their size: each is searched afresh, and their hands may be small."""
+        h, w = rgb.shape[:2]
+        if not self.video or w <= TRACKING_WIDTH:
+            return rgb
+        cv2 = cv2_module()
+        size = (TRACKING_WIDTH, max(1, round(h * TRACKING_WIDTH / w)))
+        return np.ascontiguousarray(cv2.resize(rgb, size, interpolation=cv2.INTER_AREA))
 
     def close(self) -> None:
         with contextlib.suppress(Exception):
