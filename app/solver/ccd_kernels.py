@@ -637,6 +637,38 @@ def _tangent_columns(J, rows, f, c, cons_j, count):
                 J[r, f + i] -= dot * cons_j[a, i]
 
 
+@njit(cache=True)
+def _limits_bind(q, step, lo, hi, active, ncons, axis, jf, jc, cone_axis, cone_cos, twist_lo,
+                 twist_hi, rest_dir, jrev, M, T, Rj, cons):
+    """One round of the active set: a range end the step pushes against leaves the set, and
+    each joint's cone / twist rows the step would break are written (``ncons``). True when
+    anything changed, so the step is solved again with them."""
+    changed = False
+    for k in range(q.shape[0]):
+        if active[k] == 1 and ((q[k] >= hi[k] and step[k] > 0.0)
+                               or (q[k] <= lo[k] and step[k] < 0.0)):
+            active[k] = 0
+            changed = True
+    for j in range(jf.shape[0]):
+        ncons[j] = _limit_rows(j, q, step, axis, jf, jc, cone_axis, cone_cos, twist_lo,
+                               twist_hi, rest_dir, jrev, M, T, Rj, cons)
+        changed = changed or ncons[j] > 0
+    return changed
+
+
+@njit(cache=True)
+def _take_step(q, step, lo, hi, max_step, active, axis, jf, jc, cone_axis, cone_cos, twist_lo,
+               twist_hi, rest_dir, jrev, M, T, Rj, qtmp):
+    """Apply the step to the free coordinates (each within its MAXSTEP and range), then
+    project every joint back inside its cone and twist limits."""
+    for k in range(q.shape[0]):
+        if active[k] == 1:
+            dq = min(max(step[k], -max_step[k]), max_step[k])
+            q[k] = min(max(q[k] + dq, lo[k]), hi[k])
+    _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
+                 jrev, M, T, Rj, qtmp)
+
+
 @njit(**_JIT)
 def dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, cone_axis,
              cone_cos, twist_lo, twist_hi, rest_dir, jrev, base_origin, R0, p0, q, eff_frame,
@@ -688,24 +720,11 @@ def dls_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc, c
             step[k] = dq
         if rnd == 1:
             break
-        changed = False
-        for k in range(n):
-            if active[k] == 1 and ((q[k] >= hi[k] and step[k] > 0.0)
-                                   or (q[k] <= lo[k] and step[k] < 0.0)):
-                active[k] = 0
-                changed = True
-        for j in range(jf.shape[0]):
-            ncons[j] = _limit_rows(j, q, step, axis, jf, jc, cone_axis, cone_cos, twist_lo,
-                                   twist_hi, rest_dir, jrev, M, T, Rj, cons)
-            changed = changed or ncons[j] > 0
-        if not changed:
+        if not _limits_bind(q, step, lo, hi, active, ncons, axis, jf, jc, cone_axis, cone_cos,
+                            twist_lo, twist_hi, rest_dir, jrev, M, T, Rj, cons):
             break
-    for k in range(n):
-        if active[k] == 1:
-            dq = min(max(step[k], -max_step[k]), max_step[k])
-            q[k] = min(max(q[k] + dq, lo[k]), hi[k])
-    _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
-                 jrev, M, T, Rj, qtmp)
+    _take_step(q, step, lo, hi, max_step, active, axis, jf, jc, cone_axis, cone_cos, twist_lo,
+               twist_hi, rest_dir, jrev, M, T, Rj, qtmp)
 
 
 @njit(**_JIT)
@@ -968,24 +987,11 @@ def newton_step(parent, offset, pivot_rest, axis, kind, lo, hi, max_step, jf, jc
                 step[k] = 0.0
         if rnd == 1:
             break
-        changed = False
-        for k in range(n):
-            if active[k] == 1 and ((q[k] >= hi[k] and step[k] > 0.0)
-                                   or (q[k] <= lo[k] and step[k] < 0.0)):
-                active[k] = 0
-                changed = True
-        for j in range(jf.shape[0]):
-            ncons[j] = _limit_rows(j, q, step, axis, jf, jc, cone_axis, cone_cos, twist_lo,
-                                   twist_hi, rest_dir, jrev, M, T, Rj, cons)
-            changed = changed or ncons[j] > 0
-        if not changed:
+        if not _limits_bind(q, step, lo, hi, active, ncons, axis, jf, jc, cone_axis, cone_cos,
+                            twist_lo, twist_hi, rest_dir, jrev, M, T, Rj, cons):
             break
-    for k in range(n):
-        if active[k] == 1:
-            dq = min(max(step[k], -max_step[k]), max_step[k])
-            q[k] = min(max(q[k] + dq, lo[k]), hi[k])
-    _project_all(q, axis, lo, hi, jf, jc, cone_axis, cone_cos, twist_lo, twist_hi, rest_dir,
-                 jrev, M, T, Rj, qtmp)
+    _take_step(q, step, lo, hi, max_step, active, axis, jf, jc, cone_axis, cone_cos, twist_lo,
+               twist_hi, rest_dir, jrev, M, T, Rj, qtmp)
     return mu
 
 
