@@ -15,6 +15,8 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse.csgraph import dijkstra
 
+from app.model.edits import Edit, SetAttribute
+from app.model.events import Topic
 from app.model.geometry import quat_to_matrix
 from app.model.rig import Bone, Box, Rig
 from app.solver.cut import bone_influence_r
@@ -96,6 +98,21 @@ class BeyondBoneWarning:
         return (f"The influence region of bone {self.bone_id} reaches "
                 f"{100 * self.overshoot:.0f} % past the bone's ends; "
                 f"{len(self.points)} point(s) there will swing wrongly when it rotates.")
+
+
+def binding_edits(rig: Rig, trial: Rig) -> list[Edit]:
+    """The edits that turn ``rig``'s bindings into those of ``trial`` (a cut copy of it):
+    one per element whose bound points or cut mark changed, so undo restores the old ones."""
+    edits: list[Edit] = []
+    for table in ("bones", "boxes"):
+        for eid, element in getattr(rig, table).items():
+            new = getattr(trial, table)[eid]
+            if not np.array_equal(new.bound_points, element.bound_points):
+                edits.append(SetAttribute(element, "bound_points", new.bound_points,
+                                          topic=Topic.BINDING))
+            if new.cutmark != element.cutmark:
+                edits.append(SetAttribute(element, "cutmark", new.cutmark, topic=Topic.BINDING))
+    return edits
 
 
 def region_beyond_bone(bone: Bone, points: np.ndarray,

@@ -13,7 +13,7 @@ from app.model.edits import CompoundEdit, Edit, SetAttribute
 from app.model.events import Topic
 from app.model.inner_layer import ProgressCallback, build_inner_layer
 from app.model.puppet import InnerLayerParameters, Puppet
-from app.solver.binding import cut
+from app.solver.binding import binding_edits, cut
 
 
 def rebuild_inner_layer_edit(puppet: Puppet, parameters: InnerLayerParameters,
@@ -32,10 +32,5 @@ def rebuild_inner_layer_edit(puppet: Puppet, parameters: InnerLayerParameters,
         cut(trial, layer.points, was_cut)
     edits: list[Edit] = [SetAttribute(puppet, "inner_layer", layer, topic=Topic.BINDING,
                                       text="Rebuild inner layer")]
-    for table in ("bones", "boxes"):
-        for eid, element in getattr(puppet.rig, table).items():
-            new = getattr(trial, table)[eid]
-            if not np.array_equal(new.bound_points, element.bound_points):
-                edits.append(SetAttribute(element, "bound_points", new.bound_points,
-                                          topic=Topic.BINDING))
+    edits += binding_edits(puppet.rig, trial)
     return CompoundEdit(edits, text="Rebuild inner layer")

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import copy
 
-import numpy as np
 from PySide6.QtCore import Signal
 from PySide6.QtWidgets import (
     QButtonGroup,
@@ -21,7 +20,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.model.edits import CompoundEdit, Edit, SetAttribute
+from app.model.edits import CompoundEdit, Edit
 from app.model.events import Topic
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.scene.editor_viewport import scene_tools
@@ -31,22 +30,14 @@ from app.widgets.session import StructureMode, StudioSession
 def cut_edit(session: StudioSession, element_ids: list[int] | None) -> Edit | None:
     """"Cut" as one undo step: the binding is computed on a copy of the rig, then every
     element whose bound points change gets an edit (so undo restores the old binding)."""
-    from app.solver.binding import cut
+    from app.solver.binding import binding_edits, cut
 
     puppet = session.puppet
     if puppet.inner_layer is None:
         return None
     trial = copy.deepcopy(puppet.rig)
     cut(trial, puppet.inner_layer.points, element_ids)
-    edits: list[Edit] = []
-    for table in ("bones", "boxes"):
-        for eid, element in getattr(puppet.rig, table).items():
-            new = getattr(trial, table)[eid]
-            if not np.array_equal(new.bound_points, element.bound_points):
-                edits.append(SetAttribute(element, "bound_points", new.bound_points,
-                                          topic=Topic.BINDING))
-            if new.cutmark != element.cutmark:
-                edits.append(SetAttribute(element, "cutmark", new.cutmark, topic=Topic.BINDING))
+    edits = binding_edits(puppet.rig, trial)
     return CompoundEdit(edits, text="Cut") if edits else None
 
 
