@@ -116,7 +116,7 @@ def run(options: argparse.Namespace) -> int:
             from app.widgets.video_export import export_video
 
             export_video(out, puppet, bake, size, progress)
-    except PuppetFileError as error:  # SkinDiverged: the springs blew up, nothing written
+    except PuppetFileError as error:  # the file's own one line, nothing written
         return _bad(str(error))
     except ValueError as error:
         return _bad(f"{options.file}: cannot export: {error}")

@@ -24,7 +24,7 @@ import pytest
 from conftest import REPO
 from takes_support import recorded_take
 
-from app.control.performance import ClockedSimulatedGlove, Performance, SkinDiverged, perform
+from app.control.performance import ClockedSimulatedGlove, Performance, perform
 from app.devices import p5_protocol as proto
 from app.devices.frame import GloveFrame
 from app.devices.lucidgloves import LucidDecoder
@@ -106,13 +106,10 @@ def _one_line(error: Exception) -> str:
 
 
 def _performs_finite(puppet, seconds: float = 0.05) -> None:
-    """A few frames of the simulated glove: every vertex finite, or refused in one line."""
-    try:
-        report = perform(puppet, ClockedSimulatedGlove("talk"), seconds,
-                         performance=Performance(puppet), keep_vertices=True, measure=False)
-    except SkinDiverged as error:  # an explicit solver too stiff for its timestep
-        _one_line(error)
-        return
+    """A few frames of the simulated glove: every vertex finite (a skin that blows up is put
+    back to its last good state, never shown)."""
+    report = perform(puppet, ClockedSimulatedGlove("talk"), seconds,
+                     performance=Performance(puppet), keep_vertices=True, measure=False)
     assert report.frames > 0
     assert all(np.isfinite(v).all() for v in report.vertices)
 
@@ -149,7 +146,7 @@ def test_puppet_mutants_are_refused_in_one_line_or_perform_finite(sample_folder:
 
 
 def test_an_explicit_skin_at_the_docks_stiffest_performs_finite() -> None:
-    """Once refused as unstable (SkinDiverged), now cut into stable pieces (issue 13)."""
+    """Once refused as unstable, now cut into stable pieces (issue 13)."""
     puppet = load_puppet(PUPPETS / "frog.xml")
     puppet.skin.solver = type(puppet.skin.solver)("verlet")
     puppet.skin.spring_constant = 50.0  # within the dock's range

@@ -52,10 +52,8 @@ from app.devices.one_euro import FilterSettings, GloveFilter, OneEuroParams
 from app.devices.registry import open_device
 from app.devices.simulated import SimulatedGlove
 from app.devices.takes import ReplayGlove, TakeRecorder
-from app.model.errors import PuppetFileError
 from app.model.glove_profile import GloveProfile
 from app.model.puppet import Puppet
-from app.model.skin_parameters import SkinSolver
 from app.solver.binding import connection_vertex_mask
 from app.solver.pipeline import (
     HandRotation,
@@ -74,7 +72,6 @@ PERFORMANCE_BEND = OneEuroParams(min_cutoff=1.5, beta=8.0, d_cutoff=2.0)
 WARMUP_FRAMES = 3  # compile / warm the skin kernels before the first timed frame
 LIP_CHECK_HZ = 30.0  # perform's exact lip test runs on this many frames a second
 FOLD_CHECK_HZ = 10.0  # ... and the whole hull's self-intersection count on this many
-SKIN_BLOWN_UP = 10.0  # skin vertices this many model sizes from the rest pose: diverged
 
 
 @dataclass(frozen=True)
@@ -98,25 +95,6 @@ class PerformanceConfig:
     backend: str = "numba"
     expression_blend: float = 0.25
     extra_entries: tuple[MatrixEntry, ...] = ()  # e.g. EFFECTOR entries for multi-mouse
-
-
-class SkinDiverged(PuppetFileError):
-    """The skin's springs blew up (an explicit solver too stiff for its timestep): no frame
-    with NaN or runaway vertices is ever shown, recorded or exported. Names the puppet file, so the
-    command line prints it as its one line and exits 2."""
-
-    def __init__(self, puppet: Puppet, frame: int) -> None:
-        skin = puppet.skin
-        if skin.solver is SkinSolver.XPBD:
-            how = "the XPBD solver"
-            advice = "lower the compliance or the sub-steps"
-        else:
-            how = (f"the {skin.solver.value} solver with spring constant "
-                   f"{skin.spring_constant:g} and timestep {skin.timestep:g}")
-            advice = "lower the spring constant or the timestep, or use the XPBD solver"
-        super().__init__(puppet.path or puppet.name or "puppet",
-                         f"the skin simulation became unstable at frame {frame} ({how}): its "
-                         f"springs blew up; {advice}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -196,10 +174,6 @@ class Performance:
             weight[cid] = dense[:, cols].sum(axis=1)
         self.shares = eq61_shares(self.hand, self.pipe.inner_rest.T, weight)
         self._skin_start = self.pipe.skin.system.copy()  # reset() returns the skin here
-        rest = np.asarray(self.pipe.rest_vertices)
-        self._rest_centre = 0.5 * (rest.min(axis=0) + rest.max(axis=0))
-        # no rig moves the skin ten of its sizes away: beyond, the springs have blown up
-        self._blown_up = SKIN_BLOWN_UP * float(np.linalg.norm(np.ptp(rest, axis=0)))
         self._warm_up()
         self.reset()
 
@@ -291,10 +265,9 @@ class Performance:
         pose = self.hand.step(u, self.dt, yaw) if self.hand.drives else None
         goals, errors = self._mouse(u, yaw, stretch)
         T, rotations = self._pose(pose)
+        # a skin that blows up is put back to its last good state inside run_frame
+        # (pipe.recoveries): no frame with NaN or runaway vertices is shown, recorded or exported
         vertices = run_frame(self.pipe, self.ids, T, rotations)
-        # NaN fails the comparison too; far outside is a blow-up on its way to overflow
-        if not np.abs(vertices - self._rest_centre).max() <= self._blown_up:
-            raise SkinDiverged(self.puppet, self.index)
         latency = (time.perf_counter() - start) * 1000.0
         cpu = (time.thread_time() - cpu_start) * 1000.0
         if frame is not None or fade_u == 0:
