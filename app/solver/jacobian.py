@@ -140,14 +140,21 @@ def dls_step_reference(chain: ChainArrays, q: np.ndarray, effectors: list[Effect
     return project_limits_reference(chain, q + dq)
 
 
-def dls_step(chain: ChainArrays, q: np.ndarray, effectors: list[Effector], damping: float,
-             clamp: float = 1e300, base: np.ndarray | None = None) -> np.ndarray:
-    """One kernel DLS step (``ccd_kernels.dls_step``) on all DOFs of the effectors' paths."""
+def _step_inputs(chain: ChainArrays, effectors: list[Effector], base: np.ndarray | None):
+    """What one kernel step needs besides q: a workspace whose mask frees the effectors'
+    paths, the packed effectors, and the base frame."""
     ws = Workspace(chain.n, len(effectors), 1)
     pk = cached_pack(chain, effectors)
     R0, p0 = base_frame(chain, base)
     ws.mask[:] = 0
     ws.mask[pk.paths] = 1
+    return ws, pk, R0, p0
+
+
+def dls_step(chain: ChainArrays, q: np.ndarray, effectors: list[Effector], damping: float,
+             clamp: float = 1e300, base: np.ndarray | None = None) -> np.ndarray:
+    """One kernel DLS step (``ccd_kernels.dls_step``) on all DOFs of the effectors' paths."""
+    ws, pk, R0, p0 = _step_inputs(chain, effectors, base)
     c = chain
     out = np.array(q, dtype=np.float64)
     K.dls_step(c.parent, c.offset, c.pivot_rest, c.axis, c.kind, c.lo, c.hi, c.max_step,
@@ -223,11 +230,7 @@ def newton_step(chain: ChainArrays, q: np.ndarray, effectors: list[Effector], mu
                 base: np.ndarray | None = None) -> np.ndarray | None:
     """One kernel Newton step (``ccd_kernels.newton_step``) on all DOFs of the effectors'
     paths; None when the damped Hessian is not positive definite."""
-    ws = Workspace(chain.n, len(effectors), 1)
-    pk = cached_pack(chain, effectors)
-    R0, p0 = base_frame(chain, base)
-    ws.mask[:] = 0
-    ws.mask[pk.paths] = 1
+    ws, pk, R0, p0 = _step_inputs(chain, effectors, base)
     c = chain
     out = np.array(q, dtype=np.float64)
     ok = K.newton_step(c.parent, c.offset, c.pivot_rest, c.axis, c.kind, c.lo, c.hi,
