@@ -391,3 +391,8 @@ def test_the_camera_benchmark_measures_both_models_on_a_followed_hand(backend, p
         result = camera_latency(model, pictures)
         assert result[f"camera_{model}_hand_found"] == 1.0  # every picture gave bends
         assert 0 < result[f"camera_{model}_p50_ms"] <= result[f"camera_{model}_p99_ms"]
+        # the peer, MediaPipe alone on the same pictures, was timed in turn with the glove
+        floor = result[f"camera_{model}_floor_p99_ms"]
+        assert 0 < result[f"camera_{model}_floor_p50_ms"] <= floor
+        assert result[f"camera_{model}_p99_over_floor"] == pytest.approx(
+            result[f"camera_{model}_p99_ms"] / floor)

@@ -163,9 +163,31 @@ def camera_pictures(n: int) -> list[np.ndarray]:
     return out
 
 
+def _floor_tracker(model: str):
+    """The peer: MediaPipe's legacy hands alone, as the camera glove configures it, fed the
+    very picture the glove's tracker sees (mirrored, RGB, at the tracking size) with that
+    preparation left out of the timing — the floor any code on this tracker can reach."""
+    from app.devices.camera_backend import HandTracker
+
+    return HandTracker(model, video=True, max_hands=1)
+
+
+def _floor_picture(picture: np.ndarray) -> np.ndarray:
+    from app.devices.camera_backend import TRACKING_WIDTH, cv2_module
+
+    cv2 = cv2_module()
+    rgb = cv2.cvtColor(cv2.flip(picture, 1), cv2.COLOR_BGR2RGB)
+    h, w = rgb.shape[:2]
+    size = (TRACKING_WIDTH, max(1, round(h * TRACKING_WIDTH / w)))
+    return np.ascontiguousarray(cv2.resize(rgb, size, interpolation=cv2.INTER_AREA))
+
+
 def camera_latency(model: str, pictures: list[np.ndarray]) -> dict[str, float]:
     """Picture in hand → GloveFrame out (mirror, colour conversion, MediaPipe in video mode,
-    landmarks → bends and pose), per picture, through the camera glove itself."""
+    landmarks → bends and pose), per picture, through the camera glove itself; and, picture
+    by picture in turn with it so both see the same load, MediaPipe alone on the same
+    picture (``camera_{model}_floor_*``): the p99 goal cannot be beaten by more than the
+    floor allows, and the ratio says what the glove adds."""
     from app.devices.camera import CameraGlove, CameraOptions
     from app.devices.camera_sources import ImageSequence, Picture
 
@@ -182,13 +204,18 @@ def camera_latency(model: str, pictures: list[np.ndarray]) -> dict[str, float]:
     source = Memory([Path("bench")] * len(pictures), name="bench")
     glove = CameraGlove(CameraOptions(target="bench", model=model, flip=True), paced=False,
                         source=source)
-    times, cpu, found = [], [], 0
+    floor_tracker = _floor_tracker(model)
+    floor_pictures = [_floor_picture(p) for p in pictures]
+    times, cpu, floor, found = [], [], [], 0
+    warmup = min(CAMERA_WARMUP, len(pictures) // 2)
     with glove:
         # the first pictures find the hand (palm detector) and warm MediaPipe's threads and
         # caches (the slowest dozen pictures of a run are all among its first thirty): not a
         # steady cost, as a performer's camera runs long before the show
-        for _ in range(min(CAMERA_WARMUP, len(pictures) // 2)):
+        for n in range(warmup):
             glove.read(1.0)
+            floor_tracker.find(floor_pictures[n])
+        n = warmup
         while True:
             start, cpu_start = time.perf_counter(), time.process_time()
             frame = glove.read(1.0)
@@ -199,12 +226,21 @@ def camera_latency(model: str, pictures: list[np.ndarray]) -> dict[str, float]:
             # picture costs here, whatever other programs load the machine with
             cpu.append((time.process_time() - cpu_start) * 1000.0)
             found += bool(frame.valid & frame.valid.BENDS)
+            start = time.perf_counter()
+            floor_tracker.find(floor_pictures[n])
+            floor.append((time.perf_counter() - start) * 1000.0)
+            n += 1
     glove.release()
-    arr, cpu_arr = np.array(times), np.array(cpu)
+    floor_tracker.close()
+    arr, cpu_arr, floor_arr = np.array(times), np.array(cpu), np.array(floor)
+    p99, floor_p99 = float(np.percentile(arr, 99)), float(np.percentile(floor_arr, 99))
     return {f"camera_{model}_p50_ms": float(np.percentile(arr, 50)),
-            f"camera_{model}_p99_ms": float(np.percentile(arr, 99)),
+            f"camera_{model}_p99_ms": p99,
             f"camera_{model}_cpu_p50_ms": float(np.percentile(cpu_arr, 50)),
             f"camera_{model}_cpu_p99_ms": float(np.percentile(cpu_arr, 99)),
+            f"camera_{model}_floor_p50_ms": float(np.percentile(floor_arr, 50)),
+            f"camera_{model}_floor_p99_ms": floor_p99,
+            f"camera_{model}_p99_over_floor": p99 / floor_p99,
             f"camera_{model}_hand_found": found / max(1, len(times))}
 
 
