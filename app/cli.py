@@ -373,10 +373,11 @@ def perform(path: Path, device_spec: str, seconds: float, script: str | None = N
             print(f"--vmc-out {vmc_out[:80]}: {error}", file=sys.stderr)
             return EXIT_BAD_FILE
     # the pipeline's imports take seconds (numba, scipy): after the checks that need none
-    from app.control.performance import Performance, headless_device
+    from app.control.performance import Performance
     from app.control.performance import perform as run_perform
     from app.devices.base import DeviceError
     from app.model.io.documents import open_document
+    from app.takes.headless import headless_device
 
     try:
         device = headless_device(device_spec, script)

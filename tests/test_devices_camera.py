@@ -26,7 +26,7 @@ from conftest import PUPPETS
 from devices_support import no_stray_threads  # noqa: F401 - autouse fixture
 
 from app.cli import main
-from app.control.performance import headless_device, perform
+from app.control.performance import perform
 from app.devices import camera, camera_backend, camera_track
 from app.devices.base import DeviceError, DeviceLost, DeviceStatus
 from app.devices.camera import CameraGlove, CameraOptions, parse_camera_spec
@@ -35,6 +35,7 @@ from app.devices.frame import DROPOUT_EXTRA, Valid
 from app.devices.registry import discover, open_device
 from app.devices.worker import DeviceWorker
 from app.model.io.puppet_xml import load_puppet
+from app.takes.headless import headless_device
 
 FROG = PUPPETS / "frog.xml"
 OPEN, FIST, AWAY, TWO, EDGE, FLIP = 1, 2, 3, 4, 5, 6

@@ -12,10 +12,11 @@ import pytest
 from conftest import PUPPETS
 
 from app.cli import main
-from app.control.performance import Performance, headless_device, perform
+from app.control.performance import Performance, perform
 from app.devices.base import DeviceError, DeviceInfo, DeviceLost, GloveDevice
 from app.devices.frame import GloveFrame, Valid
 from app.model.io.puppet_xml import load_puppet
+from app.takes.headless import headless_device
 
 FROG = PUPPETS / "frog.xml"
 

@@ -9,8 +9,9 @@ import pytest
 from conftest import PUPPETS
 from PySide6.QtWidgets import QMessageBox
 
-from app.control.performance import headless_device, perform
+from app.control.performance import perform
 from app.model.io.puppet_xml import load_puppet
+from app.takes.headless import headless_device
 from app.widgets.main_window import MainWindow
 
 
@@ -88,12 +89,22 @@ def test_the_dock_filter_changes_the_puppets_jitter_with_a_noisy_glove(window, q
 
 def test_a_take_gives_the_studio_the_hull_vertices_perform_gives_bit_for_bit(
         window, qtbot, tmp_path):
+    from app.control.performance import PerformanceConfig
+    from app.devices.one_euro import FilterSettings, OneEuroParams
+
+    # recorded through a filter unlike the dock's: the take carries it, so the studio
+    # replays it through that filter (issue 11: "a take recorded with a custom filter must
+    # replay identically")
+    laggy = FilterSettings(bends=(OneEuroParams(min_cutoff=0.4, beta=0.5, d_cutoff=1.0),) * 5)
     take = tmp_path / "talk.take"
-    perform(load_puppet(PUPPETS / "frog.xml"), headless_device("simulated", "talk"), 1.0,
-            record=take, measure=False)
+    live = perform(load_puppet(PUPPETS / "frog.xml"), headless_device("simulated", "talk"),
+                   1.0, record=take, measure=False, keep_vertices=True,
+                   config=PerformanceConfig(filters=laggy)).vertices
     headless = perform(load_puppet(PUPPETS / "frog.xml"), headless_device(f"take:{take}"),
                        1.0, measure=False, keep_vertices=True).vertices
     assert len(headless) == 120
+    assert all(np.array_equal(a, b) for a, b in zip(live, headless, strict=True))
+    assert window.glove_dock.filter_settings() != laggy
     assert window.start_performance(f"take:{take}")
     tap = EveryFrame()
     window.live.taps.append(tap)

@@ -113,7 +113,8 @@ def test_every_studio_take_replays_as_a_device_and_reproduces_the_recording(
         tmp_path: Path, studio_take: bytes) -> None:
     """perform --device take:FILE.pstake: the performance take's frames are fed tick by tick
     as its schedule says, so the run reproduces the recorded hull bit for bit."""
-    from app.control.performance import Performance, headless_device, perform
+    from app.control.performance import Performance, perform
+    from app.takes.headless import headless_device
 
     take, live = recorded_take(1.0)
     path = tmp_path / "studio.pstake"
@@ -126,8 +127,11 @@ def test_every_studio_take_replays_as_a_device_and_reproduces_the_recording(
     replayed = report.vertices[take.preroll:]
     assert len(replayed) == len(live)
     assert all(np.array_equal(a, b) for a, b in zip(replayed, live, strict=True))
-    # paced (the studio's take device), the same frames come out in their recorded order
-    paced = ReplayGlove(path, paced=True, speed=1000.0)
+    # paced, the same frames come out in their recorded order
+    from app.takes.take import decode_performance_take, device_take
+
+    paced = ReplayGlove(device_take(decode_performance_take(studio_take)), paced=True,
+                        speed=1000.0)
     paced.open()
     seen = [paced.read(timeout=0.5) for _ in range(3)]
     assert seen == take.frames[:3]

@@ -151,3 +151,66 @@ def test_takes_of_a_bundled_puppet_go_to_the_user_data_folder(monkeypatch, tmp_p
     assert TakeLibrary(PUPPETS / "frog.xml").folder == tmp_path / "mine" / "takes" / "frog.takes"
     # a copy of the frog outside the install folder keeps its takes beside it
     assert TakeLibrary(tmp_path / "frog.xml").folder == tmp_path / "frog.takes"
+
+
+def test_the_countdown_counts_real_seconds_on_the_clock_it_is_given():
+    """The studio's worker may tick slower than its rate: the countdown follows the clock
+    (time.monotonic there), not the number of ticks."""
+    now = [100.0]
+    perf = Performance(frog())
+    glove = ClockedSimulatedGlove("talk")
+    glove.open()
+    rec = TakeRecording(perf, countdown=3.0, clock=lambda: now[0])
+    assert rec.state == RecordState.COUNTDOWN and rec.countdown_left == pytest.approx(3.0)
+    for _ in range(10):  # ten slow ticks, 0.25 s apart: 2.5 s of the countdown, not 1/12 s
+        now[0] += 0.25
+        rec.step(glove.read())
+    assert rec.state == RecordState.COUNTDOWN
+    assert rec.countdown_left == pytest.approx(0.5)
+    now[0] += 0.5
+    rec.step(glove.read())
+    assert rec.state == RecordState.RECORDING and rec.countdown_left == 0.0
+    for _ in range(5):
+        rec.step(glove.read())
+    take = rec.stop()
+    assert take.preroll == 11 and take.ticks == 5  # the countdown's ticks are the pre-roll
+
+
+def test_a_take_recorded_through_a_custom_filter_replays_identically(tmp_path):
+    """Playback, bake and perform put the take's own filter and calibration in front of the
+    performance (not the default ones): the hull is the one the performer saw."""
+    from app.control.performance import PerformanceConfig, perform
+    from app.devices.one_euro import FilterSettings, OneEuroParams
+    from app.model.glove_profile import FingerCalibration, GloveProfile
+    from app.takes.bake import bake_take
+    from app.takes.headless import headless_device
+
+    laggy = FilterSettings(bends=(OneEuroParams(min_cutoff=0.4, beta=0.0, d_cutoff=1.0),) * 5)
+    narrow = GloveProfile("simulated", [FingerCalibration(rest=0.1, minimum=0.05, maximum=0.7)
+                                        for _ in range(5)])
+    perf = Performance(frog(), PerformanceConfig(filters=laggy), profile=narrow)
+    glove = ClockedSimulatedGlove("talk")
+    glove.open()
+    rec = TakeRecording(perf, countdown=0.1, seconds=0.5)
+    live = []
+    while rec.state != RecordState.DONE:
+        counting = rec.state == RecordState.COUNTDOWN
+        snap = rec.step(glove.read())
+        if not counting:
+            live.append(snap.vertices.copy())
+    path = write_performance_take(tmp_path / "laggy.pstake", rec.stop())
+    again = read_any_take(path)
+    assert again.filters == laggy and again.calibration == narrow
+    replayed = [s.vertices for s in resimulate(frog(), again)]  # no config given: the take's
+    assert all(np.array_equal(a, b) for a, b in zip(live, replayed, strict=True))
+    baked = bake_take(frog(), again, fps=120.0)
+    assert np.array_equal(baked.vertices, np.asarray(live, dtype=np.float32))
+    report = perform(frog(), headless_device(f"take:{path}"), 10.0,
+                     performance=Performance(frog()), keep_vertices=True, measure=False)
+    performed = report.vertices[again.preroll:]
+    assert len(performed) == len(live)
+    assert all(np.array_equal(a, b) for a, b in zip(live, performed, strict=True))
+    # the same frames through the default filter and calibration give another hull
+    again.filters = again.calibration = None
+    other = [s.vertices for s in resimulate(frog(), again)]
+    assert max(float(np.abs(a - b).max()) for a, b in zip(live, other, strict=True)) > 1e-3

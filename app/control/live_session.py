@@ -41,6 +41,7 @@ from app.devices.base import DeviceStatus, GloveDevice
 from app.devices.calibration import CalibrationError, ProfileStore
 from app.devices.frame import GloveFrame
 from app.devices.one_euro import FilterSettings
+from app.devices.takes import ReplayGlove
 from app.devices.worker import DeviceWorker
 from app.model.errors import PuppetFileError
 from app.model.glove_profile import GloveProfile
@@ -261,6 +262,19 @@ class SteppedReader:
             self.device.close()
 
 
+def recorded_conditions(device: GloveDevice
+                        ) -> tuple[FilterSettings | None, GloveProfile | None]:
+    """The filter settings and calibration a replayed take was recorded through (copies;
+    None where the device is no take or the take does not say)."""
+    if not isinstance(device, ReplayGlove):
+        return None, None
+    try:
+        take = device.take
+    except PuppetFileError:  # opening it will say so
+        return None, None
+    return take.filters, copy.deepcopy(take.calibration)
+
+
 def reader_for(device: GloveDevice, rate_hz: float) -> Reader:
     """Stepped for devices that are not paced by hardware (simulated unpaced, takes); the
     device's own thread otherwise."""
@@ -343,19 +357,29 @@ class LiveSession:
         self.profile_store = profile_store
         self.messages: deque[str] = deque(maxlen=20)  # refusals and warnings the GUI may show
         config = config or PerformanceConfig()
+        # a replayed take is performed through the filter and calibration it was recorded
+        # through, so it gives the hull it gave live (and the one playback and bake give)
+        recorded_filters, recorded_profile = recorded_conditions(device)
+        if recorded_filters is not None:
+            filter_settings = recorded_filters
         if filter_settings is not None:
             config = replace(config, filters=filter_settings)
         self.performance: Performance | GloveOnly
         if performance is not None:
             self.performance = performance
         elif glove_only:
-            self.performance = GloveOnly(config, self._starting_profile(puppet, device))
+            self.performance = GloveOnly(
+                config, recorded_profile or self._starting_profile(puppet, device))
         else:
-            self.performance = Performance(puppet, config, matrix=matrix,
-                                           profile=self._starting_profile(puppet, device))
+            self.performance = Performance(
+                puppet, config, matrix=matrix,
+                profile=recorded_profile or self._starting_profile(puppet, device))
         self.puppet = puppet
         if performance is not None and filter_settings is not None:
             performance.filter.configure(filter_settings)  # its calibration is kept as is
+        if performance is not None and recorded_profile is not None:
+            performance.calibrator.profile = recorded_profile
+            performance.reset()  # the rest pose is the recorded calibration's
         self.reader = reader if reader is not None else reader_for(device, self.rate_hz)
         self.live_out = live_out
         self.live_out_error: str | None = None
@@ -475,8 +499,14 @@ class LiveSession:
             case SwapDevice(device=device):
                 self.reader.close()
                 self.reader = reader_for(device, self.rate_hz)
+                recorded_filters, recorded_profile = recorded_conditions(device)
+                if recorded_filters is not None:
+                    perf.filter.configure(recorded_filters)
                 perf.filter.reset()
                 self._recent.clear()
+                if recorded_profile is not None:
+                    perf.calibrator.profile = recorded_profile
+                    perf.rest = perf.calibrator.rest_norm()
                 perf.calibrator.profile.device = device.identity
             case _:
                 raise ValueError(f"unknown command {type(command).__name__}")

@@ -18,6 +18,7 @@ puppet holds its last pose for ``grace`` seconds, then fades to rest over ``fade
 
 from __future__ import annotations
 
+import copy
 import gc
 import math
 import time
@@ -45,13 +46,12 @@ from app.control.metrics import (
 )
 from app.control.multi_mouse import MouseParams, MultiMouse
 from app.control.puppet_motion import MotionParams, PuppetMotion
-from app.devices.base import DeviceError, GloveDevice
+from app.devices.base import GloveDevice
 from app.devices.calibration import Calibrator, hold_then_fade
 from app.devices.frame import DROPOUT_EXTRA, GloveFrame, Valid
 from app.devices.one_euro import FilterSettings, GloveFilter, OneEuroParams
-from app.devices.registry import open_device
 from app.devices.simulated import SimulatedGlove
-from app.devices.takes import ReplayGlove, TakeRecorder
+from app.devices.takes import TakeRecorder
 from app.model.glove_profile import GloveProfile
 from app.model.puppet import Puppet
 from app.solver.binding import connection_vertex_mask
@@ -438,33 +438,6 @@ class ClockedSimulatedGlove(SimulatedGlove):
         return self.sample(self._count, self._count / self.rate)
 
 
-def headless_device(spec: str, script: str | None = None) -> GloveDevice:
-    """``simulated[:SCRIPT]`` → :class:`ClockedSimulatedGlove` (``script`` overrides);
-    ``take:PATH`` → an unpaced replay; anything else → :func:`open_device` (live, paced by
-    the hardware). Raises DeviceError."""
-    kind, _, arg = spec.partition(":")
-    kind = kind.strip().lower()
-    if kind == "simulated":
-        from app.devices.simulated import SCRIPTS
-
-        name = script or arg or "talk"
-        if name not in SCRIPTS:
-            raise DeviceError(f"simulated glove: no script {name!r}; choose one of "
-                              f"{', '.join(SCRIPTS)}")
-        return ClockedSimulatedGlove(name)
-    if script:
-        raise DeviceError("--script only applies to the simulated glove")
-    if kind == "take":
-        if not arg:
-            raise DeviceError("take needs a file, e.g. take:performance.take")
-        return ReplayGlove(arg, paced=False)
-    if kind == "camera":  # a video or image folder plays on the simulated clock
-        from app.devices.camera import open_camera
-
-        return open_camera(arg, clock_rate=RATE_HZ)
-    return open_device(spec)
-
-
 @dataclass
 class PerformanceReport:
     frames: int
@@ -568,10 +541,14 @@ def perform(puppet: Puppet, device: GloveDevice, seconds: float, *,
                 counts["folds"] = max(counts["folds"], count_crossings(snap.vertices, faces))
 
     reader = SteppedReader(device, rate, reconnect_interval)
-    # the calibration is the performance's own (the puppet's profile, or the one given)
+    # the calibration is the performance's own (the puppet's profile, or the one given; a
+    # replayed take's own when it carries one), and so is the filter;
     # headless, nothing draws the frames: no shading normals (they are for the views)
     session = LiveSession(puppet, device, reader=reader, performance=perf, taps=[metrics],
                           live_out=live_out, stop_at_end=True, normals=False)
+    if recorder is not None:  # what the frames go through is saved with them
+        recorder.filters = perf.filter.settings
+        recorder.calibration = copy.deepcopy(perf.calibrator.profile)
     wall = time.perf_counter()
     gc_was = gc.isenabled()
     gc.disable()  # no collector pauses inside timed frames; nothing here makes cycles

@@ -8,11 +8,17 @@ File format (little-endian), version 1::
               5 f64 bend, 5 f64 bend_norm, 2 f64 bend_range, [3 f64 position], [4 f64 orientation],
               u16 extras, extras × (u8 name length, name, f64 value)
 
-``flags`` bit 0: position present, bit 1: orientation present, bit 2: calibrated. Files are
-written atomically; a damaged or foreign file raises PuppetFileError naming it, and every
-value is checked before it is used (a header that is ``[]`` or nested 100,000 deep, a NaN
-bend). The studio's performance takes (``PSPERF``, :mod:`app.takes.take`) embed a device take
-and a schedule: :func:`read_take` reads those too, so every take replays as a device.
+``flags`` bit 0: position present, bit 1: orientation present, bit 2: calibrated. The header
+also holds what the take was *recorded through* — the One Euro filter settings and the glove
+calibration in front of the puppet (``filters``, ``calibration``; absent in older takes) — so
+that whatever re-simulates the take (playback, bake, ``perform``, the studio) puts the same
+filter and calibration in front of the same frames and gets the same hull. Files are written
+atomically; a damaged or foreign file raises PuppetFileError naming it, and every value is
+checked before it is used (a header that is ``[]`` or nested 100,000 deep, a NaN bend).
+
+This module is the one home of the device take (PSTAKE). The studio's performance takes
+(PSPERF) embed one; their format lives in :mod:`app.takes.take`, which hands a device
+:class:`Take` with its schedule to :class:`ReplayGlove` to replay one as a device.
 """
 
 from __future__ import annotations
@@ -29,24 +35,21 @@ from pathlib import Path
 import numpy as np
 
 from app.devices.base import DeviceError, DeviceInfo, GloveDevice
+from app.devices.calibration import profile_from_json, profile_to_json
 from app.devices.frame import GloveFrame, Valid
+from app.devices.one_euro import FilterSettings
 from app.model.errors import PuppetFileError, shown
+from app.model.glove_profile import GloveProfile
 from app.model.io.atomic import atomic_write_bytes
 from app.model.io.files import read_regular_file
 from app.model.ranges import Range
 
 MAGIC = b"PSTAKE"
-PERFORMANCE_MAGIC = b"PSPERF"  # app.takes.take's performance take, which embeds a PSTAKE
 VERSION = 1
 MAX_HEADER = 1 << 20
 MAX_TAKE_BYTES = 1 << 30
 # No glove sits a kilometre from its receiver: a recorded position beyond is damage.
 POSITION_LIMIT_M = 1000.0
-# A performance take's ticks per second, its recording speed (slow motion down to 1/10) and
-# where it sits on the timeline (seconds).
-TAKE_RATE = Range(10.0, 1000.0, label="tick rate")
-TAKE_SPEED = Range(0.1, 1.0, label="recording speed")
-TAKE_START = Range(-1e7, 1e7, label="start")
 _HEAD = struct.Struct("<dIIIBH")
 _BENDS = struct.Struct("<12d")
 _POS = struct.Struct("<3d")
@@ -65,13 +68,19 @@ class Take:
     # a performance take's frame index fed at each tick (-1: none, the puppet held); None
     # for a device take, whose frames are fed one per tick
     schedule: np.ndarray | None = None
+    # what the frames went through on their way to the puppet when recorded (None: not
+    # recorded, an older take — whoever replays it uses its own)
+    filters: FilterSettings | None = None
+    calibration: GloveProfile | None = None
 
     @property
     def duration(self) -> float:
         return self.frames[-1].t - self.frames[0].t if len(self.frames) > 1 else 0.0
 
 
-def encode_take(frames: Sequence[GloveFrame], device: DeviceInfo | dict | None = None) -> bytes:
+def encode_take(frames: Sequence[GloveFrame], device: DeviceInfo | dict | None = None, *,
+                filters: FilterSettings | None = None,
+                calibration: GloveProfile | None = None) -> bytes:
     sources: list[str] = []
     index: dict[str, int] = {}
     body = bytearray()
@@ -96,28 +105,24 @@ def encode_take(frames: Sequence[GloveFrame], device: DeviceInfo | dict | None =
     if isinstance(device, DeviceInfo):
         device = {"kind": device.kind, "identity": device.identity, "name": device.name,
                   "spec": device.spec, "serial": device.serial}
-    header = json.dumps({
+    fields: dict = {
         "format": "puppet-studio-take", "version": VERSION, "device": device or {},
         "sources": sources, "created": datetime.now(UTC).isoformat(timespec="seconds"),
-    }, sort_keys=True).encode("utf-8")
+    }
+    if filters is not None:
+        fields["filters"] = filters.to_dict()
+    if calibration is not None:
+        fields["calibration"] = json.loads(profile_to_json(calibration))
+    header = json.dumps(fields, sort_keys=True).encode("utf-8")
     return (MAGIC + _U16.pack(VERSION) + _U32.pack(len(header)) + header
             + _U32.pack(len(frames)) + bytes(body))
 
 
 def decode_take(data: bytes, path: str | Path = "<take>") -> Take:
-    """A device take (PSTAKE), or the device frames and schedule inside a performance take
-    (PSPERF, :mod:`app.takes.take`): every studio take replays as a device."""
+    """A device take (PSTAKE). Raises PuppetFileError naming ``path``."""
     bad = _complaint(path)
-    if data.startswith(PERFORMANCE_MAGIC):
-        header, inner, at = split_performance_take(data, path)
-        take = decode_take(inner, path)
-        schedule = performance_arrays(data, at, performance_header(header, path), path)[0]
-        if len(schedule) and (schedule.min() < -1 or schedule.max() >= len(take.frames)):
-            raise bad("its schedule names a frame the take does not have")
-        take.schedule = schedule
-        return take
     if not data.startswith(MAGIC):
-        raise bad("it does not start like a Puppet Studio take")
+        raise bad("it does not start like a Puppet Studio device take")
     try:
         (version,) = _U16.unpack_from(data, len(MAGIC))
         (header_len,) = _U32.unpack_from(data, len(MAGIC) + 2)
@@ -146,7 +151,36 @@ def decode_take(data: bytes, path: str | Path = "<take>") -> Take:
     if at != len(data):
         raise bad(f"{len(data) - at} stray bytes after the last frame")
     device = header.get("device") if isinstance(header.get("device"), dict) else {}
-    return Take(frames, device, str(header.get("created", "")))
+    filters, calibration = recorded_through(header, path)
+    return Take(frames, device, str(header.get("created", "")), filters=filters,
+                calibration=calibration)
+
+
+def recorded_through(header: dict, path: str | Path
+                     ) -> tuple[FilterSettings | None, GloveProfile | None]:
+    """The filter settings and calibration a take's header says it was recorded through
+    (None where it does not say: an older take)."""
+    bad = _complaint(path)
+    filters = calibration = None
+    if "filters" in header:
+        try:
+            filters = FilterSettings.from_dict(header["filters"])
+        except (KeyError, TypeError, ValueError, AttributeError):
+            raise bad("the header's filter settings are damaged") from None
+        values = [v for p in (*filters.bends, filters.position, filters.orientation)
+                  for v in (p.min_cutoff, p.beta, p.d_cutoff)]
+        if not all(math.isfinite(v) for v in values):
+            raise bad("the header's filter settings hold a number that is not finite")
+    if "calibration" in header:
+        try:
+            blob = json.dumps(header["calibration"]).encode("utf-8")
+        except (TypeError, ValueError):
+            raise bad("the header's calibration is damaged") from None
+        try:
+            calibration = profile_from_json(blob, path)
+        except PuppetFileError:
+            raise bad("the header's calibration is damaged") from None
+    return filters, calibration
 
 
 def _frame(data: bytes, at: int, sources: list[str], n: int, bad
@@ -203,101 +237,6 @@ def frame_problem(frame: GloveFrame) -> str | None:
     return None
 
 
-def split_performance_take(data: bytes, path: str | Path) -> tuple[dict, bytes, int]:
-    """The parts of a performance take (``PSPERF | u16 version | u32 n | JSON header | u32 m
-    | device take``, then its arrays): the header, the embedded device take's bytes and the
-    offset where the arrays start. Raises PuppetFileError naming the file."""
-    bad = _complaint(path)
-    try:
-        (version,) = _U16.unpack_from(data, 6)
-        (n,) = _U32.unpack_from(data, 8)
-        if version > VERSION:
-            raise bad(f"format version {version} is newer than this studio reads ({VERSION})")
-        if n > MAX_HEADER:
-            raise bad("the header is implausibly large")
-        header = json_header(data[12:12 + n], path)
-        at = 12 + n
-        (m,) = _U32.unpack_from(data, at)
-    except struct.error:
-        raise bad("the file is cut short in its header") from None
-    at += 4
-    if at + m > len(data):
-        raise bad("the file is cut short inside its frames")
-    return header, data[at:at + m], at + m
-
-
-@dataclass(frozen=True)
-class PerformanceHeader:
-    """The checked values of a performance take's header."""
-
-    ticks: int
-    preroll: int
-    rate: float
-    speed: float
-    start: float
-    element_ids: tuple[int, ...]
-    armed: tuple[str, ...]
-    has_inputs: bool
-    columns: tuple[str, ...]
-
-    @property
-    def total_ticks(self) -> int:
-        return self.ticks + self.preroll
-
-    @property
-    def array_bytes(self) -> list[int]:
-        """Sizes of the arrays after the frames: schedule (i64) and lost-for (f64) per tick
-        with the pre-roll, then inputs (f64 per column) and element transforms (4x4 f64 per
-        element) per tick of the take proper when it has them."""
-        sizes = [8 * self.total_ticks, 8 * self.total_ticks]
-        if self.has_inputs:
-            sizes += [8 * self.ticks * len(self.columns), 128 * self.ticks * len(self.element_ids)]
-        return sizes
-
-
-def performance_header(header: dict, path: str | Path) -> PerformanceHeader:
-    """Every value of a performance take's header, checked before it sizes anything (a rate
-    of 1e-300 would make an export render for ever, ``ticks: 1e999`` is no count)."""
-    bad = _complaint(path)
-    ids = header.get("element_ids", [])
-    if not isinstance(ids, list) or not all(
-            isinstance(i, int) and not isinstance(i, bool) and 0 <= i < 2**63 for i in ids):
-        raise bad("the header's element ids are not a list of ids")
-    armed = header.get("armed", [])
-    if not isinstance(armed, list):
-        raise bad("the header's armed channels are not a list")
-    columns = header.get("columns", [])
-    if not isinstance(columns, list) or not all(isinstance(c, str) for c in columns):
-        raise bad("the header's input columns are not a list of names")
-    return PerformanceHeader(
-        ticks=header_whole(header, "ticks", bad), preroll=header_whole(header, "preroll", bad, 0),
-        rate=header_number(header, "rate", TAKE_RATE, bad),
-        speed=header_number(header, "speed", TAKE_SPEED, bad, 1.0),
-        start=header_number(header, "start", TAKE_START, bad, 0.0),
-        element_ids=tuple(ids), armed=tuple(map(str, armed)),
-        has_inputs=header.get("has_inputs") is True, columns=tuple(columns))
-
-
-def performance_arrays(data: bytes, at: int, header: PerformanceHeader, path: str | Path
-                       ) -> list[np.ndarray]:
-    """The arrays after a performance take's frames, flat, once their sizes match the header
-    and every float in them is finite: schedule (int64), lost-for, then inputs and element
-    transforms when the take has them."""
-    bad = _complaint(path)
-    sizes = header.array_bytes
-    if at + sum(sizes) != len(data):
-        raise bad(f"expected {at + sum(sizes)} bytes for {header.ticks} ticks, found "
-                  f"{len(data)}")
-    arrays = []
-    for size in sizes:
-        arrays.append(np.frombuffer(data, dtype="<f8" if arrays else "<i8", count=size // 8,
-                                    offset=at).astype(np.float64 if arrays else np.int64))
-        at += size
-    if not all(np.isfinite(a).all() for a in arrays[1:]):
-        raise bad("it holds a value that is not a finite number")
-    return arrays
-
-
 def json_header(blob: bytes, path: str | Path) -> dict:
     """A take's JSON header: an object, nothing nested absurdly deep, no NaN or Infinity."""
     bad = _complaint(path)
@@ -340,11 +279,14 @@ def _complaint(path: str | Path):
 
 
 def write_take(path: str | Path, frames: Sequence[GloveFrame],
-               device: DeviceInfo | dict | None = None) -> Path:
+               device: DeviceInfo | dict | None = None, *,
+               filters: FilterSettings | None = None,
+               calibration: GloveProfile | None = None) -> Path:
     """Atomic: a crash mid-write leaves the previous file (or none), never half a take.
     Raises PuppetFileError naming the file when it cannot be written (a missing folder, a
     read-only file, a full disk)."""
-    return write_take_bytes(path, encode_take(frames, device))
+    return write_take_bytes(path, encode_take(frames, device, filters=filters,
+                                              calibration=calibration))
 
 
 def write_take_bytes(path: str | Path, data: bytes) -> Path:
@@ -356,15 +298,20 @@ def write_take_bytes(path: str | Path, data: bytes) -> Path:
 
 
 def read_take(path: str | Path) -> Take:
-    """A take file of either format (see :func:`decode_take`)."""
+    """A device take file (see :func:`decode_take`)."""
     return decode_take(read_regular_file(path, MAX_TAKE_BYTES, "a take"), path)
 
 
 class TakeRecorder:
-    """Collects frames (the worker's ``on_frame`` can feed it) and saves them in one go."""
+    """Collects frames (the worker's ``on_frame`` can feed it) and saves them in one go,
+    with the filter and calibration they were performed through."""
 
-    def __init__(self, device: DeviceInfo | None = None) -> None:
+    def __init__(self, device: DeviceInfo | None = None, *,
+                 filters: FilterSettings | None = None,
+                 calibration: GloveProfile | None = None) -> None:
         self.device = device
+        self.filters = filters
+        self.calibration = calibration
         self.frames: list[GloveFrame] = []
 
     def add(self, frame: GloveFrame) -> None:
@@ -374,7 +321,8 @@ class TakeRecorder:
         self.frames.extend(frames)
 
     def save(self, path: str | Path) -> Path:
-        return write_take(path, self.frames, self.device)
+        return write_take(path, self.frames, self.device, filters=self.filters,
+                          calibration=self.calibration)
 
 
 class ReplayGlove(GloveDevice):
@@ -386,11 +334,14 @@ class ReplayGlove(GloveDevice):
     kind = "take"
 
     def __init__(self, take: str | Path | Take, paced: bool = True, loop: bool = False,
-                 speed: float = 1.0) -> None:
+                 speed: float = 1.0, where: str | Path | None = None) -> None:
+        """``take``: a device take file, or a Take already read (``where``: the file it came
+        from, for the device's name)."""
         super().__init__()
         if speed <= 0:
             raise DeviceError("replay speed must be positive")
         self.path = None if isinstance(take, Take) else Path(take)
+        self.where = Path(where) if where is not None else self.path
         self._take = take if isinstance(take, Take) else None
         self.paced = paced
         self.loop = loop
@@ -407,7 +358,7 @@ class ReplayGlove(GloveDevice):
 
     @property
     def info(self) -> DeviceInfo:
-        where = str(self.path) if self.path else "memory"
+        where = str(self.where) if self.where else "memory"
         return DeviceInfo("take", f"take:{where}", f"Take {where}", f"take:{where}")
 
     def _open(self) -> None:

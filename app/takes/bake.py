@@ -89,8 +89,12 @@ BLEND_NAMES = ("thumb", "index", "middle", "ring", "pinky")
 
 def resimulate(puppet: Puppet, take, config=None, performance=None) -> Iterator:
     """FrameSnapshots of ``take`` replayed through a fresh Performance (the one the studio and
-    ``perform`` use): the recorded frames fed tick by tick with their recorded hold/loss, so
+    ``perform`` use): the recorded frames fed tick by tick with their recorded hold/loss,
+    through the filter and calibration they were recorded through (when the take says), so
     the hull comes out as it did live."""
+    import copy
+    from dataclasses import replace
+
     from app.control.performance import Performance, PerformanceConfig
 
     if config is None:
@@ -98,7 +102,16 @@ def resimulate(puppet: Puppet, take, config=None, performance=None) -> Iterator:
     if abs(config.rate_hz - take.rate) > 1e-9:
         raise ValueError(f"the take ticks at {take.rate} Hz, the performance at "
                          f"{config.rate_hz} Hz")
-    perf = performance if performance is not None else Performance(puppet, config)
+    if take.filters is not None:
+        config = replace(config, filters=take.filters)
+    profile = copy.deepcopy(take.calibration) if take.calibration is not None else None
+    if performance is not None:
+        perf = performance
+        perf.filter.configure(config.filters)
+        if profile is not None:
+            perf.calibrator.profile = profile
+    else:
+        perf = Performance(puppet, config, profile=profile)
     perf.reset()
     for k in range(-take.preroll, take.ticks):
         snap = perf.step(take.frame_at(k), float(take.lost_for[k + take.preroll]))

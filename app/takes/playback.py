@@ -201,9 +201,11 @@ class LayerStack:
             frames.append(_merge(parts, stamp))
             schedule[bottom.preroll + k] = len(frames) - 1
         armed = frozenset(n for lay in self.layers for n in lay.mask)
+        # the frames are the bottom take's clock, and go through what it was recorded through
         return PerformanceTake(rate, frames, schedule, lost, armed=armed, preroll=bottom.preroll,
                                name="+".join(lay.take.name or "take" for lay in self.layers),
-                               puppet=self.puppet.name)
+                               puppet=self.puppet.name, filters=bottom.filters,
+                               calibration=bottom.calibration)
 
     def _owner(self, channel: str, t: float) -> tuple[Layer | None, int]:
         for i in range(len(self.layers) - 1, -1, -1):

@@ -16,6 +16,12 @@ position and orientation: whole-puppet motion, yaw, reach) and ``buttons`` (expr
 Slow-motion recording (speed ½ .. 1/10): the performer acts slowly in real time; the take's
 timeline runs ``speed`` times as fast as the wall clock, so it plays back at normal speed.
 
+This module is the one home of the performance take's file format (PSPERF, which embeds a
+device take, PSTAKE, :mod:`app.devices.takes`). A take keeps the filter settings and the
+calibration it was recorded through (inside its device take), and :func:`app.takes.bake.
+resimulate` puts them back in front of the performance: playback, bake, ``perform`` and the
+studio give the hull the performer saw, whatever the Data Glove dock is set to since.
+
 Takes live next to their puppet in ``NAME.takes/`` (:class:`TakeLibrary`), one ``.pstake``
 file each, written atomically; a damaged file raises PuppetFileError naming it. The takes of a
 bundled sample puppet go to the user's data folder instead (``takes/NAME.takes/`` there, see
@@ -24,11 +30,12 @@ bundled sample puppet go to the user's data folder instead (``takes/NAME.takes/`
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import re
 import struct
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -37,26 +44,35 @@ import numpy as np
 
 from app.control.connection_matrix import ConnectionMatrix, TargetKind
 from app.devices.frame import GloveFrame
+from app.devices.one_euro import FilterSettings
+from app.devices.takes import MAGIC as DEVICE_MAGIC
 from app.devices.takes import (
-    PERFORMANCE_MAGIC,
-    TAKE_RATE,
-    TAKE_SPEED,
+    MAX_HEADER,
+    MAX_TAKE_BYTES,
+    ReplayGlove,
+    Take,
     decode_take,
     encode_take,
-    performance_arrays,
-    performance_header,
-    split_performance_take,
+    header_number,
+    header_whole,
+    json_header,
     write_take_bytes,
 )
 from app.model.errors import PuppetFileError, shown
+from app.model.glove_profile import GloveProfile
 from app.model.io.files import read_regular_file
 from app.model.puppet import Puppet
+from app.model.ranges import Range
 
-MAGIC = PERFORMANCE_MAGIC
+MAGIC = b"PSPERF"
 VERSION = 1
 SUFFIX = ".pstake"
-MIN_SPEED, MAX_SPEED = TAKE_SPEED.low, TAKE_SPEED.high
-RATE = TAKE_RATE  # ticks per second of a take
+# A take's ticks per second, its recording speed (slow motion down to 1/10) and where it sits
+# on the timeline (seconds).
+RATE = Range(10.0, 1000.0, label="tick rate")
+SPEED = Range(0.1, 1.0, label="recording speed")
+START = Range(-1e7, 1e7, label="start")
+MIN_SPEED, MAX_SPEED = SPEED.low, SPEED.high
 MOTION, BUTTONS, MOUTH = "motion", "buttons", "mouth"
 _U16, _U32 = struct.Struct("<H"), struct.Struct("<I")
 NO_FRAME = -1
@@ -132,6 +148,10 @@ class PerformanceTake:
     created: str = ""
     start: float = 0.0  # where tick 0 sits on the timeline (punch-in), seconds
     preroll: int = 0  # ticks before tick 0 (the countdown): simulated on playback, not shown
+    # the filter and calibration the frames went through when recorded (None: not known, an
+    # older take; whoever replays it uses its own)
+    filters: FilterSettings | None = None
+    calibration: GloveProfile | None = None
 
     def __post_init__(self) -> None:
         self.schedule = np.asarray(self.schedule, dtype=np.int64)
@@ -199,11 +219,14 @@ class TakeRecording:
     take's pre-roll (simulated on playback, never shown), then it records until :meth:`stop`
     (or ``seconds`` of *take* time). Speed < 1 records in slow motion.
 
-    ``armed``: the channels this take will drive when layered (default: all)."""
+    ``armed``: the channels this take will drive when layered (default: all). ``clock``:
+    where the countdown's seconds come from — the studio passes ``time.monotonic``, so "3 s"
+    are three real seconds however fast its worker ticks; without one (headless runs on the
+    simulated clock) the countdown is ``countdown × rate`` ticks."""
 
     def __init__(self, performance, armed: Iterable[str] | None = None, speed: float = 1.0,
                  countdown: float = 3.0, seconds: float | None = None, name: str = "",
-                 start: float = 0.0) -> None:
+                 start: float = 0.0, clock: Callable[[], float] | None = None) -> None:
         if not MIN_SPEED - 1e-9 <= speed <= MAX_SPEED + 1e-9:
             raise ValueError(f"slow-motion speed must be between {MIN_SPEED} and {MAX_SPEED}")
         if countdown < 0:
@@ -217,10 +240,14 @@ class TakeRecording:
             raise ValueError(f"no such channel: {', '.join(sorted(unknown))}; "
                              f"the puppet has {', '.join(sorted(known))}")
         self.speed = float(speed)
+        self.countdown = float(countdown)
         self.countdown_ticks = round(countdown * self.rate)
+        self.clock = clock
+        self._began = clock() if clock is not None else 0.0
         self.limit = None if seconds is None else round(seconds / self.speed * self.rate)
         self.name, self.start = name, float(start)
-        self.state = RecordState.COUNTDOWN if self.countdown_ticks else RecordState.RECORDING
+        counts = self.countdown > 0 if clock is not None else self.countdown_ticks > 0
+        self.state = RecordState.COUNTDOWN if counts else RecordState.RECORDING
         self._tick = 0
         self._frames: list[GloveFrame] = []
         self._index: dict[int, int] = {}
@@ -230,12 +257,25 @@ class TakeRecording:
         self._transforms: list[np.ndarray] = []
         self._preroll = 0
         self.device: dict = {}
+        # what the performer's frames go through, kept with the take (copied: the session
+        # may change either while the take is being recorded)
+        self.filters: FilterSettings = performance.filter.settings
+        self.calibration: GloveProfile = copy.deepcopy(performance.calibrator.profile)
         performance.reset()
 
     @property
     def countdown_left(self) -> float:
         """Seconds until recording starts (for the "3, 2, 1" overlay)."""
+        if self.state != RecordState.COUNTDOWN:
+            return 0.0
+        if self.clock is not None:
+            return max(0.0, self.countdown - (self.clock() - self._began))
         return max(0, self.countdown_ticks - self._tick) / self.rate
+
+    def _counted_down(self) -> bool:
+        if self.clock is not None:
+            return self.clock() - self._began >= self.countdown
+        return self._tick >= self.countdown_ticks
 
     @property
     def recorded_seconds(self) -> float:
@@ -249,7 +289,7 @@ class TakeRecording:
         counting = self.state == RecordState.COUNTDOWN
         if counting:
             self._tick += 1
-            if self._tick >= self.countdown_ticks:
+            if self._counted_down():
                 self.state = RecordState.RECORDING
         self._feed(frame, lost_for)
         if counting:
@@ -280,7 +320,8 @@ class TakeRecording:
         meta = dict(armed=self.armed, speed=self.speed, name=self.name,
                     puppet=self.perf.puppet.name, device=self.device,
                     created=datetime.now(UTC).isoformat(timespec="seconds"), start=self.start,
-                    element_ids=ids, preroll=self._preroll)
+                    element_ids=ids, preroll=self._preroll, filters=self.filters,
+                    calibration=self.calibration)
         if self.speed == 1.0:
             return PerformanceTake(
                 self.rate, self._frames, np.asarray(self._schedule, np.int64),
@@ -334,7 +375,8 @@ def encode_performance_take(take: PerformanceTake) -> bytes:
         "columns": list(INPUT_COLUMNS), "has_inputs": take.has_inputs,
         "element_ids": [int(e) for e in take.element_ids], "preroll": take.preroll,
     }, sort_keys=True).encode("utf-8")
-    frames = encode_take(take.frames, take.device)
+    frames = encode_take(take.frames, take.device, filters=take.filters,
+                         calibration=take.calibration)
     parts = [MAGIC, _U16.pack(VERSION), _U32.pack(len(header)), header,
              _U32.pack(len(frames)), frames,
              take.schedule.astype("<i8").tobytes(), take.lost_for.astype("<f8").tobytes()]
@@ -342,6 +384,107 @@ def encode_performance_take(take: PerformanceTake) -> bytes:
         parts.append(np.ascontiguousarray(take.inputs, dtype="<f8").tobytes())
         parts.append(np.ascontiguousarray(take.element_transforms, dtype="<f8").tobytes())
     return b"".join(parts)
+
+
+def split_performance_take(data: bytes, path: str | Path) -> tuple[dict, bytes, int]:
+    """The parts of a performance take (``PSPERF | u16 version | u32 n | JSON header | u32 m
+    | device take``, then its arrays): the header, the embedded device take's bytes and the
+    offset where the arrays start. Raises PuppetFileError naming the file."""
+    bad = _complaint(path)
+    try:
+        (version,) = _U16.unpack_from(data, 6)
+        (n,) = _U32.unpack_from(data, 8)
+        if version > VERSION:
+            raise bad(f"format version {version} is newer than this studio reads ({VERSION})")
+        if n > MAX_HEADER:
+            raise bad("the header is implausibly large")
+        header = json_header(data[12:12 + n], path)
+        at = 12 + n
+        (m,) = _U32.unpack_from(data, at)
+    except struct.error:
+        raise bad("the file is cut short in its header") from None
+    at += 4
+    if at + m > len(data):
+        raise bad("the file is cut short inside its frames")
+    return header, data[at:at + m], at + m
+
+
+@dataclass(frozen=True)
+class PerformanceHeader:
+    """The checked values of a performance take's header."""
+
+    ticks: int
+    preroll: int
+    rate: float
+    speed: float
+    start: float
+    element_ids: tuple[int, ...]
+    armed: tuple[str, ...]
+    has_inputs: bool
+    columns: tuple[str, ...]
+
+    @property
+    def total_ticks(self) -> int:
+        return self.ticks + self.preroll
+
+    @property
+    def array_bytes(self) -> list[int]:
+        """Sizes of the arrays after the frames: schedule (i64) and lost-for (f64) per tick
+        with the pre-roll, then inputs (f64 per column) and element transforms (4x4 f64 per
+        element) per tick of the take proper when it has them."""
+        sizes = [8 * self.total_ticks, 8 * self.total_ticks]
+        if self.has_inputs:
+            sizes += [8 * self.ticks * len(self.columns), 128 * self.ticks * len(self.element_ids)]
+        return sizes
+
+
+def performance_header(header: dict, path: str | Path) -> PerformanceHeader:
+    """Every value of a performance take's header, checked before it sizes anything (a rate
+    of 1e-300 would make an export render for ever, ``ticks: 1e999`` is no count)."""
+    bad = _complaint(path)
+    ids = header.get("element_ids", [])
+    if not isinstance(ids, list) or not all(
+            isinstance(i, int) and not isinstance(i, bool) and 0 <= i < 2**63 for i in ids):
+        raise bad("the header's element ids are not a list of ids")
+    armed = header.get("armed", [])
+    if not isinstance(armed, list):
+        raise bad("the header's armed channels are not a list")
+    columns = header.get("columns", [])
+    if not isinstance(columns, list) or not all(isinstance(c, str) for c in columns):
+        raise bad("the header's input columns are not a list of names")
+    return PerformanceHeader(
+        ticks=header_whole(header, "ticks", bad), preroll=header_whole(header, "preroll", bad, 0),
+        rate=header_number(header, "rate", RATE, bad),
+        speed=header_number(header, "speed", SPEED, bad, 1.0),
+        start=header_number(header, "start", START, bad, 0.0),
+        element_ids=tuple(ids), armed=tuple(map(str, armed)),
+        has_inputs=header.get("has_inputs") is True, columns=tuple(columns))
+
+
+def performance_arrays(data: bytes, at: int, header: PerformanceHeader, path: str | Path
+                       ) -> list[np.ndarray]:
+    """The arrays after a performance take's frames, flat, once their sizes match the header
+    and every float in them is finite: schedule (int64), lost-for, then inputs and element
+    transforms when the take has them."""
+    bad = _complaint(path)
+    sizes = header.array_bytes
+    if at + sum(sizes) != len(data):
+        raise bad(f"expected {at + sum(sizes)} bytes for {header.ticks} ticks, found "
+                  f"{len(data)}")
+    arrays = []
+    for size in sizes:
+        arrays.append(np.frombuffer(data, dtype="<f8" if arrays else "<i8", count=size // 8,
+                                    offset=at).astype(np.float64 if arrays else np.int64))
+        at += size
+    if not all(np.isfinite(a).all() for a in arrays[1:]):
+        raise bad("it holds a value that is not a finite number")
+    return arrays
+
+
+def _complaint(path: str | Path):
+    def bad(message: str) -> PuppetFileError:
+        return PuppetFileError(path, f"not a usable take: {message}")
+    return bad
 
 
 def decode_performance_take(data: bytes, path: str | Path = "<take>") -> PerformanceTake:
@@ -372,7 +515,8 @@ def decode_performance_take(data: bytes, path: str | Path = "<take>") -> Perform
             element_ids=np.asarray(ids, dtype=np.int64), armed=frozenset(checked.armed),
             speed=checked.speed, name=str(header.get("name", "")),
             puppet=str(header.get("puppet", "")), device=device_take.device,
-            created=str(header.get("created", "")), start=checked.start, preroll=preroll, **kw)
+            created=str(header.get("created", "")), start=checked.start, preroll=preroll,
+            filters=device_take.filters, calibration=device_take.calibration, **kw)
     except ValueError as error:  # the take's own consistency checks, in plain words
         raise bad(str(error)) from None
 
@@ -384,17 +528,35 @@ def write_performance_take(path: str | Path, take: PerformanceTake) -> Path:
 def read_any_take(path: str | Path, rate: float = 120.0) -> PerformanceTake:
     """A performance take, or a raw device take (``perform --record``: one frame per tick at
     ``rate``). Raises PuppetFileError naming the file."""
-    from app.devices.takes import MAGIC as DEVICE_MAGIC
-    from app.devices.takes import MAX_TAKE_BYTES
-
     data = read_regular_file(path, MAX_TAKE_BYTES, "a take")
     if data.startswith(DEVICE_MAGIC):
         raw = decode_take(data, path)
         if not raw.frames:
             raise PuppetFileError(path, "not a usable take: it has no frames")
-        return PerformanceTake.from_device_frames(raw.frames, rate, device=raw.device,
-                                                  created=raw.created, name=Path(path).stem)
+        return PerformanceTake.from_device_frames(
+            raw.frames, rate, device=raw.device, created=raw.created, name=Path(path).stem,
+            filters=raw.filters, calibration=raw.calibration)
     return decode_performance_take(data, path)
+
+
+def device_take(take: PerformanceTake) -> Take:
+    """The take as a device replays it: its frames, with the schedule (pre-roll included)
+    saying which frame is fed at each tick, and what they were recorded through."""
+    return Take(list(take.frames), dict(take.device), take.created,
+                schedule=np.array(take.schedule, dtype=np.int64), filters=take.filters,
+                calibration=take.calibration)
+
+
+def replay_device(path: str | Path) -> ReplayGlove:
+    """A take file of either format as an unpaced device: one tick per read, as recorded (a
+    performance take by its schedule, a device take one frame per tick), so ``perform`` and
+    the studio feed the performance exactly what was recorded. Raises PuppetFileError naming
+    the file."""
+    data = read_regular_file(path, MAX_TAKE_BYTES, "a take")
+    if data.startswith(DEVICE_MAGIC):
+        return ReplayGlove(decode_take(data, path), paced=False, where=path)
+    return ReplayGlove(device_take(decode_performance_take(data, path)), paced=False,
+                       where=path)
 
 
 # -- several takes per puppet -----------------------------------------------------------------

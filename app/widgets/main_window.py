@@ -682,9 +682,9 @@ class MainWindow(QMainWindow):
     def start_performance(self, spec: str) -> bool:
         """Open the glove ``spec`` and run the live session on the worker thread. Without
         a rig that can be performed the bars still move (glove input only)."""
-        from app.control.performance import headless_device
         from app.devices.base import DeviceError
         from app.devices.registry import open_device
+        from app.takes.headless import headless_device
 
         self.stop_performance()
         try:

@@ -15,6 +15,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import threading
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -54,6 +55,9 @@ class SessionRecorder:
     def begin(self, **options) -> TakeRecording:
         """Start a recording (the performance restarts from rest). ValueError when the
         options are refused (no such channel, a bad speed)."""
+        # the countdown runs on the wall clock: "3 s" are three real seconds, however fast
+        # the worker manages to tick
+        options.setdefault("clock", time.monotonic)
         command = self.session.submit(
             StartRecording(lambda performance: TakeRecording(performance, **options)))
         try:

@@ -463,7 +463,7 @@ class DataGloveDock(StudioDock):
             self.range_button.setChecked(False)
             self._show_status(DeviceStatus.CLOSED)
             return
-        self._on_filter_changed()
+        self._show_filter(glove.performance.filter.settings)
         self._start_preview()
         for message in list(glove.messages):  # e.g. a damaged saved profile
             self._warn(self.tr("Damaged glove profile"), message)
@@ -551,6 +551,24 @@ class DataGloveDock(StudioDock):
         params = OneEuroParams(self.cutoff_spin.value(), self.beta_spin.value(),
                                PERFORMANCE_BEND.d_cutoff)
         return FilterSettings(bends=(params,) * 5, enabled=self.filter_check.isChecked())
+
+    def _show_filter(self, settings: FilterSettings) -> None:
+        """Show the filter the session runs (the dock's own, or the one a replayed take was
+        recorded through) without sending it back."""
+        widgets = (self.filter_check, self.cutoff_spin, self.beta_spin)
+        for widget in widgets:
+            widget.blockSignals(True)
+        try:
+            self.filter_check.setChecked(settings.enabled)
+            self.cutoff_spin.setValue(settings.bends[0].min_cutoff)
+            self.beta_spin.setValue(settings.bends[0].beta)
+        finally:
+            for widget in widgets:
+                widget.blockSignals(False)
+        for spin in (self.cutoff_spin, self.beta_spin):
+            spin.setEnabled(settings.enabled)
+        lag = max(p.lag() for p in settings.bends) if settings.enabled else 0.0
+        self.lag_label.setText(self.tr("{0:.0f} ms").format(1000 * lag))
 
     def _on_filter_changed(self, *_args) -> None:
         settings = self.filter_settings()
