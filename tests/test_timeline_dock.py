@@ -223,3 +223,63 @@ def test_an_export_into_a_missing_folder_names_the_file(window, monkeypatch, tmp
     window.export_action.trigger()
     assert len(dialogs) == 1 and "frog.bvh" in dialogs[0][1]
     assert not out.exists()
+
+
+def _talk_take(seconds: float):
+    """A take of the simulated glove talking, made without simulating anything (the dock's
+    bake is the only simulation)."""
+    from app.control.performance import ClockedSimulatedGlove
+    from app.takes.take import PerformanceTake
+
+    glove = ClockedSimulatedGlove("talk")
+    glove.open()
+    frames = [glove.read() for _ in range(round(seconds * 120))]
+    glove.close()
+    return PerformanceTake.from_device_frames(frames, 120.0, name="long")
+
+
+def test_a_baked_10_s_take_plays_in_10_s_and_is_baked_once(window, qtbot):
+    """Issue 16: playback from baked frames at real time, baked once, re-baked only when an
+    edit changes what the simulation sees."""
+    from app.model.edits import SetAttribute
+    from app.model.events import Topic
+
+    dock = window.timeline_dock
+    dock.add_take(_talk_take(10.0))
+    assert dock.selected_name() == "long"
+    qtbot.waitUntil(lambda: dock.frames is not None and dock.frames.complete, timeout=600000)
+    baked = dock.frames
+    assert baked.complete and dock.clock.duration == pytest.approx(10.0)
+    seen: list[tuple[float, float]] = []  # (monotonic wall, clock time) at every move
+    dock.clock.listeners.append(lambda t: seen.append((time.monotonic(), t)))
+    started = time.monotonic()
+    dock.play()
+    qtbot.waitUntil(lambda: not dock.playing, timeout=30000)
+    walls = np.array([w for w, _ in seen]) - started
+    times = np.array([t for _, t in seen])
+    # the clock keeps real time all along (a playback that re-simulated or buffered would
+    # fall behind): within 2 % of 10 s at every frame the timeline showed ...
+    running = times < 10.0
+    assert running.sum() >= 5
+    assert np.abs(times[running] - walls[running]).max() <= 0.2, (walls, times)
+    # ... and it ends at 10 s of take, no sooner than 9.8 s and no later than one shown frame
+    # after 10 s (a shared machine may paint only every few hundred ms)
+    step = float(np.diff(walls).max())
+    assert times[-1] == pytest.approx(10.0) and 9.8 <= walls[-1] <= 10.0 + step + 0.05
+    assert not dock.playing
+
+    # going to another take and back, or an edit the simulation does not see: no re-bake
+    hits = dock.bake_cache.hits
+    dock.select("talk")
+    qtbot.waitUntil(lambda: dock.frames.complete, timeout=60000)
+    dock.select("long")
+    assert dock.frames is baked and dock.bake_cache.hits > hits  # nothing re-simulated
+    window.session.push(SetAttribute(window.puppet, "name", "renamed frog", topic=Topic.NAME))
+    qtbot.wait(2 * 400 + 100)
+    assert dock.frames is baked
+    # a skin edit changes the hull: the take is baked again
+    skin = window.puppet.skin
+    window.session.push(SetAttribute(skin, "spring_constant", skin.spring_constant * 2,
+                                     topic=Topic.SKIN))
+    qtbot.waitUntil(lambda: dock.frames is not baked, timeout=5000)
+    assert dock.frames.key != baked.key

@@ -175,3 +175,74 @@ def bake_take(puppet: Puppet, take, fps: float = 30.0, config=None,
                 rest_vertices=np.asarray(puppet.hull.vertices, dtype=np.float64),
                 blends={k: np.clip(v, 0.0, 1.0) for k, v in blends.items()},
                 name=puppet.name or "puppet", model=model)
+
+
+# -- baking once -------------------------------------------------------------------------------
+def simulation_key(puppet: Puppet, take, *extra: object) -> str:
+    """A fingerprint of everything that decides the hull a take re-simulates to: the take's
+    frames, schedule, losses, rate, pre-roll and what it was recorded through; the puppet's
+    hull, inner layer, rig, hand, finger connections, calibration, skin parameters and
+    expressions; and ``extra`` (the hand-model switch, the rate). Its name, where it sits on
+    the timeline, the puppet's name or file are left out, so changing those re-bakes
+    nothing, while any change the simulation would notice gives another key."""
+    import hashlib
+    import pickle
+
+    hull, inner = puppet.hull, puppet.inner_layer
+    state = (
+        take.rate, take.preroll, take.frames, take.filters, take.calibration,
+        np.asarray(take.schedule).tobytes(), np.asarray(take.lost_for).tobytes(),
+        None if hull is None else (hull.vertices.tobytes(), hull.faces.tobytes()),
+        None if inner is None else (inner.points.tobytes(), inner.vertex_to_inner.tobytes(),
+                                    inner.outer_offsets.tobytes()),
+        puppet.rig, puppet.hand, puppet.fingers, puppet.glove_profile, puppet.skin,
+        puppet.expressions, extra)
+    return hashlib.sha256(pickle.dumps(state, protocol=5)).hexdigest()
+
+
+class BakeCache:
+    """Finished bakes by :func:`simulation_key`, the least recently used dropped beyond
+    ``budget`` bytes (``size(value)`` says how many a value holds). Thread-safe: a job puts,
+    the GUI looks."""
+
+    def __init__(self, budget: int = 512 << 20,
+                 size: Callable[[object], int] = lambda value: 0) -> None:
+        import threading
+        from collections import OrderedDict
+
+        self.budget = budget
+        self._size = size
+        self._items: OrderedDict[str, object] = OrderedDict()
+        self._lock = threading.Lock()
+        self.hits = self.misses = 0
+
+    def get(self, key: str) -> object | None:
+        with self._lock:
+            value = self._items.get(key)
+            if value is None:
+                self.misses += 1
+                return None
+            self._items.move_to_end(key)
+            self.hits += 1
+            return value
+
+    def put(self, key: str, value: object) -> None:
+        with self._lock:
+            self._items[key] = value
+            self._items.move_to_end(key)
+            while len(self._items) > 1 and self._total() > self.budget:
+                self._items.popitem(last=False)
+
+    def _total(self) -> int:
+        return sum(self._size(v) for v in self._items.values())
+
+    def bytes(self) -> int:
+        with self._lock:
+            return self._total()
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    def clear(self) -> None:
+        with self._lock:
+            self._items.clear()

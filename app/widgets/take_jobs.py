@@ -25,7 +25,7 @@ import numpy as np
 from app.control.live_session import LiveSession, StartRecording, StopRecording
 from app.model.events import DocumentEvents
 from app.model.puppet import Puppet
-from app.takes.bake import Bake, Cancelled
+from app.takes.bake import Bake, BakeCache, Cancelled
 from app.takes.take import PerformanceTake, TakeRecording
 
 DISPLAY_HZ = 60.0  # playback keeps frames at most this often (memory: a frog tick is 55 kB)
@@ -143,27 +143,44 @@ class BackgroundJob:
 
 @dataclass
 class PlaybackFrames:
-    """Re-simulated hull frames of one take, filled by a job while the GUI shows them."""
+    """Baked hull frames of one take for the timeline (every ``stride``-th tick), filled by a
+    job while the GUI shows them; ``complete`` once every frame is there (then it may be
+    cached and shown again without re-simulating)."""
 
     rate: float
     ticks: int
     stride: int
     frames: list[np.ndarray] = dataclasses.field(default_factory=list)
+    complete: bool = False
+    key: str = ""
 
     def ready_ticks(self) -> int:
-        return min(self.ticks, len(self.frames) * self.stride)
+        return self.ticks if self.complete else min(self.ticks, len(self.frames) * self.stride)
 
     def frame(self, tick: int) -> np.ndarray | None:
         i = tick // self.stride
         frames = self.frames
         return frames[i] if i < len(frames) else None
 
+    @property
+    def nbytes(self) -> int:
+        return sum(f.nbytes for f in self.frames)
+
+
+def playback_cache(budget: int = 512 << 20) -> BakeCache:
+    """Baked playback frames by simulation key (about 33 MB per 10 s of the frog)."""
+    return BakeCache(budget, size=lambda frames: frames.nbytes)  # type: ignore[attr-defined]
+
 
 def simulate_for_playback(make_take: Callable[[], PerformanceTake],
-                          make_performance: Callable[[float], object]) -> tuple[
+                          make_performance: Callable[[float], object],
+                          cache: BakeCache | None = None,
+                          key_of: Callable[[PerformanceTake], str] | None = None) -> tuple[
                               PlaybackFrames, BackgroundJob]:
-    """Start re-simulating the take ``make_take()`` gives (on the job's thread) into
-    :class:`PlaybackFrames`; returns (frames, job)."""
+    """Start baking the take ``make_take()`` gives (on the job's thread) into
+    :class:`PlaybackFrames`; returns (frames, job). With a ``cache`` and ``key_of(take)``
+    (:func:`app.takes.bake.simulation_key`), a take baked before under the same key comes
+    back complete at once, and nothing is simulated: a bake is made once."""
     from app.takes.bake import resimulate
 
     holder: dict[str, PlaybackFrames] = {}
@@ -172,17 +189,25 @@ def simulate_for_playback(make_take: Callable[[], PerformanceTake],
     def work(job: BackgroundJob) -> PlaybackFrames:
         try:
             take = make_take()
-            frames = PlaybackFrames(take.rate, take.ticks,
-                                    max(1, int(take.rate // DISPLAY_HZ)))
+            key = key_of(take) if cache is not None and key_of is not None else ""
+            kept = cache.get(key) if key and cache is not None else None
+            frames = kept if isinstance(kept, PlaybackFrames) else PlaybackFrames(
+                take.rate, take.ticks, max(1, int(take.rate // DISPLAY_HZ)), key=key)
             holder["frames"] = frames
         finally:
             ready.set()
+        if frames.complete:
+            job.report(take.ticks, take.ticks, "baked")
+            return frames
         performance = make_performance(take.rate)
         for tick, snap in enumerate(resimulate(performance.puppet, take, performance.config,
                                                performance)):
             if tick % frames.stride == 0:
                 frames.frames.append(np.array(snap.vertices, dtype=np.float32))
             job.report(tick + 1, take.ticks, "simulating")
+        frames.complete = True
+        if key and cache is not None:
+            cache.put(key, frames)
         return frames
 
     job = BackgroundJob(work, "take playback").start()

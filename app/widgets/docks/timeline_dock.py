@@ -4,8 +4,11 @@ channels it drives and a punch-in range).
 
 Takes live in ``PUPPET.takes/`` (:class:`~app.takes.take.TakeLibrary`); a puppet that has no
 file yet keeps them in memory until it is saved. Recording runs on the frame worker's thread
-(:class:`~app.widgets.take_jobs.SessionRecorder`); playback re-simulates the take on a background
-thread and shows the frames in the main view as they become ready.
+(:class:`~app.widgets.take_jobs.SessionRecorder`). Playback shows baked frames at real time:
+a take is baked once on a background thread (its frames are shown as they become ready) and
+kept by its simulation key (:func:`app.takes.bake.simulation_key`: the take, the puppet's
+rig, skin, connections, calibration, the filter it was recorded through), so playing it again,
+or going back to it, re-simulates nothing; an edit the simulation notices re-bakes it.
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ from PySide6.QtWidgets import (
 )
 
 from app.model.errors import PuppetFileError
+from app.takes.bake import simulation_key
 from app.takes.playback import LayerStack, PlaybackClock
 from app.takes.take import Channel, PerformanceTake, RecordState, TakeLibrary, channels_for
 from app.widgets.docks.common import StudioDock, explain
@@ -41,12 +45,14 @@ from app.widgets.take_jobs import (
     BackgroundJob,
     PlaybackFrames,
     SessionRecorder,
+    playback_cache,
     puppet_for_thread,
     simulate_for_playback,
 )
 
 DISPLAY_MS = 16
 RECORD_POLL_MS = 50
+REBAKE_AFTER_MS = 400  # an edit re-bakes the playback once the user has paused editing
 SLOW_MOTION = (1, 2, 3, 4, 5, 6, 8, 10)  # record at 1/n speed
 PLAY_SPEEDS = (0.25, 0.5, 1.0, 2.0)
 NAME_ROLE = Qt.ItemDataRole.UserRole
@@ -95,7 +101,13 @@ class TimelineDock(StudioDock):
         self._record_timer = QTimer(self)
         self._record_timer.setInterval(RECORD_POLL_MS)
         self._record_timer.timeout.connect(self._on_record_poll)
+        self.bake_cache = playback_cache()
+        self._rebake = QTimer(self)
+        self._rebake.setSingleShot(True)
+        self._rebake.setInterval(REBAKE_AFTER_MS)
+        self._rebake.timeout.connect(self._on_document_edited)
         session.puppet_replaced.connect(self.reload)
+        session.document_changed.connect(lambda _topic: self._rebake.start())
         self.reload()
 
     # --- building -------------------------------------------------------------------------
@@ -504,8 +516,30 @@ class TimelineDock(StudioDock):
 
         return make
 
+    def _bake_key(self) -> Callable[[PerformanceTake], str]:
+        """The simulation key of a take performed by the puppet as it is now."""
+        puppet = puppet_for_thread(self.session.puppet)
+        matrix = self.matrix_provider() if self.matrix_provider is not None else None
+        entries = tuple(getattr(matrix, "entries", ()))
+        return lambda take: simulation_key(puppet, take, entries)
+
+    def _on_document_edited(self) -> None:
+        """The puppet was edited: bake what the timeline plays again if the edit changed the
+        simulation (the cache answers at once when it did not)."""
+        if self.clock is None or self._recording is not None:
+            return
+        source = self.take_factory()
+        if source is not None and self.frames is not None and self.frames.key:
+            try:
+                if self._bake_key()(source[1]()) == self.frames.key:
+                    return  # nothing the simulation sees changed: keep the bake (or baking)
+            except (ValueError, KeyError, IndexError):
+                pass  # rebuilding says why the take cannot be played
+        self.rebuild_playback()
+
     def rebuild_playback(self) -> None:
-        """Re-simulate what the timeline plays (in the background) and put the clock on it."""
+        """Bake what the timeline plays (in the background, or from the cache) and put the
+        clock on it."""
         was = self.clock.time if self.clock is not None else 0.0
         playing = self.clock is not None and self.clock.playing
         self.stop_playback_job()
@@ -514,7 +548,8 @@ class TimelineDock(StudioDock):
         if source is not None and self.session.puppet.hull is not None:
             try:
                 self.frames, self._sim_job = simulate_for_playback(
-                    source[1], self._performance_factory())
+                    source[1], self._performance_factory(), self.bake_cache,
+                    self._bake_key())
             except (ValueError, KeyError, IndexError) as error:
                 self.status_message.emit(self.tr("The take cannot be played: {0}")
                                          .format(error))
