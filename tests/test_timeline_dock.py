@@ -195,6 +195,30 @@ def test_file_export_writes_a_glb_that_re_reads(window, qtbot, monkeypatch, tmp_
     assert gltf.animations and "Exported frog-talk.glb" in window.statusBar().currentMessage()
 
 
+def test_an_export_ends_with_a_message_that_shows_its_folder(window, qtbot, monkeypatch,
+                                                             tmp_path, dialogs):
+    """Issue 16: the export says it is done, and "Show in Folder" opens the folder the file
+    is in (the desktop's file manager is not launched here: its URL is caught)."""
+    from PySide6.QtWidgets import QPushButton
+
+    opened = []
+    monkeypatch.setattr("app.widgets.export_notice.QDesktopServices.openUrl",
+                        lambda url: opened.append(url) or True)
+    out = tmp_path / "exports" / "frog-talk.bvh"
+    out.parent.mkdir()
+    _accept_export(monkeypatch, out, "bvh")
+    window.export_action.trigger()
+    assert dialogs == [] and out.is_file()
+    box = window.findChild(QMessageBox, "exportDoneMessage")
+    assert box is not None and box.isVisible() and not box.isModal()
+    assert "frog-talk.bvh" in box.text() and str(out.parent) in box.informativeText()
+    button = box.findChild(QPushButton, "showInFolderButton")
+    assert button is not None and button.toolTip()
+    button.click()
+    assert len(opened) == 1 and opened[0].isLocalFile()
+    assert Path(opened[0].toLocalFile()) == out.parent
+
+
 def test_cancel_mid_export_leaves_no_file(window, qtbot, monkeypatch, tmp_path, dialogs):
     out = tmp_path / "cancelled.glb"
     _accept_export(monkeypatch, out)

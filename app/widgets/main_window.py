@@ -921,7 +921,10 @@ class MainWindow(QMainWindow):
         self.timeline_dock.pause()
         written = run_export(self, self.puppet, source[1], options)
         if written is not None:
+            from app.widgets.export_notice import notify_exported
+
             self.statusBar().showMessage(self.tr("Exported {0}").format(written.name), 6000)
+            self.export_notice = notify_exported(self, written)
         return written
 
     # --- opening ------------------------------------------------------------------------
