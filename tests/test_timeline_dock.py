@@ -307,3 +307,50 @@ def test_a_baked_10_s_take_plays_in_10_s_and_is_baked_once(window, qtbot):
                                      topic=Topic.SKIN))
     qtbot.waitUntil(lambda: dock.frames is not baked, timeout=5000)
     assert dock.frames.key != baked.key
+
+
+def _resources_status() -> set[str]:
+    import subprocess
+
+    from conftest import REPO
+
+    result = subprocess.run(["git", "status", "--porcelain", "--untracked-files=all", "--",
+                             "resources"], cwd=REPO, capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    return set(result.stdout.splitlines())
+
+
+def test_recording_the_bundled_frog_writes_nothing_into_the_install_folder(window, qtbot):
+    """Issue 16: a take of a bundled puppet goes to the user's data folder; ``git status``
+    shows nothing new under resources/ after recording in the studio."""
+    import os
+
+    before = _resources_status()
+    assert window.open_file(PUPPETS / "frog.xml", confirm=False)
+    dock = window.timeline_dock
+    data = Path(os.environ["XDG_DATA_HOME"]) / "puppet-studio"  # conftest: in tmp
+    assert dock.library is not None and dock.library.folder.is_relative_to(data)
+    dock.countdown_spin.setValue(0.1)
+    assert window.start_performance("simulated:talk")
+    dock.record_button.click()
+    qtbot.waitUntil(lambda: dock._recording.state == RecordState.RECORDING, timeout=20000)
+    qtbot.wait(500)
+    name = dock.stop_recording()
+    window.stop_performance()
+    assert name is not None and (dock.library.folder / f"{name}.pstake").is_file()
+    assert not (PUPPETS / "frog.takes").exists()
+    assert _resources_status() == before
+
+
+def test_perform_and_export_from_the_cli_write_nothing_into_the_install_folder(tmp_path):
+    from test_cli_no_display import run_cli
+
+    before = _resources_status()
+    take = tmp_path / "talk.take"
+    done = run_cli("perform", PUPPETS / "frog.xml", "--seconds", "0.3", "--record", take)
+    assert done.returncode == 0, done.stderr
+    out = tmp_path / "talk.bvh"
+    done = run_cli("export", PUPPETS / "frog.xml", "--take", take, "--out", out)
+    assert done.returncode == 0, done.stderr
+    assert take.is_file() and out.is_file()
+    assert _resources_status() == before
