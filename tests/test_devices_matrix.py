@@ -30,17 +30,35 @@ def test_drive_values_follow_gain_invert_and_mode() -> None:
     assert len(m.for_finger(1)) == 1 and m.for_finger(1)[0].gain == -1.0
 
 
-def test_round_trips_to_finger_objects_and_dict() -> None:
+def test_the_matrix_is_a_view_of_the_puppets_fingers_and_round_trips_to_dict() -> None:
+    """The puppet's finger objects are the one home of its finger connections: the matrix
+    reads them on every use, so an edit of the document is what it says next."""
+    import dataclasses
+
+    from app.model.puppet import Puppet
+
     objects = [FingerObject(0, 2, 1, True), FingerObject(1), FingerObject(2, 5, 1, False),
                FingerObject(3), FingerObject(4, 2, 0, True)]
-    m = ConnectionMatrix.from_finger_objects(objects)
-    assert m.to_finger_objects() == objects
-    m.set(MatrixEntry(3, TargetKind.EFFECTOR, 9, gain=0.5, invert=True, mode=DriveMode.RATE))
-    assert ConnectionMatrix.from_dict(m.to_dict()) == m
+    puppet = Puppet(fingers=objects)
+    m = ConnectionMatrix.of(puppet)
+    assert [(e.finger, e.target, e.connection, e.active) for e in m.entries] == [
+        (0, 2, 1, True), (2, 5, 1, False), (4, 2, 0, True)]
     tuned = [FingerObject(0, 2, 1, True, gain=-2.0, invert=True, mode="rate"), *objects[1:]]
-    entry = ConnectionMatrix.from_finger_objects(tuned).for_finger(0)[0]
+    puppet.fingers = tuned  # an undo step of the dock replaces the list
+    entry = m.for_finger(0)[0]
     assert (entry.gain, entry.invert, entry.mode) == (-2.0, True, DriveMode.RATE)
-    assert ConnectionMatrix.from_finger_objects(tuned).to_finger_objects() == tuned
+    # aimed at effectors (the multi-mouse switch), and over a thread's copy of the puppet
+    effectors = ConnectionMatrix.of(puppet, TargetKind.EFFECTOR)
+    assert {e.kind for e in effectors.entries} == {TargetKind.EFFECTOR}
+    copy = dataclasses.replace(puppet, fingers=[dataclasses.replace(o) for o in tuned])
+    moved = effectors.rebound(copy)
+    copy.fingers[4] = FingerObject(4)
+    assert [e.finger for e in moved.entries] == [0, 2]
+    assert [e.finger for e in effectors.entries] == [0, 2, 4]  # the original is untouched
+    # extra entries the document has no slot for sit beside the puppet's
+    m.set(MatrixEntry(3, TargetKind.EFFECTOR, 9, gain=0.5, invert=True, mode=DriveMode.RATE))
+    assert [e.finger for e in m.entries] == [0, 2, 4, 3]
+    assert ConnectionMatrix.from_dict(m.to_dict()) == m
     assert tuple(m.value for m in DriveMode) == FINGER_MODES
     with pytest.raises(ValueError, match="entry 1"):
         ConnectionMatrix.from_dict({"entries": [{"finger": "sixth"}]})

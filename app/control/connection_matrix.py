@@ -1,6 +1,8 @@
 """The connection matrix (THESIS §6, Input → Connection Matrix): which finger drives which
-element, with a gain, an inversion and a mode. It only says *what* a finger drives and turns a
-calibrated bend into a drive value; the control layer beside the solver does the motion.
+element, with a gain, an inversion and a mode, read from the puppet's finger objects (their
+only home: :class:`ConnectionMatrix` is a view of them). It only says *what* a finger drives
+and turns a calibrated bend into a drive value; the control layer beside the solver does the
+motion.
 
 Targets: an ELEMENT is a link of a connection (hand in the puppet, 6.2.2: the finger rotates it
 about the wrist); an EFFECTOR is a bone tip solved by CCD (glove as multi-mouse, 6.2.1).
@@ -9,11 +11,12 @@ about the wrist); an EFFECTOR is a bone tip solved by CCD (glove as multi-mouse,
 from __future__ import annotations
 
 import enum
-from collections.abc import Sequence
-from dataclasses import dataclass, field
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 
 from app.devices.frame import FINGERS, GloveFrame, Valid
 from app.model.hand import FingerObject
+from app.model.puppet import Puppet
 
 
 class TargetKind(enum.Enum):
@@ -54,9 +57,58 @@ class MatrixEntry:
         return self.gain * value
 
 
-@dataclass
+def finger_entries(objects: Sequence[FingerObject],
+                   kind: TargetKind = TargetKind.ELEMENT) -> list[MatrixEntry]:
+    """The thesis file's FINGER01..05 as entries: finger i drives ``related_link`` of
+    ``related_conn`` when active, with its gain, inversion and drive mode, aimed at ``kind``
+    (a mode the model does not know raises ValueError)."""
+    return [MatrixEntry(o.finger, kind, o.related_link, o.related_conn, gain=float(o.gain),
+                        invert=bool(o.invert), mode=DriveMode(o.mode), active=o.active)
+            for o in objects if o.related_link >= 0]
+
+
 class ConnectionMatrix:
-    entries: list[MatrixEntry] = field(default_factory=list)
+    """Which finger drives what, as the performance reads it — a *view*, not a copy, of the
+    puppet's finger connections (``Puppet.fingers``, FINGER01..05: the one place they are
+    kept, saved with the puppet and edited in the Connection Matrix dock as undo steps).
+    ``kind`` aims every finger at an element (hand in the puppet, 6.2.2) or an effector
+    (glove as multi-mouse, 6.2.1); ``extra`` holds entries the document has no slot for
+    (effector goals by bone, a test's own entries). Every read goes to the puppet, so an
+    edit of its fingers is what the next performance built from the view sees.
+
+    ``ConnectionMatrix(entries)`` without a puppet is a matrix of those entries alone."""
+
+    def __init__(self, extra: Iterable[MatrixEntry] = (), *, puppet: Puppet | None = None,
+                 kind: TargetKind = TargetKind.ELEMENT) -> None:
+        self.puppet = puppet
+        self.kind = kind
+        self.extra: list[MatrixEntry] = list(extra)
+
+    @staticmethod
+    def of(puppet: Puppet, kind: TargetKind = TargetKind.ELEMENT,
+           extra: Iterable[MatrixEntry] = ()) -> ConnectionMatrix:
+        """The view of ``puppet``'s finger connections, aimed at ``kind``."""
+        return ConnectionMatrix(extra, puppet=puppet, kind=kind)
+
+    def rebound(self, puppet: Puppet, extra: Iterable[MatrixEntry] = ()) -> ConnectionMatrix:
+        """The same view over another puppet (a thread's own copy of the document), with
+        ``extra`` entries added; a matrix of entries alone stays one (plus ``extra``)."""
+        more = [*self.extra]
+        for entry in extra:
+            more = [e for e in more if not _same_slot(e, entry)] + [entry]
+        return ConnectionMatrix(more, puppet=puppet if self.puppet is not None else None,
+                                kind=self.kind)
+
+    @property
+    def entries(self) -> list[MatrixEntry]:
+        own = finger_entries(self.puppet.fingers, self.kind) if self.puppet is not None else []
+        return own + [e for e in self.extra if not any(_same_slot(e, o) for o in own)]
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, ConnectionMatrix) and self.entries == other.entries
+
+    def __repr__(self) -> str:
+        return f"ConnectionMatrix({self.entries!r})"
 
     def for_finger(self, finger: int) -> list[MatrixEntry]:
         return [e for e in self.entries if e.finger == finger and e.active]
@@ -65,14 +117,9 @@ class ConnectionMatrix:
         return [e for e in self.entries if e.kind == kind and e.active and e.target >= 0]
 
     def set(self, entry: MatrixEntry) -> None:
-        """Add an entry, replacing one for the same finger and target."""
-        self.entries = [e for e in self.entries
-                        if not (e.finger == entry.finger and e.kind == entry.kind
-                                and e.target == entry.target and e.connection == entry.connection)]
-        self.entries.append(entry)
-
-    def remove_finger(self, finger: int) -> None:
-        self.entries = [e for e in self.entries if e.finger != finger]
+        """Add an extra entry, replacing one for the same finger and target (the puppet's
+        own fingers are edited in the document, not here)."""
+        self.extra = [e for e in self.extra if not _same_slot(e, entry)] + [entry]
 
     def drives(self, frame: GloveFrame, rest: Sequence[float] = (0.0,) * 5
                ) -> list[tuple[MatrixEntry, float]]:
@@ -85,28 +132,7 @@ class ConnectionMatrix:
             out.append((e, e.drive(frame.bend_norm[e.finger], rest[e.finger])))
         return out
 
-    # -- to and from the document ---------------------------------------------------------------
-    @staticmethod
-    def from_finger_objects(objects: Sequence[FingerObject]) -> ConnectionMatrix:
-        """The thesis file's FINGER01..05: finger i drives ``related_link`` of
-        ``related_conn`` when active, with its gain, inversion and drive mode (a mode the
-        model does not know raises ValueError)."""
-        return ConnectionMatrix([
-            MatrixEntry(o.finger, TargetKind.ELEMENT, o.related_link, o.related_conn,
-                        gain=float(o.gain), invert=bool(o.invert), mode=DriveMode(o.mode),
-                        active=o.active)
-            for o in objects if o.related_link >= 0
-        ])
-
-    def to_finger_objects(self) -> list[FingerObject]:
-        """Back to FINGER01..05 (the first ELEMENT entry per finger; others have no slot)."""
-        out = [FingerObject(finger=i) for i in range(5)]
-        for e in self.entries:
-            if e.kind == TargetKind.ELEMENT and out[e.finger].related_link < 0:
-                out[e.finger] = FingerObject(e.finger, e.target, e.connection, e.active,
-                                             gain=e.gain, invert=e.invert, mode=e.mode.value)
-        return out
-
+    # -- to and from a file ----------------------------------------------------------------------
     def to_dict(self) -> dict:
         return {"entries": [
             {"finger": FINGERS[e.finger], "kind": e.kind.value, "target": e.target,
@@ -115,7 +141,8 @@ class ConnectionMatrix:
 
     @staticmethod
     def from_dict(data: dict) -> ConnectionMatrix:
-        """Raises ValueError naming the bad entry."""
+        """A matrix of the entries written (no puppet). Raises ValueError naming the bad
+        entry."""
         out = []
         for n, d in enumerate(data.get("entries", []), start=1):
             try:
@@ -127,3 +154,8 @@ class ConnectionMatrix:
             except (KeyError, ValueError, TypeError) as error:
                 raise ValueError(f"connection matrix entry {n}: {error}") from None
         return ConnectionMatrix(out)
+
+
+def _same_slot(a: MatrixEntry, b: MatrixEntry) -> bool:
+    return (a.finger == b.finger and a.kind == b.kind and a.target == b.target
+            and a.connection == b.connection)

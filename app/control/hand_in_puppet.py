@@ -167,8 +167,7 @@ def _magnet_of(rig: Rig, connection: int, fingertip: np.ndarray) -> Magnet:
 def finger_drives(puppet: Puppet, matrix: ConnectionMatrix | None = None) -> list[FingerDrive]:
     """The hand-driven fingers: ELEMENT entries of the matrix (default: the puppet's finger
     objects, FINGER01..05) whose connection exists."""
-    matrix = matrix if matrix is not None else ConnectionMatrix.from_finger_objects(
-        puppet.fingers)
+    matrix = matrix.rebound(puppet) if matrix is not None else ConnectionMatrix.of(puppet)
     out = []
     for entry in matrix.targets(TargetKind.ELEMENT):
         if entry.connection not in puppet.rig.connections:

@@ -147,10 +147,10 @@ class Performance:
         self.puppet = puppet
         self.config = config or PerformanceConfig()
         c = self.config
-        matrix = matrix if matrix is not None else ConnectionMatrix.from_finger_objects(
-            puppet.fingers)
-        for entry in c.extra_entries:
-            matrix.set(entry)
+        # a view of this puppet's finger connections (the dock's view is re-aimed at the
+        # performance's own copy of the puppet), plus the configured extra entries
+        base = matrix if matrix is not None else ConnectionMatrix.of(puppet)
+        matrix = base.rebound(puppet, c.extra_entries)
         self.matrix = matrix
         self.pipe = pipeline if pipeline is not None else build_pipeline(
             puppet, collision=c.collision, backend=c.backend)

@@ -92,8 +92,7 @@ class Channel:
 
 def channels_for(puppet: Puppet, matrix: ConnectionMatrix | None = None) -> list[Channel]:
     """The puppet's channels: mouth, one per driven connection, motion, buttons."""
-    matrix = matrix if matrix is not None else ConnectionMatrix.from_finger_objects(
-        puppet.fingers)
+    matrix = matrix.rebound(puppet) if matrix is not None else ConnectionMatrix.of(puppet)
     rig = puppet.rig
     by_conn: dict[int, set[int]] = {}
     for entry in matrix.entries:

@@ -208,11 +208,9 @@ class ConnectionMatrixDock(StudioDock):
         return FingerObject(finger=finger)
 
     def matrix(self) -> ConnectionMatrix:
-        """The connection matrix as the performance uses it: the document's finger objects,
-        aimed at elements or effectors by the hand-model switch."""
-        matrix = ConnectionMatrix.from_finger_objects(self.session.puppet.fingers)
-        matrix.entries = [dataclasses.replace(e, kind=self.hand_mode) for e in matrix.entries]
-        return matrix
+        """The connection matrix as the performance uses it: a view of the document's finger
+        objects, aimed at elements or effectors by the hand-model switch."""
+        return ConnectionMatrix.of(self.session.puppet, self.hand_mode)
 
     # --- editing --------------------------------------------------------------------------
     def _set_finger(self, finger: int, text: str, **changes: object) -> None:
