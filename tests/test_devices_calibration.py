@@ -7,18 +7,16 @@ from pathlib import Path
 
 import pytest
 
-from app.devices.calibration import (
+from app.devices.calibration import CalibrationError, Calibrator, hold_then_fade
+from app.devices.frame import GloveFrame, Valid
+from app.model.errors import PuppetFileError
+from app.model.glove_profile import (
     CONFIG_ENV,
-    CalibrationError,
-    Calibrator,
     ProfileStore,
     config_dir,
     export_profile,
-    hold_then_fade,
     import_profile,
 )
-from app.devices.frame import GloveFrame, Valid
-from app.model.errors import PuppetFileError
 
 
 def _f(*bends: float, valid: Valid = Valid.BENDS) -> GloveFrame:

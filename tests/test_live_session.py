@@ -24,10 +24,9 @@ from app.control.live_session import (
 )
 from app.control.performance import ClockedSimulatedGlove, Performance
 from app.control.puppet_motion import MotionParams
-from app.devices.calibration import ProfileStore
 from app.devices.frame import GloveFrame, Valid
 from app.devices.one_euro import FilterSettings, OneEuroParams
-from app.model.glove_profile import GloveProfile
+from app.model.glove_profile import GloveProfile, ProfileStore
 from app.model.io.puppet_xml import load_puppet, save_puppet
 
 RATE = 120.0

@@ -118,7 +118,7 @@ def test_a_take_gives_the_studio_the_hull_vertices_perform_gives_bit_for_bit(
 
 
 def test_docks_drive_the_session_by_commands_calibration_and_expressions(window, qtbot):
-    from app.devices.calibration import ProfileStore
+    from app.model.glove_profile import ProfileStore
 
     assert window.start_performance("simulated:idle")
     live = window.live

@@ -38,13 +38,13 @@ from app.control.connection_matrix import ConnectionMatrix
 from app.control.performance import FrameSnapshot, Performance, PerformanceConfig
 from app.control.puppet_motion import MotionParams, PuppetMotion
 from app.devices.base import DeviceStatus, GloveDevice
-from app.devices.calibration import CalibrationError, ProfileStore
+from app.devices.calibration import CalibrationError
 from app.devices.frame import GloveFrame
 from app.devices.one_euro import FilterSettings
 from app.devices.takes import ReplayGlove
 from app.devices.worker import DeviceWorker
 from app.model.errors import PuppetFileError
-from app.model.glove_profile import GloveProfile
+from app.model.glove_profile import GloveProfile, ProfileStore
 from app.model.puppet import Puppet
 from app.model.skin_parameters import SkinParameters
 

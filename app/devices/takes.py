@@ -35,11 +35,10 @@ from pathlib import Path
 import numpy as np
 
 from app.devices.base import DeviceError, DeviceInfo, GloveDevice
-from app.devices.calibration import profile_from_json, profile_to_json
 from app.devices.frame import GloveFrame, Valid
 from app.devices.one_euro import FilterSettings
 from app.model.errors import PuppetFileError, shown
-from app.model.glove_profile import GloveProfile
+from app.model.glove_profile import GloveProfile, profile_from_json, profile_to_json
 from app.model.io.atomic import atomic_write_bytes
 from app.model.io.files import read_regular_file
 from app.model.ranges import Range

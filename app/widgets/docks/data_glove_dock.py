@@ -46,18 +46,14 @@ from app.control.live_session import (
 )
 from app.control.performance import PERFORMANCE_BEND
 from app.devices.base import DeviceInfo, DeviceStatus
-from app.devices.calibration import (
-    CalibrationError,
-    ProfileStore,
-    export_profile,
-    import_profile,
-)
+from app.devices.calibration import CalibrationError
 from app.devices.camera_backend import available as camera_available
 from app.devices.camera_sources import IMAGE_SUFFIXES, VIDEO_SUFFIXES
 from app.devices.one_euro import FilterSettings, OneEuroParams
 from app.devices.registry import discover
 from app.devices.vmc_osc import ANY_INTERFACE, VMC_PORT, OscGlove
 from app.model.errors import PuppetFileError
+from app.model.glove_profile import ProfileStore, export_profile, import_profile
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
 from app.widgets.worker import PipelineThread
