@@ -195,6 +195,30 @@ def test_file_export_writes_a_glb_that_re_reads(window, qtbot, monkeypatch, tmp_
     assert gltf.animations and "Exported frog-talk.glb" in window.statusBar().currentMessage()
 
 
+def test_an_export_ends_with_a_message_that_shows_its_folder(window, qtbot, monkeypatch,
+                                                             tmp_path, dialogs):
+    """Issue 16: the export says it is done, and "Show in Folder" opens the folder the file
+    is in (the desktop's file manager is not launched here: its URL is caught)."""
+    from PySide6.QtWidgets import QPushButton
+
+    opened = []
+    monkeypatch.setattr("app.widgets.export_notice.QDesktopServices.openUrl",
+                        lambda url: opened.append(url) or True)
+    out = tmp_path / "exports" / "frog-talk.bvh"
+    out.parent.mkdir()
+    _accept_export(monkeypatch, out, "bvh")
+    window.export_action.trigger()
+    assert dialogs == [] and out.is_file()
+    box = window.findChild(QMessageBox, "exportDoneMessage")
+    assert box is not None and box.isVisible() and not box.isModal()
+    assert "frog-talk.bvh" in box.text() and str(out.parent) in box.informativeText()
+    button = box.findChild(QPushButton, "showInFolderButton")
+    assert button is not None and button.toolTip()
+    button.click()
+    assert len(opened) == 1 and opened[0].isLocalFile()
+    assert Path(opened[0].toLocalFile()) == out.parent
+
+
 def test_cancel_mid_export_leaves_no_file(window, qtbot, monkeypatch, tmp_path, dialogs):
     out = tmp_path / "cancelled.glb"
     _accept_export(monkeypatch, out)
@@ -223,3 +247,110 @@ def test_an_export_into_a_missing_folder_names_the_file(window, monkeypatch, tmp
     window.export_action.trigger()
     assert len(dialogs) == 1 and "frog.bvh" in dialogs[0][1]
     assert not out.exists()
+
+
+def _talk_take(seconds: float):
+    """A take of the simulated glove talking, made without simulating anything (the dock's
+    bake is the only simulation)."""
+    from app.control.performance import ClockedSimulatedGlove
+    from app.takes.take import PerformanceTake
+
+    glove = ClockedSimulatedGlove("talk")
+    glove.open()
+    frames = [glove.read() for _ in range(round(seconds * 120))]
+    glove.close()
+    return PerformanceTake.from_device_frames(frames, 120.0, name="long")
+
+
+def test_a_baked_10_s_take_plays_in_10_s_and_is_baked_once(window, qtbot):
+    """Issue 16: playback from baked frames at real time, baked once, re-baked only when an
+    edit changes what the simulation sees."""
+    from app.model.edits import SetAttribute
+    from app.model.events import Topic
+
+    dock = window.timeline_dock
+    dock.add_take(_talk_take(10.0))
+    assert dock.selected_name() == "long"
+    qtbot.waitUntil(lambda: dock.frames is not None and dock.frames.complete, timeout=600000)
+    baked = dock.frames
+    assert baked.complete and dock.clock.duration == pytest.approx(10.0)
+    seen: list[tuple[float, float]] = []  # (monotonic wall, clock time) at every move
+    dock.clock.listeners.append(lambda t: seen.append((time.monotonic(), t)))
+    started = time.monotonic()
+    dock.play()
+    qtbot.waitUntil(lambda: not dock.playing, timeout=30000)
+    walls = np.array([w for w, _ in seen]) - started
+    times = np.array([t for _, t in seen])
+    # the clock keeps real time all along (a playback that re-simulated or buffered would
+    # fall behind): within 2 % of 10 s at every frame the timeline showed ...
+    running = times < 10.0
+    assert running.sum() >= 5
+    assert np.abs(times[running] - walls[running]).max() <= 0.2, (walls, times)
+    # ... and it ends at 10 s of take, no sooner than 9.8 s and no later than one shown frame
+    # after 10 s (a shared machine may paint only every few hundred ms)
+    step = float(np.diff(walls).max())
+    assert times[-1] == pytest.approx(10.0) and 9.8 <= walls[-1] <= 10.0 + step + 0.05
+    assert not dock.playing
+
+    # going to another take and back, or an edit the simulation does not see: no re-bake
+    hits = dock.bake_cache.hits
+    dock.select("talk")
+    qtbot.waitUntil(lambda: dock.frames.complete, timeout=60000)
+    dock.select("long")
+    assert dock.frames is baked and dock.bake_cache.hits > hits  # nothing re-simulated
+    window.session.push(SetAttribute(window.puppet, "name", "renamed frog", topic=Topic.NAME))
+    qtbot.wait(2 * 400 + 100)
+    assert dock.frames is baked
+    # a skin edit changes the hull: the take is baked again
+    skin = window.puppet.skin
+    window.session.push(SetAttribute(skin, "spring_constant", skin.spring_constant * 2,
+                                     topic=Topic.SKIN))
+    qtbot.waitUntil(lambda: dock.frames is not baked, timeout=5000)
+    assert dock.frames.key != baked.key
+
+
+def _resources_status() -> set[str]:
+    import subprocess
+
+    from conftest import REPO
+
+    result = subprocess.run(["git", "status", "--porcelain", "--untracked-files=all", "--",
+                             "resources"], cwd=REPO, capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    return set(result.stdout.splitlines())
+
+
+def test_recording_the_bundled_frog_writes_nothing_into_the_install_folder(window, qtbot):
+    """Issue 16: a take of a bundled puppet goes to the user's data folder; ``git status``
+    shows nothing new under resources/ after recording in the studio."""
+    import os
+
+    before = _resources_status()
+    assert window.open_file(PUPPETS / "frog.xml", confirm=False)
+    dock = window.timeline_dock
+    data = Path(os.environ["XDG_DATA_HOME"]) / "puppet-studio"  # conftest: in tmp
+    assert dock.library is not None and dock.library.folder.is_relative_to(data)
+    dock.countdown_spin.setValue(0.1)
+    assert window.start_performance("simulated:talk")
+    dock.record_button.click()
+    qtbot.waitUntil(lambda: dock._recording.state == RecordState.RECORDING, timeout=20000)
+    qtbot.wait(500)
+    name = dock.stop_recording()
+    window.stop_performance()
+    assert name is not None and (dock.library.folder / f"{name}.pstake").is_file()
+    assert not (PUPPETS / "frog.takes").exists()
+    assert _resources_status() == before
+
+
+def test_perform_and_export_from_the_cli_write_nothing_into_the_install_folder(tmp_path):
+    from test_cli_no_display import run_cli
+
+    before = _resources_status()
+    take = tmp_path / "talk.take"
+    done = run_cli("perform", PUPPETS / "frog.xml", "--seconds", "0.3", "--record", take)
+    assert done.returncode == 0, done.stderr
+    out = tmp_path / "talk.bvh"
+    done = run_cli("export", PUPPETS / "frog.xml", "--take", take, "--out", out)
+    assert done.returncode == 0, done.stderr
+    assert take.is_file() and out.is_file()
+    assert _resources_status() == before

@@ -682,9 +682,9 @@ class MainWindow(QMainWindow):
     def start_performance(self, spec: str) -> bool:
         """Open the glove ``spec`` and run the live session on the worker thread. Without
         a rig that can be performed the bars still move (glove input only)."""
-        from app.control.performance import headless_device
         from app.devices.base import DeviceError
         from app.devices.registry import open_device
+        from app.takes.headless import headless_device
 
         self.stop_performance()
         try:
@@ -921,7 +921,10 @@ class MainWindow(QMainWindow):
         self.timeline_dock.pause()
         written = run_export(self, self.puppet, source[1], options)
         if written is not None:
+            from app.widgets.export_notice import notify_exported
+
             self.statusBar().showMessage(self.tr("Exported {0}").format(written.name), 6000)
+            self.export_notice = notify_exported(self, written)
         return written
 
     # --- opening ------------------------------------------------------------------------
