@@ -8,6 +8,7 @@ import pytest
 from PySide6.QtCore import QPoint, Qt
 from scene_support import close_session, frog_session, needs_gl, render, show_view
 
+from app.widgets.scene import picking
 from app.widgets.scene.editor_viewport import scene_hub
 from app.widgets.session import EditMode
 
@@ -62,8 +63,14 @@ def test_a_bone_drawn_in_the_front_view_is_one_undo_step(qtbot, session, front):
     bone = rig.bones[new_id]
     assert np.allclose(bone.tail[:2], [0.0, 0.25], atol=0.01)
     assert np.allclose(bone.end[:2], [0.25, 0.45], atol=0.01)
-    lo, hi = session.puppet.hull.bounds
-    assert lo[2] < bone.tail[2] < hi[2] and bone.tail[2] == pytest.approx(bone.end[2])
+    # each node at the mesh's own depth under it: halfway between where the front view's
+    # ray enters and leaves the hull there
+    hull = session.puppet.hull
+    for node in (bone.tail, bone.end):
+        ray = picking.Ray(np.array([node[0], node[1], 10.0]), np.array([0.0, 0.0, -1.0]))
+        entry, leave = picking.hull_span(ray, hull.vertices, hull.faces)
+        assert node[2] == pytest.approx(10.0 - 0.5 * (entry + leave), abs=0.01)
+        assert hull.bounds[0][2] < node[2] < hull.bounds[1][2]
     assert session.selected_element == new_id
     stack.undo()
     assert set(rig.bones) == bones_before
@@ -93,9 +100,12 @@ def test_shift_clicking_two_nodes_links_the_bones_in_one_step(qtbot, session, fr
     assert np.allclose(rig.bones[second].tail, rig.bones[first].end)
     links, conns, steps = set(rig.links), set(rig.connections), stack.count()
 
-    qtbot.mouseClick(front, LEFT, SHIFT, px(front, rig.bones[first].end))
+    # the two nodes meet: each is grabbed at its grip, a little way along its own bone
+    grips = scene_hub(session).layout().node_grips
+    assert np.linalg.norm(grips[(first, 1)] - grips[(second, 0)]) > 0.03
+    qtbot.mouseClick(front, LEFT, SHIFT, px(front, grips[(first, 1)]))
     assert stack.count() == steps  # the first click only remembers the node
-    qtbot.mouseClick(front, LEFT, SHIFT, px(front, rig.bones[second].tail))
+    qtbot.mouseClick(front, LEFT, SHIFT, px(front, grips[(second, 0)]))
     assert stack.count() == steps + 1
     (link_id,) = set(rig.links) - links
     link = rig.links[link_id]

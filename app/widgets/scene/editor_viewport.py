@@ -24,7 +24,7 @@ from collections.abc import Iterable
 
 import numpy as np
 from OpenGL import GL
-from PySide6.QtCore import QObject, QPointF, Qt, Signal
+from PySide6.QtCore import QEvent, QObject, QPointF, Qt, Signal
 from PySide6.QtGui import QKeyEvent, QMouseEvent
 from PySide6.QtWidgets import QDockWidget, QWidget
 
@@ -74,6 +74,8 @@ class SceneHub(QObject):
         self.tools = EditorTools(session, self)
         self.preview_bone: tuple[np.ndarray, np.ndarray] | None = None
         self.preview_box: tuple[np.ndarray, np.ndarray] | None = None
+        # where the nodes being placed lie along the view ray (entry, node, exit)
+        self.preview_depth: list = []
         self._layout: SceneLayout | None = None
         self._pose_preview = PosePreview(session.puppet)
         self._vertices: np.ndarray | None = None  # None: the rest hull
@@ -233,9 +235,11 @@ class SceneViewport(PuppetViewport):
             self.camera = OrthoCamera(kind)
             self.set_floor_visible(False)  # seen edge-on the floor is only a stray line
             self.setToolTip(self.tr(
-                "Editing view: drag gizmos to edit, empty space to pan, wheel to zoom; "
-                "Shift+click two nodes to link bones; F frames all, Shift+F the selection, "
-                "Delete removes the selection, Esc cancels"))
+                "Editing view: drag gizmos, nodes and boxes to edit (Alt+drag a node to take "
+                "it out of its joint), empty space to pan, wheel to zoom; Shift+click two "
+                "nodes or boxes to link them; D: new nodes halfway into the mesh or on its "
+                "inner layer; F frames all, Shift+F the selection, Delete removes the "
+                "selection, Esc cancels"))
         self.setStatusTip(self.toolTip())
         self.items: list[RenderItem] = default_items()
         self._item_meshes: dict[int, list[tuple[Batch, GLMesh]]] = {}
@@ -347,6 +351,7 @@ class SceneViewport(PuppetViewport):
                             hull_vertices=self.hub.hull_vertices(),
                             preview_bone=self.hub.preview_bone,
                             preview_box=self.hub.preview_box,
+                            preview_depth=list(self.hub.preview_depth),
                             pending_node=self.hub.tools.pending_node,
                             selected_link=self.session.selected_link)
 
@@ -468,8 +473,9 @@ class SceneViewport(PuppetViewport):
                 not mods & Qt.KeyboardModifier.ControlModifier:
             pos = event.position()
             shift = bool(mods & Qt.KeyboardModifier.ShiftModifier)
+            alt = bool(mods & Qt.KeyboardModifier.AltModifier)
             if self.tools.press(self.ray_at(pos.x(), pos.y()), (pos.x(), pos.y()),
-                                self.view_info(), shift=shift):
+                                self.view_info(), shift=shift, alt=alt):
                 self._tool_drag = True
                 event.accept()
                 return
@@ -500,9 +506,24 @@ class SceneViewport(PuppetViewport):
                 self.tools.click_empty()
         super().mouseReleaseEvent(event)
 
+    OWN_KEYS = (Qt.Key.Key_F, Qt.Key.Key_D, Qt.Key.Key_Delete, Qt.Key.Key_Backspace,
+                Qt.Key.Key_Escape)
+
+    def event(self, event: QEvent) -> bool:
+        """The window's Frame All shortcut (F) frames the main view; a key pressed in this
+        view frames this view, in every mode: the view takes its own keys first."""
+        if event.type() == QEvent.Type.ShortcutOverride and isinstance(event, QKeyEvent) \
+                and event.key() in self.OWN_KEYS and not event.modifiers() & (
+                    Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.AltModifier):
+            event.accept()
+            return True
+        return super().event(event)
+
     def keyPressEvent(self, event: QKeyEvent) -> None:  # noqa: N802 (Qt override)
         key, mods = event.key(), event.modifiers()
-        if key == Qt.Key.Key_F and mods & Qt.KeyboardModifier.ShiftModifier:
+        if key == Qt.Key.Key_D and not mods and self.rig_shown:
+            self.tools.toggle_depth_mode()
+        elif key == Qt.Key.Key_F and mods & Qt.KeyboardModifier.ShiftModifier:
             self.frame_selection()
         elif key == Qt.Key.Key_F and not mods:
             self.frame_all()

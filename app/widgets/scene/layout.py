@@ -22,6 +22,11 @@ log = logging.getLogger(__name__)
 AXIS_OF_PLANE = {"YZ": 0, "XZ": 1, "XY": 2}  # rotation about local x sweeps the YZ plane...
 INFLUENCE_AXES = ((0, -1.0), (0, 1.0), (1, -1.0), (1, 1.0), (2, -1.0), (2, 1.0))
 AXIS_REACH = 1.35  # the axis gizmo's arms, × the range fans' radius (so they stick out)
+JOINT_EPS = 0.01  # nodes closer than this (× scene scale) meet at a joint
+GRIP_INSET = 0.045  # ... and are grabbed this far (× scale) along their own bone
+GRIP_INSET_MAX = 0.4  # ... at most this fraction of the bone's length
+BOX_TURN_REACH = 1.3  # a box's turn handles: this times its largest half extent out
+HAND_FAN = 0.07  # fingertips not placed yet fan out this far (× scale) above the wrist
 
 
 @dataclass
@@ -62,6 +67,9 @@ class SceneLayout:
     handles: list[Handle]
     state: kinematics.JointState | None
     posed: bool
+    # (bone, 0 tail / 1 end) → where that node is drawn and grabbed (its own position, or a
+    # little way along its bone where it meets other nodes at a joint)
+    node_grips: dict[tuple[int, int], np.ndarray] = field(default_factory=dict)
 
     def handles_of(self, kind: str) -> list[Handle]:
         return [h for h in self.handles if h.kind == kind]
@@ -174,14 +182,97 @@ def build_layout(puppet: Puppet, pose: kinematics.JointState | None = None,
     layout = SceneLayout(scale=scale, nodes=nodes, transforms=transforms, boxes=boxes,
                          active_elements=active, selected_element=selected_element,
                          effectors=[], handles=[], state=state, posed=posed)
+    _add_node_grips(layout)
     _add_effectors(layout, rig)
     _add_influence_handles(layout, rig)
+    _add_box_handles(layout)
     _add_link_handles(layout, rig, active_connection)
     _add_axis_handles(layout, rig, axis_link)
     _add_magnets(layout, puppet)
     layout.handles.append(Handle("rotation_point", (),
                                  np.asarray(puppet.hand.rotation_point, dtype=np.float64)))
+    _add_fingertips(layout, puppet)
     return layout
+
+
+def _add_node_grips(layout: SceneLayout) -> None:
+    """Where nodes meet (a joint, or children snapped onto one node for a branch) each bone's
+    grip moves a little way along its own bone, so the artist can choose which bone's node to
+    drag or link; a lone node is grabbed where it is."""
+    keys = [(b, w) for b in layout.nodes for w in (0, 1)]
+    if not keys:
+        return
+    pts = np.array([layout.nodes[b][w] for b, w in keys])
+    eps = JOINT_EPS * layout.scale
+    d = np.linalg.norm(pts[:, None, :] - pts[None, :, :], axis=2)
+    owner = np.array([b for b, _ in keys])
+    for i, (bone_id, which) in enumerate(keys):
+        p = pts[i]
+        meets = (d[i] <= eps) & (owner != bone_id)
+        if not meets.any():
+            layout.node_grips[(bone_id, which)] = p
+            continue
+        other = layout.nodes[bone_id][1 - which]
+        along = other - p
+        length = float(np.linalg.norm(along))
+        if length < 1e-12:
+            layout.node_grips[(bone_id, which)] = p
+            continue
+        inset = min(GRIP_INSET * layout.scale, GRIP_INSET_MAX * length)
+        layout.node_grips[(bone_id, which)] = p + inset * along / length
+
+
+def _add_box_handles(layout: SceneLayout) -> None:
+    """The selected box's gizmo in the rest pose it is edited in: a handle on each of its six
+    faces (drag to move that face, the opposite one stays) and one turn handle per axis
+    (drag it around the axis to turn the box)."""
+    box_id = layout.selected_element
+    if layout.posed or box_id not in layout.boxes:
+        return
+    centre, rot, half = layout.boxes[box_id]
+    for k in range(6):
+        axis, sign = divmod(k, 2)
+        direction = (1.0 if sign else -1.0) * rot[:, axis]
+        layout.handles.append(Handle("box_face", (box_id, k), centre + half[axis] * direction,
+                                     {"center": centre, "direction": direction, "axis": axis,
+                                      "half": float(half[axis])}))
+    reach = BOX_TURN_REACH * float(np.max(half))
+    for axis in range(3):
+        j, k = (axis + 1) % 3, (axis + 2) % 3
+        reference = (rot[:, j] + rot[:, k]) / math.sqrt(2.0)
+        layout.handles.append(Handle("box_turn", (box_id, axis), centre + reach * reference,
+                                     {"center": centre, "axis": rot[:, axis].copy(),
+                                      "reference": reference, "radius": reach,
+                                      "rotation": rot.copy()}))
+
+
+def hand_unplaced(puppet: Puppet, index: int) -> bool:
+    """Whether fingertip ``index`` was never placed: it still sits on the rotation point or on
+    another fingertip (a new puppet has all six at the origin)."""
+    hand = puppet.hand
+    tips = np.asarray(hand.fingertips, dtype=np.float64)
+    eps = 1e-9 + 1e-6 * scene_scale(puppet)
+    if np.linalg.norm(tips[index] - hand.rotation_point) <= eps:
+        return True
+    return any(np.linalg.norm(tips[index] - tips[i]) <= eps
+               for i in range(len(tips)) if i != index)
+
+
+def _add_fingertips(layout: SceneLayout, puppet: Puppet) -> None:
+    """A handle per fingertip F01..F05 (THESIS §6.2.2). Tips not placed yet would all lie on
+    the rotation point: their handles fan out above it (thumb to pinky, left to right) so
+    each can be grabbed and dragged to where that finger's tip belongs."""
+    tips = np.asarray(puppet.hand.fingertips, dtype=np.float64)
+    rp = np.asarray(puppet.hand.rotation_point, dtype=np.float64)
+    for i, tip in enumerate(tips):
+        grip = tip
+        unplaced = hand_unplaced(puppet, i)
+        if unplaced:
+            angle = math.radians(150.0 - 30.0 * i)
+            grip = rp + HAND_FAN * layout.scale * np.array([math.cos(angle), math.sin(angle),
+                                                            0.0])
+        layout.handles.append(Handle("fingertip", (i,), grip,
+                                     {"tip": tip.copy(), "unplaced": unplaced}))
 
 
 def _add_effectors(layout: SceneLayout, rig: Rig) -> None:

@@ -17,8 +17,9 @@ PICK_PIXELS = 7.0
 
 # what wins when several things lie under the cursor: small handles before big shapes
 PRIORITY = {"influence": 0, "range": 0, "cone_axis": 0, "cone_rim": 0, "magnet": 0,
-            "rotation_point": 0, "link_axis": 0, "effector_turn": 0, "effector": 1, "node": 2,
-            "pivot": 3, "bone": 4, "box": 5}
+            "rotation_point": 0, "fingertip": 0, "link_axis": 0, "effector_turn": 0,
+            "box_face": 0, "box_turn": 0, "effector": 1, "node": 2, "pivot": 3, "bone": 4,
+            "box": 5}
 
 
 @dataclass
@@ -134,13 +135,42 @@ def ray_triangles(ray: Ray, vertices: np.ndarray, faces: np.ndarray) -> np.ndarr
     return np.sort(t[hit])
 
 
-def hull_depth(ray: Ray, vertices: np.ndarray, faces: np.ndarray) -> float | None:
-    """t halfway between where the ray enters and leaves the hull: a point inside the puppet
-    under the cursor (where new bones and boxes belong), or None when the ray misses it."""
+def hull_span(ray: Ray, vertices: np.ndarray, faces: np.ndarray
+              ) -> tuple[float, float] | None:
+    """(entry, exit) t of the first part of the hull the ray passes through: the first
+    crossing and the one after it (a ray through the lip leaves it before it would reach the
+    back of the head), or None when the ray misses the hull. A ray that only grazes one
+    triangle enters and leaves at the same t."""
     ts = ray_triangles(ray, vertices, faces)
     if ts.size == 0:
         return None
-    return float((ts[0] + ts[-1]) / 2.0)
+    return float(ts[0]), float(ts[1] if ts.size > 1 else ts[0])
+
+
+def hull_depth(ray: Ray, vertices: np.ndarray, faces: np.ndarray) -> float | None:
+    """t halfway between where the ray enters and leaves the hull (:func:`hull_span`): a point
+    inside the puppet under the cursor (where new bones and boxes belong), or None when the
+    ray misses it."""
+    span = hull_span(ray, vertices, faces)
+    return None if span is None else 0.5 * (span[0] + span[1])
+
+
+def box_span(ray: Ray, centre: np.ndarray, rot: np.ndarray, half: np.ndarray
+             ) -> tuple[float, float] | None:
+    """(entry, exit) t of the ray through a box (slab test in the box's frame), or None."""
+    o = rot.T @ (ray.origin - centre)
+    d = rot.T @ ray.direction
+    lo, hi = -np.inf, np.inf
+    for i in range(3):
+        if abs(d[i]) < 1e-12:
+            if abs(o[i]) > half[i]:
+                return None
+            continue
+        a, b = (-half[i] - o[i]) / d[i], (half[i] - o[i]) / d[i]
+        lo, hi = max(lo, min(a, b)), min(hi, max(a, b))
+    if lo > hi or hi < 0.0:
+        return None
+    return float(max(lo, 0.0)), float(hi)
 
 
 def plane_t(ray: Ray, point: np.ndarray, normal: np.ndarray) -> float | None:
@@ -188,11 +218,14 @@ def pick(layout: SceneLayout, ray: Ray, kinds: set[str] | None = None,
             if found is not None:
                 hits.append(Hit("effector", (eff.element_id,), found[1], eff.position))
     if allowed("node"):
+        # a node is grabbed at its grip: where several nodes meet at a joint each bone's grip
+        # sits a little way along its own bone, so every one of them can be chosen
         for bone_id, (tail, end) in layout.nodes.items():
             if bone_id in exclude:
                 continue
             for which, p in ((0, tail), (1, end)):
-                found = nearest_point(ray, p[None, :], node_radius)
+                grip = layout.node_grips.get((bone_id, which), p)
+                found = nearest_point(ray, grip[None, :], node_radius)
                 if found is not None:
                     hits.append(Hit("node", (bone_id, which), found[1], p))
     if allowed("bone"):
@@ -211,17 +244,6 @@ def pick(layout: SceneLayout, ray: Ray, kinds: set[str] | None = None,
 
 
 def _box_t(ray: Ray, centre: np.ndarray, rot: np.ndarray, half: np.ndarray) -> float | None:
-    """Slab test in the box's frame."""
-    o = rot.T @ (ray.origin - centre)
-    d = rot.T @ ray.direction
-    lo, hi = -np.inf, np.inf
-    for i in range(3):
-        if abs(d[i]) < 1e-12:
-            if abs(o[i]) > half[i]:
-                return None
-            continue
-        a, b = (-half[i] - o[i]) / d[i], (half[i] - o[i]) / d[i]
-        lo, hi = max(lo, min(a, b)), min(hi, max(a, b))
-    if lo > hi or hi < 0.0:
-        return None
-    return float(max(lo, 0.0))
+    """Where the ray enters the box (0 when it starts inside), or None."""
+    span = box_span(ray, centre, rot, half)
+    return None if span is None else span[0]

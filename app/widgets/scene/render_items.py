@@ -40,6 +40,9 @@ PLANE_COLORS = {"XY": (0.90, 0.30, 0.75), "XZ": (0.25, 0.90, 0.50), "YZ": (0.95,
 CONE = (0.20, 0.85, 0.95)
 AXIS_COLORS = ((0.95, 0.20, 0.20), (0.20, 0.90, 0.25), (0.25, 0.45, 1.00))  # x, y, z
 TURN_HANDLE = (0.85, 0.40, 1.00)
+DEPTH_ENTRY = (0.20, 0.95, 0.35)  # where the view ray enters the mesh under a new node
+DEPTH_EXIT = (0.95, 0.25, 0.85)  # ... and where it leaves it
+NODE_RADIUS = 0.02  # a bone node's sphere (× scene scale): big enough to grab
 
 # the kinds of scene change (what a SceneHub emits, what a RenderItem depends on)
 RIG = "rig"  # the document: topology, binding, any committed edit
@@ -89,6 +92,7 @@ class SceneContext:
     preview_box: tuple[np.ndarray, np.ndarray] | None = None  # centre, half extents
     pending_node: tuple[int, int] | None = None  # first node of a Shift-link
     selected_link: int | None = None
+    preview_depth: list = field(default_factory=list)  # DepthProbes of the nodes placed
     extra: dict = field(default_factory=dict)
 
     def transform(self, element_id: int | None) -> np.ndarray:
@@ -319,8 +323,11 @@ class BonesItem(RenderItem):
             meshes.append((bone_id, (shapes.cylinder(tail, end, 0.011 * s), color)))
             for which, p in ((0, tail), (1, end)):
                 big = ctx.pending_node == (bone_id, which)
-                meshes.append((bone_id, (shapes.sphere(p, (0.024 if big else 0.015) * s),
-                                         HANDLE if big else color)))
+                # drawn where it is grabbed: at a joint a little way along its own bone
+                grip = ctx.layout.node_grips.get((bone_id, which))
+                at = p if grip is None else ctx.to_rest(bone_id, grip)
+                radius = (1.4 if big else 1.0) * NODE_RADIUS * s
+                meshes.append((bone_id, (shapes.sphere(at, radius), HANDLE if big else color)))
         for handle in ctx.layout.handles_of("pivot"):
             link = rig.links.get(handle.key[0])
             if link is None:
@@ -334,7 +341,16 @@ class BonesItem(RenderItem):
             meshes.append((None, (shapes.cylinder(tail, end, 0.011 * s), SELECTED)))
             meshes.append((None, (shapes.sphere(tail, 0.013 * s), SELECTED)))
             meshes.append((None, (shapes.sphere(end, 0.013 * s), SELECTED)))
+        depth_lines = []
+        for probe in ctx.preview_depth:  # depth feedback: the ray's way through the mesh
+            if probe.entry is None:
+                continue
+            meshes.append((None, (shapes.sphere(probe.entry, 0.008 * s, 6, 8), DEPTH_ENTRY)))
+            meshes.append((None, (shapes.sphere(probe.exit, 0.008 * s, 6, 8), DEPTH_EXIT)))
+            depth_lines.append((np.array([probe.entry, probe.point]), DEPTH_ENTRY))
+            depth_lines.append((np.array([probe.point, probe.exit]), DEPTH_EXIT))
         out = [lit(group, element) for element, group in _grouped(meshes).items()]
+        out.append(lines(depth_lines))
         return [b for b in out if b is not None]
 
 
@@ -430,7 +446,25 @@ class BoxesItem(RenderItem):
                 color = BOX_EDGE
             segments.append((None if box_id == -1 else box_id, (seg, color)))
         out = [lines(group, element=element) for element, group in _grouped(segments).items()]
+        out += self._gizmo(ctx)
         return [b for b in out if b is not None]
+
+    @staticmethod
+    def _gizmo(ctx: SceneContext) -> list[Batch | None]:
+        """The selected box's gizmo (edit mode): a cube on each face to resize it, a ring per
+        axis with a ball to turn it (x red, y green, z blue)."""
+        s = ctx.layout.scale
+        cubes = [(shapes.cube(h.position, 0.012 * s), HANDLE)
+                 for h in ctx.layout.handles_of("box_face")]
+        balls, rings = [], []
+        for h in ctx.layout.handles_of("box_turn"):
+            color = AXIS_COLORS[h.key[1]]
+            balls.append((shapes.sphere(h.position, 0.012 * s, 6, 8), color))
+            centre, axis, ref = h.data["center"], h.data["axis"], h.data["reference"]
+            angles = np.linspace(0.0, 2.0 * math.pi, 49)
+            ring = centre + shapes.rotate_vector(h.data["radius"] * ref, axis, angles)
+            rings.append((shapes.polyline_segments(ring), color))
+        return [lit(cubes + balls), lines(rings, alpha=0.8)]
 
 
 class RangesItem(RenderItem):
@@ -562,7 +596,14 @@ class HandItem(RenderItem):
         rp = np.asarray(hand.rotation_point, dtype=np.float64)
         meshes = [(shapes.sphere(rp, 0.02 * s), ROTATION_POINT)]
         curves = []
+        grips = {h.key[0]: h for h in ctx.layout.handles_of("fingertip")}
         for i, tip in enumerate(np.asarray(hand.fingertips, dtype=np.float64)):
+            grip = grips.get(i)
+            if grip is not None and grip.data.get("unplaced"):
+                # not placed yet: a smaller, paler ball fanned out above the wrist to grab
+                meshes.append((shapes.sphere(grip.position, 0.014 * s),
+                               tuple(0.5 + 0.5 * c for c in FINGERTIP_RED)))
+                continue
             meshes.append((shapes.sphere(tip, 0.018 * s), FINGERTIP_RED))
             control = hand.curves[i] if i < len(hand.curves) else np.zeros((0, 3))
             pts = np.asarray(control) if len(control) >= 2 else np.array([rp, tip])
