@@ -66,6 +66,7 @@ HANDLE_LAYERS = {"influence": ("influence",), "ranges": ("range", "cone_axis", "
                                                          "link_axis"),
                  "magnets": ("magnet",), "hand": ("rotation_point", "fingertip")}
 NODE_PICK = 0.02  # a node's grab radius (× scene scale) besides the pixel tolerance
+HANDLE_PICK = 0.013  # ... a gizmo handle's (they are smaller and sit close to the nodes)
 DEPTH_MODES = ("middle", "inner")  # where a new node goes along the view ray
 # what one drag step changes (the views rebuild only the items that depend on it); the
 # effector and Rotate Link set the session's pose, which announces itself as a pose change
@@ -333,7 +334,8 @@ class EditorTools:
             kinds -= {"node", "bone", "pivot"}
         if not layers.get("boxes", True):
             kinds.discard("box")
-        return picking.pick(layout, ray, kinds=kinds, node_radius=NODE_PICK * layout.scale)
+        return picking.pick(layout, ray, kinds=kinds, node_radius=NODE_PICK * layout.scale,
+                            handle_radius=HANDLE_PICK * layout.scale)
 
     def _press_armed(self, ray: Ray, pixel, view: ViewInfo, layout: SceneLayout) -> bool:
         tool = self.armed

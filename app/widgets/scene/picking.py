@@ -42,6 +42,7 @@ class Hit:
     key: tuple  # node: (bone, 0 tail / 1 end); bone/box/effector: (id,); handle: its key
     t: float  # distance along the ray
     point: np.ndarray  # the picked thing's position (the grabbed point)
+    miss: float = 0.0  # how far the ray passes from where it is grabbed (world units)
 
 
 def _unproject(inverse: np.ndarray, ndc: np.ndarray) -> np.ndarray:
@@ -144,6 +145,10 @@ def hull_span(ray: Ray, vertices: np.ndarray, faces: np.ndarray
     ts = ray_triangles(ray, vertices, faces)
     if ts.size == 0:
         return None
+    # a ray through an edge or a vertex crosses every triangle there at the same t: one
+    # crossing, not an entry and an exit
+    eps = 1e-9 * max(1.0, float(np.ptp(np.asarray(vertices), axis=0).max(initial=0.0)))
+    ts = ts[np.concatenate([[True], np.diff(ts) > eps])]
     return float(ts[0]), float(ts[1] if ts.size > 1 else ts[0])
 
 
@@ -195,11 +200,13 @@ def closest_on_line(ray: Ray, point: np.ndarray, direction: np.ndarray) -> float
 
 
 def pick(layout: SceneLayout, ray: Ray, kinds: set[str] | None = None,
-         node_radius: float = 0.0, exclude: set[int] = frozenset()) -> Hit | None:
+         node_radius: float = 0.0, exclude: set[int] = frozenset(),
+         handle_radius: float | None = None) -> Hit | None:
     """The thing under the ray: among everything within tolerance, the highest
     :data:`PRIORITY` class, then the nearest. ``kinds`` limits what may be picked; nodes and
     bones of the ``exclude`` elements are passed over (the second node of a Shift-link lies
-    on the first bone's node)."""
+    on the first bone's node). ``handle_radius`` widens the gizmo handles (default: as the
+    nodes)."""
     hits: list[Hit] = []
 
     def allowed(kind: str) -> bool:
@@ -208,15 +215,18 @@ def pick(layout: SceneLayout, ray: Ray, kinds: set[str] | None = None,
     for handle in layout.handles:
         if not allowed(handle.kind):
             continue
-        found = nearest_point(ray, handle.position[None, :], node_radius)
+        found = nearest_point(ray, handle.position[None, :],
+                              node_radius if handle_radius is None else handle_radius)
         if found is not None:
-            hits.append(Hit(handle.kind, handle.key, found[1], handle.position))
+            hits.append(Hit(handle.kind, handle.key, found[1], handle.position,
+                            _miss(ray, handle.position, found[1])))
     if allowed("effector") and layout.effectors:
         found_eff = [(e, nearest_point(ray, e.position[None, :], 0.05 * layout.scale))
                      for e in layout.effectors]
         for eff, found in found_eff:
             if found is not None:
-                hits.append(Hit("effector", (eff.element_id,), found[1], eff.position))
+                hits.append(Hit("effector", (eff.element_id,), found[1], eff.position,
+                                _miss(ray, eff.position, found[1])))
     if allowed("node"):
         # a node is grabbed at its grip: where several nodes meet at a joint each bone's grip
         # sits a little way along its own bone, so every one of them can be chosen
@@ -227,7 +237,8 @@ def pick(layout: SceneLayout, ray: Ray, kinds: set[str] | None = None,
                 grip = layout.node_grips.get((bone_id, which), p)
                 found = nearest_point(ray, grip[None, :], node_radius)
                 if found is not None:
-                    hits.append(Hit("node", (bone_id, which), found[1], p))
+                    hits.append(Hit("node", (bone_id, which), found[1], p,
+                                    _miss(ray, grip, found[1])))
     if allowed("bone"):
         for bone_id, (tail, end) in layout.nodes.items():
             seg = segment_hit(ray, tail, end)
@@ -240,7 +251,18 @@ def pick(layout: SceneLayout, ray: Ray, kinds: set[str] | None = None,
                 hits.append(Hit("box", (box_id,), t, ray.at(t)))
     if not hits:
         return None
+    # the small things (handles, effectors, nodes) lie close together — an influence handle
+    # along the bone sits just past its end node: the one nearest the cursor on screen wins,
+    # the class only breaks a tie; they all go before joints, bones and boxes
+    small = [h for h in hits if PRIORITY.get(h.kind, 9) <= PRIORITY["node"]]
+    if small:
+        unit = float(ray.tolerance(min(h.t for h in small))) * 0.05 or 1e-12
+        return min(small, key=lambda h: (round(h.miss / unit), PRIORITY.get(h.kind, 9), h.t))
     return min(hits, key=lambda h: (PRIORITY.get(h.kind, 9), h.t))
+
+
+def _miss(ray: Ray, point: np.ndarray, t: float) -> float:
+    return float(np.linalg.norm(np.asarray(point, dtype=np.float64) - ray.at(t)))
 
 
 def _box_t(ray: Ray, centre: np.ndarray, rot: np.ndarray, half: np.ndarray) -> float | None:
