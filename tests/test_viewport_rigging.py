@@ -272,12 +272,16 @@ def test_the_rotation_point_and_five_fingertips_are_placed_by_dragging(front, si
     drag(side, px(side, before), px(side, before + [0.0, 0.0, -0.05]))
     assert hand.fingertips[2][2] == pytest.approx(before[2] - 0.05, abs=0.01)
     assert hand.fingertips[2][:2] == pytest.approx(before[:2])
-    # the rotation point: dragged from outside the mesh, it goes in at depth
-    hand.rotation_point = np.array([0.0, 2.0, 0.0])
+    # the rotation point, never placed (outside the mesh): grabbed in the hull's middle, it
+    # goes in at the mesh's depth under the cursor
+    hand.rotation_point = np.array([0.0, 2.0, -3.0])
     hub.notify({"rig"})
-    drag(front, px(front, hand.rotation_point), px(front, [0.0, 0.5, 0.0]))
-    near, far = span_at(session, 0.0, 0.5)
-    assert far < hand.rotation_point[2] < near
+    (grip,) = hub.layout().handles_of("rotation_point")
+    assert np.allclose(grip.position, session.puppet.hull.bounds.mean(axis=0))
+    drag(front, px(front, grip.position), px(front, [0.1, 0.5, 0.0]))
+    near, far = span_at(session, 0.1, 0.5)
+    assert hand.rotation_point[:2] == pytest.approx([0.1, 0.5], abs=0.01)
+    assert hand.rotation_point[2] == pytest.approx(0.5 * (near + far), abs=0.01)
     assert stack.count() == 7
     for _ in range(7):
         stack.undo()

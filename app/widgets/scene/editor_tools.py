@@ -35,7 +35,7 @@ from app.model.rig import (
 from app.solver import kinematics
 from app.solver.chain import AXIS_PLANES
 from app.widgets.scene import picking
-from app.widgets.scene.layout import SceneLayout, current_state
+from app.widgets.scene.layout import SceneLayout, current_state, outside_hull
 from app.widgets.scene.picking import Hit, Ray
 from app.widgets.scene.render_items import (
     ALL_CHANGES,
@@ -458,11 +458,12 @@ class EditorTools:
         elif kind == "rotation_point":
             hand = self.puppet.hand
             drag.data.update(before=np.array(hand.rotation_point),
-                             point=np.array(hand.rotation_point),
+                             point=np.array(layout.handles_of("rotation_point")[0].position),
                              hand_before=copy.deepcopy(hand),
-                             at_depth=self._outside_hull(hand.rotation_point),
-                             grab=self._on_plane(ray, np.array(hand.rotation_point),
-                                                 view.forward))
+                             at_depth=self._outside_hull(hand.rotation_point))
+            if not drag.data["at_depth"]:
+                drag.data["grab"] = self._on_plane(ray, np.array(hand.rotation_point),
+                                                   view.forward)
         elif kind == "fingertip":
             finger = hit.key[0]
             hand = self.puppet.hand
@@ -471,8 +472,10 @@ class EditorTools:
             tip = np.array(hand.fingertips[finger])
             unplaced = bool(handle is not None and handle.data.get("unplaced"))
             drag.data.update(finger=finger, hand_before=copy.deepcopy(hand),
-                             point=tip, at_depth=unplaced or self._outside_hull(tip),
-                             grab=self._on_plane(ray, tip, view.forward))
+                             point=tip if handle is None else np.array(handle.position),
+                             at_depth=unplaced or self._outside_hull(tip))
+            if not drag.data["at_depth"]:
+                drag.data["grab"] = self._on_plane(ray, tip, view.forward)
         elif kind in ("box_face", "box_turn"):
             box = rig.boxes[hit.key[0]]
             drag.data.update(target=box, center=np.array(box.center),
@@ -493,12 +496,7 @@ class EditorTools:
     def _outside_hull(self, point) -> bool:
         """Whether ``point`` lies outside the hull's bounding box (never placed: a drag of it
         puts it at the mesh's depth under the cursor, as a new node goes)."""
-        hull = self.puppet.hull
-        if hull is None or not len(hull.vertices):
-            return False
-        lo, hi = hull.bounds
-        p = np.asarray(point, dtype=np.float64)
-        return bool(np.any(p < lo) or np.any(p > hi))
+        return outside_hull(self.puppet, point)
 
     def _joint_nodes(self, bone_id: int, which: int, alone: bool
                      ) -> tuple[list[tuple[int, str]], list[int]]:

@@ -189,8 +189,13 @@ def build_layout(puppet: Puppet, pose: kinematics.JointState | None = None,
     _add_link_handles(layout, rig, active_connection)
     _add_axis_handles(layout, rig, axis_link)
     _add_magnets(layout, puppet)
+    rp = np.asarray(puppet.hand.rotation_point, dtype=np.float64)
+    rp_unplaced = outside_hull(puppet, rp)
+    # a rotation point never placed (a new mesh has it at the origin, often far from the
+    # puppet) is drawn and grabbed at the hull's middle, where a drag puts it at depth
     layout.handles.append(Handle("rotation_point", (),
-                                 np.asarray(puppet.hand.rotation_point, dtype=np.float64)))
+                                 puppet.hull.bounds.mean(axis=0) if rp_unplaced else rp,
+                                 {"point": rp, "unplaced": rp_unplaced}))
     _add_fingertips(layout, puppet)
     return layout
 
@@ -246,13 +251,24 @@ def _add_box_handles(layout: SceneLayout) -> None:
                                       "rotation": rot.copy()}))
 
 
+def outside_hull(puppet: Puppet, point) -> bool:
+    """Whether ``point`` lies outside the hull's bounding box (so it was never placed)."""
+    hull = puppet.hull
+    if hull is None or not len(hull.vertices):
+        return False
+    lo, hi = hull.bounds
+    p = np.asarray(point, dtype=np.float64)
+    return bool(np.any(p < lo) or np.any(p > hi))
+
+
 def hand_unplaced(puppet: Puppet, index: int) -> bool:
     """Whether fingertip ``index`` was never placed: it still sits on the rotation point or on
-    another fingertip (a new puppet has all six at the origin)."""
+    another fingertip (a new puppet has all six at the origin), or outside the hull."""
     hand = puppet.hand
     tips = np.asarray(hand.fingertips, dtype=np.float64)
     eps = 1e-9 + 1e-6 * scene_scale(puppet)
-    if np.linalg.norm(tips[index] - hand.rotation_point) <= eps:
+    if np.linalg.norm(tips[index] - hand.rotation_point) <= eps or \
+            outside_hull(puppet, tips[index]):
         return True
     return any(np.linalg.norm(tips[index] - tips[i]) <= eps
                for i in range(len(tips)) if i != index)
@@ -263,7 +279,7 @@ def _add_fingertips(layout: SceneLayout, puppet: Puppet) -> None:
     the rotation point: their handles fan out above it (thumb to pinky, left to right) so
     each can be grabbed and dragged to where that finger's tip belongs."""
     tips = np.asarray(puppet.hand.fingertips, dtype=np.float64)
-    rp = np.asarray(puppet.hand.rotation_point, dtype=np.float64)
+    rp = layout.handles_of("rotation_point")[0].position  # (its grip, if not placed)
     for i, tip in enumerate(tips):
         grip = tip
         unplaced = hand_unplaced(puppet, i)

@@ -594,6 +594,9 @@ class HandItem(RenderItem):
         hand = ctx.puppet.hand
         s = ctx.layout.scale
         rp = np.asarray(hand.rotation_point, dtype=np.float64)
+        grip = next(iter(ctx.layout.handles_of("rotation_point")), None)
+        if grip is not None and grip.data.get("unplaced"):
+            rp = grip.position  # not placed yet: shown (and grabbed) in the hull's middle
         meshes = [(shapes.sphere(rp, 0.02 * s), ROTATION_POINT)]
         curves = []
         grips = {h.key[0]: h for h in ctx.layout.handles_of("fingertip")}
