@@ -26,7 +26,7 @@ import numpy as np
 from OpenGL import GL
 from PySide6.QtCore import QEvent, QObject, QPointF, Qt, Signal
 from PySide6.QtGui import QKeyEvent, QMouseEvent
-from PySide6.QtWidgets import QDockWidget, QWidget
+from PySide6.QtWidgets import QDockWidget, QMainWindow, QWidget
 
 from app.model.events import Topic
 from app.widgets.camera import OrbitCamera, OrthoCamera
@@ -580,6 +580,11 @@ def create_editor_docks(session: StudioSession, parent: QWidget | None = None
     tips = {"front": QDockWidget.tr("Show or hide the front editing view (looking along -Z)"),
             "side": QDockWidget.tr("Show or hide the side editing view (looking along -X)"),
             "top": QDockWidget.tr("Show or hide the top editing view (looking down)")}
+    if isinstance(parent, QMainWindow):
+        # the gestures' hints (depth of a new node, what a Shift+click waits for, why a link
+        # is refused) go to the window's status bar
+        bar = parent.statusBar()
+        scene_hub(session).status_message.connect(lambda text: bar.showMessage(text, 8000))
     docks = []
     for kind in ("front", "side", "top"):
         dock = QDockWidget(titles[kind], parent)
