@@ -23,6 +23,7 @@ from collections import Counter
 from collections.abc import Iterable
 
 import numpy as np
+import shiboken6
 from OpenGL import GL
 from PySide6.QtCore import QEvent, QObject, QPointF, Qt, Signal
 from PySide6.QtGui import QKeyEvent, QMouseEvent
@@ -584,7 +585,12 @@ def create_editor_docks(session: StudioSession, parent: QWidget | None = None
         # the gestures' hints (depth of a new node, what a Shift+click waits for, why a link
         # is refused) go to the window's status bar
         bar = parent.statusBar()
-        scene_hub(session).status_message.connect(lambda text: bar.showMessage(text, 8000))
+
+        def show(text: str) -> None:
+            if shiboken6.isValid(bar):  # the window may go before the session
+                bar.showMessage(text, 8000)
+
+        scene_hub(session).status_message.connect(show)
     docks = []
     for kind in ("front", "side", "top"):
         dock = QDockWidget(titles[kind], parent)
