@@ -17,8 +17,9 @@ PICK_PIXELS = 7.0
 
 # what wins when several things lie under the cursor: small handles before big shapes
 PRIORITY = {"influence": 0, "range": 0, "cone_axis": 0, "cone_rim": 0, "magnet": 0,
-            "rotation_point": 0, "link_axis": 0, "effector_turn": 0, "effector": 1, "node": 2,
-            "pivot": 3, "bone": 4, "box": 5}
+            "rotation_point": 0, "fingertip": 0, "link_axis": 0, "effector_turn": 0,
+            "box_face": 0, "box_turn": 0, "effector": 1, "node": 2, "pivot": 3, "bone": 4,
+            "box": 5}
 
 
 @dataclass
@@ -41,6 +42,7 @@ class Hit:
     key: tuple  # node: (bone, 0 tail / 1 end); bone/box/effector: (id,); handle: its key
     t: float  # distance along the ray
     point: np.ndarray  # the picked thing's position (the grabbed point)
+    miss: float = 0.0  # how far the ray passes from where it is grabbed (world units)
 
 
 def _unproject(inverse: np.ndarray, ndc: np.ndarray) -> np.ndarray:
@@ -134,13 +136,46 @@ def ray_triangles(ray: Ray, vertices: np.ndarray, faces: np.ndarray) -> np.ndarr
     return np.sort(t[hit])
 
 
-def hull_depth(ray: Ray, vertices: np.ndarray, faces: np.ndarray) -> float | None:
-    """t halfway between where the ray enters and leaves the hull: a point inside the puppet
-    under the cursor (where new bones and boxes belong), or None when the ray misses it."""
+def hull_span(ray: Ray, vertices: np.ndarray, faces: np.ndarray
+              ) -> tuple[float, float] | None:
+    """(entry, exit) t of the first part of the hull the ray passes through: the first
+    crossing and the one after it (a ray through the lip leaves it before it would reach the
+    back of the head), or None when the ray misses the hull. A ray that only grazes one
+    triangle enters and leaves at the same t."""
     ts = ray_triangles(ray, vertices, faces)
     if ts.size == 0:
         return None
-    return float((ts[0] + ts[-1]) / 2.0)
+    # a ray through an edge or a vertex crosses every triangle there at the same t: one
+    # crossing, not an entry and an exit
+    eps = 1e-9 * max(1.0, float(np.ptp(np.asarray(vertices), axis=0).max(initial=0.0)))
+    ts = ts[np.concatenate([[True], np.diff(ts) > eps])]
+    return float(ts[0]), float(ts[1] if ts.size > 1 else ts[0])
+
+
+def hull_depth(ray: Ray, vertices: np.ndarray, faces: np.ndarray) -> float | None:
+    """t halfway between where the ray enters and leaves the hull (:func:`hull_span`): a point
+    inside the puppet under the cursor (where new bones and boxes belong), or None when the
+    ray misses it."""
+    span = hull_span(ray, vertices, faces)
+    return None if span is None else 0.5 * (span[0] + span[1])
+
+
+def box_span(ray: Ray, centre: np.ndarray, rot: np.ndarray, half: np.ndarray
+             ) -> tuple[float, float] | None:
+    """(entry, exit) t of the ray through a box (slab test in the box's frame), or None."""
+    o = rot.T @ (ray.origin - centre)
+    d = rot.T @ ray.direction
+    lo, hi = -np.inf, np.inf
+    for i in range(3):
+        if abs(d[i]) < 1e-12:
+            if abs(o[i]) > half[i]:
+                return None
+            continue
+        a, b = (-half[i] - o[i]) / d[i], (half[i] - o[i]) / d[i]
+        lo, hi = max(lo, min(a, b)), min(hi, max(a, b))
+    if lo > hi or hi < 0.0:
+        return None
+    return float(max(lo, 0.0)), float(hi)
 
 
 def plane_t(ray: Ray, point: np.ndarray, normal: np.ndarray) -> float | None:
@@ -165,11 +200,13 @@ def closest_on_line(ray: Ray, point: np.ndarray, direction: np.ndarray) -> float
 
 
 def pick(layout: SceneLayout, ray: Ray, kinds: set[str] | None = None,
-         node_radius: float = 0.0, exclude: set[int] = frozenset()) -> Hit | None:
+         node_radius: float = 0.0, exclude: set[int] = frozenset(),
+         handle_radius: float | None = None) -> Hit | None:
     """The thing under the ray: among everything within tolerance, the highest
     :data:`PRIORITY` class, then the nearest. ``kinds`` limits what may be picked; nodes and
     bones of the ``exclude`` elements are passed over (the second node of a Shift-link lies
-    on the first bone's node)."""
+    on the first bone's node). ``handle_radius`` widens the gizmo handles (default: as the
+    nodes)."""
     hits: list[Hit] = []
 
     def allowed(kind: str) -> bool:
@@ -178,23 +215,30 @@ def pick(layout: SceneLayout, ray: Ray, kinds: set[str] | None = None,
     for handle in layout.handles:
         if not allowed(handle.kind):
             continue
-        found = nearest_point(ray, handle.position[None, :], node_radius)
+        found = nearest_point(ray, handle.position[None, :],
+                              node_radius if handle_radius is None else handle_radius)
         if found is not None:
-            hits.append(Hit(handle.kind, handle.key, found[1], handle.position))
+            hits.append(Hit(handle.kind, handle.key, found[1], handle.position,
+                            _miss(ray, handle.position, found[1])))
     if allowed("effector") and layout.effectors:
         found_eff = [(e, nearest_point(ray, e.position[None, :], 0.05 * layout.scale))
                      for e in layout.effectors]
         for eff, found in found_eff:
             if found is not None:
-                hits.append(Hit("effector", (eff.element_id,), found[1], eff.position))
+                hits.append(Hit("effector", (eff.element_id,), found[1], eff.position,
+                                _miss(ray, eff.position, found[1])))
     if allowed("node"):
+        # a node is grabbed at its grip: where several nodes meet at a joint each bone's grip
+        # sits a little way along its own bone, so every one of them can be chosen
         for bone_id, (tail, end) in layout.nodes.items():
             if bone_id in exclude:
                 continue
             for which, p in ((0, tail), (1, end)):
-                found = nearest_point(ray, p[None, :], node_radius)
+                grip = layout.node_grips.get((bone_id, which), p)
+                found = nearest_point(ray, grip[None, :], node_radius)
                 if found is not None:
-                    hits.append(Hit("node", (bone_id, which), found[1], p))
+                    hits.append(Hit("node", (bone_id, which), found[1], p,
+                                    _miss(ray, grip, found[1])))
     if allowed("bone"):
         for bone_id, (tail, end) in layout.nodes.items():
             seg = segment_hit(ray, tail, end)
@@ -207,21 +251,21 @@ def pick(layout: SceneLayout, ray: Ray, kinds: set[str] | None = None,
                 hits.append(Hit("box", (box_id,), t, ray.at(t)))
     if not hits:
         return None
+    # the small things (handles, effectors, nodes) lie close together — an influence handle
+    # along the bone sits just past its end node: the one nearest the cursor on screen wins,
+    # the class only breaks a tie; they all go before joints, bones and boxes
+    small = [h for h in hits if PRIORITY.get(h.kind, 9) <= PRIORITY["node"]]
+    if small:
+        unit = float(ray.tolerance(min(h.t for h in small))) * 0.05 or 1e-12
+        return min(small, key=lambda h: (round(h.miss / unit), PRIORITY.get(h.kind, 9), h.t))
     return min(hits, key=lambda h: (PRIORITY.get(h.kind, 9), h.t))
 
 
+def _miss(ray: Ray, point: np.ndarray, t: float) -> float:
+    return float(np.linalg.norm(np.asarray(point, dtype=np.float64) - ray.at(t)))
+
+
 def _box_t(ray: Ray, centre: np.ndarray, rot: np.ndarray, half: np.ndarray) -> float | None:
-    """Slab test in the box's frame."""
-    o = rot.T @ (ray.origin - centre)
-    d = rot.T @ ray.direction
-    lo, hi = -np.inf, np.inf
-    for i in range(3):
-        if abs(d[i]) < 1e-12:
-            if abs(o[i]) > half[i]:
-                return None
-            continue
-        a, b = (-half[i] - o[i]) / d[i], (half[i] - o[i]) / d[i]
-        lo, hi = max(lo, min(a, b)), min(hi, max(a, b))
-    if lo > hi or hi < 0.0:
-        return None
-    return float(max(lo, 0.0))
+    """Where the ray enters the box (0 when it starts inside), or None."""
+    span = box_span(ray, centre, rot, half)
+    return None if span is None else span[0]
