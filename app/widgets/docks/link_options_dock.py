@@ -2,11 +2,15 @@
 rotation / translation / lock link; the joint's axes (its own frame, turned from the parent's
 — the views' axis gizmo aims them by drag); the constraints (free axes and the valid range
 per plane); Rotate Link (FK by hand); Apply Constraints; the Link Stiffness slider 0..1 —
-the joint's colour follows it."""
+the joint's colour follows it. Beyond the figure: a translation link's range, the cone and
+twist limits (THESIS §4, fig. 7.2), the element's influence region (eq. 3.1 exponents and
+orientation) and its motion stoppers / magnets (§6.2.2, fig. 6.12) with strength and reach."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from PySide6.QtCore import Qt
@@ -31,11 +35,18 @@ from PySide6.QtWidgets import (
 from app.model.edits import Change, CompoundEdit, Edit, SetAttribute
 from app.model.events import Topic
 from app.model.geometry import quat_from_matrix, quat_identity, quat_to_matrix
-from app.model.rig import PLANES, Link, LinkType, link_frame
+from app.model.hand import FingerObject
+from app.model.rig import PLANES, Box, Link, LinkType, Magnet, Rig, link_frame
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import EditMode, StudioSession
 
 STIFFNESS_STEPS = 100
+# A translation link made in the window slides this fraction of its child's length each way
+TRANSLATION_SHARE = 0.5
+DEFAULT_CONE_DEG = 45.0  # a new cone opens this far around the child's rest direction
+# A new magnet (fig. 6.12): the part opens this far from rest and presses this far past it
+MAGNET_OPEN_DEG = 45.0
+MAGNET_PRESS_DEG = 5.0
 
 
 def axis_turns(q: np.ndarray) -> tuple[float, float, float]:
@@ -83,6 +94,82 @@ def current_link(session: StudioSession) -> Link | None:
         if links and links[-1] in rig.links:
             return rig.links[links[-1]]
     return None
+
+
+def current_element(session: StudioSession) -> int | None:
+    """The element whose influence region and magnet the dock edits: the selected one, else
+    the child of the current link."""
+    rig = session.puppet.rig
+    if session.selected_element is not None and rig.has_element(session.selected_element):
+        return session.selected_element
+    link = current_link(session)
+    return link.child if link is not None and rig.has_element(link.child) else None
+
+
+def element_ends(rig: Rig, element_id: int) -> tuple[np.ndarray, np.ndarray]:
+    """Tail and end of an element: a bone's nodes, a box's longest axis through its centre."""
+    element = rig.element(element_id)
+    if isinstance(element, Box):
+        axis = int(np.argmax(element.half_extents))
+        half = quat_to_matrix(element.orientation)[:, axis] * float(element.half_extents[axis])
+        return element.center - half, element.center + half
+    return np.asarray(element.tail, dtype=np.float64), np.asarray(element.end, dtype=np.float64)
+
+
+def default_translation_range(rig: Rig, link: Link) -> tuple[float, float]:
+    """A usable slide for a new translation link: ± half its child's length (the parent's
+    when the child has none), so the joint moves as soon as it is made."""
+    for element_id in (link.child, link.parent):
+        if rig.has_element(element_id):
+            tail, end = element_ends(rig, element_id)
+            length = float(np.linalg.norm(end - tail))
+            if length > 1e-9:
+                return (-TRANSLATION_SHARE * length, TRANSLATION_SHARE * length)
+    return (-0.1, 0.1)
+
+
+def rest_direction_in_link_frame(rig: Rig, link: Link) -> np.ndarray:
+    """The child's rest direction in the link's own frame: where a new cone points (the
+    solver limits that direction, ``app.solver.chain``)."""
+    frame = link_frame(rig, link)
+    tail, end = element_ends(rig, link.child)
+    d = end - tail
+    if np.linalg.norm(d) < 1e-12:
+        return np.array([0.0, 0.0, 1.0])
+    local = frame.T @ (d / np.linalg.norm(d))
+    return local / np.linalg.norm(local)
+
+
+def default_magnet(fingers: Sequence[FingerObject], rig: Rig, element_id: int) -> Magnet:
+    """A new magnet for an element (fig. 6.12). It opens the way the thesis's hand opens a
+    mouth: a part only the thumb drives is the lower jaw and opens positive (downward about
+    the hand's lateral axis), a part the other fingers drive is the upper jaw and opens
+    negative; a part no finger drives gets the model's default."""
+    driving = {f.finger for f in fingers if f.active and f.related_conn in rig.connections
+               and element_id in rig.connection_elements(f.related_conn)}
+    if driving and 0 not in driving:
+        return Magnet(lower=-math.radians(MAGNET_OPEN_DEG), upper=math.radians(MAGNET_PRESS_DEG))
+    return Magnet(lower=-math.radians(MAGNET_PRESS_DEG), upper=math.radians(MAGNET_OPEN_DEG))
+
+
+def degree_spin(parent: QWidget, low: float, high: float, name: str, tip: str
+                ) -> QDoubleSpinBox:
+    """An angle box in degrees; a typed value is one change (one undo step)."""
+    spin = QDoubleSpinBox(parent)
+    spin.setRange(low, high)
+    spin.setDecimals(1)
+    spin.setSuffix("°")
+    spin.setKeyboardTracking(False)
+    spin.setObjectName(name)
+    explain(spin, tip)
+    return spin
+
+
+def set_quietly(spin: QDoubleSpinBox, value: float) -> None:
+    """Show a value without it counting as the user's edit."""
+    spin.blockSignals(True)
+    spin.setValue(value)
+    spin.blockSignals(False)
 
 
 class LinkOptionsDock(StudioDock):
@@ -200,7 +287,197 @@ class LinkOptionsDock(StudioDock):
         line.addWidget(self.stiffness_swatch)
         stiffness.addRow(self.tr("Link Stiffness"), line)
         self.body_layout.addLayout(stiffness)
+        self._build_translation()
+        self._build_cone_twist()
+        self._build_influence()
+        self._build_magnet()
+        self.problem_label = QLabel(self)
+        self.problem_label.setObjectName("linkProblemLabel")
+        self.problem_label.setWordWrap(True)
+        explain(self.problem_label, self.tr("Why the last value was not used"))
+        self.body_layout.addWidget(self.problem_label)
         self.finish()
+
+    def _build_translation(self) -> None:
+        """A translation link's slide along its child's bone, in puppet units."""
+        self.translation_box = QGroupBox(self.tr("Translation range"), self)
+        self.translation_box.setObjectName("translationBox")
+        explain(self.translation_box, self.tr(
+            "How far a translation link slides its child along the child's bone, from rest, "
+            "in puppet units"))
+        form = QFormLayout(self.translation_box)
+        self.translation_spins: list[QDoubleSpinBox] = []
+        for index, (name, label, tip) in enumerate((
+                ("translationMin", self.tr("Min"),
+                 self.tr("How far the joint slides back from rest (negative: toward the "
+                         "child's tail)")),
+                ("translationMax", self.tr("Max"),
+                 self.tr("How far the joint slides forward from rest")))):
+            spin = QDoubleSpinBox(self.translation_box)
+            spin.setRange(-1e4, 1e4)
+            spin.setDecimals(4)
+            spin.setSingleStep(0.01)
+            spin.setKeyboardTracking(False)
+            spin.setObjectName(name)
+            explain(spin, tip)
+            spin.valueChanged.connect(lambda v, i=index: self._on_translation(i, v))
+            form.addRow(label, spin)
+            self.translation_spins.append(spin)
+        self.body_layout.addWidget(self.translation_box)
+
+    def _build_cone_twist(self) -> None:
+        """The cone the child's direction stays in (fig. 7.2) and the twist about it."""
+        self.cone_box = QGroupBox(self.tr("Cone and twist limits"), self)
+        self.cone_box.setObjectName("coneBox")
+        explain(self.cone_box, self.tr(
+            "Instead of the bands per plane: the child's direction stays inside a cone, and "
+            "its twist about that direction stays in a range"))
+        grid = QGridLayout(self.cone_box)
+        self.cone_check = explain(
+            QCheckBox(self.tr("Limit to a cone"), self.cone_box),
+            self.tr("Keep the child's direction inside a cone around an axis; a new cone "
+                    "points along the child's rest direction"))
+        self.cone_check.setObjectName("coneCheck")
+        self.cone_check.clicked.connect(self._on_cone_toggled)
+        grid.addWidget(self.cone_check, 0, 0, 1, 4)
+        grid.addWidget(QLabel(self.tr("Half angle"), self.cone_box), 1, 0)
+        self.cone_angle_spin = degree_spin(
+            self.cone_box, 0.0, 180.0, "coneHalfAngle",
+            self.tr("How far the child's direction may lean away from the cone's axis"))
+        self.cone_angle_spin.valueChanged.connect(self._on_cone_angle)
+        grid.addWidget(self.cone_angle_spin, 1, 1, 1, 3)
+        grid.addWidget(QLabel(self.tr("Axis"), self.cone_box), 2, 0)
+        self.cone_axis_spins: list[QDoubleSpinBox] = []
+        for column, axis in enumerate("XYZ"):
+            spin = QDoubleSpinBox(self.cone_box)
+            spin.setRange(-1.0, 1.0)
+            spin.setDecimals(3)
+            spin.setSingleStep(0.05)
+            spin.setKeyboardTracking(False)
+            spin.setObjectName(f"coneAxis{axis}")
+            explain(spin, self.tr("{0} of the cone's axis in the joint's frame (made unit "
+                                  "length when used)").format(axis))
+            spin.valueChanged.connect(lambda v, i=column: self._on_cone_axis(i, v))
+            grid.addWidget(spin, 2, column + 1)
+            self.cone_axis_spins.append(spin)
+        self.cone_aim_button = explain(
+            QPushButton(self.tr("Aim at rest direction"), self.cone_box),
+            self.tr("Point the cone's axis along the child's rest direction (one undo step)"))
+        self.cone_aim_button.setObjectName("coneAimButton")
+        self.cone_aim_button.clicked.connect(self.aim_cone)
+        grid.addWidget(self.cone_aim_button, 3, 0, 1, 4)
+        grid.addWidget(QLabel(self.tr("Twist"), self.cone_box), 4, 0)
+        self.twist_spins: list[QDoubleSpinBox] = []
+        for column, (name, tip) in enumerate((
+                ("twistMin", self.tr("Lowest twist of the child about its own direction")),
+                ("twistMax", self.tr("Highest twist of the child about its own direction")))):
+            spin = degree_spin(self.cone_box, -180.0, 180.0, name, tip)
+            spin.valueChanged.connect(lambda v, i=column: self._on_twist(i, v))
+            grid.addWidget(spin, 4, 1 + column)
+            self.twist_spins.append(spin)
+        self.body_layout.addWidget(self.cone_box)
+
+    def _build_influence(self) -> None:
+        """The element's influence region beyond its radii (eq. 3.1): Barr's exponents and
+        the region's own orientation, turned from the bone's frame."""
+        self.influence_box = QGroupBox(self.tr("Influence region"), self)
+        self.influence_box.setObjectName("influenceBox")
+        explain(self.influence_box, self.tr(
+            "The shape of the selected bone's influence region (Cut binds the points inside "
+            "it): its exponents and how it is turned from the bone"))
+        grid = QGridLayout(self.influence_box)
+        self.influence_label = QLabel(self.influence_box)
+        self.influence_label.setObjectName("influenceLabel")
+        explain(self.influence_label, self.tr("The bone whose region these values shape"))
+        grid.addWidget(self.influence_label, 0, 0, 1, 3)
+        self.exponent_spins: dict[str, QDoubleSpinBox] = {}
+        for column, (name, label, tip) in enumerate((
+                ("e", self.tr("Exponent e"),
+                 self.tr("Roundness across the bone: 1 is an ellipse, below 1 squarer, above "
+                         "1 pinched (eq. 3.1)")),
+                ("n", self.tr("Exponent n"),
+                 self.tr("Roundness along the bone: 1 is an ellipse, below 1 squarer, above "
+                         "1 pinched (eq. 3.1)")))):
+            grid.addWidget(QLabel(label, self.influence_box), 1, column)
+            spin = QDoubleSpinBox(self.influence_box)
+            spin.setRange(0.1, 4.0)
+            spin.setDecimals(2)
+            spin.setSingleStep(0.05)
+            spin.setKeyboardTracking(False)
+            spin.setObjectName(f"influenceExponent{name.upper()}")
+            explain(spin, tip)
+            spin.valueChanged.connect(lambda v, k=name: self._on_exponent(k, v))
+            grid.addWidget(spin, 2, column)
+            self.exponent_spins[name] = spin
+        self.region_turn_spins: list[QDoubleSpinBox] = []
+        for column, axis in enumerate("XYZ"):
+            grid.addWidget(QLabel(self.tr("Turn {0}").format(axis), self.influence_box), 3,
+                           column)
+            spin = degree_spin(self.influence_box, -180.0, 180.0, f"influenceTurn{axis}",
+                               self.tr("Turn the region about the bone's {0} axis (applied "
+                                       "X, then Y, then Z)").format(axis))
+            spin.setWrapping(True)
+            spin.valueChanged.connect(lambda v, i=column: self._on_region_turn(i, v))
+            grid.addWidget(spin, 4, column)
+            self.region_turn_spins.append(spin)
+        self.body_layout.addWidget(self.influence_box)
+
+    def _build_magnet(self) -> None:
+        """Motion stoppers / magnets of the element (THESIS §6.2.2, fig. 6.12)."""
+        self.magnet_box = QGroupBox(self.tr("Motion stoppers (magnet)"), self)
+        self.magnet_box.setObjectName("magnetBox")
+        explain(self.magnet_box, self.tr(
+            "Two motion stoppers of the element: the hand turns it between them, and near "
+            "each a magnet pushes back so it slows before it stops"))
+        grid = QGridLayout(self.magnet_box)
+        self.magnet_label = QLabel(self.magnet_box)
+        self.magnet_label.setObjectName("magnetLabel")
+        explain(self.magnet_label, self.tr("The element these stoppers belong to"))
+        grid.addWidget(self.magnet_label, 0, 0, 1, 2)
+        self.magnet_check = explain(
+            QCheckBox(self.tr("Motion stoppers"), self.magnet_box),
+            self.tr("Give the element stoppers and magnets (a new one opens the way its "
+                    "finger opens a mouth: the thumb's part downward, the other fingers' "
+                    "upward) or take them away — one undo step"))
+        self.magnet_check.setObjectName("magnetCheck")
+        self.magnet_check.clicked.connect(self._on_magnet_toggled)
+        grid.addWidget(self.magnet_check, 1, 0, 1, 2)
+        self.magnet_spins: dict[str, QDoubleSpinBox] = {}
+        rows = (
+            ("lower", self.tr("Lower stopper"), -180.0, 180.0, True,
+             self.tr("The stopper on the negative side of rest (about the hand's lateral "
+                     "axis)")),
+            ("upper", self.tr("Upper stopper"), -180.0, 180.0, True,
+             self.tr("The stopper on the positive side of rest")),
+            ("strength", self.tr("Strength"), 0.0, 100.0, False,
+             self.tr("How hard the magnets push back near a stopper (0: a hard stop)")),
+            ("reach", self.tr("Reach"), 0.0, 180.0, True,
+             self.tr("How far before a stopper its magnet starts to push back")),
+        )
+        for row, (name, label, low, high, angle, tip) in enumerate(rows, start=2):
+            grid.addWidget(QLabel(label, self.magnet_box), row, 0)
+            if angle:
+                spin = degree_spin(self.magnet_box, low, high, f"magnet{name.title()}", tip)
+            else:
+                spin = QDoubleSpinBox(self.magnet_box)
+                spin.setRange(low, high)
+                spin.setDecimals(2)
+                spin.setSingleStep(0.1)
+                spin.setKeyboardTracking(False)
+                spin.setObjectName(f"magnet{name.title()}")
+                explain(spin, tip)
+            spin.valueChanged.connect(lambda v, k=name: self._on_magnet_value(k, v))
+            grid.addWidget(spin, row, 1)
+            self.magnet_spins[name] = spin
+        self.magnet_copy_button = explain(
+            QPushButton(self.tr("Use for the whole connection"), self.magnet_box),
+            self.tr("Give every element of this element's connection these stoppers (one "
+                    "undo step); the hand uses the magnet of the element nearest each "
+                    "fingertip"))
+        self.magnet_copy_button.setObjectName("magnetCopyButton")
+        self.magnet_copy_button.clicked.connect(self.copy_magnet_to_connection)
+        grid.addWidget(self.magnet_copy_button, len(rows) + 2, 0, 1, 2)
+        self.body_layout.addWidget(self.magnet_box)
 
     def _build_axes(self) -> None:
         """The joint's axes: its frame as three turns of the parent's (one undo step per
@@ -242,8 +519,62 @@ class LinkOptionsDock(StudioDock):
 
     # --- showing the link -----------------------------------------------------------------
     def _on_document_changed(self, topic: str) -> None:
-        if topic in (Topic.RIG, Topic.LINK, Topic.CONNECTION):
+        if topic in (Topic.RIG, Topic.LINK, Topic.CONNECTION, Topic.BONE, Topic.BOX,
+                     Topic.FINGERS):
             self.refresh()
+
+    def _refresh_extras(self, link: Link | None) -> None:
+        """The translation range, cone and twist of the link; influence region and magnet
+        of the current element."""
+        rig = self.session.puppet.rig
+        sliding = link is not None and link.kind is LinkType.TRANSLATION
+        self.translation_box.setEnabled(sliding)
+        if link is not None:
+            for spin, value in zip(self.translation_spins, link.translation_range, strict=True):
+                set_quietly(spin, float(value))
+        turning = link is not None and link.kind is LinkType.ROTATION
+        self.cone_box.setEnabled(turning)
+        cone = link is not None and link.cone_axis is not None and \
+            link.cone_half_angle < math.pi
+        self.cone_check.setChecked(cone)
+        for widget in (self.cone_angle_spin, self.cone_aim_button, *self.cone_axis_spins):
+            widget.setEnabled(cone)
+        if link is not None:
+            set_quietly(self.cone_angle_spin, math.degrees(link.cone_half_angle))
+            axis = link.cone_axis if link.cone_axis is not None else \
+                rest_direction_in_link_frame(rig, link)
+            for spin, value in zip(self.cone_axis_spins, axis, strict=True):
+                set_quietly(spin, float(value))
+            for spin, value in zip(self.twist_spins, link.twist_range, strict=True):
+                set_quietly(spin, math.degrees(value))
+        element_id = current_element(self.session)
+        bone = rig.bones.get(element_id) if element_id is not None else None
+        self.influence_box.setEnabled(bone is not None)
+        self.influence_label.setText(
+            self.tr("Bone {0} {1}").format(bone.id, bone.name).strip() if bone is not None
+            else self.tr("Select a bone to shape its region"))
+        if bone is not None:
+            for name, spin in self.exponent_spins.items():
+                set_quietly(spin, float(getattr(bone.influence, name)))
+            for spin, value in zip(self.region_turn_spins,
+                                   axis_turns(bone.influence.orientation), strict=True):
+                set_quietly(spin, round(value, 1))
+        element = rig.element(element_id) if element_id is not None else None
+        self.magnet_box.setEnabled(element is not None)
+        magnet = element.magnet if element is not None else None
+        self.magnet_check.setChecked(magnet is not None)
+        for widget in (self.magnet_copy_button, *self.magnet_spins.values()):
+            widget.setEnabled(magnet is not None)
+        if element is None:
+            self.magnet_label.setText(self.tr("Select an element"))
+            return
+        self.magnet_label.setText(self.tr("Element {0} {1}").format(
+            element_id, element.name).strip())
+        shown = magnet if magnet is not None else default_magnet(
+            self.session.puppet.fingers, rig, element_id)
+        for name, spin in self.magnet_spins.items():
+            value = float(getattr(shown, name))
+            set_quietly(spin, value if name == "strength" else math.degrees(value))
 
     def refresh(self) -> None:
         link = current_link(self.session)
@@ -251,6 +582,7 @@ class LinkOptionsDock(StudioDock):
                        self.axes_box, self.rotate_link_button, self.stiffness_slider,
                        *self.kind_radios.values()):
             widget.setEnabled(link is not None)
+        self._refresh_extras(link)
         if link is None:
             self.link_label.setText(self.tr("No link selected"))
             self._show_stiffness(1.0)
@@ -296,6 +628,7 @@ class LinkOptionsDock(StudioDock):
 
     # --- edits ----------------------------------------------------------------------------
     def _push(self, edit: Edit) -> None:
+        self.problem_label.setText("")
         self.session.push(edit)
 
     def _on_end_effector(self, checked: bool) -> None:
@@ -331,9 +664,19 @@ class LinkOptionsDock(StudioDock):
                                     text="Reset joint axes"))
 
     def _on_kind(self, kind: LinkType) -> None:
+        """The link's type (one undo step). A link made a translation link with no slide yet
+        gets a usable one with it, so it moves at once."""
         link = current_link(self.session)
-        if link is not None and link.kind is not kind:
-            self._push(SetAttribute(link, "kind", kind, topic=Topic.LINK, text="Set link type"))
+        if link is None or link.kind is kind:
+            return
+        edit: Edit = SetAttribute(link, "kind", kind, topic=Topic.LINK, text="Set link type")
+        lo, hi = link.translation_range
+        if kind is LinkType.TRANSLATION and not lo < hi:
+            edit = CompoundEdit([edit, SetAttribute(
+                link, "translation_range", default_translation_range(self.session.puppet.rig,
+                                                                     link), topic=Topic.LINK)],
+                text="Set link type")
+        self._push(edit)
 
     def apply_constraints(self) -> None:
         link = current_link(self.session)
@@ -383,3 +726,172 @@ class LinkOptionsDock(StudioDock):
         if after != before:
             self._push(Change(link, "stiffness", before, after, topic=Topic.LINK,
                               text="Change link stiffness"))
+
+    # --- translation, cone and twist --------------------------------------------------------
+    def _on_translation(self, index: int, value: float) -> None:
+        link = current_link(self.session)
+        if link is None:
+            return
+        lo_hi = list(link.translation_range)
+        lo_hi[index] = float(value)
+        if lo_hi[0] > lo_hi[1]:
+            self._refuse(self.tr("The translation's Min must not be above its Max"))
+            return
+        if tuple(lo_hi) != tuple(link.translation_range):
+            self._push(SetAttribute(link, "translation_range", tuple(lo_hi), topic=Topic.LINK,
+                                    text="Set translation range"))
+
+    def _on_cone_toggled(self, checked: bool) -> None:
+        """A cone around the child's rest direction (45°) or none (one undo step)."""
+        link = current_link(self.session)
+        if link is None:
+            return
+        if checked:
+            axis = rest_direction_in_link_frame(self.session.puppet.rig, link)
+            edit: Edit = CompoundEdit([
+                SetAttribute(link, "cone_axis", axis, topic=Topic.LINK),
+                SetAttribute(link, "cone_half_angle", math.radians(DEFAULT_CONE_DEG),
+                             topic=Topic.LINK)], text="Add cone limit")
+        else:
+            edit = CompoundEdit([
+                SetAttribute(link, "cone_axis", None, topic=Topic.LINK),
+                SetAttribute(link, "cone_half_angle", math.pi, topic=Topic.LINK)],
+                text="Remove cone limit")
+        self._push(edit)
+
+    def _on_cone_angle(self, degrees: float) -> None:
+        link = current_link(self.session)
+        value = math.radians(degrees)
+        if link is not None and link.cone_axis is not None and \
+                not math.isclose(value, link.cone_half_angle, abs_tol=1e-9):
+            self._push(SetAttribute(link, "cone_half_angle", value, topic=Topic.LINK,
+                                    text="Set cone angle"))
+
+    def _on_cone_axis(self, index: int, value: float) -> None:
+        link = current_link(self.session)
+        if link is None or link.cone_axis is None:
+            return
+        axis = np.array([spin.value() for spin in self.cone_axis_spins], dtype=np.float64)
+        axis[index] = value
+        if np.linalg.norm(axis) < 1e-6:
+            self._refuse(self.tr("The cone's axis cannot be the zero vector"))
+            return
+        axis /= np.linalg.norm(axis)
+        if not np.allclose(axis, link.cone_axis, atol=1e-9):
+            self._push(SetAttribute(link, "cone_axis", axis, topic=Topic.LINK,
+                                    text="Turn cone axis"))
+
+    def aim_cone(self) -> None:
+        link = current_link(self.session)
+        if link is None or link.cone_axis is None:
+            return
+        axis = rest_direction_in_link_frame(self.session.puppet.rig, link)
+        if not np.allclose(axis, link.cone_axis, atol=1e-12):
+            self._push(SetAttribute(link, "cone_axis", axis, topic=Topic.LINK,
+                                    text="Aim cone axis"))
+
+    def _on_twist(self, index: int, degrees: float) -> None:
+        link = current_link(self.session)
+        if link is None:
+            return
+        lo_hi = list(link.twist_range)
+        lo_hi[index] = math.radians(degrees)
+        if lo_hi[0] > lo_hi[1]:
+            self._refuse(self.tr("The lowest twist must not be above the highest"))
+            return
+        if not np.allclose(lo_hi, link.twist_range, atol=1e-9):
+            self._push(SetAttribute(link, "twist_range", tuple(lo_hi), topic=Topic.LINK,
+                                    text="Set twist range"))
+
+    # --- influence region -------------------------------------------------------------------
+    def _edit_influence(self, text: str, **changes: object) -> None:
+        element_id = current_element(self.session)
+        bone = self.session.puppet.rig.bones.get(element_id) if element_id is not None \
+            else None
+        if bone is None:
+            return
+        region = dataclasses.replace(bone.influence, radii=bone.influence.radii.copy(),
+                                     **changes)
+        if region != bone.influence:
+            self._push(SetAttribute(bone, "influence", region, topic=Topic.BONE, text=text))
+
+    def _on_exponent(self, name: str, value: float) -> None:
+        self._edit_influence("Set region exponent", **{name: float(value)})
+
+    def _on_region_turn(self, index: int, value: float) -> None:
+        element_id = current_element(self.session)
+        bone = self.session.puppet.rig.bones.get(element_id) if element_id is not None \
+            else None
+        if bone is None:
+            return
+        turns = list(axis_turns(bone.influence.orientation))
+        turns[index] = value
+        q = turns_quaternion(*turns)
+        if np.allclose(quat_to_matrix(q), quat_to_matrix(bone.influence.orientation),
+                       atol=1e-12):
+            return
+        self._edit_influence("Turn influence region", orientation=q)
+
+    # --- magnets / motion stoppers -----------------------------------------------------------
+    def _magnet_element(self):
+        element_id = current_element(self.session)
+        return None if element_id is None else self.session.puppet.rig.element(element_id)
+
+    def _on_magnet_toggled(self, checked: bool) -> None:
+        """Tick: the element gets the magnet the boxes show (a default that opens the way its
+        finger opens the mouth); untick: it has none (one undo step)."""
+        element = self._magnet_element()
+        if element is None:
+            return
+        if checked and element.magnet is None:
+            magnet = self._magnet_from_boxes(default_magnet(
+                self.session.puppet.fingers, self.session.puppet.rig, element.id))
+            self._push(SetAttribute(element, "magnet", magnet, topic=self._topic(element),
+                                    text="Add motion stoppers"))
+        elif not checked and element.magnet is not None:
+            self._push(SetAttribute(element, "magnet", None, topic=self._topic(element),
+                                    text="Remove motion stoppers"))
+
+    def _magnet_from_boxes(self, base: Magnet) -> Magnet:
+        values = {name: (spin.value() if name == "strength" else math.radians(spin.value()))
+                  for name, spin in self.magnet_spins.items()}
+        magnet = dataclasses.replace(base, **values)
+        return magnet if magnet.lower <= magnet.upper else base
+
+    def _on_magnet_value(self, name: str, value: float) -> None:
+        element = self._magnet_element()
+        if element is None or element.magnet is None:
+            return
+        number = float(value) if name == "strength" else math.radians(value)
+        magnet = dataclasses.replace(element.magnet, **{name: number})
+        if magnet.lower > magnet.upper:
+            self._refuse(self.tr("The lower stopper must not be above the upper one"))
+            return
+        if magnet != element.magnet:
+            self._push(SetAttribute(element, "magnet", magnet, topic=self._topic(element),
+                                    text=f"Set magnet {name}"))
+
+    def copy_magnet_to_connection(self) -> None:
+        element = self._magnet_element()
+        if element is None or element.magnet is None:
+            return
+        rig = self.session.puppet.rig
+        members = {e for cid in rig.connections for e in rig.connection_elements(cid)
+                   if element.id in rig.connection_elements(cid)}
+        edits: list[Edit] = []
+        for other_id in sorted(members - {element.id}):
+            other = rig.element(other_id)
+            if other.magnet != element.magnet:
+                edits.append(SetAttribute(other, "magnet", dataclasses.replace(element.magnet),
+                                          topic=self._topic(other)))
+        if edits:
+            self._push(CompoundEdit(edits, text="Copy motion stoppers"))
+
+    @staticmethod
+    def _topic(element) -> Topic:
+        return Topic.BOX if isinstance(element, Box) else Topic.BONE
+
+    def _refuse(self, message: str) -> None:
+        """A value the model cannot take: say why and show the document's value again."""
+        self.problem_label.setText(message)
+        self.refresh()
