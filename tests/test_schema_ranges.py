@@ -12,7 +12,7 @@ from lxml import etree
 from app.model.expressions import BEND
 from app.model.geometry import COORDINATE, SIZE
 from app.model.glove_profile import FingerCalibration
-from app.model.hand import FingerObject
+from app.model.hand import FingerObject, HandControl
 from app.model.io.puppet_xml import SCHEMA_PATH, skin_attribute
 from app.model.puppet import InnerLayerParameters
 from app.model.ranges import INT64_MAX, Range, declared_ranges, range_of
@@ -31,7 +31,7 @@ NAMED_TYPES: dict[str, list[Range]] = {
     "maxStep": [range_of(Link, "max_step")],
     "exponent": [range_of(Superquadric, "e"), range_of(Superquadric, "n")],
     "strength": [range_of(Magnet, "strength")],
-    "gain": [range_of(FingerObject, "gain")],
+    "gain": [range_of(FingerObject, "gain"), range_of(HandControl, "yaw_gain")],
     "matrixId": [range_of(Link, "link_matrix_id"), range_of(Connection, "conn_matrix_id")],
     "elementId": [ID],
     "id": [REFERENCE],
@@ -113,3 +113,10 @@ def test_no_number_of_the_schema_is_left_without_a_range(schema) -> None:
                         "or @type='xs:positiveInteger']/@name", namespaces={"xs": XS[1:-1]})
     # COUNT is checked against the list it counts, VERSION against the versions we read
     assert set(bare) <= {"COUNT", "VERSION"}, bare
+
+
+@pytest.mark.parametrize("field_name, attribute", [("sigma", "SIGMA"), ("latex", "LATEX"),
+                                                   ("bend_rate", "BENDRATE")])
+def test_the_hand_settings_have_their_declared_ranges(schema, field_name, attribute) -> None:
+    restriction = inline_restriction(schema, "//xs:element[@name='HANDOBJECT']", attribute)
+    assert same(restriction, range_of(HandControl, field_name))

@@ -15,6 +15,7 @@ open end (frog upper lip −40°..+3° → opens negative), so one finger motion
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -50,6 +51,15 @@ class HandParams:
     magnets: bool = True
     lateral_axis: tuple[float, float, float] = LATERAL_AXIS
     yaw_axis: tuple[float, float, float] = YAW_AXIS
+
+
+def hand_params_for(puppet: Puppet, base: HandParams | None = None) -> HandParams:
+    """``base`` (default HandParams()) with the puppet's own hand settings (the document's
+    yaw gain, eq. 6.1 σ — 0 meaning automatic —, latex resistance and bend rate)."""
+    c = puppet.hand_control
+    return dataclasses.replace(base or HandParams(), yaw_gain=float(c.yaw_gain),
+                               sigma=float(c.sigma) if c.sigma > 0 else None,
+                               latex=float(c.latex), rate_gain=float(c.bend_rate))
 
 
 @dataclass(frozen=True)
@@ -193,7 +203,7 @@ class HandInPuppet:
 
     def __init__(self, puppet: Puppet, params: HandParams | None = None,
                  matrix: ConnectionMatrix | None = None) -> None:
-        self.params = params or HandParams()
+        self.params = params or hand_params_for(puppet)  # default: the puppet's settings
         self.pivot = np.asarray(puppet.hand.rotation_point, dtype=np.float64).copy()
         self.drives = finger_drives(puppet, matrix)
         self.connections: dict[int, list[FingerDrive]] = {}

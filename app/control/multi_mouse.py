@@ -10,6 +10,7 @@ direction turned with the hand's yaw (eqs. 5.6, 5.18-5.20).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -19,6 +20,7 @@ import numpy as np
 from app.control.connection_matrix import ConnectionMatrix, MatrixEntry, TargetKind
 from app.control.hand_in_puppet import LATERAL_AXIS, YAW_AXIS, rotation_about
 from app.model.puppet import Puppet
+from app.model.rig import Rig
 from app.solver.kinematics import Goal, JointState, Kinematics
 
 
@@ -44,6 +46,21 @@ class MouseTarget:
     entry: MatrixEntry
 
 
+def effector_entries(rig: Rig, entries: Sequence[MatrixEntry]) -> list[MatrixEntry]:
+    """The connection matrix's rows as the multi-mouse uses them. A row names a link of a
+    connection (what the Connection Matrix offers); as an effector it drags the element that
+    link leads to — its child, a bone of the chosen chain — not the element whose id happens
+    to equal the link's. Rows whose link is not in their connection drive nothing."""
+    out = []
+    for e in entries:
+        connection = rig.connections.get(e.connection)
+        if e.target not in rig.links or connection is None or e.target not in connection.links:
+            continue
+        out.append(dataclasses.replace(e, kind=TargetKind.EFFECTOR,
+                                       target=rig.links[e.target].child))
+    return out
+
+
 class MultiMouse:
     """EFFECTOR entries of the connection matrix → goals → one CCD solve per frame."""
 
@@ -54,7 +71,9 @@ class MultiMouse:
         self.pivot = np.asarray(puppet.hand.rotation_point, dtype=np.float64).copy()
         self.targets: list[MouseTarget] = []
         for e in matrix.targets(TargetKind.EFFECTOR):
-            if e.target in self.rig.bones and self._in_connection(e.target):
+            # an EFFECTOR's target is an element (a bone) id, never a link id: an entry that
+            # names its connection must name one of that connection's elements
+            if e.target in self.rig.bones and self._in_connection(e.target, e.connection):
                 bone = self.rig.bones[e.target]
                 self.targets.append(MouseTarget(e.finger, e.target, bone.end.copy(), e))
         self.lateral = np.asarray(self.params.lateral_axis, dtype=np.float64)
@@ -64,7 +83,10 @@ class MultiMouse:
         self.keeps_direction = {t.element for t in self.targets if any(
             link.keep_direction and link.child == t.element for link in self.rig.links.values())}
 
-    def _in_connection(self, element: int) -> bool:
+    def _in_connection(self, element: int, connection: int = -1) -> bool:
+        if connection >= 0:
+            return connection in self.rig.connections and \
+                element in self.rig.connection_elements(connection)
         return any(element in self.rig.connection_elements(c) for c in self.rig.connections)
 
     @property

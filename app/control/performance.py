@@ -83,7 +83,7 @@ class PerformanceConfig:
     pose — the hand as it sits in the puppet when the performance starts."""
 
     rate_hz: float = RATE_HZ
-    hand: HandParams = field(default_factory=HandParams)
+    hand: HandParams | None = None  # None: the puppet's own hand settings (hand_params_for)
     mouse: MouseParams = field(default_factory=MouseParams)
     motion: MotionParams = field(default_factory=MotionParams)
     filters: FilterSettings = field(

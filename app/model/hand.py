@@ -63,3 +63,26 @@ class FingerObject:
 
 def default_finger_objects() -> list[FingerObject]:
     return [FingerObject(finger=i) for i in range(5)]
+
+
+# eq. 6.1's falloff σ is a length in puppet units; 0 asks for the automatic one
+SIGMA_LIMIT = 1e6
+
+
+@dataclass
+class HandControl:
+    """How the hand in the puppet moves the parts it drives (THESIS §6.2.2, 9.2), saved with
+    the puppet (HANDOBJECT's YAWGAIN, SIGMA, LATEX, BENDRATE) and set where the Connection
+    Matrix is. The defaults are what a file without them means.
+
+    ``yaw_gain``: the hand's yaw → yaw of the driven parts about the wrist, the optional
+    second DOF (0 = off); ``sigma``: eq. 6.1's falloff q_i = q_0 · exp(−d_i / σ) in puppet
+    units (0 = automatic, a fraction of the hand's size); ``latex``: latex resistance, the
+    damping time constant in seconds at full deflection (it grows with the deflection, only
+    while opening further); ``bend_rate``: how much the bend's rate of change speeds the part
+    up (fast fingers, fast mouth)."""
+
+    yaw_gain: float = ranged(0.0, -5.0, 5.0)
+    sigma: float = ranged(0.0, 0.0, SIGMA_LIMIT)
+    latex: float = ranged(0.02, 0.0, 1.0)
+    bend_rate: float = ranged(2.5, 0.0, 20.0)

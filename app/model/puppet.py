@@ -12,7 +12,7 @@ import numpy as np
 from app.model.events import DocumentEvents, Topic
 from app.model.expressions import ExpressionPreset, default_expressions
 from app.model.glove_profile import GloveProfile
-from app.model.hand import FingerObject, HandModel, default_finger_objects
+from app.model.hand import FingerObject, HandControl, HandModel, default_finger_objects
 from app.model.ranges import ranged
 from app.model.rig import Rig
 from app.model.skin_parameters import SkinParameters
@@ -106,6 +106,8 @@ class Puppet:
     glove_profile: GloveProfile = field(default_factory=GloveProfile)
     skin: SkinParameters = field(default_factory=SkinParameters)
     expressions: list[ExpressionPreset] = field(default_factory=default_expressions)
+    # yaw gain, eq. 6.1's σ, latex resistance, bend rate (the hand in the puppet, §6.2.2)
+    hand_control: HandControl = field(default_factory=HandControl)
     name: str = ""
     mesh_path: str = ""  # as written in the file: relative to the puppet file
     unit_normalize: bool = False
@@ -123,6 +125,7 @@ class Puppet:
             and self.glove_profile == other.glove_profile
             and self.skin == other.skin
             and self.expressions == other.expressions
+            and self.hand_control == other.hand_control
             and self.name == other.name
             and self.mesh_path == other.mesh_path
             and self.unit_normalize == other.unit_normalize

@@ -17,10 +17,12 @@ correction. The magnets, not the collision, stop the jaws early.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Sequence
 
 import numpy as np
 from scipy.spatial import Delaunay, cKDTree
 
+from app.model.hand import FingerObject
 from app.model.rig import Rig
 from app.solver.skin import CollisionSet, PuppetSkin
 from app.solver.skin_reference import closest_on_triangles
@@ -37,11 +39,16 @@ RING_GROWTH = 3  # vertices this many edge rings around a lip are kept on their 
 KEEP_FRACTION = 0.5  # a lip vertex keeps at least this fraction of its rest distance to it
 
 
-def lip_pairs_from_rig(rig: Rig) -> list[tuple[int, int]]:
-    """Connections that collide with each other: every pair of hand-driven (extern control)
-    connections, i.e. the jaws of a mouth (the frog: upper lip 1, lower lip 2)."""
-    driven = sorted(c.id for c in rig.connections.values() if c.extern_control)
-    return list(itertools.combinations(driven, 2))
+def lip_pairs_from_rig(rig: Rig, fingers: Sequence[FingerObject] = ()
+                       ) -> list[tuple[int, int]]:
+    """Connections that collide with each other: every pair of hand-driven connections, i.e.
+    the jaws of a mouth (the frog: upper lip 1, lower lip 2). A connection is hand-driven
+    when an active finger object (``fingers``, FINGER01..05) drives one of its links, or
+    when it is marked EXTERNCONTROL — the lips collide whether or not the flag was set."""
+    driven = {c.id for c in rig.connections.values() if c.extern_control}
+    driven |= {f.related_conn for f in fingers
+               if f.active and f.related_link >= 0 and f.related_conn in rig.connections}
+    return list(itertools.combinations(sorted(driven), 2))
 
 
 def side_triangles(faces: np.ndarray, mask: np.ndarray) -> np.ndarray:

@@ -153,7 +153,8 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
     """Bind a puppet's hull to its rig through the inner layer and set up its skin.
 
     ``weights`` default to :func:`smooth_vertex_weights` over the bindings made by "Cut";
-    ``lip_pairs`` default to every pair of hand-driven connections; ``layers`` are extra
+    ``lip_pairs`` default to every pair of hand-driven connections (a finger drives them or
+    they are marked EXTERNCONTROL); ``layers`` are extra
     fat / muscle shells on the same base (:class:`app.solver.skin.SpringLayer`), by default
     the ones the skin parameters describe (``params.extra_layers``, the document's when
     ``params`` is None); pass ``()`` for none."""
@@ -169,7 +170,8 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
     verts = np.asarray(hull.vertices, dtype=np.float64)
     faces = np.asarray(hull.faces, dtype=np.int64)
     inner_rest = verts  # inner mass points at rest: see app.solver.skin
-    pairs = lip_pairs_from_rig(puppet.rig) if lip_pairs is None else list(lip_pairs)
+    pairs = (lip_pairs_from_rig(puppet.rig, puppet.fingers) if lip_pairs is None
+             else list(lip_pairs))
     if weights is None:
         # the jaws of a mouth do not blend into each other near the lips (a closed mouth has
         # no slit between them), only near the hinge

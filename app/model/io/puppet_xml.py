@@ -37,7 +37,13 @@ from app.model.events import Topic
 from app.model.expressions import BEND, ExpressionPreset
 from app.model.geometry import COORDINATE, SIZE, quat_identity
 from app.model.glove_profile import FingerCalibration, GloveProfile
-from app.model.hand import FINGER_MODES, FingerObject, HandModel, default_finger_objects
+from app.model.hand import (
+    FINGER_MODES,
+    FingerObject,
+    HandControl,
+    HandModel,
+    default_finger_objects,
+)
 from app.model.io.atomic import atomic_write_bytes, check_target
 from app.model.io.xml_safe import parse_xml_bytes, read_file_bytes, safe_parser
 from app.model.puppet import Hull, InnerLayer, InnerLayerParameters, Puppet
@@ -73,6 +79,9 @@ SECTIONS = ("MESH", "INNERLAYER", "SKELETONBONES", "BOXES", "CONNECTIONS", "LINK
             "FINGEROBJECTS", "HANDOBJECT", "GLOVEPROFILE", "SKINSIMULATION", "EXPRESSIONS")
 THESIS_SECTIONS = ("SKELETONBONES", "CONNECTIONS", "FINGEROBJECTS", "HANDOBJECT")
 
+# HandControl field → its HANDOBJECT attribute (the hand's settings, beside the hand model)
+HAND_CONTROL_ATTRIBUTES = {"yaw_gain": "YAWGAIN", "sigma": "SIGMA", "latex": "LATEX",
+                           "bend_rate": "BENDRATE"}
 _INDENT = "  "
 _CHUNK_LINES = 1000  # a comment every 1000 lines of a long list keeps text nodes small
 _INTS_PER_LINE = 16
@@ -616,6 +625,7 @@ class _Reader:
             puppet.fingers = self.fingers(sections["FINGEROBJECTS"])
         if "HANDOBJECT" in sections:
             puppet.hand = self.hand(sections["HANDOBJECT"])
+            puppet.hand_control = self.hand_control(sections["HANDOBJECT"])
         if "GLOVEPROFILE" in sections:
             puppet.glove_profile = self.glove(sections["GLOVEPROFILE"])
         if "SKINSIMULATION" in sections:
@@ -971,6 +981,13 @@ class _Reader:
                                                    COORDINATE)
         return hand
 
+    def hand_control(self, el: etree._Element) -> HandControl:
+        """HANDOBJECT's YAWGAIN, SIGMA, LATEX and BENDRATE (ours; a thesis file has none and
+        gets the defaults)."""
+        d = HandControl()
+        return HandControl(**{name: self.declared(el, attribute, d, name)
+                              for name, attribute in HAND_CONTROL_ATTRIBUTES.items()})
+
     def glove(self, el: etree._Element) -> GloveProfile:
         profile = GloveProfile(device=self.str_(el, "DEVICE", ""))
         seen: set[int] = set()
@@ -1175,7 +1192,7 @@ class _Writer:
             self.box(boxes, rig.boxes[box_id])
         self.connections(root, rig)
         self.fingers(root, puppet.fingers)
-        self.hand(root, puppet.hand)
+        self.hand(root, puppet.hand, puppet.hand_control)
         self.glove(root, puppet.glove_profile)
         self.skin(root, puppet.skin)
         expressions = self.add(root, "EXPRESSIONS")
@@ -1297,8 +1314,12 @@ class _Writer:
                      RELATEDCONN=_int(finger.related_conn), ACTIVE=_bool(finger.active),
                      **_finger_drive(finger))
 
-    def hand(self, root: etree._Element, hand: HandModel) -> None:
-        el = self.add(root, "HANDOBJECT")
+    def hand(self, root: etree._Element, hand: HandModel,
+             control: HandControl | None = None) -> None:
+        control = control if control is not None else HandControl()
+        el = self.add(root, "HANDOBJECT", **{
+            attribute: _num(getattr(control, name))
+            for name, attribute in HAND_CONTROL_ATTRIBUTES.items()})
         self.vec(el, "ROTATEPOINT", hand.rotation_point)
         for i, tip in enumerate(hand.fingertips):
             self.vec(el, f"F{i + 1:02d}", tip)

@@ -27,13 +27,33 @@ from PySide6.QtWidgets import (
 )
 
 from app.control.connection_matrix import ConnectionMatrix, DriveMode, TargetKind
-from app.model.edits import Change, SetAttribute
+from app.control.multi_mouse import effector_entries
+from app.model.edits import Change, CompoundEdit, Edit, SetAttribute
 from app.model.events import Topic
 from app.model.hand import FingerObject
+from app.model.rig import Rig
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
 
 COLUMNS = 5  # active, element, gain, invert, mode (finger name in the row header)
+
+
+def driven_connections(fingers: list[FingerObject]) -> set[int]:
+    """Connections an active finger drives."""
+    return {o.related_conn for o in fingers if o.active and o.related_link >= 0}
+
+
+def glove_driven_edits(rig: Rig, before: list[FingerObject], after: list[FingerObject]
+                       ) -> list[Edit]:
+    """A connection a finger drives is glove-driven (EXTERNCONTROL) with no switch of its
+    own: the connections a finger edit starts or stops driving get the flag set or cleared
+    (as part of the same undo step); every connection a finger drives gets it, also one an
+    older file left unflagged. A flag no finger ever set (a file's) stays."""
+    was, now = driven_connections(before), driven_connections(after)
+    return [SetAttribute(rig.connections[cid], "extern_control", cid in now,
+                         topic=Topic.CONNECTION)
+            for cid in sorted(was | now) if cid in rig.connections
+            and rig.connections[cid].extern_control != (cid in now)]
 
 
 class ConnectionMatrixDock(StudioDock):
@@ -149,7 +169,55 @@ class ConnectionMatrixDock(StudioDock):
             self.point_spins.append(spin)
         layout.addLayout(form)
         self.body_layout.addWidget(point)
+        self._build_hand_control()
         self.finish()
+
+    def _build_hand_control(self) -> None:
+        """The hand's settings (THESIS §6.2.2, 9.2), saved with the puppet: yaw as a second
+        DOF, eq. 6.1's σ, latex resistance and how fast the bend's rate moves a part."""
+        box = QGroupBox(self.tr("Hand in the puppet: motion"), self)
+        box.setObjectName("handControlBox")
+        explain(box, self.tr("How the hand moves the parts its fingers drive (saved with the "
+                             "puppet)"))
+        form = QFormLayout(box)
+        rows = (
+            ("yaw_gain", self.tr("Yaw gain"), -5.0, 5.0, 0.1, 2, "",
+             self.tr("Turning the hand (yaw) turns the driven parts about the wrist by this "
+                     "many times the hand's turn: yaw as a second DOF (0: off)")),
+            ("sigma", self.tr("Smoothing σ"), 0.0, 1e6, 0.01, 3, "",
+             self.tr("Eq. 6.1: a finger's turn reaches the points of its connection by "
+                     "exp(−d/σ), d = distance to its fingertip, in puppet units; smaller is "
+                     "more local (Automatic: 0.35 × the mean distance from the rotation point "
+                     "to the fingertips)")),
+            ("latex", self.tr("Latex resistance"), 0.0, 1.0, 0.01, 3, " s",
+             self.tr("How much the latex resists opening further: the damping time at full "
+                     "deflection (0: none)")),
+            ("bend_rate", self.tr("Bend rate"), 0.0, 20.0, 0.1, 2, "",
+             self.tr("How much a fast finger speeds its part up: fast fingers, fast mouth "
+                     "(0: the part always glides at the same speed)")),
+        )
+        self.hand_control_spins: dict[str, QDoubleSpinBox] = {}
+        for name, label, low, high, step, decimals, suffix, tip in rows:
+            spin = explain(QDoubleSpinBox(box), tip)
+            spin.setObjectName(f"handControl_{name}")
+            spin.setRange(low, high)
+            spin.setSingleStep(step)
+            spin.setDecimals(decimals)
+            spin.setSuffix(suffix)
+            spin.setKeyboardTracking(False)  # a typed number is one change
+            if name == "sigma":
+                spin.setSpecialValueText(self.tr("Automatic"))
+            spin.valueChanged.connect(lambda v, k=name: self._on_hand_control(k, v))
+            form.addRow(label, spin)
+            self.hand_control_spins[name] = spin
+        self.body_layout.addWidget(box)
+
+    def _on_hand_control(self, name: str, value: float) -> None:
+        puppet = self.session.puppet
+        control = dataclasses.replace(puppet.hand_control, **{name: float(value)})
+        if control != puppet.hand_control:
+            self.session.push(SetAttribute(puppet, "hand_control", control, topic=Topic.HAND,
+                                           text=f"Set {name.replace('_', ' ')}"))
 
     # --- showing --------------------------------------------------------------------------
     def _on_document_changed(self, topic: str) -> None:
@@ -192,6 +260,10 @@ class ConnectionMatrixDock(StudioDock):
             spin.blockSignals(True)
             spin.setValue(float(value))
             spin.blockSignals(False)
+        for name, spin in self.hand_control_spins.items():
+            spin.blockSignals(True)
+            spin.setValue(float(getattr(puppet.hand_control, name)))
+            spin.blockSignals(False)
         self.matrix_changed.emit(self.matrix())
 
     def find_target(self, connection: int, link: int) -> int:
@@ -209,9 +281,11 @@ class ConnectionMatrixDock(StudioDock):
 
     def matrix(self) -> ConnectionMatrix:
         """The connection matrix as the performance uses it: the document's finger objects,
-        aimed at elements or effectors by the hand-model switch."""
+        aimed at elements (hand in the puppet) or, as a multi-mouse, at the effector each
+        chosen link leads to (its child bone: a row holds a link id, not a bone id)."""
         matrix = ConnectionMatrix.from_finger_objects(self.session.puppet.fingers)
-        matrix.entries = [dataclasses.replace(e, kind=self.hand_mode) for e in matrix.entries]
+        if self.hand_mode is TargetKind.EFFECTOR:
+            matrix.entries = effector_entries(self.session.puppet.rig, matrix.entries)
         return matrix
 
     # --- editing --------------------------------------------------------------------------
@@ -223,13 +297,21 @@ class ConnectionMatrixDock(StudioDock):
         fingers += [FingerObject(finger=i) for i in range(5) if i not in present]
         fingers = [dataclasses.replace(o, **changes) if o.finger == finger else o
                    for o in fingers]
-        if fingers != self.session.puppet.fingers:
-            self.session.push(SetAttribute(self.session.puppet, "fingers", fingers,
-                                           topic=Topic.FINGERS, text=text))
+        if fingers == self.session.puppet.fingers:
+            return
+        edits: list[Edit] = [SetAttribute(self.session.puppet, "fingers", fingers,
+                                          topic=Topic.FINGERS, text=text)]
+        edits += glove_driven_edits(self.session.puppet.rig, self.session.puppet.fingers,
+                                    fingers)
+        self.session.push(edits[0] if len(edits) == 1 else CompoundEdit(edits, text=text))
 
     def _on_finger_edited(self, finger: int) -> None:
+        """Active or target changed. Choosing a target for a finger that drove nothing also
+        makes it active: picking what a finger drives is connecting it."""
         cid, lid = self.target_list[max(0, self.target_combos[finger].currentIndex())]
         active = self.active_checks[finger].isChecked()
+        if lid >= 0 and self._finger_object(finger).related_link < 0:
+            active = True
         self._set_finger(finger, "Connect finger", related_link=lid, related_conn=cid,
                          active=active and lid >= 0)
 
