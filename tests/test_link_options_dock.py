@@ -214,3 +214,18 @@ def test_a_puppet_whose_magnets_were_made_in_the_window_performs_with_them(windo
     assert bare["mouth_open_max_deg"] < 5.0 and bare["mouth_open_corr"] < 0.5
     assert talked["mouth_open_max_deg"] > 25.0 and talked["mouth_open_corr"] >= 0.9
     assert talked["lip_crossings"] == 0
+
+
+def test_a_new_magnet_opens_the_way_its_jaw_opens_before_any_finger_is_connected(window):
+    from app.model.hand import FingerObject
+
+    dock = window.docks["linkOptionsDock"]
+    rig = window.puppet.rig
+    window.puppet.fingers = [FingerObject(finger=i) for i in range(5)]
+    for bone in rig.bones.values():
+        bone.magnet = None
+    for element, opens_up in ((0, True), (5, False)):  # upper lip left, lower lip right
+        window.session.select_element(element)
+        dock.magnet_check.click()
+        magnet = rig.bones[element].magnet
+        assert (abs(magnet.lower) > abs(magnet.upper)) == opens_up, element

@@ -142,14 +142,26 @@ def rest_direction_in_link_frame(rig: Rig, link: Link) -> np.ndarray:
 
 def default_magnet(fingers: Sequence[FingerObject], rig: Rig, element_id: int) -> Magnet:
     """A new magnet for an element (fig. 6.12). It opens the way the thesis's hand opens a
-    mouth: a part only the thumb drives is the lower jaw and opens positive (downward about
-    the hand's lateral axis), a part the other fingers drive is the upper jaw and opens
-    negative; a part no finger drives gets the model's default."""
-    driving = {f.finger for f in fingers if f.active and f.related_conn in rig.connections
-               and element_id in rig.connection_elements(f.related_conn)}
-    if driving and 0 not in driving:
-        return Magnet(lower=-math.radians(MAGNET_OPEN_DEG), upper=math.radians(MAGNET_PRESS_DEG))
-    return Magnet(lower=-math.radians(MAGNET_PRESS_DEG), upper=math.radians(MAGNET_OPEN_DEG))
+    mouth: the lower jaw opens positive (downward about the hand's lateral axis), the upper
+    jaw negative (upward). Which jaw the element is: a part only the thumb drives is the
+    lower one, a part the other fingers drive the upper one; with no finger connected yet,
+    a connection whose elements sit above the mean of all connections' is the upper one.
+    A part that is neither gets the model's default."""
+    upper = Magnet(lower=-math.radians(MAGNET_OPEN_DEG), upper=math.radians(MAGNET_PRESS_DEG))
+    lower = Magnet(lower=-math.radians(MAGNET_PRESS_DEG), upper=math.radians(MAGNET_OPEN_DEG))
+    own = [cid for cid in rig.connections if element_id in rig.connection_elements(cid)]
+    driving = {f.finger for f in fingers if f.active and f.related_conn in own}
+    if driving:
+        return lower if 0 in driving and len(driving) == 1 else upper
+    chained = [cid for cid in rig.connections if rig.connections[cid].links]
+    if not own or len(chained) < 2:
+        return Magnet()
+
+    def height(cids: list[int]) -> float:
+        ends = [element_ends(rig, e) for c in cids for e in rig.connection_elements(c)]
+        return float(np.mean([0.5 * (t[1] + e[1]) for t, e in ends]))
+
+    return upper if height(own) > height(chained) else lower
 
 
 def degree_spin(parent: QWidget, low: float, high: float, name: str, tip: str
