@@ -783,7 +783,7 @@ class LinkOptionsDock(StudioDock):
         link = current_link(self.session)
         if link is None or link.cone_axis is None:
             return
-        axis = np.array([spin.value() for spin in self.cone_axis_spins], dtype=np.float64)
+        axis = np.array(link.cone_axis, dtype=np.float64)  # the others exactly, not rounded
         axis[index] = value
         if np.linalg.norm(axis) < 1e-6:
             self._refuse(self.tr("The cone's axis cannot be the zero vector"))
