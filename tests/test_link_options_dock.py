@@ -229,3 +229,28 @@ def test_a_new_magnet_opens_the_way_its_jaw_opens_before_any_finger_is_connected
         dock.magnet_check.click()
         magnet = rig.bones[element].magnet
         assert (abs(magnet.lower) > abs(magnet.upper)) == opens_up, element
+
+
+def test_dock_and_view_edits_of_one_magnet_undo_in_any_order(window):
+    """A view's stopper drag edits the element's magnet object (a Change on it); the dock's
+    edits keep that object, so undoing past both restores every value."""
+    from app.model.edits import Change
+
+    dock = window.docks["linkOptionsDock"]
+    bone = window.puppet.rig.bones[1]
+    window.session.select_element(1)
+    magnet = bone.magnet
+    window.session.push(Change(magnet, "upper", magnet.upper, 0.3, text="Move magnet"))
+    dock.magnet_spins["strength"].setValue(3.0)
+    dock.magnet_check.click()  # take it away ...
+    assert bone.magnet is None
+    window.undo_action.trigger()  # ... and back: the very same object
+    assert bone.magnet is magnet and magnet.strength == 3.0
+    window.undo_action.trigger()
+    window.undo_action.trigger()  # the view's drag is undone on the magnet the bone has
+    assert bone.magnet.upper == pytest.approx(0.052359877) and bone.magnet.strength == 0.5
+    for _ in range(3):
+        window.redo_action.trigger()
+    assert bone.magnet is None
+    window.undo_action.trigger()
+    assert (bone.magnet.upper, bone.magnet.strength) == (0.3, 3.0)

@@ -38,6 +38,27 @@ UNDO_TEXTS = (
     QT_TRANSLATE_NOOP("EditCommand", "Apply constraints"),
     QT_TRANSLATE_NOOP("EditCommand", "Change link stiffness"),
     QT_TRANSLATE_NOOP("EditCommand", "Reset skin parameters"),
+    # Link Options (translation, cone and twist, influence region, magnets)
+    QT_TRANSLATE_NOOP("EditCommand", "Set translation range"),
+    QT_TRANSLATE_NOOP("EditCommand", "Add cone limit"),
+    QT_TRANSLATE_NOOP("EditCommand", "Remove cone limit"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set cone angle"),
+    QT_TRANSLATE_NOOP("EditCommand", "Turn cone axis"),
+    QT_TRANSLATE_NOOP("EditCommand", "Aim cone axis"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set twist range"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set region exponent"),
+    QT_TRANSLATE_NOOP("EditCommand", "Turn influence region"),
+    QT_TRANSLATE_NOOP("EditCommand", "Add motion stoppers"),
+    QT_TRANSLATE_NOOP("EditCommand", "Remove motion stoppers"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set magnet stopper"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set magnet strength"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set magnet reach"),
+    QT_TRANSLATE_NOOP("EditCommand", "Copy motion stoppers"),
+    # Connection Matrix (the hand's settings)
+    QT_TRANSLATE_NOOP("EditCommand", "Set yaw gain"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set smoothing sigma"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set latex resistance"),
+    QT_TRANSLATE_NOOP("EditCommand", "Set bend rate"),
 )
 
 

@@ -36,6 +36,8 @@ from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
 
 COLUMNS = 5  # active, element, gain, invert, mode (finger name in the row header)
+HAND_CONTROL_UNDO_TEXTS = {"yaw_gain": "Set yaw gain", "sigma": "Set smoothing sigma",
+                           "latex": "Set latex resistance", "bend_rate": "Set bend rate"}
 
 
 def driven_connections(fingers: list[FingerObject]) -> set[int]:
@@ -213,11 +215,10 @@ class ConnectionMatrixDock(StudioDock):
         self.body_layout.addWidget(box)
 
     def _on_hand_control(self, name: str, value: float) -> None:
-        puppet = self.session.puppet
-        control = dataclasses.replace(puppet.hand_control, **{name: float(value)})
-        if control != puppet.hand_control:
-            self.session.push(SetAttribute(puppet, "hand_control", control, topic=Topic.HAND,
-                                           text=f"Set {name.replace('_', ' ')}"))
+        control = self.session.puppet.hand_control
+        if float(value) != getattr(control, name):
+            self.session.push(SetAttribute(control, name, float(value), topic=Topic.HAND,
+                                           text=HAND_CONTROL_UNDO_TEXTS[name]))
 
     # --- showing --------------------------------------------------------------------------
     def _on_document_changed(self, topic: str) -> None:

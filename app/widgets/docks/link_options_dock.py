@@ -32,7 +32,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from app.model.edits import Change, CompoundEdit, Edit, SetAttribute
+from app.model.edits import Change, CompoundEdit, Edit, Replace, SetAttribute
 from app.model.events import Topic
 from app.model.geometry import quat_from_matrix, quat_identity, quat_to_matrix
 from app.model.hand import FingerObject
@@ -47,6 +47,8 @@ DEFAULT_CONE_DEG = 45.0  # a new cone opens this far around the child's rest dir
 # A new magnet (fig. 6.12): the part opens this far from rest and presses this far past it
 MAGNET_OPEN_DEG = 45.0
 MAGNET_PRESS_DEG = 5.0
+MAGNET_UNDO_TEXTS = {"lower": "Set magnet stopper", "upper": "Set magnet stopper",
+                     "strength": "Set magnet strength", "reach": "Set magnet reach"}
 
 
 def axis_turns(q: np.ndarray) -> tuple[float, float, float]:
@@ -816,19 +818,20 @@ class LinkOptionsDock(StudioDock):
                                     text="Set twist range"))
 
     # --- influence region -------------------------------------------------------------------
-    def _edit_influence(self, text: str, **changes: object) -> None:
+    def _edit_influence(self, text: str, name: str, value: object) -> None:
+        """One field of the bone's region, changed in place (the views' handle drags edit the
+        same object, so their undo steps and these interleave)."""
         element_id = current_element(self.session)
         bone = self.session.puppet.rig.bones.get(element_id) if element_id is not None \
             else None
         if bone is None:
             return
-        region = dataclasses.replace(bone.influence, radii=bone.influence.radii.copy(),
-                                     **changes)
-        if region != bone.influence:
-            self._push(SetAttribute(bone, "influence", region, topic=Topic.BONE, text=text))
+        before = getattr(bone.influence, name)
+        if not np.array_equal(np.asarray(before), np.asarray(value)):
+            self._push(SetAttribute(bone.influence, name, value, topic=Topic.BONE, text=text))
 
     def _on_exponent(self, name: str, value: float) -> None:
-        self._edit_influence("Set region exponent", **{name: float(value)})
+        self._edit_influence("Set region exponent", name, float(value))
 
     def _on_region_turn(self, index: int, value: float) -> None:
         element_id = current_element(self.session)
@@ -842,7 +845,7 @@ class LinkOptionsDock(StudioDock):
         if np.allclose(quat_to_matrix(q), quat_to_matrix(bone.influence.orientation),
                        atol=1e-12):
             return
-        self._edit_influence("Turn influence region", orientation=q)
+        self._edit_influence("Turn influence region", "orientation", q)
 
     # --- magnets / motion stoppers -----------------------------------------------------------
     def _magnet_element(self):
@@ -855,20 +858,16 @@ class LinkOptionsDock(StudioDock):
         element = self._magnet_element()
         if element is None:
             return
+        # Replace, not SetAttribute: undo gives back the very magnet a view's stopper drag
+        # may have edited, so the drag's own undo step still reaches it
         if checked and element.magnet is None:
-            magnet = self._magnet_from_boxes(default_magnet(
-                self.session.puppet.fingers, self.session.puppet.rig, element.id))
-            self._push(SetAttribute(element, "magnet", magnet, topic=self._topic(element),
-                                    text="Add motion stoppers"))
+            magnet = default_magnet(self.session.puppet.fingers, self.session.puppet.rig,
+                                    element.id)
+            self._push(Replace(element, "magnet", magnet, topic=self._topic(element),
+                               text="Add motion stoppers"))
         elif not checked and element.magnet is not None:
-            self._push(SetAttribute(element, "magnet", None, topic=self._topic(element),
-                                    text="Remove motion stoppers"))
-
-    def _magnet_from_boxes(self, base: Magnet) -> Magnet:
-        values = {name: (spin.value() if name == "strength" else math.radians(spin.value()))
-                  for name, spin in self.magnet_spins.items()}
-        magnet = dataclasses.replace(base, **values)
-        return magnet if magnet.lower <= magnet.upper else base
+            self._push(Replace(element, "magnet", None, topic=self._topic(element),
+                               text="Remove motion stoppers"))
 
     def _on_magnet_value(self, name: str, value: float) -> None:
         element = self._magnet_element()
@@ -879,9 +878,10 @@ class LinkOptionsDock(StudioDock):
         if magnet.lower > magnet.upper:
             self._refuse(self.tr("The lower stopper must not be above the upper one"))
             return
-        if magnet != element.magnet:
-            self._push(SetAttribute(element, "magnet", magnet, topic=self._topic(element),
-                                    text=f"Set magnet {name}"))
+        if not math.isclose(number, getattr(element.magnet, name), rel_tol=0.0, abs_tol=1e-12):
+            # in place: the magnet a view's drag edits is this same object
+            self._push(SetAttribute(element.magnet, name, number, topic=self._topic(element),
+                                    text=MAGNET_UNDO_TEXTS[name]))
 
     def copy_magnet_to_connection(self) -> None:
         element = self._magnet_element()
@@ -893,9 +893,14 @@ class LinkOptionsDock(StudioDock):
         edits: list[Edit] = []
         for other_id in sorted(members - {element.id}):
             other = rig.element(other_id)
-            if other.magnet != element.magnet:
-                edits.append(SetAttribute(other, "magnet", dataclasses.replace(element.magnet),
-                                          topic=self._topic(other)))
+            if other.magnet is None:
+                edits.append(Replace(other, "magnet", dataclasses.replace(element.magnet),
+                                     topic=self._topic(other)))
+                continue
+            for name in MAGNET_UNDO_TEXTS:  # the element's own magnet object, field by field
+                if getattr(other.magnet, name) != getattr(element.magnet, name):
+                    edits.append(SetAttribute(other.magnet, name, getattr(element.magnet, name),
+                                              topic=self._topic(other)))
         if edits:
             self._push(CompoundEdit(edits, text="Copy motion stoppers"))
 
