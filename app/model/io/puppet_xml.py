@@ -1316,10 +1316,14 @@ class _Writer:
 
     def hand(self, root: etree._Element, hand: HandModel,
              control: HandControl | None = None) -> None:
+        # the hand's settings only where they differ from the defaults an absent attribute
+        # means, so a puppet that keeps them is written as before
         control = control if control is not None else HandControl()
+        default = HandControl()
         el = self.add(root, "HANDOBJECT", **{
             attribute: _num(getattr(control, name))
-            for name, attribute in HAND_CONTROL_ATTRIBUTES.items()})
+            for name, attribute in HAND_CONTROL_ATTRIBUTES.items()
+            if getattr(control, name) != getattr(default, name)})
         self.vec(el, "ROTATEPOINT", hand.rotation_point)
         for i, tip in enumerate(hand.fingertips):
             self.vec(el, f"F{i + 1:02d}", tip)
