@@ -162,3 +162,27 @@ def test_the_chain_chosen_for_the_multi_mouse_is_the_chain_that_moves(window):
     assert sorted(t.element for t in MultiMouse(window.puppet, dock.matrix()).targets) == [5, 7]
     dock.hand_radio.click()  # hand in the puppet: rows are links of connections again
     assert {e.target for e in dock.matrix().entries} == {5, 4}
+
+
+def test_performing_the_teddy_as_a_multi_mouse_moves_only_the_chosen_chain(window):
+    """The same through the performance the live glove runs: the index finger opens from its
+    rest pose and only the left ear (the chain chosen in the dock) turns."""
+    from app.control.performance import Performance, PerformanceConfig
+    from app.devices.frame import GloveFrame
+
+    window.set_puppet(load_puppet(PUPPETS / "teddy.xml"))
+    dock = window.docks["connectionMatrixDock"]
+    dock.mouse_radio.click()
+    choose(dock, 1, 3, 5)  # "left ear: link 5"
+    perf = Performance(window.puppet, PerformanceConfig(collision=False), matrix=dock.matrix())
+    first = None
+    for n in range(90):
+        index = 0.5 if n < 10 else max(0.05, 0.5 - 0.02 * (n - 10))  # straightens: opens
+        bend = (0.5, index, 0.5, 0.5, 0.5)
+        snap = perf.step(GloveFrame(t=n / 120, bend=bend, bend_norm=bend, calibrated=True))
+        first = snap.element_transforms.copy() if first is None else first
+    moved = {int(e) for e, a, b in zip(snap.element_ids, first, snap.element_transforms,
+                                       strict=True) if not np.allclose(a, b, atol=1e-9)}
+    assert moved == {7}
+    ear = int(np.flatnonzero(snap.element_ids == 7)[0])
+    assert np.abs(snap.element_transforms[ear] - first[ear]).max() > 0.05  # really turns
