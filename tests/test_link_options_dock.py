@@ -254,3 +254,26 @@ def test_dock_and_view_edits_of_one_magnet_undo_in_any_order(window):
     assert bone.magnet is None
     window.undo_action.trigger()
     assert (bone.magnet.upper, bone.magnet.strength) == (0.3, 3.0)
+
+
+def test_a_cone_made_in_the_dock_holds_the_solver(window):
+    from app.solver.kinematics import Goal, Kinematics
+
+    dock = window.docks["linkOptionsDock"]
+    rig = window.puppet.rig
+    bone = rig.bones[2]
+    rest = (bone.end - bone.tail) / bone.length
+    goal = [Goal(element_id=2, position=bone.tail + np.array([0.0, 0.3, 0.2]))]
+
+    def lean() -> float:
+        kinematics = Kinematics(rig)
+        _state, at = kinematics.solve(kinematics.rest_state(), goal)
+        tail, end = at[2]
+        d = (end - tail) / np.linalg.norm(end - tail)
+        return math.degrees(math.acos(min(1.0, float(d @ rest))))
+
+    free = lean()
+    window.session.select_link(2)
+    dock.cone_check.click()
+    dock.cone_angle_spin.setValue(8.0)
+    assert free > 15.0 and lean() <= 8.0 + 1e-3
