@@ -36,10 +36,14 @@ def test_the_matrix_is_a_view_of_the_puppets_fingers_and_round_trips_to_dict() -
     import dataclasses
 
     from app.model.puppet import Puppet
+    from app.model.rig import Connection, Link, Rig
 
     objects = [FingerObject(0, 2, 1, True), FingerObject(1), FingerObject(2, 5, 1, False),
                FingerObject(3), FingerObject(4, 2, 0, True)]
-    puppet = Puppet(fingers=objects)
+    # links 2 and 5 lead to bones 12 and 15: a row names a link, an effector a bone
+    rig = Rig(links={2: Link(2, 11, 12, (0.0, 0.0, 0.0)), 5: Link(5, 12, 15, (0.0, 0.0, 0.0))},
+              connections={0: Connection(0, [2]), 1: Connection(1, [2, 5])})
+    puppet = Puppet(rig=rig, fingers=objects)
     m = ConnectionMatrix.of(puppet)
     assert [(e.finger, e.target, e.connection, e.active) for e in m.entries] == [
         (0, 2, 1, True), (2, 5, 1, False), (4, 2, 0, True)]
@@ -50,6 +54,7 @@ def test_the_matrix_is_a_view_of_the_puppets_fingers_and_round_trips_to_dict() -
     # aimed at effectors (the multi-mouse switch), and over a thread's copy of the puppet
     effectors = ConnectionMatrix.of(puppet, TargetKind.EFFECTOR)
     assert {e.kind for e in effectors.entries} == {TargetKind.EFFECTOR}
+    assert [(e.finger, e.target) for e in effectors.entries] == [(0, 12), (2, 15), (4, 12)]
     copy = dataclasses.replace(puppet, fingers=[dataclasses.replace(o) for o in tuned])
     moved = effectors.rebound(copy)
     copy.fingers[4] = FingerObject(4)

@@ -10,6 +10,7 @@ about the wrist); an EFFECTOR is a bone tip solved by CCD (glove as multi-mouse,
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -17,6 +18,7 @@ from dataclasses import dataclass
 from app.devices.frame import FINGERS, GloveFrame, Valid
 from app.model.hand import FingerObject
 from app.model.puppet import Puppet
+from app.model.rig import Rig
 
 
 class TargetKind(enum.Enum):
@@ -67,6 +69,21 @@ def finger_entries(objects: Sequence[FingerObject],
             for o in objects if o.related_link >= 0]
 
 
+def effector_entries(rig: Rig, entries: Sequence[MatrixEntry]) -> list[MatrixEntry]:
+    """The connection matrix's rows as the multi-mouse uses them. A row names a link of a
+    connection (what the Connection Matrix offers); as an effector it drags the element that
+    link leads to — its child, a bone of the chosen chain — not the element whose id happens
+    to equal the link's. Rows whose link is not in their connection drive nothing."""
+    out = []
+    for e in entries:
+        connection = rig.connections.get(e.connection)
+        if e.target not in rig.links or connection is None or e.target not in connection.links:
+            continue
+        out.append(dataclasses.replace(e, kind=TargetKind.EFFECTOR,
+                                       target=rig.links[e.target].child))
+    return out
+
+
 class ConnectionMatrix:
     """Which finger drives what, as the performance reads it — a *view*, not a copy, of the
     puppet's finger connections (``Puppet.fingers``, FINGER01..05: the one place they are
@@ -102,6 +119,8 @@ class ConnectionMatrix:
     @property
     def entries(self) -> list[MatrixEntry]:
         own = finger_entries(self.puppet.fingers, self.kind) if self.puppet is not None else []
+        if self.puppet is not None and self.kind is TargetKind.EFFECTOR:
+            own = effector_entries(self.puppet.rig, own)
         return own + [e for e in self.extra if not any(_same_slot(e, o) for o in own)]
 
     def __eq__(self, other: object) -> bool:
