@@ -12,9 +12,16 @@ Per hull vertex v three particles (interleaved, so one vertex's data sits togeth
 * ``3v + 2`` the **outer counterweight**, outside the hull along the normal.
 
 Springs: *bone springs* inner mass point → hull vertex (rest length 0), *counterweight
-springs* hull → outer, and *structural springs* along the hull's edges (``STRUCTURAL_SOFTNESS``
-times more compliant: the rig holds the shape, the edges keep the surface coherent). Every rest
-length is taken from the rest pose, so the rest pose is an equilibrium.
+springs* hull → outer, and *structural springs* along the hull's edges. Every rest length is
+taken from the rest pose, so the rest pose is an equilibrium.
+
+With XPBD the artist's ``compliance`` is the softness of the **attachment** (bone and
+counterweight springs); the structural springs are ``STRUCTURAL_SOFTNESS`` times softer but
+never stiffer than ``STRUCTURAL_COMPLIANCE_FLOOR``, and the bone springs are swept last in
+every Gauss-Seidel sweep (a colour of their own). So a lower compliance always pulls the hull
+closer to the rig (0: exactly onto it after every sub-step). Before, the edges stiffened with
+the attachment and, swept after it, pushed the hull off its target: the offset was not
+monotonic in the compliance (issue 13).
 
 Solvers (``SkinParameters.solver``, selectable at run time):
 
@@ -51,6 +58,9 @@ LIMIT_STIFFNESS_FACTOR = 4.0  # "use springs": limit springs are this times the 
 DEFAULT_BONE_SPRING_LENGTH = 0.3
 MASS_DEGREE = 6.0  # hull vertex mass = max(1, edges / MASS_DEGREE)
 STRUCTURAL_SOFTNESS = 10.0  # hull-edge springs are this much more compliant than the others
+# ... but never stiffer than this (m/N): what the default compliance 1e-6 gives them, so the
+# default look is unchanged and a stiffer attachment does not stiffen the edges against it
+STRUCTURAL_COMPLIANCE_FLOOR = 1e-5
 BACKENDS = ("numba", "numpy")
 
 
@@ -208,9 +218,12 @@ class SpringSystem:
     @classmethod
     def build(cls, positions: np.ndarray, inv_mass: np.ndarray, springs: np.ndarray,
               compliance: float | np.ndarray, anchors: np.ndarray | None = None,
-              rest: np.ndarray | None = None) -> SpringSystem:
+              rest: np.ndarray | None = None,
+              sweep_last: np.ndarray | None = None) -> SpringSystem:
         """Positions (N, 3), inverse masses (N,) (0 = kinematic), springs (S, 2) particle
-        pairs; rest lengths default to the distances in ``positions``."""
+        pairs; rest lengths default to the distances in ``positions``. Springs flagged in
+        ``sweep_last`` (S,) get colours after all the others, so every sweep ends with them:
+        what they enforce holds exactly when they are rigid."""
         pts = np.ascontiguousarray(np.asarray(positions, dtype=np.float64).T)
         if pts.shape[1] >= 2**32:
             raise ValueError("a spring system holds fewer than 2**32 particles")
@@ -222,6 +235,13 @@ class SpringSystem:
         comp = np.broadcast_to(np.asarray(compliance, dtype=np.float64), si.shape).copy()
         rest = np.asarray(rest, dtype=np.float64)
         colour = _greedy_colours(si, sj, inv_mass[si] > 0, inv_mass[sj] > 0)
+        if sweep_last is not None and np.any(sweep_last):
+            last = np.asarray(sweep_last, dtype=bool)
+            first = ~last
+            colour[first] = _greedy_colours(si[first], sj[first], inv_mass[si[first]] > 0,
+                                            inv_mass[sj[first]] > 0)
+            colour[last] = colour[first].max(initial=-1) + 1 + _greedy_colours(
+                si[last], sj[last], inv_mass[si[last]] > 0, inv_mass[sj[last]] > 0)
         # within a colour no two springs share a moving particle, so their order there does
         # not change the sweep's result: zero-rest springs first (they skip the sqrt), then by
         # particle for memory locality
@@ -273,8 +293,15 @@ class SpringSystem:
 
 
 STABILITY_MARGIN = 0.9  # explicit sub-steps are this fraction of the stability limit
-MAX_EXPLICIT_PIECES = 4096  # beyond this a thesis timestep is not cut further (never reached
-# within the dock's ranges: 330 pieces at spring constant 100, timestep 5, damping 1 on the frog)
+MAX_EXPLICIT_PIECES = 4096  # beyond this a thesis timestep is not cut further
+# The explicit solvers take at most this many spring updates a frame (steps times springs,
+# and never fewer than MIN_EXPLICIT_STEPS steps): a frame's cost stays bounded whatever the
+# dock says (spring constant 100 and timestep 5 cost ~9 s a frame on the frog before).
+# Beyond it the frame simulates less of the thesis's time than asked (the skin moves in slow
+# motion: stiff springs still follow the rig, as the anchors reach their target every frame),
+# and :func:`explicit_plan` says so, for the dock's warning.
+MAX_EXPLICIT_SPRING_STEPS = 2_000_000
+MIN_EXPLICIT_STEPS = 8
 
 
 def explicit_pieces(system: SpringSystem, params: SkinParameters) -> int:
@@ -303,6 +330,50 @@ def explicit_pieces(system: SpringSystem, params: SkinParameters) -> int:
     return int(min(max(pieces, 1), MAX_EXPLICIT_PIECES))
 
 
+@dataclass(frozen=True)
+class ExplicitPlan:
+    """How a frame of the explicit solvers runs: ``steps`` steps of length ``h`` (thesis
+    time); ``wanted`` steps were needed for the artist's timestep and sub-steps, more than
+    the system can afford (:func:`explicit_step_cap`) when ``capped``."""
+
+    steps: int
+    h: float
+    wanted: int
+
+    @property
+    def capped(self) -> bool:
+        return self.wanted > self.steps
+
+    @property
+    def speed(self) -> float:
+        """The share of the asked-for thesis time a frame simulates (1: all of it)."""
+        return self.steps / self.wanted
+
+
+def explicit_step_cap(system: SpringSystem) -> int:
+    """The most explicit steps a frame of this system takes (deterministic: from its size)."""
+    return max(MIN_EXPLICIT_STEPS, MAX_EXPLICIT_SPRING_STEPS // max(system.spring_count, 1))
+
+
+def explicit_plan(system: SpringSystem, params: SkinParameters) -> ExplicitPlan:
+    """The stable step length (:func:`explicit_pieces`) and how many of them a frame takes,
+    at most :func:`explicit_step_cap`."""
+    pieces = explicit_pieces(system, params)
+    wanted = int(params.substeps) * pieces
+    return ExplicitPlan(steps=min(wanted, explicit_step_cap(system)),
+                        h=params.timestep / pieces, wanted=wanted)
+
+
+def explicit_gravity(params: SkinParameters) -> float:
+    """Gravity in the explicit solvers' units. The artist gives it in units per second
+    squared (as for XPBD); a frame of ``1 / simulation_rate_hz`` seconds spans ``substeps *
+    timestep`` thesis time units, so one thesis unit lasts 1 / (rate * substeps * timestep) s
+    and the acceleration scales by that squared. (Taken as is, in thesis units, 9.81 against
+    the default spring constant 0.7 pulled the skin 14 model units down.)"""
+    unit_s = 1.0 / (params.simulation_rate_hz * params.substeps * params.timestep)
+    return params.gravity * unit_s * unit_s
+
+
 def _rescale_verlet_history(system: SpringSystem, h: float) -> None:
     """Position Verlet keeps its velocity as x - x_prev over the last step; when the step
     length changes, x_prev moves so that velocity is kept."""
@@ -316,15 +387,18 @@ def _rescale_verlet_history(system: SpringSystem, h: float) -> None:
 
 def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinParameters,
                collision: CollisionSet | None = None, backend: str = "numba",
-               gravity_direction: tuple[float, float, float] = (0.0, -1.0, 0.0)) -> None:
+               gravity_direction: tuple[float, float, float] = (0.0, -1.0, 0.0)
+               ) -> ExplicitPlan | None:
     """Advance one fixed-rate frame (``params.substeps`` sub-steps); ``targets`` (3, A) are the
-    anchors' positions at the end of the frame (None: they stay). Deterministic."""
+    anchors' positions at the end of the frame (None: they stay). Deterministic. Returns the
+    explicit solvers' plan of the frame (None for XPBD)."""
     if backend not in BACKENDS:
         raise ValueError(f"unknown skin backend {backend!r}; choose one of {BACKENDS}")
     a0 = system.anchor_target
     a1 = a0 if targets is None else np.ascontiguousarray(targets, dtype=np.float64)
     g = np.asarray(gravity_direction, dtype=np.float64) * (
-        params.gravity if params.apply_gravity else 0.0)
+        0.0 if not params.apply_gravity else params.gravity
+        if params.solver is SkinSolver.XPBD else explicit_gravity(params))
     surface = collision.frame_args(a0, a1, backend) if collision is not None else _NO_FEET
     lo, hi = params.minimum_spring_length, params.maximum_spring_length
     substeps = int(params.substeps)
@@ -351,8 +425,8 @@ def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinPar
         k = params.spring_constant
         k_limit = LIMIT_STIFFNESS_FACTOR * k
         c = params.spring_velocity_damping
-        pieces = explicit_pieces(system, params)
-        steps, h = substeps * pieces, params.timestep / pieces
+        plan = explicit_plan(system, params)
+        steps, h = plan.steps, plan.h
         if verlet:
             _rescale_verlet_history(system, h)
         if backend == "numba":
@@ -369,6 +443,7 @@ def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinPar
                              k, c, verlet, by_springs, by_projection,
                              int(params.constraint_loops), lo, hi, k_limit, surface)
     system.anchor_target = np.array(a1, copy=True)
+    return None if params.solver is SkinSolver.XPBD else plan
 
 
 # ------------------------------------------------------------------------------ puppet skin
@@ -456,8 +531,9 @@ def build_puppet_skin(rest_vertices: np.ndarray, faces: np.ndarray,
                    axis=1).reshape(-1, 2)  # a vertex's own springs next to each other
     structural = np.column_stack([hull[edges[:, 0]], hull[edges[:, 1]]])
     springs = np.vstack([own, structural])
-    compliance = np.full(len(springs), params.compliance)
-    compliance[len(own):] *= STRUCTURAL_SOFTNESS
+    compliance = np.full(len(springs), params.compliance)  # the attachment: the artist's
+    compliance[len(own):] = max(STRUCTURAL_COMPLIANCE_FLOOR,
+                                STRUCTURAL_SOFTNESS * params.compliance)
     damping = np.full(3 * n, -1.0)
     if layers:
         offsets = scale * np.asarray(outer_offsets, dtype=np.float64)
@@ -476,6 +552,9 @@ def build_puppet_skin(rest_vertices: np.ndarray, faces: np.ndarray,
         damping = np.concatenate([damping, *extra_d])
         springs = np.vstack([springs, *extra_s])
         compliance = np.concatenate([compliance, *extra_c])
-    system = SpringSystem.build(positions, inv_mass, springs, compliance, anchors=inner)
+    bone = np.zeros(len(springs), dtype=bool)
+    bone[0:len(own):2] = True
+    system = SpringSystem.build(positions, inv_mass, springs, compliance, anchors=inner,
+                                sweep_last=bone)
     system.damping[:] = damping
     return PuppetSkin(system=system, hull=hull, inner=inner, outer=outer)

@@ -1,0 +1,51 @@
+"""XPBD converges (issue 13): a lower compliance pulls the hull closer to the rig's target,
+monotonically, down to exactly onto it at compliance 0; the softness has a visible effect."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from app.model.io.puppet_xml import load_puppet
+from app.model.skin_parameters import SkinParameters
+from app.solver.pipeline import build_pipeline, run_frame
+
+FROG = Path(__file__).resolve().parents[1] / "resources" / "puppets" / "frog.xml"
+JAW = np.array([3, 4, 5])
+PIVOT = np.array([0.0, 0.95, -0.14])
+
+
+def _jaw(angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    t = np.eye(4)
+    t[1:3, 1:3] = [[c, -s], [s, c]]
+    t[:3, 3] = PIVOT - t[:3, :3] @ PIVOT
+    return np.repeat(t[None], 3, axis=0)
+
+
+def _offsets(compliance: float, collision: bool, frames: int = 40) -> np.ndarray:
+    """(frames, n) distance of every hull vertex to its inner mass point's target while the
+    jaw talks (0.3 rad amplitude)."""
+    puppet = load_puppet(FROG)
+    pipe = build_pipeline(puppet, SkinParameters(compliance=compliance), collision=collision)
+    out = []
+    for f in range(frames):
+        verts = run_frame(pipe, JAW, _jaw(0.3 * np.sin(0.15 * f)))
+        out.append(np.linalg.norm(verts - pipe.skin.system.anchor_target.T, axis=1))
+    return np.array(out)
+
+
+def test_lower_compliance_follows_the_rig_more_closely_monotonically():
+    compliances = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 0.0)
+    means = [float(_offsets(c, collision=True).mean()) for c in compliances]
+    # strictly decreasing, each step by a visible margin except the last two (both nearly
+    # rigid already)
+    assert all(b < a for a, b in zip(means, means[1:], strict=False)), means
+    assert means[0] > 10 * means[-1]  # the softness is visible: 1e-3 lags far behind
+    assert means[0] > 0.002 * 2.0  # ... by a few thousandths of the frog's 2-unit size
+
+
+def test_compliance_zero_puts_the_hull_exactly_on_the_rig():
+    offsets = _offsets(0.0, collision=False, frames=10)
+    assert offsets.max() < 1e-12
