@@ -158,27 +158,67 @@ def smooth(mesh: trimesh.Trimesh, iterations: int = 8) -> trimesh.Trimesh:
 
 
 def mouth_slit(half_width: float, y: float, front_z: float, back_z: float,
-               gape: float) -> trimesh.Trimesh:
-    """A thin convex wedge cut in from the front: ``gape`` high at the front centre, closing
-    to a hairline toward the back (``back_z``) and toward the mouth corners (+-half_width), so
-    seen from the front the mouth is a wide lens and the jaws stay joined at the back."""
+               gape: float, spacing: float = 0.03) -> trimesh.Trimesh:
+    """A thin wedge cut in from the front: ``gape`` high at the front centre, closing to a
+    hairline toward the back (``back_z``) and toward the mouth corners (+-half_width), so
+    seen from the front the mouth is a wide lens and the jaws stay joined at the back.
+
+    Its half height at (u = x / half_width, s = (z - back_z) / (front_z - back_z)) is
+    hair + (gape / 2 - hair) * s * (1 - u^2), tessellated on a grid of about ``spacing``: the
+    boolean keeps the cutter's triangles as the lips' inner faces, so the lips get a regular
+    grid that can bend with the rig (a plain convex wedge gave lips made of a few huge
+    sliver triangles, 1.08 long and hair thin, which fold instead of bending; issue 13)."""
     hair = 0.006
-    verts = [(0.0, y - gape / 2, front_z), (0.0, y + gape / 2, front_z)]
-    for s in (-1.0, 1.0):
-        verts += [(s * half_width, y - hair, front_z), (s * half_width, y + hair, front_z),
-                  (s * half_width, y - hair, back_z), (s * half_width, y + hair, back_z)]
-    return trimesh.convex.convex_hull(np.array(verts, dtype=np.float64))
+    nu = max(2, math.ceil(2.0 * half_width / spacing))
+    ns = max(1, math.ceil((front_z - back_z) / spacing))
+    us = np.linspace(-1.0, 1.0, nu + 1)
+    ss = np.linspace(0.0, 1.0, ns + 1)
+    uu, sv = np.meshgrid(us, ss)  # (ns + 1, nu + 1): row i = depth s, column j = across u
+    half = hair + (gape / 2 - hair) * sv * (1.0 - uu**2)
+    x, z = half_width * uu, back_z + (front_z - back_z) * sv
+    top = np.stack([x, y + half, z], axis=-1).reshape(-1, 3)
+    bottom = np.stack([x, y - half, z], axis=-1).reshape(-1, 3)
+    count = (ns + 1) * (nu + 1)
+
+    def at(i: int, j: int, lower: bool = False) -> int:
+        return i * (nu + 1) + j + (count if lower else 0)
+
+    faces = []
+
+    def quad(a: int, b: int, c: int, d: int) -> None:
+        faces.extend([[a, b, c], [a, c, d]])
+
+    for i in range(ns):
+        for j in range(nu):
+            quad(at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j))
+            quad(at(i, j, True), at(i + 1, j, True), at(i + 1, j + 1, True), at(i, j + 1, True))
+    for i in range(ns):  # the hairline walls at the two mouth corners
+        for j, flip in ((0, False), (nu, True)):
+            a, b = at(i, j), at(i + 1, j)
+            c, d = at(i + 1, j, True), at(i, j, True)
+            quad(*((a, d, c, b) if flip else (a, b, c, d)))
+    for j in range(nu):  # the back wall (the hinge's hairline) and the front (in the air)
+        for i, flip in ((0, False), (ns, True)):
+            a, b = at(i, j), at(i, j + 1)
+            c, d = at(i, j + 1, True), at(i, j, True)
+            quad(*((a, d, c, b) if flip else (a, b, c, d)))
+    mesh = trimesh.Trimesh(np.vstack([top, bottom]), np.asarray(faces), process=True)
+    mesh.fix_normals()
+    if not (mesh.is_watertight and mesh.volume > 0):
+        raise RuntimeError("the mouth slit cutter is not a clean solid")
+    return mesh
 
 
-def pupil(eye_center: Sequence[float], eye_radius: float, look: Sequence[float],
-          radius: float) -> trimesh.Trimesh:
-    """A flat disc standing out of an eye bulb toward ``look``: its sharp rim catches the
-    light, so the pupil reads even in a single-colour shaded view."""
+def pupil_dome(eye_center: Sequence[float], eye_radius: float, look: Sequence[float],
+               radius: float) -> trimesh.Trimesh:
+    """A low dome standing out of an eye bulb toward ``look`` (smoothed into the eye with
+    the rest of the head): its rim catches the light, so the pupil reads even in a
+    single-colour shaded view, and it has no sharp edge to fold."""
     look = np.asarray(look, dtype=np.float64) / np.linalg.norm(look)
-    disc = trimesh.creation.cylinder(radius=radius, height=0.06, sections=24)
+    dome = ellipsoid((0.0, 0.0, 0.0), (radius, radius, 0.05), subdivisions=2)
     matrix = _align_z(look)
-    matrix[:3, 3] = np.asarray(eye_center) + look * (eye_radius + 0.005)
-    return _transform(disc, matrix)
+    matrix[:3, 3] = np.asarray(eye_center) + look * (eye_radius - 0.01)
+    return _transform(dome, matrix)
 
 
 def finish(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
@@ -350,29 +390,44 @@ def paint_lamp(vertices: np.ndarray, normals: np.ndarray) -> np.ndarray:
 MOUTH_Y = 0.95  # height of the mouth slit at the front of the frog's head
 
 
+def rod_between(a: Sequence[float], b: Sequence[float], radius: float,
+                subdivisions: int = 2) -> trimesh.Trimesh:
+    """A rounded rod from a to b: a stretched icosphere, so its triangles are about even
+    (a capsule's cylinder is one ring of triangles as long as the rod: slivers)."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    half = 0.5 * float(np.linalg.norm(b - a)) + radius
+    mesh = ellipsoid((0.0, 0.0, 0.0), (radius, radius, half), subdivisions=subdivisions)
+    matrix = _align_z(b - a)
+    matrix[:3, 3] = (a + b) / 2
+    return _transform(mesh, matrix)
+
+
 def frog_mesh() -> trimesh.Trimesh:
     """Wide flat head on a sleeve, two eye bulbs with pupils, little front legs, and a mouth
     slit cut in from the front across most of the head's width, so upper and lower jaw are
-    separate lobes joined only at the back (where a real puppet's hinge is)."""
+    separate lobes joined only at the back (where a real puppet's hinge is).
+
+    Made to bend without folding (issue 13): every part is an evenly meshed ellipsoid or
+    solid of revolution, the pupils are low domes smoothed into the eyes (a flat disc's sharp
+    rim and the sliver seam where it met the eye crossed the eye under the skin's motion),
+    every crease where parts meet is smoothed, and the slit's cutter is a fine grid (the
+    lips' inner faces are its triangles)."""
     head = ellipsoid((0.0, 0.97, 0.04), (0.62, 0.30, 0.50), subdivisions=4)
     jowl = ellipsoid((0.0, 0.84, 0.02), (0.50, 0.17, 0.42), subdivisions=3)
-    eyes = [ellipsoid((s * 0.28, 1.22, 0.10), (0.17, 0.17, 0.16), subdivisions=3)
-            for s in (-1, 1)]
-    head = smooth(union([head, jowl, *eyes]), iterations=10)
+    eyes = [ellipsoid(center, (0.17, 0.17, 0.16), subdivisions=3) for center in FROG_EYES]
+    pupils = [pupil_dome(center, 0.16, look, 0.085)
+              for center, look in zip(FROG_EYES, FROG_LOOK, strict=True)]
     sleeve = revolve_y([(0.0, 0.0), (0.29, 0.0), (0.31, 0.03), (0.31, 0.08), (0.28, 0.25),
                         (0.28, 0.45), (0.31, 0.62), (0.36, 0.76), (0.0, 0.80)], sections=40,
                        center=(0.0, 0.0, -0.04))
-    pupils = [pupil((s * 0.28, 1.22, 0.10), 0.16, (s * 0.15, 0.25, 1.0), 0.075)
-              for s in (-1, 1)]
     legs = []
     for s in (-1, 1):
-        legs.append(capsule_between((s * 0.20, 0.66, 0.20), (s * 0.25, 0.30, 0.29), 0.06,
-                                    count=(12, 12)))
+        legs.append(rod_between((s * 0.20, 0.66, 0.20), (s * 0.25, 0.30, 0.29), 0.06))
         legs.append(ellipsoid((s * 0.26, 0.27, 0.34), (0.10, 0.04, 0.09), subdivisions=2))
-    body = union([head, sleeve, *legs])
-    slit = mouth_slit(0.54, MOUTH_Y, front_z=0.70, back_z=-0.14, gape=0.12)
+    body = smooth(union([head, jowl, *eyes, *pupils, sleeve, *legs]), iterations=10)
+    slit = mouth_slit(0.54, MOUTH_Y, front_z=0.70, back_z=-0.14, gape=0.12, spacing=0.04)
     # no smoothing after the cut: it would pull the lip rims into the thin slit and close it
-    return finish(union([difference(body, [slit]), *pupils]))
+    return finish(difference(body, [slit]))
 
 
 # --------------------------------------------------------------------------- teddy
