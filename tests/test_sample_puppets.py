@@ -326,10 +326,15 @@ def test_generator_rejects_an_unknown_name(generator, capsys):
 def test_the_frog_is_painted_like_a_frog() -> None:
     from app.model.io.mesh_io import load_mesh
 
-    colors = load_mesh(PUPPETS / "frog.obj").colors.astype(int)
+    hull = load_mesh(PUPPETS / "frog.obj")
+    colors = hull.colors.astype(int)
     r, g, b = colors.T
     green = (g > r + 25) & (g > b + 25)
-    assert green.mean() > 0.6
+    # by surface area, as it is seen: the lips' fine grid puts many small vertices in the mouth
+    mesh = trimesh.Trimesh(hull.vertices, hull.faces, process=False)
+    area = np.zeros(len(colors))
+    np.add.at(area, mesh.faces.ravel(), np.repeat(mesh.area_faces / 3.0, 3))
+    assert area[green].sum() / area.sum() > 0.6
     assert ((r > g + 60) & (r > b + 40)).sum() > 50  # the mouth inside
     assert (colors.max(axis=1) < 40).sum() > 20  # the pupils
 
