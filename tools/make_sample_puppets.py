@@ -616,15 +616,17 @@ def frog_design() -> Design:
     """Hand in the puppet (THESIS §6.2.2): four fingers lift the upper lip, the thumb pushes
     the lower lip down. Magnet angles are rotations about the hand's lateral axis (world +X,
     right-handed, relative to rest): the upper lip opens upward (negative), the lower lip
-    downward (positive); the small opposite margin lets latex lips press together."""
+    downward (positive); the small opposite margin lets latex lips press together. The
+    ranges (34° up, 25.5° down) open the mouth about 46° under the ``talk`` script, as far as
+    the mouth assistant's rig of the same mesh does."""
     rig = Rig()
     upper = _lip(rig, 0, (0.48, 0.16, -0.16, -0.48), UPPER_LIP_Y, r_height=0.17, r_depth=0.42,
                  name="upper lip", link_id=1, conn_id=1,
-                 magnet=Magnet(lower=-math.radians(40.0), upper=math.radians(3.0),
+                 magnet=Magnet(lower=-math.radians(34.0), upper=math.radians(3.0),
                                strength=0.5, reach=math.radians(10.0)))
     lower = _lip(rig, 3, (0.40, 0.12, -0.12, -0.40), LOWER_LIP_Y, r_height=0.12, r_depth=0.40,
                  name="lower lip", link_id=3, conn_id=2,
-                 magnet=Magnet(lower=-math.radians(3.0), upper=math.radians(30.0),
+                 magnet=Magnet(lower=-math.radians(3.0), upper=math.radians(25.5),
                                strength=0.5, reach=math.radians(8.0)))
     # fingertips: thumb under the lower lip's middle; index..pinky across the upper lip from
     # the puppet's left (+X, the thumb side of a right hand palm-down inside) to its right
