@@ -1,23 +1,31 @@
-"""GLB export of a baked take (glTF 2.0 binary, written with pygltflib).
+"""GLB export of a baked take (glTF 2.0 binary, written with pygltflib), kept lean.
 
 What is in the file:
 
-- **hull** — the puppet's hull at rest (positions, normals, vertex colours when painted) with
-  one morph target per frame holding that frame's simulated skin (position and normal deltas
-  from rest). A weights animation switches frame f's target to 1 at time f / fps (LINEAR, so
-  players between two frames blend the two skins). ``mesh.extras.targetNames`` names them
-  ``frame_0000`` …
+- **hull** — the puppet's hull at rest (positions, normals, vertex colours when painted) and a
+  **morph basis**: K targets whose weighted sum is every frame's simulated skin (position and
+  normal deltas from rest). A weights animation gives frame f's K weights at time f / fps
+  (LINEAR, so players between two frames blend the two skins). ``mesh.extras.targetNames``
+  names them ``basis_00`` …; ``mesh.extras.morphTolerance`` is the bound below.
 - **rig** — every bone and box as a joint node (hierarchy from the connections' links), a
   glTF skin with inverse bind matrices, and translation + rotation channels per joint on the
   same clock. The skin is bound to a small proxy mesh (one octahedron per bone, rigidly on its
   joint) so that tools show the skeleton moving; the hull is *not* skinned, because its
   morph targets already hold the whole deformation (skinning it too would move it twice).
 
-Size stays linear in the take's length: the weights track (frames × frames values, all zero but
-the diagonal) is a sparse accessor over a zero base, a target whose vertices all stay put is one
-shared bufferless (all-zero) accessor, and a target is sparse whenever its moving vertices'
-indices + values take fewer bytes than the dense array. Nothing is quantised: every position,
-normal and weight stays float32.
+Why it is small (``bench export``: MB per minute of take):
+
+- The basis is a truncated SVD of the (frames × 3n) matrix of position deltas: the fewest
+  targets for which the worst vertex of any frame, decoded, stays within ``tolerance`` × the
+  hull's size (the diagonal of its box). A puppet's skin moves in few independent ways, so K
+  stays far below the frame count and the file grows by only K floats per frame.
+- KHR_mesh_quantization: positions are normalized int16 in the hull's box, dequantized by the
+  hull node's uniform scale and translation (uniform, so normals need no correction);
+  normals and normal deltas are normalized int8; position deltas normalized int16 in the
+  same quantized space. Each target's weight column carries its scale, so every target uses
+  its integers' whole range.
+- Sparse targets: vertices that stay within a quarter of the tolerance for the whole take are
+  left out of every target (an accessor.sparse holds only the vertices that move).
 
 The file is written atomically: a failed or cancelled export leaves no file behind.
 """
@@ -40,8 +48,13 @@ from app.model.puppet import Puppet
 from app.model.rig import Rig, bone_frame
 from app.takes.bake import Bake, Progress, check_cancel
 
-SPARSE_TOLERANCE = 1e-5  # of the hull's size: deltas below it are stored as exact zeros
+MORPH_TOLERANCE = 1e-3  # of the hull's size: the worst decoded vertex of any frame, at most
+QUANTIZATION = "KHR_mesh_quantization"
 GENERATOR = "Puppet Studio"
+_FIT_SHARE = 0.9  # of the tolerance for the basis fit; the rest covers the int16 rounding
+_STILL_SHARE = 0.25  # a vertex moving less than this share of the tolerance is left out
+_EXACT_FRAMES = 600  # up to this many frames the SVD is exact (Gram matrix), above randomized
+I16, I8 = 32767, 127
 
 
 @dataclass
@@ -51,18 +64,25 @@ class _Blob:
     data: bytearray = field(default_factory=bytearray)
     views: list[G.BufferView] = field(default_factory=list)
 
-    def add(self, array: np.ndarray, target: int | None = None) -> int:
+    def add(self, array: np.ndarray, target: int | None = None, stride: int | None = None) -> int:
         raw = np.ascontiguousarray(array).tobytes()
         self.data += b"\0" * (-len(self.data) % 4)
         self.views.append(G.BufferView(buffer=0, byteOffset=len(self.data), byteLength=len(raw),
-                                       target=target))
+                                       target=target, byteStride=stride))
         self.data += raw
         return len(self.views) - 1
 
 
 _TYPES = {1: "SCALAR", 3: "VEC3", 4: "VEC4", 16: "MAT4"}
 _COMPONENTS = {np.dtype(np.float32): G.FLOAT, np.dtype(np.uint32): G.UNSIGNED_INT,
-               np.dtype(np.uint16): G.UNSIGNED_SHORT, np.dtype(np.uint8): G.UNSIGNED_BYTE}
+               np.dtype(np.uint16): G.UNSIGNED_SHORT, np.dtype(np.uint8): G.UNSIGNED_BYTE,
+               np.dtype(np.int16): G.SHORT, np.dtype(np.int8): G.BYTE}
+
+
+def _bounds(flat: np.ndarray) -> tuple[list[float], list[float]]:
+    """min / max per component, in the stored (integer, for quantized data) values — the
+    spec: ``normalized`` has no effect on them."""
+    return [float(v) for v in flat.min(axis=0)], [float(v) for v in flat.max(axis=0)]
 
 
 class _Writer:
@@ -76,35 +96,47 @@ class _Writer:
         a = np.asarray(array)
         width = 1 if a.ndim == 1 else int(np.prod(a.shape[1:]))
         flat = a.reshape(len(a), width)
-        acc = G.Accessor(bufferView=self.blob.add(flat, target), componentType=_COMPONENTS[a.dtype],
-                         count=len(a), type=_TYPES[width], normalized=normalized or None)
+        stored, stride = flat, None
+        if target == G.ARRAY_BUFFER and (width * a.itemsize) % 4:
+            # a vertex attribute's elements start on 4-byte boundaries: pad each (an int16
+            # VEC3 takes 8 bytes, an int8 VEC3 4) and say so with byteStride
+            element = width * a.itemsize
+            pad = (-element % 4) // a.itemsize
+            stored = np.concatenate([flat, np.zeros((len(flat), pad), flat.dtype)], axis=1)
+            stride = element + pad * a.itemsize
+        acc = G.Accessor(bufferView=self.blob.add(stored, target, stride),
+                         componentType=_COMPONENTS[a.dtype], count=len(a), type=_TYPES[width],
+                         normalized=normalized or None)
         if bounds:
-            acc.min = [float(v) for v in flat.min(axis=0)]
-            acc.max = [float(v) for v in flat.max(axis=0)]
+            acc.min, acc.max = _bounds(flat)
         self.accessors.append(acc)
         return len(self.accessors) - 1
 
     def sparse_accessor(self, count: int, indices: np.ndarray, values: np.ndarray,
-                        bounds: bool = False) -> int:
-        """A float accessor of ``count`` elements that are zero except ``values`` at the
-        strictly increasing ``indices`` (glTF 2.0 §3.6.2.3): no base bufferView, so only the
-        non-zero elements cost bytes."""
-        v = np.ascontiguousarray(values, dtype=np.float32)
+                        bounds: bool = False, normalized: bool = False) -> int:
+        """An accessor of ``count`` elements that are zero except ``values`` at the strictly
+        increasing ``indices`` (glTF 2.0 §3.6.2.3): no base bufferView, so only the non-zero
+        elements cost bytes. ``values`` keeps its dtype (float32, or int8 / int16 quantized)."""
+        v = np.ascontiguousarray(values)
+        if v.dtype == np.float64:
+            v = v.astype(np.float32)
         width = 1 if v.ndim == 1 else int(np.prod(v.shape[1:]))
+        flat = v.reshape(len(v), width)
         idx = np.asarray(indices).astype(_index_dtype(count))
-        acc = G.Accessor(componentType=G.FLOAT, count=count, type=_TYPES[width], byteOffset=None,
+        acc = G.Accessor(componentType=_COMPONENTS[v.dtype], count=count, type=_TYPES[width],
+                         byteOffset=None, normalized=normalized or None,
                          sparse=G.Sparse(count=len(idx),
                                          indices=G.AccessorSparseIndices(
                                              bufferView=self.blob.add(idx),
                                              componentType=_COMPONENTS[idx.dtype]),
                                          values=G.AccessorSparseValues(
-                                             bufferView=self.blob.add(v.reshape(len(v), width)))))
+                                             bufferView=self.blob.add(flat))))
         if bounds:
             # the zeros of the base are elements too, so they count towards min / max
-            flat = v.reshape(len(v), width)
-            zero = np.zeros(width, np.float32) if len(idx) < count else flat[0]
-            acc.min = [float(x) for x in np.minimum(flat.min(axis=0), zero)]
-            acc.max = [float(x) for x in np.maximum(flat.max(axis=0), zero)]
+            lo, hi = _bounds(flat)
+            if len(idx) < count:
+                lo, hi = [min(x, 0.0) for x in lo], [max(x, 0.0) for x in hi]
+            acc.min, acc.max = lo, hi
         self.accessors.append(acc)
         return len(self.accessors) - 1
 
@@ -118,19 +150,22 @@ class _Writer:
             self._zeros[count] = len(self.accessors) - 1
         return self._zeros[count]
 
-    def delta_accessor(self, delta: np.ndarray, tolerance: float) -> int:
-        """A VEC3 float delta (a morph target): deltas within ``tolerance`` become exact zeros,
-        and the moving vertices are written sparse when that takes fewer bytes than dense."""
-        d = np.ascontiguousarray(delta, dtype=np.float32)
-        moving = np.flatnonzero(np.abs(d).max(axis=1) > tolerance)
+    def quantized_target(self, values: np.ndarray) -> int:
+        """A morph target attribute from (n, 3) int8 / int16 normalized values: only the
+        vertices with a non-zero value, sparse, when that takes fewer bytes than dense (an
+        all-zero one is the shared bufferless accessor)."""
+        moving = np.flatnonzero(np.any(values != 0, axis=1))
         if len(moving) == 0:
-            return self.zero_accessor(len(d))
-        if _sparse_bytes(len(moving), len(d), 3) < _dense_bytes(len(d), 3):
-            return self.sparse_accessor(len(d), moving, d[moving], bounds=True)
-        d_kept = np.zeros_like(d)
-        d_kept[moving] = d[moving]
+            return self.zero_accessor(len(values))
+        element = 3 * values.itemsize
+        dense = len(values) * (element + (-element % 4))
+        index_bytes = len(moving) * _index_dtype(len(values)).itemsize
+        sparse = index_bytes + (-index_bytes % 4) + len(moving) * element
+        if sparse < dense:
+            return self.sparse_accessor(len(values), moving, values[moving], bounds=True,
+                                        normalized=True)
         # morph target POSITION accessors must carry min / max
-        return self.accessor(d_kept, G.ARRAY_BUFFER, bounds=True)
+        return self.accessor(values, G.ARRAY_BUFFER, bounds=True, normalized=True)
 
 
 def _index_dtype(count: int) -> np.dtype:
@@ -141,14 +176,74 @@ def _index_dtype(count: int) -> np.dtype:
     raise ValueError(f"{count} elements are too many for a glTF sparse accessor")
 
 
-def _dense_bytes(count: int, width: int) -> int:
-    return 4 * width * count
+# -- morph basis ----------------------------------------------------------------------------------
+def _worst_error(deltas: np.ndarray, weights: np.ndarray, basis: np.ndarray,
+                 chunk: int = 64) -> float:
+    """Largest vertex distance between ``deltas`` (F, 3n) and ``weights @ basis``, in
+    chunks of frames so that no second (F, 3n) array is made."""
+    worst = 0.0
+    for s in range(0, len(deltas), chunk):
+        r = deltas[s:s + chunk] - weights[s:s + chunk] @ basis
+        worst = max(worst, float(np.sqrt((r.reshape(len(r), -1, 3) ** 2).sum(axis=2).max())))
+    return worst
 
 
-def _sparse_bytes(moving: int, count: int, width: int) -> int:
-    """Bytes of a sparse float accessor: its indices (padded to 4) and values."""
-    index_bytes = moving * _index_dtype(count).itemsize
-    return index_bytes + (-index_bytes % 4) + 4 * width * moving
+def _svd(deltas: np.ndarray, rank: int) -> tuple[np.ndarray, np.ndarray]:
+    """(U·S (F, r), Vt (r, 3n)) of the leading ``rank`` singular triplets: exact (every
+    triplet, from the F × F Gram matrix) for short takes, a randomized range finder with two
+    power iterations (Halko, Martinsson & Tropp 2011) for long ones."""
+    frames = len(deltas)
+    if frames <= _EXACT_FRAMES or rank >= min(deltas.shape):
+        d = deltas.astype(np.float64)
+        values, vectors = np.linalg.eigh(d @ d.T)
+        order = np.argsort(values)[::-1]
+        s = np.sqrt(np.maximum(values[order], 0.0))
+        keep = s > s[0] * 1e-9 if s[0] > 0 else np.zeros(len(s), bool)
+        u = vectors[:, order][:, keep]
+        vt = (u.T @ d) / s[keep][:, None]
+        return u * s[keep], vt
+    rng = np.random.default_rng(16)  # fixed: the same take always gives the same file
+    y = deltas @ rng.standard_normal((deltas.shape[1], rank + 8)).astype(np.float32)
+    for _ in range(2):
+        q, _ = np.linalg.qr(y)
+        y = deltas @ (deltas.T @ q)
+    q, _ = np.linalg.qr(y.astype(np.float64))
+    u_b, s, vt = np.linalg.svd(q.T @ deltas.astype(np.float64), full_matrices=False)
+    return (q @ u_b[:, :rank]) * s[:rank], vt[:rank]
+
+
+def morph_basis(deltas: np.ndarray, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
+    """(weights (F, K), basis (K, n, 3)) with ``weights @ basis`` within ``tolerance`` of
+    ``deltas`` (F, n, 3) at every vertex of every frame, for the smallest K found.
+
+    Vertices that never move more than a quarter of the tolerance are zero in every basis
+    vector (so sparse targets leave them out). K is searched by bisection on the leading
+    singular vectors; the rank doubles while the tolerance is not met."""
+    frames, n = deltas.shape[:2]
+    flat = np.ascontiguousarray(deltas, dtype=np.float32).reshape(frames, 3 * n)
+    still = np.sqrt((deltas.astype(np.float64) ** 2).sum(axis=2)).max(axis=0) \
+        <= _STILL_SHARE * tolerance
+    fit = flat.copy()
+    fit.reshape(frames, n, 3)[:, still] = 0.0
+    if not fit.any():
+        return np.zeros((frames, 0)), np.zeros((0, n, 3))
+    limit = min(frames, 3 * n)
+    rank = limit if frames <= _EXACT_FRAMES else min(limit, 64)
+    while True:
+        w, vt = _svd(fit, rank)
+        lo, hi = 1, len(vt)
+        if _worst_error(flat, w, vt) > tolerance:
+            lo = hi + 1  # even every vector found is not enough
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if _worst_error(flat, w[:, :mid], vt[:mid]) <= tolerance:
+                hi = mid
+            else:
+                lo = mid + 1
+        if lo <= len(vt) or rank >= limit:
+            k = min(lo, len(vt))
+            return w[:, :k], vt[:k].reshape(k, n, 3)
+        rank = min(limit, 2 * rank)
 
 
 # -- rig ------------------------------------------------------------------------------------------
@@ -220,64 +315,184 @@ def _octahedron(tail: np.ndarray, end: np.ndarray, width: float) -> tuple[np.nda
 
 
 # -- export ---------------------------------------------------------------------------------------
+@dataclass
+class QuantizedHull:
+    """The hull as written: int16 positions in its box (``position = scale · q / 32767 +
+    offset``), int8 normals, and the morph basis in the same quantized units — each position
+    target int16, or int8 when its share of the motion is small enough — with weights (F, K)
+    whose columns carry each target's scale."""
+
+    positions: np.ndarray  # (n, 3) int16
+    normals: np.ndarray  # (n, 3) int8
+    scale: float
+    offset: np.ndarray  # (3,)
+    weights: np.ndarray  # (F, K) float32
+    position_targets: list[np.ndarray]  # K × (n, 3) int16 or int8
+    normal_targets: list[np.ndarray] | None  # K × (n, 3) int8
+
+
+def _top(values: np.ndarray) -> int:
+    return I8 if values.dtype == np.int8 else I16
+
+
+def _quantize(values: np.ndarray, dtype: type) -> np.ndarray:
+    top = I8 if dtype is np.int8 else I16
+    return np.clip(np.rint(values * top), -top, top).astype(dtype)
+
+
+def decoded_frames(q: QuantizedHull, frames: slice = slice(None)) -> np.ndarray:
+    """(F, n, 3) hull positions a glTF player shows at the frames (the reference decoder the
+    tests hold the file to)."""
+    weights = q.weights[frames].astype(np.float64)
+    out = np.repeat((q.positions / I16).reshape(1, -1), len(weights), axis=0)
+    if q.position_targets:
+        targets = np.stack([t.reshape(-1) / _top(t) for t in q.position_targets])
+        out += weights @ targets
+    return out.reshape(len(weights), -1, 3) * q.scale + q.offset
+
+
+def decoded_error(q: QuantizedHull, vertices: np.ndarray, chunk: int = 64) -> float:
+    """The largest distance between a decoded vertex and ``vertices`` (F, n, 3), any frame."""
+    worst = 0.0
+    for s in range(0, len(vertices), chunk):
+        d = decoded_frames(q, slice(s, s + chunk)) - vertices[s:s + chunk]
+        worst = max(worst, float(np.sqrt((d ** 2).sum(axis=2).max())))
+    return worst
+
+
+def quantize_hull(bake: Bake, tolerance: float = MORPH_TOLERANCE, normals: bool = True,
+                  progress: Progress | None = None) -> QuantizedHull:
+    """The morph basis of ``bake``'s hull, quantized (see the module docstring);
+    ``tolerance`` is a share of the hull's size (the diagonal of its rest box)."""
+    rest = np.asarray(bake.rest_vertices, dtype=np.float64)
+    faces = np.asarray(bake.faces, dtype=np.int64)
+    lo, hi = rest.min(axis=0), rest.max(axis=0)
+    size = float(np.linalg.norm(hi - lo)) or 1.0
+    offset = 0.5 * (lo + hi)
+    scale = float(0.5 * (hi - lo).max()) or 1.0
+    rest_normals = vertex_normals(rest, faces)
+    deltas = np.asarray(bake.vertices, dtype=np.float32) - rest.astype(np.float32)
+    total = bake.frame_count + 3  # the fit, one per frame's normals, narrowing, writing
+    weights, basis = morph_basis(deltas, _FIT_SHARE * tolerance * size)
+    k = basis.shape[0]
+    check_cancel(progress, 1, total)
+    p_basis = basis / scale  # in the quantized units of the positions
+    n_basis = None
+    if normals and k:
+        # least-squares normal targets for the same weights (normal equations, K × K)
+        rhs = np.zeros((k, 3 * len(rest)))
+        for f in range(bake.frame_count):
+            nd = vertex_normals(np.asarray(bake.vertices[f], np.float64), faces) - rest_normals
+            rhs += np.outer(weights[f], nd.reshape(-1))
+            check_cancel(progress, 1 + f, total)
+        n_basis = np.linalg.solve(weights.T @ weights, rhs).reshape(k, len(rest), 3)
+    # each target uses its integers' whole range; its weight column takes the scale
+    reach = np.abs(p_basis).reshape(k, -1).max(axis=1) if k else np.zeros(0)
+    if n_basis is not None:
+        reach = np.maximum(reach, np.abs(n_basis).reshape(k, -1).max(axis=1))
+    reach = np.where(reach > 0, reach, 1.0)
+    p_unit = p_basis / reach[:, None, None]
+    q = QuantizedHull(
+        positions=_quantize((rest - offset) / scale, np.int16),
+        normals=_quantize(rest_normals, np.int8), scale=scale, offset=offset,
+        weights=(weights * reach).astype(np.float32),
+        position_targets=[_quantize(t, np.int16) for t in p_unit],
+        normal_targets=None if n_basis is None else
+        [_quantize(t / r, np.int8) for t, r in zip(n_basis, reach, strict=True)])
+    if k:
+        _narrow_targets(q, p_unit, np.asarray(bake.vertices), tolerance * size)
+    check_cancel(progress, total - 1, total)
+    return q
+
+
+def _narrow_targets(q: QuantizedHull, p_unit: np.ndarray, vertices: np.ndarray,
+                    limit: float) -> None:
+    """Write the targets that move the hull least as int8 (half the bytes of int16), as many
+    as keep every decoded vertex within ``limit`` (bisection on how many, smallest first)."""
+    amplitude = np.abs(q.weights).max(axis=0) * np.abs(p_unit).reshape(len(p_unit), -1).max(axis=1)
+    order = np.argsort(amplitude, kind="stable")
+    wide = list(q.position_targets)
+    narrow = [_quantize(t, np.int8) for t in p_unit]
+
+    def use(m: int) -> None:
+        q.position_targets = list(wide)
+        for t in order[:m]:
+            q.position_targets[t] = narrow[t]
+
+    lo, hi = 0, len(order)
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        use(mid)
+        if decoded_error(q, vertices) <= limit:
+            lo = mid
+        else:
+            hi = mid - 1
+    use(lo)
+
+
 def export_glb(path: str | Path, puppet: Puppet, bake: Bake, progress: Progress | None = None,
-               normals: bool = True) -> Path:
-    """Write ``bake`` of ``puppet`` to ``path`` (.glb). ``progress(done, total)`` is called per
-    frame; returning True cancels (raises Cancelled, nothing is written)."""
+               normals: bool = True, tolerance: float = MORPH_TOLERANCE) -> Path:
+    """Write ``bake`` of ``puppet`` to ``path`` (.glb). ``progress(done, total)`` is called
+    along the way; returning True cancels (raises Cancelled, nothing is written)."""
     w = _Writer()
     frames = bake.frame_count
-    rest = np.asarray(bake.rest_vertices, dtype=np.float64)
-    faces = np.asarray(bake.faces, dtype=np.uint32)
-    size = float(np.linalg.norm(rest.max(axis=0) - rest.min(axis=0))) or 1.0
-    rest_normals = vertex_normals(rest, faces)
-
-    attrs = G.Attributes(POSITION=w.accessor(rest.astype(np.float32), G.ARRAY_BUFFER, True),
-                         NORMAL=w.accessor(rest_normals.astype(np.float32), G.ARRAY_BUFFER)
+    faces = np.asarray(bake.faces)
+    n = len(bake.rest_vertices)
+    total = frames + 3
+    q = quantize_hull(bake, tolerance, normals, progress)
+    attrs = G.Attributes(POSITION=w.accessor(q.positions, G.ARRAY_BUFFER, True, True),
+                         NORMAL=w.accessor(q.normals, G.ARRAY_BUFFER, normalized=True)
                          if normals else None)
     hull = puppet.hull
-    if hull is not None and hull.colors is not None and len(hull.colors) == len(rest):
+    if hull is not None and hull.colors is not None and len(hull.colors) == n:
         # RGBA: 4-byte vertices keep the attribute aligned (RGB bytes would not be)
-        rgba = np.full((len(rest), 4), 255, dtype=np.uint8)
+        rgba = np.full((n, 4), 255, dtype=np.uint8)
         rgba[:, :3] = np.asarray(hull.colors, dtype=np.uint8)
         attrs.COLOR_0 = w.accessor(rgba, G.ARRAY_BUFFER, normalized=True)
-    indices = w.accessor(faces.reshape(-1), G.ELEMENT_ARRAY_BUFFER, bounds=True)
+    index_type = np.uint16 if n <= 65535 else np.uint32
+    indices = w.accessor(faces.reshape(-1).astype(index_type), G.ELEMENT_ARRAY_BUFFER,
+                         bounds=True)
     targets = []
-    total = frames * 2
-    for f in range(frames):
-        verts = bake.vertices[f].astype(np.float64)
-        target = G.Attributes(POSITION=w.delta_accessor(verts - rest, SPARSE_TOLERANCE * size))
-        if normals:
-            target.NORMAL = w.delta_accessor(vertex_normals(verts, faces) - rest_normals, 1e-4)
+    for k in range(len(q.position_targets)):
+        target = G.Attributes(POSITION=w.quantized_target(q.position_targets[k]))
+        if q.normal_targets is not None:
+            target.NORMAL = w.quantized_target(q.normal_targets[k])
         targets.append(target)
-        check_cancel(progress, f + 1, total)
     base = [1.0, 1.0, 1.0, 1.0] if attrs.COLOR_0 is not None else [0.8, 0.68, 0.55, 1.0]
     material = G.Material(name="clay", doubleSided=True,
                           pbrMetallicRoughness=G.PbrMetallicRoughness(
                               baseColorFactor=base, metallicFactor=0.0, roughnessFactor=0.8))
-    first = [0.0] * frames
-    first[0] = 1.0
+    k = len(targets)
     meshes = [G.Mesh(name="hull", primitives=[G.Primitive(attributes=attrs, indices=indices,
-                                                          material=0, targets=targets)],
-                     weights=first, extras={"targetNames": [f"frame_{f:04d}"
-                                                            for f in range(frames)]})]
-    # node 0 carries the whole-puppet motion; the hull and the rig hang below it
-    nodes = [G.Node(name=bake.name, children=[1]), G.Node(name="hull", mesh=0)]
+                                                          material=0, targets=targets or None)],
+                     weights=[float(v) for v in q.weights[0]] if k else None,
+                     extras={"targetNames": [f"basis_{i:02d}" for i in range(k)],
+                             "morphTolerance": tolerance})]
+    # node 0 carries the whole-puppet motion; the hull and the rig hang below it. The hull
+    # node's uniform scale and translation dequantize its positions (KHR_mesh_quantization)
+    nodes = [G.Node(name=bake.name, children=[1]),
+             G.Node(name="hull", mesh=0, scale=[q.scale] * 3,
+                    translation=[float(v) for v in q.offset])]
     scene_nodes = [0]
 
     # one input accessor for every channel: frame f at f / fps
     times = w.accessor(bake.times().astype(np.float32), bounds=True)
-    samplers = [G.AnimationSampler(input=times, output=_weights_track(w, frames),
-                                   interpolation="LINEAR")]
-    channels = [G.AnimationChannel(sampler=0, target=G.AnimationChannelTarget(node=1,
-                                                                              path="weights"))]
-    _animate_trs(w, bake.model, 0, nodes, samplers, channels)
+    samplers: list[G.AnimationSampler] = []
+    channels: list[G.AnimationChannel] = []
+    if k:
+        samplers.append(G.AnimationSampler(input=times, output=w.accessor(q.weights.reshape(-1)),
+                                           interpolation="LINEAR"))
+        channels.append(G.AnimationChannel(sampler=0, target=G.AnimationChannelTarget(
+            node=1, path="weights")))
+    _animate_trs(w, bake.model, 0, nodes, samplers, channels, times)
     skins: list[G.Skin] = []
     ids = [int(e) for e in bake.element_ids]
     if ids:
-        _add_rig(w, puppet.rig, bake, ids, nodes, meshes, skins, samplers, channels, scene_nodes)
-    check_cancel(progress, frames + frames // 2, total)
+        _add_rig(w, puppet.rig, bake, ids, nodes, meshes, skins, samplers, channels, scene_nodes,
+                 times)
 
     gltf = G.GLTF2(asset=G.Asset(version="2.0", generator=GENERATOR),
+                   extensionsUsed=[QUANTIZATION], extensionsRequired=[QUANTIZATION],
                    scene=0, scenes=[G.Scene(name=bake.name, nodes=scene_nodes)], nodes=nodes,
                    meshes=meshes, materials=[material], skins=skins,
                    animations=[G.Animation(name="take", samplers=samplers, channels=channels,
@@ -290,17 +505,9 @@ def export_glb(path: str | Path, puppet: Puppet, bake: Bake, progress: Progress 
     return atomic_write_bytes(path, data, keep_backup=False)
 
 
-def _weights_track(w: _Writer, frames: int) -> int:
-    """The morph weights output: keyframe f holds weight 1 on target f and 0 on the others,
-    i.e. the identity matrix flattened (frames × frames). Only its diagonal is non-zero, so it is
-    written sparse — O(frames) bytes where a dense track grows with the square of the take."""
-    diagonal = np.arange(frames, dtype=np.int64) * (frames + 1)  # row f, column f
-    return w.sparse_accessor(frames * frames, diagonal, np.ones(frames, np.float32))
-
-
 def _add_rig(w: _Writer, rig: Rig, bake: Bake, ids: list[int], nodes: list[G.Node],
              meshes: list[G.Mesh], skins: list[G.Skin], samplers: list[G.AnimationSampler],
-             channels: list[G.AnimationChannel], scene_nodes: list[int]) -> None:
+             channels: list[G.AnimationChannel], scene_nodes: list[int], times: int) -> None:
     rest = element_rest_frames(rig, ids)
     parent_of = element_parents(rig, ids)
     index = {e: i for i, e in enumerate(ids)}
@@ -320,7 +527,7 @@ def _add_rig(w: _Writer, rig: Rig, bake: Bake, ids: list[int], nodes: list[G.Nod
         nodes.append(G.Node(name=name, translation=[float(v) for v in rest_local[e, :3, 3]],
                             rotation=[float(v) for v in quat],
                             children=[first_joint + c for c, p in enumerate(parents) if p == e]))
-        _animate_trs(w, local[:, e], first_joint + e, nodes, samplers, channels)
+        _animate_trs(w, local[:, e], first_joint + e, nodes, samplers, channels, times)
     # inverse bind matrices: glTF stores column-major, so write each transpose's rows
     joints = [root, *range(first_joint, first_joint + len(ids))]
     ibm = np.concatenate([np.eye(4)[None], np.linalg.inv(rest)]).transpose(0, 2, 1)
@@ -330,16 +537,17 @@ def _add_rig(w: _Writer, rig: Rig, bake: Bake, ids: list[int], nodes: list[G.Nod
 
 
 def _animate_trs(w: _Writer, mats: np.ndarray, node: int, nodes: list[G.Node],
-                 samplers: list[G.AnimationSampler], channels: list[G.AnimationChannel]) -> None:
+                 samplers: list[G.AnimationSampler], channels: list[G.AnimationChannel],
+                 times: int) -> None:
     """Translation and rotation channels of one node from (F, 4, 4) rigid local transforms
-    (on the shared clock of sampler 0); the node's static TRS is frame 0."""
+    (on the shared clock ``times``); the node's static TRS is frame 0."""
     translation = mats[:, :3, 3].astype(np.float32)
     rotation = _continuous_quats(mats[:, :3, :3]).astype(np.float32)
     if nodes[node].translation is None:
         nodes[node].translation = [float(v) for v in translation[0]]
         nodes[node].rotation = [float(v) for v in rotation[0]]
     for path, values in (("translation", translation), ("rotation", rotation)):
-        samplers.append(G.AnimationSampler(input=samplers[0].input, output=w.accessor(values),
+        samplers.append(G.AnimationSampler(input=times, output=w.accessor(values),
                                            interpolation="LINEAR"))
         channels.append(G.AnimationChannel(sampler=len(samplers) - 1,
                                            target=G.AnimationChannelTarget(node=node, path=path)))
