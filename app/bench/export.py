@@ -44,8 +44,9 @@ def run(as_json: bool) -> int:
     with tempfile.TemporaryDirectory() as folder:
         for name, write in (("glb", export_glb), ("bvh", export_bvh)):
             t = time.perf_counter()
-            write(Path(folder) / f"frog.{name}", puppet, bake)
-            results[name] = {"seconds": time.perf_counter() - t}
+            out = write(Path(folder) / f"frog.{name}", puppet, bake)
+            results[name] = {"seconds": time.perf_counter() - t,
+                             "mb": out.stat().st_size / 1e6}
         try:
             from app.widgets.video_export import export_video
 
@@ -60,8 +61,11 @@ def run(as_json: bool) -> int:
             if key != "bake":
                 total = results["bake"]["seconds"] + r["seconds"]
                 r["with_bake_ratio"] = SECONDS / total
+    # the file's size per minute of take (the goal: at most 40 MB for the frog)
+    glb_mb_per_minute = results["glb"]["mb"] * 60.0 / bake.duration
     out = {"take_seconds": SECONDS, "fps": FPS, "frames": bake.frame_count,
-           "size": f"{SIZE[0]}x{SIZE[1]}", "results": results}
+           "size": f"{SIZE[0]}x{SIZE[1]}", "glb_mb_per_minute": glb_mb_per_minute,
+           "results": results}
     if as_json:
         print(json.dumps(out))
     else:
@@ -75,4 +79,5 @@ def run(as_json: bool) -> int:
                 else ""
             print(f"  {key:5s} {r['seconds']:7.2f} s  {r['ratio_to_real_time']:6.2f}x real time"
                   f"{extra}")
+        print(f"  GLB size {glb_mb_per_minute:.1f} MB per minute of take (goal <= 40)")
     return 0

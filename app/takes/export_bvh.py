@@ -2,11 +2,15 @@
 
 - ROOT ``puppet`` carries the whole-puppet motion (6 channels).
 - Every bone and box is a JOINT named like the element; its parent follows the connection's
-  links. A link's child sits at the link's pivot and has 3 rotation channels (its position
-  then follows from the parent exactly, because the child turns about that pivot); the root
-  element of each connection, and a child on a translation link, has 6 channels with a zero
-  OFFSET, so their positions are written out (both readings of BVH position channels —
-  "added to OFFSET" and "replacing it" — give the same pose).
+  links, and its OFFSET is the rig's real rest-pose bone vector: its head (a bone's tail, a
+  box's centre; a link's child sits at the link's pivot) minus its parent's head — for the
+  first joint of a chain, minus the puppet's origin. End Sites reach to a bone's end.
+- A link's child has 3 rotation channels: its position follows from the parent exactly,
+  because the child turns about that pivot. The first element of each connection, and a
+  child on a translation link, also moves, so it has 6 channels; its position channels hold
+  its whole position in the parent's frame (the common reading, Blender's and bvhio's: they
+  replace the OFFSET, which they equal at rest, so a reader using only the root's
+  positions still gets the rest skeleton).
 - Rotations are ``Zrotation Xrotation Yrotation`` in degrees (R = Rz · Rx · Ry), rest
   orientation identity, units of the puppet file; ``Frame Time`` is 1 / fps.
 
@@ -40,6 +44,12 @@ class BvhJoint:
     head: np.ndarray  # rest position in the puppet frame
     positions: bool  # 6 channels (True) or 3
     end: np.ndarray | None = None  # End Site (rest position) for leaves
+
+    def rest_offset(self, joints: list[BvhJoint]) -> np.ndarray:
+        """The OFFSET: the rest-pose vector from the parent's head to this joint's head."""
+        if self.parent < 0:
+            return np.zeros(3)
+        return self.head - joints[self.parent].head
 
 
 def bvh_joints(rig: Rig, ids: list[int]) -> list[BvhJoint]:
@@ -116,8 +126,7 @@ def bvh_text(bake: Bake, joints: list[BvhJoint], progress: Progress | None = Non
     def write(j: int, depth: int) -> None:
         joint = joints[j]
         pad = "  " * depth
-        offset = (np.zeros(3) if joint.positions or joint.parent < 0
-                  else joint.head - joints[joint.parent].head)
+        offset = joint.rest_offset(joints)
         lines.append(f"{pad}{'ROOT' if j == 0 else 'JOINT'} {joint.name}")
         lines.append(f"{pad}{{")
         lines.append(f"{pad}  OFFSET {' '.join(_fmt(v) for v in offset)}")
