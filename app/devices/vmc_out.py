@@ -7,8 +7,13 @@ Each bundle holds:
   from the studio's right-handed frame, quaternions are x, y, z, w):
   ``/VMC/Ext/OK 1``, ``/VMC/Ext/T time``, ``/VMC/Ext/Root/Pos "root" p q`` (whole-puppet
   motion), ``/VMC/Ext/Bone/Pos NAME p q`` for every puppet part mapped to a humanoid bone
-  (``humanoid`` = {element name: "Jaw", ...}), ``/VMC/Ext/Blend/Val NAME v`` per blend value
-  then ``/VMC/Ext/Blend/Apply``. The mouth aperture goes out as the VRM blend shape "A".
+  (``humanoid`` = {part name: "Jaw", ...}; the names are Unity's HumanBodyBones, as VMC uses
+  them: :data:`HUMANOID_BONES`), ``/VMC/Ext/Blend/Val NAME v`` per blend value then
+  ``/VMC/Ext/Blend/Apply``. The mouth aperture goes out as the VRM blend shape "A".
+  A bone's pose is local, as a humanoid receiver applies it: its rotation from rest relative
+  to its parent part's (the puppet's for a chain's first part; the whole-puppet motion is
+  Root/Pos), and its head's position in the parent's frame (the part's head when no rig
+  geometry is given).
 - the plain namespace for non-humanoid parts (studio frame, right-handed, w x y z):
   ``/puppet/part/NAME px py pz qw qx qy qz`` for every bone and box, ``/puppet/blend/NAME v``,
   ``/puppet/time t``.
@@ -27,6 +32,15 @@ from scipy.spatial.transform import Rotation
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 39539  # the VMC performer port most receivers listen on
 VRM_MOUTH = "A"
+# Unity's HumanBodyBones (VMC's /VMC/Ext/Bone/Pos names), in Unity's order
+HUMANOID_BONES = (
+    "Hips", "LeftUpperLeg", "RightUpperLeg", "LeftLowerLeg", "RightLowerLeg", "LeftFoot",
+    "RightFoot", "Spine", "Chest", "UpperChest", "Neck", "Head", "LeftShoulder",
+    "RightShoulder", "LeftUpperArm", "RightUpperArm", "LeftLowerArm", "RightLowerArm",
+    "LeftHand", "RightHand", "LeftToes", "RightToes", "LeftEye", "RightEye", "Jaw",
+    *(f"{side}{finger}{joint}" for side in ("Left", "Right")
+      for finger in ("Thumb", "Index", "Middle", "Ring", "Little")
+      for joint in ("Proximal", "Intermediate", "Distal")))
 
 
 def _message(address: str, *args) -> object:
@@ -48,20 +62,95 @@ def to_unity(position: np.ndarray, quat_xyzw: np.ndarray) -> tuple[list[float], 
     return [-float(position[0]), float(position[1]), float(position[2])], [x, -y, -z, w]
 
 
+def check_bone_map(humanoid: Mapping[str, str]) -> str | None:
+    """None when ``humanoid`` (part name → bone) is usable, else the one-line problem: an
+    unknown bone name, or one bone given to two parts."""
+    seen: dict[str, str] = {}
+    for part, bone in humanoid.items():
+        if bone not in HUMANOID_BONES:
+            return f"{bone!r} (for {part}) is not a humanoid bone name"
+        if bone in seen:
+            return f"{bone} is given to both {seen[bone]} and {part}"
+        seen[bone] = part
+    return None
+
+
+def suggested_bone_map(part_names: Mapping[int, str] | list[str]) -> dict[str, str]:
+    """A first map for a puppet nobody has mapped yet: the lower jaw — a part called jaw,
+    else the lower lip's middle — drives "Jaw", a part called head drives "Head"."""
+    names = list(part_names.values()) if isinstance(part_names, Mapping) else list(part_names)
+    by_key = {n.lower().replace(" ", "_"): n for n in names}
+    out: dict[str, str] = {}
+    for bone, keys in (("Jaw", ("jaw", "lower_lip_middle")), ("Head", ("head",))):
+        match = next((by_key[k] for k in keys if k in by_key), None)
+        if match is not None:
+            out[match] = bone
+    return out
+
+
+def rig_geometry(rig) -> tuple[dict[int, int], dict[int, np.ndarray]]:
+    """(element → parent element, element → rest head) of ``rig``: the parent from the
+    links (the first link naming a child wins, never closing a loop), the head a bone's tail
+    or a box's centre."""
+    parent: dict[int, int] = {}
+    for link_id in sorted(rig.links):
+        link = rig.links[link_id]
+        if link.child in parent or link.parent == link.child:
+            continue
+        p = link.parent
+        while p in parent and p != link.child:
+            p = parent[p]
+        if p != link.child:
+            parent[int(link.child)] = int(link.parent)
+    heads = {int(b): np.asarray(bone.tail, dtype=np.float64) for b, bone in rig.bones.items()}
+    heads.update({int(b): np.asarray(box.center, dtype=np.float64)
+                  for b, box in rig.boxes.items()})
+    return parent, heads
+
+
 class VmcSender:
-    """``send_frame`` builds and sends one bundle; ``part_names`` maps element ids to names."""
+    """``send_frame`` builds and sends one bundle; ``part_names`` maps element ids to names,
+    ``parents`` / ``heads`` (:func:`rig_geometry`) make the humanoid bones' poses local."""
 
     def __init__(self, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT,
                  part_names: Mapping[int, str] | None = None,
                  humanoid: Mapping[str, str] | None = None, vmc: bool = True,
-                 plain: bool = True) -> None:
+                 plain: bool = True, parents: Mapping[int, int] | None = None,
+                 heads: Mapping[int, np.ndarray] | None = None) -> None:
         if not 0 < port < 65536:
             raise ValueError(f"port {port} is not a UDP port")
+        problem = check_bone_map(humanoid or {})
+        if problem is not None:
+            raise ValueError(problem)
         self.client = SimpleUDPClient(host, port)
         self.part_names = dict(part_names or {})
         self.humanoid = dict(humanoid or {})
+        self.parents = dict(parents or {})
+        self.heads = dict(heads or {})
         self.vmc, self.plain = vmc, plain
         self.sent = 0
+
+    def _bone_poses(self, element_ids: list[int], transforms: np.ndarray):
+        """(bone, local position, local xyzw quaternion) of every mapped part."""
+        index = {e: i for i, e in enumerate(element_ids)}
+
+        def posed(e: int) -> tuple[np.ndarray, np.ndarray]:
+            T = transforms[index[e]]
+            head = self.heads.get(e, np.zeros(3))
+            return T[:3, :3], T[:3, :3] @ head + T[:3, 3]
+
+        out = []
+        for e in element_ids:
+            bone = self.humanoid.get(self.part_names.get(e, f"part{e}"))
+            if not bone:
+                continue
+            rot, pos = posed(e)
+            p = self.parents.get(e)
+            if p is not None and p in index:
+                p_rot, p_pos = posed(p)
+                rot, pos = p_rot.T @ rot, p_rot.T @ (pos - p_pos)
+            out.append((bone, pos, Rotation.from_matrix(rot).as_quat()))
+        return out
 
     def bundle(self, t: float, element_ids: np.ndarray, transforms: np.ndarray,
                puppet_transform: np.ndarray, blends: Mapping[str, float]):
@@ -77,11 +166,10 @@ class VmcSender:
             b.add_content(_message("/VMC/Ext/T", float(t)))
             p, q = to_unity(*_pose(world))
             b.add_content(_message("/VMC/Ext/Root/Pos", "root", *p, *q))
-            for name, pos, quat in parts:
-                bone = self.humanoid.get(name)
-                if bone:
-                    p, q = to_unity(pos, quat)
-                    b.add_content(_message("/VMC/Ext/Bone/Pos", bone, *p, *q))
+            ids = [int(e) for e in np.asarray(element_ids).tolist()]
+            for bone, pos, quat in self._bone_poses(ids, np.asarray(transforms, np.float64)):
+                p, q = to_unity(pos, quat)
+                b.add_content(_message("/VMC/Ext/Bone/Pos", bone, *p, *q))
             for name, value in blends.items():
                 key = VRM_MOUTH if name == "mouth" else name
                 b.add_content(_message("/VMC/Ext/Blend/Val", key, float(value)))

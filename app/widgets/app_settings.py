@@ -66,6 +66,9 @@ LIVE_OUT_HOST = _declare("output/vmc_host", str, "127.0.0.1",
                          "where the VMC/OSC stream goes (a receiver such as a VMC performer)")
 LIVE_OUT_PORT = _declare("output/vmc_port", int, 39540,
                          "UDP port of the VMC/OSC receiver (39540: the VMC performer side)")
+VMC_BONE_MAPS = _declare("output/vmc_bone_maps", str, "{}",
+                         "JSON: puppet name → {part name: humanoid bone} sent as "
+                         "/VMC/Ext/Bone/Pos (Options → VMC Bone Map…)")
 PUPPET_MOTION = _declare("performance/puppet_motion", bool, False,
                          "the glove's position and orientation move the whole puppet")
 GLOVE_DEVICE = _declare("input/device", str, "simulated",

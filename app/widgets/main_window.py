@@ -425,6 +425,12 @@ class MainWindow(QMainWindow):
         self.live_out_action.setChecked(
             bool(app_settings.value(self.settings, app_settings.LIVE_OUT_ENABLED)))
         options_menu.addAction(self.live_out_action)
+        self.vmc_bone_map_action = self._action(
+            "vmcBoneMapAction", self.tr("VMC &Bone Map…"),
+            self.tr("Which puppet part drives which humanoid bone of a VMC receiver "
+                    "(sent as /VMC/Ext/Bone/Pos while streaming)"),
+            lambda: self.open_vmc_bone_map())
+        options_menu.addAction(self.vmc_bone_map_action)
         self.motion_action = self._action(
             "puppetMotionAction", self.tr("Whole-puppet &motion"),
             self.tr("While performing, the glove's position and orientation move and turn the "
@@ -747,16 +753,33 @@ class MainWindow(QMainWindow):
         """A VMC/OSC sender for the performance when streaming is on, else None."""
         if not self.live_out_action.isChecked():
             return None
-        from app.devices.vmc_out import VmcSender, part_names_for
+        from app.devices.vmc_out import VmcSender, part_names_for, rig_geometry
+        from app.widgets.vmc_bone_map import load_bone_map
 
         host = str(app_settings.value(self.settings, app_settings.LIVE_OUT_HOST))
         port = int(app_settings.value(self.settings, app_settings.LIVE_OUT_PORT))
+        names = part_names_for(self.puppet.rig)
+        humanoid = load_bone_map(self.settings, self.puppet.name or "puppet",
+                                 list(names.values()))
+        parents, heads = rig_geometry(self.puppet.rig)
         try:
-            return VmcSender(host, port, part_names_for(self.puppet.rig))
+            return VmcSender(host, port, names, humanoid=humanoid, parents=parents,
+                             heads=heads)
         except (OSError, ValueError) as error:
             self.statusBar().showMessage(
                 self.tr("Cannot stream to {0}:{1}: {2}").format(host, port, error), 8000)
             return None
+
+    def open_vmc_bone_map(self) -> None:
+        """Options → VMC Bone Map…: edit this puppet's map; a running stream takes it now."""
+        from app.devices.vmc_out import part_names_for
+        from app.widgets.vmc_bone_map import edit_bone_map
+
+        names = list(part_names_for(self.puppet.rig).values())
+        if edit_bone_map(self.settings, self.puppet.name or "puppet", names, self) is None:
+            return
+        if self.live is not None and self.live_out_action.isChecked():
+            self.live.submit(SetLiveOut(self._live_out_sender()))
 
     def _on_live_out_toggled(self, on: bool) -> None:
         self.settings.setValue(app_settings.LIVE_OUT_ENABLED, on)
