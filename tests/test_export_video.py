@@ -5,9 +5,10 @@ from __future__ import annotations
 import imageio.v2 as imageio
 import numpy as np
 import pytest
+from conftest import PUPPETS
 from takes_support import baked, frog
 
-from app.takes.bake import Cancelled
+from app.takes.bake import Bake, Cancelled
 from app.takes.export_video import parse_size
 from app.widgets.video_export import export_video
 
@@ -46,3 +47,57 @@ def test_bad_sizes_are_refused(tmp_path):
         parse_size("big")
     with pytest.raises(ValueError, match="even"):
         export_video(tmp_path / "odd.mp4", frog(), baked(1.0), (161, 120))
+
+
+def _rest_bake(hull) -> Bake:
+    rest = np.asarray(hull.vertices, dtype=np.float64)
+    return Bake(30.0, np.zeros(0, np.int64), np.zeros((1, 0, 4, 4)),
+                rest[None].astype(np.float32), np.asarray(hull.faces), rest)
+
+
+def test_a_frame_looks_as_the_main_view_shows_the_puppet(qtbot, tmp_path, monkeypatch):
+    """Camera (after the user turned it) and floor grid: the exported frame of the rest pose
+    is the main view's own picture, pixel for pixel within rounding."""
+    from PySide6.QtWidgets import QMessageBox
+    from scene_support import pixels
+
+    from app.model.io.puppet_xml import load_puppet
+    from app.widgets.main_window import MainWindow
+    from app.widgets.video_export import view_look
+
+    monkeypatch.setattr("app.widgets.main_window.QMessageBox.question",
+                        lambda *a, **k: QMessageBox.StandardButton.Discard)
+    window = MainWindow()
+    qtbot.addWidget(window)
+    window.resize(1000, 700)
+    window.set_puppet(load_puppet(PUPPETS / "frog.xml"))
+    window.show()
+    qtbot.waitExposed(window)
+    view = window.viewport
+    view.camera.orbit(0.5, 0.2)  # the user turned the view and came closer
+    view.camera.zoom(0.8)
+    for floor in (True, False):
+        view.set_floor_visible(floor)
+        shown = pixels(view.grabFramebuffer()).astype(float)
+        h, w = shown.shape[:2]
+        out = export_video(tmp_path / f"look{floor}.png", window.puppet,
+                           _rest_bake(window.puppet.hull), (w, h), look=view_look(view))
+        frame = imageio.imread(sorted(out.glob("*.png"))[0]).astype(float)
+        assert np.abs(frame - shown).mean() < 1.0, floor
+        if floor:
+            with_floor = frame
+    # the floor really is in the picture (and goes with the view's switch)
+    assert np.abs(with_floor - frame).max(axis=2).mean() > 0.005
+
+
+def test_a_narrower_video_keeps_the_sides_the_view_shows():
+    from app.widgets.camera import OrbitCamera
+    from app.widgets.video_export import ViewLook, video_camera
+
+    camera = OrbitCamera()
+    wide = ViewLook(camera=camera, aspect=2.0)
+    same = video_camera(wide, 2.0)
+    assert same.fov_y == pytest.approx(camera.fov_y) and same is not camera
+    narrow = video_camera(wide, 1.0)
+    assert narrow.fov_x(1.0) == pytest.approx(camera.fov_x(2.0))
+    assert video_camera(ViewLook(), 1.0) is None  # no view: frame the take

@@ -174,9 +174,10 @@ def show_export_error(parent: QWidget | None, options: ExportOptions, message: s
 
 
 def run_export(parent: QWidget | None, puppet: Puppet, make_take: Callable[[], PerformanceTake],
-               options: ExportOptions) -> Path | None:
+               options: ExportOptions, look=None) -> Path | None:
     """Export with a progress dialog; returns what was written, or None (cancelled, failed:
-    then nothing is on disk and the user has been told why)."""
+    then nothing is on disk and the user has been told why). ``look``
+    (``app.widgets.video_export.ViewLook``, the main view's) is how a video is framed."""
     problem = _problem(options)
     if problem is not None:
         show_export_error(parent, options, problem)
@@ -202,7 +203,7 @@ def run_export(parent: QWidget | None, puppet: Puppet, make_take: Callable[[], P
             show_export_error(parent, options, _describe(job.error))
             return None
         if isinstance(job.result, Bake):
-            return _render_video(parent, puppet, job.result, options, dialog)
+            return _render_video(parent, puppet, job.result, options, dialog, look)
         return target_path(options)
     finally:
         job.stop()
@@ -235,7 +236,7 @@ def _wait(job: BackgroundJob, dialog: QProgressDialog) -> None:
 
 
 def _render_video(parent, puppet: Puppet, bake: Bake, options: ExportOptions,
-                  dialog: QProgressDialog) -> Path | None:
+                  dialog: QProgressDialog, look=None) -> Path | None:
     """Render the frames here (OpenGL lives on the GUI thread), letting the event loop run
     after each one so the window repaints and Cancel is heard."""
     from app.widgets.take_jobs import BAKE_SHARE
@@ -250,7 +251,7 @@ def _render_video(parent, puppet: Puppet, bake: Bake, options: ExportOptions,
         return dialog.wasCanceled()
 
     try:
-        return export_video(options.path, puppet, bake, options.size, progress)
+        return export_video(options.path, puppet, bake, options.size, progress, look)
     except Cancelled:
         return None
     except (ValueError, OSError, RuntimeError) as error:

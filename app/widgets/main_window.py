@@ -937,12 +937,14 @@ class MainWindow(QMainWindow):
         """Export what the timeline plays (``app.widgets.take_jobs.ExportOptions``) with a
         progress dialog that can be cancelled. Returns what was written, or None."""
         from app.widgets.export_dialog import run_export
+        from app.widgets.video_export import view_look
 
         source = self.timeline_dock.take_factory()
         if source is None:
             return None
         self.timeline_dock.pause()
-        written = run_export(self, self.puppet, source[1], options)
+        # a video is framed as the main view shows the puppet (camera, floor grid)
+        written = run_export(self, self.puppet, source[1], options, view_look(self.viewport))
         if written is not None:
             self.statusBar().showMessage(self.tr("Exported {0}").format(written.name), 6000)
         return written

@@ -1,5 +1,6 @@
 """Offscreen rendering of the hull for video / PNG export: the main view's look (gradient,
-lit hull, vertex colours) drawn into a framebuffer object, no window.
+lit hull, vertex colours, the floor grid under the puppet) drawn into a framebuffer object,
+no window.
 
 Needs a real X server with OpenGL (Xvfb + Mesa in tests): ``QT_QPA_PLATFORM=offscreen``
 cannot create GL contexts. A QGuiApplication must exist (one is made when missing).
@@ -18,8 +19,20 @@ from PySide6.QtOpenGL import QOpenGLFramebufferObject, QOpenGLFramebufferObjectF
 from app.model.io.mesh_io import vertex_normals
 from app.model.puppet import Hull
 from app.widgets.camera import OrbitCamera
-from app.widgets.gl_mesh import GLMesh, GLSetupError, ShaderProgram, draw_gradient_background
-from app.widgets.viewport import BACKGROUND_BOTTOM, BACKGROUND_TOP, KEY_LIGHT, hull_colors
+from app.widgets.gl_mesh import (
+    GLMesh,
+    GLSetupError,
+    ShaderProgram,
+    draw_gradient_background,
+    grid_lines,
+)
+from app.widgets.viewport import (
+    BACKGROUND_BOTTOM,
+    BACKGROUND_TOP,
+    GRID_COLOR,
+    KEY_LIGHT,
+    hull_colors,
+)
 from app.widgets.virtual_display import ensure_display
 
 MAX_SIZE = 8192
@@ -33,12 +46,23 @@ def ensure_gui_app() -> QGuiApplication:
     return QGuiApplication([])
 
 
+def floor_grid(bounds: np.ndarray) -> tuple[np.ndarray, float]:
+    """(centre, radius) of the floor grid for a hull's (2, 3) bounds — the main view's rule:
+    centred under the box, touching its lowest point, as wide as its diagonal."""
+    lo, hi = np.asarray(bounds, dtype=np.float64)
+    center = (lo + hi) / 2.0
+    center[1] = lo[1]
+    return center, max(float(np.linalg.norm(hi - lo)), 1e-6)
+
+
 class OffscreenRenderer:
-    """``render(vertices, model)`` → (H, W, 3) uint8 RGB of the hull, framed like the main
-    view (the camera frames the whole take's bounds once, so the puppet never jumps)."""
+    """``render(vertices, model)`` → (H, W, 3) uint8 RGB of the hull, with the main view's
+    look: ``camera`` (a copy of the view's; by default one framing the hull) and, when
+    ``floor`` = (centre, radius) is given, the floor grid drawn as the view draws it."""
 
     def __init__(self, hull: Hull, width: int, height: int, samples: int = 4,
-                 camera: OrbitCamera | None = None) -> None:
+                 camera: OrbitCamera | None = None,
+                 floor: tuple[np.ndarray, float] | None = None) -> None:
         if not (0 < width <= MAX_SIZE and 0 < height <= MAX_SIZE):
             raise ValueError(f"the render size must be 1..{MAX_SIZE} pixels each way")
         ensure_gui_app()
@@ -65,10 +89,14 @@ class OffscreenRenderer:
         if not (self.fbo.isValid() and self.resolve.isValid()):
             raise GLSetupError("cannot create the framebuffer to render into")
         self.faces = np.asarray(hull.faces, dtype=np.int64)
-        self.programs = {name: ShaderProgram(name) for name in ("background", "hull")}
+        self.programs = {name: ShaderProgram(name) for name in ("background", "hull", "grid")}
         verts = np.asarray(hull.vertices, dtype=np.float64)
         self.mesh = GLMesh(verts, vertex_normals(verts, self.faces), self.faces,
                            colors=hull_colors(hull))
+        self.floor = None if floor is None else (np.asarray(floor[0], np.float64),
+                                                 float(floor[1]))
+        self.grid = None if self.floor is None else GLMesh(
+            grid_lines(self.floor[0], self.floor[0][1], self.floor[1]), mode=GL.GL_LINES)
         self.empty_vao = GL.glGenVertexArrays(1)
         self.camera = camera or OrbitCamera()
         if camera is None:
@@ -104,6 +132,22 @@ class OffscreenRenderer:
         hull.set_matrix3("u_normal_matrix", model_view[:3, :3])  # rigid: no inverse needed
         hull.set_vec3("u_key_direction", KEY_LIGHT)
         self.mesh.draw()
+        if self.grid is not None and self.floor is not None:
+            # as the main view: the world's floor (not moved by the puppet's motion), drawn
+            # last and blended so it never hides the puppet's feet
+            GL.glEnable(GL.GL_BLEND)
+            GL.glBlendFunc(GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA)
+            GL.glDepthMask(GL.GL_FALSE)
+            grid = self.programs["grid"]
+            grid.use()
+            grid.set_matrix4("u_model_view", view)
+            grid.set_matrix4("u_projection", self.camera.projection_matrix(self.aspect))
+            grid.set_vec3("u_color", GRID_COLOR)
+            grid.set_vec3("u_center", self.floor[0])
+            grid.set_float("u_radius", self.floor[1])
+            self.grid.draw()
+            GL.glDepthMask(GL.GL_TRUE)
+            GL.glDisable(GL.GL_BLEND)
         GL.glUseProgram(0)
         self.fbo.release()
         QOpenGLFramebufferObject.blitFramebuffer(self.resolve, self.fbo)
@@ -120,6 +164,8 @@ class OffscreenRenderer:
             return
         self.context.makeCurrent(self.surface)
         self.mesh.delete()
+        if self.grid is not None:
+            self.grid.delete()
         for program in self.programs.values():
             program.delete()
         GL.glDeleteVertexArrays(1, np.asarray([self.empty_vao], dtype=np.uint32))

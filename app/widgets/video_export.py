@@ -1,31 +1,77 @@
 """Video and PNG-sequence export of a baked take: frames rendered offscreen with the main
 view's look (``app.widgets.offscreen_render``, OpenGL through Qt) and written by the Qt-free
-writers in ``app.takes.export_video``."""
+writers in ``app.takes.export_video``.
+
+The look is the main view's (:func:`view_look`): its camera — where it looks from, how near,
+its field of view; a video narrower than the view widens the field so it still shows all the
+view shows — and its floor grid when the view shows it. Without a view (the command line) the
+default camera frames the whole take and the floor is drawn, as the main view starts.
+"""
 
 from __future__ import annotations
 
+import copy
+import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from app.takes.bake import Bake, Progress
 from app.takes.export_video import write_mp4, write_png_sequence
-from app.widgets.offscreen_render import OffscreenRenderer, take_bounds
+from app.widgets.camera import OrbitCamera
+from app.widgets.offscreen_render import OffscreenRenderer, floor_grid, take_bounds
+
+
+@dataclass
+class ViewLook:
+    """What the video copies from a view: its camera (None: frame the take), the aspect it
+    was seen at, and whether the floor grid shows."""
+
+    camera: OrbitCamera | None = None
+    aspect: float = 16 / 9
+    floor: bool = True
+
+
+def view_look(viewport) -> ViewLook:
+    """A snapshot of ``viewport``'s look (a PuppetViewport: the main view)."""
+    width, height = max(1, viewport.width()), max(1, viewport.height())
+    return ViewLook(camera=copy.deepcopy(viewport.camera), aspect=width / height,
+                    floor=bool(viewport.floor_visible))
+
+
+def video_camera(look: ViewLook, aspect: float) -> OrbitCamera | None:
+    """The view's camera for a video of ``aspect``: the same eye, target and vertical field —
+    widened when the video is narrower than the view, so the sides the view shows stay in."""
+    if look.camera is None:
+        return None
+    camera = copy.deepcopy(look.camera)
+    if aspect < look.aspect:
+        half = math.atan(math.tan(camera.fov_y / 2.0) * look.aspect / aspect)
+        camera.fov_y = min(2.0 * half, math.radians(170.0))
+    return camera
 
 
 def export_video(path: str | Path, puppet, bake: Bake, size: tuple[int, int] = (640, 360),
-                 progress: Progress | None = None) -> Path:
-    """Render ``bake`` offscreen at ``size`` and write ``path``: ``.mp4`` → H.264 video at the
-    bake's fps; a folder name or ``.png`` → PNG sequence (``NAME.png`` → folder ``NAME/``)."""
+                 progress: Progress | None = None, look: ViewLook | None = None) -> Path:
+    """Render ``bake`` offscreen at ``size`` with ``look`` (the main view's; by default the
+    main view's starting look) and write ``path``: ``.mp4`` → H.264 video at the bake's fps; a
+    folder name or ``.png`` → PNG sequence (``NAME.png`` → folder ``NAME/``)."""
     target = Path(path)
     mp4 = target.suffix.lower() == ".mp4"
     if mp4 and (size[0] % 2 or size[1] % 2):
         raise ValueError(f"MP4 needs an even width and height, not {size[0]}x{size[1]}")
     if puppet.hull is None:
         raise ValueError("the puppet has no hull to render")
-    with OffscreenRenderer(puppet.hull, *size) as renderer:
-        renderer.frame_bounds(take_bounds(bake.vertices, bake.model,
-                                          stride=max(1, bake.frame_count // 60)))
+    look = look or ViewLook()
+    verts = np.asarray(puppet.hull.vertices, dtype=np.float64)
+    floor = floor_grid(np.array([verts.min(axis=0), verts.max(axis=0)])) if look.floor \
+        else None
+    camera = video_camera(look, size[0] / size[1])
+    with OffscreenRenderer(puppet.hull, *size, camera=camera, floor=floor) as renderer:
+        if camera is None:
+            renderer.frame_bounds(take_bounds(bake.vertices, bake.model,
+                                              stride=max(1, bake.frame_count // 60)))
 
         def render(f: int) -> np.ndarray:
             return renderer.render(bake.vertices[f], bake.model[f])
