@@ -1,6 +1,10 @@
 """Export speed as a ratio to real time: a take of the frog from the simulated glove is
 re-simulated (bake) and written as GLB, BVH and — when an X server with OpenGL is there —
-MP4. A ratio above 1 means faster than real time."""
+MP4. A ratio above 1 means faster than real time.
+
+Headline keys: ``mp4_with_bake_x_realtime`` — the take's length over the time to bake it and
+render + encode the MP4, as the studio's export does one after the other (goal: at least 1.5);
+``glb_mb_per_minute`` — the GLB's size per minute of take (goal: at most 40)."""
 
 from __future__ import annotations
 
@@ -63,9 +67,10 @@ def run(as_json: bool) -> int:
                 r["with_bake_ratio"] = SECONDS / total
     # the file's size per minute of take (the goal: at most 40 MB for the frog)
     glb_mb_per_minute = results["glb"]["mb"] * 60.0 / bake.duration
+    mp4 = results["mp4"]
     out = {"take_seconds": SECONDS, "fps": FPS, "frames": bake.frame_count,
            "size": f"{SIZE[0]}x{SIZE[1]}", "glb_mb_per_minute": glb_mb_per_minute,
-           "results": results}
+           "mp4_with_bake_x_realtime": mp4.get("with_bake_ratio"), "results": results}
     if as_json:
         print(json.dumps(out))
     else:
@@ -80,4 +85,6 @@ def run(as_json: bool) -> int:
             print(f"  {key:5s} {r['seconds']:7.2f} s  {r['ratio_to_real_time']:6.2f}x real time"
                   f"{extra}")
         print(f"  GLB size {glb_mb_per_minute:.1f} MB per minute of take (goal <= 40)")
+        if "with_bake_ratio" in mp4:
+            print(f"  MP4 with the bake {mp4['with_bake_ratio']:.2f}x real time (goal >= 1.5)")
     return 0
