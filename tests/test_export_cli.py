@@ -26,7 +26,8 @@ def test_export_glb_and_bvh(take_file, tmp_path, capsys):
     err = capsys.readouterr().err
     assert "simulating: 100%" in err and "15 frames at 15 fps" in err
     gltf = pygltflib.GLTF2().load(str(tmp_path / "f.glb"))
-    assert len(gltf.meshes[0].primitives[0].targets) == 15
+    times = gltf.accessors[gltf.animations[0].samplers[0].input]
+    assert times.count == 15 and gltf.meshes[0].primitives[0].targets  # 15 keyframes
     assert main(["export", str(FROG), "--take", str(take_file), "--out",
                  str(tmp_path / "f.bvh")]) == 0
     assert "Frames: 30" in (tmp_path / "f.bvh").read_text()

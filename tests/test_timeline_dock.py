@@ -191,7 +191,8 @@ def test_file_export_writes_a_glb_that_re_reads(window, qtbot, monkeypatch, tmp_
     assert out.is_file()
     gltf = pygltflib.GLTF2().load(str(out))
     hull = gltf.meshes[0]
-    assert len(hull.primitives[0].targets) == 30  # 1 s at 30 fps, one morph target a frame
+    # 1 s at 30 fps: 30 keyframes of the morph basis' weights
+    assert gltf.animations[0].extras["frames"] == 30 and hull.primitives[0].targets
     assert gltf.animations and "Exported frog-talk.glb" in window.statusBar().currentMessage()
 
 
