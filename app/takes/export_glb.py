@@ -221,8 +221,8 @@ def morph_basis(deltas: np.ndarray, tolerance: float) -> tuple[np.ndarray, np.nd
     singular vectors; the rank doubles while the tolerance is not met."""
     frames, n = deltas.shape[:2]
     flat = np.ascontiguousarray(deltas, dtype=np.float32).reshape(frames, 3 * n)
-    still = np.sqrt((deltas.astype(np.float64) ** 2).sum(axis=2)).max(axis=0) \
-        <= _STILL_SHARE * tolerance
+    reach = np.sqrt((flat.reshape(frames, n, 3) ** 2).sum(axis=2)).max(axis=0)
+    still = reach <= _STILL_SHARE * tolerance
     fit = flat.copy()
     fit.reshape(frames, n, 3)[:, still] = 0.0
     if not fit.any():
