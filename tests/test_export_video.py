@@ -73,6 +73,7 @@ def test_a_frame_looks_as_the_main_view_shows_the_puppet(qtbot, tmp_path, monkey
     window.set_puppet(load_puppet(PUPPETS / "frog.xml"))
     window.show()
     qtbot.waitExposed(window)
+    window.session.set_layer("rig_in_main_view", False)  # the final puppet, as the video
     view = window.viewport
     view.camera.orbit(0.5, 0.2)  # the user turned the view and came closer
     view.camera.zoom(0.8)
