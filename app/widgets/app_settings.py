@@ -20,8 +20,9 @@ APPLICATION = "Puppet Studio"
 SETTINGS_DIR_ENV = "PUPPET_STUDIO_SETTINGS_DIR"
 
 MAX_RECENT_FILES = 8
-# bump when docks/toolbars change so an old layout is not restored (2: the thesis docks)
-WINDOW_STATE_VERSION = 2
+# bump when docks/toolbars change so an old layout is not restored (2: the thesis docks,
+# 3: the Rig and Perform workspaces, each with its own state)
+WINDOW_STATE_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,14 @@ LIVE_OUT_PORT = _declare("output/vmc_port", int, 39540,
                          "UDP port of the VMC/OSC receiver (39540: the VMC performer side)")
 PUPPET_MOTION = _declare("performance/puppet_motion", bool, False,
                          "the glove's position and orientation move the whole puppet")
+WORKSPACE = _declare("ui/workspace", str, "rig",
+                      "the workspace shown: rig or perform (app.widgets.workspaces)")
+RIG_STATE = _declare("window/state_rig", QByteArray, None,
+                     "QMainWindow.saveState(WINDOW_STATE_VERSION) of the Rig workspace")
+PERFORM_STATE = _declare("window/state_perform", QByteArray, None,
+                         "QMainWindow.saveState(WINDOW_STATE_VERSION) of the Perform workspace")
+START_PAGE = _declare("ui/start_page", bool, True,
+                      "show the start page when the studio starts")
 GLOVE_DEVICE = _declare("input/device", str, "simulated",
                         "spec of the glove opened last (see app.devices.registry.open_device)")
 

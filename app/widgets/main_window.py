@@ -33,6 +33,7 @@ from PySide6.QtWidgets import (
     QMenu,
     QMessageBox,
     QProgressDialog,
+    QToolBar,
     QWidget,
 )
 
@@ -70,6 +71,7 @@ from app.widgets.scene.editor_viewport import create_editor_docks, create_main_v
 from app.widgets.session import EditMode, StudioSession
 from app.widgets.take_jobs import puppet_for_thread
 from app.widgets.worker import FrameSnapshot, PipelineThread
+from app.widgets.workspaces import Workspace, lay_out, saved_state, size_docks
 
 log = logging.getLogger(__name__)
 
@@ -135,6 +137,9 @@ class MainWindow(QMainWindow):
         self._calibration_seen = 0
         self._skin_recoveries_seen = 0  # the live performance's, when the status bar last said
         self._lost_warned = False
+        self.workspace = Workspace.from_setting(
+            app_settings.value(self.settings, app_settings.WORKSPACE))
+        self._layout_is_default = True  # sized again once shown (docks have no room before)
 
         self._create_central_view()
         self.setDockNestingEnabled(True)
@@ -143,6 +148,7 @@ class MainWindow(QMainWindow):
         self._create_docks()
         self._create_actions()
         self._create_menus()
+        self._create_workspace_bar()
         self._create_status_bar()
         self.setAcceptDrops(True)
         self.resize(1280, 800)
@@ -203,38 +209,66 @@ class MainWindow(QMainWindow):
     def all_docks(self) -> list[QDockWidget]:
         return [*self.editor_docks, *self.docks.values()]
 
+    def docks_by_name(self) -> dict[str, QDockWidget]:
+        return {dock.objectName(): dock for dock in self.all_docks()}
+
     def _default_layout(self) -> None:
-        """The first-start layout at 1280×800: rig docks left, input and skin right, the
-        three editing viewports in a row under the main view."""
-        left = Qt.DockWidgetArea.LeftDockWidgetArea
-        right = Qt.DockWidgetArea.RightDockWidgetArea
-        bottom = Qt.DockWidgetArea.BottomDockWidgetArea
-        d = self.docks
-        self.addDockWidget(left, d["skeletonDock"])
-        self.addDockWidget(left, d["linkOptionsDock"])
-        self.tabifyDockWidget(d["linkOptionsDock"], d["actionsDock"])
-        self.addDockWidget(right, d["dataGloveDock"])
-        self.addDockWidget(right, d["expressionsDock"])
-        self.tabifyDockWidget(d["dataGloveDock"], d["connectionMatrixDock"])
-        self.tabifyDockWidget(d["dataGloveDock"], d["skinSimulationDock"])
-        d["linkOptionsDock"].raise_()
-        d["dataGloveDock"].raise_()
-        previous = None
-        for dock in self.editor_docks:
-            if previous is None:
-                self.addDockWidget(bottom, dock)
-            else:
-                self.splitDockWidget(previous, dock, Qt.Orientation.Horizontal)
-            previous = dock
-        self.resizeDocks([d["skeletonDock"], d["dataGloveDock"]], [330, 340],
-                         Qt.Orientation.Horizontal)
-        self.resizeDocks([d["dataGloveDock"], d["expressionsDock"]], [520, 120],
-                         Qt.Orientation.Vertical)
-        # the timeline spans the bottom, under the editing viewports
-        self.addDockWidget(bottom, d["timelineDock"], Qt.Orientation.Vertical)
-        if self.editor_docks:
-            self.resizeDocks([*self.editor_docks[:1], d["timelineDock"]], [230, 150],
-                             Qt.Orientation.Vertical)
+        """The first-start layout of the current workspace (``app.widgets.workspaces``):
+        only its docks, sized for the window."""
+        lay_out(self, self.workspace, self.docks_by_name())
+        self._layout_is_default = True
+
+    def _create_workspace_bar(self) -> None:
+        """Rig | Perform, as Character Animator's Rig and Record: each shows only its docks."""
+        bar = QToolBar(self.tr("Workspace"), self)
+        bar.setObjectName("workspaceToolBar")
+        bar.setMovable(False)
+        bar.setFloatable(False)
+        bar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
+        bar.toggleViewAction().setToolTip(self.tr("Show or hide the workspace switcher"))
+        self.addToolBar(Qt.ToolBarArea.TopToolBarArea, bar)
+        self.workspace_bar = bar
+        group = QActionGroup(self)
+        self.workspace_actions: dict[Workspace, QAction] = {}
+        for workspace, key in ((Workspace.RIG, "Ctrl+1"), (Workspace.PERFORM, "Ctrl+2")):
+            action = self._action(
+                f"{workspace.value}WorkspaceAction", workspace.title, workspace.tip,
+                lambda _=False, w=workspace: self.set_workspace(w), QKeySequence(key),
+                checkable=True)
+            group.addAction(action)
+            bar.addAction(action)
+            self.workspace_menu.addAction(action)
+            self.workspace_actions[workspace] = action
+        self.workspace_actions[self.workspace].setChecked(True)
+
+    def set_workspace(self, workspace: Workspace) -> None:
+        """Show ``workspace``: the current one's arrangement is kept for coming back, the
+        other's comes back as the user left it (its default layout the first time)."""
+        self.workspace_actions[workspace].setChecked(True)
+        if workspace is self.workspace:
+            return
+        self._store_workspace_state()
+        self.workspace = workspace
+        self.settings.setValue(app_settings.WORKSPACE, workspace.value)
+        self._restore_workspace_state()
+
+    def _workspace_key(self, workspace: Workspace) -> str:
+        return (app_settings.RIG_STATE if workspace is Workspace.RIG
+                else app_settings.PERFORM_STATE)
+
+    def _store_workspace_state(self) -> None:
+        self.settings.setValue(self._workspace_key(self.workspace),
+                               self.saveState(app_settings.WINDOW_STATE_VERSION))
+
+    def _restore_workspace_state(self) -> None:
+        state = saved_state(self.settings.value(self._workspace_key(self.workspace)))
+        if state is None or not self.restoreState(state, app_settings.WINDOW_STATE_VERSION):
+            self._default_layout()
+            if self.isVisible():
+                size_docks(self, self.workspace, self.docks_by_name())
+        else:
+            self._layout_is_default = False
+        self.workspace_bar.show()
 
     def _action(self, name: str, text: str, tip: str, slot=None, shortcut=None,
                 checkable: bool = False) -> QAction:
@@ -368,6 +402,12 @@ class MainWindow(QMainWindow):
                                self.tr("Camera, viewports and docks"))
         view_menu.addAction(self.frame_all_action)
         view_menu.addSeparator()
+        self.workspace_menu = QMenu(self.tr("&Workspace"), self)
+        self.workspace_menu.setObjectName("workspaceMenu")
+        self._describe_menu(self.workspace_menu,
+                            self.tr("Rig to build the puppet, Perform to play it"))
+        view_menu.addMenu(self.workspace_menu)
+        view_menu.addSeparator()
         for dock in self.editor_docks:
             action = dock.toggleViewAction()
             if not action.statusTip():
@@ -381,6 +421,7 @@ class MainWindow(QMainWindow):
             view_menu.addAction(dock.toggleViewAction())
         view_menu.addSeparator()
         view_menu.addAction(self.reset_layout_action)
+        self.view_menu = view_menu
 
         input_menu = self._menu(bar, "inputMenu", self.tr("&Input"),
                                 self.tr("The data glove and what it drives"))
@@ -456,6 +497,11 @@ class MainWindow(QMainWindow):
         action_menu.addSeparator()
         action_menu.addAction(self.docks["actionsDock"].toggleViewAction())
 
+        # the inner layer is drawn only when asked for (hundreds of dots hide the rig)
+        for name in ("inner_points", "bound_points"):
+            view_menu.insertAction(self.reset_layout_action, self.layer_actions[name])
+        view_menu.insertSeparator(self.reset_layout_action)
+
         help_menu = self._menu(bar, "helpMenu", self.tr("&Help"), self.tr("About the studio"))
         help_menu.addAction(self.about_action)
         self._rebuild_recent_menu()
@@ -507,26 +553,25 @@ class MainWindow(QMainWindow):
         geometry = self.settings.value(app_settings.WINDOW_GEOMETRY)
         if geometry is not None:
             self.restoreGeometry(geometry)
-        state = self.settings.value(app_settings.WINDOW_STATE)
-        if state is not None:
-            self.restoreState(state, app_settings.WINDOW_STATE_VERSION)
+        self._restore_workspace_state()
 
     def _save_window(self) -> None:
         self.settings.setValue(app_settings.WINDOW_GEOMETRY, self.saveGeometry())
-        self.settings.setValue(
-            app_settings.WINDOW_STATE, self.saveState(app_settings.WINDOW_STATE_VERSION))
+        self._store_workspace_state()
+        self.settings.setValue(app_settings.WORKSPACE, self.workspace.value)
         self.settings.sync()
 
     def reset_layout(self) -> None:
-        for dock in self.all_docks():
-            dock.setFloating(False)
-            dock.show()
+        """The current workspace's docks back where they were at the first start."""
         self._default_layout()
+        size_docks(self, self.workspace, self.docks_by_name())
 
     def showEvent(self, event) -> None:  # noqa: N802 (Qt override)
         super().showEvent(event)
         if not self._shown_once:
             self._shown_once = True
+            if self._layout_is_default:  # now the docks have the window's room to share
+                size_docks(self, self.workspace, self.docks_by_name())
             if self.offer_recovery_on_show:
                 QTimer.singleShot(0, self, self.offer_recovery)
 

@@ -38,7 +38,7 @@ LAYERS = {  # Options → Puppet Visualization: layer name → shown by default
     "hull": True,
     "wireframe": False,
     "inner_points": False,
-    "bound_points": True,
+    "bound_points": False,  # the inner layer only when asked for (View menu)
     "bones": True,
     "influence": True,
     "boxes": True,

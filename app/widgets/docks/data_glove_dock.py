@@ -31,6 +31,7 @@ from PySide6.QtWidgets import (
     QMessageBox,
     QPushButton,
     QSpinBox,
+    QVBoxLayout,
     QWidget,
 )
 
@@ -73,6 +74,8 @@ class DataGloveDock(StudioDock):
     device_requested = Signal(str)  # spec to open (app.devices.registry.open_device)
     device_spec_changed = Signal(str)  # the connected device now reopens as this spec
     disconnect_requested = Signal()
+    guided_calibration_requested = Signal()  # the window opens the calibration wizard
+    readout_shown = Signal(object)  # each GloveReadout the bars showed (the wizard listens)
 
     def __init__(self, session: StudioSession, parent: QWidget | None = None,
                  store: ProfileStore | None = None) -> None:
@@ -93,6 +96,11 @@ class DataGloveDock(StudioDock):
         self.device_combo = explain(QComboBox(devices),
                                     self.tr("Gloves found on this computer"))
         self.device_combo.setObjectName("deviceCombo")
+        # a long entry (the camera's install hint) must not widen the dock: it shows whole
+        # in the list and as its tooltip
+        self.device_combo.setSizeAdjustPolicy(
+            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
+        self.device_combo.setMinimumContentsLength(12)
         self.rescan_button = explain(QPushButton(self.tr("Rescan"), devices),
                                      self.tr("Look again for plugged-in gloves"))
         self.rescan_button.setObjectName("rescanButton")
@@ -109,15 +117,16 @@ class DataGloveDock(StudioDock):
         self.status_label = explain(QLabel(devices),
                                     self.tr("Whether samples are arriving from the glove"))
         self.status_label.setObjectName("deviceStatusLabel")
-        grid.addWidget(self.device_combo, 0, 0, 1, 2)
-        grid.addWidget(self.rescan_button, 0, 2)
-        grid.addWidget(self.status_label, 1, 0)
+        self.status_label.setWordWrap(True)
+        grid.addWidget(self.device_combo, 0, 0, 1, 3)
+        grid.addWidget(self.rescan_button, 1, 0)
         grid.addWidget(self.video_button, 1, 1)
         grid.addWidget(self.connect_button, 1, 2)
+        grid.addWidget(self.status_label, 2, 0, 1, 3)
         self.osc_options = self._build_osc_options(devices)
-        grid.addWidget(self.osc_options, 2, 0, 1, 3)
+        grid.addWidget(self.osc_options, 3, 0, 1, 3)
         self.midi_learn = self._build_midi_learn(devices)
-        grid.addWidget(self.midi_learn, 3, 0, 1, 3)
+        grid.addWidget(self.midi_learn, 4, 0, 1, 3)
         self.device_combo.currentIndexChanged.connect(self._on_device_chosen)
         self.body_layout.addWidget(devices)
 
@@ -131,12 +140,24 @@ class DataGloveDock(StudioDock):
         self.fingers_check.setChecked(True)
         self.body_layout.addWidget(self.fingers_check)
         self.plot = self._build_plot()
+        self.finger_labels = self._build_finger_labels()
         self.fingers_check.toggled.connect(self.plot.setVisible)
+        self.fingers_check.toggled.connect(self.finger_labels.setVisible)
         self.body_layout.addWidget(self.plot)
+        self.body_layout.addWidget(self.finger_labels)
 
         calibration = QGroupBox(self.tr("Calibration"), self)
         explain(calibration, self.tr("Rest pose and range of this wearer's fingers"))
-        row = QHBoxLayout(calibration)
+        column = QVBoxLayout(calibration)
+        self.guided_button = explain(
+            QPushButton(self.tr("Guided Calibration…"), calibration),
+            self.tr("Step by step with a countdown: open hand, fist, rest; checks that the "
+                    "hand really moved"))
+        self.guided_button.setObjectName("guidedCalibrationButton")
+        self.guided_button.clicked.connect(self.guided_calibration_requested)
+        column.addWidget(self.guided_button)
+        row = QHBoxLayout()
+        column.addLayout(row)
         self.rest_button = explain(
             QPushButton(self.tr("Capture Rest"), calibration),
             self.tr("Relax the hand inside the puppet, then click: motion from here drives it"))
@@ -291,10 +312,11 @@ class DataGloveDock(StudioDock):
         plot.hideButtons()
         plot.setMenuEnabled(False)
         plot.setYRange(0.0, 1.0, padding=0.02)
-        plot.setXRange(-0.6, 4.6, padding=0)
-        names = [self.tr("Thumb"), self.tr("Index"), self.tr("Middle"), self.tr("Ring"),
-                 self.tr("Pinky")]
-        plot.getAxis("bottom").setTicks([list(enumerate(names))])
+        # one bar per fifth of the plot, so the finger names below (real labels that wrap,
+        # not axis ticks that overlap) sit under their bars
+        plot.setXRange(-0.5, 4.5, padding=0)
+        plot.hideAxis("bottom")
+        plot.hideAxis("left")
         zeros = np.zeros(5)
         self.range_bars = pg.BarGraphItem(x=BAR_X, y0=zeros, height=np.ones(5), width=0.8,
                                           brush=pg.mkBrush(80, 120, 200, 40),
@@ -308,6 +330,29 @@ class DataGloveDock(StudioDock):
         for item in (self.range_bars, self.raw_bars, self.calibrated_bars, self.rest_markers):
             plot.addItem(item)
         return plot
+
+    def finger_names(self) -> list[str]:
+        return [self.tr("Thumb"), self.tr("Index"), self.tr("Middle"), self.tr("Ring"),
+                self.tr("Pinky")]
+
+    def _build_finger_labels(self) -> QWidget:
+        """The finger names under the bars: one label per fifth of the width, wrapping
+        (“Kleiner Finger”) instead of running into its neighbour."""
+        row_widget = QWidget(self)
+        row_widget.setObjectName("gloveFingerLabels")
+        row = QHBoxLayout(row_widget)
+        row.setContentsMargins(0, 0, 0, 0)
+        row.setSpacing(2)
+        self.finger_name_labels: list[QLabel] = []
+        for i, name in enumerate(self.finger_names()):
+            label = explain(QLabel(name, row_widget),
+                            self.tr("The bar above: this finger's bend"))
+            label.setObjectName(f"fingerName{i}Label")
+            label.setAlignment(Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignTop)
+            label.setWordWrap(True)
+            row.addWidget(label, 1)
+            self.finger_name_labels.append(label)
+        return row_widget
 
     # --- devices --------------------------------------------------------------------------
     def _build_osc_options(self, parent: QWidget) -> QWidget:
@@ -361,6 +406,29 @@ class DataGloveDock(StudioDock):
         box.hide()
         return box
 
+    def device_label(self, info: DeviceInfo) -> str:
+        """The device's name in the studio's language (the device layer names it in
+        English, for logs and the command line)."""
+        if info.kind == "simulated":
+            script = info.spec.partition(":")[2].partition("?")[0] or "talk"
+            scripts = {"talk": self.tr("talk"), "open-close": self.tr("open-close"),
+                       "wave": self.tr("wave"), "idle": self.tr("idle"),
+                       "sliders": self.tr("sliders")}
+            return self.tr("Simulated glove ({0})").format(scripts.get(script, script))
+        if info.kind == "osc":
+            port = info.identity.partition(":")[2]
+            where = (self.tr("all interfaces") if ANY_INTERFACE in info.spec
+                     else info.name.rpartition("(")[2].rstrip(")"))
+            return self.tr("OSC / VMC on UDP port {0} ({1})").format(port, where)
+        if info.identity == "camera:unavailable":
+            hint = info.name.partition(":")[2].strip()
+            return self.tr("Camera hand tracking — install: {0}").format(hint)
+        if info.kind == "camera" and info.name.endswith(" (hand tracking)"):
+            return self.tr("{0} (hand tracking)").format(
+                info.name.removesuffix(" (hand tracking)").replace("Camera", self.tr("Camera"),
+                                                                  1))
+        return info.name
+
     def chosen_spec(self) -> str | None:
         """The device the Connect button opens: the chosen entry, with the OSC listener's
         port and bind address filled in."""
@@ -413,12 +481,13 @@ class DataGloveDock(StudioDock):
         current = self.device_combo.currentData()
         self.device_combo.clear()
         for info in found:
-            self.device_combo.addItem(info.name, info.spec)
+            self.device_combo.addItem(self.device_label(info), info.spec)
             row = self.device_combo.count() - 1
             self.device_combo.setItemData(row, info.identity, 3)
+            self.device_combo.setItemData(row, self.device_label(info),
+                                          Qt.ItemDataRole.ToolTipRole)
             if info.identity == "camera:unavailable":  # the line says how to install it
                 self.device_combo.model().item(row).setEnabled(False)
-                self.device_combo.setItemData(row, info.name, Qt.ItemDataRole.ToolTipRole)
         self.video_button.setEnabled(camera_available())
         index = self.device_combo.findData(current)
         if index < 0:  # the first device that can be chosen
@@ -512,6 +581,7 @@ class DataGloveDock(StudioDock):
             return
         self._show_status(readout.status)
         self.readouts_shown += 1
+        self.readout_shown.emit(readout)
         if not self.plot.isVisible():
             return
         low, high = np.array(readout.minimum), np.array(readout.maximum)

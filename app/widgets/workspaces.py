@@ -1,0 +1,136 @@
+"""Workspaces: the studio's two layouts, as Character Animator splits Rig and Record.
+
+*Rig* shows what building a puppet needs (the skeleton, link options, actions, the skin and
+the three editing views); *Perform* what playing it needs (the glove, the connection matrix,
+expressions and a full-width timeline). Each workspace shows only its docks; the user's
+rearrangement of a workspace is kept per workspace (``QMainWindow.saveState``) and the chosen
+workspace persists in the settings. The default layouts fit 1280×800 and 1600×1000 with no
+clipped text in English or German (``tests/test_workspaces.py`` measures every text).
+"""
+
+from __future__ import annotations
+
+import enum
+
+from PySide6.QtCore import QByteArray, QCoreApplication, Qt
+from PySide6.QtWidgets import QDockWidget, QMainWindow
+
+
+class Workspace(enum.Enum):
+    RIG = "rig"
+    PERFORM = "perform"
+
+    @property
+    def title(self) -> str:
+        if self is Workspace.RIG:
+            return QCoreApplication.translate("Workspace", "Rig")
+        return QCoreApplication.translate("Workspace", "Perform")
+
+    @property
+    def tip(self) -> str:
+        if self is Workspace.RIG:
+            return QCoreApplication.translate(
+                "Workspace", "Build the puppet: skeleton, link options, skin and the three "
+                "editing views")
+        return QCoreApplication.translate(
+            "Workspace", "Play the puppet: the glove, its calibration, the connection matrix, "
+            "expressions and the timeline for takes")
+
+    @classmethod
+    def from_setting(cls, text: object) -> Workspace:
+        try:
+            return cls(str(text))
+        except ValueError:
+            return cls.RIG
+
+
+EDITOR_DOCKS = ("frontViewDock", "sideViewDock", "topViewDock")
+DOCKS: dict[Workspace, tuple[str, ...]] = {
+    Workspace.RIG: ("skeletonDock", "linkOptionsDock", "actionsDock", "skinSimulationDock",
+                    *EDITOR_DOCKS),
+    Workspace.PERFORM: ("dataGloveDock", "connectionMatrixDock", "expressionsDock",
+                        "timelineDock"),
+}
+
+
+def workspace_of(dock_name: str) -> Workspace | None:
+    """The workspace a dock belongs to."""
+    return next((w for w, names in DOCKS.items() if dock_name in names), None)
+
+
+def _side_widths(window: QMainWindow) -> tuple[int, int]:
+    """Left and right column: about a quarter of the window each, so the main view keeps
+    half; the right one a little wider (the skin's and the matrix's spin boxes)."""
+    width = window.width()
+    return max(300, min(400, int(width * 0.24))), max(340, min(440, int(width * 0.27)))
+
+
+def lay_out(window: QMainWindow, workspace: Workspace, docks: dict[str, QDockWidget]) -> None:
+    """Put ``workspace``'s docks where they go at the first start and hide all others.
+    ``docks``: every dock of the window by objectName."""
+    left = Qt.DockWidgetArea.LeftDockWidgetArea
+    right = Qt.DockWidgetArea.RightDockWidgetArea
+    bottom = Qt.DockWidgetArea.BottomDockWidgetArea
+    wanted = DOCKS[workspace]
+    for name, dock in docks.items():
+        dock.setFloating(False)
+        window.removeDockWidget(dock)
+        if name not in wanted:
+            dock.hide()
+    if workspace is Workspace.RIG:
+        # the side columns reach down to the status bar; the editing views sit under the
+        # main view only
+        window.setCorner(Qt.Corner.BottomLeftCorner, left)
+        window.setCorner(Qt.Corner.BottomRightCorner, right)
+        # no tabs: every dock shows its whole title and is one click away
+        window.addDockWidget(left, docks["skeletonDock"])
+        window.addDockWidget(left, docks["linkOptionsDock"], Qt.Orientation.Vertical)
+        window.addDockWidget(right, docks["actionsDock"])
+        window.addDockWidget(right, docks["skinSimulationDock"], Qt.Orientation.Vertical)
+        previous = None
+        for name in EDITOR_DOCKS:
+            if previous is None:
+                window.addDockWidget(bottom, docks[name])
+            else:
+                window.splitDockWidget(previous, docks[name], Qt.Orientation.Horizontal)
+            previous = docks[name]
+        for name in wanted:
+            docks[name].show()
+    else:
+        # the timeline spans the whole width: its take list and channels get room
+        window.setCorner(Qt.Corner.BottomLeftCorner, bottom)
+        window.setCorner(Qt.Corner.BottomRightCorner, bottom)
+        window.addDockWidget(left, docks["dataGloveDock"])
+        window.addDockWidget(right, docks["connectionMatrixDock"])
+        window.addDockWidget(right, docks["expressionsDock"], Qt.Orientation.Vertical)
+        window.addDockWidget(bottom, docks["timelineDock"])
+        for name in wanted:
+            docks[name].show()
+    size_docks(window, workspace, docks)
+
+
+def size_docks(window: QMainWindow, workspace: Workspace,
+               docks: dict[str, QDockWidget]) -> None:
+    """The default sizes of ``workspace``'s docks for the window's present size."""
+    left, right = _side_widths(window)
+    height = window.height()
+    if workspace is Workspace.RIG:
+        window.resizeDocks([docks["skeletonDock"], docks["actionsDock"]], [left, right],
+                           Qt.Orientation.Horizontal)
+        window.resizeDocks([docks["skeletonDock"], docks["linkOptionsDock"]],
+                           [int(height * 0.34), int(height * 0.66)], Qt.Orientation.Vertical)
+        window.resizeDocks([docks["actionsDock"], docks["skinSimulationDock"]],
+                           [int(height * 0.26), int(height * 0.74)], Qt.Orientation.Vertical)
+        window.resizeDocks([docks["frontViewDock"]], [int(height * 0.30)],
+                           Qt.Orientation.Vertical)
+    else:
+        window.resizeDocks([docks["dataGloveDock"], docks["connectionMatrixDock"]],
+                           [left, right], Qt.Orientation.Horizontal)
+        window.resizeDocks([docks["timelineDock"]], [int(height * 0.30)],
+                           Qt.Orientation.Vertical)
+        window.resizeDocks([docks["connectionMatrixDock"], docks["expressionsDock"]],
+                           [int(height * 0.40), int(height * 0.18)], Qt.Orientation.Vertical)
+
+
+def saved_state(value: object) -> QByteArray | None:
+    return value if isinstance(value, QByteArray) and not value.isEmpty() else None
