@@ -39,8 +39,9 @@ def test_the_dock_layout_survives_a_restart(qtbot):
     assert second.dockWidgetArea(second.docks["skinSimulationDock"]) == \
         Qt.DockWidgetArea.LeftDockWidgetArea
     assert not second.docks["expressionsDock"].isVisible()
-    assert second.docks["dataGloveDock"].isVisibleTo(second) or \
-        second.tabifiedDockWidgets(second.docks["dataGloveDock"])
+    # the Rig workspace (the first start's): the skeleton shows, the glove is Perform's
+    assert second.docks["skeletonDock"].isVisibleTo(second)
+    assert not second.docks["dataGloveDock"].isVisibleTo(second)
     second.reset_layout()
     assert second.dockWidgetArea(second.docks["skinSimulationDock"]) == \
         Qt.DockWidgetArea.RightDockWidgetArea

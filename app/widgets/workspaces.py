@@ -13,7 +13,7 @@ from __future__ import annotations
 import enum
 
 from PySide6.QtCore import QByteArray, QCoreApplication, Qt
-from PySide6.QtWidgets import QDockWidget, QMainWindow
+from PySide6.QtWidgets import QDockWidget, QMainWindow, QScrollArea
 
 
 class Workspace(enum.Enum):
@@ -58,11 +58,25 @@ def workspace_of(dock_name: str) -> Workspace | None:
     return next((w for w, names in DOCKS.items() if dock_name in names), None)
 
 
-def _side_widths(window: QMainWindow) -> tuple[int, int]:
+def needed_width(dock: QDockWidget) -> int:
+    """The width at which ``dock`` shows its body without scrolling sideways (its texts
+    in the present language), with room for the vertical scroll bar."""
+    scroll = dock.widget()
+    if not isinstance(scroll, QScrollArea) or scroll.widget() is None:
+        return dock.minimumSizeHint().width()
+    bar = scroll.verticalScrollBar().sizeHint().width()
+    return scroll.widget().minimumSizeHint().width() + bar + 2 * scroll.frameWidth() + 4
+
+
+def _side_widths(window: QMainWindow, left_docks: list[QDockWidget],
+                 right_docks: list[QDockWidget]) -> tuple[int, int]:
     """Left and right column: about a quarter of the window each, so the main view keeps
-    half; the right one a little wider (the skin's and the matrix's spin boxes)."""
+    half; the right one a little wider (the skin's and the matrix's spin boxes); each at
+    least as wide as its docks need in the present language."""
     width = window.width()
-    return max(300, min(400, int(width * 0.24))), max(340, min(440, int(width * 0.27)))
+    left = max(300, min(400, int(width * 0.24)), *(needed_width(d) for d in left_docks))
+    right = max(380, min(460, int(width * 0.30)), *(needed_width(d) for d in right_docks))
+    return min(left, int(width * 0.34)), min(right, int(width * 0.36))
 
 
 def lay_out(window: QMainWindow, workspace: Workspace, docks: dict[str, QDockWidget]) -> None:
@@ -73,9 +87,14 @@ def lay_out(window: QMainWindow, workspace: Workspace, docks: dict[str, QDockWid
     bottom = Qt.DockWidgetArea.BottomDockWidgetArea
     wanted = DOCKS[workspace]
     for name, dock in docks.items():
-        dock.setFloating(False)
-        window.removeDockWidget(dock)
-        if name not in wanted:
+        if name in wanted:
+            dock.setFloating(False)
+            window.removeDockWidget(dock)  # placed again below
+        else:
+            # hidden but kept in the layout: saveState then records it as hidden (a dock
+            # missing from a saved state is shown again by restoreState)
+            if window.dockWidgetArea(dock) == Qt.DockWidgetArea.NoDockWidgetArea:
+                window.addDockWidget(right, dock)
             dock.hide()
     if workspace is Workspace.RIG:
         # the side columns reach down to the status bar; the editing views sit under the
@@ -112,9 +131,11 @@ def lay_out(window: QMainWindow, workspace: Workspace, docks: dict[str, QDockWid
 def size_docks(window: QMainWindow, workspace: Workspace,
                docks: dict[str, QDockWidget]) -> None:
     """The default sizes of ``workspace``'s docks for the window's present size."""
-    left, right = _side_widths(window)
     height = window.height()
     if workspace is Workspace.RIG:
+        left, right = _side_widths(
+            window, [docks["skeletonDock"], docks["linkOptionsDock"]],
+            [docks["actionsDock"], docks["skinSimulationDock"]])
         window.resizeDocks([docks["skeletonDock"], docks["actionsDock"]], [left, right],
                            Qt.Orientation.Horizontal)
         window.resizeDocks([docks["skeletonDock"], docks["linkOptionsDock"]],
@@ -124,6 +145,8 @@ def size_docks(window: QMainWindow, workspace: Workspace,
         window.resizeDocks([docks["frontViewDock"]], [int(height * 0.30)],
                            Qt.Orientation.Vertical)
     else:
+        left, right = _side_widths(window, [docks["dataGloveDock"]],
+                                   [docks["connectionMatrixDock"], docks["expressionsDock"]])
         window.resizeDocks([docks["dataGloveDock"], docks["connectionMatrixDock"]],
                            [left, right], Qt.Orientation.Horizontal)
         window.resizeDocks([docks["timelineDock"]], [int(height * 0.30)],

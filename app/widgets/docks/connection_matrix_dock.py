@@ -180,6 +180,8 @@ class ConnectionMatrixDock(StudioDock):
             index = self.find_target(obj.related_conn, obj.related_link)
             combo.setCurrentIndex(max(0, index))
             combo.blockSignals(False)
+            # the column grows with the names (sized once at build, the combos were empty)
+            combo.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToContents)
             self.active_checks[finger].setChecked(obj.active)
             spin = self.gain_spins[finger]
             spin.blockSignals(True)
@@ -188,6 +190,7 @@ class ConnectionMatrixDock(StudioDock):
             self.invert_checks[finger].setChecked(obj.invert)
             mode = self.mode_combos[finger]
             mode.setCurrentIndex(max(0, mode.findData(obj.mode)))
+        self.table.resizeColumnsToContents()
         for spin, value in zip(self.point_spins, puppet.hand.rotation_point, strict=True):
             spin.blockSignals(True)
             spin.setValue(float(value))

@@ -64,6 +64,7 @@ from app.widgets.session import StudioSession
 from app.widgets.worker import PipelineThread
 
 BAR_X = np.arange(5, dtype=float)
+FINGER_ROW_PX = 24  # height of one finger's bar row
 PREVIEW_HZ = 30
 PREVIEW_MAX_HEIGHT = 240
 STATUS_COLORS = {DeviceStatus.LIVE: "#2e9d4f", DeviceStatus.OPEN: "#c9a227",
@@ -140,11 +141,9 @@ class DataGloveDock(StudioDock):
         self.fingers_check.setChecked(True)
         self.body_layout.addWidget(self.fingers_check)
         self.plot = self._build_plot()
-        self.finger_labels = self._build_finger_labels()
-        self.fingers_check.toggled.connect(self.plot.setVisible)
-        self.fingers_check.toggled.connect(self.finger_labels.setVisible)
-        self.body_layout.addWidget(self.plot)
-        self.body_layout.addWidget(self.finger_labels)
+        self.finger_bars = self._build_finger_bars(self.plot)
+        self.fingers_check.toggled.connect(self.finger_bars.setVisible)
+        self.body_layout.addWidget(self.finger_bars)
 
         calibration = QGroupBox(self.tr("Calibration"), self)
         explain(calibration, self.tr("Rest pose and range of this wearer's fingers"))
@@ -176,6 +175,7 @@ class DataGloveDock(StudioDock):
         filtering = QGroupBox(self.tr("Filter"), self)
         explain(filtering, self.tr("One Euro filter: less jitter at rest, little lag in motion"))
         form = QFormLayout(filtering)
+        form.setRowWrapPolicy(QFormLayout.RowWrapPolicy.WrapLongRows)  # a narrow dock
         self.filter_check = explain(QCheckBox(self.tr("Smooth the bends"), filtering),
                                     self.tr("Filter the glove's jitter (adds a little lag)"))
         self.filter_check.setObjectName("filterCheck")
@@ -303,29 +303,33 @@ class DataGloveDock(StudioDock):
         return True
 
     def _build_plot(self) -> pg.PlotWidget:
+        """One horizontal bar per finger, thumb on top: the finger names stand to the left
+        as labels with all the room they need (German “Kleiner Finger” too), never as axis
+        ticks crowding each other under narrow bars."""
         plot = pg.PlotWidget(self, background=None)
         plot.setObjectName("gloveFingersPlot")
         explain(plot, self.tr("Grey: filtered glove bend · green: calibrated · "
                               "line: rest pose · frame: captured range"))
-        plot.setMinimumHeight(150)
+        plot.setMinimumHeight(FINGER_ROW_PX * 5)
         plot.setMouseEnabled(False, False)
         plot.hideButtons()
         plot.setMenuEnabled(False)
-        plot.setYRange(0.0, 1.0, padding=0.02)
-        # one bar per fifth of the plot, so the finger names below (real labels that wrap,
-        # not axis ticks that overlap) sit under their bars
-        plot.setXRange(-0.5, 4.5, padding=0)
+        plot.setXRange(0.0, 1.0, padding=0.02)
+        plot.setYRange(-0.5, 4.5, padding=0)  # one row per fifth: beside its label
+        plot.getViewBox().invertY(True)
         plot.hideAxis("bottom")
         plot.hideAxis("left")
+        plot.getPlotItem().layout.setContentsMargins(0, 0, 0, 0)
         zeros = np.zeros(5)
-        self.range_bars = pg.BarGraphItem(x=BAR_X, y0=zeros, height=np.ones(5), width=0.8,
+        self.range_bars = pg.BarGraphItem(x0=zeros, y=BAR_X, width=np.ones(5), height=0.8,
                                           brush=pg.mkBrush(80, 120, 200, 40),
                                           pen=pg.mkPen(80, 120, 200, 160))
-        self.raw_bars = pg.BarGraphItem(x=BAR_X - 0.17, height=zeros, width=0.3,
+        self.raw_bars = pg.BarGraphItem(x0=zeros, y=BAR_X - 0.17, width=zeros, height=0.3,
                                         brush=pg.mkBrush(150, 150, 150), pen=None)
-        self.calibrated_bars = pg.BarGraphItem(x=BAR_X + 0.17, height=zeros, width=0.3,
-                                               brush=pg.mkBrush(46, 157, 79), pen=None)
-        self.rest_markers = pg.ScatterPlotItem(x=BAR_X, y=zeros, symbol="_", size=34,
+        self.calibrated_bars = pg.BarGraphItem(x0=zeros, y=BAR_X + 0.17, width=zeros,
+                                               height=0.3, brush=pg.mkBrush(46, 157, 79),
+                                               pen=None)
+        self.rest_markers = pg.ScatterPlotItem(x=zeros, y=BAR_X, symbol="|", size=24,
                                                pen=pg.mkPen(20, 20, 20, width=2))
         for item in (self.range_bars, self.raw_bars, self.calibrated_bars, self.rest_markers):
             plot.addItem(item)
@@ -335,24 +339,24 @@ class DataGloveDock(StudioDock):
         return [self.tr("Thumb"), self.tr("Index"), self.tr("Middle"), self.tr("Ring"),
                 self.tr("Pinky")]
 
-    def _build_finger_labels(self) -> QWidget:
-        """The finger names under the bars: one label per fifth of the width, wrapping
-        (“Kleiner Finger”) instead of running into its neighbour."""
-        row_widget = QWidget(self)
-        row_widget.setObjectName("gloveFingerLabels")
-        row = QHBoxLayout(row_widget)
-        row.setContentsMargins(0, 0, 0, 0)
-        row.setSpacing(2)
+    def _build_finger_bars(self, plot: pg.PlotWidget) -> QWidget:
+        """The finger names in a column, each level with its bar."""
+        box = QWidget(self)
+        box.setObjectName("gloveFingerBars")
+        grid = QGridLayout(box)
+        grid.setContentsMargins(0, 0, 0, 0)
+        grid.setVerticalSpacing(0)
         self.finger_name_labels: list[QLabel] = []
         for i, name in enumerate(self.finger_names()):
-            label = explain(QLabel(name, row_widget),
-                            self.tr("The bar above: this finger's bend"))
+            label = explain(QLabel(name, box), self.tr("The bar beside: this finger's bend"))
             label.setObjectName(f"fingerName{i}Label")
-            label.setAlignment(Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignTop)
-            label.setWordWrap(True)
-            row.addWidget(label, 1)
+            label.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+            grid.addWidget(label, i, 0)
+            grid.setRowStretch(i, 1)
             self.finger_name_labels.append(label)
-        return row_widget
+        grid.addWidget(plot, 0, 1, 5, 1)
+        grid.setColumnStretch(1, 1)
+        return box
 
     # --- devices --------------------------------------------------------------------------
     def _build_osc_options(self, parent: QWidget) -> QWidget:
@@ -585,16 +589,16 @@ class DataGloveDock(StudioDock):
         if not self.plot.isVisible():
             return
         low, high = np.array(readout.minimum), np.array(readout.maximum)
-        self.range_bars.setOpts(y0=low, height=np.maximum(high - low, 0.0))
-        self.raw_bars.setOpts(height=np.array(readout.raw))
-        self.calibrated_bars.setOpts(height=np.array(readout.calibrated))
-        self.rest_markers.setData(x=BAR_X, y=np.array(readout.rest))
+        self.range_bars.setOpts(x0=low, width=np.maximum(high - low, 0.0))
+        self.raw_bars.setOpts(width=np.array(readout.raw))
+        self.calibrated_bars.setOpts(width=np.array(readout.calibrated))
+        self.rest_markers.setData(x=np.array(readout.rest), y=BAR_X)
         self.lag_label.setText(self.tr("{0:.0f} ms").format(1000 * readout.filter_lag))
 
     def bar_heights(self) -> tuple[np.ndarray, np.ndarray]:
-        """(raw, calibrated) bar heights as drawn."""
-        return (np.array(self.raw_bars.opts["height"], dtype=float),
-                np.array(self.calibrated_bars.opts["height"], dtype=float))
+        """(raw, calibrated) bar lengths as drawn."""
+        return (np.array(self.raw_bars.opts["width"], dtype=float),
+                np.array(self.calibrated_bars.opts["width"], dtype=float))
 
     # --- calibration ----------------------------------------------------------------------
     def capture_rest(self) -> None:
