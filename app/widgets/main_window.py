@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from PySide6.QtCore import QMimeData, QSettings, Qt, QTimer, Signal
+from PySide6.QtCore import QLocale, QMimeData, QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
     QActionGroup,
@@ -475,14 +475,14 @@ class MainWindow(QMainWindow):
         options_menu.addAction(self.motion_action)
         language = QMenu(self.tr("&Language"), self)
         language.setObjectName("languageMenu")
-        self._describe_menu(language, self.tr("The language of the studio (after a restart)"))
+        self._describe_menu(language, self.tr("The language of the studio (switches at once)"))
         options_menu.addMenu(language)
         group = QActionGroup(self)
         chosen = str(app_settings.value(self.settings, app_settings.LANGUAGE))
         for code, text in (("", self.tr("System Language")), ("en", "English"),
                            ("de", "Deutsch")):
             action = self._action(f"language_{code or 'system'}Action", text,
-                                  self.tr("Use this language from the next start"),
+                                  self.tr("Switch the studio to this language now"),
                                   lambda _=False, c=code: self._set_language(c), checkable=True)
             action.setChecked(code == chosen)
             group.addAction(action)
@@ -543,10 +543,24 @@ class MainWindow(QMainWindow):
         self.main_view.frame_all()
 
     def _set_language(self, code: str) -> None:
+        """Speak the chosen language at once: every open window's texts are retranslated
+        (``app.widgets.translation.switch_language``), and the choice is kept."""
+        from PySide6.QtWidgets import QApplication
+
+        from app.widgets.translation import current_language, switch_language, wanted_language
+
         self.settings.setValue(app_settings.LANGUAGE, code)
         self.settings.sync()
-        self.statusBar().showMessage(
-            self.tr("The language changes when the studio starts next time."), 8000)
+        app = QApplication.instance()
+        roots = [w for w in QApplication.topLevelWidgets() if w is self or w.isVisible()]
+        switch_language(app, code or wanted_language(""), roots)
+        name = QLocale(current_language(app)).nativeLanguageName() or "English"
+        self.statusBar().showMessage(self.tr("The studio speaks {0} now.").format(name), 5000)
+
+    def retranslate(self) -> None:
+        """After a language switch: the texts made from data (title, file, counts)."""
+        self._refresh_document_views()
+        self._rebuild_recent_menu()
 
     # --- window state -------------------------------------------------------------------
     def _restore_window(self) -> None:

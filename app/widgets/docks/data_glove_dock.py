@@ -433,6 +433,12 @@ class DataGloveDock(StudioDock):
                                                                   1))
         return info.name
 
+    def retranslate(self) -> None:
+        """After a language switch: the device names and the status in the new one."""
+        self.refresh_devices()
+        status = self.status_label.property("deviceStatus")
+        self._show_status(DeviceStatus(status) if status else DeviceStatus.CLOSED)
+
     def chosen_spec(self) -> str | None:
         """The device the Connect button opens: the chosen entry, with the OSC listener's
         port and bind address filled in."""

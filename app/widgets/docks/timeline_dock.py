@@ -272,6 +272,13 @@ class TimelineDock(StudioDock):
         except (ValueError, KeyError, IndexError):
             return []
 
+    def _channel_label(self, channel: Channel) -> str:
+        """The channel's name in the studio's language (a chain keeps its connection's
+        name from the puppet)."""
+        fixed = {"mouth": self.tr("Mouth"), "motion": self.tr("Whole-puppet motion"),
+                 "buttons": self.tr("Expressions (buttons)")}
+        return fixed.get(channel.name, channel.label)
+
     def _fill_checks(self, layout: QGridLayout, checks: dict[str, QCheckBox], prefix: str,
                      tip: str, on_toggle: Callable[[], None]) -> None:
         for check in checks.values():
@@ -280,10 +287,11 @@ class TimelineDock(StudioDock):
             check.deleteLater()
         checks.clear()
         for i, channel in enumerate(self._channels()):
-            check = QCheckBox(channel.label, self)
+            label = self._channel_label(channel)
+            check = QCheckBox(label, self)
             check.setObjectName(f"{prefix}_{_widget_name(channel.name)}")
             check.setChecked(True)
-            explain(check, tip.format(channel.label))
+            explain(check, tip.format(label))
             check.toggled.connect(lambda _on: on_toggle())
             layout.addWidget(check, i // 3, i % 3)
             checks[channel.name] = check
