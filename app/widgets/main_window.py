@@ -131,6 +131,8 @@ class MainWindow(QMainWindow):
         self._source_path: Path | None = None  # the file the document came from
         self.save_layout_on_close = True  # off for one-shot runs (screenshots)
         self.offer_recovery_on_show = True
+        self.offer_start_page_on_show = False  # the interactive studio turns it on
+        self._performing_spec: str | None = None  # the glove the performance reads
         self._shown_once = False
         self.pipeline: PipelineThread | None = None
         self.live: LiveSession | None = None  # the session the worker thread ticks
@@ -178,6 +180,7 @@ class MainWindow(QMainWindow):
         glove = self.glove_dock
         glove.device_requested.connect(self.start_performance)
         glove.disconnect_requested.connect(self.stop_performance)
+        glove.guided_calibration_requested.connect(lambda: self.open_calibration_wizard())
         glove.device_spec_changed.connect(
             lambda spec: self.settings.setValue(app_settings.GLOVE_DEVICE, spec))
         self.expressions_dock.expression_chosen.connect(self._on_expression_chosen)
@@ -502,7 +505,27 @@ class MainWindow(QMainWindow):
             view_menu.insertAction(self.reset_layout_action, self.layer_actions[name])
         view_menu.insertSeparator(self.reset_layout_action)
 
-        help_menu = self._menu(bar, "helpMenu", self.tr("&Help"), self.tr("About the studio"))
+        help_menu = self._menu(bar, "helpMenu", self.tr("&Help"),
+                               self.tr("First steps, keyboard shortcuts, the start page"))
+        self.quick_start_action = self._action(
+            "quickStartAction", self.tr("&Quick Start"),
+            self.tr("The first steps: open, rig, calibrate, perform, record, export"),
+            lambda: self.show_quick_start(), QKeySequence(QKeySequence.StandardKey.HelpContents))
+        self.shortcuts_action = self._action(
+            "shortcutsAction", self.tr("&Keyboard Shortcuts"),
+            self.tr("Every key of the studio"), lambda: self.show_shortcuts())
+        self.start_page_action = self._action(
+            "startPageAction", self.tr("&Start Page…"),
+            self.tr("The bundled puppets, opening a mesh, the mouth assistant, calibration"),
+            lambda: self.show_start_page())
+        self.calibration_action = self._action(
+            "guidedCalibrationAction", self.tr("&Guided Calibration…"),
+            self.tr("Calibrate the glove step by step: open hand, fist, rest"),
+            lambda: self.open_calibration_wizard())
+        input_menu.insertAction(self.perform_action, self.calibration_action)
+        for action in (self.quick_start_action, self.shortcuts_action, self.start_page_action):
+            help_menu.addAction(action)
+        help_menu.addSeparator()
         help_menu.addAction(self.about_action)
         self._rebuild_recent_menu()
 
@@ -584,6 +607,9 @@ class MainWindow(QMainWindow):
         super().showEvent(event)
         if not self._shown_once:
             self._shown_once = True
+            if self.offer_start_page_on_show and bool(
+                    app_settings.value(self.settings, app_settings.START_PAGE)):
+                QTimer.singleShot(0, self, lambda: self.show_start_page())
             if self._layout_is_default:  # now the docks have the window's room to share
                 size_docks(self, self.workspace, self.docks_by_name())
             if self.offer_recovery_on_show:
@@ -669,6 +695,8 @@ class MainWindow(QMainWindow):
                 self.tr("Open a mesh first: the assistant rigs the puppet's mouth"), 6000)
             return None
         dock = next(d for d in self.editor_docks if d.objectName() == "frontViewDock")
+        if not dock.isVisible():
+            self.set_workspace(Workspace.RIG)  # the editing views are Rig's
         dock.show()
         dock.raise_()
         dialog = MouthAssistantDialog(self.session, dock.widget().scene_view, self)
@@ -679,7 +707,12 @@ class MainWindow(QMainWindow):
         return dialog
 
     def set_puppet(self, puppet: Puppet, source: Path | None = None) -> None:
-        """Make ``puppet`` the open document (unmodified, with a fresh undo history)."""
+        """Make ``puppet`` the open document (unmodified, with a fresh undo history). A
+        glove that was connected stays connected: the performance goes on with the new
+        puppet (its calibration comes along through the glove's saved profile)."""
+        keep = self._performing_spec if self.live is not None else None
+        if keep is not None and keep.startswith("take:"):
+            keep = None  # a replayed take belonged to the old puppet
         self.stop_performance()
         self.session.set_puppet(puppet)
         self._source_path = source if source is not None else puppet.path
@@ -687,6 +720,8 @@ class MainWindow(QMainWindow):
         self.recovery.discard()
         self._refresh_document_views()
         self.document_replaced.emit()
+        if keep is not None:
+            self.start_performance(keep)
         if puppet.hull is None:
             self.statusBar().showMessage(
                 self.tr("This puppet has no hull (rig only): the 3D view stays empty."))
@@ -768,6 +803,7 @@ class MainWindow(QMainWindow):
         self.pipeline.snapshot_ready.connect(self._on_snapshot)
         self.pipeline.failed.connect(self._on_pipeline_failed)
         self.glove_dock.set_input(session)
+        self._performing_spec = spec
         self.settings.setValue(app_settings.GLOVE_DEVICE, spec)
         self._lost_warned = False
         self.pipeline.start()
@@ -949,6 +985,8 @@ class MainWindow(QMainWindow):
                                 self.tr("This puppet cannot be performed, so there is nothing "
                                         "to record (it needs a hull and a rig)."))
             return
+        if not self.timeline_dock.isVisible():
+            self.set_workspace(Workspace.PERFORM)  # where the timeline is
         self.timeline_dock.show()
         self.timeline_dock.raise_()
         self.timeline_dock.start_recording()
@@ -1203,6 +1241,62 @@ class MainWindow(QMainWindow):
         QTimer.singleShot(0, self, lambda: self.open_file(path))
 
     # --- help ---------------------------------------------------------------------------
+    def show_quick_start(self):
+        from app.widgets.help_dialogs import QuickStartDialog
+
+        dialog = QuickStartDialog(self)
+        dialog.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        self.quick_start_dialog = dialog
+        dialog.show()
+        return dialog
+
+    def show_shortcuts(self):
+        from app.widgets.help_dialogs import ShortcutsDialog
+
+        actions = []
+        for menu_action in self.menuBar().actions():
+            menu = menu_action.menu()
+            if menu is not None:
+                actions.extend(_menu_actions(menu))
+        dialog = ShortcutsDialog(actions, self)
+        dialog.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        self.shortcuts_dialog = dialog
+        dialog.show()
+        return dialog
+
+    def show_start_page(self):
+        """The bundled puppets as pictures, opening a mesh, the mouth assistant, the guided
+        calibration (non-modal: the studio stays usable behind it)."""
+        from app.widgets.start_page import StartPage
+
+        page = StartPage(self.settings, self)
+        page.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        page.puppet_chosen.connect(lambda path: self.open_file(path))
+        page.open_mesh_requested.connect(self._on_open_triggered)
+        page.mouth_assistant_requested.connect(lambda: self.open_mouth_assistant())
+        page.calibration_requested.connect(lambda: self.open_calibration_wizard())
+        page.quick_start_requested.connect(lambda: self.show_quick_start())
+        self.start_page = page
+        page.show()
+        return page
+
+    def open_calibration_wizard(self, seconds: float | None = None):
+        """The guided calibration in the Perform workspace; connects the chosen glove
+        first when none is connected."""
+        from app.widgets.calibration_wizard import STEP_SECONDS, CalibrationWizard
+
+        self.set_workspace(Workspace.PERFORM)
+        if self.live is None:
+            spec = self.glove_dock.chosen_spec() or str(
+                app_settings.value(self.settings, app_settings.GLOVE_DEVICE))
+            self.start_performance(str(spec))
+        wizard = CalibrationWizard(self.glove_dock, self,
+                                   seconds=STEP_SECONDS if seconds is None else seconds)
+        wizard.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        self.calibration_wizard = wizard
+        wizard.show()
+        return wizard
+
     def _on_about(self) -> None:
         gl = self.viewport.error or self.tr("OpenGL 3.3 core view")
         QMessageBox.about(
@@ -1211,6 +1305,17 @@ class MainWindow(QMainWindow):
                     "live with the mouse or a data glove, with a physical skin.<br><br>"
                     "After D. Bierwirth, Bauhaus-Universität Weimar, 2008.<br><br>"
                     "Qt {1} · {2}").format(__version__, _qt_version(), gl))
+
+
+def _menu_actions(menu: QMenu) -> list[QAction]:
+    """A menu's actions, its submenus' too, in order."""
+    out: list[QAction] = []
+    for action in menu.actions():
+        if action.menu() is not None:
+            out.extend(_menu_actions(action.menu()))
+        elif not action.isSeparator():
+            out.append(action)
+    return out
 
 
 def _qt_version() -> str:

@@ -150,6 +150,7 @@ def run_studio(
             app.processEvents()
 
     window = MainWindow()
+    window.offer_start_page_on_show = True
     if window.settings.value(app_settings.WINDOW_GEOMETRY) is None:
         window.resize(*_fit_to_screen(app, size))  # first start; later the remembered one
 

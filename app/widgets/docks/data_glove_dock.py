@@ -567,6 +567,10 @@ class DataGloveDock(StudioDock):
                 raise error
         return command
 
+    def send(self, command: Command, wait: float = 0.0) -> Command:
+        """Send a command to the live session (the calibration wizard's way in)."""
+        return self._send(command, wait)
+
     def _status_text(self, status: DeviceStatus) -> str:
         return {
             DeviceStatus.CLOSED: self.tr("Not connected"),
