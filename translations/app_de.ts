@@ -95,6 +95,135 @@
     </message>
 </context>
 <context>
+    <name>CalibrationWizard</name>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="59"/>
+        <source>Guided Calibration</source>
+        <translation>Geführte Kalibrierung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="81"/>
+        <source>What to do with the hand now</source>
+        <translation>Was die Hand jetzt tun soll</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="90"/>
+        <source>Seconds left in this step</source>
+        <translation>Verbleibende Sekunden dieses Schritts</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="100"/>
+        <source>The bar beside: this finger&apos;s bend</source>
+        <translation>Der Balken daneben: die Beugung dieses Fingers</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="103"/>
+        <source>This finger&apos;s bend as the glove reads it now</source>
+        <translation>Die Beugung dieses Fingers, wie der Handschuh sie gerade misst</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="112"/>
+        <source>How the last step went</source>
+        <translation>Wie der letzte Schritt gelungen ist</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="116"/>
+        <source>Start</source>
+        <translation>Start</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="119"/>
+        <source>Begin: open the hand wide when the countdown runs</source>
+        <translation>Beginnen: die Hand weit öffnen, sobald der Countdown läuft</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="121"/>
+        <source>Again</source>
+        <translation>Noch einmal</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="123"/>
+        <source>Repeat the step that did not work</source>
+        <translation>Den misslungenen Schritt wiederholen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="125"/>
+        <location filename="../app/widgets/calibration_wizard.py" line="162"/>
+        <source>Cancel</source>
+        <translation>Abbrechen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="127"/>
+        <source>Stop; what was not finished changes nothing</source>
+        <translation>Aufhören; was nicht fertig wurde, ändert nichts</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="143"/>
+        <source>Put on the glove and press Start. Three steps follow, {0:.0f} seconds each: open the hand, make a fist, rest.</source>
+        <translation>Ziehen Sie den Handschuh an und drücken Sie Start. Drei Schritte folgen, je {0:.0f} Sekunden: Hand öffnen, Faust machen, ruhen.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="146"/>
+        <source>1 / 3 · Open your hand wide, fingers stretched</source>
+        <translation>1 / 3 · Öffnen Sie die Hand weit, Finger gestreckt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="147"/>
+        <source>2 / 3 · Make a tight fist</source>
+        <translation>2 / 3 · Machen Sie eine feste Faust</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="148"/>
+        <source>3 / 3 · Relax the hand inside the puppet and hold still</source>
+        <translation>3 / 3 · Entspannen Sie die Hand in der Puppe und halten Sie still</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="149"/>
+        <source>Calibrated.</source>
+        <translation>Kalibriert.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="155"/>
+        <source>Connect a glove in the Data Glove dock first.</source>
+        <translation>Verbinden Sie zuerst einen Handschuh im Fenster Datenhandschuh.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="161"/>
+        <source>Close</source>
+        <translation>Schließen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="205"/>
+        <source>{0} s</source>
+        <translation>{0} s</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="256"/>
+        <source>The hand hardly moved: {0} of 5 fingers changed by {1:.0%} or more (the most: {2:.0%}). Open the hand wide and close it fully, then press Again.</source>
+        <translation>Die Hand hat sich kaum bewegt: {0} von 5 Fingern änderten sich um {1:.0%} oder mehr (höchstens {2:.0%}). Öffnen Sie die Hand weit und schließen Sie sie ganz, dann drücken Sie Noch einmal.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="260"/>
+        <source>Range captured: {0} of 5 fingers moved.</source>
+        <translation>Bereich aufgenommen: {0} von 5 Fingern haben sich bewegt.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="267"/>
+        <source>No glove readings arrived during the rest pose.</source>
+        <translation>Während der Ruhelage kamen keine Werte vom Handschuh.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="269"/>
+        <source>The hand moved during the rest pose (by {0:.0%}): hold it still, then press Again.</source>
+        <translation>Die Hand hat sich in der Ruhelage bewegt (um {0:.0%}): halten Sie sie still, dann drücken Sie Noch einmal.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/calibration_wizard.py" line="282"/>
+        <source>Rest pose and range captured; the puppet follows your hand from this pose.</source>
+        <translation>Ruhelage und Bereich aufgenommen; die Puppe folgt Ihrer Hand ab dieser Haltung.</translation>
+    </message>
+</context>
+<context>
     <name>ConnectionMatrixDock</name>
     <message>
         <location filename="../app/widgets/docks/connection_matrix_dock.py" line="44"/>
@@ -265,447 +394,513 @@
 <context>
     <name>DataGloveDock</name>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="79"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="83"/>
         <source>Data Glove</source>
         <translation>Datenhandschuh</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="80"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="84"/>
         <source>Show or hide the glove, its calibration and live bends</source>
         <translation>Handschuh, Kalibrierung und Live-Beugungen ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="90"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="94"/>
         <source>Device</source>
         <translation>Gerät</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="91"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="95"/>
         <source>The glove the studio reads</source>
         <translation>Der Handschuh, den das Studio liest</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="94"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="98"/>
         <source>Gloves found on this computer</source>
         <translation>Auf diesem Rechner gefundene Handschuhe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="96"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="105"/>
         <source>Rescan</source>
         <translation>Neu suchen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="97"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="106"/>
         <source>Look again for plugged-in gloves</source>
         <translation>Erneut nach angeschlossenen Handschuhen suchen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="100"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="458"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="109"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="537"/>
         <source>Connect</source>
         <translation>Verbinden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="101"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="110"/>
         <source>Start reading the chosen glove</source>
         <translation>Den gewählten Handschuh lesen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="105"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="114"/>
         <source>Video…</source>
         <translation>Video…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="106"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="115"/>
         <source>Perform from a video or a photo of your hand, tracked as by a webcam</source>
         <translation>Mit einem Video oder Foto Ihrer Hand spielen, verfolgt wie von einer Webcam</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="110"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="119"/>
         <source>Whether samples are arriving from the glove</source>
         <translation>Ob Messwerte vom Handschuh ankommen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="128"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="138"/>
         <source>Glove Fingers</source>
         <translation>Handschuhfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="129"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="139"/>
         <source>Show a live bar per finger: raw and calibrated bend, rest and range</source>
         <translation>Einen Live-Balken pro Finger zeigen: rohe und kalibrierte Beugung, Ruhelage und Bereich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="137"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="148"/>
         <source>Calibration</source>
         <translation>Kalibrierung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="138"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="149"/>
         <source>Rest pose and range of this wearer&apos;s fingers</source>
         <translation>Ruhelage und Bereich der Finger dieser Trägerin oder dieses Trägers</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="141"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="152"/>
+        <source>Guided Calibration…</source>
+        <translation>Geführte Kalibrierung…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="153"/>
+        <source>Step by step with a countdown: open hand, fist, rest; checks that the hand really moved</source>
+        <translation>Schritt für Schritt mit Countdown: offene Hand, Faust, Ruhe; prüft, ob sich die Hand wirklich bewegt hat</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="161"/>
         <source>Capture Rest</source>
         <translation>Ruhelage aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="142"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="162"/>
         <source>Relax the hand inside the puppet, then click: motion from here drives it</source>
         <translation>Die Hand in der Puppe entspannen, dann klicken: Bewegung von hier aus steuert sie</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="146"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="546"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="166"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="630"/>
         <source>Capture Range</source>
         <translation>Bereich aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="147"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="167"/>
         <source>Click, open and close the hand fully a few times, click again</source>
         <translation>Klicken, die Hand einige Male ganz öffnen und schließen, erneut klicken</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="155"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="175"/>
         <source>Filter</source>
         <translation>Filter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="156"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="176"/>
         <source>One Euro filter: less jitter at rest, little lag in motion</source>
         <translation>One-Euro-Filter: weniger Zittern in Ruhe, wenig Verzögerung in Bewegung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="158"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="179"/>
         <source>Smooth the bends</source>
         <translation>Beugungen glätten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="159"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="180"/>
         <source>Filter the glove&apos;s jitter (adds a little lag)</source>
         <translation>Das Zittern des Handschuhs filtern (verzögert etwas)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="163"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="184"/>
         <source>Lower = steadier at rest but more lag</source>
         <translation>Niedriger = ruhiger im Stillstand, aber mehr Verzögerung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="167"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="188"/>
         <source> Hz</source>
         <translation> Hz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="170"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="191"/>
         <source>Higher = less lag when the fingers move fast</source>
         <translation>Höher = weniger Verzögerung bei schnellen Fingerbewegungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="176"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="197"/>
         <source>The most lag the filter adds (with the hand still)</source>
         <translation>Die größte Verzögerung, die der Filter hinzufügt (bei ruhiger Hand)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="179"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="200"/>
         <source>Minimum cutoff</source>
         <translation>Minimale Grenzfrequenz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="180"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="201"/>
         <source>Speed coefficient</source>
         <translation>Geschwindigkeitskoeffizient</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="181"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="202"/>
         <source>Adds lag</source>
         <translation>Verzögerung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="187"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="208"/>
         <source>Profiles</source>
         <translation>Profile</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="188"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="209"/>
         <source>Calibrations kept per glove</source>
         <translation>Pro Handschuh gespeicherte Kalibrierungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="191"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="212"/>
         <source>Save</source>
         <translation>Speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="192"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="213"/>
         <source>Keep this calibration for this glove</source>
         <translation>Diese Kalibrierung für diesen Handschuh speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="193"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="214"/>
         <source>Load</source>
         <translation>Laden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="194"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="215"/>
         <source>Use the calibration kept for this glove</source>
         <translation>Die für diesen Handschuh gespeicherte Kalibrierung verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="195"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="216"/>
         <source>Import…</source>
         <translation>Importieren…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="196"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="217"/>
         <source>Read a calibration from a file</source>
         <translation>Eine Kalibrierung aus einer Datei lesen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="197"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="218"/>
         <source>Export…</source>
         <translation>Exportieren…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="198"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="219"/>
         <source>Write this calibration to a file</source>
         <translation>Diese Kalibrierung in eine Datei schreiben</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="212"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="233"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="432"/>
         <source>Camera</source>
         <translation>Kamera</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="214"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="235"/>
         <source>What the hand tracker sees: the driving hand green, others grey</source>
         <translation>Was die Handverfolgung sieht: die steuernde Hand grün, andere grau</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="217"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="238"/>
         <source>Live camera picture with the tracked hand drawn in</source>
         <translation>Live-Kamerabild mit der verfolgten Hand eingezeichnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="223"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="244"/>
         <source>Which hand drives and how sure the tracker is</source>
         <translation>Welche Hand steuert und wie sicher die Verfolgung ist</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="249"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="270"/>
         <source>Waiting for the camera…</source>
         <translation>Warte auf die Kamera…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="276"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="297"/>
         <source>left hand</source>
         <translation>linke Hand</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="276"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="297"/>
         <source>right hand</source>
         <translation>rechte Hand</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="277"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="298"/>
         <source>{0}, {1:.0%} sure · {2} in view</source>
         <translation>{0}, {1:.0%} sicher · {2} im Bild</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="280"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="301"/>
         <source>No hand in view</source>
         <translation>Keine Hand im Bild</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="287"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="311"/>
         <source>Grey: filtered glove bend · green: calibrated · line: rest pose · frame: captured range</source>
         <translation>Grau: gefilterte Beugung · grün: kalibriert · Strich: Ruhelage · Rahmen: aufgenommener Bereich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="295"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="342"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="339"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="391"/>
         <source>Thumb</source>
         <translation>Daumen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="295"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="342"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="339"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="391"/>
         <source>Index</source>
         <translation>Zeigefinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="295"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="342"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="339"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="391"/>
         <source>Middle</source>
         <translation>Mittelfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="295"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="342"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="339"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="391"/>
         <source>Ring</source>
         <translation>Ringfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="296"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="343"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="340"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="392"/>
         <source>Pinky</source>
         <translation>Kleiner Finger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="319"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="351"/>
+        <source>The bar beside: this finger&apos;s bend</source>
+        <translation>Der Balken daneben: die Beugung dieses Fingers</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="368"/>
         <source>UDP port</source>
         <translation>UDP-Port</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="321"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="370"/>
         <source>The UDP port OSC / VMC senders send to</source>
         <translation>Der UDP-Port, an den OSC-/VMC-Sender senden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="326"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="375"/>
         <source>Listen on all interfaces</source>
         <translation>Auf allen Netzwerkschnittstellen empfangen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="327"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="376"/>
         <source>Also take packets from other devices on the network (a phone, a second computer); off: only programs on this computer can send</source>
         <translation>Auch Pakete von anderen Geräten im Netzwerk annehmen (ein Telefon, ein zweiter Computer); aus: nur Programme auf diesem Computer können senden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="347"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="396"/>
         <source>Learn: click, then move the MIDI control that should drive this finger</source>
         <translation>Lernen: klicken, dann den MIDI-Regler bewegen, der diesen Finger steuern soll</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="353"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="402"/>
         <source>Choose each finger&apos;s control by moving it</source>
         <translation>Den Regler jedes Fingers durch Bewegen wählen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="355"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="404"/>
         <source>Which MIDI control drives which finger</source>
         <translation>Welcher MIDI-Regler welchen Finger steuert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="391"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="418"/>
+        <source>talk</source>
+        <translation>Sprechen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="418"/>
+        <source>open-close</source>
+        <translation>Öffnen-Schließen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="419"/>
+        <source>wave</source>
+        <translation>Welle</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="419"/>
+        <source>idle</source>
+        <translation>Ruhe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="420"/>
+        <source>sliders</source>
+        <translation>Schieberegler</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="421"/>
+        <source>Simulated glove ({0})</source>
+        <translation>Simulierter Handschuh ({0})</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="424"/>
+        <source>all interfaces</source>
+        <translation>alle Schnittstellen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="426"/>
+        <source>OSC / VMC on UDP port {0} ({1})</source>
+        <translation>OSC / VMC auf UDP-Port {0} ({1})</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="429"/>
+        <source>Camera hand tracking — install: {0}</source>
+        <translation>Kamera-Handverfolgung — installieren: {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="431"/>
+        <source>{0} (hand tracking)</source>
+        <translation>{0} (Handverfolgung)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="469"/>
         <source>Move the control you want for the {0}…</source>
         <translation>Bewegen Sie den gewünschten Regler für den {0}…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="405"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="483"/>
         <source>{0} follows control {1}</source>
         <translation>{0} folgt Regler {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="436"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="515"/>
         <source>Perform from a Video</source>
         <translation>Mit einem Video spielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="437"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="516"/>
         <source>Videos and photos ({0})</source>
         <translation>Videos und Fotos ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="458"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="537"/>
         <source>Disconnect</source>
         <translation>Trennen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="469"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="585"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="548"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="669"/>
         <source>Damaged glove profile</source>
         <translation>Beschädigtes Handschuhprofil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="493"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="576"/>
         <source>Not connected</source>
         <translation>Nicht verbunden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="494"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="577"/>
         <source>Connected, waiting for samples</source>
         <translation>Verbunden, warte auf Messwerte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="495"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="578"/>
         <source>Live</source>
         <translation>Live</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="496"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="579"/>
         <source>Lost — plug the glove back in</source>
         <translation>Verloren — Handschuh wieder anschließen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="497"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="580"/>
         <source>Video ended</source>
         <translation>Video zu Ende</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="498"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="581"/>
         <source>Take finished</source>
         <translation>Aufnahme zu Ende</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="499"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="582"/>
         <source>Cannot be opened</source>
         <translation>Kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="522"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="560"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="606"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="644"/>
         <source>{0:.0f} ms</source>
         <translation>{0:.0f} ms</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="536"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="620"/>
         <source>Rest pose not captured</source>
         <translation>Ruhelage nicht aufgenommen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="543"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="627"/>
         <source>Stop Range</source>
         <translation>Bereich beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="576"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="660"/>
         <source>Profile not saved</source>
         <translation>Profil nicht gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="588"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="672"/>
         <source>No profile</source>
         <translation>Kein Profil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="589"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="673"/>
         <source>No calibration has been saved for this glove yet.</source>
         <translation>Für diesen Handschuh wurde noch keine Kalibrierung gespeichert.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="598"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="682"/>
         <source>Import Glove Profile</source>
         <translation>Handschuhprofil importieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="599"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="617"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="683"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="701"/>
         <source>Glove profiles (*.json)</source>
         <translation>Handschuhprofile (*.json)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="605"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="689"/>
         <source>Cannot import profile</source>
         <translation>Profil kann nicht importiert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="615"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="699"/>
         <source>Export Glove Profile</source>
         <translation>Handschuhprofil exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="623"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="707"/>
         <source>Cannot export profile</source>
         <translation>Profil kann nicht exportiert werden</translation>
     </message>
@@ -1246,533 +1441,593 @@
 <context>
     <name>MainWindow</name>
     <message>
-        <location filename="../app/widgets/main_window.py" line="254"/>
+        <location filename="../app/widgets/main_window.py" line="291"/>
         <source>&amp;Open…</source>
         <translation>Ö&amp;ffnen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="255"/>
+        <location filename="../app/widgets/main_window.py" line="292"/>
         <source>Open a puppet file, or a mesh to make a new puppet from it</source>
         <translation>Eine Puppendatei öffnen oder ein Mesh, aus dem eine neue Puppe wird</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="258"/>
+        <location filename="../app/widgets/main_window.py" line="295"/>
         <source>&amp;Save</source>
         <translation>&amp;Speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="258"/>
+        <location filename="../app/widgets/main_window.py" line="295"/>
         <source>Save the puppet with its rig</source>
         <translation>Die Puppe mit ihrem Rig speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="261"/>
+        <location filename="../app/widgets/main_window.py" line="298"/>
         <source>Save &amp;As…</source>
         <translation>Speichern &amp;unter…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="261"/>
+        <location filename="../app/widgets/main_window.py" line="298"/>
         <source>Save the puppet under a new name</source>
         <translation>Die Puppe unter neuem Namen speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="264"/>
+        <location filename="../app/widgets/main_window.py" line="301"/>
         <source>&amp;Clear List</source>
         <translation>Liste &amp;leeren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="264"/>
+        <location filename="../app/widgets/main_window.py" line="301"/>
         <source>Forget the recent files</source>
         <translation>Die zuletzt geöffneten Dateien vergessen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="267"/>
+        <location filename="../app/widgets/main_window.py" line="304"/>
         <source>&amp;Quit</source>
         <translation>&amp;Beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="267"/>
+        <location filename="../app/widgets/main_window.py" line="304"/>
         <source>Close the studio</source>
         <translation>Das Studio schließen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="282"/>
+        <location filename="../app/widgets/main_window.py" line="319"/>
         <source>&amp;Frame All</source>
         <translation>&amp;Alles zeigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="283"/>
+        <location filename="../app/widgets/main_window.py" line="320"/>
         <source>Move the camera so the whole puppet is in view</source>
         <translation>Die Kamera so bewegen, dass die ganze Puppe zu sehen ist</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="307"/>
+        <location filename="../app/widgets/main_window.py" line="344"/>
         <source>&amp;About Puppet Studio</source>
         <translation>Ü&amp;ber Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="308"/>
+        <location filename="../app/widgets/main_window.py" line="345"/>
         <source>Version and OpenGL information</source>
         <translation>Version und OpenGL-Informationen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="346"/>
+        <location filename="../app/widgets/main_window.py" line="383"/>
         <source>&amp;File</source>
         <translation>&amp;Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="347"/>
+        <location filename="../app/widgets/main_window.py" line="384"/>
         <source>Open, save and recent puppets</source>
         <translation>Öffnen, Speichern und zuletzt verwendete Puppen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="349"/>
+        <location filename="../app/widgets/main_window.py" line="386"/>
         <source>Open &amp;Recent</source>
         <translation>&amp;Zuletzt geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="352"/>
+        <location filename="../app/widgets/main_window.py" line="389"/>
         <source>Open one of the last puppets</source>
         <translation>Eine der letzten Puppen öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="367"/>
+        <location filename="../app/widgets/main_window.py" line="404"/>
         <source>&amp;View</source>
         <translation>&amp;Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="459"/>
+        <location filename="../app/widgets/main_window.py" line="508"/>
         <source>&amp;Help</source>
         <translation>&amp;Hilfe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="459"/>
-        <source>About the studio</source>
-        <translation>Über das Studio</translation>
-    </message>
-    <message>
-        <location filename="../app/widgets/main_window.py" line="484"/>
+        <location filename="../app/widgets/main_window.py" line="553"/>
         <source>The file the puppet was opened from</source>
         <translation>Die Datei, aus der die Puppe geöffnet wurde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="488"/>
+        <location filename="../app/widgets/main_window.py" line="557"/>
         <source>Hull vertices, inner-layer points and bones of the puppet</source>
         <translation>Hüllenpunkte, Punkte der inneren Schicht und Knochen der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="633"/>
+        <location filename="../app/widgets/main_window.py" line="727"/>
         <source>This puppet has no hull (rig only): the 3D view stays empty.</source>
         <translation>Diese Puppe hat keine Hülle (nur ein Rig): die 3D-Ansicht bleibt leer.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="553"/>
-        <location filename="../app/widgets/main_window.py" line="648"/>
+        <location filename="../app/widgets/main_window.py" line="638"/>
+        <location filename="../app/widgets/main_window.py" line="742"/>
         <source>Untitled</source>
         <translation>Unbenannt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="156"/>
+        <location filename="../app/widgets/main_window.py" line="164"/>
         <source>Autosave failed: {0}</source>
         <translation>Automatisches Speichern fehlgeschlagen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="271"/>
+        <location filename="../app/widgets/main_window.py" line="226"/>
+        <source>Workspace</source>
+        <translation>Arbeitsbereich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="231"/>
+        <source>Show or hide the workspace switcher</source>
+        <translation>Den Umschalter der Arbeitsbereiche zeigen oder verbergen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="308"/>
         <source>&amp;Undo</source>
         <translation>&amp;Rückgängig</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="274"/>
+        <location filename="../app/widgets/main_window.py" line="311"/>
         <source>&amp;Redo</source>
         <translation>&amp;Wiederherstellen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="277"/>
+        <location filename="../app/widgets/main_window.py" line="314"/>
         <source>Take back the last edit</source>
         <translation>Die letzte Bearbeitung zurücknehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="278"/>
+        <location filename="../app/widgets/main_window.py" line="315"/>
         <source>Do the edit you took back again</source>
         <translation>Die zurückgenommene Bearbeitung erneut ausführen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="286"/>
+        <location filename="../app/widgets/main_window.py" line="323"/>
         <source>&amp;Reset Layout</source>
         <translation>Anordnung &amp;zurücksetzen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="287"/>
+        <location filename="../app/widgets/main_window.py" line="324"/>
         <source>Put every dock back where it was at the first start</source>
         <translation>Jedes Fenster dorthin zurücksetzen, wo es beim ersten Start war</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="290"/>
+        <location filename="../app/widgets/main_window.py" line="327"/>
         <source>&amp;Perform with Glove</source>
         <translation>Mit Handschuh &amp;spielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="291"/>
+        <location filename="../app/widgets/main_window.py" line="328"/>
         <source>Drive the puppet live from the chosen glove</source>
         <translation>Die Puppe live mit dem gewählten Handschuh spielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="294"/>
+        <location filename="../app/widgets/main_window.py" line="331"/>
         <source>&amp;Export…</source>
         <translation>&amp;Exportieren…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="295"/>
+        <location filename="../app/widgets/main_window.py" line="332"/>
         <source>Write the take the timeline plays as GLB, BVH, MP4 or a PNG sequence</source>
         <translation>Die Aufnahme, die die Zeitleiste abspielt, als GLB, BVH, MP4 oder PNG-Sequenz schreiben</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="298"/>
+        <location filename="../app/widgets/main_window.py" line="335"/>
         <source>&amp;Record Take</source>
         <translation>Aufnahme &amp;starten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="299"/>
+        <location filename="../app/widgets/main_window.py" line="336"/>
         <source>Record a take from the glove (with the timeline&apos;s countdown and armed channels); again to stop</source>
         <translation>Eine Aufnahme vom Handschuh machen (mit Countdown und scharfgeschalteten Kanälen der Zeitleiste); erneut zum Beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="303"/>
+        <location filename="../app/widgets/main_window.py" line="340"/>
         <source>&amp;Play / Pause Take</source>
         <translation>Aufnahme &amp;abspielen / anhalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="304"/>
+        <location filename="../app/widgets/main_window.py" line="341"/>
         <source>Play or pause the take in the timeline</source>
         <translation>Die Aufnahme in der Zeitleiste abspielen oder anhalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="311"/>
+        <location filename="../app/widgets/main_window.py" line="348"/>
         <source>&amp;Mouth Puppet Assistant…</source>
         <translation>&amp;Mundpuppen-Assistent…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="312"/>
+        <location filename="../app/widgets/main_window.py" line="349"/>
         <source>Rig a talking mouth puppet in one step: click the two mouth corners in the front view, look at the proposal, accept</source>
         <translation>Eine sprechende Mundpuppe in einem Schritt riggen: die beiden Mundwinkel in der Vorderansicht anklicken, den Vorschlag ansehen, annehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="318"/>
+        <location filename="../app/widgets/main_window.py" line="355"/>
         <source>&amp;Edit Rig</source>
         <translation>Rig &amp;bearbeiten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="319"/>
+        <location filename="../app/widgets/main_window.py" line="356"/>
         <source>Drags edit bones, handles and ranges</source>
         <translation>Ziehen bearbeitet Knochen, Griffe und Bereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="320"/>
+        <location filename="../app/widgets/main_window.py" line="357"/>
         <source>&amp;Animation Mode</source>
         <translation>&amp;Animationsmodus</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="321"/>
+        <location filename="../app/widgets/main_window.py" line="358"/>
         <source>Moves go to the puppet: drag a part to pose it</source>
         <translation>Bewegungen gehen an die Puppe: ein Teil ziehen, um es zu posieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="322"/>
+        <location filename="../app/widgets/main_window.py" line="359"/>
         <source>&amp;Kinematic Animation</source>
         <translation>&amp;Kinematische Animation</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="323"/>
+        <location filename="../app/widgets/main_window.py" line="360"/>
         <source>Drag an end effector and the whole chain follows (CCD)</source>
         <translation>Einen Endeffektor ziehen, die ganze Kette folgt (CCD)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="335"/>
+        <location filename="../app/widgets/main_window.py" line="372"/>
         <source>&amp;Hull</source>
         <translation>&amp;Hülle</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="335"/>
+        <location filename="../app/widgets/main_window.py" line="372"/>
         <source>&amp;Wireframe</source>
         <translation>&amp;Drahtgitter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="336"/>
+        <location filename="../app/widgets/main_window.py" line="373"/>
         <source>&amp;Inner Layer Points</source>
         <translation>&amp;Innere Schichtpunkte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="337"/>
+        <location filename="../app/widgets/main_window.py" line="374"/>
         <source>&amp;Bound Points</source>
         <translation>&amp;Gebundene Punkte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="337"/>
+        <location filename="../app/widgets/main_window.py" line="374"/>
         <source>B&amp;ones</source>
         <translation>&amp;Knochen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="338"/>
+        <location filename="../app/widgets/main_window.py" line="375"/>
         <source>In&amp;fluence Regions</source>
         <translation>&amp;Einflussbereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="338"/>
+        <location filename="../app/widgets/main_window.py" line="375"/>
         <source>Bo&amp;xes</source>
         <translation>&amp;Quader</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="339"/>
+        <location filename="../app/widgets/main_window.py" line="376"/>
         <source>Link &amp;Ranges</source>
         <translation>Gelenk&amp;bereiche</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="339"/>
+        <location filename="../app/widgets/main_window.py" line="376"/>
         <source>&amp;Magnets</source>
         <translation>&amp;Magnete</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="340"/>
+        <location filename="../app/widgets/main_window.py" line="377"/>
         <source>Hand &amp;Model</source>
         <translation>Hand&amp;modell</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="341"/>
+        <location filename="../app/widgets/main_window.py" line="378"/>
         <source>Rig in the Main &amp;View</source>
         <translation>Rig in der &amp;Hauptansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="363"/>
+        <location filename="../app/widgets/main_window.py" line="400"/>
         <source>&amp;Edit</source>
         <translation>&amp;Bearbeiten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="363"/>
+        <location filename="../app/widgets/main_window.py" line="400"/>
         <source>Undo and redo</source>
         <translation>Rückgängig und Wiederherstellen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="368"/>
+        <location filename="../app/widgets/main_window.py" line="405"/>
         <source>Camera, viewports and docks</source>
         <translation>Kamera, Ansichten und Fenster</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="374"/>
+        <location filename="../app/widgets/main_window.py" line="408"/>
+        <source>&amp;Workspace</source>
+        <translation>&amp;Arbeitsbereich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="411"/>
+        <source>Rig to build the puppet, Perform to play it</source>
+        <translation>Rig, um die Puppe zu bauen, Spielen, um sie zu spielen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="417"/>
         <source>Show or hide the {0}</source>
         <translation>{0} ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="385"/>
+        <location filename="../app/widgets/main_window.py" line="429"/>
         <source>&amp;Input</source>
         <translation>&amp;Eingabe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="386"/>
+        <location filename="../app/widgets/main_window.py" line="430"/>
         <source>The data glove and what it drives</source>
         <translation>Der Datenhandschuh und was er bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="395"/>
+        <location filename="../app/widgets/main_window.py" line="439"/>
         <source>&amp;Options</source>
         <translation>&amp;Optionen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="396"/>
+        <location filename="../app/widgets/main_window.py" line="440"/>
         <source>What is drawn, the skin, the language</source>
         <translation>Was gezeichnet wird, die Haut, die Sprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="397"/>
+        <location filename="../app/widgets/main_window.py" line="441"/>
         <source>Puppet &amp;Visualization</source>
         <translation>Puppen&amp;darstellung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="399"/>
+        <location filename="../app/widgets/main_window.py" line="443"/>
         <source>Choose the layers the views draw</source>
         <translation>Die Schichten wählen, die die Ansichten zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="405"/>
+        <location filename="../app/widgets/main_window.py" line="449"/>
         <source>Show or hide this layer in the views</source>
         <translation>Diese Schicht in den Ansichten ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="414"/>
+        <location filename="../app/widgets/main_window.py" line="458"/>
         <source>&amp;Inner Layer…</source>
         <translation>&amp;Innere Schicht…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="415"/>
+        <location filename="../app/widgets/main_window.py" line="459"/>
         <source>The inner layer&apos;s density and inset, and a rebuild with them</source>
         <translation>Dichte und Einzug der inneren Schicht und ein Neuaufbau damit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="419"/>
+        <location filename="../app/widgets/main_window.py" line="463"/>
         <source>Stream over &amp;VMC/OSC</source>
         <translation>Über &amp;VMC/OSC senden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="420"/>
+        <location filename="../app/widgets/main_window.py" line="464"/>
         <source>While performing, send every frame to {0}:{1} over VMC/OSC (UDP) so other tools can receive the performance</source>
         <translation>Beim Spielen jedes Bild über VMC/OSC (UDP) an {0}:{1} senden, damit andere Programme die Darbietung empfangen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="429"/>
+        <location filename="../app/widgets/main_window.py" line="473"/>
         <source>Whole-puppet &amp;motion</source>
         <translation>&amp;Bewegung der ganzen Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="430"/>
+        <location filename="../app/widgets/main_window.py" line="474"/>
         <source>While performing, the glove&apos;s position and orientation move and turn the whole puppet</source>
         <translation>Beim Spielen bewegen und drehen Position und Ausrichtung des Handschuhs die ganze Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="435"/>
+        <location filename="../app/widgets/main_window.py" line="479"/>
         <source>&amp;Language</source>
         <translation>&amp;Sprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="437"/>
-        <source>The language of the studio (after a restart)</source>
-        <translation>Die Sprache des Studios (nach einem Neustart)</translation>
-    </message>
-    <message>
-        <location filename="../app/widgets/main_window.py" line="441"/>
+        <location filename="../app/widgets/main_window.py" line="485"/>
         <source>System Language</source>
         <translation>Systemsprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="444"/>
-        <source>Use this language from the next start</source>
-        <translation>Diese Sprache ab dem nächsten Start verwenden</translation>
-    </message>
-    <message>
-        <location filename="../app/widgets/main_window.py" line="450"/>
+        <location filename="../app/widgets/main_window.py" line="494"/>
         <source>&amp;Action</source>
         <translation>&amp;Aktion</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="451"/>
+        <location filename="../app/widgets/main_window.py" line="495"/>
         <source>What a drag in the viewports does</source>
         <translation>Was ein Ziehen in den Ansichten bewirkt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="480"/>
+        <location filename="../app/widgets/main_window.py" line="549"/>
         <source>Time from a glove sample to the skin drawn: median and 99th percentile</source>
         <translation>Zeit vom Handschuh-Messwert bis zur gezeichneten Haut: Median und 99. Perzentil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="503"/>
-        <source>The language changes when the studio starts next time.</source>
-        <translation>Die Sprache ändert sich beim nächsten Start des Studios.</translation>
-    </message>
-    <message>
-        <location filename="../app/widgets/main_window.py" line="555"/>
+        <location filename="../app/widgets/main_window.py" line="640"/>
         <source>Recover unsaved work?</source>
         <translation>Ungesicherte Arbeit wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="556"/>
+        <location filename="../app/widgets/main_window.py" line="641"/>
         <source>The studio did not close properly last time. Unsaved changes to {0} were kept at {1}. Recover them?</source>
         <translation>Das Studio wurde beim letzten Mal nicht ordnungsgemäß beendet. Ungesicherte Änderungen an {0} wurden um {1} aufbewahrt. Wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="566"/>
+        <location filename="../app/widgets/main_window.py" line="651"/>
         <source>Cannot recover</source>
         <translation>Wiederherstellung nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="572"/>
+        <location filename="../app/widgets/main_window.py" line="657"/>
         <source>Recovered {0}: save it to keep it.</source>
         <translation>{0} wiederhergestellt: speichern, um es zu behalten.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="610"/>
+        <location filename="../app/widgets/main_window.py" line="695"/>
         <source>Open a mesh first: the assistant rigs the puppet&apos;s mouth</source>
         <translation>Öffnen Sie zuerst ein Netz: der Assistent riggt den Mund der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="651"/>
+        <location filename="../app/widgets/main_window.py" line="745"/>
         <source>{0}[*] — Puppet Studio</source>
         <translation>{0}[*] — Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="654"/>
+        <location filename="../app/widgets/main_window.py" line="748"/>
         <source>No file</source>
         <translation>Keine Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="656"/>
+        <location filename="../app/widgets/main_window.py" line="750"/>
         <source>{0} (new puppet, not saved yet)</source>
         <translation>{0} (neue Puppe, noch nicht gespeichert)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="665"/>
+        <location filename="../app/widgets/main_window.py" line="759"/>
         <source>{0} vertices · {1} inner points · {2} bones</source>
         <translation>{0} Punkte · {1} innere Punkte · {2} Knochen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="695"/>
+        <location filename="../app/widgets/main_window.py" line="789"/>
         <source>Cannot use the glove</source>
         <translation>Der Handschuh kann nicht verwendet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="700"/>
+        <location filename="../app/widgets/main_window.py" line="794"/>
         <source>Reading the glove only: {0}</source>
         <translation>Nur der Handschuh wird gelesen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="715"/>
+        <location filename="../app/widgets/main_window.py" line="810"/>
         <source>Latency: measuring…</source>
         <translation>Latenz: wird gemessen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="758"/>
+        <location filename="../app/widgets/main_window.py" line="853"/>
         <source>Cannot stream to {0}:{1}: {2}</source>
         <translation>Senden an {0}:{1} nicht möglich: {2}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="733"/>
+        <location filename="../app/widgets/main_window.py" line="828"/>
         <source>the puppet has no hull to move</source>
         <translation>die Puppe hat keine Hülle, die sich bewegen könnte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="798"/>
+        <location filename="../app/widgets/main_window.py" line="481"/>
+        <source>The language of the studio (switches at once)</source>
+        <translation>Die Sprache des Studios (wechselt sofort)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="488"/>
+        <source>Switch the studio to this language now</source>
+        <translation>Das Studio jetzt auf diese Sprache umstellen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="509"/>
+        <source>First steps, keyboard shortcuts, the start page</source>
+        <translation>Erste Schritte, Tastenkürzel, die Startseite</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="511"/>
+        <source>&amp;Quick Start</source>
+        <translation>&amp;Schnellstart</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="512"/>
+        <source>The first steps: open, rig, calibrate, perform, record, export</source>
+        <translation>Die ersten Schritte: öffnen, riggen, kalibrieren, spielen, aufnehmen, exportieren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="515"/>
+        <source>&amp;Keyboard Shortcuts</source>
+        <translation>&amp;Tastenkürzel</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="516"/>
+        <source>Every key of the studio</source>
+        <translation>Alle Tasten des Studios</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="518"/>
+        <source>&amp;Start Page…</source>
+        <translation>S&amp;tartseite…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="519"/>
+        <source>The bundled puppets, opening a mesh, the mouth assistant, calibration</source>
+        <translation>Die mitgelieferten Puppen, ein Netz öffnen, der Maul-Assistent, Kalibrierung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="522"/>
+        <source>&amp;Guided Calibration…</source>
+        <translation>&amp;Geführte Kalibrierung…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="523"/>
+        <source>Calibrate the glove step by step: open hand, fist, rest</source>
+        <translation>Den Handschuh Schritt für Schritt kalibrieren: offene Hand, Faust, Ruhe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="581"/>
+        <source>The studio speaks {0} now.</source>
+        <translation>Das Studio spricht jetzt {0}.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="893"/>
         <source>The skin simulation blew up and was put back to its last good state ({0} times): lower the spring constant or the timestep in Skin Simulation</source>
         <translation>Die Hautsimulation ist explodiert und wurde auf ihren letzten guten Zustand zurückgesetzt ({0}-mal): Federkonstante oder Zeitschritt in der Hautsimulation verringern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="817"/>
+        <location filename="../app/widgets/main_window.py" line="912"/>
         <source>Capture glove calibration</source>
         <translation>Handschuh-Kalibrierung erfassen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="822"/>
+        <location filename="../app/widgets/main_window.py" line="917"/>
         <source>The glove was lost; waiting for it…</source>
         <translation>Der Handschuh ist verloren gegangen; warte auf ihn…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="823"/>
+        <location filename="../app/widgets/main_window.py" line="918"/>
         <source>Glove lost</source>
         <translation>Handschuh verloren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="824"/>
+        <location filename="../app/widgets/main_window.py" line="919"/>
         <source>The glove stopped sending. The puppet holds its pose, then returns to rest; plug the glove back in to go on.</source>
         <translation>Der Handschuh sendet nicht mehr. Die Puppe hält ihre Pose und kehrt dann in die Ruhelage zurück; den Handschuh wieder anschließen, um weiterzumachen.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="833"/>
+        <location filename="../app/widgets/main_window.py" line="928"/>
         <source>The glove is back.</source>
         <translation>Der Handschuh ist wieder da.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="838"/>
+        <location filename="../app/widgets/main_window.py" line="933"/>
         <source>Performance stopped</source>
         <translation>Vorstellung angehalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="839"/>
+        <location filename="../app/widgets/main_window.py" line="934"/>
         <source>The performance stopped because of an error:
 
 {0}</source>
@@ -1781,175 +2036,175 @@
 {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="849"/>
+        <location filename="../app/widgets/main_window.py" line="944"/>
         <source>Latency p50 {0:.1f} ms · p99 {1:.1f} ms</source>
         <translation>Latenz p50 {0:.1f} ms · p99 {1:.1f} ms</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="863"/>
+        <location filename="../app/widgets/main_window.py" line="958"/>
         <source>Expression: the live glove</source>
         <translation>Ausdruck: der Live-Handschuh</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="867"/>
+        <location filename="../app/widgets/main_window.py" line="962"/>
         <source>Expression: {0}</source>
         <translation>Ausdruck: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="872"/>
+        <location filename="../app/widgets/main_window.py" line="967"/>
         <source>The new connection matrix is used from the next performance.</source>
         <translation>Die neue Verbindungsmatrix gilt ab der nächsten Vorstellung.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="889"/>
+        <location filename="../app/widgets/main_window.py" line="984"/>
         <source>Cannot record</source>
         <translation>Aufnahme nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="890"/>
+        <location filename="../app/widgets/main_window.py" line="985"/>
         <source>This puppet cannot be performed, so there is nothing to record (it needs a hull and a rig).</source>
         <translation>Diese Puppe kann nicht gespielt werden, also gibt es nichts aufzunehmen (sie braucht eine Hülle und ein Rig).</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="903"/>
+        <location filename="../app/widgets/main_window.py" line="1000"/>
         <source>Nothing to export</source>
         <translation>Nichts zu exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="904"/>
+        <location filename="../app/widgets/main_window.py" line="1001"/>
         <source>Record a take or select one in the timeline first.</source>
         <translation>Zuerst eine Aufnahme machen oder eine in der Zeitleiste auswählen.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="924"/>
+        <location filename="../app/widgets/main_window.py" line="1021"/>
         <source>Exported {0}</source>
         <translation>{0} exportiert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="938"/>
+        <location filename="../app/widgets/main_window.py" line="1035"/>
         <source>Opening {0} was cancelled; nothing changed</source>
         <translation>Öffnen von {0} abgebrochen; nichts wurde geändert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="942"/>
+        <location filename="../app/widgets/main_window.py" line="1039"/>
         <source>Cannot open puppet</source>
         <translation>Puppe kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="948"/>
+        <location filename="../app/widgets/main_window.py" line="1045"/>
         <source>Opened {0}</source>
         <translation>{0} geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="954"/>
+        <location filename="../app/widgets/main_window.py" line="1051"/>
         <source>Opening {0}</source>
         <translation>{0} wird geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="955"/>
+        <location filename="../app/widgets/main_window.py" line="1052"/>
         <source>Opening {0}…</source>
         <translation>{0} wird geöffnet…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="956"/>
+        <location filename="../app/widgets/main_window.py" line="1053"/>
         <source>Cancel</source>
         <translation>Abbrechen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="979"/>
+        <location filename="../app/widgets/main_window.py" line="1076"/>
         <source>The file {0} could not be used.</source>
         <translation>Die Datei {0} konnte nicht verwendet werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="982"/>
+        <location filename="../app/widgets/main_window.py" line="1079"/>
         <source>Line {0}: {1}</source>
         <translation>Zeile {0}: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="990"/>
+        <location filename="../app/widgets/main_window.py" line="1087"/>
         <source>Puppets and meshes ({0})</source>
         <translation>Puppen und Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="991"/>
-        <location filename="../app/widgets/main_window.py" line="1015"/>
+        <location filename="../app/widgets/main_window.py" line="1088"/>
+        <location filename="../app/widgets/main_window.py" line="1112"/>
         <source>Puppets (*.xml)</source>
         <translation>Puppen (*.xml)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="992"/>
+        <location filename="../app/widgets/main_window.py" line="1089"/>
         <source>Meshes ({0})</source>
         <translation>Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="993"/>
+        <location filename="../app/widgets/main_window.py" line="1090"/>
         <source>All files (*)</source>
         <translation>Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="996"/>
+        <location filename="../app/widgets/main_window.py" line="1093"/>
         <source>Open Puppet</source>
         <translation>Puppe öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1015"/>
+        <location filename="../app/widgets/main_window.py" line="1112"/>
         <source>Save Puppet As</source>
         <translation>Puppe speichern unter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1033"/>
-        <location filename="../app/widgets/main_window.py" line="1037"/>
+        <location filename="../app/widgets/main_window.py" line="1130"/>
+        <location filename="../app/widgets/main_window.py" line="1134"/>
         <source>Cannot save puppet</source>
         <translation>Puppe kann nicht gespeichert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1048"/>
+        <location filename="../app/widgets/main_window.py" line="1145"/>
         <source>Saved {0}</source>
         <translation>{0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1056"/>
+        <location filename="../app/widgets/main_window.py" line="1153"/>
         <source>Unsaved changes</source>
         <translation>Ungespeicherte Änderungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1057"/>
+        <location filename="../app/widgets/main_window.py" line="1154"/>
         <source>{0} has unsaved changes. Save them first?</source>
         <translation>{0} hat ungespeicherte Änderungen. Zuerst speichern?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1079"/>
+        <location filename="../app/widgets/main_window.py" line="1176"/>
         <source>Removed from the recent files because they no longer exist: {0}</source>
         <translation>Aus den zuletzt geöffneten Dateien entfernt, weil sie nicht mehr existieren: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1092"/>
+        <location filename="../app/widgets/main_window.py" line="1189"/>
         <source>Open {0}</source>
         <translation>{0} öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1097"/>
+        <location filename="../app/widgets/main_window.py" line="1194"/>
         <source>No recent files</source>
         <translation>Keine zuletzt geöffneten Dateien</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1100"/>
-        <location filename="../app/widgets/main_window.py" line="1101"/>
+        <location filename="../app/widgets/main_window.py" line="1197"/>
+        <location filename="../app/widgets/main_window.py" line="1198"/>
         <source>Files you open or save appear here</source>
         <translation>Dateien, die Sie öffnen oder speichern, erscheinen hier</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1148"/>
+        <location filename="../app/widgets/main_window.py" line="1301"/>
         <source>OpenGL 3.3 core view</source>
         <translation>OpenGL-3.3-Core-Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1150"/>
+        <location filename="../app/widgets/main_window.py" line="1303"/>
         <source>About Puppet Studio</source>
         <translation>Über Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1151"/>
+        <location filename="../app/widgets/main_window.py" line="1304"/>
         <source>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Rig any 3D puppet model and perform it live with the mouse or a data glove, with a physical skin.&lt;br&gt;&lt;br&gt;After D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</source>
         <translation>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Jedes 3D-Puppenmodell riggen und live mit der Maus oder einem Datenhandschuh spielen, mit physikalischer Haut.&lt;br&gt;&lt;br&gt;Nach D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</translation>
     </message>
@@ -2124,6 +2379,94 @@
     </message>
 </context>
 <context>
+    <name>QuickStartDialog</name>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="27"/>
+        <source>Quick Start</source>
+        <translation>Schnellstart</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="32"/>
+        <source>The studio&apos;s first steps</source>
+        <translation>Die ersten Schritte im Studio</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="42"/>
+        <source>Choose a puppet</source>
+        <translation>Eine Puppe wählen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="43"/>
+        <source>The start page shows the bundled puppets (the frog, the teddy and the thesis&apos;s demos): click one. &lt;b&gt;File → Open…&lt;/b&gt; (Ctrl+O) opens a puppet (.xml) or any mesh (.obj, .ply, .stl, .off, .gltf, .glb); a mesh becomes a new puppet with its inner layer. You can also drop a file onto the window.</source>
+        <translation>Die Startseite zeigt die mitgelieferten Puppen (den Frosch, den Teddy und die Beispiele der Diplomarbeit): klicken Sie eine an. &lt;b&gt;Datei → Öffnen…&lt;/b&gt; (Strg+O) öffnet eine Puppe (.xml) oder ein beliebiges Netz (.obj, .ply, .stl, .off, .gltf, .glb); aus einem Netz wird eine neue Puppe mit ihrer inneren Schicht. Sie können eine Datei auch auf das Fenster ziehen.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="48"/>
+        <source>Rig it (workspace Rig, Ctrl+1)</source>
+        <translation>Riggen (Arbeitsbereich Rig, Strg+1)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="49"/>
+        <source>In &lt;b&gt;Skeleton&lt;/b&gt; press &lt;b&gt;New&lt;/b&gt; and drag in an editing view from where a bone starts to where it ends. Shift + click a node of one bone, then of another, to link them into a chain. Select a bone, press &lt;b&gt;Show Cut&lt;/b&gt; to see its influence region, then &lt;b&gt;Cut&lt;/b&gt; to bind the points inside it. &lt;b&gt;Link Options&lt;/b&gt; sets the joint type, axes, ranges and stiffness. For a talking mouth, &lt;b&gt;Action → Mouth Puppet Assistant…&lt;/b&gt; does all of this in one step.</source>
+        <translation>Drücken Sie in &lt;b&gt;Skelett&lt;/b&gt; auf &lt;b&gt;Neu&lt;/b&gt; und ziehen Sie in einer Bearbeitungsansicht vom Anfang eines Knochens zu seinem Ende. Umschalt + Klick auf einen Knoten eines Knochens, dann eines anderen, verbindet sie zu einer Kette. Wählen Sie einen Knochen, drücken Sie &lt;b&gt;Schnitt zeigen&lt;/b&gt;, um seinen Einflussbereich zu sehen, dann &lt;b&gt;Schneiden&lt;/b&gt;, um die Punkte darin zu binden. &lt;b&gt;Gelenkoptionen&lt;/b&gt; legt Gelenktyp, Achsen, Bereiche und Steifigkeit fest. Für ein sprechendes Maul erledigt &lt;b&gt;Aktion → Maulpuppen-Assistent…&lt;/b&gt; all das in einem Schritt.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="56"/>
+        <source>Try it with the mouse</source>
+        <translation>Mit der Maus ausprobieren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="57"/>
+        <source>&lt;b&gt;Action → Animation Mode&lt;/b&gt; (Ctrl+M): drag a part to pose it. &lt;b&gt;Kinematic Animation&lt;/b&gt; (Ctrl+K): drag an end effector and the chain follows. Every gesture is one step of &lt;b&gt;Edit → Undo&lt;/b&gt; (Ctrl+Z).</source>
+        <translation>&lt;b&gt;Aktion → Animationsmodus&lt;/b&gt; (Strg+M): ziehen Sie ein Teil, um es zu stellen. &lt;b&gt;Kinematische Animation&lt;/b&gt; (Strg+K): ziehen Sie einen Endeffektor, und die Kette folgt. Jede Geste ist ein Schritt von &lt;b&gt;Bearbeiten → Rückgängig&lt;/b&gt; (Strg+Z).</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="60"/>
+        <source>Calibrate the glove (workspace Perform, Ctrl+2)</source>
+        <translation>Den Handschuh kalibrieren (Arbeitsbereich Spielen, Strg+2)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="61"/>
+        <source>In &lt;b&gt;Data Glove&lt;/b&gt; choose your glove (the simulated one always works), press &lt;b&gt;Connect&lt;/b&gt;, then &lt;b&gt;Guided Calibration…&lt;/b&gt;: open the hand wide, make a fist, then rest the hand inside the puppet, each with a countdown. The studio checks that the hand really moved and asks again when it did not.</source>
+        <translation>Wählen Sie in &lt;b&gt;Datenhandschuh&lt;/b&gt; Ihren Handschuh (der simulierte geht immer), drücken Sie &lt;b&gt;Verbinden&lt;/b&gt;, dann &lt;b&gt;Geführte Kalibrierung…&lt;/b&gt;: Hand weit öffnen, Faust machen, dann die Hand in der Puppe ruhen lassen, jeweils mit Countdown. Das Studio prüft, ob sich die Hand wirklich bewegt hat, und fragt sonst noch einmal.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="66"/>
+        <source>Perform</source>
+        <translation>Spielen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="67"/>
+        <source>&lt;b&gt;Input → Perform with Glove&lt;/b&gt; (F5): opening your hand opens the puppet&apos;s mouth. &lt;b&gt;Connection Matrix&lt;/b&gt; says which finger drives what; the &lt;b&gt;Expressions&lt;/b&gt; call up Normal, Happy, Sad and Funny, and &lt;b&gt;Live Glove&lt;/b&gt; hands the mouth back to the glove.</source>
+        <translation>&lt;b&gt;Eingabe → Mit Handschuh spielen&lt;/b&gt; (F5): öffnen Sie die Hand, öffnet sich das Maul der Puppe. Die &lt;b&gt;Verbindungsmatrix&lt;/b&gt; sagt, welcher Finger was bewegt; die &lt;b&gt;Ausdrücke&lt;/b&gt; rufen Normal, Fröhlich, Traurig und Lustig ab, und &lt;b&gt;Live-Handschuh&lt;/b&gt; gibt das Maul an den Handschuh zurück.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="71"/>
+        <source>Record and export</source>
+        <translation>Aufnehmen und exportieren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="72"/>
+        <source>In the &lt;b&gt;Timeline&lt;/b&gt; press &lt;b&gt;Record&lt;/b&gt; (Ctrl+R): a countdown, then the take runs until you press it again. Play it back (Ctrl+Space), layer takes, and write them with &lt;b&gt;File → Export…&lt;/b&gt; as GLB, BVH, MP4 or PNG pictures.</source>
+        <translation>Drücken Sie in der &lt;b&gt;Zeitleiste&lt;/b&gt; auf &lt;b&gt;Aufnehmen&lt;/b&gt; (Strg+R): ein Countdown, dann läuft die Aufnahme, bis Sie erneut drücken. Spielen Sie sie ab (Strg+Leertaste), legen Sie Aufnahmen übereinander und schreiben Sie sie mit &lt;b&gt;Datei → Exportieren…&lt;/b&gt; als GLB, BVH, MP4 oder PNG-Bilder.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="76"/>
+        <source>Save</source>
+        <translation>Speichern</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="77"/>
+        <source>&lt;b&gt;File → Save&lt;/b&gt; (Ctrl+S) writes the rig, the bindings, the hand model and the glove calibration into the puppet&apos;s XML. The studio autosaves and offers the work back after a crash.</source>
+        <translation>&lt;b&gt;Datei → Speichern&lt;/b&gt; (Strg+S) schreibt Rig, Bindungen, Handmodell und Handschuh-Kalibrierung in die XML-Datei der Puppe. Das Studio sichert automatisch und bietet die Arbeit nach einem Absturz wieder an.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="82"/>
+        <source>Every control explains itself in its tooltip and in the status bar. &lt;b&gt;Help → Keyboard Shortcuts&lt;/b&gt; lists every key.</source>
+        <translation>Jedes Bedienelement erklärt sich in seinem Tooltip und in der Statusleiste. &lt;b&gt;Hilfe → Tastenkürzel&lt;/b&gt; listet alle Tasten.</translation>
+    </message>
+</context>
+<context>
     <name>SceneViewport</name>
     <message>
         <location filename="../app/widgets/scene/editor_viewport.py" line="230"/>
@@ -2137,125 +2480,183 @@
     </message>
 </context>
 <context>
+    <name>ShortcutsDialog</name>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="111"/>
+        <source>Keyboard Shortcuts</source>
+        <translation>Tastenkürzel</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="114"/>
+        <source>Orbit the main view</source>
+        <translation>Die Hauptansicht umkreisen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="114"/>
+        <source>Drag</source>
+        <translation>Ziehen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="115"/>
+        <source>Pan the view</source>
+        <translation>Die Ansicht verschieben</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="115"/>
+        <source>Middle-drag or Shift + drag</source>
+        <translation>Mittlere Taste ziehen oder Umschalt + Ziehen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="116"/>
+        <source>Zoom the view</source>
+        <translation>Die Ansicht zoomen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="116"/>
+        <source>Wheel or right-drag</source>
+        <translation>Mausrad oder rechte Taste ziehen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="117"/>
+        <source>Frame the selection</source>
+        <translation>Die Auswahl einpassen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="122"/>
+        <source>What each key does</source>
+        <translation>Was jede Taste tut</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="123"/>
+        <source>Command</source>
+        <translation>Befehl</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/help_dialogs.py" line="123"/>
+        <source>Keys</source>
+        <translation>Tasten</translation>
+    </message>
+</context>
+<context>
     <name>SkeletonDock</name>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="57"/>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="71"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="48"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="62"/>
         <source>Skeleton</source>
         <translation>Skelett</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="58"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="49"/>
         <source>Show or hide the skeleton and its connection list</source>
         <translation>Das Skelett und seine Verbindungsliste ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="68"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="59"/>
         <source>Structure</source>
         <translation>Struktur</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="69"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="60"/>
         <source>Mark the movable parts with bones or with boxes</source>
         <translation>Die beweglichen Teile mit Knochen oder mit Quadern markieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="72"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="63"/>
         <source>Rig the puppet with bones and links</source>
         <translation>Die Puppe mit Knochen und Gelenken riggen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="73"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="64"/>
         <source>Boxes</source>
         <translation>Quader</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="74"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="65"/>
         <source>Rig the puppet with boxes around its parts</source>
         <translation>Die Puppe mit Quadern um ihre Teile riggen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="86"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="77"/>
         <source>Connection List</source>
         <translation>Verbindungsliste</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="87"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="78"/>
         <source>The chains of the rig; the active one is drawn blue</source>
         <translation>Die Ketten des Rigs; die aktive wird blau gezeichnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="91"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="82"/>
         <source>Select a connection to make it the active chain (drawn blue)</source>
         <translation>Eine Verbindung wählen, um sie zur aktiven Kette zu machen (blau gezeichnet)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="99"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="90"/>
         <source>New</source>
         <translation>Neu</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="100"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="91"/>
         <source>Draw a new bone (or box) in an editing viewport</source>
         <translation>Einen neuen Knochen (oder Quader) in einer Bearbeitungsansicht zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="104"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="95"/>
         <source>Show Cut</source>
         <translation>Schnitt zeigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="105"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="96"/>
         <source>Show the influence region of the selected bone and the points inside it</source>
         <translation>Den Einflussbereich des gewählten Knochens und die Punkte darin zeigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="110"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="101"/>
         <source>Cut</source>
         <translation>Schneiden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="111"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="102"/>
         <source>Bind the inner points inside the influence regions to their bones</source>
         <translation>Die inneren Punkte in den Einflussbereichen an ihre Knochen binden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="115"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="106"/>
         <source>Link Range</source>
         <translation>Gelenkbereich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="116"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="107"/>
         <source>Show the joints&apos; valid ranges as fans you can drag open or closed</source>
         <translation>Die gültigen Bereiche der Gelenke als Fächer zeigen, die sich auf- und zuziehen lassen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="135"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="126"/>
         <source>Connection {0}</source>
         <translation>Verbindung {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="136"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="127"/>
         <source>{0} — {1} links</source>
         <translation>{0} — {1} Gelenke</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="139"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="130"/>
         <source>Make “{0}” the active chain</source>
         <translation>„{0}“ zur aktiven Kette machen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="169"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="160"/>
         <source>Draw a new bone in an editing viewport</source>
         <translation>Einen neuen Knochen in einer Bearbeitungsansicht zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="171"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="162"/>
         <source>Draw a new box in an editing viewport</source>
         <translation>Einen neuen Quader in einer Bearbeitungsansicht zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skeleton_dock.py" line="193"/>
+        <location filename="../app/widgets/docks/skeleton_dock.py" line="184"/>
         <source>Show Cut: {0}</source>
         <translation>Schnitt zeigen: {0}</translation>
     </message>
@@ -2606,6 +3007,99 @@
     </message>
 </context>
 <context>
+    <name>StartPage</name>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="110"/>
+        <source>Welcome to Puppet Studio</source>
+        <translation>Willkommen im Puppet Studio</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="120"/>
+        <source>&lt;h2&gt;Welcome to Puppet Studio&lt;/h2&gt;Rig any 3D model as a hand puppet and perform it live with the mouse or a data glove.</source>
+        <translation>&lt;h2&gt;Willkommen im Puppet Studio&lt;/h2&gt;Riggen Sie ein beliebiges 3D-Modell als Handpuppe und spielen Sie es live mit der Maus oder einem Datenhandschuh.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="124"/>
+        <source>What the studio does</source>
+        <translation>Was das Studio tut</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="128"/>
+        <source>Open a bundled puppet</source>
+        <translation>Eine mitgelieferte Puppe öffnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="129"/>
+        <source>The sample puppets that come with the studio</source>
+        <translation>Die Beispielpuppen, die mit dem Studio kommen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="136"/>
+        <source>Open the {0} puppet</source>
+        <translation>Die Puppe {0} öffnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="149"/>
+        <source>Open a Mesh…</source>
+        <translation>Ein Netz öffnen…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="150"/>
+        <source>Make a new puppet from any mesh (.obj, .ply, .stl, .off, .gltf, .glb)</source>
+        <translation>Aus einem beliebigen Netz eine neue Puppe machen (.obj, .ply, .stl, .off, .gltf, .glb)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="152"/>
+        <source>Mouth Puppet Assistant…</source>
+        <translation>Maulpuppen-Assistent…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="153"/>
+        <source>Rig a talking mouth in one step: click the two mouth corners</source>
+        <translation>Ein sprechendes Maul in einem Schritt riggen: die beiden Mundwinkel anklicken</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="155"/>
+        <source>Calibrate the Glove…</source>
+        <translation>Handschuh kalibrieren…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="156"/>
+        <source>Guided: open hand, fist, rest, each with a countdown</source>
+        <translation>Geführt: offene Hand, Faust, Ruhe, jeweils mit Countdown</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="158"/>
+        <source>Quick Start</source>
+        <translation>Schnellstart</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="159"/>
+        <source>The first steps, from rigging to export</source>
+        <translation>Die ersten Schritte, vom Riggen bis zum Export</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="170"/>
+        <source>Show this page at start</source>
+        <translation>Diese Seite beim Start zeigen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="172"/>
+        <source>Off: the studio opens straight to the last layout (Help → Start Page brings it back)</source>
+        <translation>Aus: das Studio öffnet direkt mit der letzten Anordnung (Hilfe → Startseite holt sie zurück)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="178"/>
+        <source>Close</source>
+        <translation>Schließen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/start_page.py" line="180"/>
+        <source>Go on with the puppet that is open</source>
+        <translation>Mit der geöffneten Puppe weitermachen</translation>
+    </message>
+</context>
+<context>
     <name>TimelineDock</name>
     <message>
         <location filename="../app/widgets/docks/timeline_dock.py" line="74"/>
@@ -2620,7 +3114,7 @@
     <message>
         <location filename="../app/widgets/docks/timeline_dock.py" line="112"/>
         <location filename="../app/widgets/docks/timeline_dock.py" line="255"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="708"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="716"/>
         <source>Record</source>
         <translation>Aufnehmen</translation>
     </message>
@@ -2641,7 +3135,7 @@
     </message>
     <message>
         <location filename="../app/widgets/docks/timeline_dock.py" line="121"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="625"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="633"/>
         <source>Play</source>
         <translation>Abspielen</translation>
     </message>
@@ -2768,7 +3262,7 @@
     </message>
     <message>
         <location filename="../app/widgets/docks/timeline_dock.py" line="262"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="709"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="717"/>
         <source>Not recording</source>
         <translation>Keine Aufnahme</translation>
     </message>
@@ -2778,118 +3272,133 @@
         <translation>Countdown und aufgenommene Zeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="306"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="278"/>
+        <source>Mouth</source>
+        <translation>Maul</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="278"/>
+        <source>Whole-puppet motion</source>
+        <translation>Bewegung der ganzen Puppe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="279"/>
+        <source>Expressions (buttons)</source>
+        <translation>Ausdrücke (Tasten)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="314"/>
         <source>Record “{0}” in the next take</source>
         <translation>„{0}“ in der nächsten Aufnahme aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="308"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="316"/>
         <source>The selected take drives “{0}” when layered</source>
         <translation>Die ausgewählte Aufnahme steuert „{0}“, wenn Aufnahmen übereinanderliegen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="322"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="330"/>
         <source>{0} (damaged)</source>
         <translation>{0} (beschädigt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="327"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="335"/>
         <source>, slow motion 1/{0:g}</source>
         <translation>, Zeitlupe 1/{0:g}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="329"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="337"/>
         <source>, not saved</source>
         <translation>, nicht gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="330"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="338"/>
         <source>{0} · {1:.1f} s{2}{3}</source>
         <translation>{0} · {1:.1f} s{2}{3}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="332"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="340"/>
         <source>Recorded {0}; drives {1}</source>
         <translation>Aufgenommen {0}; steuert {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="347"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="355"/>
         <source>This puppet has no file yet: takes are kept in memory until you save the puppet.</source>
         <translation>Diese Puppe hat noch keine Datei: Aufnahmen bleiben im Speicher, bis Sie die Puppe speichern.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="350"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="358"/>
         <source>Takes are saved in {0}</source>
         <translation>Aufnahmen werden in {0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="393"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="401"/>
         <source>The take {0} could not be saved: {1}</source>
         <translation>Die Aufnahme {0} konnte nicht gespeichert werden: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="425"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="433"/>
         <source>Some takes could not be saved: {0}</source>
         <translation>Einige Aufnahmen konnten nicht gespeichert werden: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="519"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="590"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="527"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="598"/>
         <source>The take cannot be played: {0}</source>
         <translation>Die Aufnahme kann nicht abgespielt werden: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="624"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="632"/>
         <source>Pause</source>
         <translation>Pause</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="628"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="636"/>
         <source>No take</source>
         <translation>Keine Aufnahme gewählt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="632"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="640"/>
         <source>{0:.2f} / {1:.2f} s</source>
         <translation>{0:.2f} / {1:.2f} s</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="634"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="642"/>
         <source> (simulating {0}%)</source>
         <translation> (wird simuliert: {0} %)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="682"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="690"/>
         <source>Arm at least one channel to record.</source>
         <translation>Mindestens einen Kanal zum Aufnehmen scharfschalten.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="691"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="699"/>
         <source>Cannot record: {0}</source>
         <translation>Aufnahme nicht möglich: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="694"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="702"/>
         <source>Stop</source>
         <translation>Stopp</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="712"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="720"/>
         <source>Nothing was recorded (stopped in the countdown).</source>
         <translation>Nichts wurde aufgenommen (im Countdown beendet).</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="715"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="723"/>
         <source>Recorded {0} ({1:.1f} s)</source>
         <translation>{0} aufgenommen ({1:.1f} s)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="723"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="731"/>
         <source>Recording in {0}…</source>
         <translation>Aufnahme in {0}…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="726"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="734"/>
         <source>● Recording {0:.1f} s</source>
         <translation>● Aufnahme {0:.1f} s</translation>
     </message>
@@ -2913,6 +3422,29 @@ The puppet can still be opened, edited and saved.</source>
 {0}
 
 Die Puppe kann trotzdem geöffnet, bearbeitet und gespeichert werden.</translation>
+    </message>
+</context>
+<context>
+    <name>Workspace</name>
+    <message>
+        <location filename="../app/widgets/workspaces.py" line="26"/>
+        <source>Rig</source>
+        <translation>Rig</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/workspaces.py" line="27"/>
+        <source>Perform</source>
+        <translation>Spielen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/workspaces.py" line="32"/>
+        <source>Build the puppet: skeleton, link options, skin and the three editing views</source>
+        <translation>Die Puppe bauen: Skelett, Gelenkoptionen, Haut und die drei Bearbeitungsansichten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/workspaces.py" line="35"/>
+        <source>Play the puppet: the glove, its calibration, the connection matrix, expressions and the timeline for takes</source>
+        <translation>Die Puppe spielen: der Handschuh, seine Kalibrierung, die Verbindungsmatrix, Ausdrücke und die Zeitleiste für Aufnahmen</translation>
     </message>
 </context>
 <context>

@@ -111,7 +111,7 @@ class StartPage(QDialog):
         self.settings = settings
         self.puppets = puppets if puppets is not None else sorted(PUPPETS.glob("*.xml"))
         self.rendered = 0  # pictures drawn now (not taken from the cache)
-        self._pending: list[Path] = []
+        self._pending: list[Path] = list(self.puppets)  # pictures still to show
         self._build()
         QTimer.singleShot(0, self, self.load_thumbnails)
 
