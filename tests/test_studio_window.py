@@ -11,6 +11,7 @@ from PySide6.QtWidgets import QMessageBox
 
 from app.model.io.puppet_xml import load_puppet
 from app.widgets.main_window import MainWindow
+from app.widgets.workspaces import Workspace
 
 
 @pytest.fixture(autouse=True)
@@ -52,6 +53,7 @@ def test_performing_the_frog_with_the_talk_script_moves_its_mouth_and_the_bars(q
     window = MainWindow()
     qtbot.addWidget(window)
     window.set_puppet(load_puppet(PUPPETS / "frog.xml"))
+    window.set_workspace(Workspace.PERFORM)  # where the Data Glove dock and its bars are
     window.show()
     frames = []
     assert window.start_performance("simulated:talk")
