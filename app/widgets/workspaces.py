@@ -68,6 +68,21 @@ def needed_width(dock: QDockWidget) -> int:
     return scroll.widget().minimumSizeHint().width() + bar + 2 * scroll.frameWidth() + 4
 
 
+def needed_height(dock: QDockWidget) -> int:
+    """The height at which ``dock`` shows its whole body (title bar included)."""
+    scroll = dock.widget()
+    body = scroll.widget() if isinstance(scroll, QScrollArea) else scroll
+    title = dock.fontMetrics().height() + 8
+    return (body.sizeHint().height() if body is not None else 0) + title + 4
+
+
+def _share(window: QMainWindow, top: QDockWidget, fraction: float, limit: float) -> int:
+    """The height of ``top`` in a column: ``fraction`` of the window, more when its body
+    needs it (up to ``limit`` of the window), so short docks show whole."""
+    height = window.height()
+    return int(min(max(height * fraction, needed_height(top)), height * limit))
+
+
 def _side_widths(window: QMainWindow, left_docks: list[QDockWidget],
                  right_docks: list[QDockWidget]) -> tuple[int, int]:
     """Left and right column: about a quarter of the window each, so the main view keeps
@@ -138,10 +153,12 @@ def size_docks(window: QMainWindow, workspace: Workspace,
             [docks["actionsDock"], docks["skinSimulationDock"]])
         window.resizeDocks([docks["skeletonDock"], docks["actionsDock"]], [left, right],
                            Qt.Orientation.Horizontal)
+        skeleton = _share(window, docks["skeletonDock"], 0.34, 0.45)
         window.resizeDocks([docks["skeletonDock"], docks["linkOptionsDock"]],
-                           [int(height * 0.34), int(height * 0.66)], Qt.Orientation.Vertical)
+                           [skeleton, height - skeleton], Qt.Orientation.Vertical)
+        actions = _share(window, docks["actionsDock"], 0.26, 0.40)
         window.resizeDocks([docks["actionsDock"], docks["skinSimulationDock"]],
-                           [int(height * 0.26), int(height * 0.74)], Qt.Orientation.Vertical)
+                           [actions, height - actions], Qt.Orientation.Vertical)
         window.resizeDocks([docks["frontViewDock"]], [int(height * 0.30)],
                            Qt.Orientation.Vertical)
     else:
