@@ -345,9 +345,15 @@ def _vmc_target(target: str) -> tuple[str, int]:
 
 
 def _vmc_sender(target: tuple[str, int], puppet):
-    from app.devices.vmc_out import VmcSender, part_names_for
+    """The sender ``perform --vmc-out`` streams through: every part by name, and the humanoid
+    bones of the suggested map (the jaw drives "Jaw", a head "Head") as ``/VMC/Ext/Bone/Pos``
+    with local poses, as the studio sends for a puppet nobody has mapped."""
+    from app.devices.vmc_out import VmcSender, part_names_for, rig_geometry, suggested_bone_map
 
-    return VmcSender(target[0], target[1], part_names_for(puppet.rig))
+    names = part_names_for(puppet.rig)
+    parents, heads = rig_geometry(puppet.rig)
+    return VmcSender(target[0], target[1], names, humanoid=suggested_bone_map(names),
+                     parents=parents, heads=heads)
 
 
 def perform(path: Path, device_spec: str, seconds: float, script: str | None = None,

@@ -150,8 +150,15 @@ def test_perform_streams_over_vmc_osc_and_refuses_a_bad_target(capsys):
     from pythonosc.osc_server import ThreadingOSCUDPServer
 
     got: list[str] = []
+    bones: set[str] = set()
+
+    def heard(address: str, *args) -> None:
+        got.append(address)
+        if address == "/VMC/Ext/Bone/Pos":
+            bones.add(str(args[0]))
+
     dispatcher = Dispatcher()
-    dispatcher.set_default_handler(lambda address, *args: got.append(address))
+    dispatcher.set_default_handler(heard)
     server = ThreadingOSCUDPServer(("127.0.0.1", 0), dispatcher)
     thread = threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.01})
     thread.start()
@@ -165,6 +172,7 @@ def test_perform_streams_over_vmc_osc_and_refuses_a_bad_target(capsys):
         while time.monotonic() < end and got.count("/VMC/Ext/Blend/Apply") < 60:
             time.sleep(0.01)
         assert got.count("/VMC/Ext/Blend/Apply") == 60  # one bundle per frame, 0.5 s at 120 Hz
+        assert "Jaw" in bones  # the suggested humanoid map: the frog's jaw drives Jaw
     finally:
         server.shutdown()
         server.server_close()
