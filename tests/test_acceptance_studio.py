@@ -77,7 +77,12 @@ def button(window: MainWindow, name: str) -> QPushButton:
 
 
 def click_tab(qtbot, window: MainWindow, title: str) -> None:
-    """Click the tab of a tabbed dock, as the user brings it to the front."""
+    """Click the tab of a tabbed dock, as the user brings it to the front (a dock the
+    workspace shows untabbed is in front already)."""
+    for dock in window.findChildren(QDockWidget):
+        if dock.windowTitle() == title and dock.isVisible() and \
+                not window.tabifiedDockWidgets(dock):
+            return
     for bar in window.findChildren(QTabBar):
         for index in range(bar.count()):
             if bar.tabText(index) == title and bar.isVisible():
@@ -149,7 +154,8 @@ def test_a_new_user_rigs_the_sheet_poses_it_and_undoes_and_redoes_everything(qtb
     click_tab(qtbot, window, "Actions")
     qtbot.waitUntil(lambda: window.docks["actionsDock"].isVisible())
     radio = window.docks["actionsDock"].mode_radios[EditMode.KINEMATIC]
-    qtbot.mouseClick(radio, LEFT)
+    # on its circle, as a user clicks it (a wide column leaves the button's middle empty)
+    qtbot.mouseClick(radio, LEFT, NONE, QPoint(8, radio.height() // 2))
     assert session.mode is EditMode.KINEMATIC
     tip = np.array(rig.bones[ids[-1]].end)
     before_image, before_main = render(front), render(window.viewport)
@@ -314,11 +320,12 @@ def test_the_screenshot_shows_the_frog_in_all_four_views_and_the_docks(qtbot, tm
         r, g, b = view[..., 0], view[..., 1], view[..., 2]
         green = ((g > r + 25) & (g > b + 25)).mean()
         assert green > 0.03, f"{name}: the frog's green covers only {green:.1%}"
-    for name in ("skeletonDock", "dataGloveDock", "expressionsDock"):
+    # the first start shows the Rig workspace (the glove and expressions are Perform's)
+    for name in ("skeletonDock", "linkOptionsDock", "skinSimulationDock"):
         dock = part(name)
         colours = len(np.unique(dock.reshape(-1, 3), axis=0))
         edges = (np.abs(np.diff(dock.sum(axis=-1), axis=1)) > 60).mean()
         assert colours > 20 and edges > 0.005, f"{name} looks empty"
     assert set(regions) >= {"mainViewPanel", "frontViewDock", "sideViewDock", "topViewDock",
-                            "skeletonDock", "linkOptionsDock", "dataGloveDock",
-                            "expressionsDock"}
+                            "skeletonDock", "linkOptionsDock", "actionsDock",
+                            "skinSimulationDock"}
