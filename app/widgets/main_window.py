@@ -469,6 +469,12 @@ class MainWindow(QMainWindow):
         self.live_out_action.setChecked(
             bool(app_settings.value(self.settings, app_settings.LIVE_OUT_ENABLED)))
         options_menu.addAction(self.live_out_action)
+        self.vmc_bone_map_action = self._action(
+            "vmcBoneMapAction", self.tr("VMC &Bone Map…"),
+            self.tr("Which puppet part drives which humanoid bone of a VMC receiver "
+                    "(sent as /VMC/Ext/Bone/Pos while streaming)"),
+            lambda: self.open_vmc_bone_map())
+        options_menu.addAction(self.vmc_bone_map_action)
         self.motion_action = self._action(
             "puppetMotionAction", self.tr("Whole-puppet &motion"),
             self.tr("While performing, the glove's position and orientation move and turn the "
@@ -776,9 +782,9 @@ class MainWindow(QMainWindow):
     def start_performance(self, spec: str) -> bool:
         """Open the glove ``spec`` and run the live session on the worker thread. Without
         a rig that can be performed the bars still move (glove input only)."""
-        from app.control.performance import headless_device
         from app.devices.base import DeviceError
         from app.devices.registry import open_device
+        from app.takes.headless import headless_device
 
         self.stop_performance()
         try:
@@ -842,16 +848,33 @@ class MainWindow(QMainWindow):
         """A VMC/OSC sender for the performance when streaming is on, else None."""
         if not self.live_out_action.isChecked():
             return None
-        from app.devices.vmc_out import VmcSender, part_names_for
+        from app.devices.vmc_out import VmcSender, part_names_for, rig_geometry
+        from app.widgets.vmc_bone_map import load_bone_map
 
         host = str(app_settings.value(self.settings, app_settings.LIVE_OUT_HOST))
         port = int(app_settings.value(self.settings, app_settings.LIVE_OUT_PORT))
+        names = part_names_for(self.puppet.rig)
+        humanoid = load_bone_map(self.settings, self.puppet.name or "puppet",
+                                 list(names.values()))
+        parents, heads = rig_geometry(self.puppet.rig)
         try:
-            return VmcSender(host, port, part_names_for(self.puppet.rig))
+            return VmcSender(host, port, names, humanoid=humanoid, parents=parents,
+                             heads=heads)
         except (OSError, ValueError) as error:
             self.statusBar().showMessage(
                 self.tr("Cannot stream to {0}:{1}: {2}").format(host, port, error), 8000)
             return None
+
+    def open_vmc_bone_map(self) -> None:
+        """Options → VMC Bone Map…: edit this puppet's map; a running stream takes it now."""
+        from app.devices.vmc_out import part_names_for
+        from app.widgets.vmc_bone_map import edit_bone_map
+
+        names = list(part_names_for(self.puppet.rig).values())
+        if edit_bone_map(self.settings, self.puppet.name or "puppet", names, self) is None:
+            return
+        if self.live is not None and self.live_out_action.isChecked():
+            self.live.submit(SetLiveOut(self._live_out_sender()))
 
     def _on_live_out_toggled(self, on: bool) -> None:
         self.settings.setValue(app_settings.LIVE_OUT_ENABLED, on)
@@ -1011,14 +1034,19 @@ class MainWindow(QMainWindow):
         """Export what the timeline plays (``app.widgets.take_jobs.ExportOptions``) with a
         progress dialog that can be cancelled. Returns what was written, or None."""
         from app.widgets.export_dialog import run_export
+        from app.widgets.video_export import view_look
 
         source = self.timeline_dock.take_factory()
         if source is None:
             return None
         self.timeline_dock.pause()
-        written = run_export(self, self.puppet, source[1], options)
+        # a video is framed as the main view shows the puppet (camera, floor grid)
+        written = run_export(self, self.puppet, source[1], options, view_look(self.viewport))
         if written is not None:
+            from app.widgets.export_notice import notify_exported
+
             self.statusBar().showMessage(self.tr("Exported {0}").format(written.name), 6000)
+            self.export_notice = notify_exported(self, written)
         return written
 
     # --- opening ------------------------------------------------------------------------
