@@ -2,6 +2,39 @@
 <!DOCTYPE TS>
 <TS version="2.1" language="de_DE">
 <context>
+    <name></name>
+    <message>
+        <location filename="../app/widgets/export_notice.py" line="41"/>
+        <source>Export finished</source>
+        <translation>Export fertig</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_notice.py" line="42"/>
+        <source>Exported {0} ({1:.1f} MB).</source>
+        <translation>{0} exportiert ({1:.1f} MB).</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_notice.py" line="43"/>
+        <source>It is in {0}</source>
+        <translation>Die Datei liegt in {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_notice.py" line="44"/>
+        <source>Show in Folder</source>
+        <translation>Im Ordner zeigen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_notice.py" line="46"/>
+        <source>Open the folder the export is in</source>
+        <translation>Den Ordner des Exports öffnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_notice.py" line="50"/>
+        <source>Close this message</source>
+        <translation>Diese Meldung schließen</translation>
+    </message>
+</context>
+<context>
     <name>ActionsDock</name>
     <message>
         <location filename="../app/widgets/docks/actions_dock.py" line="31"/>
@@ -92,6 +125,69 @@
         <location filename="../app/widgets/docks/actions_dock.py" line="88"/>
         <source>Working range</source>
         <translation>Arbeitsbereich</translation>
+    </message>
+</context>
+<context>
+    <name>BoneMapDialog</name>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="67"/>
+        <source>VMC Bone Map: {0}</source>
+        <translation>VMC-Knochenzuordnung: {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="69"/>
+        <source>While streaming over VMC, each part below drives the humanoid bone chosen for it (/VMC/Ext/Bone/Pos).</source>
+        <translation>Beim Senden über VMC bewegt jedes Teil unten den humanoiden Knochen, der ihm zugeordnet ist (/VMC/Ext/Bone/Pos).</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="75"/>
+        <source>Puppet part</source>
+        <translation>Puppenteil</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="75"/>
+        <source>Humanoid bone</source>
+        <translation>Humanoider Knochen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="80"/>
+        <source>Puppet parts and the humanoid bones they drive</source>
+        <translation>Puppenteile und die humanoiden Knochen, die sie bewegen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="88"/>
+        <source>(none)</source>
+        <translation>(keiner)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="92"/>
+        <source>The humanoid bone {0} drives (none: not sent as a bone)</source>
+        <translation>Der humanoide Knochen, den {0} bewegt (keiner: nicht als Knochen gesendet)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="105"/>
+        <source>Keep this map for the puppet</source>
+        <translation>Diese Zuordnung für die Puppe übernehmen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="107"/>
+        <source>Close without changing the map</source>
+        <translation>Schließen, ohne die Zuordnung zu ändern</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="108"/>
+        <source>Clear</source>
+        <translation>Leeren</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="110"/>
+        <source>Map no part to any bone</source>
+        <translation>Kein Teil einem Knochen zuordnen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/vmc_bone_map.py" line="125"/>
+        <source>Cannot keep this map: {0}</source>
+        <translation>Diese Zuordnung kann nicht übernommen werden: {0}</translation>
     </message>
 </context>
 <context>
@@ -226,167 +322,222 @@
 <context>
     <name>ConnectionMatrixDock</name>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="44"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="65"/>
         <source>Connection Matrix</source>
         <translation>Verbindungsmatrix</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="45"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="66"/>
         <source>Show or hide which finger drives which element</source>
         <translation>Anzeigen oder ausblenden, welcher Finger welches Element bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="53"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="74"/>
         <source>Thumb</source>
         <translation>Daumen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="53"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="74"/>
         <source>Index</source>
         <translation>Zeigefinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="53"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="74"/>
         <source>Middle</source>
         <translation>Mittelfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="53"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="74"/>
         <source>Ring</source>
         <translation>Ringfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="54"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="75"/>
         <source>Pinky</source>
         <translation>Kleiner Finger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="58"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="79"/>
         <source>Absolute</source>
         <translation>Absolut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="59"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="80"/>
         <source>Relative</source>
         <translation>Relativ</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="60"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="81"/>
         <source>Rate</source>
         <translation>Geschwindigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="63"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="84"/>
         <source>Hand model</source>
         <translation>Handmodell</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="64"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="85"/>
         <source>How the glove drives the puppet</source>
         <translation>Wie der Handschuh die Puppe bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="68"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="89"/>
         <source>Hand in the puppet</source>
         <translation>Hand in der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="69"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="90"/>
         <source>Each finger rotates its element about the rotation point (THESIS 6.2.2)</source>
         <translation>Jeder Finger dreht sein Element um den Drehpunkt (Arbeit 6.2.2)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="72"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="93"/>
         <source>Glove as multi-mouse</source>
         <translation>Handschuh als Mehrfachmaus</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="73"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="94"/>
         <source>Each fingertip drags an end effector solved by CCD (THESIS 6.2.1)</source>
         <translation>Jede Fingerspitze zieht einen per CCD gelösten Endeffektor (Arbeit 6.2.1)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="83"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="104"/>
         <source>Fingers (rows) and the elements they drive</source>
         <translation>Finger (Zeilen) und die Elemente, die sie bewegen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="86"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="107"/>
         <source>Active</source>
         <translation>Aktiv</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="86"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="107"/>
         <source>Element</source>
         <translation>Element</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="86"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="107"/>
         <source>Gain</source>
         <translation>Verstärkung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="86"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="107"/>
         <source>Invert</source>
         <translation>Umkehren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="87"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="108"/>
         <source>Mode</source>
         <translation>Modus</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="98"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="119"/>
         <source>{0} drives its element</source>
         <translation>{0} bewegt sein Element</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="102"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="123"/>
         <source>The link of a connection the {0} drives</source>
         <translation>Das Gelenk einer Verbindung, das der {0} bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="106"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="127"/>
         <source>How strongly the {0} drives it</source>
         <translation>Wie stark der {0} es bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="114"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="135"/>
         <source>Bending the {0} moves the element the other way</source>
         <translation>Beugen des {0} bewegt das Element in die andere Richtung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="119"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="140"/>
         <source>How the {0}&apos;s bend drives the element</source>
         <translation>Wie die Beugung des {0} das Element bewegt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="134"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="155"/>
         <source>Rotation point</source>
         <translation>Drehpunkt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="135"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="156"/>
         <source>The wrist of the virtual hand inside the puppet</source>
         <translation>Das Handgelenk der virtuellen Hand in der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="141"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="162"/>
         <source>{0} of the rotation point</source>
         <translation>{0} des Drehpunkts</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="162"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="179"/>
+        <source>Hand in the puppet: motion</source>
+        <translation>Hand in der Puppe: Bewegung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="181"/>
+        <source>How the hand moves the parts its fingers drive (saved with the puppet)</source>
+        <translation>Wie die Hand die Teile bewegt, die ihre Finger steuern (mit der Puppe gespeichert)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="185"/>
+        <source>Yaw gain</source>
+        <translation>Gierverstärkung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="186"/>
+        <source>Turning the hand (yaw) turns the driven parts about the wrist by this many times the hand&apos;s turn: yaw as a second DOF (0: off)</source>
+        <translation>Dreht sich die Hand (Gieren), drehen sich die gesteuerten Teile um das Handgelenk um so viel mal die Drehung der Hand: Gieren als zweiter Freiheitsgrad (0: aus)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="188"/>
+        <source>Smoothing σ</source>
+        <translation>Glättung σ</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="189"/>
+        <source>Eq. 6.1: a finger&apos;s turn reaches the points of its connection by exp(−d/σ), d = distance to its fingertip, in puppet units; smaller is more local (Automatic: 0.35 × the mean distance from the rotation point to the fingertips)</source>
+        <translation>Gl. 6.1: die Drehung eines Fingers erreicht die Punkte seiner Verbindung mit exp(−d/σ), d = Abstand zu seiner Fingerspitze, in Puppeneinheiten; kleiner wirkt örtlicher (Automatisch: 0,35 × mittlerer Abstand vom Drehpunkt zu den Fingerspitzen)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="193"/>
+        <source>Latex resistance</source>
+        <translation>Latexwiderstand</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="194"/>
+        <source>How much the latex resists opening further: the damping time at full deflection (0: none)</source>
+        <translation>Wie stark das Latex weiterem Öffnen widersteht: die Dämpfungszeit bei vollem Ausschlag (0: keiner)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="196"/>
+        <source>Bend rate</source>
+        <translation>Beugungstempo</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="197"/>
+        <source>How much a fast finger speeds its part up: fast fingers, fast mouth (0: the part always glides at the same speed)</source>
+        <translation>Wie stark ein schneller Finger sein Teil beschleunigt: schnelle Finger, schnelles Maul (0: das Teil gleitet immer gleich schnell)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="210"/>
+        <source>Automatic</source>
+        <translation>Automatisch</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="230"/>
         <source>— nothing —</source>
         <translation>— nichts —</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="165"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="233"/>
         <source>Connection {0}</source>
         <translation>Verbindung {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="167"/>
+        <location filename="../app/widgets/docks/connection_matrix_dock.py" line="235"/>
         <source>{0}: link {1}</source>
         <translation>{0}: Gelenk {1}</translation>
     </message>
@@ -394,513 +545,514 @@
 <context>
     <name>DataGloveDock</name>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="83"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="79"/>
         <source>Data Glove</source>
         <translation>Datenhandschuh</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="84"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="80"/>
         <source>Show or hide the glove, its calibration and live bends</source>
         <translation>Handschuh, Kalibrierung und Live-Beugungen ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="94"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="90"/>
         <source>Device</source>
         <translation>Gerät</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="95"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="91"/>
         <source>The glove the studio reads</source>
         <translation>Der Handschuh, den das Studio liest</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="98"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="94"/>
         <source>Gloves found on this computer</source>
         <translation>Auf diesem Rechner gefundene Handschuhe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="105"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="101"/>
         <source>Rescan</source>
         <translation>Neu suchen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="106"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="102"/>
         <source>Look again for plugged-in gloves</source>
         <translation>Erneut nach angeschlossenen Handschuhen suchen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="109"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="537"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="105"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="533"/>
         <source>Connect</source>
         <translation>Verbinden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="110"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="106"/>
         <source>Start reading the chosen glove</source>
         <translation>Den gewählten Handschuh lesen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="114"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="110"/>
         <source>Video…</source>
         <translation>Video…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="115"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="111"/>
         <source>Perform from a video or a photo of your hand, tracked as by a webcam</source>
         <translation>Mit einem Video oder Foto Ihrer Hand spielen, verfolgt wie von einer Webcam</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="119"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="115"/>
         <source>Whether samples are arriving from the glove</source>
         <translation>Ob Messwerte vom Handschuh ankommen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="138"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="134"/>
         <source>Glove Fingers</source>
         <translation>Handschuhfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="139"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="135"/>
         <source>Show a live bar per finger: raw and calibrated bend, rest and range</source>
         <translation>Einen Live-Balken pro Finger zeigen: rohe und kalibrierte Beugung, Ruhelage und Bereich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="148"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="144"/>
         <source>Calibration</source>
         <translation>Kalibrierung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="149"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="145"/>
         <source>Rest pose and range of this wearer&apos;s fingers</source>
         <translation>Ruhelage und Bereich der Finger dieser Trägerin oder dieses Trägers</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="152"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="148"/>
         <source>Guided Calibration…</source>
         <translation>Geführte Kalibrierung…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="153"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="149"/>
         <source>Step by step with a countdown: open hand, fist, rest; checks that the hand really moved</source>
         <translation>Schritt für Schritt mit Countdown: offene Hand, Faust, Ruhe; prüft, ob sich die Hand wirklich bewegt hat</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="161"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="157"/>
         <source>Capture Rest</source>
         <translation>Ruhelage aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="162"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="158"/>
         <source>Relax the hand inside the puppet, then click: motion from here drives it</source>
         <translation>Die Hand in der Puppe entspannen, dann klicken: Bewegung von hier aus steuert sie</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="166"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="630"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="162"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="626"/>
         <source>Capture Range</source>
         <translation>Bereich aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="167"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="163"/>
         <source>Click, open and close the hand fully a few times, click again</source>
         <translation>Klicken, die Hand einige Male ganz öffnen und schließen, erneut klicken</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="175"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="171"/>
         <source>Filter</source>
         <translation>Filter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="176"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="172"/>
         <source>One Euro filter: less jitter at rest, little lag in motion</source>
         <translation>One-Euro-Filter: weniger Zittern in Ruhe, wenig Verzögerung in Bewegung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="179"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="175"/>
         <source>Smooth the bends</source>
         <translation>Beugungen glätten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="180"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="176"/>
         <source>Filter the glove&apos;s jitter (adds a little lag)</source>
         <translation>Das Zittern des Handschuhs filtern (verzögert etwas)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="184"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="180"/>
         <source>Lower = steadier at rest but more lag</source>
         <translation>Niedriger = ruhiger im Stillstand, aber mehr Verzögerung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="188"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="184"/>
         <source> Hz</source>
         <translation> Hz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="191"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="187"/>
         <source>Higher = less lag when the fingers move fast</source>
         <translation>Höher = weniger Verzögerung bei schnellen Fingerbewegungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="197"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="193"/>
         <source>The most lag the filter adds (with the hand still)</source>
         <translation>Die größte Verzögerung, die der Filter hinzufügt (bei ruhiger Hand)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="200"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="196"/>
         <source>Minimum cutoff</source>
         <translation>Minimale Grenzfrequenz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="201"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="197"/>
         <source>Speed coefficient</source>
         <translation>Geschwindigkeitskoeffizient</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="202"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="198"/>
         <source>Adds lag</source>
         <translation>Verzögerung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="208"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="204"/>
         <source>Profiles</source>
         <translation>Profile</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="209"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="205"/>
         <source>Calibrations kept per glove</source>
         <translation>Pro Handschuh gespeicherte Kalibrierungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="212"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="208"/>
         <source>Save</source>
         <translation>Speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="213"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="209"/>
         <source>Keep this calibration for this glove</source>
         <translation>Diese Kalibrierung für diesen Handschuh speichern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="214"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="210"/>
         <source>Load</source>
         <translation>Laden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="215"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="211"/>
         <source>Use the calibration kept for this glove</source>
         <translation>Die für diesen Handschuh gespeicherte Kalibrierung verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="216"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="212"/>
         <source>Import…</source>
         <translation>Importieren…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="217"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="213"/>
         <source>Read a calibration from a file</source>
         <translation>Eine Kalibrierung aus einer Datei lesen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="218"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="214"/>
         <source>Export…</source>
         <translation>Exportieren…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="219"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="215"/>
         <source>Write this calibration to a file</source>
         <translation>Diese Kalibrierung in eine Datei schreiben</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="233"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="432"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="229"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="428"/>
         <source>Camera</source>
         <translation>Kamera</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="235"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="231"/>
         <source>What the hand tracker sees: the driving hand green, others grey</source>
         <translation>Was die Handverfolgung sieht: die steuernde Hand grün, andere grau</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="238"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="234"/>
         <source>Live camera picture with the tracked hand drawn in</source>
         <translation>Live-Kamerabild mit der verfolgten Hand eingezeichnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="244"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="240"/>
         <source>Which hand drives and how sure the tracker is</source>
         <translation>Welche Hand steuert und wie sicher die Verfolgung ist</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="270"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="266"/>
         <source>Waiting for the camera…</source>
         <translation>Warte auf die Kamera…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="297"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="293"/>
         <source>left hand</source>
         <translation>linke Hand</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="297"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="293"/>
         <source>right hand</source>
         <translation>rechte Hand</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="298"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="294"/>
         <source>{0}, {1:.0%} sure · {2} in view</source>
         <translation>{0}, {1:.0%} sicher · {2} im Bild</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="301"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="297"/>
         <source>No hand in view</source>
         <translation>Keine Hand im Bild</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="311"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="307"/>
         <source>Grey: filtered glove bend · green: calibrated · line: rest pose · frame: captured range</source>
         <translation>Grau: gefilterte Beugung · grün: kalibriert · Strich: Ruhelage · Rahmen: aufgenommener Bereich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="339"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="391"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="335"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="387"/>
         <source>Thumb</source>
         <translation>Daumen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="339"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="391"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="335"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="387"/>
         <source>Index</source>
         <translation>Zeigefinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="339"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="391"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="335"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="387"/>
         <source>Middle</source>
         <translation>Mittelfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="339"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="391"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="335"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="387"/>
         <source>Ring</source>
         <translation>Ringfinger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="340"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="392"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="336"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="388"/>
         <source>Pinky</source>
         <translation>Kleiner Finger</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="351"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="347"/>
         <source>The bar beside: this finger&apos;s bend</source>
         <translation>Der Balken daneben: die Beugung dieses Fingers</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="368"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="364"/>
         <source>UDP port</source>
         <translation>UDP-Port</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="370"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="366"/>
         <source>The UDP port OSC / VMC senders send to</source>
         <translation>Der UDP-Port, an den OSC-/VMC-Sender senden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="375"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="371"/>
         <source>Listen on all interfaces</source>
         <translation>Auf allen Netzwerkschnittstellen empfangen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="376"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="372"/>
         <source>Also take packets from other devices on the network (a phone, a second computer); off: only programs on this computer can send</source>
         <translation>Auch Pakete von anderen Geräten im Netzwerk annehmen (ein Telefon, ein zweiter Computer); aus: nur Programme auf diesem Computer können senden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="396"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="392"/>
         <source>Learn: click, then move the MIDI control that should drive this finger</source>
         <translation>Lernen: klicken, dann den MIDI-Regler bewegen, der diesen Finger steuern soll</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="402"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="398"/>
         <source>Choose each finger&apos;s control by moving it</source>
         <translation>Den Regler jedes Fingers durch Bewegen wählen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="404"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="400"/>
         <source>Which MIDI control drives which finger</source>
         <translation>Welcher MIDI-Regler welchen Finger steuert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="418"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="414"/>
         <source>talk</source>
         <translation>Sprechen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="418"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="414"/>
         <source>open-close</source>
         <translation>Öffnen-Schließen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="419"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="415"/>
         <source>wave</source>
         <translation>Welle</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="419"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="415"/>
         <source>idle</source>
         <translation>Ruhe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="420"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="416"/>
         <source>sliders</source>
         <translation>Schieberegler</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="421"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="417"/>
         <source>Simulated glove ({0})</source>
         <translation>Simulierter Handschuh ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="424"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="420"/>
         <source>all interfaces</source>
         <translation>alle Schnittstellen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="426"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="422"/>
         <source>OSC / VMC on UDP port {0} ({1})</source>
         <translation>OSC / VMC auf UDP-Port {0} ({1})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="429"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="425"/>
         <source>Camera hand tracking — install: {0}</source>
         <translation>Kamera-Handverfolgung — installieren: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="431"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="427"/>
         <source>{0} (hand tracking)</source>
         <translation>{0} (Handverfolgung)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="469"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="465"/>
         <source>Move the control you want for the {0}…</source>
         <translation>Bewegen Sie den gewünschten Regler für den {0}…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="483"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="479"/>
         <source>{0} follows control {1}</source>
         <translation>{0} folgt Regler {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="515"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="511"/>
         <source>Perform from a Video</source>
         <translation>Mit einem Video spielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="516"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="512"/>
         <source>Videos and photos ({0})</source>
         <translation>Videos und Fotos ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="537"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="533"/>
         <source>Disconnect</source>
         <translation>Trennen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="548"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="669"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="544"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="683"/>
         <source>Damaged glove profile</source>
         <translation>Beschädigtes Handschuhprofil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="576"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="572"/>
         <source>Not connected</source>
         <translation>Nicht verbunden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="577"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="573"/>
         <source>Connected, waiting for samples</source>
         <translation>Verbunden, warte auf Messwerte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="578"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="574"/>
         <source>Live</source>
         <translation>Live</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="579"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="575"/>
         <source>Lost — plug the glove back in</source>
         <translation>Verloren — Handschuh wieder anschließen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="580"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="576"/>
         <source>Video ended</source>
         <translation>Video zu Ende</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="581"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="577"/>
         <source>Take finished</source>
         <translation>Aufnahme zu Ende</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="582"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="578"/>
         <source>Cannot be opened</source>
         <translation>Kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="606"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="644"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="602"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="651"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="658"/>
         <source>{0:.0f} ms</source>
         <translation>{0:.0f} ms</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="620"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="616"/>
         <source>Rest pose not captured</source>
         <translation>Ruhelage nicht aufgenommen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="627"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="623"/>
         <source>Stop Range</source>
         <translation>Bereich beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="660"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="674"/>
         <source>Profile not saved</source>
         <translation>Profil nicht gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="672"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="686"/>
         <source>No profile</source>
         <translation>Kein Profil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="673"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="687"/>
         <source>No calibration has been saved for this glove yet.</source>
         <translation>Für diesen Handschuh wurde noch keine Kalibrierung gespeichert.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="682"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="696"/>
         <source>Import Glove Profile</source>
         <translation>Handschuhprofil importieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="683"/>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="701"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="697"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="715"/>
         <source>Glove profiles (*.json)</source>
         <translation>Handschuhprofile (*.json)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="689"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="703"/>
         <source>Cannot import profile</source>
         <translation>Profil kann nicht importiert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="699"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="713"/>
         <source>Export Glove Profile</source>
         <translation>Handschuhprofil exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/data_glove_dock.py" line="707"/>
+        <location filename="../app/widgets/docks/data_glove_dock.py" line="721"/>
         <source>Cannot export profile</source>
         <translation>Profil kann nicht exportiert werden</translation>
     </message>
@@ -1027,33 +1179,163 @@
         <source>Reset skin parameters</source>
         <translation>Hautparameter zurücksetzen</translation>
     </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="42"/>
+        <source>Set translation range</source>
+        <translation>Verschiebebereich setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="43"/>
+        <source>Add cone limit</source>
+        <translation>Kegelgrenze hinzufügen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="44"/>
+        <source>Remove cone limit</source>
+        <translation>Kegelgrenze entfernen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="45"/>
+        <source>Set cone angle</source>
+        <translation>Kegelwinkel setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="46"/>
+        <source>Turn cone axis</source>
+        <translation>Kegelachse drehen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="47"/>
+        <source>Aim cone axis</source>
+        <translation>Kegelachse ausrichten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="48"/>
+        <source>Set twist range</source>
+        <translation>Verdrehbereich setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="49"/>
+        <source>Set region exponent</source>
+        <translation>Bereichsexponent setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="50"/>
+        <source>Turn influence region</source>
+        <translation>Einflussbereich drehen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="51"/>
+        <source>Add motion stoppers</source>
+        <translation>Bewegungsstopper hinzufügen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="52"/>
+        <source>Remove motion stoppers</source>
+        <translation>Bewegungsstopper entfernen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="53"/>
+        <source>Set magnet stopper</source>
+        <translation>Magnetstopper setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="54"/>
+        <source>Set magnet strength</source>
+        <translation>Magnetstärke setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="55"/>
+        <source>Set magnet reach</source>
+        <translation>Magnetreichweite setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="56"/>
+        <source>Copy motion stoppers</source>
+        <translation>Bewegungsstopper übertragen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="58"/>
+        <source>Set yaw gain</source>
+        <translation>Gierverstärkung setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="59"/>
+        <source>Set smoothing sigma</source>
+        <translation>Glättung Sigma setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="60"/>
+        <source>Set latex resistance</source>
+        <translation>Latexwiderstand setzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/undo.py" line="61"/>
+        <source>Set bend rate</source>
+        <translation>Beugungstempo setzen</translation>
+    </message>
 </context>
 <context>
     <name>EditorTools</name>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="482"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="188"/>
+        <source>New nodes go on the inner layer under the cursor</source>
+        <translation>Neue Knoten kommen auf die innere Schicht unter dem Mauszeiger</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="190"/>
+        <source>New nodes go halfway between where the view ray enters and leaves the mesh</source>
+        <translation>Neue Knoten kommen in die Mitte zwischen Ein- und Austritt des Sichtstrahls aus dem Netz</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="252"/>
+        <source>{0} off the mesh, on the middle plane</source>
+        <translation>{0} neben dem Netz, auf der mittleren Ebene</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="255"/>
+        <source>{0} on the inner layer, {1:.3g} deep of {2:.3g}</source>
+        <translation>{0} auf der inneren Schicht, {1:.3g} tief von {2:.3g}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="259"/>
+        <source>{0} halfway in, {1:.3g} deep of {2:.3g}</source>
+        <translation>{0} halb hinein, {1:.3g} tief von {2:.3g}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="352"/>
+        <source>tail on {0}&apos;s node</source>
+        <translation>Anfang am Knoten von {0}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="832"/>
         <source>The chain cannot follow: {0}</source>
         <translation>Die Kette kann nicht folgen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="553"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="905"/>
         <source>Drag from the tail to the end to draw a bone</source>
         <translation>Vom Anfang zum Ende ziehen, um einen Knochen zu zeichnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="567"/>
+        <location filename="../app/widgets/scene/editor_tools.py" line="919"/>
         <source>Drag across the part to span a box</source>
         <translation>Über das Teil ziehen, um eine Box aufzuspannen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="627"/>
-        <source>Shift+click a node of the second bone to link them</source>
-        <translation>Umschalt+Klick auf einen Knoten des zweiten Knochens verbindet beide</translation>
+        <location filename="../app/widgets/scene/editor_tools.py" line="1036"/>
+        <source>Shift+click a node or box of the second part to link them</source>
+        <translation>Umschalt+Klick auf einen Knoten oder Quader des zweiten Teils verbindet sie</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_tools.py" line="655"/>
-        <source>These bones are already in the same chain</source>
-        <translation>Diese Knochen sind schon in derselben Kette</translation>
+        <location filename="../app/widgets/scene/editor_tools.py" line="1084"/>
+        <source>These parts are already in the same chain</source>
+        <translation>Diese Teile sind schon in derselben Kette</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/scene/editor_tools.py" line="1088"/>
+        <source>That part already hangs from another; a part has one parent</source>
+        <translation>Dieses Teil hängt schon an einem anderen; ein Teil hat nur ein Elternteil</translation>
     </message>
 </context>
 <context>
@@ -1248,192 +1530,448 @@
 <context>
     <name>LinkOptionsDock</name>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="90"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="191"/>
         <source>Link Options</source>
         <translation>Gelenkoptionen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="91"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="192"/>
         <source>Show or hide the options of the selected link</source>
         <translation>Die Optionen des gewählten Gelenks ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="103"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="204"/>
         <source>The link these options apply to</source>
         <translation>Das Gelenk, für das diese Optionen gelten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="107"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="208"/>
         <source>Endeffector</source>
         <translation>Endeffektor</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="108"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="209"/>
         <source>Make the link&apos;s child an end effector that can be dragged (drawn as a torus)</source>
         <translation>Das Kindelement des Gelenks zu einem ziehbaren Endeffektor machen (als Torus gezeichnet)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="113"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="214"/>
         <source>Keep end direction</source>
         <translation>Endrichtung halten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="114"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="215"/>
         <source>While the link&apos;s child is dragged as an effector, or held as its chain&apos;s fixed end, it keeps its direction as well as its position</source>
         <translation>Während das Kind des Links als Effektor gezogen oder als festes Ende seiner Kette gehalten wird, behält es seine Richtung ebenso wie seine Position</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="120"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="221"/>
         <source>Link type</source>
         <translation>Gelenkart</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="121"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="222"/>
         <source>How the joint may move</source>
         <translation>Wie sich das Gelenk bewegen darf</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="126"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="227"/>
         <source>Rotation link</source>
         <translation>Drehgelenk</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="126"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="227"/>
         <source>The joint rotates</source>
         <translation>Das Gelenk dreht sich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="127"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="228"/>
         <source>Translation link</source>
         <translation>Schubgelenk</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="128"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="229"/>
         <source>The joint slides along its bone</source>
         <translation>Das Gelenk gleitet entlang seines Knochens</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="129"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="230"/>
         <source>Lock link</source>
         <translation>Festes Gelenk</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="129"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="230"/>
         <source>The joint does not move</source>
         <translation>Das Gelenk bewegt sich nicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="141"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="242"/>
         <source>Constraints</source>
         <translation>Einschränkungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="144"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="245"/>
         <source>Free rotation axes and the valid angle range per plane, in degrees</source>
         <translation>Freie Drehachsen und der gültige Winkelbereich je Ebene, in Grad</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="149"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="250"/>
         <source>The joint may rotate about its local {0} axis</source>
         <translation>Das Gelenk darf sich um seine lokale {0}-Achse drehen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="157"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="258"/>
         <source>Lowest angle in the {0} plane</source>
         <translation>Kleinster Winkel in der {0}-Ebene</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="158"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="259"/>
         <source>Highest angle in the {0} plane</source>
         <translation>Größter Winkel in der {0}-Ebene</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="169"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="270"/>
         <source>Apply Constraints</source>
         <translation>Einschränkungen anwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="170"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="271"/>
         <source>Use these axes and ranges for the joint (one undo step)</source>
         <translation>Diese Achsen und Bereiche für das Gelenk verwenden (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="177"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="278"/>
         <source>Rotate Link</source>
         <translation>Gelenk drehen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="178"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="279"/>
         <source>Turn the link by hand in a viewport (forward kinematics)</source>
         <translation>Das Gelenk in einer Ansicht von Hand drehen (Vorwärtskinematik)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="188"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="289"/>
         <source>Link stiffness 0 (stiff) .. 1 (moves freely) for kinematic animation</source>
         <translation>Gelenksteifigkeit 0 (steif) .. 1 (frei beweglich) für die kinematische Animation</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="194"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="295"/>
         <source>The joint&apos;s colour</source>
         <translation>Die Farbe des Gelenks</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="201"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="302"/>
         <source>Link Stiffness</source>
         <translation>Gelenksteifigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="208"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="311"/>
+        <source>Why the last value was not used</source>
+        <translation>Warum der letzte Wert nicht übernommen wurde</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="317"/>
+        <source>Translation range</source>
+        <translation>Verschiebebereich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="320"/>
+        <source>How far a translation link slides its child along the child&apos;s bone, from rest, in puppet units</source>
+        <translation>Wie weit ein Schubgelenk sein Kind entlang dessen Knochen aus der Ruhelage verschiebt, in Puppeneinheiten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="325"/>
+        <source>Min</source>
+        <translation>Min</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="326"/>
+        <source>How far the joint slides back from rest (negative: toward the child&apos;s tail)</source>
+        <translation>Wie weit das Gelenk aus der Ruhelage zurückgleitet (negativ: zum Anfang des Kindes hin)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="328"/>
+        <source>Max</source>
+        <translation>Max</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="329"/>
+        <source>How far the joint slides forward from rest</source>
+        <translation>Wie weit das Gelenk aus der Ruhelage vorwärts gleitet</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="344"/>
+        <source>Cone and twist limits</source>
+        <translation>Kegel- und Verdrehgrenzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="347"/>
+        <source>Instead of the bands per plane: the child&apos;s direction stays inside a cone, and its twist about that direction stays in a range</source>
+        <translation>Statt der Bänder je Ebene: die Richtung des Kindes bleibt in einem Kegel, und seine Verdrehung um diese Richtung in einem Bereich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="351"/>
+        <source>Limit to a cone</source>
+        <translation>Auf einen Kegel begrenzen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="352"/>
+        <source>Keep the child&apos;s direction inside a cone around an axis; a new cone points along the child&apos;s rest direction</source>
+        <translation>Die Richtung des Kindes in einem Kegel um eine Achse halten; ein neuer Kegel zeigt in die Ruherichtung des Kindes</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="357"/>
+        <source>Half angle</source>
+        <translation>Halber Öffnungswinkel</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="360"/>
+        <source>How far the child&apos;s direction may lean away from the cone&apos;s axis</source>
+        <translation>Wie weit sich die Richtung des Kindes von der Kegelachse neigen darf</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="363"/>
+        <source>Axis</source>
+        <translation>Achse</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="372"/>
+        <source>{0} of the cone&apos;s axis in the joint&apos;s frame (made unit length when used)</source>
+        <translation>{0} der Kegelachse im Gelenkkoordinatensystem (bei Verwendung auf Länge 1 gebracht)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="378"/>
+        <source>Aim at rest direction</source>
+        <translation>Auf Ruherichtung ausrichten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="379"/>
+        <source>Point the cone&apos;s axis along the child&apos;s rest direction (one undo step)</source>
+        <translation>Die Kegelachse in die Ruherichtung des Kindes legen (ein Rückgängig-Schritt)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="383"/>
+        <source>Twist</source>
+        <translation>Verdrehung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="386"/>
+        <source>Lowest twist of the child about its own direction</source>
+        <translation>Kleinste Verdrehung des Kindes um seine eigene Richtung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="387"/>
+        <source>Highest twist of the child about its own direction</source>
+        <translation>Größte Verdrehung des Kindes um seine eigene Richtung</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="397"/>
+        <source>Influence region</source>
+        <translation>Einflussbereich</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="400"/>
+        <source>The shape of the selected bone&apos;s influence region (Cut binds the points inside it): its exponents and how it is turned from the bone</source>
+        <translation>Die Form des Einflussbereichs des gewählten Knochens (Schneiden bindet die Punkte darin): seine Exponenten und wie er gegen den Knochen gedreht ist</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="405"/>
+        <source>The bone whose region these values shape</source>
+        <translation>Der Knochen, dessen Bereich diese Werte formen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="409"/>
+        <source>Exponent e</source>
+        <translation>Exponent e</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="410"/>
+        <source>Roundness across the bone: 1 is an ellipse, below 1 squarer, above 1 pinched (eq. 3.1)</source>
+        <translation>Rundheit quer zum Knochen: 1 ist eine Ellipse, unter 1 eckiger, über 1 eingeschnürt (Gl. 3.1)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="412"/>
+        <source>Exponent n</source>
+        <translation>Exponent n</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="413"/>
+        <source>Roundness along the bone: 1 is an ellipse, below 1 squarer, above 1 pinched (eq. 3.1)</source>
+        <translation>Rundheit entlang des Knochens: 1 ist eine Ellipse, unter 1 eckiger, über 1 eingeschnürt (Gl. 3.1)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="431"/>
+        <source>Turn the region about the bone&apos;s {0} axis (applied X, then Y, then Z)</source>
+        <translation>Den Bereich um die {0}-Achse des Knochens drehen (angewandt X, dann Y, dann Z)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="441"/>
+        <source>Motion stoppers (magnet)</source>
+        <translation>Bewegungsstopper (Magnet)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="444"/>
+        <source>Two motion stoppers of the element: the hand turns it between them, and near each a magnet pushes back so it slows before it stops</source>
+        <translation>Zwei Bewegungsstopper des Elements: die Hand dreht es zwischen ihnen, und nahe jedem drückt ein Magnet zurück, sodass es vor dem Anschlag langsamer wird</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="449"/>
+        <source>The element these stoppers belong to</source>
+        <translation>Das Element, zu dem diese Stopper gehören</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="452"/>
+        <source>Motion stoppers</source>
+        <translation>Bewegungsstopper</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="453"/>
+        <source>Give the element stoppers and magnets (a new one opens the way its finger opens a mouth: the thumb&apos;s part downward, the other fingers&apos; upward) or take them away — one undo step</source>
+        <translation>Dem Element Stopper und Magnete geben (ein neues öffnet sich so, wie sein Finger ein Maul öffnet: das Teil des Daumens nach unten, das der anderen Finger nach oben) oder sie wegnehmen — ein Rückgängig-Schritt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="461"/>
+        <source>Lower stopper</source>
+        <translation>Unterer Stopper</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="462"/>
+        <source>The stopper on the negative side of rest (about the hand&apos;s lateral axis)</source>
+        <translation>Der Stopper auf der negativen Seite der Ruhelage (um die Querachse der Hand)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="464"/>
+        <source>Upper stopper</source>
+        <translation>Oberer Stopper</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="465"/>
+        <source>The stopper on the positive side of rest</source>
+        <translation>Der Stopper auf der positiven Seite der Ruhelage</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="466"/>
+        <source>Strength</source>
+        <translation>Stärke</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="467"/>
+        <source>How hard the magnets push back near a stopper (0: a hard stop)</source>
+        <translation>Wie stark die Magnete nahe einem Stopper zurückdrücken (0: ein harter Anschlag)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="468"/>
+        <source>Reach</source>
+        <translation>Reichweite</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="469"/>
+        <source>How far before a stopper its magnet starts to push back</source>
+        <translation>Wie weit vor einem Stopper sein Magnet zurückzudrücken beginnt</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="487"/>
+        <source>Use for the whole connection</source>
+        <translation>Für die ganze Verbindung verwenden</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="488"/>
+        <source>Give every element of this element&apos;s connection these stoppers (one undo step); the hand uses the magnet of the element nearest each fingertip</source>
+        <translation>Jedem Element der Verbindung dieses Elements diese Stopper geben (ein Rückgängig-Schritt); die Hand nutzt den Magneten des Elements, das jeder Fingerspitze am nächsten ist</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="499"/>
         <source>Joint axes</source>
         <translation>Gelenkachsen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="211"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="502"/>
         <source>The frame the joint rotates in, turned from its parent&apos;s: its X, Y and Z are the rotation axes below. In a view, drag the tip of an axis to aim it</source>
         <translation>Das Koordinatensystem, in dem sich das Gelenk dreht, gegenüber dem des Elternelements gedreht: seine X-, Y- und Z-Achse sind die Drehachsen unten. In einer Ansicht die Spitze einer Achse ziehen, um sie auszurichten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="216"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="752"/>
+        <source>The translation&apos;s Min must not be above its Max</source>
+        <translation>Das Min der Verschiebung darf nicht über ihrem Max liegen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="791"/>
+        <source>The cone&apos;s axis cannot be the zero vector</source>
+        <translation>Die Kegelachse kann nicht der Nullvektor sein</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="814"/>
+        <source>The lowest twist must not be above the highest</source>
+        <translation>Die kleinste Verdrehung darf nicht über der größten liegen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="879"/>
+        <source>The lower stopper must not be above the upper one</source>
+        <translation>Der untere Stopper darf nicht über dem oberen liegen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="428"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="507"/>
         <source>Turn {0}</source>
         <translation>Drehung {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="224"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="515"/>
         <source>Turn the joint&apos;s frame about its parent&apos;s {0} axis (applied X, then Y, then Z)</source>
         <translation>Das Koordinatensystem des Gelenks um die {0}-Achse des Elternelements drehen (angewendet X, dann Y, dann Z)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="230"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="521"/>
         <source>Reset axes</source>
         <translation>Achsen zurücksetzen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="231"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="522"/>
         <source>Use the parent&apos;s own axes again (one undo step)</source>
         <translation>Wieder die Achsen des Elternelements verwenden (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="238"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="529"/>
         <source>Where the joint&apos;s free axes point in the puppet, at rest</source>
         <translation>Wohin die freien Achsen des Gelenks in der Puppe in Ruhelage zeigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="255"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="568"/>
+        <source>Bone {0} {1}</source>
+        <translation>Knochen {0} {1}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="569"/>
+        <source>Select a bone to shape its region</source>
+        <translation>Einen Knochen wählen, um seinen Bereich zu formen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="583"/>
+        <source>Select an element</source>
+        <translation>Ein Element wählen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="585"/>
+        <source>Element {0} {1}</source>
+        <translation>Element {0} {1}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="601"/>
         <source>No link selected</source>
         <translation>Kein Gelenk gewählt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="258"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="604"/>
         <source>Link {0}: element {1} → {2}</source>
         <translation>Gelenk {0}: Element {1} → {2}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="289"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="635"/>
         <source>Free axes: {0}</source>
         <translation>Freie Achsen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/link_options_dock.py" line="290"/>
+        <location filename="../app/widgets/docks/link_options_dock.py" line="636"/>
         <source>No free rotation axis</source>
         <translation>Keine freie Drehachse</translation>
     </message>
@@ -1536,28 +2074,28 @@
         <translation>&amp;Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="508"/>
+        <location filename="../app/widgets/main_window.py" line="514"/>
         <source>&amp;Help</source>
         <translation>&amp;Hilfe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="553"/>
+        <location filename="../app/widgets/main_window.py" line="559"/>
         <source>The file the puppet was opened from</source>
         <translation>Die Datei, aus der die Puppe geöffnet wurde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="557"/>
+        <location filename="../app/widgets/main_window.py" line="563"/>
         <source>Hull vertices, inner-layer points and bones of the puppet</source>
         <translation>Hüllenpunkte, Punkte der inneren Schicht und Knochen der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="727"/>
+        <location filename="../app/widgets/main_window.py" line="733"/>
         <source>This puppet has no hull (rig only): the 3D view stays empty.</source>
         <translation>Diese Puppe hat keine Hülle (nur ein Rig): die 3D-Ansicht bleibt leer.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="638"/>
-        <location filename="../app/widgets/main_window.py" line="742"/>
+        <location filename="../app/widgets/main_window.py" line="644"/>
+        <location filename="../app/widgets/main_window.py" line="748"/>
         <source>Untitled</source>
         <translation>Unbenannt</translation>
     </message>
@@ -1828,206 +2366,216 @@
     </message>
     <message>
         <location filename="../app/widgets/main_window.py" line="473"/>
+        <source>VMC &amp;Bone Map…</source>
+        <translation>VMC-&amp;Knochenzuordnung…</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="474"/>
+        <source>Which puppet part drives which humanoid bone of a VMC receiver (sent as /VMC/Ext/Bone/Pos while streaming)</source>
+        <translation>Welches Puppenteil welchen humanoiden Knochen eines VMC-Empfängers bewegt (beim Senden als /VMC/Ext/Bone/Pos übertragen)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="479"/>
         <source>Whole-puppet &amp;motion</source>
         <translation>&amp;Bewegung der ganzen Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="474"/>
+        <location filename="../app/widgets/main_window.py" line="480"/>
         <source>While performing, the glove&apos;s position and orientation move and turn the whole puppet</source>
         <translation>Beim Spielen bewegen und drehen Position und Ausrichtung des Handschuhs die ganze Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="479"/>
+        <location filename="../app/widgets/main_window.py" line="485"/>
         <source>&amp;Language</source>
         <translation>&amp;Sprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="485"/>
+        <location filename="../app/widgets/main_window.py" line="491"/>
         <source>System Language</source>
         <translation>Systemsprache</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="494"/>
+        <location filename="../app/widgets/main_window.py" line="500"/>
         <source>&amp;Action</source>
         <translation>&amp;Aktion</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="495"/>
+        <location filename="../app/widgets/main_window.py" line="501"/>
         <source>What a drag in the viewports does</source>
         <translation>Was ein Ziehen in den Ansichten bewirkt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="549"/>
+        <location filename="../app/widgets/main_window.py" line="555"/>
         <source>Time from a glove sample to the skin drawn: median and 99th percentile</source>
         <translation>Zeit vom Handschuh-Messwert bis zur gezeichneten Haut: Median und 99. Perzentil</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="640"/>
+        <location filename="../app/widgets/main_window.py" line="646"/>
         <source>Recover unsaved work?</source>
         <translation>Ungesicherte Arbeit wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="641"/>
+        <location filename="../app/widgets/main_window.py" line="647"/>
         <source>The studio did not close properly last time. Unsaved changes to {0} were kept at {1}. Recover them?</source>
         <translation>Das Studio wurde beim letzten Mal nicht ordnungsgemäß beendet. Ungesicherte Änderungen an {0} wurden um {1} aufbewahrt. Wiederherstellen?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="651"/>
+        <location filename="../app/widgets/main_window.py" line="657"/>
         <source>Cannot recover</source>
         <translation>Wiederherstellung nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="657"/>
+        <location filename="../app/widgets/main_window.py" line="663"/>
         <source>Recovered {0}: save it to keep it.</source>
         <translation>{0} wiederhergestellt: speichern, um es zu behalten.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="695"/>
+        <location filename="../app/widgets/main_window.py" line="701"/>
         <source>Open a mesh first: the assistant rigs the puppet&apos;s mouth</source>
         <translation>Öffnen Sie zuerst ein Netz: der Assistent riggt den Mund der Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="745"/>
+        <location filename="../app/widgets/main_window.py" line="751"/>
         <source>{0}[*] — Puppet Studio</source>
         <translation>{0}[*] — Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="748"/>
+        <location filename="../app/widgets/main_window.py" line="754"/>
         <source>No file</source>
         <translation>Keine Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="750"/>
+        <location filename="../app/widgets/main_window.py" line="756"/>
         <source>{0} (new puppet, not saved yet)</source>
         <translation>{0} (neue Puppe, noch nicht gespeichert)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="759"/>
+        <location filename="../app/widgets/main_window.py" line="765"/>
         <source>{0} vertices · {1} inner points · {2} bones</source>
         <translation>{0} Punkte · {1} innere Punkte · {2} Knochen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="789"/>
+        <location filename="../app/widgets/main_window.py" line="795"/>
         <source>Cannot use the glove</source>
         <translation>Der Handschuh kann nicht verwendet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="794"/>
+        <location filename="../app/widgets/main_window.py" line="800"/>
         <source>Reading the glove only: {0}</source>
         <translation>Nur der Handschuh wird gelesen: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="810"/>
+        <location filename="../app/widgets/main_window.py" line="816"/>
         <source>Latency: measuring…</source>
         <translation>Latenz: wird gemessen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="853"/>
+        <location filename="../app/widgets/main_window.py" line="865"/>
         <source>Cannot stream to {0}:{1}: {2}</source>
         <translation>Senden an {0}:{1} nicht möglich: {2}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="828"/>
+        <location filename="../app/widgets/main_window.py" line="834"/>
         <source>the puppet has no hull to move</source>
         <translation>die Puppe hat keine Hülle, die sich bewegen könnte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="481"/>
+        <location filename="../app/widgets/main_window.py" line="487"/>
         <source>The language of the studio (switches at once)</source>
         <translation>Die Sprache des Studios (wechselt sofort)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="488"/>
+        <location filename="../app/widgets/main_window.py" line="494"/>
         <source>Switch the studio to this language now</source>
         <translation>Das Studio jetzt auf diese Sprache umstellen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="509"/>
+        <location filename="../app/widgets/main_window.py" line="515"/>
         <source>First steps, keyboard shortcuts, the start page</source>
         <translation>Erste Schritte, Tastenkürzel, die Startseite</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="511"/>
+        <location filename="../app/widgets/main_window.py" line="517"/>
         <source>&amp;Quick Start</source>
         <translation>&amp;Schnellstart</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="512"/>
+        <location filename="../app/widgets/main_window.py" line="518"/>
         <source>The first steps: open, rig, calibrate, perform, record, export</source>
         <translation>Die ersten Schritte: öffnen, riggen, kalibrieren, spielen, aufnehmen, exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="515"/>
+        <location filename="../app/widgets/main_window.py" line="521"/>
         <source>&amp;Keyboard Shortcuts</source>
         <translation>&amp;Tastenkürzel</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="516"/>
+        <location filename="../app/widgets/main_window.py" line="522"/>
         <source>Every key of the studio</source>
         <translation>Alle Tasten des Studios</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="518"/>
+        <location filename="../app/widgets/main_window.py" line="524"/>
         <source>&amp;Start Page…</source>
         <translation>S&amp;tartseite…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="519"/>
+        <location filename="../app/widgets/main_window.py" line="525"/>
         <source>The bundled puppets, opening a mesh, the mouth assistant, calibration</source>
         <translation>Die mitgelieferten Puppen, ein Netz öffnen, der Maul-Assistent, Kalibrierung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="522"/>
+        <location filename="../app/widgets/main_window.py" line="528"/>
         <source>&amp;Guided Calibration…</source>
         <translation>&amp;Geführte Kalibrierung…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="523"/>
+        <location filename="../app/widgets/main_window.py" line="529"/>
         <source>Calibrate the glove step by step: open hand, fist, rest</source>
         <translation>Den Handschuh Schritt für Schritt kalibrieren: offene Hand, Faust, Ruhe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="581"/>
+        <location filename="../app/widgets/main_window.py" line="587"/>
         <source>The studio speaks {0} now.</source>
         <translation>Das Studio spricht jetzt {0}.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="893"/>
+        <location filename="../app/widgets/main_window.py" line="916"/>
         <source>The skin simulation blew up and was put back to its last good state ({0} times): lower the spring constant or the timestep in Skin Simulation</source>
         <translation>Die Hautsimulation ist explodiert und wurde auf ihren letzten guten Zustand zurückgesetzt ({0}-mal): Federkonstante oder Zeitschritt in der Hautsimulation verringern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="912"/>
+        <location filename="../app/widgets/main_window.py" line="935"/>
         <source>Capture glove calibration</source>
         <translation>Handschuh-Kalibrierung erfassen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="917"/>
+        <location filename="../app/widgets/main_window.py" line="940"/>
         <source>The glove was lost; waiting for it…</source>
         <translation>Der Handschuh ist verloren gegangen; warte auf ihn…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="918"/>
+        <location filename="../app/widgets/main_window.py" line="941"/>
         <source>Glove lost</source>
         <translation>Handschuh verloren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="919"/>
+        <location filename="../app/widgets/main_window.py" line="942"/>
         <source>The glove stopped sending. The puppet holds its pose, then returns to rest; plug the glove back in to go on.</source>
         <translation>Der Handschuh sendet nicht mehr. Die Puppe hält ihre Pose und kehrt dann in die Ruhelage zurück; den Handschuh wieder anschließen, um weiterzumachen.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="928"/>
+        <location filename="../app/widgets/main_window.py" line="951"/>
         <source>The glove is back.</source>
         <translation>Der Handschuh ist wieder da.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="933"/>
+        <location filename="../app/widgets/main_window.py" line="956"/>
         <source>Performance stopped</source>
         <translation>Vorstellung angehalten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="934"/>
+        <location filename="../app/widgets/main_window.py" line="957"/>
         <source>The performance stopped because of an error:
 
 {0}</source>
@@ -2036,175 +2584,175 @@
 {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="944"/>
+        <location filename="../app/widgets/main_window.py" line="967"/>
         <source>Latency p50 {0:.1f} ms · p99 {1:.1f} ms</source>
         <translation>Latenz p50 {0:.1f} ms · p99 {1:.1f} ms</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="958"/>
+        <location filename="../app/widgets/main_window.py" line="981"/>
         <source>Expression: the live glove</source>
         <translation>Ausdruck: der Live-Handschuh</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="962"/>
+        <location filename="../app/widgets/main_window.py" line="985"/>
         <source>Expression: {0}</source>
         <translation>Ausdruck: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="967"/>
+        <location filename="../app/widgets/main_window.py" line="990"/>
         <source>The new connection matrix is used from the next performance.</source>
         <translation>Die neue Verbindungsmatrix gilt ab der nächsten Vorstellung.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="984"/>
+        <location filename="../app/widgets/main_window.py" line="1007"/>
         <source>Cannot record</source>
         <translation>Aufnahme nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="985"/>
+        <location filename="../app/widgets/main_window.py" line="1008"/>
         <source>This puppet cannot be performed, so there is nothing to record (it needs a hull and a rig).</source>
         <translation>Diese Puppe kann nicht gespielt werden, also gibt es nichts aufzunehmen (sie braucht eine Hülle und ein Rig).</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1000"/>
+        <location filename="../app/widgets/main_window.py" line="1023"/>
         <source>Nothing to export</source>
         <translation>Nichts zu exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1001"/>
+        <location filename="../app/widgets/main_window.py" line="1024"/>
         <source>Record a take or select one in the timeline first.</source>
         <translation>Zuerst eine Aufnahme machen oder eine in der Zeitleiste auswählen.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1021"/>
+        <location filename="../app/widgets/main_window.py" line="1048"/>
         <source>Exported {0}</source>
         <translation>{0} exportiert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1035"/>
+        <location filename="../app/widgets/main_window.py" line="1063"/>
         <source>Opening {0} was cancelled; nothing changed</source>
         <translation>Öffnen von {0} abgebrochen; nichts wurde geändert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1039"/>
+        <location filename="../app/widgets/main_window.py" line="1067"/>
         <source>Cannot open puppet</source>
         <translation>Puppe kann nicht geöffnet werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1045"/>
+        <location filename="../app/widgets/main_window.py" line="1073"/>
         <source>Opened {0}</source>
         <translation>{0} geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1051"/>
+        <location filename="../app/widgets/main_window.py" line="1079"/>
         <source>Opening {0}</source>
         <translation>{0} wird geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1052"/>
+        <location filename="../app/widgets/main_window.py" line="1080"/>
         <source>Opening {0}…</source>
         <translation>{0} wird geöffnet…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1053"/>
+        <location filename="../app/widgets/main_window.py" line="1081"/>
         <source>Cancel</source>
         <translation>Abbrechen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1076"/>
+        <location filename="../app/widgets/main_window.py" line="1104"/>
         <source>The file {0} could not be used.</source>
         <translation>Die Datei {0} konnte nicht verwendet werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1079"/>
+        <location filename="../app/widgets/main_window.py" line="1107"/>
         <source>Line {0}: {1}</source>
         <translation>Zeile {0}: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1087"/>
+        <location filename="../app/widgets/main_window.py" line="1115"/>
         <source>Puppets and meshes ({0})</source>
         <translation>Puppen und Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1088"/>
-        <location filename="../app/widgets/main_window.py" line="1112"/>
+        <location filename="../app/widgets/main_window.py" line="1116"/>
+        <location filename="../app/widgets/main_window.py" line="1140"/>
         <source>Puppets (*.xml)</source>
         <translation>Puppen (*.xml)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1089"/>
+        <location filename="../app/widgets/main_window.py" line="1117"/>
         <source>Meshes ({0})</source>
         <translation>Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1090"/>
+        <location filename="../app/widgets/main_window.py" line="1118"/>
         <source>All files (*)</source>
         <translation>Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1093"/>
+        <location filename="../app/widgets/main_window.py" line="1121"/>
         <source>Open Puppet</source>
         <translation>Puppe öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1112"/>
+        <location filename="../app/widgets/main_window.py" line="1140"/>
         <source>Save Puppet As</source>
         <translation>Puppe speichern unter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1130"/>
-        <location filename="../app/widgets/main_window.py" line="1134"/>
+        <location filename="../app/widgets/main_window.py" line="1158"/>
+        <location filename="../app/widgets/main_window.py" line="1162"/>
         <source>Cannot save puppet</source>
         <translation>Puppe kann nicht gespeichert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1145"/>
+        <location filename="../app/widgets/main_window.py" line="1173"/>
         <source>Saved {0}</source>
         <translation>{0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1153"/>
+        <location filename="../app/widgets/main_window.py" line="1181"/>
         <source>Unsaved changes</source>
         <translation>Ungespeicherte Änderungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1154"/>
+        <location filename="../app/widgets/main_window.py" line="1182"/>
         <source>{0} has unsaved changes. Save them first?</source>
         <translation>{0} hat ungespeicherte Änderungen. Zuerst speichern?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1176"/>
+        <location filename="../app/widgets/main_window.py" line="1204"/>
         <source>Removed from the recent files because they no longer exist: {0}</source>
         <translation>Aus den zuletzt geöffneten Dateien entfernt, weil sie nicht mehr existieren: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1189"/>
+        <location filename="../app/widgets/main_window.py" line="1217"/>
         <source>Open {0}</source>
         <translation>{0} öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1194"/>
+        <location filename="../app/widgets/main_window.py" line="1222"/>
         <source>No recent files</source>
         <translation>Keine zuletzt geöffneten Dateien</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1197"/>
-        <location filename="../app/widgets/main_window.py" line="1198"/>
+        <location filename="../app/widgets/main_window.py" line="1225"/>
+        <location filename="../app/widgets/main_window.py" line="1226"/>
         <source>Files you open or save appear here</source>
         <translation>Dateien, die Sie öffnen oder speichern, erscheinen hier</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1301"/>
+        <location filename="../app/widgets/main_window.py" line="1329"/>
         <source>OpenGL 3.3 core view</source>
         <translation>OpenGL-3.3-Core-Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1303"/>
+        <location filename="../app/widgets/main_window.py" line="1331"/>
         <source>About Puppet Studio</source>
         <translation>Über Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1304"/>
+        <location filename="../app/widgets/main_window.py" line="1332"/>
         <source>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Rig any 3D puppet model and perform it live with the mouse or a data glove, with a physical skin.&lt;br&gt;&lt;br&gt;After D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</source>
         <translation>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Jedes 3D-Puppenmodell riggen und live mit der Maus oder einem Datenhandschuh spielen, mit physikalischer Haut.&lt;br&gt;&lt;br&gt;Nach D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</translation>
     </message>
@@ -2348,32 +2896,32 @@
 <context>
     <name>QDockWidget</name>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="557"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="579"/>
         <source>Front View</source>
         <translation>Vorderansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="557"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="579"/>
         <source>Side View</source>
         <translation>Seitenansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="558"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="580"/>
         <source>Top View</source>
         <translation>Draufsicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="559"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="581"/>
         <source>Show or hide the front editing view (looking along -Z)</source>
         <translation>Die vordere Bearbeitungsansicht ein- oder ausblenden (Blick entlang -Z)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="560"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="582"/>
         <source>Show or hide the side editing view (looking along -X)</source>
         <translation>Die seitliche Bearbeitungsansicht ein- oder ausblenden (Blick entlang -X)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="561"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="583"/>
         <source>Show or hide the top editing view (looking down)</source>
         <translation>Die Bearbeitungsansicht von oben ein- oder ausblenden (Blick nach unten)</translation>
     </message>
@@ -2469,14 +3017,14 @@
 <context>
     <name>SceneViewport</name>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="230"/>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="233"/>
         <source>The final puppet: drag empty space to orbit, Shift+drag or middle-drag to pan, wheel to zoom; click to select; F frames all, Shift+F the selection</source>
         <translation>Die fertige Puppe: freie Fläche ziehen zum Kreisen, Umschalt+Ziehen oder mittlere Taste zum Verschieben, Mausrad zum Zoomen; Klick wählt aus; F zeigt alles, Umschalt+F die Auswahl</translation>
     </message>
     <message>
-        <location filename="../app/widgets/scene/editor_viewport.py" line="236"/>
-        <source>Editing view: drag gizmos to edit, empty space to pan, wheel to zoom; Shift+click two nodes to link bones; F frames all, Shift+F the selection, Delete removes the selection, Esc cancels</source>
-        <translation>Bearbeitungsansicht: Griffe ziehen zum Bearbeiten, freie Fläche zum Verschieben, Mausrad zum Zoomen; Umschalt+Klick auf zwei Knoten verbindet Knochen; F zeigt alles, Umschalt+F die Auswahl, Entf löscht die Auswahl, Esc bricht ab</translation>
+        <location filename="../app/widgets/scene/editor_viewport.py" line="239"/>
+        <source>Editing view: drag gizmos, nodes and boxes to edit (Alt+drag a node to take it out of its joint), empty space to pan, wheel to zoom; Shift+click two nodes or boxes to link them; D: new nodes halfway into the mesh or on its inner layer; F frames all, Shift+F the selection, Delete removes the selection, Esc cancels</source>
+        <translation>Bearbeitungsansicht: Griffe, Knoten und Quader ziehen zum Bearbeiten (Alt+Ziehen löst einen Knoten aus seinem Gelenk), freie Fläche zum Verschieben, Mausrad zum Zoomen; Umschalt+Klick auf zwei Knoten oder Quader verbindet sie; D: neue Knoten halb ins Netz oder auf seine innere Schicht; F passt alles ein, Umschalt+F die Auswahl, Entf entfernt die Auswahl, Esc bricht ab</translation>
     </message>
 </context>
 <context>
@@ -3102,303 +3650,303 @@
 <context>
     <name>TimelineDock</name>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="74"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="80"/>
         <source>Timeline</source>
         <translation>Zeitleiste</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="75"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="81"/>
         <source>Show or hide the timeline: takes, playback, recording</source>
         <translation>Die Zeitleiste zeigen oder verbergen: Aufnahmen, Wiedergabe, Aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="112"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="255"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="716"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="124"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="267"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="751"/>
         <source>Record</source>
         <translation>Aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="113"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="125"/>
         <source>Layering</source>
         <translation>Ebenen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="114"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="126"/>
         <source>Record a take from the live performance</source>
         <translation>Eine Aufnahme von der Live-Performance machen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="115"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="127"/>
         <source>What the selected take drives when takes are layered</source>
         <translation>Was die ausgewählte Aufnahme steuert, wenn Aufnahmen übereinandergelegt werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="121"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="633"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="133"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="668"/>
         <source>Play</source>
         <translation>Abspielen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="124"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="136"/>
         <source>Play or pause the take (re-simulated from what was recorded)</source>
         <translation>Die Aufnahme abspielen oder anhalten (aus dem Aufgenommenen neu simuliert)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="127"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="139"/>
         <source>To Start</source>
         <translation>Zum Anfang</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="129"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="141"/>
         <source>Go back to the start of the take</source>
         <translation>Zurück zum Anfang der Aufnahme</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="133"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="145"/>
         <source>Scrub through the take</source>
         <translation>Durch die Aufnahme scrubben</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="137"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="149"/>
         <source>Time in the take / its length; while the take is still being simulated, how much is ready</source>
         <translation>Zeit in der Aufnahme / ihre Länge; solange die Aufnahme noch simuliert wird, wie viel fertig ist</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="139"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="151"/>
         <source>Loop</source>
         <translation>Schleife</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="141"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="153"/>
         <source>Start again from the beginning at the end</source>
         <translation>Am Ende wieder von vorn beginnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="146"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="158"/>
         <source>{0:g}×</source>
         <translation>{0:g}×</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="148"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="160"/>
         <source>Playback speed</source>
         <translation>Wiedergabegeschwindigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="167"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="179"/>
         <source>Takes</source>
         <translation>Aufnahmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="169"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="181"/>
         <source>The takes of this puppet</source>
         <translation>Die Aufnahmen dieser Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="173"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="185"/>
         <source>Select a take to play and export it; tick several to play them layered (top of the list at the bottom of the stack)</source>
         <translation>Eine Aufnahme auswählen, um sie abzuspielen und zu exportieren; mehrere ankreuzen, um sie übereinandergelegt abzuspielen (oben in der Liste liegt unten im Stapel)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="183"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="195"/>
         <source>Where the takes are kept</source>
         <translation>Wo die Aufnahmen aufbewahrt werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="197"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="209"/>
         <source>Punch in</source>
         <translation>Einstanzen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="199"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="211"/>
         <source>Use the selected take only between the two times</source>
         <translation>Die ausgewählte Aufnahme nur zwischen den beiden Zeiten verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="203"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="215"/>
         <source>Punch in from this second</source>
         <translation>Ab dieser Sekunde einstanzen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="205"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="217"/>
         <source>Punch out at this second</source>
         <translation>Bei dieser Sekunde aussteigen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="209"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="237"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="221"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="249"/>
         <source> s</source>
         <translation> s</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="236"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="248"/>
         <source>Countdown </source>
         <translation>Countdown </translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="238"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="250"/>
         <source>Seconds to get ready before recording starts (the puppet goes back to rest meanwhile)</source>
         <translation>Sekunden zum Bereitmachen, bevor die Aufnahme beginnt (die Puppe kehrt währenddessen in die Ruhelage zurück)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="243"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="255"/>
         <source>Normal speed</source>
         <translation>Normale Geschwindigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="243"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="255"/>
         <source>Slow motion 1/{0}</source>
         <translation>Zeitlupe 1/{0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="245"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="257"/>
         <source>Act slowly, play back at normal speed: at 1/2 a second of take takes two seconds to perform</source>
         <translation>Langsam spielen, mit normaler Geschwindigkeit wiedergeben: bei 1/2 dauert eine Sekunde Aufnahme zwei Sekunden Spiel</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="258"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="270"/>
         <source>Start recording the armed channels from the glove (it is connected if it is not yet); press again to stop</source>
         <translation>Die scharfgeschalteten Kanäle vom Handschuh aufnehmen (er wird verbunden, falls er es noch nicht ist); erneut drücken zum Beenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="262"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="717"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="274"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="752"/>
         <source>Not recording</source>
         <translation>Keine Aufnahme</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="264"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="276"/>
         <source>Countdown and recorded take time</source>
         <translation>Countdown und aufgenommene Zeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="278"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="290"/>
         <source>Mouth</source>
         <translation>Maul</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="278"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="290"/>
         <source>Whole-puppet motion</source>
         <translation>Bewegung der ganzen Puppe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="279"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="291"/>
         <source>Expressions (buttons)</source>
         <translation>Ausdrücke (Tasten)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="314"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="326"/>
         <source>Record “{0}” in the next take</source>
         <translation>„{0}“ in der nächsten Aufnahme aufnehmen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="316"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="328"/>
         <source>The selected take drives “{0}” when layered</source>
         <translation>Die ausgewählte Aufnahme steuert „{0}“, wenn Aufnahmen übereinanderliegen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="330"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="342"/>
         <source>{0} (damaged)</source>
         <translation>{0} (beschädigt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="335"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="347"/>
         <source>, slow motion 1/{0:g}</source>
         <translation>, Zeitlupe 1/{0:g}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="337"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="349"/>
         <source>, not saved</source>
         <translation>, nicht gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="338"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="350"/>
         <source>{0} · {1:.1f} s{2}{3}</source>
         <translation>{0} · {1:.1f} s{2}{3}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="340"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="352"/>
         <source>Recorded {0}; drives {1}</source>
         <translation>Aufgenommen {0}; steuert {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="355"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="367"/>
         <source>This puppet has no file yet: takes are kept in memory until you save the puppet.</source>
         <translation>Diese Puppe hat noch keine Datei: Aufnahmen bleiben im Speicher, bis Sie die Puppe speichern.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="358"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="370"/>
         <source>Takes are saved in {0}</source>
         <translation>Aufnahmen werden in {0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="401"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="413"/>
         <source>The take {0} could not be saved: {1}</source>
         <translation>Die Aufnahme {0} konnte nicht gespeichert werden: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="433"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="445"/>
         <source>Some takes could not be saved: {0}</source>
         <translation>Einige Aufnahmen konnten nicht gespeichert werden: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="527"/>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="598"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="562"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="633"/>
         <source>The take cannot be played: {0}</source>
         <translation>Die Aufnahme kann nicht abgespielt werden: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="632"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="667"/>
         <source>Pause</source>
         <translation>Pause</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="636"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="671"/>
         <source>No take</source>
         <translation>Keine Aufnahme gewählt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="640"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="675"/>
         <source>{0:.2f} / {1:.2f} s</source>
         <translation>{0:.2f} / {1:.2f} s</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="642"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="677"/>
         <source> (simulating {0}%)</source>
         <translation> (wird simuliert: {0} %)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="690"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="725"/>
         <source>Arm at least one channel to record.</source>
         <translation>Mindestens einen Kanal zum Aufnehmen scharfschalten.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="699"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="734"/>
         <source>Cannot record: {0}</source>
         <translation>Aufnahme nicht möglich: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="702"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="737"/>
         <source>Stop</source>
         <translation>Stopp</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="720"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="755"/>
         <source>Nothing was recorded (stopped in the countdown).</source>
         <translation>Nichts wurde aufgenommen (im Countdown beendet).</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="723"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="758"/>
         <source>Recorded {0} ({1:.1f} s)</source>
         <translation>{0} aufgenommen ({1:.1f} s)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="731"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="766"/>
         <source>Recording in {0}…</source>
         <translation>Aufnahme in {0}…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/timeline_dock.py" line="734"/>
+        <location filename="../app/widgets/docks/timeline_dock.py" line="769"/>
         <source>● Recording {0:.1f} s</source>
         <translation>● Aufnahme {0:.1f} s</translation>
     </message>
@@ -3475,27 +4023,27 @@ Die Puppe kann trotzdem geöffnet, bearbeitet und gespeichert werden.</translati
         <translation>Die Datei {0} konnte nicht geschrieben werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="186"/>
+        <location filename="../app/widgets/export_dialog.py" line="187"/>
         <source>Exporting {0}</source>
         <translation>{0} wird exportiert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="188"/>
+        <location filename="../app/widgets/export_dialog.py" line="189"/>
         <source>Simulating the take…</source>
         <translation>Die Aufnahme wird simuliert…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="189"/>
+        <location filename="../app/widgets/export_dialog.py" line="190"/>
         <source>Cancel</source>
         <translation>Abbrechen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="224"/>
+        <location filename="../app/widgets/export_dialog.py" line="225"/>
         <source>Writing the file…</source>
         <translation>Die Datei wird geschrieben…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="244"/>
+        <location filename="../app/widgets/export_dialog.py" line="245"/>
         <source>Rendering the video…</source>
         <translation>Das Video wird gerendert…</translation>
     </message>
