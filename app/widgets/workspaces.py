@@ -45,6 +45,7 @@ class Workspace(enum.Enum):
 
 
 EDITOR_DOCKS = ("frontViewDock", "sideViewDock", "topViewDock")
+EDITOR_VIEW_MIN_WIDTH, EDITOR_VIEW_MIN_HEIGHT = 110, 100
 DOCKS: dict[Workspace, tuple[str, ...]] = {
     Workspace.RIG: ("skeletonDock", "linkOptionsDock", "actionsDock", "skinSimulationDock",
                     *EDITOR_DOCKS),
@@ -123,6 +124,9 @@ def lay_out(window: QMainWindow, workspace: Workspace, docks: dict[str, QDockWid
         window.addDockWidget(right, docks["skinSimulationDock"], Qt.Orientation.Vertical)
         previous = None
         for name in EDITOR_DOCKS:
+            # the three views share the room under the main view: each may get narrower
+            # than a view's default minimum, so a German Link Options column still fits
+            docks[name].widget().setMinimumSize(EDITOR_VIEW_MIN_WIDTH, EDITOR_VIEW_MIN_HEIGHT)
             if previous is None:
                 window.addDockWidget(bottom, docks[name])
             else:
@@ -161,6 +165,9 @@ def size_docks(window: QMainWindow, workspace: Workspace,
                            [actions, height - actions], Qt.Orientation.Vertical)
         window.resizeDocks([docks["frontViewDock"]], [int(height * 0.30)],
                            Qt.Orientation.Vertical)
+        views = [docks[name] for name in EDITOR_DOCKS]
+        share = max(EDITOR_VIEW_MIN_WIDTH, (window.width() - left - right) // len(views))
+        window.resizeDocks(views, [share] * len(views), Qt.Orientation.Horizontal)
     else:
         left, right = _side_widths(window, [docks["dataGloveDock"]],
                                    [docks["connectionMatrixDock"], docks["expressionsDock"]])
