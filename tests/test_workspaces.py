@@ -110,6 +110,7 @@ def test_no_text_is_clipped_in_either_workspace(qtbot, tmp_path: Path, language:
                 found = clipped_texts(window)
                 problems += [f"{workspace.value} {size[0]}×{size[1]}: {p}" for p in found]
                 checked += 1
+                qtbot.wait(300)  # the GL views draw at their new sizes before the picture
                 save_png(grab_window(window),
                          shots / f"{workspace.value}-{language}-{size[0]}x{size[1]}.png")
         assert checked == 4
