@@ -52,7 +52,8 @@ LAST_DIRECTORY = _declare("files/last_directory", str, "",
 WINDOW_GEOMETRY = _declare("window/geometry", QByteArray, None,
                            "QMainWindow.saveGeometry() of the last session")
 WINDOW_STATE = _declare("window/state", QByteArray, None,
-                        "QMainWindow.saveState(WINDOW_STATE_VERSION): docks and their places")
+                        "before the workspaces (version 2) the one dock layout; no longer read "
+                        "(each workspace keeps its own: RIG_STATE, PERFORM_STATE)")
 LANGUAGE = _declare("ui/language", str, "",
                     "two-letter UI language; empty = the system locale")
 AUTOSAVE_SECONDS = _declare("recovery/autosave_seconds", int, 60,
