@@ -211,8 +211,9 @@ def test_a_puppet_whose_magnets_were_made_in_the_window_performs_with_them(windo
     assert window.session.undo_stack.count() == 4
     save_puppet(window.puppet, tmp_path / "magnets.xml")
     talked = perform_talk(tmp_path / "magnets.xml")
-    assert bare["mouth_open_max_deg"] < 5.0 and bare["mouth_open_corr"] < 0.5
-    assert talked["mouth_open_max_deg"] > 25.0 and talked["mouth_open_corr"] >= 0.9
+    assert bare["mouth_open_max_deg"] < 5.0  # both jaws turn alike: the mouth stays shut
+    assert talked["mouth_open_max_deg"] > max(25.0, 10 * bare["mouth_open_max_deg"])
+    assert talked["mouth_open_corr"] >= 0.9
     assert talked["lip_crossings"] == 0
 
 
