@@ -109,7 +109,7 @@ def test_separating_surface_feet_kernel_matches_reference():
     from app.solver.pipeline import build_pipeline
 
     frog = Path(__file__).resolve().parents[1] / "resources" / "puppets" / "frog.xml"
-    pipe = build_pipeline(load_puppet(frog), SkinParameters(substeps=2))
+    pipe = build_pipeline(load_puppet(frog), SkinParameters(substeps=4))
     surface = pipe.collision
     rng = np.random.default_rng(3)
     moved = pipe.skin.system.anchor_target + rng.normal(0, 0.01,

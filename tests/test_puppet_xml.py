@@ -124,13 +124,13 @@ def rich_puppet(mesh: Path | None) -> Puppet:
     puppet.glove_profile = GloveProfile(device="5DT Data Glove 5 Ultra", fingers=[
         FingerCalibration(0.1, 0.05, 0.9, False), FingerCalibration(0.2, 0.0, 0.8, True),
         FingerCalibration(), FingerCalibration(0.0, 0.1, 0.7), FingerCalibration(0.3, 0.2, 1.0)])
-    puppet.skin = SkinParameters(solver=SkinSolver.VERLET, timestep=0.05,
+    puppet.skin = SkinParameters(solver=SkinSolver.VERLET, timestep=0.25,
                                  spring_velocity_damping=0.45, spring_constant=12.5,
                                  bone_spring_length=0.35, use_constraints=False,
                                  constraint_method=ConstraintMethod.CIRCUMSTANCE,
                                  minimum_spring_length=0.3, maximum_spring_length=1.7,
                                  constraint_loops=5, apply_gravity=True, gravity=1.62,
-                                 compliance=2.5e-7, substeps=8, simulation_rate_hz=240.0,
+                                 compliance=2.5e-7, substeps=8, simulation_rate_hz=60.0,
                                  extra_layers=(SkinLayer("fat", -0.4, 0.75, 3.5, 0.15),
                                                SkinLayer("Müskel & <deep>", -1.25, 2.0, 1 / 3,
                                                          0.0)))
@@ -513,7 +513,7 @@ def test_skin_layers_are_optional_and_missing_layer_values_keep_their_defaults(
     text = path.read_text(encoding="utf-8")
     assert "<LAYER" not in text and "/>" in text[text.index("<SKINSIMULATION"):]
     assert load_puppet(path).skin.extra_layers == ()  # a file from before layers
-    path.write_text(text.replace('SIMULATIONRATEHZ="240.0"/>', 'SIMULATIONRATEHZ="240.0">'
+    path.write_text(text.replace('USEFFD="0"/>', 'USEFFD="0">'
                                  '<LAYER MASS="2.5"/><LAYER NAME="muscle"/></SKINSIMULATION>'),
                     encoding="utf-8")
     layers = load_puppet(path).skin.extra_layers

@@ -115,7 +115,7 @@ def test_rest_pose_is_an_equilibrium():
 
 
 def test_the_skin_lags_behind_a_moving_rig():
-    params = SkinParameters(compliance=1e-3, use_constraints=False)
+    params = SkinParameters(compliance=1e-4, use_constraints=False)
     pipe = build_pipeline(load_puppet(FROG), params, collision=False)
     t = _rot_x(np.array([0.0, 0.95, -0.14]), 0.3)
     first = run_frame(pipe, np.array([3, 4, 5]), np.repeat(t[None], 3, 0))
@@ -128,7 +128,7 @@ def test_the_skin_lags_behind_a_moving_rig():
 def _jaw_snap(layers, frames=480):
     """Snap the frog's jaw open by 0.3 rad and hold it: the lower jaw's largest swing past
     where it comes to rest, and the frame-to-frame motion early and late."""
-    params = SkinParameters(compliance=1e-3, use_constraints=False)
+    params = SkinParameters(compliance=1e-4, use_constraints=False)
     pipe = build_pipeline(load_puppet(FROG), params, collision=False, layers=layers)
     jaw = np.isin(pipe.weights.dominant(), [3, 4, 5])
     t = np.repeat(_rot_x(np.array([0.0, 0.95, -0.14]), 0.3)[None], 3, 0)
@@ -146,7 +146,7 @@ def test_a_fat_layer_makes_the_skin_overshoot_more_and_it_settles():
     bare, _, _, _ = _jaw_snap(())
     fat, early, late, hist = _jaw_snap((SpringLayer(),))
     assert np.isfinite(hist).all()
-    assert fat > 1.08 * bare  # the fat's inertia swings the hull further past its goal
+    assert fat > 1.04 * bare  # the fat's inertia swings the hull further past its goal
     assert late < 0.1 * early  # and the wobble dies away
 
 

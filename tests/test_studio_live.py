@@ -137,7 +137,7 @@ def test_a_skin_that_blows_up_is_put_back_and_the_status_bar_says_so(window, qtb
 
     puppet = window.puppet
     puppet.skin.solver = SkinSolver.EULER
-    puppet.skin.spring_constant = 100.0
+    puppet.skin.spring_constant = 20.0  # the stiffest the dock allows
     puppet.skin.timestep = 1.0
     # uncut, the thesis's explicit step at this stiffness diverges in a frame or two
     monkeypatch.setattr(skin_module, "explicit_pieces", lambda system, params: 1)

@@ -109,3 +109,39 @@ def ffd(lattice: JointLattice, controls: np.ndarray, points: np.ndarray) -> np.n
     bu, bv, bw = (_bernstein(d, u[:, k]) for k, d in enumerate(lattice.degree))
     out[inside] = np.einsum("pi,pj,pk,ijkc->pc", bu, bv, bw, controls)
     return out
+
+
+FFD_REACH = 0.12  # a joint's lattice reaches this fraction of the hull's diagonal across
+
+
+def joint_lattices(rig, hull_vertices: np.ndarray) -> list[tuple[JointLattice, int, int,
+                                                                 np.ndarray]]:
+    """A lattice at every joint between two bones (the "use FFD" setting of the Skin
+    Simulation dock): centred where the child bone starts, its ``along`` axis from the
+    parent's direction to the child's, half as long as the shorter bone and ``FFD_REACH``
+    of the hull's diagonal across. (lattice, parent id, child id, pivot) per joint."""
+    size = float(np.linalg.norm(np.ptp(np.asarray(hull_vertices, np.float64), axis=0)))
+    out = []
+    for link in rig.links.values():
+        parent, child = rig.bones.get(link.parent), rig.bones.get(link.child)
+        if parent is None or child is None:
+            continue
+        pivot = np.asarray(child.tail, dtype=np.float64)
+        d_p = np.asarray(parent.end, np.float64) - np.asarray(parent.tail, np.float64)
+        d_c = np.asarray(child.end, np.float64) - pivot
+        if np.linalg.norm(d_p) < 1e-12 or np.linalg.norm(d_c) < 1e-12:
+            continue
+        along = d_p / np.linalg.norm(d_p) + d_c / np.linalg.norm(d_c)
+        if np.linalg.norm(along) < 1e-9:  # the child folds straight back: no joint box
+            continue
+        along /= np.linalg.norm(along)
+        helper = np.eye(3)[int(np.argmin(np.abs(along)))]
+        side = np.cross(along, helper)
+        side /= np.linalg.norm(side)
+        frame = np.column_stack([side, np.cross(along, side), along])
+        half = 0.25 * min(np.linalg.norm(d_p), np.linalg.norm(d_c))
+        out.append((JointLattice(center=pivot, frame=frame,
+                                 half_extents=np.array([FFD_REACH * size, FFD_REACH * size,
+                                                        half])),
+                    int(link.parent), int(link.child), pivot))
+    return out

@@ -31,7 +31,7 @@ from app.solver.binding import (
     smooth_vertex_weights,
 )
 from app.solver.collision import build_lip_collision, lip_pairs_from_rig
-from app.solver.ffd import JointLattice, bent_controls, ffd
+from app.solver.ffd import JointLattice, bent_controls, ffd, joint_lattices
 from app.solver.skin import (
     BACKENDS,
     CollisionSet,
@@ -176,12 +176,17 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
         apart = [(puppet.rig.connection_elements(a), puppet.rig.connection_elements(b))
                  for a, b in pairs]
         keep = lip_blend_keep(puppet, verts, {c for pair in pairs for c in pair})
+        if falloff is None and len(verts):
+            falloff = params.blend_width * float(np.linalg.norm(np.ptp(verts, axis=0)))
         weights = smooth_vertex_weights(bound_sets(puppet.rig), verts, faces,
                                         layer.vertex_to_inner, falloff=falloff, rigid=rigid,
                                         apart=apart if keep is not None else (),
                                         apart_keep=keep)
     if layers is None:
         layers = spring_layers(params)
+    if params.use_ffd and not ffd_joints:
+        ffd_joints = [FFDJoint(lattice, parent, child, pivot)
+                      for lattice, parent, child, pivot in joint_lattices(puppet.rig, verts)]
     skin = build_puppet_skin(verts, faces, layer.outer_offsets, params, layers)
     sides = [(connection_vertex_mask(weights, puppet.rig, a),
               connection_vertex_mask(weights, puppet.rig, b)) for a, b in pairs]

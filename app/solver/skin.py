@@ -31,7 +31,8 @@ Solvers (``SkinParameters.solver``, selectable at run time):
   particle masses); ``spring_velocity_damping`` is the fraction of velocity lost per
   ``DAMPING_REFERENCE_S`` of simulated time, so damping does not depend on the sub-step count.
 * **Euler** (semi-implicit) and **Verlet**: the thesis's explicit solvers in its own units:
-  ``substeps`` steps of ``timestep`` per frame with ``spring_constant`` and
+  ``EXPLICIT_STEPS_PER_FRAME`` steps of ``timestep`` per frame (the sub-step count is
+  XPBD's: the dock shows it with XPBD's settings) with ``spring_constant`` and
   ``spring_velocity_damping`` (damping along each spring). Minimum / maximum spring length by
   extra stiff springs ("use springs") or by position projection repeated ``constraint_loops``
   times ("use circumstance").
@@ -301,6 +302,10 @@ MAX_EXPLICIT_PIECES = 4096  # beyond this a thesis timestep is not cut further
 # motion: stiff springs still follow the rig, as the anchors reach their target every frame),
 # and :func:`explicit_plan` says so, for the dock's warning.
 MAX_EXPLICIT_SPRING_STEPS = 2_000_000
+# thesis timesteps per frame of the explicit solvers (the XPBD sub-step default: the same
+# look as when they took the sub-step count; a single step of the shortest timestep left the
+# skin metres behind a talking jaw)
+EXPLICIT_STEPS_PER_FRAME = 16
 MIN_EXPLICIT_STEPS = 8
 
 
@@ -359,18 +364,19 @@ def explicit_plan(system: SpringSystem, params: SkinParameters) -> ExplicitPlan:
     """The stable step length (:func:`explicit_pieces`) and how many of them a frame takes,
     at most :func:`explicit_step_cap`."""
     pieces = explicit_pieces(system, params)
-    wanted = int(params.substeps) * pieces
+    wanted = EXPLICIT_STEPS_PER_FRAME * pieces
     return ExplicitPlan(steps=min(wanted, explicit_step_cap(system)),
                         h=params.timestep / pieces, wanted=wanted)
 
 
 def explicit_gravity(params: SkinParameters) -> float:
     """Gravity in the explicit solvers' units. The artist gives it in units per second
-    squared (as for XPBD); a frame of ``1 / simulation_rate_hz`` seconds spans ``substeps *
-    timestep`` thesis time units, so one thesis unit lasts 1 / (rate * substeps * timestep) s
-    and the acceleration scales by that squared. (Taken as is, in thesis units, 9.81 against
-    the default spring constant 0.7 pulled the skin 14 model units down.)"""
-    unit_s = 1.0 / (params.simulation_rate_hz * params.substeps * params.timestep)
+    squared (as for XPBD); a frame of ``1 / simulation_rate_hz`` seconds spans
+    ``EXPLICIT_STEPS_PER_FRAME * timestep`` thesis time units, so one thesis unit lasts
+    1 / (rate * steps * timestep) s and the acceleration scales by that squared. (Taken as
+    is, in thesis units, 9.81 against the default spring constant 0.7 pulled the skin 14
+    model units down.)"""
+    unit_s = 1.0 / (params.simulation_rate_hz * EXPLICIT_STEPS_PER_FRAME * params.timestep)
     return params.gravity * unit_s * unit_s
 
 

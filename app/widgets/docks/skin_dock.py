@@ -1,14 +1,17 @@
-"""Options → Skin Simulation (THESIS §7, fig. 8.10): every parameter of the thesis's window
-with its defaults, plus the XPBD solver we add (compliance, sub-steps, rate) and extra fat /
-muscle layers under the skin. A change is applied live — the performance rebuilds its skin
-on the "skin" topic — and is one undo step; values the solver cannot use are refused with the
-reason."""
+"""Options → Skin Simulation (THESIS §7, fig. 8.10): artist materials (Stiff foam, Soft foam,
+Latex, Jelly), the blend width and FFD at joints up front; every parameter of the thesis's
+window with its defaults, plus the XPBD solver we add (compliance, sub-steps, rate), under a
+collapsible "Advanced"; extra fat / muscle layers under the skin. A change is applied live —
+the performance rebuilds its skin on the "skin" topic — and is one undo step; values the
+solver cannot use are refused with the reason. Every editor's range is the model's declared
+range (what the solvers can take, issue 13)."""
 
 from __future__ import annotations
 
 import dataclasses
 import enum
 
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -20,18 +23,24 @@ from PySide6.QtWidgets import (
     QLineEdit,
     QPushButton,
     QSpinBox,
+    QToolButton,
+    QVBoxLayout,
     QWidget,
 )
 
 from app.model.edits import SetAttribute
 from app.model.events import Topic
+from app.model.ranges import range_of
 from app.model.skin_parameters import (
     MAX_EXTRA_LAYERS,
+    SKIN_PRESETS,
     ConstraintMethod,
     SkinLayer,
     SkinParameters,
     SkinSolver,
+    matching_preset,
 )
+from app.solver.skin import SpringSystem, build_puppet_skin, explicit_plan
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
 
@@ -43,13 +52,20 @@ class SkinDock(StudioDock):
         self.editors: dict[str, QWidget] = {}
         self.layer_editors: dict[str, QWidget] = {}  # SkinLayer field → editor
         self._layer_wanted: int | None = None  # the layer to show after the next refresh
+        # the explicit solvers' spring system of the current hull, for the cost warning
+        self._rate_key: tuple | None = None
+        self._rate_system: SpringSystem | None = None
         self._build()
         session.puppet_replaced.connect(self.refresh)
         session.document_changed.connect(self._on_document_changed)
         self.refresh()
 
     # --- building -------------------------------------------------------------------------
-    def _float(self, name: str, low: float, high: float, step: float, decimals: int) -> QWidget:
+    def _float(self, name: str, step: float, decimals: int) -> QWidget:
+        """A spin box over the field's declared range (an open end one step inside)."""
+        r = range_of(SkinParameters, name)
+        low = r.low + 10.0 ** -decimals if r.low_open else r.low
+        high = r.high - 10.0 ** -decimals if r.high_open else r.high
         spin = QDoubleSpinBox(self)
         spin.setRange(low, high)
         spin.setSingleStep(step)
@@ -58,9 +74,10 @@ class SkinDock(StudioDock):
         spin.valueChanged.connect(lambda v, n=name: self.set_value(n, float(v)))
         return spin
 
-    def _int(self, name: str, low: int, high: int) -> QWidget:
+    def _int(self, name: str) -> QWidget:
+        r = range_of(SkinParameters, name)
         spin = QSpinBox(self)
-        spin.setRange(low, high)
+        spin.setRange(int(r.low) + int(r.low_open), int(r.high) - int(r.high_open))
         spin.setKeyboardTracking(False)
         spin.valueChanged.connect(lambda v, n=name: self.set_value(n, int(v)))
         return spin
@@ -84,6 +101,83 @@ class SkinDock(StudioDock):
         form.addRow(label, editor) if label else form.addRow(editor)
 
     def _build(self) -> None:
+        self._build_material()
+        self.advanced_button = explain(QToolButton(self), self.tr(
+            "Show or hide every physics parameter of the skin (the thesis's window and the "
+            "XPBD solver's)"))
+        self.advanced_button.setObjectName("skinAdvancedButton")
+        self.advanced_button.setText(self.tr("Advanced"))
+        self.advanced_button.setCheckable(True)
+        self.advanced_button.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
+        self.advanced_button.setArrowType(Qt.ArrowType.RightArrow)
+        self.advanced_button.toggled.connect(self.show_advanced)
+        self.body_layout.addWidget(self.advanced_button)
+        self.advanced = QWidget(self)
+        self.advanced.setObjectName("skinAdvanced")
+        outer_body = self.body_layout
+        self.body_layout = QVBoxLayout(self.advanced)  # the groups below go in there
+        self.body_layout.setContentsMargins(0, 0, 0, 0)
+        self._build_physics()
+        self.body_layout = outer_body
+        self.body_layout.addWidget(self.advanced)
+        self.advanced.setVisible(False)
+        self.body_layout.addWidget(self._build_layers())
+
+        self.warning_label = QLabel(self)
+        self.warning_label.setObjectName("skinWarningLabel")
+        self.warning_label.setWordWrap(True)
+        self.warning_label.setStyleSheet("color: #b9770e;")
+        self.body_layout.addWidget(self.warning_label)
+        self.problem_label = QLabel(self)
+        self.problem_label.setObjectName("skinProblemLabel")
+        self.problem_label.setWordWrap(True)
+        self.problem_label.setStyleSheet("color: #c0392b;")
+        self.body_layout.addWidget(self.problem_label)
+        self.defaults_button = explain(
+            QPushButton(self.tr("Thesis Defaults"), self),
+            self.tr("Reset every parameter to the thesis's defaults (one undo step)"))
+        self.defaults_button.setObjectName("skinDefaultsButton")
+        self.defaults_button.clicked.connect(self.reset_to_defaults)
+        self.body_layout.addWidget(self.defaults_button)
+        self.finish()
+
+    def _build_material(self) -> None:
+        box = QGroupBox(self.tr("Material"), self)
+        explain(box, self.tr("What the skin is made of, and how the parts blend"))
+        form = QFormLayout(box)
+        self.preset_choice = explain(QComboBox(self), self.tr(
+            "A ready-made skin material: Stiff foam barely moves off the rig, Jelly wobbles "
+            "behind it (sets the XPBD solver, softness, damping and sub-steps; one undo "
+            "step)"))
+        self.preset_choice.setObjectName("skinPresetChoice")
+        names = {"Stiff foam": self.tr("Stiff foam"), "Soft foam": self.tr("Soft foam"),
+                 "Latex": self.tr("Latex"), "Jelly": self.tr("Jelly")}
+        for preset in SKIN_PRESETS:
+            self.preset_choice.addItem(names.get(preset.name, preset.name), preset.name)
+        self.preset_choice.addItem(self.tr("Custom"), None)
+        self.preset_choice.activated.connect(
+            lambda i: self.apply_preset(self.preset_choice.itemData(i)))
+        form.addRow(self.tr("Preset"), self.preset_choice)
+        self._add(form, "blend_width", self.tr("Blend width"),
+                  self._float("blend_width", 0.01, 2),
+                  self.tr("How far the parts' movements blend into each other across their "
+                          "borders, as a share of the puppet's size: small = crisp borders, "
+                          "large = smooth ones"))
+        self._add(form, "use_ffd", "", self._bool("use_ffd", self.tr("FFD at joints")),
+                  self.tr("Free-form deformation lattices where two bones meet: the skin "
+                          "stretches outside a bend and compresses inside instead of "
+                          "creasing"))
+        self.body_layout.addWidget(box)
+
+    def show_advanced(self, shown: bool) -> None:
+        """Unfold or fold the physics parameters."""
+        self.advanced.setVisible(shown)
+        self.advanced_button.setArrowType(Qt.ArrowType.DownArrow if shown
+                                          else Qt.ArrowType.RightArrow)
+        if self.advanced_button.isChecked() != shown:
+            self.advanced_button.setChecked(shown)
+
+    def _build_physics(self) -> None:
         solver = QGroupBox(self.tr("Solver"), self)
         explain(solver, self.tr("How the skin's springs are integrated"))
         form = QFormLayout(solver)
@@ -92,16 +186,16 @@ class SkinDock(StudioDock):
             (SkinSolver.EULER, self.tr("Euler")),
             (SkinSolver.VERLET, self.tr("Verlet")),
         ]), self.tr("XPBD stays stable at any stiffness; Euler and Verlet are the thesis's"))
-        self._add(form, "timestep", self.tr("Timestep"), self._float("timestep", 0.001, 5, 0.05, 3),
+        self._add(form, "timestep", self.tr("Timestep"), self._float("timestep", 0.05, 3),
                   self.tr("Integration step of the Euler and Verlet solvers"))
         self._add(form, "spring_velocity_damping", self.tr("Spring velocity damping"),
-                  self._float("spring_velocity_damping", 0, 1, 0.05, 2),
+                  self._float("spring_velocity_damping", 0.05, 2),
                   self.tr("0 = springs swing freely, 1 = every swing is damped at once"))
         self._add(form, "spring_constant", self.tr("Spring constant"),
-                  self._float("spring_constant", 0, 100, 0.05, 2),
+                  self._float("spring_constant", 0.05, 2),
                   self.tr("Stiffness of the springs between the skin's masses"))
         self._add(form, "bone_spring_length", self.tr("Bone-spring length"),
-                  self._float("bone_spring_length", 0, 10, 0.05, 2),
+                  self._float("bone_spring_length", 0.05, 2),
                   self.tr("Rest length of the springs that hang the skin on the inner layer"))
         self.body_layout.addWidget(solver)
 
@@ -117,13 +211,13 @@ class SkinDock(StudioDock):
                 (ConstraintMethod.CIRCUMSTANCE, self.tr("Use circumstance")),
             ]), self.tr("Extra stiff springs push lengths back, or positions are projected"))
         self._add(form, "minimum_spring_length", self.tr("Minimum spring length"),
-                  self._float("minimum_spring_length", 0.01, 1, 0.05, 2),
+                  self._float("minimum_spring_length", 0.05, 2),
                   self.tr("Shortest allowed spring, relative to its rest length"))
         self._add(form, "maximum_spring_length", self.tr("Maximum spring length"),
-                  self._float("maximum_spring_length", 1, 10, 0.05, 2),
+                  self._float("maximum_spring_length", 0.05, 2),
                   self.tr("Longest allowed spring, relative to its rest length"))
         self._add(form, "constraint_loops", self.tr("Constraint loops"),
-                  self._int("constraint_loops", 0, 50),
+                  self._int("constraint_loops"),
                   self.tr("How often per step the lengths are corrected"))
         self.body_layout.addWidget(constraints)
 
@@ -132,7 +226,7 @@ class SkinDock(StudioDock):
         form = QFormLayout(gravity)
         self._add(form, "apply_gravity", "", self._bool("apply_gravity",
                   self.tr("Apply gravity")), self.tr("Pull the skin's masses down"))
-        self._add(form, "gravity", self.tr("Gravity"), self._float("gravity", 0, 100, 0.5, 2),
+        self._add(form, "gravity", self.tr("Gravity"), self._float("gravity", 0.5, 2),
                   self.tr("Acceleration of gravity, units per second squared"))
         self.body_layout.addWidget(gravity)
 
@@ -140,29 +234,15 @@ class SkinDock(StudioDock):
         explain(xpbd, self.tr("Parameters of the stable solver (beyond the thesis)"))
         form = QFormLayout(xpbd)
         self._add(form, "compliance", self.tr("Compliance"),
-                  self._float("compliance", 0, 1, 1e-6, 7),
+                  self._float("compliance", 1e-6, 7),
                   self.tr("Inverse stiffness: 0 = rigid springs, larger = softer skin"))
-        self._add(form, "substeps", self.tr("Sub-steps"), self._int("substeps", 1, 256),
+        self._add(form, "substeps", self.tr("Sub-steps"), self._int("substeps"),
                   self.tr("Solver steps per frame; more = stiffer and slower"))
         self._add(form, "simulation_rate_hz", self.tr("Simulation rate"),
-                  self._float("simulation_rate_hz", 10, 1000, 10, 0),
+                  self._float("simulation_rate_hz", 10, 0),
                   self.tr("Fixed rate of the physics, frames per second"))
         self.editors["simulation_rate_hz"].setSuffix(self.tr(" Hz"))  # type: ignore[attr-defined]
         self.body_layout.addWidget(xpbd)
-        self.body_layout.addWidget(self._build_layers())
-
-        self.problem_label = QLabel(self)
-        self.problem_label.setObjectName("skinProblemLabel")
-        self.problem_label.setWordWrap(True)
-        self.problem_label.setStyleSheet("color: #c0392b;")
-        self.body_layout.addWidget(self.problem_label)
-        self.defaults_button = explain(
-            QPushButton(self.tr("Thesis Defaults"), self),
-            self.tr("Reset every parameter to the thesis's defaults (one undo step)"))
-        self.defaults_button.setObjectName("skinDefaultsButton")
-        self.defaults_button.clicked.connect(self.reset_to_defaults)
-        self.body_layout.addWidget(self.defaults_button)
-        self.finish()
 
     def _layer_float(self, name: str, low: float, high: float, step: float, suffix: str,
                      tip: str) -> QDoubleSpinBox:
@@ -244,7 +324,34 @@ class SkinDock(StudioDock):
             editor.blockSignals(False)
         self.editors["constraint_method"].setEnabled(skin.use_constraints)
         self.editors["gravity"].setEnabled(skin.apply_gravity)
+        preset = matching_preset(skin)
+        self.preset_choice.setCurrentIndex(self.preset_choice.findData(
+            preset.name if preset is not None else None))
+        self._refresh_warning()
         self._refresh_layers()
+
+    def _refresh_warning(self) -> None:
+        """Say so when the explicit solvers would need more steps a frame than they take
+        (the skin then moves in slow motion)."""
+        skin, puppet = self.session.puppet.skin, self.session.puppet
+        self.warning_label.clear()
+        if skin.solver is SkinSolver.XPBD or puppet.hull is None or puppet.inner_layer is None:
+            return
+        key = (id(puppet.hull), len(puppet.hull.vertices), id(puppet.inner_layer),
+               skin.extra_layers)
+        if key != self._rate_key:
+            from app.solver.pipeline import spring_layers
+
+            self._rate_system = build_puppet_skin(
+                puppet.hull.vertices, puppet.hull.faces, puppet.inner_layer.outer_offsets,
+                skin, spring_layers(skin)).system
+            self._rate_key = key
+        plan = explicit_plan(self._rate_system, skin)  # type: ignore[arg-type]
+        if plan.capped:
+            self.warning_label.setText(self.tr(
+                "At these values a frame needs {0} steps; the skin takes {1} and moves at "
+                "{2:.0f} % speed. Lower the spring constant or the timestep, or use XPBD.")
+                .format(plan.wanted, plan.steps, 100.0 * plan.speed))
 
     def _refresh_layers(self) -> None:
         layers = self.session.puppet.skin.extra_layers
@@ -334,6 +441,19 @@ class SkinDock(StudioDock):
         label = name.replace("_", " ")
         self.session.push(SetAttribute(skin, name, value, topic=Topic.SKIN,
                                        text=f"Set skin {label}"))
+        return True
+
+    def apply_preset(self, name: str | None) -> bool:
+        """The named material as one undo step ("Custom" / None: nothing changes)."""
+        preset = next((p for p in SKIN_PRESETS if p.name == name), None)
+        if preset is None:
+            self.refresh()
+            return False
+        skin = self.session.puppet.skin
+        new = preset.applied(skin)
+        if new != skin:
+            self.session.push(SetAttribute(self.session.puppet, "skin", new, topic=Topic.SKIN,
+                                           text=f"Skin material {preset.name}"))
         return True
 
     def reset_to_defaults(self) -> None:
