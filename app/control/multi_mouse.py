@@ -54,7 +54,9 @@ class MultiMouse:
         self.pivot = np.asarray(puppet.hand.rotation_point, dtype=np.float64).copy()
         self.targets: list[MouseTarget] = []
         for e in matrix.targets(TargetKind.EFFECTOR):
-            if e.target in self.rig.bones and self._in_connection(e.target):
+            # an EFFECTOR's target is an element (a bone) id, never a link id: an entry that
+            # names its connection must name one of that connection's elements
+            if e.target in self.rig.bones and self._in_connection(e.target, e.connection):
                 bone = self.rig.bones[e.target]
                 self.targets.append(MouseTarget(e.finger, e.target, bone.end.copy(), e))
         self.lateral = np.asarray(self.params.lateral_axis, dtype=np.float64)
@@ -64,7 +66,10 @@ class MultiMouse:
         self.keeps_direction = {t.element for t in self.targets if any(
             link.keep_direction and link.child == t.element for link in self.rig.links.values())}
 
-    def _in_connection(self, element: int) -> bool:
+    def _in_connection(self, element: int, connection: int = -1) -> bool:
+        if connection >= 0:
+            return connection in self.rig.connections and \
+                element in self.rig.connection_elements(connection)
         return any(element in self.rig.connection_elements(c) for c in self.rig.connections)
 
     @property

@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from PySide6.QtCore import QMimeData, QSettings, Qt, QTimer, Signal
+from PySide6.QtCore import QLocale, QMimeData, QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
     QActionGroup,
@@ -33,6 +33,7 @@ from PySide6.QtWidgets import (
     QMenu,
     QMessageBox,
     QProgressDialog,
+    QToolBar,
     QWidget,
 )
 
@@ -70,6 +71,7 @@ from app.widgets.scene.editor_viewport import create_editor_docks, create_main_v
 from app.widgets.session import EditMode, StudioSession
 from app.widgets.take_jobs import puppet_for_thread
 from app.widgets.worker import FrameSnapshot, PipelineThread
+from app.widgets.workspaces import Workspace, lay_out, saved_state, size_docks
 
 log = logging.getLogger(__name__)
 
@@ -129,12 +131,17 @@ class MainWindow(QMainWindow):
         self._source_path: Path | None = None  # the file the document came from
         self.save_layout_on_close = True  # off for one-shot runs (screenshots)
         self.offer_recovery_on_show = True
+        self.offer_start_page_on_show = False  # the interactive studio turns it on
+        self._performing_spec: str | None = None  # the glove the performance reads
         self._shown_once = False
         self.pipeline: PipelineThread | None = None
         self.live: LiveSession | None = None  # the session the worker thread ticks
         self._calibration_seen = 0
         self._skin_recoveries_seen = 0  # the live performance's, when the status bar last said
         self._lost_warned = False
+        self.workspace = Workspace.from_setting(
+            app_settings.value(self.settings, app_settings.WORKSPACE))
+        self._layout_is_default = True  # sized again once shown (docks have no room before)
 
         self._create_central_view()
         self.setDockNestingEnabled(True)
@@ -143,6 +150,7 @@ class MainWindow(QMainWindow):
         self._create_docks()
         self._create_actions()
         self._create_menus()
+        self._create_workspace_bar()
         self._create_status_bar()
         self.setAcceptDrops(True)
         self.resize(1280, 800)
@@ -172,6 +180,7 @@ class MainWindow(QMainWindow):
         glove = self.glove_dock
         glove.device_requested.connect(self.start_performance)
         glove.disconnect_requested.connect(self.stop_performance)
+        glove.guided_calibration_requested.connect(lambda: self.open_calibration_wizard())
         glove.device_spec_changed.connect(
             lambda spec: self.settings.setValue(app_settings.GLOVE_DEVICE, spec))
         self.expressions_dock.expression_chosen.connect(self._on_expression_chosen)
@@ -203,38 +212,66 @@ class MainWindow(QMainWindow):
     def all_docks(self) -> list[QDockWidget]:
         return [*self.editor_docks, *self.docks.values()]
 
+    def docks_by_name(self) -> dict[str, QDockWidget]:
+        return {dock.objectName(): dock for dock in self.all_docks()}
+
     def _default_layout(self) -> None:
-        """The first-start layout at 1280×800: rig docks left, input and skin right, the
-        three editing viewports in a row under the main view."""
-        left = Qt.DockWidgetArea.LeftDockWidgetArea
-        right = Qt.DockWidgetArea.RightDockWidgetArea
-        bottom = Qt.DockWidgetArea.BottomDockWidgetArea
-        d = self.docks
-        self.addDockWidget(left, d["skeletonDock"])
-        self.addDockWidget(left, d["linkOptionsDock"])
-        self.tabifyDockWidget(d["linkOptionsDock"], d["actionsDock"])
-        self.addDockWidget(right, d["dataGloveDock"])
-        self.addDockWidget(right, d["expressionsDock"])
-        self.tabifyDockWidget(d["dataGloveDock"], d["connectionMatrixDock"])
-        self.tabifyDockWidget(d["dataGloveDock"], d["skinSimulationDock"])
-        d["linkOptionsDock"].raise_()
-        d["dataGloveDock"].raise_()
-        previous = None
-        for dock in self.editor_docks:
-            if previous is None:
-                self.addDockWidget(bottom, dock)
-            else:
-                self.splitDockWidget(previous, dock, Qt.Orientation.Horizontal)
-            previous = dock
-        self.resizeDocks([d["skeletonDock"], d["dataGloveDock"]], [330, 340],
-                         Qt.Orientation.Horizontal)
-        self.resizeDocks([d["dataGloveDock"], d["expressionsDock"]], [520, 120],
-                         Qt.Orientation.Vertical)
-        # the timeline spans the bottom, under the editing viewports
-        self.addDockWidget(bottom, d["timelineDock"], Qt.Orientation.Vertical)
-        if self.editor_docks:
-            self.resizeDocks([*self.editor_docks[:1], d["timelineDock"]], [230, 150],
-                             Qt.Orientation.Vertical)
+        """The first-start layout of the current workspace (``app.widgets.workspaces``):
+        only its docks, sized for the window."""
+        lay_out(self, self.workspace, self.docks_by_name())
+        self._layout_is_default = True
+
+    def _create_workspace_bar(self) -> None:
+        """Rig | Perform, as Character Animator's Rig and Record: each shows only its docks."""
+        bar = QToolBar(self.tr("Workspace"), self)
+        bar.setObjectName("workspaceToolBar")
+        bar.setMovable(False)
+        bar.setFloatable(False)
+        bar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextOnly)
+        bar.toggleViewAction().setToolTip(self.tr("Show or hide the workspace switcher"))
+        self.addToolBar(Qt.ToolBarArea.TopToolBarArea, bar)
+        self.workspace_bar = bar
+        group = QActionGroup(self)
+        self.workspace_actions: dict[Workspace, QAction] = {}
+        for workspace, key in ((Workspace.RIG, "Ctrl+1"), (Workspace.PERFORM, "Ctrl+2")):
+            action = self._action(
+                f"{workspace.value}WorkspaceAction", workspace.title, workspace.tip,
+                lambda _=False, w=workspace: self.set_workspace(w), QKeySequence(key),
+                checkable=True)
+            group.addAction(action)
+            bar.addAction(action)
+            self.workspace_menu.addAction(action)
+            self.workspace_actions[workspace] = action
+        self.workspace_actions[self.workspace].setChecked(True)
+
+    def set_workspace(self, workspace: Workspace) -> None:
+        """Show ``workspace``: the current one's arrangement is kept for coming back, the
+        other's comes back as the user left it (its default layout the first time)."""
+        self.workspace_actions[workspace].setChecked(True)
+        if workspace is self.workspace:
+            return
+        self._store_workspace_state()
+        self.workspace = workspace
+        self.settings.setValue(app_settings.WORKSPACE, workspace.value)
+        self._restore_workspace_state()
+
+    def _workspace_key(self, workspace: Workspace) -> str:
+        return (app_settings.RIG_STATE if workspace is Workspace.RIG
+                else app_settings.PERFORM_STATE)
+
+    def _store_workspace_state(self) -> None:
+        self.settings.setValue(self._workspace_key(self.workspace),
+                               self.saveState(app_settings.WINDOW_STATE_VERSION))
+
+    def _restore_workspace_state(self) -> None:
+        state = saved_state(self.settings.value(self._workspace_key(self.workspace)))
+        if state is None or not self.restoreState(state, app_settings.WINDOW_STATE_VERSION):
+            self._default_layout()
+            if self.isVisible():
+                size_docks(self, self.workspace, self.docks_by_name())
+        else:
+            self._layout_is_default = False
+        self.workspace_bar.show()
 
     def _action(self, name: str, text: str, tip: str, slot=None, shortcut=None,
                 checkable: bool = False) -> QAction:
@@ -368,6 +405,12 @@ class MainWindow(QMainWindow):
                                self.tr("Camera, viewports and docks"))
         view_menu.addAction(self.frame_all_action)
         view_menu.addSeparator()
+        self.workspace_menu = QMenu(self.tr("&Workspace"), self)
+        self.workspace_menu.setObjectName("workspaceMenu")
+        self._describe_menu(self.workspace_menu,
+                            self.tr("Rig to build the puppet, Perform to play it"))
+        view_menu.addMenu(self.workspace_menu)
+        view_menu.addSeparator()
         for dock in self.editor_docks:
             action = dock.toggleViewAction()
             if not action.statusTip():
@@ -381,6 +424,7 @@ class MainWindow(QMainWindow):
             view_menu.addAction(dock.toggleViewAction())
         view_menu.addSeparator()
         view_menu.addAction(self.reset_layout_action)
+        self.view_menu = view_menu
 
         input_menu = self._menu(bar, "inputMenu", self.tr("&Input"),
                                 self.tr("The data glove and what it drives"))
@@ -425,6 +469,12 @@ class MainWindow(QMainWindow):
         self.live_out_action.setChecked(
             bool(app_settings.value(self.settings, app_settings.LIVE_OUT_ENABLED)))
         options_menu.addAction(self.live_out_action)
+        self.vmc_bone_map_action = self._action(
+            "vmcBoneMapAction", self.tr("VMC &Bone Map…"),
+            self.tr("Which puppet part drives which humanoid bone of a VMC receiver "
+                    "(sent as /VMC/Ext/Bone/Pos while streaming)"),
+            lambda: self.open_vmc_bone_map())
+        options_menu.addAction(self.vmc_bone_map_action)
         self.motion_action = self._action(
             "puppetMotionAction", self.tr("Whole-puppet &motion"),
             self.tr("While performing, the glove's position and orientation move and turn the "
@@ -434,14 +484,14 @@ class MainWindow(QMainWindow):
         options_menu.addAction(self.motion_action)
         language = QMenu(self.tr("&Language"), self)
         language.setObjectName("languageMenu")
-        self._describe_menu(language, self.tr("The language of the studio (after a restart)"))
+        self._describe_menu(language, self.tr("The language of the studio (switches at once)"))
         options_menu.addMenu(language)
         group = QActionGroup(self)
         chosen = str(app_settings.value(self.settings, app_settings.LANGUAGE))
         for code, text in (("", self.tr("System Language")), ("en", "English"),
                            ("de", "Deutsch")):
             action = self._action(f"language_{code or 'system'}Action", text,
-                                  self.tr("Use this language from the next start"),
+                                  self.tr("Switch the studio to this language now"),
                                   lambda _=False, c=code: self._set_language(c), checkable=True)
             action.setChecked(code == chosen)
             group.addAction(action)
@@ -456,7 +506,32 @@ class MainWindow(QMainWindow):
         action_menu.addSeparator()
         action_menu.addAction(self.docks["actionsDock"].toggleViewAction())
 
-        help_menu = self._menu(bar, "helpMenu", self.tr("&Help"), self.tr("About the studio"))
+        # the inner layer is drawn only when asked for (hundreds of dots hide the rig)
+        for name in ("inner_points", "bound_points"):
+            view_menu.insertAction(self.reset_layout_action, self.layer_actions[name])
+        view_menu.insertSeparator(self.reset_layout_action)
+
+        help_menu = self._menu(bar, "helpMenu", self.tr("&Help"),
+                               self.tr("First steps, keyboard shortcuts, the start page"))
+        self.quick_start_action = self._action(
+            "quickStartAction", self.tr("&Quick Start"),
+            self.tr("The first steps: open, rig, calibrate, perform, record, export"),
+            lambda: self.show_quick_start(), QKeySequence(QKeySequence.StandardKey.HelpContents))
+        self.shortcuts_action = self._action(
+            "shortcutsAction", self.tr("&Keyboard Shortcuts"),
+            self.tr("Every key of the studio"), lambda: self.show_shortcuts())
+        self.start_page_action = self._action(
+            "startPageAction", self.tr("&Start Page…"),
+            self.tr("The bundled puppets, opening a mesh, the mouth assistant, calibration"),
+            lambda: self.show_start_page())
+        self.calibration_action = self._action(
+            "guidedCalibrationAction", self.tr("&Guided Calibration…"),
+            self.tr("Calibrate the glove step by step: open hand, fist, rest"),
+            lambda: self.open_calibration_wizard())
+        input_menu.insertAction(self.perform_action, self.calibration_action)
+        for action in (self.quick_start_action, self.shortcuts_action, self.start_page_action):
+            help_menu.addAction(action)
+        help_menu.addSeparator()
         help_menu.addAction(self.about_action)
         self._rebuild_recent_menu()
 
@@ -497,36 +572,52 @@ class MainWindow(QMainWindow):
         self.main_view.frame_all()
 
     def _set_language(self, code: str) -> None:
+        """Speak the chosen language at once: every open window's texts are retranslated
+        (``app.widgets.translation.switch_language``), and the choice is kept."""
+        from PySide6.QtWidgets import QApplication
+
+        from app.widgets.translation import current_language, switch_language, wanted_language
+
         self.settings.setValue(app_settings.LANGUAGE, code)
         self.settings.sync()
-        self.statusBar().showMessage(
-            self.tr("The language changes when the studio starts next time."), 8000)
+        app = QApplication.instance()
+        roots = [w for w in QApplication.topLevelWidgets() if w is self or w.isVisible()]
+        switch_language(app, code or wanted_language(""), roots)
+        name = QLocale(current_language(app)).nativeLanguageName() or "English"
+        self.statusBar().showMessage(self.tr("The studio speaks {0} now.").format(name), 5000)
+
+    def retranslate(self) -> None:
+        """After a language switch: the texts made from data (title, file, counts)."""
+        self._refresh_document_views()
+        self._rebuild_recent_menu()
 
     # --- window state -------------------------------------------------------------------
     def _restore_window(self) -> None:
         geometry = self.settings.value(app_settings.WINDOW_GEOMETRY)
         if geometry is not None:
             self.restoreGeometry(geometry)
-        state = self.settings.value(app_settings.WINDOW_STATE)
-        if state is not None:
-            self.restoreState(state, app_settings.WINDOW_STATE_VERSION)
+        self._restore_workspace_state()
 
     def _save_window(self) -> None:
         self.settings.setValue(app_settings.WINDOW_GEOMETRY, self.saveGeometry())
-        self.settings.setValue(
-            app_settings.WINDOW_STATE, self.saveState(app_settings.WINDOW_STATE_VERSION))
+        self._store_workspace_state()
+        self.settings.setValue(app_settings.WORKSPACE, self.workspace.value)
         self.settings.sync()
 
     def reset_layout(self) -> None:
-        for dock in self.all_docks():
-            dock.setFloating(False)
-            dock.show()
+        """The current workspace's docks back where they were at the first start."""
         self._default_layout()
+        size_docks(self, self.workspace, self.docks_by_name())
 
     def showEvent(self, event) -> None:  # noqa: N802 (Qt override)
         super().showEvent(event)
         if not self._shown_once:
             self._shown_once = True
+            if self.offer_start_page_on_show and bool(
+                    app_settings.value(self.settings, app_settings.START_PAGE)):
+                QTimer.singleShot(0, self, lambda: self.show_start_page())
+            if self._layout_is_default:  # now the docks have the window's room to share
+                size_docks(self, self.workspace, self.docks_by_name())
             if self.offer_recovery_on_show:
                 QTimer.singleShot(0, self, self.offer_recovery)
 
@@ -610,6 +701,8 @@ class MainWindow(QMainWindow):
                 self.tr("Open a mesh first: the assistant rigs the puppet's mouth"), 6000)
             return None
         dock = next(d for d in self.editor_docks if d.objectName() == "frontViewDock")
+        if not dock.isVisible():
+            self.set_workspace(Workspace.RIG)  # the editing views are Rig's
         dock.show()
         dock.raise_()
         dialog = MouthAssistantDialog(self.session, dock.widget().scene_view, self)
@@ -620,7 +713,12 @@ class MainWindow(QMainWindow):
         return dialog
 
     def set_puppet(self, puppet: Puppet, source: Path | None = None) -> None:
-        """Make ``puppet`` the open document (unmodified, with a fresh undo history)."""
+        """Make ``puppet`` the open document (unmodified, with a fresh undo history). A
+        glove that was connected stays connected: the performance goes on with the new
+        puppet (its calibration comes along through the glove's saved profile)."""
+        keep = self._performing_spec if self.live is not None else None
+        if keep is not None and keep.startswith("take:"):
+            keep = None  # a replayed take belonged to the old puppet
         self.stop_performance()
         self.session.set_puppet(puppet)
         self._source_path = source if source is not None else puppet.path
@@ -628,6 +726,8 @@ class MainWindow(QMainWindow):
         self.recovery.discard()
         self._refresh_document_views()
         self.document_replaced.emit()
+        if keep is not None:
+            self.start_performance(keep)
         if puppet.hull is None:
             self.statusBar().showMessage(
                 self.tr("This puppet has no hull (rig only): the 3D view stays empty."))
@@ -682,9 +782,9 @@ class MainWindow(QMainWindow):
     def start_performance(self, spec: str) -> bool:
         """Open the glove ``spec`` and run the live session on the worker thread. Without
         a rig that can be performed the bars still move (glove input only)."""
-        from app.control.performance import headless_device
         from app.devices.base import DeviceError
         from app.devices.registry import open_device
+        from app.takes.headless import headless_device
 
         self.stop_performance()
         try:
@@ -709,6 +809,7 @@ class MainWindow(QMainWindow):
         self.pipeline.snapshot_ready.connect(self._on_snapshot)
         self.pipeline.failed.connect(self._on_pipeline_failed)
         self.glove_dock.set_input(session)
+        self._performing_spec = spec
         self.settings.setValue(app_settings.GLOVE_DEVICE, spec)
         self._lost_warned = False
         self.pipeline.start()
@@ -747,16 +848,33 @@ class MainWindow(QMainWindow):
         """A VMC/OSC sender for the performance when streaming is on, else None."""
         if not self.live_out_action.isChecked():
             return None
-        from app.devices.vmc_out import VmcSender, part_names_for
+        from app.devices.vmc_out import VmcSender, part_names_for, rig_geometry
+        from app.widgets.vmc_bone_map import load_bone_map
 
         host = str(app_settings.value(self.settings, app_settings.LIVE_OUT_HOST))
         port = int(app_settings.value(self.settings, app_settings.LIVE_OUT_PORT))
+        names = part_names_for(self.puppet.rig)
+        humanoid = load_bone_map(self.settings, self.puppet.name or "puppet",
+                                 list(names.values()))
+        parents, heads = rig_geometry(self.puppet.rig)
         try:
-            return VmcSender(host, port, part_names_for(self.puppet.rig))
+            return VmcSender(host, port, names, humanoid=humanoid, parents=parents,
+                             heads=heads)
         except (OSError, ValueError) as error:
             self.statusBar().showMessage(
                 self.tr("Cannot stream to {0}:{1}: {2}").format(host, port, error), 8000)
             return None
+
+    def open_vmc_bone_map(self) -> None:
+        """Options → VMC Bone Map…: edit this puppet's map; a running stream takes it now."""
+        from app.devices.vmc_out import part_names_for
+        from app.widgets.vmc_bone_map import edit_bone_map
+
+        names = list(part_names_for(self.puppet.rig).values())
+        if edit_bone_map(self.settings, self.puppet.name or "puppet", names, self) is None:
+            return
+        if self.live is not None and self.live_out_action.isChecked():
+            self.live.submit(SetLiveOut(self._live_out_sender()))
 
     def _on_live_out_toggled(self, on: bool) -> None:
         self.settings.setValue(app_settings.LIVE_OUT_ENABLED, on)
@@ -890,6 +1008,8 @@ class MainWindow(QMainWindow):
                                 self.tr("This puppet cannot be performed, so there is nothing "
                                         "to record (it needs a hull and a rig)."))
             return
+        if not self.timeline_dock.isVisible():
+            self.set_workspace(Workspace.PERFORM)  # where the timeline is
         self.timeline_dock.show()
         self.timeline_dock.raise_()
         self.timeline_dock.start_recording()
@@ -914,14 +1034,19 @@ class MainWindow(QMainWindow):
         """Export what the timeline plays (``app.widgets.take_jobs.ExportOptions``) with a
         progress dialog that can be cancelled. Returns what was written, or None."""
         from app.widgets.export_dialog import run_export
+        from app.widgets.video_export import view_look
 
         source = self.timeline_dock.take_factory()
         if source is None:
             return None
         self.timeline_dock.pause()
-        written = run_export(self, self.puppet, source[1], options)
+        # a video is framed as the main view shows the puppet (camera, floor grid)
+        written = run_export(self, self.puppet, source[1], options, view_look(self.viewport))
         if written is not None:
+            from app.widgets.export_notice import notify_exported
+
             self.statusBar().showMessage(self.tr("Exported {0}").format(written.name), 6000)
+            self.export_notice = notify_exported(self, written)
         return written
 
     # --- opening ------------------------------------------------------------------------
@@ -1144,6 +1269,62 @@ class MainWindow(QMainWindow):
         QTimer.singleShot(0, self, lambda: self.open_file(path))
 
     # --- help ---------------------------------------------------------------------------
+    def show_quick_start(self):
+        from app.widgets.help_dialogs import QuickStartDialog
+
+        dialog = QuickStartDialog(self)
+        dialog.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        self.quick_start_dialog = dialog
+        dialog.show()
+        return dialog
+
+    def show_shortcuts(self):
+        from app.widgets.help_dialogs import ShortcutsDialog
+
+        actions = []
+        for menu_action in self.menuBar().actions():
+            menu = menu_action.menu()
+            if menu is not None:
+                actions.extend(_menu_actions(menu))
+        dialog = ShortcutsDialog(actions, self)
+        dialog.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        self.shortcuts_dialog = dialog
+        dialog.show()
+        return dialog
+
+    def show_start_page(self):
+        """The bundled puppets as pictures, opening a mesh, the mouth assistant, the guided
+        calibration (non-modal: the studio stays usable behind it)."""
+        from app.widgets.start_page import StartPage
+
+        page = StartPage(self.settings, self)
+        page.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        page.puppet_chosen.connect(lambda path: self.open_file(path))
+        page.open_mesh_requested.connect(self._on_open_triggered)
+        page.mouth_assistant_requested.connect(lambda: self.open_mouth_assistant())
+        page.calibration_requested.connect(lambda: self.open_calibration_wizard())
+        page.quick_start_requested.connect(lambda: self.show_quick_start())
+        self.start_page = page
+        page.show()
+        return page
+
+    def open_calibration_wizard(self, seconds: float | None = None):
+        """The guided calibration in the Perform workspace; connects the chosen glove
+        first when none is connected."""
+        from app.widgets.calibration_wizard import STEP_SECONDS, CalibrationWizard
+
+        self.set_workspace(Workspace.PERFORM)
+        if self.live is None:
+            spec = self.glove_dock.chosen_spec() or str(
+                app_settings.value(self.settings, app_settings.GLOVE_DEVICE))
+            self.start_performance(str(spec))
+        wizard = CalibrationWizard(self.glove_dock, self,
+                                   seconds=STEP_SECONDS if seconds is None else seconds)
+        wizard.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        self.calibration_wizard = wizard
+        wizard.show()
+        return wizard
+
     def _on_about(self) -> None:
         gl = self.viewport.error or self.tr("OpenGL 3.3 core view")
         QMessageBox.about(
@@ -1152,6 +1333,17 @@ class MainWindow(QMainWindow):
                     "live with the mouse or a data glove, with a physical skin.<br><br>"
                     "After D. Bierwirth, Bauhaus-Universität Weimar, 2008.<br><br>"
                     "Qt {1} · {2}").format(__version__, _qt_version(), gl))
+
+
+def _menu_actions(menu: QMenu) -> list[QAction]:
+    """A menu's actions, its submenus' too, in order."""
+    out: list[QAction] = []
+    for action in menu.actions():
+        if action.menu() is not None:
+            out.extend(_menu_actions(action.menu()))
+        elif not action.isSeparator():
+            out.append(action)
+    return out
 
 
 def _qt_version() -> str:

@@ -31,6 +31,7 @@ from PySide6.QtWidgets import (
     QMessageBox,
     QPushButton,
     QSpinBox,
+    QVBoxLayout,
     QWidget,
 )
 
@@ -46,23 +47,20 @@ from app.control.live_session import (
 )
 from app.control.performance import PERFORMANCE_BEND
 from app.devices.base import DeviceInfo, DeviceStatus
-from app.devices.calibration import (
-    CalibrationError,
-    ProfileStore,
-    export_profile,
-    import_profile,
-)
+from app.devices.calibration import CalibrationError
 from app.devices.camera_backend import available as camera_available
 from app.devices.camera_sources import IMAGE_SUFFIXES, VIDEO_SUFFIXES
 from app.devices.one_euro import FilterSettings, OneEuroParams
 from app.devices.registry import discover
 from app.devices.vmc_osc import ANY_INTERFACE, VMC_PORT, OscGlove
 from app.model.errors import PuppetFileError
+from app.model.glove_profile import ProfileStore, export_profile, import_profile
 from app.widgets.docks.common import StudioDock, explain
 from app.widgets.session import StudioSession
 from app.widgets.worker import PipelineThread
 
 BAR_X = np.arange(5, dtype=float)
+FINGER_ROW_PX = 24  # height of one finger's bar row
 PREVIEW_HZ = 30
 PREVIEW_MAX_HEIGHT = 240
 STATUS_COLORS = {DeviceStatus.LIVE: "#2e9d4f", DeviceStatus.OPEN: "#c9a227",
@@ -73,6 +71,8 @@ class DataGloveDock(StudioDock):
     device_requested = Signal(str)  # spec to open (app.devices.registry.open_device)
     device_spec_changed = Signal(str)  # the connected device now reopens as this spec
     disconnect_requested = Signal()
+    guided_calibration_requested = Signal()  # the window opens the calibration wizard
+    readout_shown = Signal(object)  # each GloveReadout the bars showed (the wizard listens)
 
     def __init__(self, session: StudioSession, parent: QWidget | None = None,
                  store: ProfileStore | None = None) -> None:
@@ -93,6 +93,11 @@ class DataGloveDock(StudioDock):
         self.device_combo = explain(QComboBox(devices),
                                     self.tr("Gloves found on this computer"))
         self.device_combo.setObjectName("deviceCombo")
+        # a long entry (the camera's install hint) must not widen the dock: it shows whole
+        # in the list and as its tooltip
+        self.device_combo.setSizeAdjustPolicy(
+            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
+        self.device_combo.setMinimumContentsLength(12)
         self.rescan_button = explain(QPushButton(self.tr("Rescan"), devices),
                                      self.tr("Look again for plugged-in gloves"))
         self.rescan_button.setObjectName("rescanButton")
@@ -109,15 +114,16 @@ class DataGloveDock(StudioDock):
         self.status_label = explain(QLabel(devices),
                                     self.tr("Whether samples are arriving from the glove"))
         self.status_label.setObjectName("deviceStatusLabel")
-        grid.addWidget(self.device_combo, 0, 0, 1, 2)
-        grid.addWidget(self.rescan_button, 0, 2)
-        grid.addWidget(self.status_label, 1, 0)
+        self.status_label.setWordWrap(True)
+        grid.addWidget(self.device_combo, 0, 0, 1, 3)
+        grid.addWidget(self.rescan_button, 1, 0)
         grid.addWidget(self.video_button, 1, 1)
         grid.addWidget(self.connect_button, 1, 2)
+        grid.addWidget(self.status_label, 2, 0, 1, 3)
         self.osc_options = self._build_osc_options(devices)
-        grid.addWidget(self.osc_options, 2, 0, 1, 3)
+        grid.addWidget(self.osc_options, 3, 0, 1, 3)
         self.midi_learn = self._build_midi_learn(devices)
-        grid.addWidget(self.midi_learn, 3, 0, 1, 3)
+        grid.addWidget(self.midi_learn, 4, 0, 1, 3)
         self.device_combo.currentIndexChanged.connect(self._on_device_chosen)
         self.body_layout.addWidget(devices)
 
@@ -131,12 +137,22 @@ class DataGloveDock(StudioDock):
         self.fingers_check.setChecked(True)
         self.body_layout.addWidget(self.fingers_check)
         self.plot = self._build_plot()
-        self.fingers_check.toggled.connect(self.plot.setVisible)
-        self.body_layout.addWidget(self.plot)
+        self.finger_bars = self._build_finger_bars(self.plot)
+        self.fingers_check.toggled.connect(self.finger_bars.setVisible)
+        self.body_layout.addWidget(self.finger_bars)
 
         calibration = QGroupBox(self.tr("Calibration"), self)
         explain(calibration, self.tr("Rest pose and range of this wearer's fingers"))
-        row = QHBoxLayout(calibration)
+        column = QVBoxLayout(calibration)
+        self.guided_button = explain(
+            QPushButton(self.tr("Guided Calibration…"), calibration),
+            self.tr("Step by step with a countdown: open hand, fist, rest; checks that the "
+                    "hand really moved"))
+        self.guided_button.setObjectName("guidedCalibrationButton")
+        self.guided_button.clicked.connect(self.guided_calibration_requested)
+        column.addWidget(self.guided_button)
+        row = QHBoxLayout()
+        column.addLayout(row)
         self.rest_button = explain(
             QPushButton(self.tr("Capture Rest"), calibration),
             self.tr("Relax the hand inside the puppet, then click: motion from here drives it"))
@@ -155,6 +171,7 @@ class DataGloveDock(StudioDock):
         filtering = QGroupBox(self.tr("Filter"), self)
         explain(filtering, self.tr("One Euro filter: less jitter at rest, little lag in motion"))
         form = QFormLayout(filtering)
+        form.setRowWrapPolicy(QFormLayout.RowWrapPolicy.WrapLongRows)  # a narrow dock
         self.filter_check = explain(QCheckBox(self.tr("Smooth the bends"), filtering),
                                     self.tr("Filter the glove's jitter (adds a little lag)"))
         self.filter_check.setObjectName("filterCheck")
@@ -282,32 +299,60 @@ class DataGloveDock(StudioDock):
         return True
 
     def _build_plot(self) -> pg.PlotWidget:
+        """One horizontal bar per finger, thumb on top: the finger names stand to the left
+        as labels with all the room they need (German “Kleiner Finger” too), never as axis
+        ticks crowding each other under narrow bars."""
         plot = pg.PlotWidget(self, background=None)
         plot.setObjectName("gloveFingersPlot")
         explain(plot, self.tr("Grey: filtered glove bend · green: calibrated · "
                               "line: rest pose · frame: captured range"))
-        plot.setMinimumHeight(150)
+        plot.setMinimumHeight(FINGER_ROW_PX * 5)
         plot.setMouseEnabled(False, False)
         plot.hideButtons()
         plot.setMenuEnabled(False)
-        plot.setYRange(0.0, 1.0, padding=0.02)
-        plot.setXRange(-0.6, 4.6, padding=0)
-        names = [self.tr("Thumb"), self.tr("Index"), self.tr("Middle"), self.tr("Ring"),
-                 self.tr("Pinky")]
-        plot.getAxis("bottom").setTicks([list(enumerate(names))])
+        plot.setXRange(0.0, 1.0, padding=0.02)
+        plot.setYRange(-0.5, 4.5, padding=0)  # one row per fifth: beside its label
+        plot.getViewBox().invertY(True)
+        plot.hideAxis("bottom")
+        plot.hideAxis("left")
+        plot.getPlotItem().layout.setContentsMargins(0, 0, 0, 0)
         zeros = np.zeros(5)
-        self.range_bars = pg.BarGraphItem(x=BAR_X, y0=zeros, height=np.ones(5), width=0.8,
+        self.range_bars = pg.BarGraphItem(x0=zeros, y=BAR_X, width=np.ones(5), height=0.8,
                                           brush=pg.mkBrush(80, 120, 200, 40),
                                           pen=pg.mkPen(80, 120, 200, 160))
-        self.raw_bars = pg.BarGraphItem(x=BAR_X - 0.17, height=zeros, width=0.3,
+        self.raw_bars = pg.BarGraphItem(x0=zeros, y=BAR_X - 0.17, width=zeros, height=0.3,
                                         brush=pg.mkBrush(150, 150, 150), pen=None)
-        self.calibrated_bars = pg.BarGraphItem(x=BAR_X + 0.17, height=zeros, width=0.3,
-                                               brush=pg.mkBrush(46, 157, 79), pen=None)
-        self.rest_markers = pg.ScatterPlotItem(x=BAR_X, y=zeros, symbol="_", size=34,
+        self.calibrated_bars = pg.BarGraphItem(x0=zeros, y=BAR_X + 0.17, width=zeros,
+                                               height=0.3, brush=pg.mkBrush(46, 157, 79),
+                                               pen=None)
+        self.rest_markers = pg.ScatterPlotItem(x=zeros, y=BAR_X, symbol="|", size=24,
                                                pen=pg.mkPen(20, 20, 20, width=2))
         for item in (self.range_bars, self.raw_bars, self.calibrated_bars, self.rest_markers):
             plot.addItem(item)
         return plot
+
+    def finger_names(self) -> list[str]:
+        return [self.tr("Thumb"), self.tr("Index"), self.tr("Middle"), self.tr("Ring"),
+                self.tr("Pinky")]
+
+    def _build_finger_bars(self, plot: pg.PlotWidget) -> QWidget:
+        """The finger names in a column, each level with its bar."""
+        box = QWidget(self)
+        box.setObjectName("gloveFingerBars")
+        grid = QGridLayout(box)
+        grid.setContentsMargins(0, 0, 0, 0)
+        grid.setVerticalSpacing(0)
+        self.finger_name_labels: list[QLabel] = []
+        for i, name in enumerate(self.finger_names()):
+            label = explain(QLabel(name, box), self.tr("The bar beside: this finger's bend"))
+            label.setObjectName(f"fingerName{i}Label")
+            label.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+            grid.addWidget(label, i, 0)
+            grid.setRowStretch(i, 1)
+            self.finger_name_labels.append(label)
+        grid.addWidget(plot, 0, 1, 5, 1)
+        grid.setColumnStretch(1, 1)
+        return box
 
     # --- devices --------------------------------------------------------------------------
     def _build_osc_options(self, parent: QWidget) -> QWidget:
@@ -361,6 +406,35 @@ class DataGloveDock(StudioDock):
         box.hide()
         return box
 
+    def device_label(self, info: DeviceInfo) -> str:
+        """The device's name in the studio's language (the device layer names it in
+        English, for logs and the command line)."""
+        if info.kind == "simulated":
+            script = info.spec.partition(":")[2].partition("?")[0] or "talk"
+            scripts = {"talk": self.tr("talk"), "open-close": self.tr("open-close"),
+                       "wave": self.tr("wave"), "idle": self.tr("idle"),
+                       "sliders": self.tr("sliders")}
+            return self.tr("Simulated glove ({0})").format(scripts.get(script, script))
+        if info.kind == "osc":
+            port = info.identity.partition(":")[2]
+            where = (self.tr("all interfaces") if ANY_INTERFACE in info.spec
+                     else info.name.rpartition("(")[2].rstrip(")"))
+            return self.tr("OSC / VMC on UDP port {0} ({1})").format(port, where)
+        if info.identity == "camera:unavailable":
+            hint = info.name.partition(":")[2].strip()
+            return self.tr("Camera hand tracking — install: {0}").format(hint)
+        if info.kind == "camera" and info.name.endswith(" (hand tracking)"):
+            return self.tr("{0} (hand tracking)").format(
+                info.name.removesuffix(" (hand tracking)").replace("Camera", self.tr("Camera"),
+                                                                  1))
+        return info.name
+
+    def retranslate(self) -> None:
+        """After a language switch: the device names and the status in the new one."""
+        self.refresh_devices()
+        status = self.status_label.property("deviceStatus")
+        self._show_status(DeviceStatus(status) if status else DeviceStatus.CLOSED)
+
     def chosen_spec(self) -> str | None:
         """The device the Connect button opens: the chosen entry, with the OSC listener's
         port and bind address filled in."""
@@ -413,12 +487,13 @@ class DataGloveDock(StudioDock):
         current = self.device_combo.currentData()
         self.device_combo.clear()
         for info in found:
-            self.device_combo.addItem(info.name, info.spec)
+            self.device_combo.addItem(self.device_label(info), info.spec)
             row = self.device_combo.count() - 1
             self.device_combo.setItemData(row, info.identity, 3)
+            self.device_combo.setItemData(row, self.device_label(info),
+                                          Qt.ItemDataRole.ToolTipRole)
             if info.identity == "camera:unavailable":  # the line says how to install it
                 self.device_combo.model().item(row).setEnabled(False)
-                self.device_combo.setItemData(row, info.name, Qt.ItemDataRole.ToolTipRole)
         self.video_button.setEnabled(camera_available())
         index = self.device_combo.findData(current)
         if index < 0:  # the first device that can be chosen
@@ -463,7 +538,7 @@ class DataGloveDock(StudioDock):
             self.range_button.setChecked(False)
             self._show_status(DeviceStatus.CLOSED)
             return
-        self._on_filter_changed()
+        self._show_filter(glove.performance.filter.settings)
         self._start_preview()
         for message in list(glove.messages):  # e.g. a damaged saved profile
             self._warn(self.tr("Damaged glove profile"), message)
@@ -487,6 +562,10 @@ class DataGloveDock(StudioDock):
             if error is not None:
                 raise error
         return command
+
+    def send(self, command: Command, wait: float = 0.0) -> Command:
+        """Send a command to the live session (the calibration wizard's way in)."""
+        return self._send(command, wait)
 
     def _status_text(self, status: DeviceStatus) -> str:
         return {
@@ -512,19 +591,20 @@ class DataGloveDock(StudioDock):
             return
         self._show_status(readout.status)
         self.readouts_shown += 1
+        self.readout_shown.emit(readout)
         if not self.plot.isVisible():
             return
         low, high = np.array(readout.minimum), np.array(readout.maximum)
-        self.range_bars.setOpts(y0=low, height=np.maximum(high - low, 0.0))
-        self.raw_bars.setOpts(height=np.array(readout.raw))
-        self.calibrated_bars.setOpts(height=np.array(readout.calibrated))
-        self.rest_markers.setData(x=BAR_X, y=np.array(readout.rest))
+        self.range_bars.setOpts(x0=low, width=np.maximum(high - low, 0.0))
+        self.raw_bars.setOpts(width=np.array(readout.raw))
+        self.calibrated_bars.setOpts(width=np.array(readout.calibrated))
+        self.rest_markers.setData(x=np.array(readout.rest), y=BAR_X)
         self.lag_label.setText(self.tr("{0:.0f} ms").format(1000 * readout.filter_lag))
 
     def bar_heights(self) -> tuple[np.ndarray, np.ndarray]:
-        """(raw, calibrated) bar heights as drawn."""
-        return (np.array(self.raw_bars.opts["height"], dtype=float),
-                np.array(self.calibrated_bars.opts["height"], dtype=float))
+        """(raw, calibrated) bar lengths as drawn."""
+        return (np.array(self.raw_bars.opts["width"], dtype=float),
+                np.array(self.calibrated_bars.opts["width"], dtype=float))
 
     # --- calibration ----------------------------------------------------------------------
     def capture_rest(self) -> None:
@@ -551,6 +631,24 @@ class DataGloveDock(StudioDock):
         params = OneEuroParams(self.cutoff_spin.value(), self.beta_spin.value(),
                                PERFORMANCE_BEND.d_cutoff)
         return FilterSettings(bends=(params,) * 5, enabled=self.filter_check.isChecked())
+
+    def _show_filter(self, settings: FilterSettings) -> None:
+        """Show the filter the session runs (the dock's own, or the one a replayed take was
+        recorded through) without sending it back."""
+        widgets = (self.filter_check, self.cutoff_spin, self.beta_spin)
+        for widget in widgets:
+            widget.blockSignals(True)
+        try:
+            self.filter_check.setChecked(settings.enabled)
+            self.cutoff_spin.setValue(settings.bends[0].min_cutoff)
+            self.beta_spin.setValue(settings.bends[0].beta)
+        finally:
+            for widget in widgets:
+                widget.blockSignals(False)
+        for spin in (self.cutoff_spin, self.beta_spin):
+            spin.setEnabled(settings.enabled)
+        lag = max(p.lag() for p in settings.bends) if settings.enabled else 0.0
+        self.lag_label.setText(self.tr("{0:.0f} ms").format(1000 * lag))
 
     def _on_filter_changed(self, *_args) -> None:
         settings = self.filter_settings()
