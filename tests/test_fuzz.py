@@ -33,7 +33,7 @@ from app.devices.takes import ReplayGlove, decode_take, encode_take
 from app.devices.vmc_osc import POSITION_LIMIT_M, OscDecoder
 from app.model.errors import PuppetFileError
 from app.model.io.puppet_xml import load_puppet, validate_file
-from app.model.ranges import declared_ranges
+from app.model.ranges import declared_ranges, range_of
 from app.model.rig import Link, Magnet, Superquadric
 from app.model.skin_parameters import SkinLayer, SkinParameters
 from app.takes.take import decode_performance_take, encode_performance_take
@@ -149,7 +149,7 @@ def test_an_explicit_skin_at_the_docks_stiffest_performs_finite() -> None:
     """Once refused as unstable, now cut into stable pieces (issue 13)."""
     puppet = load_puppet(PUPPETS / "frog.xml")
     puppet.skin.solver = type(puppet.skin.solver)("verlet")
-    puppet.skin.spring_constant = 50.0  # within the dock's range
+    puppet.skin.spring_constant = range_of(SkinParameters, "spring_constant").high
     performance = Performance(puppet)
     report = perform(puppet, ClockedSimulatedGlove("talk"), 0.5, performance=performance,
                      keep_vertices=True, measure=False)

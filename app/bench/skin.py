@@ -16,6 +16,7 @@ SUMMARY = "physical skin: XPBD / Verlet ns per spring per substep vs warp CPU, f
 GOAL_NS_20K = 6.5
 GOAL_SPEEDUP = 1.5
 GOAL_PIPELINE_MS = 4.0
+GOAL_PIPELINE_60K_MS = 6.0
 SUBSTEPS = 16
 
 
@@ -146,6 +147,10 @@ def run(as_json: bool) -> int:
     ms, nverts = _frame_pipeline_ms()
     results["pipeline_ms_5k_16"] = ms
     results["pipeline_vertices"] = nverts
+    ms60, n60 = _frame_pipeline_ms(frames=5, subdivisions=2)
+    results["pipeline_ms_60k_16"] = ms60
+    results["pipeline_vertices_60k"] = n60
+    results["goal_pipeline_60k_met"] = ms60 <= GOAL_PIPELINE_60K_MS
     results["goal_xpbd_ns_20k_met"] = results["xpbd_ns_per_spring_20k"] <= GOAL_NS_20K
     sp = results["xpbd_vs_warp_speedup"]
     results["goal_speedup_met"] = None if sp is None else sp >= GOAL_SPEEDUP
@@ -163,15 +168,47 @@ def run(as_json: bool) -> int:
     if wp is None:
         print("warp-lang is not installed (pip install warp-lang): warp column missing")
     print(f"frame pipeline, {nverts} vertices, {SUBSTEPS} substeps: {ms:.2f} ms")
+    print(f"frame pipeline, {n60} vertices, {SUBSTEPS} substeps: {ms60:.2f} ms "
+          f"(goal <= {GOAL_PIPELINE_60K_MS} ms: {results['goal_pipeline_60k_met']})")
     print(f"goals: xpbd <= {GOAL_NS_20K} ns at 20k: {results['goal_xpbd_ns_20k_met']}; "
           f">= {GOAL_SPEEDUP}x warp: {results['goal_speedup_met']}; "
           f"pipeline <= {GOAL_PIPELINE_MS} ms: {results['goal_pipeline_met']}")
     return 0
 
 
-def _frame_pipeline_ms(frames: int = 40) -> tuple[float, int]:
+def _subdivided(puppet, times: int):
+    """The puppet with its hull split ``times`` times (every triangle into four at its edge
+    midpoints): a modern asset's vertex count on the frog's rig. A new vertex takes the
+    mean counterweight offset of its edge's ends and the inner point of the first end."""
+    import dataclasses
+
+    from app.model.puppet import Hull
+
+    hull, layer = puppet.hull, puppet.inner_layer
+    verts, faces = np.asarray(hull.vertices), np.asarray(hull.faces)
+    offsets, labels = np.asarray(layer.outer_offsets), np.asarray(layer.vertex_to_inner)
+    for _ in range(times):
+        e = np.sort(np.vstack([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
+        edges, inverse = np.unique(e, axis=0, return_inverse=True)
+        mid = len(verts) + inverse.reshape(3, -1).T  # (F, 3) midpoints of ab, bc, ca
+        verts = np.vstack([verts, verts[edges].mean(axis=1)])
+        offsets = np.vstack([offsets, offsets[edges].mean(axis=1)])
+        labels = np.concatenate([labels, labels[edges[:, 0]]])
+        a, b, c = faces.T
+        ab, bc, ca = mid.T
+        faces = np.vstack([np.column_stack(t) for t in
+                           ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))])
+    normals = offsets / np.maximum(np.linalg.norm(offsets, axis=1, keepdims=True), 1e-12)
+    out = dataclasses.replace(puppet)
+    out.hull = Hull(vertices=verts, faces=faces.astype(np.int64), normals=normals)
+    out.inner_layer = dataclasses.replace(layer, vertex_to_inner=labels, outer_offsets=offsets)
+    return out
+
+
+def _frame_pipeline_ms(frames: int = 40, subdivisions: int = 0) -> tuple[float, int]:
     """The whole frame pipeline (pose → inner targets → 16 XPBD substeps with lip collision →
-    hull) on the frog, the largest sample puppet (4.6k vertices; the count is reported)."""
+    hull) on the frog, the largest sample puppet (4.6k vertices; the count is reported), its
+    hull ``subdivisions`` times split (2: 92k vertices)."""
     from pathlib import Path
 
     from app.model.io.puppet_xml import load_puppet
@@ -179,6 +216,8 @@ def _frame_pipeline_ms(frames: int = 40) -> tuple[float, int]:
 
     frog = Path(__file__).resolve().parents[2] / "resources" / "puppets" / "frog.xml"
     puppet = load_puppet(frog)
+    if subdivisions:
+        puppet = _subdivided(puppet, subdivisions)
     pipe = build_pipeline(puppet, SkinParameters(substeps=SUBSTEPS))
     ids = np.array([3, 4, 5])
     pivot = np.array([0.0, 0.95, -0.14])
