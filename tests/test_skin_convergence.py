@@ -39,11 +39,11 @@ def _offsets(compliance: float, collision: bool, frames: int = 40) -> np.ndarray
 def test_lower_compliance_follows_the_rig_more_closely_monotonically():
     compliances = (1e-4, 3e-5, 1e-5, 1e-6, 1e-7, 0.0)
     means = [float(_offsets(c, collision=True).mean()) for c in compliances]
-    # strictly decreasing, each step by a visible margin except the last two (both nearly
-    # rigid already)
+    # strictly decreasing: every step towards rigid follows the rig more closely
     assert all(b < a for a, b in zip(means, means[1:], strict=False)), means
-    assert means[0] > 5 * means[-1]  # the softness is visible: 1e-4 (the softest) lags far behind
-    assert means[0] > 0.001 * 2.0  # ... by a thousandth or more of the frog's 2-unit size
+    # the softness is visible: the softest lags a thousandth of the frog's 2-unit size and
+    # more behind the rigid attachment (whose own offset is the lips' collision margin)
+    assert means[0] - means[-1] > 0.001 * 2.0, means
 
 
 def test_compliance_zero_puts_the_hull_exactly_on_the_rig():
