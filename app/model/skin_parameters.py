@@ -75,7 +75,7 @@ class SkinParameters:
     simulation_rate_hz: float = ranged(120.0, 30.0, 120.0, label="simulation rate (Hz)")
     # how far the element weights blend across part borders, as a fraction of the hull's
     # bounding diagonal (the inner layer's smooth blend, app.solver.binding)
-    blend_width: float = ranged(0.15, 0.02, 0.5)
+    blend_width: float = ranged(0.15, 0.05, 0.5)
     # free-form deformation lattices at the joints between bones (THESIS §9, fig. 9.3)
     use_ffd: bool = False
     # extra fat / muscle shells (beyond the thesis): the first hangs on the hull, each next
