@@ -8,8 +8,13 @@ import numpy as np
 import pytest
 
 from app.model.io.puppet_xml import load_puppet
-from app.solver.collision import crossing_edges, lip_pairs_from_rig, max_penetration
+from app.solver.collision import (
+    crossing_edges,
+    lip_pairs_from_rig,
+    lip_triangles,
+)
 from app.solver.pipeline import build_pipeline, run_frame
+from app.solver.triangle_intersection import count_crossings
 
 FROG = Path(__file__).resolve().parents[1] / "resources" / "puppets" / "frog.xml"
 
@@ -25,14 +30,17 @@ def _close_jaw(angle):
 
 
 def _drive(collision):
+    """Close the lower jaw 25° past closed; the most lip-through-lip triangle pairs seen
+    (the exact triangle-triangle test between the two lips' whole surfaces)."""
     pipe = build_pipeline(load_puppet(FROG), collision=collision)
     (upper, lower), = pipe.lip_sides
-    worst = 0.0
+    lip_a = lip_triangles(pipe.faces, upper, lower)
+    lip_b = lip_triangles(pipe.faces, lower, upper)
+    worst = 0
     for f in range(24):  # up to 25° past closed, well into the upper jaw
         verts = run_frame(pipe, np.array([3, 4, 5]), _close_jaw(-np.radians(25) * min(1, f / 12)))
         if f % 6 == 5:
-            worst = max(worst, max_penetration(verts, pipe.rest_vertices, pipe.faces, upper,
-                                               lower, radius=0.1))
+            worst = max(worst, count_crossings(verts, lip_a, lip_b))
     return worst, pipe
 
 
@@ -41,11 +49,13 @@ def test_frog_has_one_mouth():
 
 
 def test_lower_lip_driven_into_upper_lip_never_crosses_it():
+    # exact pairs, not max_penetration: 25° past closed the lower jaw's front bulges out in
+    # front of the upper lip's, and the pseudo-normal clearance then reads the upper front
+    # face as "behind" the lower jaw (0.085) although no lip triangle passes through the other
     worst, pipe = _drive(collision=True)
     without, _ = _drive(collision=False)
-    assert without > 0.03  # the drive really pushes the lips through each other
-    assert worst < 0.2 * without
-    assert worst < 0.01
+    assert without > 100  # the drive really pushes the lips through each other
+    assert worst == 0
 
 
 def _push(pipe, degrees, frames=30):

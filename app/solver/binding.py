@@ -20,10 +20,12 @@ from app.model.events import Topic
 from app.model.geometry import quat_to_matrix
 from app.model.rig import Bone, Box, Rig
 from app.solver.cut import bone_influence_r
+from app.solver.weights import bind_parts_wholly, heat_diffuse, rigid_parts
 
 UNBOUND = -1  # element id of the points no element holds: they keep their rest pose
 BEYOND_TOLERANCE = 0.25  # a region may reach this fraction of half the bone past each end
 DEFAULT_FALLOFF_FRACTION = 0.15  # blend width as a fraction of the hull's bounding diagonal
+DEFAULT_DIFFUSION_FRACTION = 0.25  # heat-diffusion length of the weights, a fraction of it
 MAX_INFLUENCES = 4
 
 
@@ -190,7 +192,8 @@ def smooth_vertex_weights(
     vertex_to_inner: np.ndarray, falloff: float | None = None,
     rigid: Iterable[int] = (), max_influences: int = MAX_INFLUENCES,
     apart: Iterable[tuple[Iterable[int], Iterable[int]]] = (),
-    apart_keep: np.ndarray | None = None,
+    apart_keep: np.ndarray | None = None, diffusion: float | None = None,
+    whole_parts: bool = True,
 ) -> VertexWeights:
     """Weights that blend smoothly across element borders (no staircase, fig. 6.7).
 
@@ -206,7 +209,14 @@ def smooth_vertex_weights(
     default 0) of the weight the other would give it. Where the lips of a closed mouth touch
     (no slit between them) the geodesic kernel would otherwise hand each lip half the other's
     motion, and the mouth could hardly open; at the hinge, where the jaws are joined, they
-    should still blend (keep 1 there)."""
+    should still blend (keep 1 there). A vertex neither jaw owns (the rim round a mouth
+    corner) sides with the jaw that gives it more weight and keeps as little of the other.
+
+    Against folds (issue 13): the kernel weights are then heat-diffused over ``diffusion``
+    (default ``DEFAULT_DIFFUSION_FRACTION`` of the falloff; 0 for none, see
+    :func:`app.solver.weights.heat_diffuse`), so no weight changes sharply between
+    neighbouring vertices; and with ``whole_parts`` every separate shell of the hull beside
+    the body (an eye modelled on its own) follows one element wholly."""
     verts = np.asarray(vertices, dtype=np.float64)
     n = len(verts)
     if falloff is None:
@@ -228,8 +238,13 @@ def smooth_vertex_weights(
             continue
         d = dijkstra(graph, directed=False, indices=seeds, min_only=True, limit=falloff)
         raw[:, col] = _falloff(d / falloff)
+    if diffusion is None:
+        diffusion = DEFAULT_DIFFUSION_FRACTION * falloff
+    if diffusion > 0:
+        raw = heat_diffuse(raw, verts, faces, diffusion)
     for col in rigid_cols:  # a rigid element's vertices take no other influence
         members = owner == col
+        raw[~members, col] = 0.0  # ... and it reaches no other vertex, diffused or not
         raw[members] = 0.0
         raw[members, col] = 1.0
     column_of = {int(eid): col for col, eid in enumerate(element_ids)}
@@ -239,9 +254,14 @@ def smooth_vertex_weights(
         if not cols_a or not cols_b:
             continue
         keep = np.zeros(n) if apart_keep is None else np.asarray(apart_keep, dtype=np.float64)
-        for mine, other in ((cols_a, cols_b), (cols_b, cols_a)):
-            rows = np.flatnonzero(np.isin(owner, mine))
+        # the side of a vertex: the jaw that owns it, else the jaw that gives it more weight
+        a_side = raw[:, cols_a].sum(axis=1) >= raw[:, cols_b].sum(axis=1)
+        a_side = np.where(np.isin(owner, cols_a), True,
+                          np.where(np.isin(owner, cols_b), False, a_side))
+        for rows, other in ((np.flatnonzero(a_side), cols_b), (np.flatnonzero(~a_side), cols_a)):
             raw[np.ix_(rows, other)] *= keep[rows, None]
+    if whole_parts:
+        raw = bind_parts_wholly(raw, rigid_parts(faces, n))
     m = min(max_influences, raw.shape[1])
     columns = np.argsort(-raw, axis=1, kind="stable")[:, :m]
     weights = np.take_along_axis(raw, columns, axis=1)

@@ -373,7 +373,10 @@ def build_lip_collision(skin: PuppetSkin, rest_vertices: np.ndarray, faces: np.n
         signed = np.einsum("pc,cp->p", verts[cand] - foot, n)
         sign = np.where(signed >= 0.0, 1.0, -1.0)
         gap = np.abs(signed)
-        keep = over & (gap > 1e-9)  # touching at rest: the hinge, not a lip face
+        # touching at rest: the hinge, not a lip face; farther than facing lips can be
+        # (the crown of the head above the mouth): no lip there to pass through, and the
+        # kept share of its rest distance would only crumple it as the surface tilts
+        keep = over & (gap > 1e-9) & (gap <= reach)
         parts["queries"].append(cand[keep])
         parts["sign"].append(sign[keep])
         # a vertex keeps a share of its rest distance: a lip pressed on the surface

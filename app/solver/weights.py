@@ -1,0 +1,118 @@
+"""Skinning-weight helpers over the hull's edge graph (issue 13, "no folds"): heat diffusion
+of weight fields and rigid parts.
+
+* :func:`heat_diffuse` — one implicit heat-equation step (M + t L) w = M w0 on the hull,
+  the smoothing behind Blender's automatic weights. A blend whose weight changes sharply
+  between neighbouring vertices (a seam of small triangles where a boolean cut the lips, a
+  jaw's weight leaking round a mouth corner) deforms a small patch non-affinely, and the
+  patch's triangles pass through their neighbours across a sharp rim; diffused, the
+  weights vary over the diffusion length, not over one edge, so every small patch moves
+  almost affinely (an affine map with positive determinant crosses nothing).
+* :func:`rigid_parts` — the hull's separate shells (eyes, buttons, teeth) beside the main
+  body: each moves wholly with one element, so no blend bends it across a part border.
+
+Arrays in, arrays out; scipy's sparse solver, no Qt.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import sparse
+from scipy.sparse.csgraph import connected_components
+from scipy.sparse.linalg import splu
+
+
+def edge_list(faces: np.ndarray) -> np.ndarray:
+    """(m, 2) unique undirected edges (i < j) of a triangle mesh."""
+    f = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    e = np.vstack([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    e.sort(axis=1)
+    return np.unique(e, axis=0)
+
+
+def graph_laplacian(vertices: np.ndarray, faces: np.ndarray
+                    ) -> tuple[sparse.csc_matrix, np.ndarray]:
+    """The hull's edge-graph Laplacian L (n × n, positive semi-definite, edge weights
+    1 / length²) and each vertex's mass M, its count of edges. With L in 1/length², t in
+    (M + t L) is a squared length: the implicit step of du/dt = -M⁻¹ L u spreads a value
+    over about sqrt(t) whatever the mesh's resolution."""
+    v = np.asarray(vertices, dtype=np.float64)
+    n = len(v)
+    e = edge_list(faces)
+    w = 1.0 / np.maximum(np.sum((v[e[:, 0]] - v[e[:, 1]]) ** 2, axis=1), 1e-18)
+    rows = np.concatenate([e[:, 0], e[:, 1], e[:, 0], e[:, 1]])
+    cols = np.concatenate([e[:, 1], e[:, 0], e[:, 0], e[:, 1]])
+    vals = np.concatenate([-w, -w, w, w])
+    lap = sparse.coo_matrix((vals, (rows, cols)), shape=(n, n)).tocsc()
+    degree = np.bincount(e.ravel(), minlength=n).astype(np.float64)
+    return lap, np.maximum(degree, 1.0)  # a vertex no edge reaches keeps its value
+
+
+def heat_diffuse(values: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
+                 length: float) -> np.ndarray:
+    """``values`` (n,) or (n, k) after one implicit heat step whose diffusion length is
+    about ``length`` (t = length²): (M + t L) w = M w0. Each column keeps its total mass
+    (Σ M w) and stays within its old bounds (the system is an M-matrix), so weights that
+    summed to one still do, and none turns negative."""
+    w0 = np.asarray(values, dtype=np.float64)
+    if length <= 0 or len(w0) == 0:
+        return w0.copy()
+    lap, mass = graph_laplacian(vertices, faces)
+    system = (sparse.diags(mass) + (length * length) * lap).tocsc()
+    solve = splu(system)
+    rhs = mass[:, None] * (w0 if w0.ndim == 2 else w0[:, None])
+    out = solve.solve(rhs)
+    return out if w0.ndim == 2 else out[:, 0]
+
+
+def heat_diffuse_reference(values: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
+                           length: float, iterations: int = 4000) -> np.ndarray:
+    """Twin of :func:`heat_diffuse` for tests: the same linear system solved by plain Jacobi
+    sweeps over the edge list (numpy only, no factorisation)."""
+    w0 = np.asarray(values, dtype=np.float64)
+    w0 = w0 if w0.ndim == 2 else w0[:, None]
+    v = np.asarray(vertices, dtype=np.float64)
+    e = edge_list(faces)
+    n = len(v)
+    k = 1.0 / np.maximum(np.sum((v[e[:, 0]] - v[e[:, 1]]) ** 2, axis=1), 1e-18)
+    degree = np.maximum(np.bincount(e.ravel(), minlength=n).astype(np.float64), 1.0)
+    t = length * length
+    diag = degree + t * np.bincount(e.ravel(), weights=np.repeat(k, 2), minlength=n)
+    w = w0.copy()
+    for _ in range(iterations):
+        pull = np.zeros_like(w)
+        np.add.at(pull, e[:, 0], k[:, None] * w[e[:, 1]])
+        np.add.at(pull, e[:, 1], k[:, None] * w[e[:, 0]])
+        w = (degree[:, None] * w0 + t * pull) / diag[:, None]
+    return w if np.asarray(values).ndim == 2 else w[:, 0]
+
+
+def rigid_parts(faces: np.ndarray, vertex_count: int) -> list[np.ndarray]:
+    """The vertex sets of the hull's separate shells other than the largest one (the body):
+    an eye or a button modelled as its own closed surface. Vertices no face uses are left
+    out."""
+    e = edge_list(faces)
+    n = int(vertex_count)
+    if len(e) == 0:
+        return []
+    graph = sparse.coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n, n))
+    count, label = connected_components(graph, directed=False)
+    used = np.zeros(n, dtype=bool)
+    used[np.asarray(faces, dtype=np.int64).ravel()] = True
+    sizes = np.bincount(label[used], minlength=count)
+    body = int(np.argmax(sizes))
+    return [np.flatnonzero(used & (label == c)) for c in range(count)
+            if c != body and sizes[c] > 0]
+
+
+def bind_parts_wholly(raw: np.ndarray, parts: list[np.ndarray]) -> np.ndarray:
+    """``raw`` (n, E + 1) weights with every part's vertices bound wholly to the one column
+    that holds most of the part's weight (a rigid eye follows one bone, never a blend)."""
+    out = np.array(raw, dtype=np.float64, copy=True)
+    for members in parts:
+        if len(members) == 0:
+            continue
+        col = int(np.argmax(out[members].sum(axis=0)))
+        out[members] = 0.0
+        out[members, col] = 1.0
+    return out
