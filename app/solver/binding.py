@@ -241,7 +241,10 @@ def smooth_vertex_weights(
     if diffusion is None:
         diffusion = DEFAULT_DIFFUSION_FRACTION * falloff
     if diffusion > 0:
-        raw = heat_diffuse(raw, verts, faces, diffusion)
+        # only the blend bands move: a vertex one element holds alone keeps its weight, so
+        # no blend reaches farther than the kernel did (the frog's legs stay still)
+        raw /= raw.sum(axis=1, keepdims=True)
+        raw = heat_diffuse(raw, verts, faces, diffusion, fixed=raw.max(axis=1) >= 1.0 - 1e-12)
     for col in rigid_cols:  # a rigid element's vertices take no other influence
         members = owner == col
         raw[~members, col] = 0.0  # ... and it reaches no other vertex, diffused or not

@@ -49,24 +49,32 @@ def graph_laplacian(vertices: np.ndarray, faces: np.ndarray
 
 
 def heat_diffuse(values: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
-                 length: float) -> np.ndarray:
+                 length: float, fixed: np.ndarray | None = None) -> np.ndarray:
     """``values`` (n,) or (n, k) after one implicit heat step whose diffusion length is
-    about ``length`` (t = length²): (M + t L) w = M w0. Each column keeps its total mass
-    (Σ M w) and stays within its old bounds (the system is an M-matrix), so weights that
-    summed to one still do, and none turns negative."""
+    about ``length`` (t = length²): (M + t L) w = M w0, with the rows where ``fixed`` (n,)
+    bool is set held at their values (Dirichlet), so a blend spreads no farther than it
+    reached before. Columns stay within their old bounds (the system is an M-matrix), so
+    rows that summed to one still do, and none turns negative."""
     w0 = np.asarray(values, dtype=np.float64)
     if length <= 0 or len(w0) == 0:
         return w0.copy()
+    cols = w0 if w0.ndim == 2 else w0[:, None]
     lap, mass = graph_laplacian(vertices, faces)
     system = (sparse.diags(mass) + (length * length) * lap).tocsc()
-    solve = splu(system)
-    rhs = mass[:, None] * (w0 if w0.ndim == 2 else w0[:, None])
-    out = solve.solve(rhs)
+    held = np.zeros(len(cols), dtype=bool) if fixed is None else np.asarray(fixed, bool)
+    free = np.flatnonzero(~held)
+    out = cols.copy()
+    if len(free):
+        rhs = mass[free, None] * cols[free]
+        if held.any():
+            rhs -= system[free][:, np.flatnonzero(held)] @ cols[held]
+        out[free] = splu(system[free][:, free].tocsc()).solve(rhs)
     return out if w0.ndim == 2 else out[:, 0]
 
 
 def heat_diffuse_reference(values: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
-                           length: float, iterations: int = 4000) -> np.ndarray:
+                           length: float, fixed: np.ndarray | None = None,
+                           iterations: int = 4000) -> np.ndarray:
     """Twin of :func:`heat_diffuse` for tests: the same linear system solved by plain Jacobi
     sweeps over the edge list (numpy only, no factorisation)."""
     w0 = np.asarray(values, dtype=np.float64)
@@ -74,6 +82,7 @@ def heat_diffuse_reference(values: np.ndarray, vertices: np.ndarray, faces: np.n
     v = np.asarray(vertices, dtype=np.float64)
     e = edge_list(faces)
     n = len(v)
+    held = np.zeros(n, dtype=bool) if fixed is None else np.asarray(fixed, bool)
     k = 1.0 / np.maximum(np.sum((v[e[:, 0]] - v[e[:, 1]]) ** 2, axis=1), 1e-18)
     degree = np.maximum(np.bincount(e.ravel(), minlength=n).astype(np.float64), 1.0)
     t = length * length
@@ -83,7 +92,7 @@ def heat_diffuse_reference(values: np.ndarray, vertices: np.ndarray, faces: np.n
         pull = np.zeros_like(w)
         np.add.at(pull, e[:, 0], k[:, None] * w[e[:, 1]])
         np.add.at(pull, e[:, 1], k[:, None] * w[e[:, 0]])
-        w = (degree[:, None] * w0 + t * pull) / diag[:, None]
+        w = np.where(held[:, None], w0, (degree[:, None] * w0 + t * pull) / diag[:, None])
     return w if np.asarray(values).ndim == 2 else w[:, 0]
 
 
