@@ -30,8 +30,17 @@ def test_moving_the_jaw_moves_only_what_it_holds():
     moved = np.linalg.norm(verts - pipe.rest_vertices, axis=1)
     jaw = pipe.weights.dominant()
     assert np.median(moved[np.isin(jaw, [3, 4, 5])]) > 0.05
-    sleeve = pipe.rest_vertices[:, 1] < 0.4
+    rest = pipe.rest_vertices
+    # the sleeve itself, not the little legs hanging from the chest (near their axes)
+    leg = np.zeros(len(rest), dtype=bool)
+    for s in (-1.0, 1.0):
+        top, foot = np.array([s * 0.19, 0.55, 0.16]), np.array([s * 0.26, 0.27, 0.34])
+        t = np.clip((rest - top) @ (foot - top) / np.sum((foot - top) ** 2), 0.0, 1.0)
+        leg |= np.linalg.norm(rest - (top + t[:, None] * (foot - top)), axis=1) < 0.13
+    sleeve = (rest[:, 1] < 0.4) & ~leg
     assert moved[sleeve].max() < 0.02  # only the skin's springs reach it, faintly
+    legs = (rest[:, 1] < 0.4) & ~sleeve
+    assert moved[legs].max() < 0.05  # the chest's blend band ends at the legs' tops
 
 
 def test_numba_and_numpy_pipelines_agree():

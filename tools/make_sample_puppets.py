@@ -422,7 +422,7 @@ def frog_mesh() -> trimesh.Trimesh:
                        center=(0.0, 0.0, -0.04))
     legs = []
     for s in (-1, 1):
-        legs.append(rod_between((s * 0.21, 0.56, 0.21), (s * 0.25, 0.30, 0.29), 0.06))
+        legs.append(rod_between((s * 0.19, 0.55, 0.16), (s * 0.25, 0.30, 0.29), 0.06))
         legs.append(ellipsoid((s * 0.26, 0.27, 0.34), (0.10, 0.04, 0.09), subdivisions=2))
     body = smooth(union([head, jowl, *eyes, *pupils, sleeve, *legs]), iterations=10)
     slit = mouth_slit(0.54, MOUTH_Y, front_z=0.70, back_z=-0.14, gape=0.12, spacing=0.04)
