@@ -25,7 +25,7 @@ from app.solver.weights import bind_parts_wholly, heat_diffuse, rigid_parts
 UNBOUND = -1  # element id of the points no element holds: they keep their rest pose
 BEYOND_TOLERANCE = 0.25  # a region may reach this fraction of half the bone past each end
 DEFAULT_FALLOFF_FRACTION = 0.15  # blend width as a fraction of the hull's bounding diagonal
-DEFAULT_DIFFUSION_FRACTION = 0.25  # heat-diffusion length of the weights, a fraction of it
+DEFAULT_DIFFUSION_FRACTION = 0.3  # heat-diffusion length of the weights, a fraction of it
 MAX_INFLUENCES = 4
 
 
