@@ -26,7 +26,7 @@ from conftest import PUPPETS
 from devices_support import no_stray_threads  # noqa: F401 - autouse fixture
 
 from app.cli import main
-from app.control.performance import headless_device, perform
+from app.control.performance import perform
 from app.devices import camera, camera_backend, camera_track
 from app.devices.base import DeviceError, DeviceLost, DeviceStatus
 from app.devices.camera import CameraGlove, CameraOptions, parse_camera_spec
@@ -35,6 +35,7 @@ from app.devices.frame import DROPOUT_EXTRA, Valid
 from app.devices.registry import discover, open_device
 from app.devices.worker import DeviceWorker
 from app.model.io.puppet_xml import load_puppet
+from app.takes.headless import headless_device
 
 FROG = PUPPETS / "frog.xml"
 OPEN, FIST, AWAY, TWO, EDGE, FLIP = 1, 2, 3, 4, 5, 6
@@ -391,3 +392,8 @@ def test_the_camera_benchmark_measures_both_models_on_a_followed_hand(backend, p
         result = camera_latency(model, pictures)
         assert result[f"camera_{model}_hand_found"] == 1.0  # every picture gave bends
         assert 0 < result[f"camera_{model}_p50_ms"] <= result[f"camera_{model}_p99_ms"]
+        # the peer, MediaPipe alone on the same pictures, was timed in turn with the glove
+        floor = result[f"camera_{model}_floor_p99_ms"]
+        assert 0 < result[f"camera_{model}_floor_p50_ms"] <= floor
+        assert result[f"camera_{model}_p99_over_floor"] == pytest.approx(
+            result[f"camera_{model}_p99_ms"] / floor)

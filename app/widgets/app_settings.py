@@ -20,8 +20,9 @@ APPLICATION = "Puppet Studio"
 SETTINGS_DIR_ENV = "PUPPET_STUDIO_SETTINGS_DIR"
 
 MAX_RECENT_FILES = 8
-# bump when docks/toolbars change so an old layout is not restored (2: the thesis docks)
-WINDOW_STATE_VERSION = 2
+# bump when docks/toolbars change so an old layout is not restored (2: the thesis docks,
+# 3: the Rig and Perform workspaces, each with its own state)
+WINDOW_STATE_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -51,7 +52,8 @@ LAST_DIRECTORY = _declare("files/last_directory", str, "",
 WINDOW_GEOMETRY = _declare("window/geometry", QByteArray, None,
                            "QMainWindow.saveGeometry() of the last session")
 WINDOW_STATE = _declare("window/state", QByteArray, None,
-                        "QMainWindow.saveState(WINDOW_STATE_VERSION): docks and their places")
+                        "before the workspaces (version 2) the one dock layout; no longer read "
+                        "(each workspace keeps its own: RIG_STATE, PERFORM_STATE)")
 LANGUAGE = _declare("ui/language", str, "",
                     "two-letter UI language; empty = the system locale")
 AUTOSAVE_SECONDS = _declare("recovery/autosave_seconds", int, 60,
@@ -66,8 +68,19 @@ LIVE_OUT_HOST = _declare("output/vmc_host", str, "127.0.0.1",
                          "where the VMC/OSC stream goes (a receiver such as a VMC performer)")
 LIVE_OUT_PORT = _declare("output/vmc_port", int, 39540,
                          "UDP port of the VMC/OSC receiver (39540: the VMC performer side)")
+VMC_BONE_MAPS = _declare("output/vmc_bone_maps", str, "{}",
+                         "JSON: puppet name → {part name: humanoid bone} sent as "
+                         "/VMC/Ext/Bone/Pos (Options → VMC Bone Map…)")
 PUPPET_MOTION = _declare("performance/puppet_motion", bool, False,
                          "the glove's position and orientation move the whole puppet")
+WORKSPACE = _declare("ui/workspace", str, "rig",
+                      "the workspace shown: rig or perform (app.widgets.workspaces)")
+RIG_STATE = _declare("window/state_rig", QByteArray, None,
+                     "QMainWindow.saveState(WINDOW_STATE_VERSION) of the Rig workspace")
+PERFORM_STATE = _declare("window/state_perform", QByteArray, None,
+                         "QMainWindow.saveState(WINDOW_STATE_VERSION) of the Perform workspace")
+START_PAGE = _declare("ui/start_page", bool, True,
+                      "show the start page when the studio starts")
 GLOVE_DEVICE = _declare("input/device", str, "simulated",
                         "spec of the glove opened last (see app.devices.registry.open_device)")
 
