@@ -366,3 +366,17 @@ def test_a_generation_with_last_bit_noise_in_the_inner_layer_is_no_stale_sample(
         monkeypatch.setattr(inner_layer, step, _jiggled(getattr(inner_layer, step), rng, 8))
     for made in generator.write_puppet(name, tmp_path):
         assert generator.stale_differences(made, PUPPETS / made.name) == []
+
+
+def test_the_frogs_lips_are_a_fine_mesh_that_does_not_cross_itself_at_rest(frog):
+    """Issue 13: the mouth slit was cut by a plain wedge whose lips were a few sliver
+    triangles over 1 unit long, too coarse to bend; the lips are now the cutter's grid."""
+    from app.solver.triangle_intersection import count_crossings
+
+    v, f = frog.hull.vertices, frog.hull.faces
+    assert count_crossings(v, f) == 0
+    centre = v[f].mean(axis=1)
+    mouth = (np.abs(centre[:, 1] - 0.95) < 0.08) & (np.abs(centre[:, 0]) < 0.5)
+    longest = np.linalg.norm(v[f] - v[np.roll(f, 1, axis=1)], axis=2).max(axis=1)
+    assert mouth.sum() > 1000
+    assert longest[mouth].max() < 0.12
