@@ -256,7 +256,9 @@ def test_the_rotation_point_and_five_fingertips_are_placed_by_dragging(front, si
     hub.notify({"rig"})
     grips = {h.key[0]: h.position for h in hub.layout().handles_of("fingertip")}
     assert len({tuple(np.round(p, 6)) for p in grips.values()}) == 5  # fanned out
-    targets = [np.array([x, 0.8, 0.0]) for x in (-0.3, -0.15, 0.0, 0.15, 0.3)]
+    # (each at its own height, so the side view shows them apart)
+    targets = [np.array([x, 0.7 + 0.05 * i, 0.0])
+               for i, x in enumerate((-0.3, -0.15, 0.0, 0.15, 0.3))]
     for finger in range(5):
         grip = next(h.position for h in hub.layout().handles_of("fingertip")
                     if h.key == (finger,))
@@ -267,11 +269,11 @@ def test_the_rotation_point_and_five_fingertips_are_placed_by_dragging(front, si
         near, far = span_at(session, tip[0], tip[1])
         assert far < tip[2] < near  # placed at the mesh's depth under the cursor
     # the side view moves a placed tip in depth only
-    before = np.array(hand.fingertips[2])
+    before = np.array(hand.fingertips[4])
     side.frame_all()
     drag(side, px(side, before), px(side, before + [0.0, 0.0, -0.05]))
-    assert hand.fingertips[2][2] == pytest.approx(before[2] - 0.05, abs=0.01)
-    assert hand.fingertips[2][:2] == pytest.approx(before[:2])
+    assert hand.fingertips[4][2] == pytest.approx(before[2] - 0.05, abs=0.01)
+    assert hand.fingertips[4][:2] == pytest.approx(before[:2])
     # the rotation point, never placed (outside the mesh): grabbed in the hull's middle, it
     # goes in at the mesh's depth under the cursor
     hand.rotation_point = np.array([0.0, 2.0, -3.0])
