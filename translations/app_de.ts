@@ -3212,344 +3212,424 @@
 <context>
     <name>SkinDock</name>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="41"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="50"/>
         <source>Skin Simulation</source>
         <translation>Hautsimulation</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="42"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="51"/>
         <source>Show or hide the skin simulation parameters</source>
         <translation>Die Parameter der Hautsimulation ein- oder ausblenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="87"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="106"/>
+        <source>Show or hide every physics parameter of the skin (the thesis&apos;s window and the XPBD solver&apos;s)</source>
+        <translation>Alle physikalischen Parameter der Haut zeigen oder verbergen (das Fenster der Arbeit und die des XPBD-Lösers)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="109"/>
+        <source>Advanced</source>
+        <translation>Erweitert</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="145"/>
+        <source>Material</source>
+        <translation>Material</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="146"/>
+        <source>What the skin is made of, and how the parts blend</source>
+        <translation>Woraus die Haut besteht und wie die Teile ineinander übergehen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="149"/>
+        <source>A ready-made skin material: Stiff foam barely moves off the rig, Jelly wobbles behind it (sets the XPBD solver, softness, damping and sub-steps; one undo step)</source>
+        <translation>Ein fertiges Hautmaterial: Fester Schaum weicht kaum vom Rig ab, Wackelpudding wabbelt hinterher (setzt XPBD-Löser, Weichheit, Dämpfung und Teilschritte; ein Rückgängig-Schritt)</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="153"/>
+        <source>Stiff foam</source>
+        <translation>Fester Schaum</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="153"/>
+        <source>Soft foam</source>
+        <translation>Weicher Schaum</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="154"/>
+        <source>Latex</source>
+        <translation>Latex</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="154"/>
+        <source>Jelly</source>
+        <translation>Wackelpudding</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="157"/>
+        <source>Custom</source>
+        <translation>Eigene</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="160"/>
+        <source>Preset</source>
+        <translation>Vorgabe</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="161"/>
+        <source>Blend width</source>
+        <translation>Übergangsbreite</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="163"/>
+        <source>How far the parts&apos; movements blend into each other across their borders, as a share of the puppet&apos;s size: small = crisp borders, large = smooth ones</source>
+        <translation>Wie weit die Bewegungen der Teile über ihre Grenzen ineinander übergehen, als Anteil an der Größe der Puppe: klein = scharfe Grenzen, groß = weiche</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="166"/>
+        <source>FFD at joints</source>
+        <translation>FFD an Gelenken</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="167"/>
+        <source>Free-form deformation lattices where two bones meet: the skin stretches outside a bend and compresses inside instead of creasing</source>
+        <translation>Freiform-Deformationsgitter, wo zwei Knochen aufeinandertreffen: die Haut dehnt sich außen an einer Biegung und staucht sich innen, statt Falten zu werfen</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="181"/>
         <source>Solver</source>
         <translation>Löser</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="88"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="182"/>
         <source>How the skin&apos;s springs are integrated</source>
         <translation>Wie die Federn der Haut integriert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="90"/>
-        <location filename="../app/widgets/docks/skin_dock.py" line="114"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="184"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="208"/>
         <source>Method</source>
         <translation>Verfahren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="91"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="185"/>
         <source>XPBD (stable)</source>
         <translation>XPBD (stabil)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="92"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="186"/>
         <source>Euler</source>
         <translation>Euler</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="93"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="187"/>
         <source>Verlet</source>
         <translation>Verlet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="94"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="188"/>
         <source>XPBD stays stable at any stiffness; Euler and Verlet are the thesis&apos;s</source>
         <translation>XPBD bleibt bei jeder Steifigkeit stabil; Euler und Verlet sind die der Arbeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="95"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="189"/>
         <source>Timestep</source>
         <translation>Zeitschritt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="96"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="190"/>
         <source>Integration step of the Euler and Verlet solvers</source>
         <translation>Integrationsschritt der Euler- und Verlet-Löser</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="97"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="191"/>
         <source>Spring velocity damping</source>
         <translation>Geschwindigkeitsdämpfung der Federn</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="99"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="193"/>
         <source>0 = springs swing freely, 1 = every swing is damped at once</source>
         <translation>0 = Federn schwingen frei, 1 = jede Schwingung wird sofort gedämpft</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="100"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="194"/>
         <source>Spring constant</source>
         <translation>Federkonstante</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="102"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="196"/>
         <source>Stiffness of the springs between the skin&apos;s masses</source>
         <translation>Steifigkeit der Federn zwischen den Massen der Haut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="103"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="197"/>
         <source>Bone-spring length</source>
         <translation>Knochenfederlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="105"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="199"/>
         <source>Rest length of the springs that hang the skin on the inner layer</source>
         <translation>Ruhelänge der Federn, an denen die Haut an der inneren Schicht hängt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="108"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="202"/>
         <source>Constraints</source>
         <translation>Einschränkungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="109"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="203"/>
         <source>Keep every spring&apos;s length within a range</source>
         <translation>Die Länge jeder Feder in einem Bereich halten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="112"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="206"/>
         <source>Use constraints</source>
         <translation>Einschränkungen verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="113"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="207"/>
         <source>Keep spring lengths between the minimum and maximum below</source>
         <translation>Federlängen zwischen dem Minimum und Maximum unten halten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="116"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="210"/>
         <source>Use springs</source>
         <translation>Federn verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="117"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="211"/>
         <source>Use circumstance</source>
         <translation>Umstand verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="118"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="212"/>
         <source>Extra stiff springs push lengths back, or positions are projected</source>
         <translation>Zusätzliche steife Federn drücken die Längen zurück, oder die Positionen werden projiziert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="119"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="213"/>
         <source>Minimum spring length</source>
         <translation>Minimale Federlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="121"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="215"/>
         <source>Shortest allowed spring, relative to its rest length</source>
         <translation>Kürzeste erlaubte Feder, relativ zu ihrer Ruhelänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="122"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="216"/>
         <source>Maximum spring length</source>
         <translation>Maximale Federlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="124"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="218"/>
         <source>Longest allowed spring, relative to its rest length</source>
         <translation>Längste erlaubte Feder, relativ zu ihrer Ruhelänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="125"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="219"/>
         <source>Constraint loops</source>
         <translation>Einschränkungsdurchläufe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="127"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="221"/>
         <source>How often per step the lengths are corrected</source>
         <translation>Wie oft pro Schritt die Längen korrigiert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="130"/>
-        <location filename="../app/widgets/docks/skin_dock.py" line="135"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="224"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="229"/>
         <source>Gravity</source>
         <translation>Schwerkraft</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="131"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="225"/>
         <source>Let the skin sag under its weight</source>
         <translation>Die Haut unter ihrem Gewicht durchhängen lassen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="134"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="228"/>
         <source>Apply gravity</source>
         <translation>Schwerkraft anwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="134"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="228"/>
         <source>Pull the skin&apos;s masses down</source>
         <translation>Die Massen der Haut nach unten ziehen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="136"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="230"/>
         <source>Acceleration of gravity, units per second squared</source>
         <translation>Erdbeschleunigung, Einheiten pro Quadratsekunde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="139"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="233"/>
         <source>XPBD</source>
         <translation>XPBD</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="140"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="234"/>
         <source>Parameters of the stable solver (beyond the thesis)</source>
         <translation>Parameter des stabilen Lösers (über die Arbeit hinaus)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="142"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="236"/>
         <source>Compliance</source>
         <translation>Nachgiebigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="144"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="238"/>
         <source>Inverse stiffness: 0 = rigid springs, larger = softer skin</source>
         <translation>Kehrwert der Steifigkeit: 0 = starre Federn, größer = weichere Haut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="145"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="239"/>
         <source>Sub-steps</source>
         <translation>Teilschritte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="146"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="240"/>
         <source>Solver steps per frame; more = stiffer and slower</source>
         <translation>Löserschritte pro Bild; mehr = steifer und langsamer</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="147"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="241"/>
         <source>Simulation rate</source>
         <translation>Simulationsrate</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="149"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="243"/>
         <source>Fixed rate of the physics, frames per second</source>
         <translation>Feste Rate der Physik, Bilder pro Sekunde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="150"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="244"/>
         <source> Hz</source>
         <translation> Hz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="160"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="352"/>
+        <source>At these values a frame needs {0} steps; the skin takes {1} and moves at {2:.0f} % speed. Lower the spring constant or the timestep, or use XPBD.</source>
+        <translation>Bei diesen Werten braucht ein Bild {0} Schritte; die Haut macht {1} und bewegt sich mit {2:.0f} % Geschwindigkeit. Federkonstante oder Zeitschritt verringern oder XPBD verwenden.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="137"/>
         <source>Thesis Defaults</source>
         <translation>Vorgaben der Arbeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="161"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="138"/>
         <source>Reset every parameter to the thesis&apos;s defaults (one undo step)</source>
         <translation>Jeden Parameter auf die Vorgaben der Arbeit zurücksetzen (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="182"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="262"/>
         <source>Extra layers</source>
         <translation>Zusätzliche Schichten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="184"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="264"/>
         <source>Fat or muscle shells of masses under the skin that lag behind a fast move and make the skin wobble (beyond the thesis); used from the next performance on</source>
         <translation>Fett- oder Muskelschichten aus Massen unter der Haut, die einer schnellen Bewegung nachhängen und die Haut wabbeln lassen (über die Arbeit hinaus); gilt ab der nächsten Aufführung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="189"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="269"/>
         <source>The extra layer to edit; the first hangs on the skin, each next one on the one before</source>
         <translation>Die zu bearbeitende Schicht; die erste hängt an der Haut, jede weitere an der davor</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="193"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="273"/>
         <source>Layer</source>
         <translation>Schicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="195"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="275"/>
         <source>Add Layer</source>
         <translation>Schicht hinzufügen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="196"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="276"/>
         <source>Add an extra layer of masses under the skin (one undo step)</source>
         <translation>Eine zusätzliche Schicht aus Massen unter der Haut hinzufügen (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="199"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="279"/>
         <source>Remove Layer</source>
         <translation>Schicht entfernen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="200"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="280"/>
         <source>Remove the chosen layer (one undo step)</source>
         <translation>Die gewählte Schicht entfernen (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="206"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="286"/>
         <source>A name for the layer, such as fat or muscle</source>
         <translation>Ein Name für die Schicht, etwa Fett oder Muskel</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="210"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="290"/>
         <source>Name</source>
         <translation>Name</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="211"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="291"/>
         <source>Depth</source>
         <translation>Tiefe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="212"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="292"/>
         <source> × offset</source>
         <translation> × Abstand</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="213"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="293"/>
         <source>Where the layer&apos;s masses sit, in counterweight offsets from the skin; negative = under the skin</source>
         <translation>Wo die Massen der Schicht liegen, in Gegengewicht-Abständen von der Haut; negativ = unter der Haut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="215"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="295"/>
         <source>Softness</source>
         <translation>Weichheit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="216"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="296"/>
         <source> ×</source>
         <translation> ×</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="217"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="297"/>
         <source>How much softer the layer&apos;s springs are than the bone springs</source>
         <translation>Wie viel weicher die Federn der Schicht sind als die Knochenfedern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="218"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="298"/>
         <source>Mass</source>
         <translation>Masse</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="219"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="299"/>
         <source> × skin mass</source>
         <translation> × Hautmasse</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="220"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="300"/>
         <source>Weight of each of the layer&apos;s masses, in skin-vertex masses; heavier = more wobble</source>
         <translation>Gewicht jeder Masse der Schicht, in Hautpunkt-Massen; schwerer = mehr Wabbeln</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="222"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="302"/>
         <source>Damping</source>
         <translation>Dämpfung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="223"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="303"/>
         <source> per 0.1 s</source>
         <translation> pro 0,1 s</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="224"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="304"/>
         <source>Share of the layer&apos;s velocity lost per 0.1 s: 0 = wobbles long, 1 = no wobble</source>
         <translation>Anteil der Geschwindigkeit der Schicht, der pro 0,1 s verloren geht: 0 = wabbelt lange, 1 = kein Wabbeln</translation>
     </message>
