@@ -196,6 +196,27 @@ def test_file_export_writes_a_glb_that_re_reads(window, qtbot, monkeypatch, tmp_
     assert gltf.animations and "Exported frog-talk.glb" in window.statusBar().currentMessage()
 
 
+def test_exporting_the_same_take_again_simulates_nothing(window, monkeypatch, tmp_path,
+                                                         dialogs):
+    """The bake is made once: a second export of the take (another format, or the same
+    again) reuses it, and writes the same file."""
+    import app.takes.bake as bake_module
+    from app.widgets.take_jobs import EXPORT_BAKES
+
+    EXPORT_BAKES.clear()
+    first, second = tmp_path / "one.bvh", tmp_path / "two.bvh"
+    _accept_export(monkeypatch, first, "bvh")
+    window.export_action.trigger()
+    hits = EXPORT_BAKES.hits
+    bakes = []
+    real = bake_module.bake_take
+    monkeypatch.setattr(bake_module, "bake_take", lambda *a, **k: bakes.append(1) or real(*a, **k))
+    _accept_export(monkeypatch, second, "bvh")
+    window.export_action.trigger()
+    assert dialogs == [] and bakes == [] and EXPORT_BAKES.hits == hits + 1
+    assert second.read_bytes() == first.read_bytes()
+
+
 def test_an_export_ends_with_a_message_that_shows_its_folder(window, qtbot, monkeypatch,
                                                              tmp_path, dialogs):
     """Issue 16: the export says it is done, and "Show in Folder" opens the folder the file
@@ -221,6 +242,9 @@ def test_an_export_ends_with_a_message_that_shows_its_folder(window, qtbot, monk
 
 
 def test_cancel_mid_export_leaves_no_file(window, qtbot, monkeypatch, tmp_path, dialogs):
+    from app.widgets.take_jobs import EXPORT_BAKES
+
+    EXPORT_BAKES.clear()  # a bake kept from another test would leave nothing to cancel
     out = tmp_path / "cancelled.glb"
     _accept_export(monkeypatch, out)
     seen = []

@@ -239,11 +239,23 @@ def target_path(options: ExportOptions) -> Path:
     return options.path
 
 
+def _bake_bytes(bake: object) -> int:
+    assert isinstance(bake, Bake)
+    return int(bake.vertices.nbytes + bake.transforms.nbytes)
+
+
+# Bakes for export by simulation key and frame rate: exporting the same take again (GLB,
+# then MP4) simulates nothing; an edit the simulation sees gives another key.
+EXPORT_BAKES = BakeCache(256 << 20, size=_bake_bytes)
+
+
 def bake_and_write(puppet: Puppet, make_take: Callable[[], PerformanceTake],
-                   options: ExportOptions) -> BackgroundJob:
-    """Bake and (GLB / BVH) write on a thread. Video is rendered with OpenGL, which belongs
-    to the GUI thread: for MP4 / PNG the job's result is the :class:`Bake` to render."""
-    from app.takes.bake import bake_take
+                   options: ExportOptions, cache: BakeCache | None = EXPORT_BAKES
+                   ) -> BackgroundJob:
+    """Bake (or take the bake from ``cache``) and (GLB / BVH) write on a thread. Video is
+    rendered with OpenGL, which belongs to the GUI thread: for MP4 / PNG the job's result is
+    the :class:`Bake` to render. A bake is read, never changed, by the exporters."""
+    from app.takes.bake import bake_take, simulation_key
 
     def work(job: BackgroundJob) -> Bake | Path:
         take = make_take()
@@ -257,7 +269,15 @@ def bake_and_write(puppet: Puppet, make_take: Callable[[], PerformanceTake],
             share = BAKE_SHARE + (1 - BAKE_SHARE) * done / max(1, total)
             return job.report(int(steps * share), steps, "writing")
 
-        bake = bake_take(puppet, take, options.fps, progress=baking)
+        key = simulation_key(puppet, take, "export", float(options.fps))
+        kept = cache.get(key) if cache is not None else None
+        if isinstance(kept, Bake):
+            bake = kept
+            job.report(int(BAKE_SHARE * steps), steps, "simulating")
+        else:
+            bake = bake_take(puppet, take, options.fps, progress=baking)
+            if cache is not None:
+                cache.put(key, bake)
         if options.kind == "glb":
             from app.takes.export_glb import export_glb
 
