@@ -36,7 +36,7 @@ from app.model.io.puppet_xml import load_puppet, validate_file
 from app.model.ranges import declared_ranges
 from app.model.rig import Link, Magnet, Superquadric
 from app.model.skin_parameters import SkinLayer, SkinParameters
-from app.takes.take import decode_performance_take, encode_performance_take
+from app.takes.take import decode_performance_take, device_take, encode_performance_take
 
 pytestmark = pytest.mark.timeout(240)  # a hang fails, it never blocks the suite
 
@@ -196,9 +196,10 @@ def test_take_mutants_are_refused_in_one_line_or_replay_finite(kind: str) -> Non
     for n in range(150):
         data = _byte_mutant(good, rng)
         try:
-            replay = decode_take(data, "mutant.take")
-            if kind == "performance":
-                decode_performance_take(data, "mutant.pstake")
+            if kind == "performance":  # replayed as a device by its schedule
+                replay = device_take(decode_performance_take(data, "mutant.pstake"))
+            else:
+                replay = decode_take(data, "mutant.take")
         except PuppetFileError as error:
             assert _one_line(error).startswith("mutant.")
             continue
