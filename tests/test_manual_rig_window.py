@@ -258,6 +258,7 @@ def test_suzanne_rigged_by_hand_in_the_window_talks(qtbot, shared_meshes, tmp_pa
     assert talk["mouth_open_max_deg"] >= 25.0 and talk["mouth_open_corr"] >= 0.9, talk
     assert talk["lip_crossings"] == 0, talk
     open_close = perform(saved, "open-close", capsys)
+    assert open_close["mouth_open_max_deg"] >= 25.0, open_close
     assert open_close["mouth_open_corr"] >= 0.9, open_close
     assert open_close["lip_crossings"] == 0, open_close
 

@@ -135,9 +135,9 @@ def test_suzanne_rigged_by_the_assistant_talks(shared_meshes, tmp_path, capsys):
     talk = perform_json(saved, "talk", capsys)
     assert talk["mouth_open_max_deg"] >= 25.0
     assert talk["mouth_open_corr"] >= 0.9
-    # open-close starts with the hand open (that is the rest pose), so the mouth only closes
-    # from there: it follows the hand, and opening is measured by talk
+    # open-close starts with the hand shut, as the mouth is modelled: the whole hand opens it
     open_close = perform_json(saved, "open-close", capsys)
+    assert open_close["mouth_open_max_deg"] >= 25.0
     assert open_close["mouth_open_corr"] >= 0.9
 
 

@@ -100,7 +100,8 @@ def test_two_clicks_and_accept_make_suzanne_talk(qtbot, shared_meshes, tmp_path,
     assert talk["mouth_open_max_deg"] >= 25.0 and talk["mouth_open_corr"] >= 0.9, talk
     assert main(["perform", str(saved), "--script", "open-close", "--seconds", "4",
                  "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["mouth_open_corr"] >= 0.9
+    open_close = json.loads(capsys.readouterr().out)
+    assert open_close["mouth_open_max_deg"] >= 25.0 and open_close["mouth_open_corr"] >= 0.9
 
     # one undo step takes the whole rig back, redo brings it again
     stack.undo()

@@ -76,9 +76,10 @@ def test_slow_motion_take_plays_back_at_normal_speed():
     fed = [take.frame_at(k) for k in range(take.ticks)]
     stamps = [f.t for f in fed if f is not None]
     assert stamps[-1] - stamps[0] == pytest.approx(1.0, abs=0.02)
-    middle = take.last_frame_at(take.ticks // 2)  # 0.5 s of take = 1 s of acting: fully bent
-    assert middle.bend[1] == pytest.approx(1.0, abs=0.01)
-    assert take.last_frame_at(take.ticks - 1).bend[1] == pytest.approx(0.0, abs=0.01)
+    middle = take.last_frame_at(take.ticks // 2)  # 0.5 s of take = 1 s of acting: wide open
+    assert middle.bend[1] == pytest.approx(0.0, abs=0.01)
+    # ... and shut again at the end: the cycle started shut
+    assert take.last_frame_at(take.ticks - 1).bend[1] == pytest.approx(1.0, abs=0.01)
     fill_inputs(frog(), take)
     assert take.has_inputs and take.inputs.shape[0] == take.ticks
 

@@ -38,7 +38,10 @@ def _script_talk(t: float) -> tuple[list[float], Vec3, Quat]:
 
 
 def _script_open_close(t: float) -> tuple[list[float], Vec3, Quat]:
-    b = 0.5 - 0.5 * math.cos(2 * math.pi * 0.5 * t)
+    """The whole hand opens wide and shuts again every 2 s, starting shut: the hand sits in
+    the puppet closed, as the mouth is modelled, so the first sample (the rest pose a
+    performance takes when the glove has none) is the closed mouth and opening opens it."""
+    b = 0.5 + 0.5 * math.cos(2 * math.pi * 0.5 * t)
     return [b] * 5, (0.0, 0.0, 0.6), (1.0, 0.0, 0.0, 0.0)
 
 
