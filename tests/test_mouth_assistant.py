@@ -139,6 +139,8 @@ def test_suzanne_rigged_by_the_assistant_talks(shared_meshes, tmp_path, capsys):
     open_close = perform_json(saved, "open-close", capsys)
     assert open_close["mouth_open_max_deg"] >= 25.0
     assert open_close["mouth_open_corr"] >= 0.9
+    # no lower-lip triangle through an upper-lip one (the exact test), under either script
+    assert talk["lip_crossings"] == 0 and open_close["lip_crossings"] == 0
 
 
 def test_the_frog_rigged_by_the_assistant_opens_like_the_bundled_frog(bare_frog):

@@ -98,10 +98,12 @@ def test_two_clicks_and_accept_make_suzanne_talk(qtbot, shared_meshes, tmp_path,
     assert main(["perform", str(saved), "--script", "talk", "--seconds", "4", "--json"]) == 0
     talk = json.loads(capsys.readouterr().out)
     assert talk["mouth_open_max_deg"] >= 25.0 and talk["mouth_open_corr"] >= 0.9, talk
+    assert talk["lip_crossings"] == 0, talk  # the exact triangle-triangle test
     assert main(["perform", str(saved), "--script", "open-close", "--seconds", "4",
                  "--json"]) == 0
     open_close = json.loads(capsys.readouterr().out)
     assert open_close["mouth_open_max_deg"] >= 25.0 and open_close["mouth_open_corr"] >= 0.9
+    assert open_close["lip_crossings"] == 0, open_close
 
     # one undo step takes the whole rig back, redo brings it again
     stack.undo()
