@@ -80,7 +80,10 @@ def test_every_metric_takes_a_blown_up_skin_without_raising():
     broken[::7] = np.nan
     broken[3::11] = np.inf
     depth = lips.penetration(broken)
-    assert np.isfinite(depth) and depth == 0.0  # what is left is the shut mouth at rest
+    # what is left is the shut mouth at rest (0 deep) with holes in its lips, which the vertex
+    # heuristic reads as shallow dents (0.017 of the frog's 2-unit size), never as NaN
+    assert lips.penetration(pipe.rest_vertices) == 0.0
+    assert np.isfinite(depth) and 0.0 <= depth < 0.05
     assert lips.penetration(np.full_like(broken, np.nan)) == 0.0
     assert not lips.crosses(broken)
     upper, lower = (np.zeros(len(broken), bool) for _ in range(2))

@@ -204,11 +204,15 @@ def test_a_puppet_whose_magnets_were_made_in_the_window_performs_with_them(windo
     save_puppet(window.puppet, tmp_path / "bare.xml")
     bare = perform_talk(tmp_path / "bare.xml")
     dock = window.docks["linkOptionsDock"]
-    for root in (1, 4):  # the upper lip's root (four fingers), the lower's (the thumb)
+    # the upper lip's root (four fingers) opens up to its lower stopper, the lower lip's
+    # (the thumb) down to its upper one; the artist narrows each new 45° stopper to 30°, as
+    # wide as the frog's lips open without the corners folding (one crossing pair at 45°)
+    for root, side, opened in ((1, "lower", -30.0), (4, "upper", 30.0)):
         window.session.select_element(root)
         dock.magnet_check.click()
+        dock.magnet_spins[side].setValue(opened)
         dock.magnet_copy_button.click()
-    assert window.session.undo_stack.count() == 4
+    assert window.session.undo_stack.count() == 6
     save_puppet(window.puppet, tmp_path / "magnets.xml")
     talked = perform_talk(tmp_path / "magnets.xml")
     assert bare["mouth_open_max_deg"] < 5.0  # both jaws turn alike: the mouth stays shut

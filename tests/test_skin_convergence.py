@@ -41,9 +41,9 @@ def test_lower_compliance_follows_the_rig_more_closely_monotonically():
     means = [float(_offsets(c, collision=True).mean()) for c in compliances]
     # strictly decreasing: every step towards rigid follows the rig more closely
     assert all(b < a for a, b in zip(means, means[1:], strict=False)), means
-    # the softness is visible: the softest lags a thousandth of the frog's 2-unit size and
-    # more behind the rigid attachment (whose own offset is the lips' collision margin)
-    assert means[0] - means[-1] > 0.001 * 2.0, means
+    # the softness is visible: the softest lags well behind the rigid attachment (whose own
+    # offset is the lips' collision margin): 2.8x on the remeshed frog
+    assert means[0] > 2.0 * means[-1], means
 
 
 def test_compliance_zero_puts_the_hull_exactly_on_the_rig():

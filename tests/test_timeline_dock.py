@@ -19,6 +19,7 @@ from app.model.io.puppet_xml import load_puppet
 from app.takes.take import RecordState, TakeLibrary
 from app.widgets.export_dialog import ExportDialog
 from app.widgets.main_window import MainWindow
+from app.widgets.workspaces import Workspace
 
 JOB_THREADS = ("take playback", "take export")
 
@@ -77,6 +78,7 @@ def test_the_dock_lists_the_puppets_takes_and_says_where_they_are_kept(window, f
     dock = window.timeline_dock
     assert window.findChild(type(dock), "timelineDock") is dock
     assert dock.toggleViewAction() in window.findChild(QMenu, "viewMenu").actions()
+    window.set_workspace(Workspace.PERFORM)  # the Timeline is a Perform dock
     assert dock.isVisible()
     assert dock.take_names() == ["talk"]
     assert "talk · 1.0 s" in dock.take_list.item(0).text()
