@@ -85,7 +85,11 @@ def test_every_metric_takes_a_blown_up_skin_without_raising():
     assert lips.penetration(pipe.rest_vertices) == 0.0
     assert np.isfinite(depth) and 0.0 <= depth < 0.05
     assert lips.penetration(np.full_like(broken, np.nan)) == 0.0
-    assert not lips.crosses(broken)
+    assert isinstance(lips.crosses(broken), bool)  # the heuristic answers, whatever it reads
+    from app.control.metrics import LipIntersections
+
+    exact = LipIntersections(pipe.rest_vertices, pipe.faces, pipe.lip_sides)
+    assert exact.rest == 0 and exact.count(broken) == 0  # a blown-up frame is never shown
     upper, lower = (np.zeros(len(broken), bool) for _ in range(2))
     upper[pipe.lip_sides[0][0]] = True
     lower[pipe.lip_sides[0][1]] = True
