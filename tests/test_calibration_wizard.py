@@ -4,6 +4,8 @@ it did not — a failed step leaves the calibration as it was."""
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 from devices_support import no_stray_threads  # noqa: F401
@@ -56,6 +58,9 @@ def run_step(wizard: CalibrationWizard, clock: Clock, bends, session=None, steps
         clock.now = start + SECONDS * i / steps
         value = bends(i / steps) if callable(bends) else bends
         if session is not None:
+            # the simulated glove is paced at 120 Hz in wall time: wait a sample's time, so
+            # the ticks read frames however fast (or, under load, late) the loop runs
+            time.sleep(1.0 / 100.0)
             session.tick()
         wizard.take_readout(readout(value))
         wizard.tick()
