@@ -56,18 +56,11 @@ class SetAttribute(Edit):
 
 
 @dataclass
-class Replace(Edit):
+class Replace(SetAttribute):
     """Set ``target.name = value`` keeping the very objects: redo puts back the same new
     object and undo the same old one (no copies), so other edits that hold a reference into
     either — a drag's :class:`Change` on a magnet's stopper — still apply and revert. For a
     sub-object a gesture makes or takes away (a new magnet, none)."""
-
-    target: Any
-    name: str
-    value: Any
-    topic: Topic = Topic.RIG
-    text: str = ""
-    _old: Any = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.text = self.text or f"Replace {self.name.replace('_', ' ')}"
@@ -75,9 +68,6 @@ class Replace(Edit):
     def _do(self, puppet: Puppet) -> None:
         self._old = getattr(self.target, self.name)
         setattr(self.target, self.name, self.value)
-
-    def _undo(self, puppet: Puppet) -> None:
-        setattr(self.target, self.name, self._old)
 
 
 @dataclass
