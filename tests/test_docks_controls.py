@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import PUPPETS
 from PySide6.QtWidgets import (
     QAbstractButton,
     QAbstractItemView,
@@ -14,10 +13,10 @@ from PySide6.QtWidgets import (
     QComboBox,
     QGroupBox,
     QHeaderView,
-    QMessageBox,
     QScrollBar,
     QWidget,
 )
+from window_support import frog_window
 
 from app.model.io.puppet_xml import load_puppet, save_puppet
 from app.widgets.main_window import MainWindow
@@ -28,12 +27,7 @@ CONTROLS = (QAbstractButton, QAbstractSpinBox, QComboBox, QAbstractSlider, QAbst
 
 @pytest.fixture
 def window(qtbot, monkeypatch) -> MainWindow:
-    monkeypatch.setattr("app.widgets.main_window.QMessageBox.question",
-                        lambda *a, **k: QMessageBox.StandardButton.Discard)
-    main = MainWindow()
-    qtbot.addWidget(main)
-    main.set_puppet(load_puppet(PUPPETS / "frog.xml"))
-    return main
+    return frog_window(qtbot, monkeypatch)
 
 
 def test_every_control_of_every_dock_has_a_tooltip(window):

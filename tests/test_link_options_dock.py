@@ -13,8 +13,8 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import PUPPETS, REPO
-from PySide6.QtWidgets import QMessageBox
+from conftest import REPO
+from window_support import frog_window
 
 from app.model.io.puppet_xml import load_puppet, save_puppet
 from app.model.rig import LinkType
@@ -24,12 +24,7 @@ from app.widgets.main_window import MainWindow
 
 @pytest.fixture
 def window(qtbot, monkeypatch) -> MainWindow:
-    monkeypatch.setattr("app.widgets.main_window.QMessageBox.question",
-                        lambda *a, **k: QMessageBox.StandardButton.Discard)
-    main = MainWindow()
-    qtbot.addWidget(main)
-    main.set_puppet(load_puppet(PUPPETS / "frog.xml"))
-    return main
+    return frog_window(qtbot, monkeypatch)
 
 
 def reloaded(window: MainWindow, tmp_path):

@@ -6,10 +6,9 @@ need more steps a frame than they take."""
 from __future__ import annotations
 
 import pytest
-from conftest import PUPPETS
-from PySide6.QtWidgets import QCheckBox, QComboBox, QMessageBox
+from PySide6.QtWidgets import QCheckBox, QComboBox
+from window_support import frog_window
 
-from app.model.io.puppet_xml import load_puppet
 from app.model.ranges import declared_ranges
 from app.model.skin_parameters import SKIN_PRESETS, SkinParameters, SkinSolver
 from app.widgets.main_window import MainWindow
@@ -17,12 +16,7 @@ from app.widgets.main_window import MainWindow
 
 @pytest.fixture
 def window(qtbot, monkeypatch) -> MainWindow:
-    monkeypatch.setattr("app.widgets.main_window.QMessageBox.question",
-                        lambda *a, **k: QMessageBox.StandardButton.Discard)
-    main = MainWindow()
-    qtbot.addWidget(main)
-    main.set_puppet(load_puppet(PUPPETS / "frog.xml"))
-    return main
+    return frog_window(qtbot, monkeypatch)
 
 
 def test_a_material_preset_is_one_undo_step_and_the_choice_follows_the_values(window):
