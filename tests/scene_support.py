@@ -6,7 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from conftest import PUPPETS
+from PySide6.QtCore import QPoint, Qt
 from PySide6.QtGui import QImage
+from PySide6.QtTest import QTest
 
 from app.model.io.documents import open_document
 from app.widgets.scene.editor_viewport import SceneViewport
@@ -14,6 +16,11 @@ from app.widgets.session import StudioSession
 from app.widgets.viewport import probe_opengl
 
 SIZE = (480, 480)
+
+LEFT = Qt.MouseButton.LeftButton
+SHIFT = Qt.KeyboardModifier.ShiftModifier
+ALT = Qt.KeyboardModifier.AltModifier
+NONE = Qt.KeyboardModifier.NoModifier
 
 
 def needs_gl() -> None:
@@ -38,6 +45,25 @@ def show_view(qtbot, session: StudioSession, kind: str = "front") -> SceneViewpo
     assert view.error is None
     view.frame_all()
     return view
+
+
+def px(view: SceneViewport, point) -> QPoint:
+    """The widget pixel a world point is drawn at."""
+    x, y = view.pixel_of(np.asarray(point, dtype=np.float64))
+    return QPoint(round(x), round(y))
+
+
+def drag(view: SceneViewport, start: QPoint, end: QPoint, modifier=NONE, steps: int = 8,
+         during=None) -> None:
+    """Press, move in steps (each painted), release: real mouse events on the widget.
+    ``during`` runs before the release, while the drag is still live."""
+    QTest.mousePress(view, LEFT, modifier, start)
+    for i in range(1, steps + 1):
+        QTest.mouseMove(view, start + (end - start) * (i / steps))
+        view.repaint()
+    if during is not None:
+        during()
+    QTest.mouseRelease(view, LEFT, modifier, end)
 
 
 def pixels(image: QImage) -> np.ndarray:

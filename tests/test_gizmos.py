@@ -6,18 +6,24 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
-from scene_support import close_session, frog_session, needs_gl, render, show_view
+from scene_support import (
+    LEFT,
+    NONE,
+    SHIFT,
+    close_session,
+    drag,
+    frog_session,
+    needs_gl,
+    px,
+    render,
+    show_view,
+)
 
 from app.widgets.scene import picking
 from app.widgets.scene.editor_viewport import scene_hub
 from app.widgets.session import EditMode
 
 pytestmark = pytest.mark.gl
-
-LEFT = Qt.MouseButton.LeftButton
-SHIFT = Qt.KeyboardModifier.ShiftModifier
-NONE = Qt.KeyboardModifier.NoModifier
-
 
 @pytest.fixture(autouse=True)
 def _gl(qapp) -> None:
@@ -36,28 +42,11 @@ def front(qtbot, session):
     return show_view(qtbot, session, "front")
 
 
-def px(view, point) -> QPoint:
-    x, y = view.pixel_of(np.asarray(point, dtype=np.float64))
-    return QPoint(round(x), round(y))
-
-
-def drag(qtbot, view, start: QPoint, end: QPoint, modifier=NONE, steps: int = 8,
-         before_release=None) -> None:
-    """Press, move in steps (each painted), release."""
-    qtbot.mousePress(view, LEFT, modifier, start)
-    for i in range(1, steps + 1):
-        qtbot.mouseMove(view, start + (end - start) * (i / steps))
-        view.repaint()
-    if before_release is not None:
-        before_release()
-    qtbot.mouseRelease(view, LEFT, modifier, end)
-
-
 def test_a_bone_drawn_in_the_front_view_is_one_undo_step(qtbot, session, front):
     rig, stack = session.puppet.rig, session.undo_stack
     bones_before, steps_before = set(rig.bones), stack.count()
     front.start_new_bone()
-    drag(qtbot, front, px(front, [0.0, 0.25, 0.0]), px(front, [0.25, 0.45, 0.0]))
+    drag(front, px(front, [0.0, 0.25, 0.0]), px(front, [0.25, 0.45, 0.0]))
     assert stack.count() == steps_before + 1
     (new_id,) = set(rig.bones) - bones_before
     bone = rig.bones[new_id]
@@ -82,8 +71,8 @@ def test_escape_cancels_a_bone_being_drawn(qtbot, session, front):
     rig, stack = session.puppet.rig, session.undo_stack
     count = len(rig.bones)
     front.start_new_bone()
-    drag(qtbot, front, px(front, [0.0, 0.25, 0.0]), px(front, [0.25, 0.45, 0.0]),
-         before_release=lambda: qtbot.keyClick(front, Qt.Key.Key_Escape))
+    drag(front, px(front, [0.0, 0.25, 0.0]), px(front, [0.25, 0.45, 0.0]),
+         during=lambda: qtbot.keyClick(front, Qt.Key.Key_Escape))
     assert len(rig.bones) == count and stack.count() == 0
     assert scene_hub(session).preview_bone is None
 
@@ -91,11 +80,11 @@ def test_escape_cancels_a_bone_being_drawn(qtbot, session, front):
 def test_shift_clicking_two_nodes_links_the_bones_in_one_step(qtbot, session, front):
     rig, stack = session.puppet.rig, session.undo_stack
     front.start_new_bone()
-    drag(qtbot, front, px(front, [0.3, 0.1, 0.0]), px(front, [0.3, 0.3, 0.0]))
+    drag(front, px(front, [0.3, 0.1, 0.0]), px(front, [0.3, 0.3, 0.0]))
     first = session.selected_element
     front.start_new_bone()
     # starting on the first bone's end node snaps the new tail onto it
-    drag(qtbot, front, px(front, rig.bones[first].end), px(front, [0.35, 0.5, 0.0]))
+    drag(front, px(front, rig.bones[first].end), px(front, [0.35, 0.5, 0.0]))
     second = session.selected_element
     assert np.allclose(rig.bones[second].tail, rig.bones[first].end)
     links, conns, steps = set(rig.links), set(rig.connections), stack.count()
@@ -126,7 +115,7 @@ def test_dragging_an_influence_handle_grows_the_region_in_one_step(qtbot, sessio
                   if h.key == (1, 3))  # +y across the bone: screen up in the front view
     start = px(front, handle.position)
     end = px(front, handle.position + 0.1 * handle.data["direction"])
-    drag(qtbot, front, start, end)
+    drag(front, start, end)
     after = np.array(bone.influence.radii)
     assert after[1] == pytest.approx(before[1] + 0.1, abs=0.01)
     assert np.allclose(after[[0, 2]], before[[0, 2]])
@@ -142,7 +131,7 @@ def test_dragging_a_range_fan_edge_changes_that_planes_range(qtbot, session, fro
                   if h.key == (1, "YZ", 1))
     pivot = handle.data["pivot"]
     target = pivot + (handle.position - pivot) * 0.5 + [0.0, 0.06, 0.0]
-    drag(qtbot, front, px(front, handle.position), px(front, target))
+    drag(front, px(front, handle.position), px(front, target))
     assert link.ranges["YZ"] != before["YZ"]
     assert link.ranges["YZ"][0] == before["YZ"][0]  # only the dragged edge moved
     assert link.ranges["XZ"] == before["XZ"]
@@ -156,14 +145,14 @@ def test_magnets_and_the_rotation_point_drag_as_one_step_each(qtbot, session, fr
     magnet = session.puppet.rig.bones[4].magnet
     upper = magnet.upper
     handle = next(h for h in hub.layout().handles_of("magnet") if h.key == (4, 1))
-    drag(qtbot, front, px(front, handle.position), px(front, handle.position + [0.0, 0.08, 0]))
+    drag(front, px(front, handle.position), px(front, handle.position + [0.0, 0.08, 0]))
     assert magnet.upper != pytest.approx(upper)
     assert session.undo_stack.count() == 1
 
     session.set_layer("bones", False)
     hand = session.puppet.hand
     rp = np.array(hand.rotation_point)
-    drag(qtbot, front, px(front, rp), px(front, rp + [0.1, -0.1, 0.0]))
+    drag(front, px(front, rp), px(front, rp + [0.1, -0.1, 0.0]))
     assert np.allclose(hand.rotation_point, rp + [0.1, -0.1, 0.0], atol=0.01)
     assert hand.rotation_point[2] == pytest.approx(rp[2])  # stays at its depth
     assert session.undo_stack.count() == 2
@@ -180,8 +169,8 @@ def test_kinematic_effector_drag_moves_the_hull_live_and_undo_restores(qtbot, se
     before_shot = render(front)
     tip = session.puppet.rig.bones[5].end
     seen = []
-    drag(qtbot, front, px(front, tip), px(front, tip + [0.05, -0.15, 0.0]), steps=10,
-         before_release=lambda: seen.append(np.array(hub.hull_vertices())))
+    drag(front, px(front, tip), px(front, tip + [0.05, -0.15, 0.0]), steps=10,
+         during=lambda: seen.append(np.array(hub.hull_vertices())))
     assert session.pose is not None
     moved = np.linalg.norm(seen[0] - rest, axis=1)
     assert moved.max() > 0.03, "the hull did not follow the chain while dragging"
@@ -202,7 +191,7 @@ def test_rotate_link_in_animation_mode_turns_the_joint(qtbot, session, front):
     pivot = next(h for h in hub.layout().handles_of("pivot") if h.key == (3,))
     for layer in ("ranges", "magnets", "hand", "influence"):
         session.set_layer(layer, False)
-    drag(qtbot, front, px(front, pivot.position), px(front, pivot.position) + QPoint(0, -30))
+    drag(front, px(front, pivot.position), px(front, pivot.position) + QPoint(0, -30))
     assert session.selected_link == 3
     values = session.pose.connections[2].values[3]
     assert np.abs(values).max() > 0.05
@@ -249,7 +238,7 @@ def test_dragging_an_axis_tip_aims_the_links_axis_in_one_step(qtbot, session, fr
     target = pivot + reach * np.array([0.0, 1.0, 0.0])  # aim x straight up, in the view plane
     for layer in ("influence", "magnets", "hand"):
         session.set_layer(layer, False)
-    drag(qtbot, front, px(front, handle.position), px(front, target))
+    drag(front, px(front, handle.position), px(front, target))
     x_axis = link_frame(rig, link)[:, 0]
     # the cursor is read on the plane through the handle facing the (front) view
     expected = np.array([0.0, reach, handle.position[2] - pivot[2]])
@@ -268,8 +257,8 @@ def test_escape_puts_a_dragged_axis_back(qtbot, session, front):
     before = np.array(link.axis_orientation)
     handle = next(h for h in scene_hub(session).layout().handles_of("link_axis")
                   if h.key == (1, 1))
-    drag(qtbot, front, px(front, handle.position), px(front, handle.position) + QPoint(40, 25),
-         before_release=lambda: qtbot.keyClick(front, Qt.Key.Key_Escape))
+    drag(front, px(front, handle.position), px(front, handle.position) + QPoint(40, 25),
+         during=lambda: qtbot.keyClick(front, Qt.Key.Key_Escape))
     assert np.array_equal(link.axis_orientation, before)
     assert session.undo_stack.count() == 0
 
@@ -318,7 +307,7 @@ def test_the_effector_turn_handle_turns_the_end_and_holds_its_node(qtbot, sessio
     side = np.cross(before, [0.0, 0.0, 1.0])
     side /= np.linalg.norm(side)
     target = node + handle.data["length"] * (0.7 * before + 0.7 * side)
-    drag(qtbot, front, px(front, handle.position), px(front, target), steps=10)
+    drag(front, px(front, handle.position), px(front, target), steps=10)
     assert session.undo_stack.count() == 2
     turned = element_turn(session, tip_id)
     bone = session.puppet.rig.bones[tip_id]
@@ -339,7 +328,7 @@ def test_keep_direction_holds_the_ends_orientation_while_it_is_dragged(qtbot, se
     for layer in ("influence", "magnets", "hand", "ranges"):
         session.set_layer(layer, False)
     tip = rig.bones[tip_id].end
-    drag(qtbot, front, px(front, tip), px(front, tip + [0.02, -0.05, 0.0]), steps=10)
+    drag(front, px(front, tip), px(front, tip + [0.02, -0.05, 0.0]), steps=10)
     assert session.undo_stack.count() == 2 and session.pose is not None
     turned = element_turn(session, tip_id)
     angle = np.degrees(np.arccos(np.clip((np.trace(turned) - 1) / 2, -1, 1)))

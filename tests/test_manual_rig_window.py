@@ -16,10 +16,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QMessageBox
-from scene_support import needs_gl
+from scene_support import LEFT, NONE, SHIFT, needs_gl, px
+from scene_support import drag as drag_pixels
+from window_support import studio_window
 
 from app.cli import main
 from app.model.io.documents import puppet_from_mesh
@@ -28,10 +30,6 @@ from app.widgets.main_window import MainWindow
 from app.widgets.scene import picking
 from app.widgets.scene.editor_viewport import scene_hub
 from app.widgets.session import EditMode
-
-LEFT = Qt.MouseButton.LeftButton
-SHIFT = Qt.KeyboardModifier.ShiftModifier
-NONE = Qt.KeyboardModifier.NoModifier
 
 MIDDLE_X = -2.495  # Suzanne's mouth: between its corners at x = -2.74 and -2.25, y = 0.435
 UPPER_Y, LOWER_Y = 1.2, 0.36  # the upper jaw's bones through the head, the lower's the chin
@@ -53,20 +51,9 @@ def no_questions(monkeypatch):
                         lambda *a, **k: QMessageBox.StandardButton.Discard)
 
 
-def px(view, point) -> QPoint:
-    x, y = view.pixel_of(np.asarray(point, dtype=np.float64))
-    return QPoint(round(x), round(y))
-
-
 def drag(view, start, end, modifier=NONE, steps: int = 6, during=None) -> None:
-    start, end = px(view, start), px(view, end)
-    QTest.mousePress(view, LEFT, modifier, start)
-    for i in range(1, steps + 1):
-        QTest.mouseMove(view, start + (end - start) * (i / steps))
-        view.repaint()
-    if during is not None:
-        during()
-    QTest.mouseRelease(view, LEFT, modifier, end)
+    """A drag between two world points, as the mouse moves over the view."""
+    drag_pixels(view, px(view, start), px(view, end), modifier, steps, during)
 
 
 def click(view, point, modifier=NONE) -> None:
@@ -95,15 +82,7 @@ def perform(path: Path, script: str, capsys) -> dict:
 @pytest.mark.shared
 def test_suzanne_rigged_by_hand_in_the_window_talks(qtbot, shared_meshes, tmp_path, capsys):
     needs_gl()
-    window = MainWindow()
-    window.save_layout_on_close = False
-    window.offer_recovery_on_show = False
-    qtbot.addWidget(window)
-    window.resize(1600, 1000)
-    window.move(0, 0)
-    window.set_puppet(puppet_from_mesh(shared_meshes / "suzanne.obj"))
-    window.show()
-    qtbot.waitExposed(window)
+    window = studio_window(qtbot, puppet_from_mesh(shared_meshes / "suzanne.obj"))
     session, rig = window.session, window.session.puppet.rig
     stack, hub = session.undo_stack, scene_hub(session)
     front, side = scene_view(window, "front"), scene_view(window, "side")
@@ -297,15 +276,7 @@ def test_a_box_rig_made_in_the_window_performs_under_the_glove(qtbot, tmp_path, 
     from conftest import PUPPETS
 
     needs_gl()
-    window = MainWindow()
-    window.save_layout_on_close = False
-    window.offer_recovery_on_show = False
-    qtbot.addWidget(window)
-    window.resize(1600, 1000)
-    window.move(0, 0)
-    window.set_puppet(puppet_from_mesh(PUPPETS / "frog.obj"))
-    window.show()
-    qtbot.waitExposed(window)
+    window = studio_window(qtbot, puppet_from_mesh(PUPPETS / "frog.obj"))
     session, rig = window.session, window.session.puppet.rig
     stack, hub = session.undo_stack, scene_hub(session)
     front, side = scene_view(window, "front"), scene_view(window, "side")

@@ -14,10 +14,10 @@ from PySide6.QtGui import QPainter
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QMessageBox
 from scene_support import needs_gl
+from window_support import studio_window
 
 from app.cli import main
 from app.model.io.documents import puppet_from_mesh
-from app.widgets.main_window import MainWindow
 
 # Suzanne's mouth corners, on the lips' front surface (front view: X right, Y up)
 CORNERS = (np.array([-2.74, 0.435, 4.78]), np.array([-2.25, 0.435, 4.78]))
@@ -38,15 +38,7 @@ def click(qtbot, widget, x: float, y: float) -> None:
 @pytest.mark.shared
 def test_two_clicks_and_accept_make_suzanne_talk(qtbot, shared_meshes, tmp_path, capsys):
     needs_gl()
-    window = MainWindow()
-    window.save_layout_on_close = False
-    window.offer_recovery_on_show = False
-    qtbot.addWidget(window)
-    window.resize(1600, 1000)
-    window.move(0, 0)
-    window.set_puppet(puppet_from_mesh(shared_meshes / "suzanne.obj"))
-    window.show()
-    qtbot.waitExposed(window)
+    window = studio_window(qtbot, puppet_from_mesh(shared_meshes / "suzanne.obj"))
     shots = []
 
     def shot(name: str, with_dialog: bool = True) -> None:
@@ -117,13 +109,7 @@ def test_cancel_leaves_the_puppet_as_it_was(qtbot, tmp_path):
     needs_gl()
     from conftest import PUPPETS
 
-    window = MainWindow()
-    window.save_layout_on_close = False
-    window.offer_recovery_on_show = False
-    qtbot.addWidget(window)
-    window.set_puppet(puppet_from_mesh(PUPPETS / "frog.obj"))
-    window.show()
-    qtbot.waitExposed(window)
+    window = studio_window(qtbot, puppet_from_mesh(PUPPETS / "frog.obj"))
     dialog = window.open_mouth_assistant()
     view = dialog.view
     qtbot.waitUntil(lambda: view.frames_rendered > 0, timeout=10000)

@@ -11,9 +11,9 @@ import math
 import numpy as np
 import pytest
 from conftest import PUPPETS
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
-from scene_support import close_session, needs_gl, show_view
+from scene_support import ALT, LEFT, NONE, SHIFT, close_session, drag, needs_gl, px, show_view
 
 from app.model.geometry import quat_to_matrix
 from app.model.io.documents import puppet_from_mesh
@@ -22,12 +22,6 @@ from app.widgets.scene.editor_viewport import scene_hub
 from app.widgets.session import EditMode, StudioSession
 
 pytestmark = pytest.mark.gl
-
-LEFT = Qt.MouseButton.LeftButton
-SHIFT = Qt.KeyboardModifier.ShiftModifier
-ALT = Qt.KeyboardModifier.AltModifier
-NONE = Qt.KeyboardModifier.NoModifier
-
 
 @pytest.fixture(autouse=True)
 def _gl(qapp) -> None:
@@ -51,23 +45,6 @@ def front(qtbot, session):
 @pytest.fixture
 def side(qtbot, session):
     return show_view(qtbot, session, "side")
-
-
-def px(view, point) -> QPoint:
-    x, y = view.pixel_of(np.asarray(point, dtype=np.float64))
-    return QPoint(round(x), round(y))
-
-
-def drag(view, start: QPoint, end: QPoint, modifier=NONE, steps: int = 6,
-         during=None) -> None:
-    """Press, move in steps (each painted), release: real mouse events on the widget."""
-    QTest.mousePress(view, LEFT, modifier, start)
-    for i in range(1, steps + 1):
-        QTest.mouseMove(view, start + (end - start) * (i / steps))
-        view.repaint()
-    if during is not None:
-        during()
-    QTest.mouseRelease(view, LEFT, modifier, end)
 
 
 def span_at(session, x: float, y: float) -> tuple[float, float]:

@@ -7,6 +7,7 @@ from conftest import PUPPETS
 from PySide6.QtWidgets import QMessageBox
 
 from app.model.io.puppet_xml import load_puppet
+from app.model.puppet import Puppet
 from app.widgets.main_window import MainWindow
 
 
@@ -17,3 +18,18 @@ def frog_window(qtbot, monkeypatch) -> MainWindow:
     qtbot.addWidget(main)
     main.set_puppet(load_puppet(PUPPETS / "frog.xml"))
     return main
+
+
+def studio_window(qtbot, puppet: Puppet) -> MainWindow:
+    """The studio shown at 1600x1000 in the screen's corner on ``puppet``, as a user sees it,
+    with no layout saved on close and no recovery offered."""
+    window = MainWindow()
+    window.save_layout_on_close = False
+    window.offer_recovery_on_show = False
+    qtbot.addWidget(window)
+    window.resize(1600, 1000)
+    window.move(0, 0)
+    window.set_puppet(puppet)
+    window.show()
+    qtbot.waitExposed(window)
+    return window
