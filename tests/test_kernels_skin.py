@@ -1,4 +1,5 @@
-"""numba kernels of the skin agree with their numpy references to 1e-9."""
+"""numba kernels of the skin agree with their numpy references: to 1e-9 in float64, XPBD's
+float32 sub-steps (the default) to their rounding of a frame's motion."""
 
 from __future__ import annotations
 
@@ -37,19 +38,24 @@ def test_lbs_matches_reference():
                                            (SkinSolver.EULER, ConstraintMethod.SPRINGS),
                                            (SkinSolver.EULER, ConstraintMethod.CIRCUMSTANCE),
                                            (SkinSolver.VERLET, ConstraintMethod.SPRINGS)])
-def test_frame_kernels_match_reference(solver, method):
+@pytest.mark.parametrize("precision", [np.float32, np.float64])
+def test_frame_kernels_match_reference(solver, method, precision):
     verts, faces = _grid()
     params = SkinParameters(solver=solver, constraint_method=method, substeps=6,
                             apply_gravity=True, gravity=0.05, compliance=1e-4)
     skin = build_puppet_skin(verts, faces, np.tile([0, 0, 0.05], (len(verts), 1)), params)
+    skin.system.set_precision(precision)
     twin = skin.system.copy()
     rng = np.random.default_rng(1)
     for _ in range(3):
         targets = skin.system.anchor_target + rng.normal(0, 0.05, skin.system.anchor_target.shape)
         step_frame(skin.system, targets, params, backend="numba")
         step_frame(twin, targets, params, backend="numpy")
-    assert np.abs(skin.system.pos - twin.pos).max() < 1e-9
-    assert np.abs(skin.system.vel - twin.vel).max() < 1e-9
+    # float32 touches XPBD only; the anchors jump 0.05 a frame here
+    single = precision is np.float32 and solver is SkinSolver.XPBD
+    tol_pos, tol_vel = (1e-6, 1e-3) if single else (1e-9, 1e-9)
+    assert np.abs(skin.system.pos - twin.pos).max() < tol_pos
+    assert np.abs(skin.system.vel - twin.vel).max() < tol_vel
     assert np.abs(skin.system.pos - skin.system.prev).max() > 1e-4  # it really moved
 
 
@@ -92,14 +98,18 @@ def test_frame_kernels_with_lip_collision_match_reference():
     t[1:3, 1:3] = [[c, -s], [s, c]]
     pivot = np.array([0.0, 0.95, -0.14])
     t[:3, 3] = pivot - t[:3, :3] @ pivot
-    for solver in (SkinSolver.XPBD, SkinSolver.EULER):
+    for solver, precision, tol in ((SkinSolver.XPBD, np.float32, 1e-7),
+                                   (SkinSolver.XPBD, np.float64, 1e-9),
+                                   (SkinSolver.EULER, np.float32, 1e-9)):
         params = SkinParameters(solver=solver, substeps=4)
         a = build_pipeline(puppet, params)
+        a.skin.system.set_precision(precision)
         b = build_pipeline(puppet, params, backend="numpy")
         for _ in range(2):
             va = run_frame(a, np.array([3, 4, 5]), np.repeat(t[None], 3, 0))
             vb = run_frame(b, np.array([3, 4, 5]), np.repeat(t[None], 3, 0))
-        assert np.abs(va - vb).max() < 1e-9
+        assert np.abs(va - vb).max() < tol, (solver, precision)
+        assert np.abs(va - a.rest_vertices).max() > 1e-2  # the jaw opened
 
 
 def test_separating_surface_feet_kernel_matches_reference():

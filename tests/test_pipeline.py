@@ -43,21 +43,25 @@ def test_moving_the_jaw_moves_only_what_it_holds():
     assert moved[legs].max() < 0.05  # the chest's blend band ends at the legs' tops
 
 
-def test_numba_and_numpy_pipelines_agree():
+@pytest.mark.parametrize("precision,tolerance", [(np.float32, 2e-7), (np.float64, 1e-9)])
+def test_numba_and_numpy_pipelines_agree(precision, tolerance):
     puppet = load_puppet(FROG)
     a = build_pipeline(puppet, collision=False)
+    a.skin.system.set_precision(precision)
     b = build_pipeline(puppet, collision=False, backend="numpy")
     t = np.repeat(_lift(0.2)[None], 3, 0)
     for _ in range(2):
         va = run_frame(a, np.array([3, 4, 5]), t)
         vb = run_frame(b, np.array([3, 4, 5]), t)
-    assert np.abs(va - vb).max() < 1e-9
+    # float32 XPBD sub-steps (the default): to ~1e-7 of the frame's motion
+    assert np.abs(va - vb).max() < tolerance
+    assert np.abs(va - a.rest_vertices).max() > 1e-3  # it really moved
 
 
 def test_unknown_elements_are_ignored_and_mismatched_input_is_refused():
     pipe = build_pipeline(load_puppet(FROG), collision=False)
     verts = run_frame(pipe, np.array([99]), np.eye(4)[None])
-    assert np.abs(verts - pipe.rest_vertices).max() < 1e-12
+    assert np.abs(verts - pipe.rest_vertices).max() < 1e-8  # float32 sub-steps' rounding
     with pytest.raises(ValueError, match="element ids"):
         run_frame(pipe, np.array([3, 4]), np.eye(4)[None])
 

@@ -107,11 +107,15 @@ def test_same_inputs_give_identical_vertices():
     assert np.array_equal(runs[0], runs[1])
 
 
-def test_rest_pose_is_an_equilibrium():
+@pytest.mark.parametrize("precision,tolerance", [(np.float32, 1e-8), (np.float64, 1e-9)])
+def test_rest_pose_is_an_equilibrium(precision, tolerance):
     pipe = build_pipeline(load_puppet(FROG))
+    pipe.skin.system.set_precision(precision)
     for _ in range(10):
         verts = run_frame(pipe, np.zeros(0, np.int64), np.zeros((0, 4, 4)))
-    assert np.abs(verts - pipe.rest_vertices).max() < 1e-9
+    # float32 sub-steps: the rest lengths and the rest edges round apart by an ulp of an
+    # edge, which moves the hull by ~3e-9 (of a frog 2 units tall)
+    assert np.abs(verts - pipe.rest_vertices).max() < tolerance
 
 
 def test_the_skin_lags_behind_a_moving_rig():
@@ -160,7 +164,7 @@ def test_spring_layers_add_particles_after_the_base_and_refuse_bad_values():
     assert layered.skin.system.pos.shape[1] == plain.skin.system.pos.shape[1] + 2 * n
     assert np.array_equal(layered.skin.hull, plain.skin.hull)
     verts = run_frame(layered, np.zeros(0, np.int64), np.zeros((0, 4, 4)))
-    assert np.abs(verts - layered.rest_vertices).max() < 1e-9  # the rest pose still rests
+    assert np.abs(verts - layered.rest_vertices).max() < 1e-8  # the rest pose still rests
     with pytest.raises(ValueError, match="layer mass"):
         build_pipeline(puppet, collision=False, layers=(SpringLayer(mass=0.0),))
 

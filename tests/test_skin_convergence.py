@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from app.model.io.puppet_xml import load_puppet
 from app.model.skin_parameters import SkinParameters
@@ -24,11 +25,13 @@ def _jaw(angle: float) -> np.ndarray:
     return np.repeat(t[None], 3, axis=0)
 
 
-def _offsets(compliance: float, collision: bool, frames: int = 40) -> np.ndarray:
+def _offsets(compliance: float, collision: bool, frames: int = 40,
+             precision: type = np.float32) -> np.ndarray:
     """(frames, n) distance of every hull vertex to its inner mass point's target while the
     jaw talks (0.3 rad amplitude)."""
     puppet = load_puppet(FROG)
     pipe = build_pipeline(puppet, SkinParameters(compliance=compliance), collision=collision)
+    pipe.skin.system.set_precision(precision)
     out = []
     for f in range(frames):
         verts = run_frame(pipe, JAW, _jaw(0.3 * np.sin(0.15 * f)))
@@ -46,6 +49,8 @@ def test_lower_compliance_follows_the_rig_more_closely_monotonically():
     assert means[0] > 2.0 * means[-1], means
 
 
-def test_compliance_zero_puts_the_hull_exactly_on_the_rig():
-    offsets = _offsets(0.0, collision=False, frames=10)
-    assert offsets.max() < 1e-12
+@pytest.mark.parametrize("precision,tolerance", [(np.float32, 1e-8), (np.float64, 1e-12)])
+def test_compliance_zero_puts_the_hull_exactly_on_the_rig(precision, tolerance):
+    # float32 sub-steps (the default) to their rounding of the frame's motion
+    offsets = _offsets(0.0, collision=False, frames=10, precision=precision)
+    assert offsets.max() < tolerance

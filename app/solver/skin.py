@@ -63,6 +63,9 @@ STRUCTURAL_SOFTNESS = 10.0  # hull-edge springs are this much more compliant tha
 # default look is unchanged and a stiffer attachment does not stiffen the edges against it
 STRUCTURAL_COMPLIANCE_FLOOR = 1e-5
 BACKENDS = ("numba", "numpy")
+# XPBD's sub-steps run in float32 (issue 13: 20k springs at <= 6.5 ns a spring and sub-step);
+# SpringSystem.set_precision(np.float64) gives the numpy reference's arithmetic instead
+XPBD_PRECISION = np.float32
 
 
 @njit(cache=True)
@@ -194,6 +197,21 @@ class SpringSystem:
     # (1,) Gershgorin bound of the mass-weighted stiffness (and damping) matrix per unit spring
     # constant: the fastest the free particles can oscillate (< 0: not worked out yet)
     unit_rate: np.ndarray = field(default_factory=lambda: np.full(1, -1.0))
+    # XPBD's packed state (see skin_kernels.xpbd_frame_kernel): slot p holds particle
+    # order[p] (the moving particles first, ascending, then the kinematic ones); slot_of is
+    # the inverse; springs by slot, their rest length and step factors, end masses, the
+    # damping factors by slot, and the packed positions / previous positions. Its float type
+    # (float32 by default: XPBD_PRECISION) is the kernel's.
+    order: np.ndarray = None  # type: ignore[assignment]
+    slot_of: np.ndarray = None  # type: ignore[assignment]
+    anchor_slots: np.ndarray = None  # type: ignore[assignment]
+    packed_springs: np.ndarray = None  # type: ignore[assignment]  # (S, 2) uint32
+    # (S, 8): the ends' offset at the frame's start (3, then 0), rest, coef_a, coef_b, 0
+    packed_row: np.ndarray = None  # type: ignore[assignment]
+    packed_mass: np.ndarray = None  # type: ignore[assignment]  # (S, 2) inverse masses
+    packed_damp: np.ndarray = None  # type: ignore[assignment]  # (F,)
+    packed_x: np.ndarray = None  # type: ignore[assignment]  # (N, 4)
+    packed_prev: np.ndarray = None  # type: ignore[assignment]  # (F, 4)
 
     def __post_init__(self) -> None:
         n = self.pos.shape[1]
@@ -201,6 +219,40 @@ class SpringSystem:
             self.damping = np.full(n, -1.0)
         if self.damp is None:
             self.damp = np.ones(n)
+        if self.order is None:
+            self.order = np.concatenate([np.flatnonzero(self.inv_mass > 0),
+                                         np.flatnonzero(self.inv_mass <= 0)]).astype(np.uint32)
+            self.slot_of = np.empty(n, np.uint32)
+            self.slot_of[self.order] = np.arange(n, dtype=np.uint32)
+            self.anchor_slots = self.slot_of[self.anchors]
+            self.packed_springs = np.ascontiguousarray(
+                np.column_stack([self.slot_of[self.spring_i], self.slot_of[self.spring_j]]),
+                np.uint32)
+        if self.packed_x is None:
+            self.set_precision(XPBD_PRECISION)
+
+    @property
+    def precision(self) -> np.dtype:
+        """The float type XPBD's sub-steps run in (the state between frames is float64)."""
+        return self.packed_x.dtype
+
+    def set_precision(self, dtype: type | np.dtype) -> None:
+        """Run XPBD's sub-steps in float32 (fast; positions to ~1e-7 of their size) or
+        float64 (the numpy reference's arithmetic, to rounding)."""
+        dtype = np.dtype(dtype)
+        if dtype not in (np.float32, np.float64):
+            raise ValueError(f"XPBD runs in float32 or float64, not {dtype}")
+        n, s, f = self.pos.shape[1], self.spring_count, len(self.free)
+        self.packed_row = np.zeros((s, 8), dtype)
+        self.packed_row[:, 4] = self.rest
+        self.packed_mass = np.ascontiguousarray(
+            np.column_stack([self.inv_mass[self.spring_i], self.inv_mass[self.spring_j]]),
+            dtype)
+        self.packed_damp = np.ones(f, dtype)
+        self.packed_x = np.zeros((n, 4), dtype)
+        self.packed_prev = np.zeros((f, 4), dtype)
+        self.coef_h[0] = 0.0  # step factors and damping are worked out again, in this type
+        self.damp_key[:] = -1.0
 
     def stiffness_rate(self) -> float:
         """An upper bound of the largest eigenvalue of M^-1/2 K M^-1/2 for spring constant 1:
@@ -245,8 +297,11 @@ class SpringSystem:
                 si[last], sj[last], inv_mass[si[last]] > 0, inv_mass[sj[last]] > 0)
         # within a colour no two springs share a moving particle, so their order there does
         # not change the sweep's result: zero-rest springs first (they skip the sqrt), then by
-        # particle for memory locality
-        order = np.lexsort((np.minimum(si, sj), rest > 0, colour))
+        # packed slot (moving particles first, see __post_init__) for memory locality
+        slot = np.empty(len(inv_mass), np.int64)
+        slot[np.concatenate([np.flatnonzero(inv_mass > 0), np.flatnonzero(inv_mass <= 0)])] = (
+            np.arange(len(inv_mass)))
+        order = np.lexsort((np.minimum(slot[si], slot[sj]), rest > 0, colour))
         colour_ids = np.arange(colour.max(initial=-1) + 2)
         offsets = np.searchsorted(colour[order], colour_ids)
         zero_ends = offsets[:-1] + np.bincount(colour[rest == 0], minlength=len(colour_ids) - 1)
@@ -278,6 +333,8 @@ class SpringSystem:
         if self.coef_h[0] != h:
             K.xpbd_coefficients(self.inv_mass[self.spring_i], self.inv_mass[self.spring_j],
                                 self.compliance, h, self.coef_a, self.coef_b)
+            self.packed_row[:, 5] = self.coef_a
+            self.packed_row[:, 6] = self.coef_b
             self.coef_h[0] = h
         return self.coef_a, self.coef_b
 
@@ -286,6 +343,7 @@ class SpringSystem:
         if self.damp_key[0] != h or self.damp_key[1] != default:
             d = np.where(self.damping < 0.0, default, self.damping)
             self.damp[:] = (1.0 - d) ** (h / DAMPING_REFERENCE_S)
+            self.packed_damp[:] = self.damp[self.order[:len(self.packed_damp)]]
             self.damp_key[:] = (h, default)
         return self.damp
 
@@ -412,12 +470,21 @@ def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinPar
         h = 1.0 / (params.simulation_rate_hz * substeps)
         damp = system.damping_factors(h, params.spring_velocity_damping)
         if backend == "numba":
-            coef_a, coef_b = system.xpbd_coefficients(h)
-            K.xpbd_frame_kernel(system.pos, system.prev, system.vel, system.inv_mass,
-                                system.free, system.anchors, a0, a1, system.spring_i,
-                                system.spring_j, system.rest, coef_a, coef_b, system.zero_ends,
-                                system.color_offsets, substeps, h, g[0], g[1], g[2], damp,
-                                params.use_constraints, lo, hi, *surface)
+            system.xpbd_coefficients(h)
+            col = surface
+            if len(col[0]):
+                col = (system.slot_of[col[0]], *col[1:])
+            else:
+                col = (np.zeros(0, np.uint32), *col[1:])
+            consts = np.array([h, 1.0 / h, g[0] * h, g[1] * h, g[2] * h, lo, hi, 1e-24, 1.0],
+                              dtype=system.precision)
+            K.xpbd_frame_kernel(system.pos, system.prev, system.vel, system.order,
+                                len(system.free), system.anchors, system.anchor_slots, a0, a1,
+                                system.spring_i, system.spring_j, system.packed_springs,
+                                system.packed_row, system.packed_mass,
+                                system.zero_ends, system.color_offsets, substeps, h, consts,
+                                damp, system.packed_damp, params.use_constraints, *col,
+                                system.packed_x, system.packed_prev)
         else:
             R.xpbd_frame(system.pos, system.prev, system.vel, system.inv_mass, system.anchors,
                          a0, a1, system.spring_i, system.spring_j, system.rest,

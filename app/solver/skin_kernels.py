@@ -3,10 +3,12 @@ one whole frame of XPBD or explicit (Euler / Verlet) spring-mass sub-steps, and 
 collision projection onto a separating surface.
 
 Data layout: structure of arrays, float64, positions as (3, N) so x, y and z are each
-contiguous. Kernels never allocate: every scratch buffer is passed in. Every loop runs in a
-fixed order (springs sorted by colour, particles by index), so the same input gives the same
-bits. Each kernel has a plain numpy twin in :mod:`app.solver.skin_reference` that the tests
-compare against.
+contiguous. XPBD's sub-steps run on a packed copy of the state instead (one particle's x, y,
+z, 0 in one 16-byte row, float32 by default, holding offsets from the frame's starting
+positions: see :func:`xpbd_frame_kernel`). Kernels never allocate: every scratch buffer is
+passed in. Every loop runs in a fixed order (springs sorted by colour, particles by index),
+so the same input gives the same bits. Each kernel has a plain numpy twin in
+:mod:`app.solver.skin_reference` that the tests compare against.
 """
 
 from __future__ import annotations
@@ -14,12 +16,18 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
+
+# fused multiply-add only: no reassociation, no assumptions about NaN (a diverged frame must
+# stay visibly non-finite for the pipeline's recovery), the same bits every run
+CONTRACT = {"contract"}
 
 # ---------------------------------------------------------------------------------- skinning
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def lbs_kernel(rest: np.ndarray, idx: np.ndarray, w: np.ndarray, mats: np.ndarray,
                out: np.ndarray) -> None:
     """out[:, v] = sum_k w[v, k] * mats[idx[v, k]] @ (rest[:, v], 1)  (linear blend skinning).
@@ -53,7 +61,7 @@ def lbs_kernel(rest: np.ndarray, idx: np.ndarray, w: np.ndarray, mats: np.ndarra
 # ---------------------------------------------------------------------------------- helpers
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _set_anchors(pos, vel, anchors, a0, a1, t, inv_span):
     """Kinematic inner mass points: linear path from last frame's target to this frame's, so
     the rig's motion reaches the skin spread evenly over the sub-steps."""
@@ -64,7 +72,7 @@ def _set_anchors(pos, vel, anchors, a0, a1, t, inv_span):
             vel[c, p] = (a1[c, a] - a0[c, a]) * inv_span
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _project_limits(pos, inv_mass, si, sj, rest, lo, hi):
     """"Use circumstance": move both ends so every spring length lies in [lo, hi] * rest."""
     for k in range(si.shape[0]):
@@ -98,7 +106,7 @@ def _project_limits(pos, inv_mass, si, sj, rest, lo, hi):
         pos[2, j] += wj * s * dz
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def separate_kernel(pos, vel, inv_mass, queries, sign, margins, f0, f1, n0, n1, t,
                     fix_velocity):
     """Lip collision (THESIS §6.2.2) against the separating surface between the jaws: query q
@@ -141,7 +149,7 @@ def separate_kernel(pos, vel, inv_mass, queries, sign, margins, f0, f1, n0, n1, 
                 vel[2, p] -= vn * nz
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def surface_feet_kernel(anchor_targets, node_idx, node_w, node_off, tris, q_tri, q_bary,
                         nodes, normals, foot, n_out):
     """The separating surface carried by ``anchor_targets`` (3, A): its nodes (a fixed blend
@@ -197,7 +205,7 @@ def surface_feet_kernel(anchor_targets, node_idx, node_w, node_off, tris, q_tri,
 # ---------------------------------------------------------------------------------- XPBD
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def xpbd_coefficients(wi, wj, compliance, h, coef_a, coef_b):
     """Per-spring XPBD step factors for sub-step length h: coef_a = wi / (wi + wj + alpha/h^2)
     and coef_b likewise for j (Macklin et al. 2016, eq. 18 with lambda reset per sub-step).
@@ -213,11 +221,11 @@ def xpbd_coefficients(wi, wj, compliance, h, coef_a, coef_b):
             coef_b[k] = wj[k] / d
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _limit_factor(length, f, rest_k, wsum, lo, hi):
     """Extra step (times d) that brings a spring whose length after its XPBD step is
     length * f back into [lo, hi] * rest ("use circumstance"), divided by the mass sum's
-    share; 0 when it is within them."""
+    share; 0 when it is within them. In the arguments' float type (0 is written f - f)."""
     new_len = length * f
     lmax = hi * rest_k
     lmin = lo * rest_k
@@ -226,163 +234,316 @@ def _limit_factor(length, f, rest_k, wsum, lo, hi):
     elif new_len < lmin:
         target = lmin
     else:
-        return 0.0
+        return f - f
     if wsum == 0.0 or new_len < 1e-12:
-        return 0.0
+        return f - f
     return (new_len - target) / (wsum * new_len) * f
 
 
-@njit(cache=True)
-def xpbd_sweep(pos, inv_mass, si, sj, rest, coef_a, coef_b, zero_ends, color_offsets,
-               use_limits, lo, hi):
-    """One Gauss-Seidel sweep over the springs, colour by colour. Each colour starts with its
-    zero-rest-length springs (the bone springs), whose correction needs no length at all:
-    C = |d|, grad C = d / |d|, so the step is coef * d, with no sqrt and no division.
+def _row_vectors(context, builder, signature, args):
+    """IR helpers for the spring intrinsics: 4-lane vector pointers to particle rows of the
+    packed positions (P, 4) and to the two halves of a spring row (S, 8)."""
+    x_arr = context.make_array(signature.args[0])(context, builder, args[0])
+    r_arr = context.make_array(signature.args[1])(context, builder, args[1])
+    ft = context.get_value_type(signature.args[0].dtype)
+    v4 = ir.VectorType(ft, 4)
+    i64 = ir.IntType(64)
 
-    With ``use_limits`` each spring's length is also kept in [lo, hi] * rest right after its
-    own step (a step moves both ends along d, so the new length is length * f and needs no
-    second sqrt); the check is chosen per loop, not per spring."""
+    def row(data, index, width):
+        if index.type.width < 64:
+            index = builder.zext(index, i64)
+        ptr = builder.gep(data, [builder.mul(index, ir.Constant(i64, width))], inbounds=True)
+        return builder.bitcast(ptr, v4.as_pointer())
+
+    def lane(v, n):
+        return builder.extract_element(v, ir.Constant(ir.IntType(32), n))
+
+    def splat(value):
+        one = builder.insert_element(ir.Constant(v4, ir.Undefined), value,
+                                     ir.Constant(ir.IntType(32), 0))
+        return builder.shuffle_vector(one, ir.Constant(v4, ir.Undefined),
+                                      ir.Constant(ir.VectorType(ir.IntType(32), 4), [0] * 4))
+
+    k, i, j = args[2], args[3], args[4]
+    pi, pj = row(x_arr.data, i, 4), row(x_arr.data, j, 4)
+    pe = row(r_arr.data, k, 8)
+    pc = builder.bitcast(builder.gep(builder.bitcast(pe, ft.as_pointer()),
+                                     [ir.Constant(i64, 4)], inbounds=True), v4.as_pointer())
+    align = 4 if isinstance(ft, ir.FloatType) else 8  # a float's: rows need not be aligned
+    xi, xj = builder.load(pi, align=align), builder.load(pj, align=align)
+    # d = x_i - x_j with the frame's starting offset of the spring's ends (lane 3 is 0)
+    d = builder.fadd(builder.fsub(xi, xj), builder.load(pe, align=align))
+    coef = builder.load(pc, align=align)  # rest, coef_a, coef_b, 0
+    return ft, lane, splat, pi, pj, xi, xj, d, coef, align
+
+
+def _store_step(builder, splat, pi, pj, xi, xj, d, a, b, align):
+    builder.store(builder.fsub(xi, builder.fmul(splat(a), d)), pi, align=align)
+    builder.store(builder.fadd(xj, builder.fmul(splat(b), d)), pj, align=align)
+
+
+@intrinsic
+def _zero_spring(typingctx, x, row, k, i, j):
+    """A zero-rest-length spring's XPBD step (see :func:`xpbd_sweep`), both particle rows
+    loaded and stored as one 4-lane vector each."""
+    sig = types.void(x, row, k, i, j)
+
+    def codegen(context, builder, signature, args):
+        ft, lane, splat, pi, pj, xi, xj, d, coef, align = _row_vectors(context, builder,
+                                                                       signature, args)
+        _store_step(builder, splat, pi, pj, xi, xj, d, lane(coef, 1), lane(coef, 2), align)
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+@intrinsic
+def _rest_spring(typingctx, x, row, k, i, j, tiny, lo, hi, check):
+    """A spring's XPBD step with its length (see :func:`xpbd_sweep`) as 4-lane vectors.
+    Coincident ends (squared length < tiny) take no step. With ``check`` the step is not
+    taken and False returned when it would leave [lo, hi] * rest: the caller's scalar
+    limit path then does it."""
+    sig = types.boolean(x, row, k, i, j, tiny, lo, hi, check)
+
+    def codegen(context, builder, signature, args):
+        ft, lane, splat, pi, pj, xi, xj, d, coef, align = _row_vectors(context, builder,
+                                                                       signature, args)
+        tiny_v, lo_v, hi_v, check_v = args[5], args[6], args[7], args[8]
+        sq = builder.fmul(d, d)
+        l2 = builder.fadd(builder.fadd(lane(sq, 0), lane(sq, 1)), lane(sq, 2))
+        length = builder.call(builder.module.declare_intrinsic("llvm.sqrt", [ft]), [l2])
+        rest = lane(coef, 0)
+        s_ = builder.fdiv(builder.fsub(length, rest), length)
+        s_ = builder.select(builder.fcmp_ordered("<", l2, tiny_v), ir.Constant(ft, 0.0), s_)
+        a = builder.fmul(lane(coef, 1), s_)
+        b = builder.fmul(lane(coef, 2), s_)
+        new_len = builder.fmul(length, builder.fsub(ir.Constant(ft, 1.0), builder.fadd(a, b)))
+        out = builder.or_(builder.fcmp_ordered(">", new_len, builder.fmul(hi_v, rest)),
+                          builder.fcmp_ordered("<", new_len, builder.fmul(lo_v, rest)))
+        out = builder.and_(builder.and_(out, check_v),
+                           builder.fcmp_ordered(">=", l2, tiny_v))
+        with builder.if_then(builder.not_(out), likely=True):
+            _store_step(builder, splat, pi, pj, xi, xj, d, a, b, align)
+        return builder.not_(out)
+
+    return sig, codegen
+
+
+@njit(cache=True, nogil=True, fastmath=CONTRACT)
+def _limited_spring(x, row, wij, k, i, j, tiny, one, lo, hi):
+    """The scalar step of a spring whose XPBD step would leave [lo, hi] * rest: the step
+    plus the limit's ("use circumstance"), one move along d (so the new length is length * f
+    and needs no second sqrt)."""
+    dx = x[i, 0] - x[j, 0] + row[k, 0]
+    dy = x[i, 1] - x[j, 1] + row[k, 1]
+    dz = x[i, 2] - x[j, 2] + row[k, 2]
+    l2 = dx * dx + dy * dy + dz * dz
+    if l2 < tiny:
+        return
+    length = math.sqrt(l2)
+    rest_k = row[k, 4]
+    s_ = (length - rest_k) / length
+    a = row[k, 5] * s_
+    b = row[k, 6] * s_
+    f = one - (a + b)
+    wi = wij[k, 0]
+    wj = wij[k, 1]
+    s2 = _limit_factor(length, f, rest_k, wi + wj, lo, hi)
+    a += wi * s2
+    b += wj * s2
+    x[i, 0] -= a * dx
+    x[i, 1] -= a * dy
+    x[i, 2] -= a * dz
+    x[j, 0] += b * dx
+    x[j, 1] += b * dy
+    x[j, 2] += b * dz
+
+
+@njit(cache=True, nogil=True, fastmath=CONTRACT)
+def xpbd_sweep(x, ij, row, wij, zero_ends, color_offsets, use_limits, lo, hi, tiny, one):
+    """One Gauss-Seidel sweep over the springs, colour by colour, on the packed offsets ``x``
+    (P, 4) (see :func:`xpbd_frame_kernel`). Each colour starts with its zero-rest-length
+    springs (the bone springs), whose correction needs no length at all: C = |d|,
+    grad C = d / |d|, so the step is coef * d, with no sqrt and no division.
+
+    ``ij`` (S, 2) are the springs' packed particle slots; ``row`` (S, 8) per spring: the
+    offset between its ends at the frame's start (3 + a 0), its rest length, its XPBD step
+    factors (:func:`xpbd_coefficients`) and a 0; ``wij`` (S, 2) the inverse masses of its ends
+    (read only when a length limit engages). With ``use_limits`` each spring's length is
+    also kept in [lo, hi] * rest right after its own step.
+
+    A spring loads and stores each end as one 4-lane vector (two loads and two stores
+    instead of six each): on this machine the loads in flight, not the sqrt, bound the
+    sweep. The loop counters are unsigned and the slots uint32, so numba drops the
+    negative-index wrap-around."""
     for c in range(color_offsets.shape[0] - 1):
-        for k in range(color_offsets[c], zero_ends[c]):
-            i = si[k]
-            j = sj[k]
-            dx = pos[0, i] - pos[0, j]
-            dy = pos[1, i] - pos[1, j]
-            dz = pos[2, i] - pos[2, j]
-            a = coef_a[k]
-            b = coef_b[k]
-            pos[0, i] -= a * dx
-            pos[1, i] -= a * dy
-            pos[2, i] -= a * dz
-            pos[0, j] += b * dx
-            pos[1, j] += b * dy
-            pos[2, j] += b * dz
+        k0 = np.uint64(color_offsets[c])
+        k1 = np.uint64(zero_ends[c])
+        k2 = np.uint64(color_offsets[c + 1])
+        for k in range(k0, k1):
+            _zero_spring(x, row, k, ij[k, 0], ij[k, 1])
         if use_limits:
-            for k in range(zero_ends[c], color_offsets[c + 1]):
-                i = si[k]
-                j = sj[k]
-                dx = pos[0, i] - pos[0, j]
-                dy = pos[1, i] - pos[1, j]
-                dz = pos[2, i] - pos[2, j]
-                length = math.sqrt(dx * dx + dy * dy + dz * dz)
-                if length < 1e-12:  # coincident ends: no direction to push along
-                    continue
-                s_ = (length - rest[k]) / length
-                a = coef_a[k] * s_
-                b = coef_b[k] * s_
-                f = 1.0 - (a + b)  # the new length over the old
-                new_len = length * f
-                if new_len > hi * rest[k] or new_len < lo * rest[k]:  # rare: read masses
-                    wi = inv_mass[i]
-                    wj = inv_mass[j]
-                    s2 = _limit_factor(length, f, rest[k], wi + wj, lo, hi)
-                    a += wi * s2
-                    b += wj * s2
-                pos[0, i] -= a * dx
-                pos[1, i] -= a * dy
-                pos[2, i] -= a * dz
-                pos[0, j] += b * dx
-                pos[1, j] += b * dy
-                pos[2, j] += b * dz
+            for k in range(k1, k2):
+                i = ij[k, 0]
+                j = ij[k, 1]
+                if not _rest_spring(x, row, k, i, j, tiny, lo, hi, True):  # rare
+                    _limited_spring(x, row, wij, k, i, j, tiny, one, lo, hi)
         else:
-            for k in range(zero_ends[c], color_offsets[c + 1]):
-                i = si[k]
-                j = sj[k]
-                dx = pos[0, i] - pos[0, j]
-                dy = pos[1, i] - pos[1, j]
-                dz = pos[2, i] - pos[2, j]
-                length = math.sqrt(dx * dx + dy * dy + dz * dz)
-                if length < 1e-12:  # coincident ends: no direction to push along
-                    continue
-                s_ = (length - rest[k]) / length  # -dlambda / (w length), masses in coef
-                a = coef_a[k] * s_
-                b = coef_b[k] * s_
-                pos[0, i] -= a * dx
-                pos[1, i] -= a * dy
-                pos[2, i] -= a * dz
-                pos[0, j] += b * dx
-                pos[1, j] += b * dy
-                pos[2, j] += b * dz
+            for k in range(k1, k2):
+                _rest_spring(x, row, k, ij[k, 0], ij[k, 1], tiny, lo, hi, False)
 
 
-@njit(cache=True)
-def xpbd_frame_kernel(pos, prev, vel, inv_mass, free, anchors, a0, a1, si, sj, rest,
-                      coef_a, coef_b, zero_ends, color_offsets, substeps, h, gx, gy, gz, damp,
-                      use_limits, lo, hi,
-                      col_queries, col_sign, col_margins, col_f0, col_f1, col_n0, col_n1):
+@njit(cache=True, nogil=True)
+def _separate_packed(x, pos, order, n_free, slots, sign, margins, f0, f1, n0, n1, t):
+    """``separate_kernel`` on the packed offsets (slots instead of particles, positions
+    ``pos`` (3, N) + offset, no velocity fix: XPBD takes its velocity from the move). Foot,
+    normal and depth in float64."""
+    for q in range(slots.shape[0]):
+        p = slots[q]
+        if p >= n_free:  # kinematic: never pushed
+            continue
+        o = order[p]
+        nx = n0[0, q] + (n1[0, q] - n0[0, q]) * t
+        ny = n0[1, q] + (n1[1, q] - n0[1, q]) * t
+        nz = n0[2, q] + (n1[2, q] - n0[2, q]) * t
+        nl = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if nl < 1e-300:
+            continue
+        sg = sign[q] / nl
+        nx *= sg
+        ny *= sg
+        nz *= sg
+        fx = f0[0, q] + (f1[0, q] - f0[0, q]) * t
+        fy = f0[1, q] + (f1[1, q] - f0[1, q]) * t
+        fz = f0[2, q] + (f1[2, q] - f0[2, q]) * t
+        d = ((pos[0, o] + x[p, 0] - fx) * nx + (pos[1, o] + x[p, 1] - fy) * ny
+             + (pos[2, o] + x[p, 2] - fz) * nz)
+        if d >= margins[q]:
+            continue
+        push = margins[q] - d
+        x[p, 0] += push * nx
+        x[p, 1] += push * ny
+        x[p, 2] += push * nz
+
+
+@njit(cache=True, nogil=True, fastmath=CONTRACT)
+def xpbd_frame_kernel(pos, prev, vel, order, n_free, anchors, anchor_slots, a0, a1, si, sj,
+                      ij, row, wij, zero_ends, color_offsets, substeps, h, consts, damp,
+                      damp_packed, use_limits, col_slots, col_sign, col_margins, col_f0,
+                      col_f1, col_n0, col_n1, x, xp):
     """One display frame of XPBD (Macklin et al. 2016, small-steps variant): ``substeps``
     sub-steps of length h, each: predict, one Gauss-Seidel sweep over the springs (sorted by
-    colour) with the compliance term alpha / h^2 folded into ``coef_a`` / ``coef_b``
+    colour) with the compliance term alpha / h^2 folded into the step factors
     (:func:`xpbd_coefficients`) and the optional length limits applied spring by spring,
-    lip collision (separating surface),
-    velocity from the position change times the particle's damping factor ``damp`` (N,).
+    lip collision (separating surface), velocity from the position change times the
+    particle's damping factor.
+
+    The sub-steps run on a **packed** copy of the state: ``x`` (P, 4) / ``xp`` (F, 4) hold
+    each particle's offset from its position at the frame's start (``pos``, float64, left
+    as it is until the end) now and one sub-step ago, in the dtype of ``x``, ``row`` and
+    ``consts`` (float32 normally). Slot p holds particle ``order[p]``, the ``n_free``
+    moving particles first, so one particle's x, y, z share a cache line and the predict
+    pass is a plain run over the first F slots. Offsets, not positions: a sub-step's moves
+    (g h^2 is 4e-5 at 16 sub-steps) are small beside the puppet's coordinates, and float32
+    positions lost them (a hanging chain at y = 10 did not sag at all); an offset keeps
+    them to ~1e-7 of the frame's motion. Each spring's end-to-end vector at the frame's start
+    is worked out once in float64 (``row[:, :3]`` from ``si`` / ``sj``).
+
+    The frame ends by writing ``pos``, ``prev`` and ``vel`` (float64: start + offset; the
+    velocity from the offsets, ``damp`` (N,) float64); the anchors end exactly on ``a1``.
+    ``consts`` = (h, 1 / h, g_x h, g_y h, g_z h, lo, hi, tiny, 1) in x's dtype,
+    ``damp_packed`` (F,) the damping factors by slot.
 
     The velocity update of one sub-step and the prediction of the next are one pass over the
-    ``free`` particles (same arithmetic, same order as doing them apart), so positions are
-    read once per sub-step; the anchors' velocity is the same in every sub-step and set once."""
+    free slots (same arithmetic, same order as doing them apart)."""
+    hh = consts[0]
+    inv_h = consts[1]
+    ghx = consts[2]
+    ghy = consts[3]
+    ghz = consts[4]
+    lo = consts[5]
+    hi = consts[6]
+    tiny = consts[7]
+    one = consts[8]
+    nf = np.uint64(n_free)
+    for k in range(np.uint64(si.shape[0])):
+        i = si[k]
+        j = sj[k]
+        row[k, 0] = pos[0, i] - pos[0, j]
+        row[k, 1] = pos[1, i] - pos[1, j]
+        row[k, 2] = pos[2, i] - pos[2, j]
+    x[:, :] = 0.0
+    for p in range(nf):
+        q = order[p]
+        xp[p, 0] = vel[0, q]
+        xp[p, 1] = vel[1, q]
+        xp[p, 2] = vel[2, q]
+    for s in range(substeps):
+        t = (s + 1.0) / substeps
+        for a in range(anchor_slots.shape[0]):
+            p = anchor_slots[a]
+            q = anchors[a]
+            x[p, 0] = a0[0, a] + (a1[0, a] - a0[0, a]) * t - pos[0, q]
+            x[p, 1] = a0[1, a] + (a1[1, a] - a0[1, a]) * t - pos[1, q]
+            x[p, 2] = a0[2, a] + (a1[2, a] - a0[2, a]) * t - pos[2, q]
+        if s == 0:  # xp holds the frame's starting velocity, x the zero offsets
+            for p in range(nf):
+                vx = xp[p, 0] + ghx
+                vy = xp[p, 1] + ghy
+                vz = xp[p, 2] + ghz
+                xp[p, 0] = x[p, 0]
+                xp[p, 1] = x[p, 1]
+                xp[p, 2] = x[p, 2]
+                x[p, 0] += vx * hh
+                x[p, 1] += vy * hh
+                x[p, 2] += vz * hh
+        else:
+            for p in range(nf):
+                px = x[p, 0]
+                py = x[p, 1]
+                pz = x[p, 2]
+                dm = damp_packed[p] * inv_h
+                vx = (px - xp[p, 0]) * dm + ghx
+                vy = (py - xp[p, 1]) * dm + ghy
+                vz = (pz - xp[p, 2]) * dm + ghz
+                xp[p, 0] = px
+                xp[p, 1] = py
+                xp[p, 2] = pz
+                x[p, 0] = px + vx * hh
+                x[p, 1] = py + vy * hh
+                x[p, 2] = pz + vz * hh
+        xpbd_sweep(x, ij, row, wij, zero_ends, color_offsets, use_limits, lo, hi, tiny, one)
+        _separate_packed(x, pos, order, n_free, col_slots, col_sign, col_margins, col_f0,
+                         col_f1, col_n0, col_n1, t)
+    inv_h64 = 1.0 / h
+    for p in range(nf):
+        q = order[p]
+        for c in range(3):
+            now = np.float64(x[p, c])
+            before = np.float64(xp[p, c])
+            start = pos[c, q]
+            pos[c, q] = start + now
+            prev[c, q] = start + before
+            vel[c, q] = (now - before) * inv_h64 * damp[q]
     inv_span = 1.0 / (substeps * h)
-    inv_h = 1.0 / h
-    ghx = gx * h
-    ghy = gy * h
-    ghz = gz * h
     for a in range(anchors.shape[0]):
         p = anchors[a]
         for c in range(3):
+            pos[c, p] = a0[c, a] + (a1[c, a] - a0[c, a]) * 1.0
             vel[c, p] = (a1[c, a] - a0[c, a]) * inv_span
-    for s in range(substeps):
-        t = (s + 1.0) / substeps
-        for a in range(anchors.shape[0]):
-            p = anchors[a]
-            for c in range(3):
-                pos[c, p] = a0[c, a] + (a1[c, a] - a0[c, a]) * t
-        if s == 0:
-            for q in range(free.shape[0]):
-                p = free[q]
-                x = pos[0, p]
-                y = pos[1, p]
-                z = pos[2, p]
-                prev[0, p] = x
-                prev[1, p] = y
-                prev[2, p] = z
-                pos[0, p] = x + (vel[0, p] + ghx) * h
-                pos[1, p] = y + (vel[1, p] + ghy) * h
-                pos[2, p] = z + (vel[2, p] + ghz) * h
-        else:
-            for q in range(free.shape[0]):
-                p = free[q]
-                x = pos[0, p]
-                y = pos[1, p]
-                z = pos[2, p]
-                vx = (x - prev[0, p]) * inv_h * damp[p] + ghx
-                vy = (y - prev[1, p]) * inv_h * damp[p] + ghy
-                vz = (z - prev[2, p]) * inv_h * damp[p] + ghz
-                prev[0, p] = x
-                prev[1, p] = y
-                prev[2, p] = z
-                pos[0, p] = x + vx * h
-                pos[1, p] = y + vy * h
-                pos[2, p] = z + vz * h
-        xpbd_sweep(pos, inv_mass, si, sj, rest, coef_a, coef_b, zero_ends, color_offsets,
-                   use_limits, lo, hi)
-        separate_kernel(pos, vel, inv_mass, col_queries, col_sign, col_margins, col_f0, col_f1,
-                        col_n0, col_n1, t, False)
-    for q in range(free.shape[0]):
-        p = free[q]
-        for c in range(3):
-            vel[c, p] = (pos[c, p] - prev[c, p]) * inv_h * damp[p]
 
 
 # ---------------------------------------------------------------------------------- explicit
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _verlet(pos, prev, p, c, a, dt):
     x = pos[c, p]
     pos[c, p] = 2.0 * x - prev[c, p] + a * dt * dt
     prev[c, p] = x
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def spring_forces_kernel(pos, vel, si, sj, rest, k_spring, c_damp, limit_springs, lo, hi,
                          k_limit, force):
     """Hooke springs with damping along the spring (THESIS §7: spring constant, spring velocity
@@ -416,7 +577,7 @@ def spring_forces_kernel(pos, vel, si, sj, rest, k_spring, c_damp, limit_springs
         force[2, j] -= f * uz
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def explicit_frame_kernel(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, substeps,
                           dt, gx, gy, gz, k_spring, c_damp, verlet, limit_springs,
                           project_limits, loops, lo, hi, k_limit, force,
