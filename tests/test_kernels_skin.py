@@ -130,3 +130,13 @@ def test_separating_surface_feet_kernel_matches_reference():
     assert np.abs(fa - fb).max() < 1e-9
     assert np.abs(na - nb).max() < 1e-9
     assert np.allclose(np.linalg.norm(na, axis=0), 1.0)
+
+
+def test_max_offset_matches_numpy_and_sees_nan():
+    rng = np.random.default_rng(4)
+    pos = rng.normal(0, 3.0, (3, 500))
+    centre = rng.normal(0, 1.0, 3)
+    assert K.max_offset(pos, centre) == np.abs(pos - centre[:, None]).max()
+    pos[1, 250] = np.nan  # a diverged particle must fail the blow-up test's "<="
+    assert not K.max_offset(pos, centre) <= 1e300
+    assert K.max_offset(np.zeros((3, 0)), centre) == 0.0

@@ -126,7 +126,7 @@ def _keep_or_restore(pipe: SkinPipeline) -> None:
     (NaN fails the comparison too) is replaced by it, so no frame ever shows NaN."""
     system = pipe.skin.system
     state = _state(system)
-    if np.abs(system.pos - pipe._rest_centre).max(initial=0.0) <= pipe._blown_up:
+    if K.max_offset(system.pos, pipe._rest_centre[:, 0]) <= pipe._blown_up:
         for keep, now in zip(pipe._good, state, strict=True):
             np.copyto(keep, now)
         pipe.recovered = False

@@ -476,7 +476,8 @@ def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinPar
                 col = (system.slot_of[col[0]], *col[1:])
             else:
                 col = (np.zeros(0, np.uint32), *col[1:])
-            consts = np.array([h, 1.0 / h, g[0] * h, g[1] * h, g[2] * h, lo, hi, 1e-24, 1.0],
+            gh = (g[0] * h, g[1] * h, g[2] * h)
+            consts = np.array([h, 1.0 / h, *gh, lo, hi, 1e-24, 1.0, *gh, 0.0],
                               dtype=system.precision)
             K.xpbd_frame_kernel(system.pos, system.prev, system.vel, system.order,
                                 len(system.free), system.anchors, system.anchor_slots, a0, a1,

@@ -329,6 +329,44 @@ def _rest_spring(typingctx, x, row, k, i, j, tiny, lo, hi, check):
     return sig, codegen
 
 
+@intrinsic
+def _predict_row(typingctx, x, xp, g, p, dm, hh):
+    """One free slot's velocity update and prediction as 4-lane vectors:
+    v = (x - xp) dm + g h;  xp = x;  x += v h  (``g`` (4,): g h, 0)."""
+    sig = types.void(x, xp, g, p, dm, hh)
+
+    def codegen(context, builder, signature, args):
+        ft = context.get_value_type(signature.args[0].dtype)
+        v4 = ir.VectorType(ft, 4)
+        i64 = ir.IntType(64)
+        align = 4 if isinstance(ft, ir.FloatType) else 8
+        index = args[3] if args[3].type.width == 64 else builder.zext(args[3], i64)
+        off = builder.mul(index, ir.Constant(i64, 4))
+
+        def at(arr_ty, value, offset):
+            arr = context.make_array(arr_ty)(context, builder, value)
+            return builder.bitcast(builder.gep(arr.data, [offset], inbounds=True),
+                                   v4.as_pointer())
+
+        px, pp = at(signature.args[0], args[0], off), at(signature.args[1], args[1], off)
+        gv = builder.load(at(signature.args[2], args[2], ir.Constant(i64, 0)), align=align)
+
+        def splat(value):
+            one = builder.insert_element(ir.Constant(v4, ir.Undefined), value,
+                                         ir.Constant(ir.IntType(32), 0))
+            return builder.shuffle_vector(one, ir.Constant(v4, ir.Undefined),
+                                          ir.Constant(ir.VectorType(ir.IntType(32), 4), [0] * 4))
+
+        now = builder.load(px, align=align)
+        before = builder.load(pp, align=align)
+        v = builder.fadd(builder.fmul(builder.fsub(now, before), splat(args[4])), gv)
+        builder.store(now, pp, align=align)
+        builder.store(builder.fadd(now, builder.fmul(v, splat(args[5]))), px, align=align)
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
 @njit(cache=True, nogil=True, fastmath=CONTRACT)
 def _limited_spring(x, row, wij, k, i, j, tiny, one, lo, hi):
     """The scalar step of a spring whose XPBD step would leave [lo, hi] * rest: the step
@@ -451,7 +489,8 @@ def xpbd_frame_kernel(pos, prev, vel, order, n_free, anchors, anchor_slots, a0, 
 
     The frame ends by writing ``pos``, ``prev`` and ``vel`` (float64: start + offset; the
     velocity from the offsets, ``damp`` (N,) float64); the anchors end exactly on ``a1``.
-    ``consts`` = (h, 1 / h, g_x h, g_y h, g_z h, lo, hi, tiny, 1) in x's dtype,
+    ``consts`` = (h, 1 / h, g_x h, g_y h, g_z h, lo, hi, tiny, 1, g_x h, g_y h, g_z h, 0)
+    in x's dtype,
     ``damp_packed`` (F,) the damping factors by slot.
 
     The velocity update of one sub-step and the prediction of the next are one pass over the
@@ -465,6 +504,7 @@ def xpbd_frame_kernel(pos, prev, vel, order, n_free, anchors, anchor_slots, a0, 
     hi = consts[6]
     tiny = consts[7]
     one = consts[8]
+    g4 = consts[9:13]  # g h, 0
     nf = np.uint64(n_free)
     for k in range(np.uint64(si.shape[0])):
         i = si[k]
@@ -499,19 +539,7 @@ def xpbd_frame_kernel(pos, prev, vel, order, n_free, anchors, anchor_slots, a0, 
                 x[p, 2] += vz * hh
         else:
             for p in range(nf):
-                px = x[p, 0]
-                py = x[p, 1]
-                pz = x[p, 2]
-                dm = damp_packed[p] * inv_h
-                vx = (px - xp[p, 0]) * dm + ghx
-                vy = (py - xp[p, 1]) * dm + ghy
-                vz = (pz - xp[p, 2]) * dm + ghz
-                xp[p, 0] = px
-                xp[p, 1] = py
-                xp[p, 2] = pz
-                x[p, 0] = px + vx * hh
-                x[p, 1] = py + vy * hh
-                x[p, 2] = pz + vz * hh
+                _predict_row(x, xp, g4, p, damp_packed[p] * inv_h, hh)
         xpbd_sweep(x, ij, row, wij, zero_ends, color_offsets, use_limits, lo, hi, tiny, one)
         _separate_packed(x, pos, order, n_free, col_slots, col_sign, col_margins, col_f0,
                          col_f1, col_n0, col_n1, t)
@@ -622,3 +650,18 @@ def explicit_frame_kernel(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, res
                     continue
                 for c in range(3):
                     vel[c, p] = (pos[c, p] - prev[c, p]) / dt
+
+
+@njit(cache=True, nogil=True)
+def max_offset(pos, centre):
+    """max |pos[c, p] - centre[c]| over all particles (the blow-up test after a frame,
+    without the temporaries of numpy's); inf when any coordinate is NaN."""
+    m = 0.0
+    for c in range(pos.shape[0]):
+        for p in range(pos.shape[1]):
+            d = abs(pos[c, p] - centre[c])
+            if d > m:
+                m = d
+            elif d != d:
+                return np.inf
+    return m
