@@ -1,10 +1,17 @@
 """``python -m app bench skin [--json]``: XPBD and Verlet skin sub-steps (numba and their numpy
 references) against warp-lang on the CPU running the same coloured Gauss-Seidel XPBD, on the
-same meshes, in one process; plus the whole frame pipeline for a 5k-vertex puppet."""
+same meshes, in one process; plus the whole frame pipeline for a 5k-vertex puppet.
+
+XPBD runs in float32 (the default, :data:`app.solver.skin.XPBD_PRECISION`); the same kernel in
+float64 is timed beside it as a peer (``*_f64_*`` keys and the ``f32_vs_f64`` ratios). The
+machine is shared: every figure is also taken as the process's CPU time (``*_cpu`` keys,
+what an idle machine's wall clock would show, less the cache lost to the neighbours), and
+``load_1min`` is the load while the benchmark ran."""
 
 from __future__ import annotations
 
 import json
+import os
 import time
 
 import numpy as np
@@ -52,15 +59,18 @@ def _targets(system: SpringSystem, frame: int) -> np.ndarray:
     return a * (1.0 + 0.02 * np.sin(0.3 * frame))
 
 
-def _time_ours(skin, params, backend: str, frames: int) -> float:
+def _time_ours(skin, params, backend: str, frames: int, precision=None,
+               clock=time.perf_counter) -> float:
     system = skin.system.copy()
+    if precision is not None:
+        system.set_precision(precision)
     step_frame(system, _targets(system, 0), params, backend=backend)  # compile / warm up
     best = np.inf
     for rep in range(3):
-        start = time.perf_counter()
+        start = clock()
         for f in range(frames):
             step_frame(system, _targets(system, f + rep), params, backend=backend)
-        best = min(best, (time.perf_counter() - start) / frames)
+        best = min(best, (clock() - start) / frames)
     return best * 1e9 / (system.spring_count * params.substeps)
 
 
@@ -131,12 +141,20 @@ def run(as_json: bool) -> int:
         skin = _skin_for_springs(springs, xpbd)
         frames = max(3, int(2e6 / (skin.system.spring_count * SUBSTEPS)))
         ours = _time_ours(skin, xpbd, "numba", frames)
+        ours_cpu = _time_ours(skin, xpbd, "numba", frames, clock=time.thread_time)
+        ours64 = _time_ours(skin, xpbd, "numba", frames, precision=np.float64)
+        ours64_cpu = _time_ours(skin, xpbd, "numba", frames, precision=np.float64,
+                                clock=time.thread_time)
         ours_v = _time_ours(skin, verlet, "numba", frames)
         ref = _time_ours(skin, xpbd, "numpy", max(1, frames // 10))
         ref_v = _time_ours(skin, verlet, "numpy", max(1, frames // 10))
         warp_ns = _time_warp(wp, skin, xpbd, frames) if wp is not None else None
         results[f"springs_{label}"] = skin.system.spring_count
         results[f"xpbd_ns_per_spring_{label}"] = ours
+        results[f"xpbd_ns_per_spring_{label}_cpu"] = ours_cpu
+        results[f"xpbd_f64_ns_per_spring_{label}"] = ours64
+        results[f"xpbd_f64_ns_per_spring_{label}_cpu"] = ours64_cpu
+        results[f"xpbd_f32_vs_f64_speedup_{label}"] = ours64_cpu / ours_cpu
         results[f"verlet_ns_per_spring_{label}"] = ours_v
         results[f"xpbd_numpy_ns_per_spring_{label}"] = ref
         results[f"verlet_numpy_ns_per_spring_{label}"] = ref_v
@@ -147,6 +165,10 @@ def run(as_json: bool) -> int:
     ms, nverts = _frame_pipeline_ms()
     results["pipeline_ms_5k_16"] = ms
     results["pipeline_vertices"] = nverts
+    results["pipeline_ms_5k_16_cpu"] = _frame_pipeline_ms(clock=time.thread_time)[0]
+    ms64 = _frame_pipeline_ms(clock=time.thread_time, precision=np.float64)[0]
+    results["pipeline_f64_ms_5k_16_cpu"] = ms64
+    results["pipeline_f32_vs_f64_speedup_5k"] = ms64 / results["pipeline_ms_5k_16_cpu"]
     ms60, n60 = _frame_pipeline_ms(frames=5, subdivisions=2)
     results["pipeline_ms_60k_16"] = ms60
     results["pipeline_vertices_60k"] = n60
@@ -155,6 +177,7 @@ def run(as_json: bool) -> int:
     sp = results["xpbd_vs_warp_speedup"]
     results["goal_speedup_met"] = None if sp is None else sp >= GOAL_SPEEDUP
     results["goal_pipeline_met"] = ms <= GOAL_PIPELINE_MS
+    results["load_1min"] = os.getloadavg()[0]
     if as_json:
         print(json.dumps(results, indent=2))
         return 0
@@ -167,7 +190,11 @@ def run(as_json: bool) -> int:
         print(f"{label:>5} {count:8d} {a:8.2f} {b:8.2f} {c:9.2f} {d:10.2f} {warp_txt} {ratio}")
     if wp is None:
         print("warp-lang is not installed (pip install warp-lang): warp column missing")
-    print(f"frame pipeline, {nverts} vertices, {SUBSTEPS} substeps: {ms:.2f} ms")
+    print(f"frame pipeline, {nverts} vertices, {SUBSTEPS} substeps: {ms:.2f} ms "
+          f"(CPU {results['pipeline_ms_5k_16_cpu']:.2f} ms; float64 XPBD CPU {ms64:.2f} ms)")
+    print("XPBD float32 vs float64 (CPU): " + ", ".join(
+        f"{label} {results[f'xpbd_f32_vs_f64_speedup_{label}']:.2f}x" for label, *_ in rows)
+          + f"; load {results['load_1min']:.2f}")
     print(f"frame pipeline, {n60} vertices, {SUBSTEPS} substeps: {ms60:.2f} ms "
           f"(goal <= {GOAL_PIPELINE_60K_MS} ms: {results['goal_pipeline_60k_met']})")
     print(f"goals: xpbd <= {GOAL_NS_20K} ns at 20k: {results['goal_xpbd_ns_20k_met']}; "
@@ -205,7 +232,8 @@ def _subdivided(puppet, times: int):
     return out
 
 
-def _frame_pipeline_ms(frames: int = 40, subdivisions: int = 0) -> tuple[float, int]:
+def _frame_pipeline_ms(frames: int = 40, subdivisions: int = 0, clock=time.perf_counter,
+                       precision=None) -> tuple[float, int]:
     """The whole frame pipeline (pose → inner targets → 16 XPBD substeps with lip collision →
     hull) on the frog, the largest sample puppet (4.6k vertices; the count is reported), its
     hull ``subdivisions`` times split (2: 92k vertices)."""
@@ -219,6 +247,8 @@ def _frame_pipeline_ms(frames: int = 40, subdivisions: int = 0) -> tuple[float, 
     if subdivisions:
         puppet = _subdivided(puppet, subdivisions)
     pipe = build_pipeline(puppet, SkinParameters(substeps=SUBSTEPS))
+    if precision is not None:
+        pipe.skin.system.set_precision(precision)
     ids = np.array([3, 4, 5])
     pivot = np.array([0.0, 0.95, -0.14])
 
@@ -233,8 +263,8 @@ def _frame_pipeline_ms(frames: int = 40, subdivisions: int = 0) -> tuple[float, 
     run_frame(pipe, ids, pose(0))
     best = np.inf
     for rep in range(3):
-        start = time.perf_counter()
+        start = clock()
         for f in range(frames):
             run_frame(pipe, ids, pose(f + rep))
-        best = min(best, (time.perf_counter() - start) / frames)
+        best = min(best, (clock() - start) / frames)
     return best * 1e3, pipe.vertex_count
