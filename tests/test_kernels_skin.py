@@ -140,3 +140,25 @@ def test_max_offset_matches_numpy_and_sees_nan():
     pos[1, 250] = np.nan  # a diverged particle must fail the blow-up test's "<="
     assert not K.max_offset(pos, centre) <= 1e300
     assert K.max_offset(np.zeros((3, 0)), centre) == 0.0
+
+
+@pytest.mark.parametrize("precision,tol", [(np.float32, 1e-6), (np.float64, 1e-9)])
+def test_xpbd_length_limits_engage_and_match_reference(precision, tol):
+    """Tight limits (0.9..1.1 of rest) under large anchor jumps: many springs take the limit
+    path; the kernel's early test (on the length before the step) must not skip one."""
+    verts, faces = _grid()
+    params = SkinParameters(substeps=3, compliance=1e-2, minimum_spring_length=0.9,
+                            maximum_spring_length=1.1)
+    skin = build_puppet_skin(verts, faces, np.tile([0, 0, 0.05], (len(verts), 1)), params)
+    skin.system.set_precision(precision)
+    twin = skin.system.copy()
+    free = skin.system.copy()
+    loose = SkinParameters(**{**vars(params), "use_constraints": False})
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        targets = skin.system.anchor_target + rng.normal(0, 0.08, skin.system.anchor_target.shape)
+        step_frame(skin.system, targets, params, backend="numba")
+        step_frame(twin, targets, params, backend="numpy")
+        step_frame(free, targets, loose, backend="numba")
+    assert np.abs(skin.system.pos - twin.pos).max() < tol
+    assert np.abs(skin.system.pos - free.pos).max() > 1e-4  # the limits changed the result

@@ -301,8 +301,8 @@ def _zero_spring(typingctx, x, row, k, i, j):
 def _rest_spring(typingctx, x, row, k, i, j, tiny, lo, hi, check):
     """A spring's XPBD step with its length (see :func:`xpbd_sweep`) as 4-lane vectors.
     Coincident ends (squared length < tiny) take no step. With ``check`` the step is not
-    taken and False returned when it would leave [lo, hi] * rest: the caller's scalar
-    limit path then does it."""
+    taken and False returned when it might leave [lo, hi] * rest: the caller's scalar limit
+    path then does it (and finds the limit idle when it is)."""
     sig = types.boolean(x, row, k, i, j, tiny, lo, hi, check)
 
     def codegen(context, builder, signature, args):
@@ -317,9 +317,14 @@ def _rest_spring(typingctx, x, row, k, i, j, tiny, lo, hi, check):
         s_ = builder.select(builder.fcmp_ordered("<", l2, tiny_v), ir.Constant(ft, 0.0), s_)
         a = builder.fmul(lane(coef, 1), s_)
         b = builder.fmul(lane(coef, 2), s_)
-        new_len = builder.fmul(length, builder.fsub(ir.Constant(ft, 1.0), builder.fadd(a, b)))
-        out = builder.or_(builder.fcmp_ordered(">", new_len, builder.fmul(hi_v, rest)),
-                          builder.fcmp_ordered("<", new_len, builder.fmul(lo_v, rest)))
+        # the step's new length is length - (coef_a + coef_b)(length - rest), between the
+        # length and the rest length (coef_a + coef_b <= 1), so it can leave [lo, hi] * rest
+        # only when the length is outside already: tested on the squared length, off the
+        # sqrt's and the division's path; the scalar path then decides exactly
+        hi_r = builder.fmul(hi_v, rest)
+        lo_r = builder.fmul(lo_v, rest)
+        out = builder.or_(builder.fcmp_ordered(">", l2, builder.fmul(hi_r, hi_r)),
+                          builder.fcmp_ordered("<", l2, builder.fmul(lo_r, lo_r)))
         out = builder.and_(builder.and_(out, check_v),
                            builder.fcmp_ordered(">=", l2, tiny_v))
         with builder.if_then(builder.not_(out), likely=True):
