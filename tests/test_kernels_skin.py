@@ -162,3 +162,34 @@ def test_xpbd_length_limits_engage_and_match_reference(precision, tol):
         step_frame(free, targets, loose, backend="numba")
     assert np.abs(skin.system.pos - twin.pos).max() < tol
     assert np.abs(skin.system.pos - free.pos).max() > 1e-4  # the limits changed the result
+
+
+def test_frame_kernels_run_in_threads_with_the_same_bits():
+    """The frame kernels release the GIL (bake and render overlap in threads): two systems
+    stepped at once in two threads end exactly where stepping them one after the other
+    does."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    verts, faces = _grid(20)
+    runs = {}
+    for solver in (SkinSolver.XPBD, SkinSolver.VERLET):
+        params = SkinParameters(solver=solver, substeps=8)
+        skin = build_puppet_skin(verts, faces, np.tile([0, 0, 0.05], (len(verts), 1)), params)
+        rng = np.random.default_rng(6)
+        moves = [skin.system.anchor_target + rng.normal(0, 0.03, skin.system.anchor_target.shape)
+                 for _ in range(4)]
+        runs[solver] = (skin.system, params, moves)
+
+    def play(system, params, moves):
+        for targets in moves:
+            step_frame(system, targets, params)
+        return system.pos
+
+    alone = [play(s.copy(), p, m) for s, p, m in runs.values()]
+    with ThreadPoolExecutor(2) as pool:
+        together = list(pool.map(lambda run: play(run[0].copy(), run[1], run[2]), runs.values()))
+    for a, b in zip(alone, together, strict=True):
+        assert np.array_equal(a, b)
+    assert K.xpbd_frame_kernel.targetoptions["nogil"]
+    assert K.explicit_frame_kernel.targetoptions["nogil"]
+    assert K.lbs_kernel.targetoptions["nogil"]
