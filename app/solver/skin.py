@@ -165,7 +165,10 @@ _NO_FEET = (np.zeros(0, np.int64), np.zeros(0), np.zeros(0), np.zeros((3, 0)),
 @dataclass(eq=False)
 class SpringSystem:
     """Particles and springs, structure of arrays (positions (3, N) float64). Springs are
-    stored sorted by colour (``color_offsets``), which the sweeps rely on."""
+    stored sorted by colour (``color_offsets``), which the sweeps rely on. XPBD's sub-steps
+    run on the ``packed_*`` copy (float32 offsets from the frame's start, one row per
+    particle; :func:`app.solver.skin_kernels.xpbd_frame_kernel`): the state between frames
+    is always the float64 one."""
 
     pos: np.ndarray
     prev: np.ndarray
