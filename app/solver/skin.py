@@ -474,11 +474,12 @@ def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinPar
         damp = system.damping_factors(h, params.spring_velocity_damping)
         if backend == "numba":
             system.xpbd_coefficients(h)
-            col = surface
-            if len(col[0]):
-                col = (system.slot_of[col[0]], *col[1:])
+            queries, sign, margins, f0, f1, n0, n1 = surface
+            if len(queries):  # the kernel works on slots and offsets from the frame's start
+                start = system.pos[:, queries]
+                col = (system.slot_of[queries], sign, margins, f0 - start, f1 - start, n0, n1)
             else:
-                col = (np.zeros(0, np.uint32), *col[1:])
+                col = (np.zeros(0, np.uint32), *surface[1:])
             gh = (g[0] * h, g[1] * h, g[2] * h)
             consts = np.array([h, 1.0 / h, *gh, lo, hi, 1e-24, 1.0, *gh, 0.0],
                               dtype=system.precision)

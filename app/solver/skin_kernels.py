@@ -437,15 +437,14 @@ def xpbd_sweep(x, ij, row, wij, zero_ends, color_offsets, use_limits, lo, hi, ti
 
 
 @njit(cache=True, nogil=True)
-def _separate_packed(x, pos, order, n_free, slots, sign, margins, f0, f1, n0, n1, t):
-    """``separate_kernel`` on the packed offsets (slots instead of particles, positions
-    ``pos`` (3, N) + offset, no velocity fix: XPBD takes its velocity from the move). Foot,
-    normal and depth in float64."""
+def _separate_packed(x, n_free, slots, sign, margins, f0, f1, n0, n1, t):
+    """``separate_kernel`` on the packed offsets (slots instead of particles, the feet
+    ``f0`` / ``f1`` as offsets from the query's position at the frame's start, no velocity
+    fix: XPBD takes its velocity from the move). Foot, normal and depth in float64."""
     for q in range(slots.shape[0]):
         p = slots[q]
         if p >= n_free:  # kinematic: never pushed
             continue
-        o = order[p]
         nx = n0[0, q] + (n1[0, q] - n0[0, q]) * t
         ny = n0[1, q] + (n1[1, q] - n0[1, q]) * t
         nz = n0[2, q] + (n1[2, q] - n0[2, q]) * t
@@ -459,8 +458,7 @@ def _separate_packed(x, pos, order, n_free, slots, sign, margins, f0, f1, n0, n1
         fx = f0[0, q] + (f1[0, q] - f0[0, q]) * t
         fy = f0[1, q] + (f1[1, q] - f0[1, q]) * t
         fz = f0[2, q] + (f1[2, q] - f0[2, q]) * t
-        d = ((pos[0, o] + x[p, 0] - fx) * nx + (pos[1, o] + x[p, 1] - fy) * ny
-             + (pos[2, o] + x[p, 2] - fz) * nz)
+        d = (x[p, 0] - fx) * nx + (x[p, 1] - fy) * ny + (x[p, 2] - fz) * nz
         if d >= margins[q]:
             continue
         push = margins[q] - d
@@ -496,7 +494,8 @@ def xpbd_frame_kernel(pos, prev, vel, order, n_free, anchors, anchor_slots, a0, 
     velocity from the offsets, ``damp`` (N,) float64); the anchors end exactly on ``a1``.
     ``consts`` = (h, 1 / h, g_x h, g_y h, g_z h, lo, hi, tiny, 1, g_x h, g_y h, g_z h, 0)
     in x's dtype,
-    ``damp_packed`` (F,) the damping factors by slot.
+    ``damp_packed`` (F,) the damping factors by slot; the lip collision's queries are slots
+    and its feet offsets from the queries' starting positions (see ``_separate_packed``).
 
     The velocity update of one sub-step and the prediction of the next are one pass over the
     free slots (same arithmetic, same order as doing them apart)."""
@@ -546,7 +545,7 @@ def xpbd_frame_kernel(pos, prev, vel, order, n_free, anchors, anchor_slots, a0, 
             for p in range(nf):
                 _predict_row(x, xp, g4, p, damp_packed[p] * inv_h, hh)
         xpbd_sweep(x, ij, row, wij, zero_ends, color_offsets, use_limits, lo, hi, tiny, one)
-        _separate_packed(x, pos, order, n_free, col_slots, col_sign, col_margins, col_f0,
+        _separate_packed(x, n_free, col_slots, col_sign, col_margins, col_f0,
                          col_f1, col_n0, col_n1, t)
     inv_h64 = 1.0 / h
     for p in range(nf):
