@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -40,6 +41,9 @@ from app.solver.skin import (
     build_puppet_skin,
     step_frame,
 )
+
+if TYPE_CHECKING:
+    from app.solver.proxy import HullProxy
 
 
 @dataclass(eq=False)
@@ -75,6 +79,9 @@ class SkinPipeline:
     lip_sides: list[tuple[np.ndarray, np.ndarray]] = field(default_factory=list)
     ffd_joints: list[FFDJoint] = field(default_factory=list)
     backend: str = "numba"
+    # big hulls: the skin is simulated on a proxy that carries this hull (app.solver.proxy);
+    # then ``skin`` and ``collision`` are the proxy's
+    proxy: HullProxy | None = None
 
     # frames whose skin came out non-finite or blown up and were put back to the last good
     # state (the status bar says so); ``recovered`` is whether the latest frame was one
@@ -101,6 +108,8 @@ class SkinPipeline:
         return len(self.rest_vertices)
 
     def hull_vertices(self) -> np.ndarray:
+        if self.proxy is not None:
+            return self.proxy.last.copy()
         return self.skin.hull_vertices()
 
 
@@ -119,6 +128,8 @@ def remember_good_state(pipe: SkinPipeline) -> None:
         np.copyto(keep, now)
     pipe.recoveries = 0
     pipe.recovered = False
+    if pipe.proxy is not None:  # the proxy's own pipeline keeps the state it goes back to
+        remember_good_state(pipe.proxy.pipe)
 
 
 def _keep_or_restore(pipe: SkinPipeline) -> None:
@@ -149,7 +160,8 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
                    rigid: Sequence[int] = (), lip_pairs: Sequence[tuple[int, int]] | None = None,
                    collision: bool = True, ffd_joints: Sequence[FFDJoint] = (),
                    backend: str = "numba",
-                   layers: Sequence[SpringLayer] | None = None) -> SkinPipeline:
+                   layers: Sequence[SpringLayer] | None = None,
+                   proxy: bool | None = None) -> SkinPipeline:
     """Bind a puppet's hull to its rig through the inner layer and set up its skin.
 
     ``weights`` default to :func:`smooth_vertex_weights` over the bindings made by "Cut";
@@ -157,7 +169,9 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
     they are marked EXTERNCONTROL); ``layers`` are extra
     fat / muscle shells on the same base (:class:`app.solver.skin.SpringLayer`), by default
     the ones the skin parameters describe (``params.extra_layers``, the document's when
-    ``params`` is None); pass ``()`` for none."""
+    ``params`` is None); pass ``()`` for none. ``proxy``: simulate on a bounded-size proxy
+    that carries the hull (:mod:`app.solver.proxy`); None: when the hull has more than
+    ``PROXY_THRESHOLD`` vertices."""
     if puppet.hull is None or puppet.inner_layer is None:
         raise ValueError("the puppet needs a hull and an inner layer before it can be skinned")
     if backend not in BACKENDS:
@@ -189,6 +203,14 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
     if params.use_ffd and not ffd_joints:
         ffd_joints = [FFDJoint(lattice, parent, child, pivot)
                       for lattice, parent, child, pivot in joint_lattices(puppet.rig, verts)]
+    from app.solver import proxy as P  # (it builds on this module)
+
+    if proxy or (proxy is None and len(verts) > P.PROXY_THRESHOLD):
+        return P.build_proxied_pipeline(
+            params, weights, verts, faces, layer.outer_offsets,
+            [(connection_vertex_mask(weights, puppet.rig, a),
+              connection_vertex_mask(weights, puppet.rig, b)) for a, b in pairs],
+            layers, ffd_joints, backend, collision)
     skin = build_puppet_skin(verts, faces, layer.outer_offsets, params, layers)
     sides = [(connection_vertex_mask(weights, puppet.rig, a),
               connection_vertex_mask(weights, puppet.rig, b)) for a, b in pairs]
@@ -308,6 +330,8 @@ def run_frame(pipe: SkinPipeline, element_ids: np.ndarray, transforms: np.ndarra
               hand_rotations: Sequence[HandRotation] = ()) -> np.ndarray:
     """One frame: rig pose → inner-layer points → ``params.substeps`` skin sub-steps → hull
     vertices (n, 3), a fresh array the caller may keep (e.g. in a frame snapshot)."""
+    if pipe.proxy is not None:  # a big hull: simulated on its proxy, carried by it
+        return pipe.proxy.run(pipe, element_ids, transforms, hand_rotations)
     targets = inner_targets(pipe, element_ids, transforms, hand_rotations)
     step_frame(pipe.skin.system, targets, pipe.params, pipe.collision, backend=pipe.backend)
     _keep_or_restore(pipe)
