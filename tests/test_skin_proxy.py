@@ -150,7 +150,7 @@ def test_hand_rotations_take_the_full_targets_path_with_the_same_result(frog, pr
     for angle in ANGLES[:4]:
         va = run_frame(a, JAW, _jaw(angle))
         vb = run_frame(b, JAW, _jaw(angle), [nil])
-    assert np.abs(va - vb).max() < 1e-12
+    assert np.abs(va - vb).max() < 1e-6  # the fused pass's compact (float32) weights
     turn = dataclasses.replace(nil, angle=-0.3)
     for _ in range(10):
         vb = run_frame(b, np.zeros(0, np.int64), np.zeros((0, 4, 4)), [turn])
@@ -194,6 +194,7 @@ def test_a_proxy_for_the_frog_looks_like_its_direct_skin(frog):
     assert worst < 0.03 * _size(direct)
 
 
+@pytest.mark.timeout(900)  # two binds of a 92k hull (~1 min each on a busy machine)
 def test_the_92k_frog_on_its_proxy_stays_close_to_its_direct_skin_with_lips_apart(frog):
     big = _subdivided(frog, 2)
     params = SkinParameters(substeps=16)
@@ -231,6 +232,7 @@ def test_embedding_kernels_match_their_numpy_twins():
     cols = rng.integers(0, 4, size=(n, 3))
     cw = rng.random((n, 3))
     cw[::7, 1] = 0.0
+    cw /= cw.sum(axis=1, keepdims=True)
     mats = rng.normal(size=(4, 3, 4))
     fused = np.empty((n, 3))
     P.skin_embed_kernel(rest, cols, cw, mats, pos, hull, anchor, idx, w, np.empty((3, m)),
@@ -238,6 +240,12 @@ def test_embedding_kernels_match_their_numpy_twins():
     lbs = np.einsum("vk,vkcd,dv->cv", cw, mats[cols],
                     np.vstack([rest, np.ones((1, n))]))
     assert np.abs(fused - P.embed_reference(lbs, pos, hull, anchor, idx, w)).max() < 1e-12
+    # ... with the compact types the pipeline streams (int32 indices, float32 weights)
+    compact = np.empty((n, 3))
+    P.skin_embed_kernel(rest, cols.astype(np.int32), cw.astype(np.float32), mats, pos, hull,
+                        anchor, idx.astype(np.int32), w.astype(np.float32), np.empty((3, m)),
+                        compact)
+    assert np.abs(compact - fused).max() < 1e-5
     # the lip projection
     q = rng.choice(n, 100, replace=False)
     sign = rng.choice([-1.0, 1.0], 100)
@@ -273,3 +281,32 @@ def test_decimation_keeps_lips_and_shells_apart():
     assert (np.bincount(part, minlength=3) > 20).all()
     assert (part[pfaces] == part[pfaces[:, :1]]).all()  # no face across sheets or shells
     assert np.array_equal(cluster[reps], np.arange(len(reps)))
+
+
+@pytest.mark.shared
+def test_a_subdivided_suzanne_talks_on_its_proxy_like_on_its_direct_skin(shared_meshes):
+    """A mesh the project does not ship, rigged by the mouth-puppet assistant and split
+    twice (7.8k vertices), performed through the live session on a proxy and directly:
+    the proxy's mouth opens about as wide, and its full-resolution lips pass through each
+    other in no more frames than the direct skin's do (the split Suzanne's direct skin is
+    not free of lip crossings itself)."""
+    from test_mouth_assistant import SUZANNE_CORNERS, rig_with_assistant
+
+    from app.control.performance import ClockedSimulatedGlove, Performance, perform
+    from app.model.io.documents import puppet_from_mesh
+
+    puppet = puppet_from_mesh(shared_meshes / "suzanne.obj")
+    rig_with_assistant(puppet, SUZANNE_CORNERS)
+    big = _subdivided(puppet, 2)
+    reports = []
+    for proxy in (True, False):
+        pipe = build_pipeline(big, proxy=proxy)
+        assert (pipe.proxy is not None) == proxy
+        perf = Performance(big, pipeline=pipe)
+        reports.append(perform(big, ClockedSimulatedGlove("talk"), 2.0, performance=perf))
+    proxied, direct = reports
+    assert proxied.skin_recoveries == 0
+    assert abs(proxied.mouth_open_max_deg - direct.mouth_open_max_deg) \
+        <= 0.15 * direct.mouth_open_max_deg
+    assert proxied.lip_crossings <= direct.lip_crossings
+    assert proxied.lip_intersections_max <= max(direct.lip_intersections_max, 2)

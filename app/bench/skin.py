@@ -147,9 +147,14 @@ def run(as_json: bool) -> int:
     ms, nverts = _frame_pipeline_ms()
     results["pipeline_ms_5k_16"] = ms
     results["pipeline_vertices"] = nverts
-    ms60, n60 = _frame_pipeline_ms(frames=5, subdivisions=2)
+    info: dict[str, int] = {}
+    ms60, n60 = _frame_pipeline_ms(frames=20, subdivisions=2, info=info)
     results["pipeline_ms_60k_16"] = ms60
     results["pipeline_vertices_60k"] = n60
+    # simulated on a proxy of this many vertices (app.solver.proxy), carried by embedding;
+    # the ratio to the 5k pipeline timed in the same process reads the same under load
+    results["pipeline_60k_proxy_vertices"] = info.get("proxy_vertices", 0)
+    results["pipeline_60k_over_5k"] = ms60 / ms
     results["goal_pipeline_60k_met"] = ms60 <= GOAL_PIPELINE_60K_MS
     results["goal_xpbd_ns_20k_met"] = results["xpbd_ns_per_spring_20k"] <= GOAL_NS_20K
     sp = results["xpbd_vs_warp_speedup"]
@@ -169,7 +174,9 @@ def run(as_json: bool) -> int:
         print("warp-lang is not installed (pip install warp-lang): warp column missing")
     print(f"frame pipeline, {nverts} vertices, {SUBSTEPS} substeps: {ms:.2f} ms")
     print(f"frame pipeline, {n60} vertices, {SUBSTEPS} substeps: {ms60:.2f} ms "
-          f"(goal <= {GOAL_PIPELINE_60K_MS} ms: {results['goal_pipeline_60k_met']})")
+          f"(goal <= {GOAL_PIPELINE_60K_MS} ms: {results['goal_pipeline_60k_met']}; "
+          f"proxy of {results['pipeline_60k_proxy_vertices']} vertices, "
+          f"{results['pipeline_60k_over_5k']:.2f}x the 5k pipeline)")
     print(f"goals: xpbd <= {GOAL_NS_20K} ns at 20k: {results['goal_xpbd_ns_20k_met']}; "
           f">= {GOAL_SPEEDUP}x warp: {results['goal_speedup_met']}; "
           f"pipeline <= {GOAL_PIPELINE_MS} ms: {results['goal_pipeline_met']}")
@@ -205,10 +212,12 @@ def _subdivided(puppet, times: int):
     return out
 
 
-def _frame_pipeline_ms(frames: int = 40, subdivisions: int = 0) -> tuple[float, int]:
+def _frame_pipeline_ms(frames: int = 40, subdivisions: int = 0,
+                       info: dict[str, int] | None = None) -> tuple[float, int]:
     """The whole frame pipeline (pose → inner targets → 16 XPBD substeps with lip collision →
     hull) on the frog, the largest sample puppet (4.6k vertices; the count is reported), its
-    hull ``subdivisions`` times split (2: 92k vertices)."""
+    hull ``subdivisions`` times split (2: 92k vertices, simulated on its proxy: the size of
+    the proxy goes into ``info["proxy_vertices"]``)."""
     from pathlib import Path
 
     from app.model.io.puppet_xml import load_puppet
@@ -230,6 +239,8 @@ def _frame_pipeline_ms(frames: int = 40, subdivisions: int = 0) -> tuple[float, 
         t[:3, 3] = pivot - t[:3, :3] @ pivot
         return np.repeat(t[None], 3, axis=0)
 
+    if info is not None:
+        info["proxy_vertices"] = pipe.proxy.vertex_count if pipe.proxy is not None else 0
     run_frame(pipe, ids, pose(0))
     best = np.inf
     for rep in range(3):

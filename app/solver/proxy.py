@@ -109,7 +109,7 @@ def embed_kernel(targets: np.ndarray, pos: np.ndarray, hull: np.ndarray,
         y = targets[1, v]
         z = targets[2, v]
         for j in range(m):
-            wj = w[v, j]
+            wj = np.float64(w[v, j])
             k = idx[v, j]
             x += wj * disp[0, k]
             y += wj * disp[1, k]
@@ -125,38 +125,66 @@ def skin_embed_kernel(rest: np.ndarray, cols: np.ndarray, cw: np.ndarray, mats: 
                       idx: np.ndarray, w: np.ndarray, disp: np.ndarray,
                       out: np.ndarray) -> None:
     """:func:`embed_kernel` with the targets skinned on the fly (linear blend skinning of
-    the rest columns, as ``lbs_kernel``): one pass over the full hull."""
+    the rest columns, as ``lbs_kernel``): one pass over the full hull. The pass is bound by
+    memory traffic, so the weights may come in compact types (int32 indices, float32
+    weights); the skinning weights are renormalised in float64, so the rest pose stays
+    exact whatever their rounding."""
     _displacements(pos, hull, anchor_target, disp)
     n = idx.shape[0]
     m = idx.shape[1]
     b = cols.shape[1]
     for v in range(n):
+        # the vertex's blended transform first: twelve independent sums (the pass is bound
+        # by their latency, not by arithmetic), then one matrix-vector product
+        m00 = m01 = m02 = m03 = 0.0
+        m10 = m11 = m12 = m13 = 0.0
+        m20 = m21 = m22 = m23 = 0.0
+        total = 0.0
+        for k in range(b):
+            wk = np.float64(cw[v, k])
+            t = cols[v, k]
+            total += wk
+            m00 += wk * mats[t, 0, 0]
+            m01 += wk * mats[t, 0, 1]
+            m02 += wk * mats[t, 0, 2]
+            m03 += wk * mats[t, 0, 3]
+            m10 += wk * mats[t, 1, 0]
+            m11 += wk * mats[t, 1, 1]
+            m12 += wk * mats[t, 1, 2]
+            m13 += wk * mats[t, 1, 3]
+            m20 += wk * mats[t, 2, 0]
+            m21 += wk * mats[t, 2, 1]
+            m22 += wk * mats[t, 2, 2]
+            m23 += wk * mats[t, 2, 3]
+        s = 1.0 / total if total > 0.0 else 0.0
         px = rest[0, v]
         py = rest[1, v]
         pz = rest[2, v]
-        x = 0.0
-        y = 0.0
-        z = 0.0
-        for k in range(b):
-            wk = cw[v, k]
-            if wk == 0.0:
-                continue
-            t = cols[v, k]
-            x += wk * (mats[t, 0, 0] * px + mats[t, 0, 1] * py + mats[t, 0, 2] * pz
-                       + mats[t, 0, 3])
-            y += wk * (mats[t, 1, 0] * px + mats[t, 1, 1] * py + mats[t, 1, 2] * pz
-                       + mats[t, 1, 3])
-            z += wk * (mats[t, 2, 0] * px + mats[t, 2, 1] * py + mats[t, 2, 2] * pz
-                       + mats[t, 2, 3])
-        for j in range(m):
-            wj = w[v, j]
-            k = idx[v, j]
-            x += wj * disp[0, k]
-            y += wj * disp[1, k]
-            z += wj * disp[2, k]
-        out[v, 0] = x
-        out[v, 1] = y
-        out[v, 2] = z
+        x = (m00 * px + m01 * py + m02 * pz + m03) * s
+        y = (m10 * px + m11 * py + m12 * pz + m13) * s
+        z = (m20 * px + m21 * py + m22 * pz + m23) * s
+        # the embedding in two interleaved sums (half the dependency chain)
+        x2 = y2 = z2 = 0.0
+        for j in range(0, m - 1, 2):
+            wa = np.float64(w[v, j])
+            ka = idx[v, j]
+            wb = np.float64(w[v, j + 1])
+            kb = idx[v, j + 1]
+            x += wa * disp[0, ka]
+            y += wa * disp[1, ka]
+            z += wa * disp[2, ka]
+            x2 += wb * disp[0, kb]
+            y2 += wb * disp[1, kb]
+            z2 += wb * disp[2, kb]
+        if m % 2:
+            wa = np.float64(w[v, m - 1])
+            ka = idx[v, m - 1]
+            x += wa * disp[0, ka]
+            y += wa * disp[1, ka]
+            z += wa * disp[2, ka]
+        out[v, 0] = x + x2
+        out[v, 1] = y + y2
+        out[v, 2] = z + z2
 
 
 @njit(cache=True, nogil=True)
@@ -348,6 +376,11 @@ class HullProxy:
         self._lip_rest = np.ascontiguousarray(full._rest_columns[:, a])
         self._lip_cols = np.ascontiguousarray(full.weights.columns[a])
         self._lip_w = np.ascontiguousarray(full.weights.weights[a])
+        # the full-hull pass streams these every frame: compact copies halve its traffic
+        self._cols = np.ascontiguousarray(full.weights.columns, dtype=np.int32)
+        self._cw = np.ascontiguousarray(full.weights.weights, dtype=np.float32)
+        self._idx = np.ascontiguousarray(self.idx, dtype=np.int32)
+        self._w = np.ascontiguousarray(self.w, dtype=np.float32)
 
     @property
     def vertex_count(self) -> int:
@@ -366,9 +399,8 @@ class HullProxy:
         out = np.empty((len(self.idx), 3))
         if not hand_rotations and not full.ffd_joints and full.backend == "numba":
             mats = pose_matrices(full, element_ids, transforms)
-            wts = full.weights
-            skin_embed_kernel(full._rest_columns, wts.columns, wts.weights, mats, system.pos,
-                              inner.skin.hull, system.anchor_target, self.idx, self.w,
+            skin_embed_kernel(full._rest_columns, self._cols, self._cw, mats, system.pos,
+                              inner.skin.hull, system.anchor_target, self._idx, self._w,
                               self._disp, out)
             if not self.lip.empty:
                 K.lbs_kernel(self._lip_rest, self._lip_cols, self._lip_w, mats,
@@ -377,7 +409,7 @@ class HullProxy:
             targets = inner_targets(full, element_ids, transforms, hand_rotations)
             if full.backend == "numba":
                 embed_kernel(np.ascontiguousarray(targets), system.pos, inner.skin.hull,
-                             system.anchor_target, self.idx, self.w, self._disp, out)
+                             system.anchor_target, self._idx, self._w, self._disp, out)
             else:
                 out = embed_reference(targets, system.pos, inner.skin.hull,
                                       system.anchor_target, self.idx, self.w)
