@@ -224,7 +224,7 @@ def test_embedding_kernels_match_their_numpy_twins():
     w = rng.random((n, k))
     w /= w.sum(axis=1, keepdims=True)
     out = np.empty((n, 3))
-    P.embed_kernel(targets, pos, hull, anchor, idx, w, np.empty((3, m)), out)
+    P.embed_kernel(targets, pos, hull, anchor, idx, w, np.empty((m, 3)), out)
     ref = P.embed_reference(targets, pos, hull, anchor, idx, w)
     assert np.abs(out - ref).max() < 1e-12
     # the fused skinning: linear blend skinning of rest columns, then the same embedding
@@ -235,7 +235,7 @@ def test_embedding_kernels_match_their_numpy_twins():
     cw /= cw.sum(axis=1, keepdims=True)
     mats = rng.normal(size=(4, 3, 4))
     fused = np.empty((n, 3))
-    P.skin_embed_kernel(rest, cols, cw, mats, pos, hull, anchor, idx, w, np.empty((3, m)),
+    P.skin_embed_kernel(rest, cols, cw, mats, pos, hull, anchor, idx, w, np.empty((m, 3)),
                         fused)
     lbs = np.einsum("vk,vkcd,dv->cv", cw, mats[cols],
                     np.vstack([rest, np.ones((1, n))]))
@@ -243,7 +243,7 @@ def test_embedding_kernels_match_their_numpy_twins():
     # ... with the compact types the pipeline streams (int32 indices, float32 weights)
     compact = np.empty((n, 3))
     P.skin_embed_kernel(rest, cols.astype(np.int32), cw.astype(np.float32), mats, pos, hull,
-                        anchor, idx.astype(np.int32), w.astype(np.float32), np.empty((3, m)),
+                        anchor, idx.astype(np.int32), w.astype(np.float32), np.empty((m, 3)),
                         compact)
     assert np.abs(compact - fused).max() < 1e-5
     # the lip projection

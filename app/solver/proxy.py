@@ -87,12 +87,13 @@ NORMAL_FADE = (-0.2, 0.5)  # a neighbour's weight fades in as the normals' cosin
 @njit(cache=True, nogil=True)
 def _displacements(pos: np.ndarray, hull: np.ndarray, anchor_target: np.ndarray,
                    disp: np.ndarray) -> None:
-    """disp[:, k] = proxy hull vertex k minus its skinned target."""
+    """disp[k] = proxy hull vertex k minus its skinned target ((m, 3): one vertex's three
+    values share a cache line for the gathers that follow)."""
     for k in range(hull.shape[0]):
         p = hull[k]
-        disp[0, k] = pos[0, p] - anchor_target[0, k]
-        disp[1, k] = pos[1, p] - anchor_target[1, k]
-        disp[2, k] = pos[2, p] - anchor_target[2, k]
+        disp[k, 0] = pos[0, p] - anchor_target[0, k]
+        disp[k, 1] = pos[1, p] - anchor_target[1, k]
+        disp[k, 2] = pos[2, p] - anchor_target[2, k]
 
 
 @njit(cache=True, nogil=True)
@@ -111,9 +112,9 @@ def embed_kernel(targets: np.ndarray, pos: np.ndarray, hull: np.ndarray,
         for j in range(m):
             wj = np.float64(w[v, j])
             k = idx[v, j]
-            x += wj * disp[0, k]
-            y += wj * disp[1, k]
-            z += wj * disp[2, k]
+            x += wj * disp[k, 0]
+            y += wj * disp[k, 1]
+            z += wj * disp[k, 2]
         out[v, 0] = x
         out[v, 1] = y
         out[v, 2] = z
@@ -134,57 +135,36 @@ def skin_embed_kernel(rest: np.ndarray, cols: np.ndarray, cw: np.ndarray, mats: 
     m = idx.shape[1]
     b = cols.shape[1]
     for v in range(n):
-        # the vertex's blended transform first: twelve independent sums (the pass is bound
-        # by their latency, not by arithmetic), then one matrix-vector product
-        m00 = m01 = m02 = m03 = 0.0
-        m10 = m11 = m12 = m13 = 0.0
-        m20 = m21 = m22 = m23 = 0.0
+        px = rest[0, v]
+        py = rest[1, v]
+        pz = rest[2, v]
+        x = 0.0
+        y = 0.0
+        z = 0.0
         total = 0.0
         for k in range(b):
             wk = np.float64(cw[v, k])
             t = cols[v, k]
             total += wk
-            m00 += wk * mats[t, 0, 0]
-            m01 += wk * mats[t, 0, 1]
-            m02 += wk * mats[t, 0, 2]
-            m03 += wk * mats[t, 0, 3]
-            m10 += wk * mats[t, 1, 0]
-            m11 += wk * mats[t, 1, 1]
-            m12 += wk * mats[t, 1, 2]
-            m13 += wk * mats[t, 1, 3]
-            m20 += wk * mats[t, 2, 0]
-            m21 += wk * mats[t, 2, 1]
-            m22 += wk * mats[t, 2, 2]
-            m23 += wk * mats[t, 2, 3]
-        s = 1.0 / total if total > 0.0 else 0.0
-        px = rest[0, v]
-        py = rest[1, v]
-        pz = rest[2, v]
-        x = (m00 * px + m01 * py + m02 * pz + m03) * s
-        y = (m10 * px + m11 * py + m12 * pz + m13) * s
-        z = (m20 * px + m21 * py + m22 * pz + m23) * s
-        # the embedding in two interleaved sums (half the dependency chain)
-        x2 = y2 = z2 = 0.0
-        for j in range(0, m - 1, 2):
-            wa = np.float64(w[v, j])
-            ka = idx[v, j]
-            wb = np.float64(w[v, j + 1])
-            kb = idx[v, j + 1]
-            x += wa * disp[0, ka]
-            y += wa * disp[1, ka]
-            z += wa * disp[2, ka]
-            x2 += wb * disp[0, kb]
-            y2 += wb * disp[1, kb]
-            z2 += wb * disp[2, kb]
-        if m % 2:
-            wa = np.float64(w[v, m - 1])
-            ka = idx[v, m - 1]
-            x += wa * disp[0, ka]
-            y += wa * disp[1, ka]
-            z += wa * disp[2, ka]
-        out[v, 0] = x + x2
-        out[v, 1] = y + y2
-        out[v, 2] = z + z2
+            x += wk * (mats[t, 0, 0] * px + mats[t, 0, 1] * py + mats[t, 0, 2] * pz
+                       + mats[t, 0, 3])
+            y += wk * (mats[t, 1, 0] * px + mats[t, 1, 1] * py + mats[t, 1, 2] * pz
+                       + mats[t, 1, 3])
+            z += wk * (mats[t, 2, 0] * px + mats[t, 2, 1] * py + mats[t, 2, 2] * pz
+                       + mats[t, 2, 3])
+        if total > 0.0:
+            x /= total
+            y /= total
+            z /= total
+        for j in range(m):
+            wj = np.float64(w[v, j])
+            k = idx[v, j]
+            x += wj * disp[k, 0]
+            y += wj * disp[k, 1]
+            z += wj * disp[k, 2]
+        out[v, 0] = x
+        out[v, 1] = y
+        out[v, 2] = z
 
 
 @njit(cache=True, nogil=True)
@@ -366,7 +346,7 @@ class HullProxy:
     lip_anchors: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
 
     def __post_init__(self) -> None:
-        self._disp = np.zeros((3, len(self.vertices)))
+        self._disp = np.zeros((len(self.vertices), 3))
         self._lip_targets = np.zeros((3, len(self.lip_anchors)))
 
     def bind_skinning(self, full: SkinPipeline) -> None:
