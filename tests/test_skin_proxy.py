@@ -16,7 +16,12 @@ from app.control.metrics import LipIntersections
 from app.model.io.puppet_xml import load_puppet
 from app.model.skin_parameters import SkinParameters
 from app.solver import proxy as P
-from app.solver.pipeline import build_pipeline, finger_hand_rotation, run_frame
+from app.solver.pipeline import (
+    build_pipeline,
+    finger_hand_rotation,
+    remember_good_state,
+    run_frame,
+)
 from app.solver.skin import SpringLayer
 
 FROG = Path(__file__).resolve().parents[1] / "resources" / "puppets" / "frog.xml"
@@ -52,8 +57,24 @@ def frog23k(frog):
 
 
 @pytest.fixture(scope="module")
-def proxied23k(frog23k):
-    return build_pipeline(frog23k, SkinParameters(substeps=16))
+def _proxied23k(frog23k):
+    pipe = build_pipeline(frog23k, SkinParameters(substeps=16))
+    return pipe, pipe.skin.system.copy()
+
+
+@pytest.fixture
+def proxied23k(_proxied23k):
+    """The proxied 23k frog, its skin back at rest (one bind for the module's tests)."""
+    pipe, start = _proxied23k
+    _restart(pipe, start)
+    return pipe
+
+
+def _restart(pipe, start) -> None:
+    system = pipe.skin.system
+    for name, value in vars(start).items():
+        getattr(system, name)[...] = value
+    remember_good_state(pipe)
 
 
 def test_the_frog_is_simulated_directly_and_a_big_hull_on_a_bounded_proxy(frog, proxied23k):
@@ -117,13 +138,15 @@ def _targets(pipe, ids, transforms, rotations=()):
     return inner_targets(pipe, ids, transforms, rotations).copy()
 
 
-def test_the_same_pose_sequence_gives_the_same_vertices_bit_for_bit(frog23k):
-    one = build_pipeline(frog23k, SkinParameters(substeps=16))
-    other = build_pipeline(frog23k, SkinParameters(substeps=16))
-    for a in ANGLES[:8]:
-        va = run_frame(one, JAW, _jaw(a))
-        vb = run_frame(other, JAW, _jaw(a))
-        assert np.array_equal(va, vb)
+def test_the_same_pose_sequence_gives_the_same_vertices_bit_for_bit(frog23k, _proxied23k):
+    one, start = _proxied23k
+    _restart(one, start)
+    first = [run_frame(one, JAW, _jaw(a)) for a in ANGLES[:8]]
+    other = build_pipeline(frog23k, SkinParameters(substeps=16))  # a second bind, too
+    _restart(one, start)  # and the same pipeline replayed from rest
+    for a, va in zip(ANGLES[:8], first, strict=True):
+        assert np.array_equal(run_frame(other, JAW, _jaw(a)), va)
+        assert np.array_equal(run_frame(one, JAW, _jaw(a)), va)
 
 
 def test_a_blown_up_proxy_goes_back_to_its_last_good_state(proxied23k):
@@ -138,19 +161,19 @@ def test_a_blown_up_proxy_goes_back_to_its_last_good_state(proxied23k):
     assert not pipe.recovered
 
 
-def test_hand_rotations_take_the_full_targets_path_with_the_same_result(frog, proxied23k,
-                                                                        frog23k):
+def test_hand_rotations_take_the_full_targets_path_with_the_same_result(frog, _proxied23k):
     """eq. 6.1 rotations (and FFD) need the full hull's targets: that path agrees with the
     fused skinning path when the rotation is nil, and a real rotation opens the mouth."""
-    a = build_pipeline(frog23k, SkinParameters(substeps=16))
-    b = build_pipeline(frog23k, SkinParameters(substeps=16))
-    upper, _ = a.lip_sides[0]
-    nil = finger_hand_rotation(a, upper, frog.hand.fingertips[1], frog.hand.rotation_point,
+    b, start = _proxied23k
+    upper, _ = b.lip_sides[0]
+    nil = finger_hand_rotation(b, upper, frog.hand.fingertips[1], frog.hand.rotation_point,
                                np.array([1.0, 0, 0]), 0.0, sigma=0.2)
-    for angle in ANGLES[:4]:
-        va = run_frame(a, JAW, _jaw(angle))
-        vb = run_frame(b, JAW, _jaw(angle), [nil])
-    assert np.abs(va - vb).max() < 1e-6  # the fused pass's compact (float32) weights
+    _restart(b, start)
+    fused = [run_frame(b, JAW, _jaw(angle)) for angle in ANGLES[:4]]
+    _restart(b, start)
+    full = [run_frame(b, JAW, _jaw(angle), [nil]) for angle in ANGLES[:4]]
+    assert np.abs(fused[-1] - full[-1]).max() < 1e-6  # the fused pass's float32 weights
+    assert np.abs(fused[-1] - b.rest_vertices).max() > 0.01
     turn = dataclasses.replace(nil, angle=-0.3)
     for _ in range(10):
         vb = run_frame(b, np.zeros(0, np.int64), np.zeros((0, 4, 4)), [turn])
