@@ -40,8 +40,17 @@ included, plus the smooth interpolation of the proxy's dynamic displacement (lag
 lip collision). At rest the displacement is 0, so the rest pose is exact. The skinning is
 fused into the embedding when there are no hand rotations or FFD joints (the full targets
 are not needed separately); otherwise the full targets are computed as for a direct skin
-and embedded. The kernels run without the GIL and allocate nothing but the returned array
-(the frame's vertices are the caller's to keep).
+and embedded. The pass streams its weights in compact types (int32 indices, float32
+weights, renormalised in float64). The kernels run without the GIL and allocate nothing
+but the returned array (the frame's vertices are the caller's to keep).
+
+**Lips of the full hull.** The proxy's lips are kept apart by the proxy's own separating
+surface, but interpolated displacements do not keep the finer lips in between apart (the
+92k frog pressing its jaw shut crossed 455 lip triangle pairs that way). So the full hull
+also gets its own lip collision (``build_lip_collision`` on the full hull at bind time), and
+after the embedding each full-hull lip vertex is projected once onto its side of that
+surface, carried by the full targets of the vertices its nodes hang on (a few thousand,
+skinned on their own in the fused path): 0 crossings, as with a direct skin.
 
 Hulls at or below the threshold (the frog, 5.8k vertices) are simulated directly, so their
 look stays exactly what it was; ``build_pipeline(..., proxy=True)`` forces the proxy (the
