@@ -263,10 +263,10 @@ def test_embedding_kernels_match_their_numpy_twins():
     lbs = np.einsum("vk,vkcd,dv->cv", cw, mats[cols],
                     np.vstack([rest, np.ones((1, n))]))
     assert np.abs(fused - P.embed_reference(lbs, pos, hull, anchor, idx, w)).max() < 1e-12
-    # ... with the compact types the pipeline streams (int32 indices, float32 weights)
+    # ... with the compact types the pipeline streams (uint8 / int16 indices, float32)
     compact = np.empty((n, 3))
-    P.skin_embed_kernel(rest, cols.astype(np.int32), cw.astype(np.float32), mats, pos, hull,
-                        anchor, idx.astype(np.int32), w.astype(np.float32), np.empty((m, 3)),
+    P.skin_embed_kernel(rest, cols.astype(np.uint8), cw.astype(np.float32), mats, pos, hull,
+                        anchor, idx.astype(np.int16), w.astype(np.float32), np.empty((m, 3)),
                         compact)
     assert np.abs(compact - fused).max() < 1e-5
     # the lip projection

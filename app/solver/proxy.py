@@ -40,7 +40,7 @@ included, plus the smooth interpolation of the proxy's dynamic displacement (lag
 lip collision). At rest the displacement is 0, so the rest pose is exact. The skinning is
 fused into the embedding when there are no hand rotations or FFD joints (the full targets
 are not needed separately); otherwise the full targets are computed as for a direct skin
-and embedded. The pass streams its weights in compact types (int32 indices, float32
+and embedded. The pass streams its weights in compact types (uint8 / int16 indices, float32
 weights, renormalised in float64). The kernels run without the GIL and allocate nothing
 but the returned array (the frame's vertices are the caller's to keep).
 
@@ -136,8 +136,8 @@ def skin_embed_kernel(rest: np.ndarray, cols: np.ndarray, cw: np.ndarray, mats: 
                       out: np.ndarray) -> None:
     """:func:`embed_kernel` with the targets skinned on the fly (linear blend skinning of
     the rest columns, as ``lbs_kernel``): one pass over the full hull. The pass is bound by
-    memory traffic, so the weights may come in compact types (int32 indices, float32
-    weights); the skinning weights are renormalised in float64, so the rest pose stays
+    memory traffic, so the weights may come in compact types (small integer indices,
+    float32 weights); the skinning weights are renormalised in float64, so the rest pose stays
     exact whatever their rounding."""
     _displacements(pos, hull, anchor_target, disp)
     n = idx.shape[0]
@@ -328,6 +328,14 @@ def embedding_weights(vertices: np.ndarray, normals: np.ndarray, component: np.n
     return np.ascontiguousarray(idx, dtype=np.int64), np.ascontiguousarray(w / total[:, None])
 
 
+def _index_type(count: int) -> type:
+    """The smallest integer type that indexes ``count`` items."""
+    for kind in (np.uint8, np.int16, np.int32):
+        if count <= np.iinfo(kind).max:
+            return kind
+    return np.int64
+
+
 def lip_labels(sides: Sequence[tuple[np.ndarray, np.ndarray]], n: int) -> np.ndarray:
     """(n,) int: which lip side of which mouth each vertex is on (0: none)."""
     label = np.zeros(n, dtype=np.int64)
@@ -365,10 +373,12 @@ class HullProxy:
         self._lip_rest = np.ascontiguousarray(full._rest_columns[:, a])
         self._lip_cols = np.ascontiguousarray(full.weights.columns[a])
         self._lip_w = np.ascontiguousarray(full.weights.weights[a])
-        # the full-hull pass streams these every frame: compact copies halve its traffic
-        self._cols = np.ascontiguousarray(full.weights.columns, dtype=np.int32)
+        # the full-hull pass streams these every frame: compact copies (the smallest
+        # integer type that holds the indices) cut its traffic to about half
+        self._cols = np.ascontiguousarray(full.weights.columns,
+                                          dtype=_index_type(len(full.weights.element_ids) + 1))
         self._cw = np.ascontiguousarray(full.weights.weights, dtype=np.float32)
-        self._idx = np.ascontiguousarray(self.idx, dtype=np.int32)
+        self._idx = np.ascontiguousarray(self.idx, dtype=_index_type(len(self.vertices)))
         self._w = np.ascontiguousarray(self.w, dtype=np.float32)
 
     @property
