@@ -258,6 +258,13 @@ def _say_bad(error: PuppetFileError) -> None:
     print(str(error), file=sys.stderr)
 
 
+def say_load_warnings(puppet: object) -> None:
+    """What the loader changed to open the file (an old skin value clamped), one line each
+    on stderr: the puppet opened, but the user should know."""
+    for line in getattr(puppet, "load_warnings", ()):
+        print(f"warning: {line}", file=sys.stderr)
+
+
 def validate(paths: Sequence[Path]) -> int:
     """Exit 0 when every file is valid, else one line per bad file and exit 2."""
     from app.model.io.documents import validate_document
@@ -279,6 +286,7 @@ def document_summary(path: Path) -> dict[str, int]:
     from app.model.io.documents import open_document
 
     puppet = open_document(path)
+    say_load_warnings(puppet)
     rig = puppet.rig
     return {
         "hull_vertices": 0 if puppet.hull is None else len(puppet.hull.vertices),
@@ -393,6 +401,7 @@ def perform(path: Path, device_spec: str, seconds: float, script: str | None = N
         return EXIT_BAD_FILE
     try:
         puppet = open_document(path)
+        say_load_warnings(puppet)
         why = unperformable(puppet)
         if why is not None:
             raise PuppetFileError(path, f"cannot be performed: {why}")

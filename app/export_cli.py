@@ -93,8 +93,9 @@ def run(options: argparse.Namespace) -> int:
         take = read_any_take(take_path)
     except PuppetFileError as error:
         return _bad(str(error))
-    from app.cli import unperformable
+    from app.cli import say_load_warnings, unperformable
 
+    say_load_warnings(puppet)
     why = unperformable(puppet)
     if why is not None:  # a still puppet exported from a take is no export
         return _bad(f"{options.file}: cannot export a take: {why}")

@@ -113,6 +113,9 @@ class Puppet:
     unit_normalize: bool = False
     path: Path | None = None  # where the document was loaded from / saved to
     events: DocumentEvents = field(default_factory=DocumentEvents, repr=False)
+    # what the loader changed to open the file (``path:line: what`` lines): shown once by
+    # the studio and the CLI, not part of the content
+    load_warnings: list[str] = field(default_factory=list, repr=False)
 
     def same_content(self, other: Puppet) -> bool:
         """True when two documents hold the same puppet (the path and events aside)."""

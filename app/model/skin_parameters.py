@@ -7,7 +7,7 @@ import dataclasses
 import enum
 from dataclasses import dataclass, fields
 
-from app.model.ranges import range_problems, ranged
+from app.model.ranges import Range, range_problems, ranged
 
 
 class SkinSolver(enum.Enum):
@@ -124,6 +124,24 @@ SKIN_PRESETS = (
 
 def matching_preset(params: SkinParameters) -> SkinPreset | None:
     return next((p for p in SKIN_PRESETS if p.matches(params)), None)
+
+
+# The ranges the studio offered before they were narrowed to what the solvers can take
+# (a040831, blend width 52234fa): a file saved then may hold any value in them, and still
+# opens, the value clamped into today's range with a warning (app.model.io.puppet_xml). A
+# value beyond these was never written by the studio and stays refused.
+LEGACY_SKIN_RANGES: dict[str, Range] = {
+    "timestep": Range(0.0, 5.0, low_open=True),
+    "spring_velocity_damping": Range(0.0, 1.0),
+    "spring_constant": Range(0.0, 100.0),
+    "bone_spring_length": Range(0.0, 10.0),
+    "constraint_loops": Range(0, 50),
+    "gravity": Range(0.0, 100.0),
+    "compliance": Range(0.0, 1.0),
+    "substeps": Range(1, 256),
+    "simulation_rate_hz": Range(10.0, 1000.0),
+    "blend_width": Range(0.02, 0.5),
+}
 
 
 SKIN_FIELD_NAMES = tuple(f.name for f in fields(SkinParameters) if f.name != "extra_layers")

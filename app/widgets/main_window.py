@@ -1071,6 +1071,13 @@ class MainWindow(QMainWindow):
         self.set_puppet(puppet, source=path.resolve())
         self._add_recent(path)
         self.statusBar().showMessage(self.tr("Opened {0}").format(path.name), 5000)
+        if puppet.load_warnings:
+            # the file opened with values changed (old skin values clamped): say which
+            for line in puppet.load_warnings:
+                log.warning("%s", line)
+            self.statusBar().showMessage(
+                self.tr("Opened {0}, with {1} value(s) changed: {2}").format(
+                    path.name, len(puppet.load_warnings), puppet.load_warnings[0]), 15000)
         return True
 
     def _load_with_progress(self, path: Path) -> Puppet:

@@ -63,6 +63,7 @@ from app.model.rig import (
     Superquadric,
 )
 from app.model.skin_parameters import (
+    LEGACY_SKIN_RANGES,
     MAX_EXTRA_LAYERS,
     SKIN_FIELD_NAMES,
     SkinLayer,
@@ -120,6 +121,7 @@ def puppet_from_bytes(data: bytes, path: str | Path, progress: Progress | None =
     problems.raise_first()
     assert puppet is not None
     puppet.path = path
+    puppet.load_warnings = list(problems.warnings)
     _report(progress, 1.0, f"Loaded {path.name}")
     return puppet
 
@@ -195,6 +197,9 @@ class _Problems:
     def __init__(self, collect: bool = False) -> None:
         self.collect = collect
         self.errors: list[PuppetFileError] = []
+        # values the reader changed to load the file (an old skin value clamped into the
+        # range the solvers take now), one ``path:line: what`` line each
+        self.warnings: list[str] = []
 
     def add(self, error: PuppetFileError) -> None:
         self.errors.append(error)
@@ -541,6 +546,30 @@ class _Reader:
         if isinstance(default, int) and not isinstance(default, bool):
             return self.int_(el, name, default, within)
         return self.float_(el, name, default, within)
+
+    def clamped(self, el: etree._Element, name: str, owner: Any, field_name: str) -> Any:
+        """Like :meth:`declared`, but a number the studio once allowed
+        (:data:`LEGACY_SKIN_RANGES`) and no longer does is clamped into today's range with a
+        warning instead of refused: the skin ranges were narrowed to what the solvers can
+        take, and a puppet saved before must still open. The attribute is rewritten in the
+        parsed tree, so the schema check sees the value that is used. A value that is no
+        number, or beyond even the old range, stays an error."""
+        default = getattr(owner, field_name)
+        within = range_of(owner, field_name)
+        legacy = LEGACY_SKIN_RANGES.get(field_name)
+        whole = isinstance(default, int) and not isinstance(default, bool)
+        number = self.int_(el, name, default) if whole else self.float_(el, name, default)
+        if number in within or legacy is None or number not in legacy:
+            self.check_range(el, name, number, within)
+            return number
+        fixed: float = min(max(number, within.low), within.high)
+        fixed = int(fixed) if whole else float(fixed)
+        old = el.get(name, "")
+        el.set(name, str(fixed) if whole else repr(fixed))
+        self.problems.warnings.append(str(PuppetFileError(
+            self.path, f"{el.tag} {name}='{shown(old)}' is outside the range the solvers "
+            f"take now ({within.phrase()}); clamped to {fixed!r}", el.sourceline)))
+        return fixed
 
     def child(self, parent: etree._Element, *tags: str) -> etree._Element | None:
         for el in parent.iterchildren(*tags):
@@ -1020,11 +1049,12 @@ class _Reader:
             if isinstance(default, bool):
                 values[name] = self.bool_(el, attr, default)
             elif isinstance(default, int | float):
-                values[name] = self.declared(el, attr, defaults, name)
+                values[name] = self.clamped(el, attr, defaults, name)
             else:  # an enum
                 options = tuple(m.value for m in type(default))
                 values[name] = type(default)(self.choice(el, attr, options, default.value))
-        # every number was checked against its declared range as it was read, with its line
+        # every number was checked against its declared range as it was read, with its line;
+        # one beyond a closed end was clamped into it (with a warning)
         layers = [(self.skin_layer(child), child) for child in el.iterchildren("LAYER")]
         skin = SkinParameters(**values, extra_layers=tuple(layer for layer, _ in layers))
         if len(layers) > MAX_EXTRA_LAYERS:
