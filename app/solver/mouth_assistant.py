@@ -43,6 +43,7 @@ from app.model.geometry import Vec3, quat_from_matrix
 from app.model.hand import FingerObject, HandModel
 from app.model.puppet import Puppet
 from app.model.rig import Bone, Connection, Link, LinkType, Magnet, Rig, Superquadric, bone_frame
+from app.model.skin_parameters import SKIN_PRESETS
 from app.solver.cut import region_depths
 
 # The hand's knuckle line: the jaws hinge about it (hand_in_puppet.LATERAL_AXIS; the model
@@ -68,6 +69,8 @@ CURL_DEG, BOW_DEG = 25.0, 10.0  # lip links: about the forward axis, about the v
 LIP_STIFFNESS = 0.6
 LIP_MAX_STEP_DEG = 15.0
 LOCKED = (0.0, 0.0)
+# the skin material a mouth rig gets (see MouthProposal.edit)
+STIFF_FOAM = next(preset for preset in SKIN_PRESETS if preset.name == "Stiff foam")
 _AXIS_PLANE = ("YZ", "XZ", "XY")  # rotation about local x moves points in the YZ plane, ...
 
 
@@ -123,6 +126,13 @@ class MouthProposal:
                                   text="Place the hand model"))
         edits.append(SetAttribute(puppet, "fingers", self.fingers, topic=Topic.FINGERS,
                                   text="Connect the fingers"))
+        # a hand-driven mouth on the softer default attachment lags its jaws, and the hull's
+        # edge springs buckle at the creases into folds (Suzanne under talk: 95 crossing
+        # triangle pairs against 86 at rest, 86 with Stiff foam; issue 13)
+        skin = STIFF_FOAM.applied(puppet.skin)
+        if skin != puppet.skin:
+            edits.append(SetAttribute(puppet, "skin", skin, topic=Topic.SKIN,
+                                      text="Skin material: Stiff foam"))
         return CompoundEdit(edits, text="Mouth puppet assistant")
 
 
