@@ -25,8 +25,16 @@ from app.solver.weights import bind_parts_wholly, heat_diffuse, rigid_parts
 UNBOUND = -1  # element id of the points no element holds: they keep their rest pose
 BEYOND_TOLERANCE = 0.25  # a region may reach this fraction of half the bone past each end
 DEFAULT_FALLOFF_FRACTION = 0.15  # blend width as a fraction of the hull's bounding diagonal
-DEFAULT_DIFFUSION_FRACTION = 0.3  # heat-diffusion length of the weights, a fraction of it
-MAX_INFLUENCES = 4
+# heat-diffusion length of the weights, a fraction of the falloff: at 0.3 the frog's jaw
+# weights still changed over a few triangles at the hinge and the mouth corners, and those
+# patches crossed their neighbours under talk (issue 13: 16 exact crossing pairs with the
+# Stiff foam skin; 3 at 1.0)
+DEFAULT_DIFFUSION_FRACTION = 1.0
+# every influence a vertex gets is kept (a puppet's jaws have six bones, plus the rest pose):
+# keeping the largest 4 cut a weight off where it became the fifth, and a diffused blend
+# that reaches farther made that cut a crease (the frog's lower lip bent by 21° between two
+# neighbouring faces under a 30° curl; 7.6° with all of them)
+MAX_INFLUENCES = 8
 
 
 # ------------------------------------------------------------------------------ cut preview
