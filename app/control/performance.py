@@ -58,10 +58,10 @@ from app.solver.binding import connection_vertex_mask
 from app.solver.pipeline import (
     HandRotation,
     SkinPipeline,
-    build_pipeline,
     remember_good_state,
     run_frame,
 )
+from app.solver.pipeline_cache import cached_pipeline
 from app.solver.triangle_intersection import count_crossings
 
 RATE_HZ = 120.0
@@ -152,7 +152,9 @@ class Performance:
         base = matrix if matrix is not None else ConnectionMatrix.of(puppet)
         matrix = base.rebound(puppet, c.extra_entries)
         self.matrix = matrix
-        self.pipe = pipeline if pipeline is not None else build_pipeline(
+        # a copy of the bind-time work when this puppet state was performed before (the
+        # live view, then the export's bake): binding the frog takes seconds, a copy ms
+        self.pipe = pipeline if pipeline is not None else cached_pipeline(
             puppet, collision=c.collision, backend=c.backend)
         self.filter = GloveFilter(c.filters)
         self.calibrator = Calibrator(profile if profile is not None else puppet.glove_profile)
