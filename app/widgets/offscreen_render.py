@@ -16,8 +16,8 @@ from OpenGL import GL
 from PySide6.QtGui import QGuiApplication, QOffscreenSurface, QOpenGLContext, QSurfaceFormat
 from PySide6.QtOpenGL import QOpenGLFramebufferObject, QOpenGLFramebufferObjectFormat
 
-from app.model.io.mesh_io import vertex_normals
 from app.model.puppet import Hull
+from app.takes.export_video import over_background, shading_normals
 from app.widgets.camera import OrbitCamera
 from app.widgets.gl_mesh import (
     GLMesh,
@@ -85,13 +85,16 @@ class OffscreenRenderer:
         fbo_format.setAttachment(QOpenGLFramebufferObject.Attachment.Depth)
         fbo_format.setSamples(samples)
         self.fbo = QOpenGLFramebufferObject(self.width, self.height, fbo_format)
-        self.resolve = QOpenGLFramebufferObject(self.width, self.height)  # single-sampled
+        # single-sampled copy to read from (without multisampling: the one framebuffer)
+        self.resolve = QOpenGLFramebufferObject(self.width, self.height) if samples > 1 \
+            else self.fbo
         if not (self.fbo.isValid() and self.resolve.isValid()):
             raise GLSetupError("cannot create the framebuffer to render into")
         self.faces = np.asarray(hull.faces, dtype=np.int64)
         self.programs = {name: ShaderProgram(name) for name in ("background", "hull", "grid")}
         verts = np.asarray(hull.vertices, dtype=np.float64)
-        self.mesh = GLMesh(verts, vertex_normals(verts, self.faces), self.faces,
+        # the main view's shading normals (area-weighted, as the live session gives it)
+        self.mesh = GLMesh(verts, shading_normals(verts, self.faces), self.faces,
                            colors=hull_colors(hull))
         self.floor = None if floor is None else (np.asarray(floor[0], np.float64),
                                                  float(floor[1]))
@@ -101,6 +104,29 @@ class OffscreenRenderer:
         self.camera = camera or OrbitCamera()
         if camera is None:
             self.camera.frame(hull.bounds, self.aspect)
+        self.background = self._draw_background()
+
+    def _draw_background(self) -> np.ndarray:
+        """The view's gradient, drawn once (single-sampled, as a multisampled draw of it
+        resolves to): every frame is laid over it (:func:`over_background`)."""
+        self.resolve.bind()
+        GL.glViewport(0, 0, self.width, self.height)
+        GL.glClearColor(*BACKGROUND_BOTTOM, 1.0)
+        GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
+        draw_gradient_background(self.programs["background"], self.empty_vao,
+                                 BACKGROUND_TOP, BACKGROUND_BOTTOM)
+        GL.glUseProgram(0)
+        rgba = self._read()
+        self.resolve.release()
+        return np.ascontiguousarray(rgba[::-1, :, :3])
+
+    def _read(self) -> np.ndarray:
+        """(H, W, 4) RGBA of the bound framebuffer, bottom-up (RGBA: the format llvmpipe
+        keeps, read without a conversion)."""
+        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+        raw = GL.glReadPixels(0, 0, self.width, self.height, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE)
+        buf = raw if isinstance(raw, bytes | bytearray) else ctypes.string_at(raw, 0)
+        return np.frombuffer(buf, dtype=np.uint8).reshape(self.height, self.width, 4)
 
     @property
     def aspect(self) -> float:
@@ -112,14 +138,15 @@ class OffscreenRenderer:
 
     def render(self, vertices: np.ndarray, model: np.ndarray | None = None) -> np.ndarray:
         self.context.makeCurrent(self.surface)
-        verts = np.asarray(vertices, dtype=np.float64)
-        self.mesh.update_vertices(verts, vertex_normals(verts, self.faces))
+        verts = np.asarray(vertices, dtype=np.float32)
+        self.mesh.update_vertices(verts, shading_normals(verts, self.faces))
         self.fbo.bind()
         GL.glViewport(0, 0, self.width, self.height)
-        GL.glClearColor(*BACKGROUND_BOTTOM, 1.0)
+        # transparent black: after the resolve, alpha is how much of each pixel the puppet
+        # and the floor cover, and the colour is premultiplied by it — laid over the
+        # gradient drawn once (see _draw_background), as the view draws it behind
+        GL.glClearColor(0.0, 0.0, 0.0, 0.0)
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
-        draw_gradient_background(self.programs["background"], self.empty_vao,
-                                 BACKGROUND_TOP, BACKGROUND_BOTTOM)
         GL.glEnable(GL.GL_DEPTH_TEST)
         GL.glDepthFunc(GL.GL_LESS)
         GL.glDisable(GL.GL_CULL_FACE)
@@ -134,9 +161,11 @@ class OffscreenRenderer:
         self.mesh.draw()
         if self.grid is not None and self.floor is not None:
             # as the main view: the world's floor (not moved by the puppet's motion), drawn
-            # last and blended so it never hides the puppet's feet
+            # last and blended so it never hides the puppet's feet; alpha accumulates as
+            # coverage (premultiplied "over")
             GL.glEnable(GL.GL_BLEND)
-            GL.glBlendFunc(GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA)
+            GL.glBlendFuncSeparate(GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA,
+                                   GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA)
             GL.glDepthMask(GL.GL_FALSE)
             grid = self.programs["grid"]
             grid.use()
@@ -150,14 +179,12 @@ class OffscreenRenderer:
             GL.glDisable(GL.GL_BLEND)
         GL.glUseProgram(0)
         self.fbo.release()
-        QOpenGLFramebufferObject.blitFramebuffer(self.resolve, self.fbo)
+        if self.fbo is not self.resolve:
+            QOpenGLFramebufferObject.blitFramebuffer(self.resolve, self.fbo)
         self.resolve.bind()
-        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
-        raw = GL.glReadPixels(0, 0, self.width, self.height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE)
+        rgba = self._read()
         self.resolve.release()
-        buf = raw if isinstance(raw, bytes | bytearray) else ctypes.string_at(raw, 0)
-        image = np.frombuffer(buf, dtype=np.uint8).reshape(self.height, self.width, 3)
-        return np.ascontiguousarray(image[::-1])  # GL rows run bottom-up
+        return over_background(rgba, self.background)
 
     def close(self) -> None:
         if self.context is None:
