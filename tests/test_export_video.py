@@ -102,3 +102,30 @@ def test_a_narrower_video_keeps_the_sides_the_view_shows():
     narrow = video_camera(wide, 1.0)
     assert narrow.fov_x(1.0) == pytest.approx(camera.fov_x(2.0))
     assert video_camera(ViewLook(), 1.0) is None  # no view: frame the take
+
+
+def test_a_video_rendered_while_its_bake_streams_in_is_the_finished_bakes(tmp_path):
+    """The frames are drawn as the bake thread hands them over: the same pictures as from
+    the finished bake, and the timings say where the time went."""
+    from takes_support import recorded_take
+
+    from app.takes.bake import BakeStream
+    from app.widgets.video_export import start_look
+
+    bake = baked(1.0)
+    look = start_look(frog(), 4 / 3)
+    done = export_video(tmp_path / "done.png", frog(), bake, (64, 48), look=look)
+    stream = BakeStream(frog(), recorded_take(1.0)[0], 30.0).start()
+    timings: dict[str, float] = {}
+    streamed = export_video(tmp_path / "streamed.png", frog(), stream, (64, 48), look=look,
+                            timings=timings)
+    stream.join(120.0)
+    a, b = sorted(done.glob("*.png")), sorted(streamed.glob("*.png"))
+    assert len(a) == len(b) == 30
+    for x, y in zip(a, b, strict=True):
+        np.testing.assert_array_equal(imageio.imread(x), imageio.imread(y))
+    assert timings["render"] > 0 and timings["bake_wait"] >= 0
+    mp4_timings: dict[str, float] = {}
+    export_video(tmp_path / "again.mp4", frog(), bake, (64, 48), look=look,
+                 timings=mp4_timings)
+    assert mp4_timings["encode"] > 0  # ffmpeg's own CPU time, once it has finished

@@ -8,6 +8,7 @@ sub-steps); only every k-th state is kept when the export rate is lower.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -66,6 +67,10 @@ class Bake:
 
     def times(self) -> np.ndarray:
         return np.arange(self.frame_count, dtype=np.float64) / self.fps
+
+    def wait(self, frame: int, timeout: float | None = None) -> Bake:
+        """A finished bake has every frame (the same call as :meth:`BakeStream.wait`)."""
+        return self
 
 
 def check_cancel(progress: Progress | None, done: int, total: int) -> None:
@@ -134,47 +139,123 @@ def fill_inputs(puppet: Puppet, take, config=None) -> None:
         take.element_ids = np.asarray(ids, dtype=np.int64)
 
 
+class BakeStream:
+    """A bake being made: :meth:`run` (on one thread) re-simulates the take and fills the
+    frames in order, while another thread takes each frame as soon as it is there
+    (:meth:`wait`) — the video export renders frame k while the skin simulates the frames
+    after it. ``frame_count`` and ``fps`` are known up front; the :class:`Bake` itself
+    exists once the first frame is in (its later frames are zeros until baked)."""
+
+    def __init__(self, puppet: Puppet, take, fps: float = 30.0, config=None) -> None:
+        import threading
+
+        if puppet.hull is None:
+            raise ValueError("the puppet has no hull to bake")
+        if take.ticks == 0:
+            raise ValueError("the take has no frames to bake")
+        self.puppet, self.take, self.config = puppet, take, config
+        self.fps = float(fps)
+        self._keep = export_steps(take.rate, fps, take.ticks)
+        self.frame_count = len(self._keep)
+        self.bake: Bake | None = None
+        self.ready = 0  # frames baked so far
+        self.error: BaseException | None = None
+        self.seconds = 0.0  # wall time run() took (the bake's cost), once finished
+        self._changed = threading.Condition()
+        self._thread: threading.Thread | None = None
+
+    @property
+    def duration(self) -> float:
+        return self.frame_count / self.fps
+
+    def run(self, progress: Progress | None = None) -> Bake:
+        import time
+
+        start = time.perf_counter()
+        try:
+            bake = self._fill(progress)
+        except BaseException as error:
+            with self._changed:
+                self.error = error
+                self._changed.notify_all()
+            raise
+        self.seconds = time.perf_counter() - start
+        return bake
+
+    def start(self, progress: Progress | None = None) -> BakeStream:
+        """Run on a thread of its own (its error is raised by :meth:`wait`)."""
+        import threading
+
+        def work() -> None:
+            with contextlib.suppress(BaseException):  # kept in self.error for wait()
+                self.run(progress)
+
+        self._thread = threading.Thread(target=work, name="bake", daemon=True)
+        self._thread.start()
+        return self
+
+    def join(self, timeout: float | None = None) -> None:
+        if self._thread is not None:
+            self._thread.join(timeout)
+
+    def wait(self, frame: int, timeout: float | None = None) -> Bake | None:
+        """The bake once ``frame`` is in it; None when ``timeout`` seconds passed first.
+        Raises what stopped the bake (an error, :class:`Cancelled`) if it stopped before."""
+        if not 0 <= frame < self.frame_count:
+            raise IndexError(f"frame {frame} of {self.frame_count}")
+        with self._changed:
+            if not self._changed.wait_for(lambda: self.ready > frame or self.error is not None,
+                                          timeout):
+                return None
+            if self.ready > frame:
+                return self.bake
+            raise self.error  # type: ignore[misc]
+
+    def _fill(self, progress: Progress | None) -> Bake:
+        puppet, take, keep = self.puppet, self.take, self._keep
+        wanted: dict[int, list[int]] = {}
+        for f, tick in enumerate(keep):
+            wanted.setdefault(tick, []).append(f)
+        last = max(keep)
+        frames = self.frame_count
+        bake: Bake | None = None
+        for tick, snap in enumerate(resimulate(puppet, take, self.config)):
+            if tick in wanted:
+                if bake is None:
+                    ids = np.asarray(snap.element_ids, dtype=np.int64).copy()
+                    bake = Bake(
+                        fps=self.fps, element_ids=ids,
+                        transforms=np.tile(np.eye(4), (frames, len(ids), 1, 1)),
+                        vertices=np.zeros((frames, *snap.vertices.shape), dtype=np.float32),
+                        faces=np.asarray(puppet.hull.faces, dtype=np.int64),
+                        rest_vertices=np.asarray(puppet.hull.vertices, dtype=np.float64),
+                        blends={name: np.zeros(frames) for name in ("mouth", *BLEND_NAMES)},
+                        name=puppet.name or "puppet", model=np.tile(np.eye(4), (frames, 1, 1)))
+                for f in wanted[tick]:
+                    bake.vertices[f] = snap.vertices
+                    bake.transforms[f] = snap.element_transforms
+                    bake.model[f] = snap.puppet_transform
+                    # blend values clipped to 0..1 as they come
+                    bake.blends["mouth"][f] = min(max(snap.aperture, 0.0), 1.0)
+                    for i, name in enumerate(BLEND_NAMES):
+                        bake.blends[name][f] = min(max(snap.openness[i], 0.0), 1.0)
+                with self._changed:
+                    self.bake = bake
+                    self.ready = wanted[tick][-1] + 1
+                    self._changed.notify_all()
+            check_cancel(progress, tick + 1, last + 1)
+            if tick >= last:
+                break
+        assert bake is not None
+        return bake
+
+
 def bake_take(puppet: Puppet, take, fps: float = 30.0, config=None,
               progress: Progress | None = None) -> Bake:
     """Re-simulate ``take`` and keep the frames shown at ``fps`` (the skin still steps at the
     take's own rate). Blend values: ``mouth`` (the glove's aperture), one per finger (its
     openness), clipped to 0..1."""
-    if puppet.hull is None:
-        raise ValueError("the puppet has no hull to bake")
-    if take.ticks == 0:
-        raise ValueError("the take has no frames to bake")
-    keep = export_steps(take.rate, fps, take.ticks)
-    wanted: dict[int, list[int]] = {}
-    for f, tick in enumerate(keep):
-        wanted.setdefault(tick, []).append(f)
-    last = max(keep)
-    frames = len(keep)
-    verts: np.ndarray | None = None
-    mats = model = ids = None
-    blends = {name: np.zeros(frames) for name in ("mouth", *BLEND_NAMES)}
-    for tick, snap in enumerate(resimulate(puppet, take, config)):
-        if tick in wanted:
-            if verts is None:
-                ids = np.asarray(snap.element_ids, dtype=np.int64).copy()
-                verts = np.zeros((frames, *snap.vertices.shape), dtype=np.float32)
-                mats = np.tile(np.eye(4), (frames, len(ids), 1, 1))
-                model = np.tile(np.eye(4), (frames, 1, 1))
-            for f in wanted[tick]:
-                verts[f] = snap.vertices
-                mats[f] = snap.element_transforms
-                model[f] = snap.puppet_transform
-                blends["mouth"][f] = snap.aperture
-                for i, name in enumerate(BLEND_NAMES):
-                    blends[name][f] = snap.openness[i]
-        check_cancel(progress, tick + 1, last + 1)
-        if tick >= last:
-            break
-    assert verts is not None and mats is not None and ids is not None
-    return Bake(fps=fps, element_ids=ids, transforms=mats, vertices=verts,
-                faces=np.asarray(puppet.hull.faces, dtype=np.int64),
-                rest_vertices=np.asarray(puppet.hull.vertices, dtype=np.float64),
-                blends={k: np.clip(v, 0.0, 1.0) for k, v in blends.items()},
-                name=puppet.name or "puppet", model=model)
+    return BakeStream(puppet, take, fps, config).run(progress)
 
 
 # -- baking once -------------------------------------------------------------------------------

@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import copy
 import math
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from app.takes.bake import Bake, Progress
+from app.takes.bake import Bake, BakeStream, Progress, check_cancel
 from app.takes.export_video import write_mp4, write_png_sequence
 from app.widgets.camera import OrbitCamera
 from app.widgets.offscreen_render import OffscreenRenderer, floor_grid, take_bounds
@@ -52,11 +53,33 @@ def video_camera(look: ViewLook, aspect: float) -> OrbitCamera | None:
     return camera
 
 
-def export_video(path: str | Path, puppet, bake: Bake, size: tuple[int, int] = (640, 360),
-                 progress: Progress | None = None, look: ViewLook | None = None) -> Path:
+def start_look(puppet, aspect: float = 16 / 9) -> ViewLook:
+    """The main view's look when it has just opened ``puppet``: framed on the hull at
+    ``aspect``, the floor shown (what the studio's export copies before the user turns the
+    view)."""
+    camera = OrbitCamera()
+    if puppet.hull is not None:
+        camera.frame(puppet.hull.bounds, aspect)
+    return ViewLook(camera=camera, aspect=aspect, floor=True)
+
+
+WAIT_S = 0.05  # while a frame is still being baked: how often progress (and Cancel) is heard
+
+
+def export_video(path: str | Path, puppet, bake: Bake | BakeStream,
+                 size: tuple[int, int] = (640, 360), progress: Progress | None = None,
+                 look: ViewLook | None = None, samples: int = 4,
+                 timings: dict[str, float] | None = None) -> Path:
     """Render ``bake`` offscreen at ``size`` with ``look`` (the main view's; by default the
     main view's starting look) and write ``path``: ``.mp4`` → H.264 video at the bake's fps; a
-    folder name or ``.png`` → PNG sequence (``NAME.png`` → folder ``NAME/``)."""
+    folder name or ``.png`` → PNG sequence (``NAME.png`` → folder ``NAME/``).
+
+    ``bake`` may still be being made (a :class:`BakeStream` running on another thread):
+    each frame is rendered as soon as it is baked, so the simulation, the drawing and the
+    encoding (ffmpeg, its own process) run at once. Only without a view's camera, which
+    frames the whole take, are all frames waited for first. ``timings`` (when given) gets
+    "render" (seconds drawing and reading back), "encode" (ffmpeg's CPU seconds, MP4) and
+    "bake_wait" (seconds waiting for frames still being simulated)."""
     target = Path(path)
     mp4 = target.suffix.lower() == ".mp4"
     if mp4 and (size[0] % 2 or size[1] % 2):
@@ -64,19 +87,46 @@ def export_video(path: str | Path, puppet, bake: Bake, size: tuple[int, int] = (
     if puppet.hull is None:
         raise ValueError("the puppet has no hull to render")
     look = look or ViewLook()
+    frames = bake.frame_count
+    waited = 0.0
+
+    def baked(f: int) -> Bake:
+        nonlocal waited
+        start = time.perf_counter()
+        try:
+            while (done := bake.wait(f, WAIT_S)) is None:
+                check_cancel(progress, f, frames)  # the window repaints, Cancel is heard
+            return done
+        finally:
+            waited += time.perf_counter() - start
+
     verts = np.asarray(puppet.hull.vertices, dtype=np.float64)
     floor = floor_grid(np.array([verts.min(axis=0), verts.max(axis=0)])) if look.floor \
         else None
     camera = video_camera(look, size[0] / size[1])
-    with OffscreenRenderer(puppet.hull, *size, camera=camera, floor=floor) as renderer:
+    with OffscreenRenderer(puppet.hull, *size, samples=samples, camera=camera,
+                           floor=floor) as renderer:
         if camera is None:
-            renderer.frame_bounds(take_bounds(bake.vertices, bake.model,
-                                              stride=max(1, bake.frame_count // 60)))
+            whole = baked(frames - 1)
+            renderer.frame_bounds(take_bounds(whole.vertices, whole.model,
+                                              stride=max(1, frames // 60)))
 
         def render(f: int) -> np.ndarray:
-            return renderer.render(bake.vertices[f], bake.model[f])
+            b = baked(f)
+            return renderer.render(b.vertices[f], b.model[f])
 
+        spent: dict[str, float] = {}
+        before = waited  # waiting inside render() is no drawing
         if mp4:
-            return write_mp4(target, bake.frame_count, bake.fps, render, progress)
-        folder = target.with_suffix("") if target.suffix.lower() == ".png" else target
-        return write_png_sequence(folder, bake.frame_count, render, progress)
+            out = write_mp4(target, frames, bake.fps, render, progress, timings=spent)
+        else:
+            folder = target.with_suffix("") if target.suffix.lower() == ".png" else target
+            start = time.perf_counter()
+            out = write_png_sequence(folder, frames, render, progress)
+            spent["render"] = time.perf_counter() - start
+    if timings is not None:
+        timings["bake_wait"] = timings.get("bake_wait", 0.0) + waited
+        timings["render"] = timings.get("render", 0.0) + max(
+            0.0, spent.get("render", 0.0) - (waited - before))
+        timings["encode"] = timings.get("encode", 0.0) + spent.get("encode", 0.0)
+    return out
