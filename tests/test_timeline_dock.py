@@ -243,6 +243,46 @@ def test_an_export_ends_with_a_message_that_shows_its_folder(window, qtbot, monk
     assert Path(opened[0].toLocalFile()) == out.parent
 
 
+def test_an_mp4_export_renders_while_the_take_is_baked(window, monkeypatch, tmp_path,
+                                                       dialogs):
+    """Issue 16: the studio's MP4 is rendered frame by frame as the bake thread hands the
+    frames over (the render starts before the bake has finished) and has every frame."""
+    import imageio.v2 as imageio
+
+    import app.widgets.video_export as video_export
+    from app.takes.bake import BakeStream
+    from app.widgets.take_jobs import EXPORT_BAKES
+
+    EXPORT_BAKES.clear()  # a kept bake would be handed over finished
+    out = tmp_path / "frog-talk.mp4"
+    _accept_export(monkeypatch, out, "mp4")
+    real_size = ExportDialog.options
+
+    def small(self):
+        self.width_spin.setValue(160)
+        self.height_spin.setValue(90)
+        return real_size(self)
+
+    monkeypatch.setattr(ExportDialog, "options", small)
+    first_frame: list[tuple[int, int]] = []  # (frames baked, of all) when frame 0 was drawn
+    real_export = video_export.export_video
+
+    def watching(path, puppet, bake, *args, **kwargs):
+        assert isinstance(bake, BakeStream)
+        bake.wait(0, 120.0)
+        first_frame.append((bake.ready, bake.frame_count))
+        return real_export(path, puppet, bake, *args, **kwargs)
+
+    monkeypatch.setattr(video_export, "export_video", watching)
+    window.export_action.trigger()
+    assert dialogs == [] and out.is_file()
+    assert first_frame and first_frame[0][0] < first_frame[0][1]  # the bake was under way
+    reader = imageio.get_reader(out)
+    assert reader.count_frames() == 30 and reader.get_meta_data()["size"] == (160, 90)
+    reader.close()
+    assert len(EXPORT_BAKES) == 1  # the finished bake is kept for the next export
+
+
 def test_cancel_mid_export_leaves_no_file(window, qtbot, monkeypatch, tmp_path, dialogs):
     from app.widgets.take_jobs import EXPORT_BAKES
 

@@ -32,7 +32,7 @@ from PySide6.QtWidgets import (
 
 from app.model.errors import PuppetFileError
 from app.model.puppet import Puppet
-from app.takes.bake import Bake, Cancelled
+from app.takes.bake import Bake, BakeStream, Cancelled
 from app.takes.take import PerformanceTake
 from app.widgets.docks.common import explain
 from app.widgets.take_jobs import (
@@ -195,15 +195,17 @@ def run_export(parent: QWidget | None, puppet: Puppet, make_take: Callable[[], P
     dialog.setAutoReset(False)
     dialog.setValue(0)
     job = bake_and_write(puppet_for_thread(puppet), make_take, options)
+    video = options.kind in ("mp4", "png")
     try:
-        _wait(job, dialog)
+        # a video is rendered from the bake as it comes (the job hands it over at once)
+        _wait(job, dialog, handed=video)
         if job.cancelled or dialog.wasCanceled():
             return None
         if job.error is not None:
             show_export_error(parent, options, _describe(job.error))
             return None
-        if isinstance(job.result, Bake):
-            return _render_video(parent, puppet, job.result, options, dialog, look)
+        if video and isinstance(job.handed, Bake | BakeStream):
+            return _render_video(parent, puppet, job.handed, options, dialog, look)
         return target_path(options)
     finally:
         job.stop()
@@ -212,8 +214,9 @@ def run_export(parent: QWidget | None, puppet: Puppet, make_take: Callable[[], P
         dialog.deleteLater()
 
 
-def _wait(job: BackgroundJob, dialog: QProgressDialog) -> None:
-    """Keep the window alive while the job runs; Cancel tells the job to stop."""
+def _wait(job: BackgroundJob, dialog: QProgressDialog, handed: bool = False) -> None:
+    """Keep the window alive while the job runs (with ``handed``: until it has handed
+    something over); Cancel tells the job to stop."""
     loop = QEventLoop()
     timer = QTimer()
     timer.setInterval(POLL_MS)
@@ -225,28 +228,28 @@ def _wait(job: BackgroundJob, dialog: QProgressDialog) -> None:
             dialog.setLabelText(QCoreApplication.translate("export", "Writing the file…"))
         if dialog.wasCanceled():
             job.cancel()
-        if not job.running:
+        if not job.running or (handed and job.handed_over):
             loop.quit()
 
     timer.timeout.connect(poll)
     timer.start()
-    if job.running:
+    if job.running and not (handed and job.handed_over):
         loop.exec()
     timer.stop()
 
 
-def _render_video(parent, puppet: Puppet, bake: Bake, options: ExportOptions,
+def _render_video(parent, puppet: Puppet, bake: Bake | BakeStream, options: ExportOptions,
                   dialog: QProgressDialog, look=None) -> Path | None:
-    """Render the frames here (OpenGL lives on the GUI thread), letting the event loop run
-    after each one so the window repaints and Cancel is heard."""
-    from app.widgets.take_jobs import BAKE_SHARE
+    """Render the frames here (OpenGL lives on the GUI thread) as the bake thread hands them
+    over, letting the event loop run after each one — and while a frame is still being
+    simulated — so the window repaints and Cancel is heard."""
     from app.widgets.video_export import export_video
 
-    dialog.setLabelText(QCoreApplication.translate("export", "Rendering the video…"))
+    dialog.setLabelText(QCoreApplication.translate("export", "Simulating and rendering the "
+                                                             "video…"))
 
     def progress(done: int, total: int) -> bool:
-        share = BAKE_SHARE + (1 - BAKE_SHARE) * done / max(1, total)
-        dialog.setValue(int(STEPS * share))
+        dialog.setValue(int(STEPS * done / max(1, total)))  # frames written of all
         QApplication.processEvents()
         return dialog.wasCanceled()
 

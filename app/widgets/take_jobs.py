@@ -91,6 +91,10 @@ class BackgroundJob:
         self.result: object = None
         self.error: BaseException | None = None
         self.cancelled = False
+        # something the work hands over before it ends (the video export's BakeStream,
+        # rendered from while the bake goes on): see hand_over / wait_handed
+        self.handed: object = None
+        self._handed = threading.Event()
         self._thread = threading.Thread(target=self._run, name=name, daemon=True)
 
     def start(self) -> BackgroundJob:
@@ -104,6 +108,18 @@ class BackgroundJob:
             self.cancelled = True
         except Exception as error:  # shown to the user by the GUI, never a silent death
             self.error = error
+        finally:
+            self._handed.set()  # nothing more will be handed over
+
+    def hand_over(self, value: object) -> None:
+        """Give the GUI ``value`` while the work goes on."""
+        self.handed = value
+        self._handed.set()
+
+    @property
+    def handed_over(self) -> bool:
+        """Something was handed over — or the work has ended (then ``handed`` may be None)."""
+        return self._handed.is_set()
 
     def report(self, done: int, total: int, stage: str | None = None) -> bool:
         with self._lock:
@@ -253,9 +269,11 @@ def bake_and_write(puppet: Puppet, make_take: Callable[[], PerformanceTake],
                    options: ExportOptions, cache: BakeCache | None = EXPORT_BAKES
                    ) -> BackgroundJob:
     """Bake (or take the bake from ``cache``) and (GLB / BVH) write on a thread. Video is
-    rendered with OpenGL, which belongs to the GUI thread: for MP4 / PNG the job's result is
-    the :class:`Bake` to render. A bake is read, never changed, by the exporters."""
-    from app.takes.bake import bake_take, simulation_key
+    rendered with OpenGL, which belongs to the GUI thread: for MP4 / PNG the job hands over
+    (:meth:`BackgroundJob.hand_over`) a :class:`~app.takes.bake.BakeStream` as soon as the
+    bake starts — the GUI renders each frame as it comes — or the cached :class:`Bake`; its
+    result is the finished bake. A bake is read, never changed, by the exporters."""
+    from app.takes.bake import BakeStream, bake_take, simulation_key
 
     def work(job: BackgroundJob) -> Bake | Path:
         take = make_take()
@@ -271,13 +289,21 @@ def bake_and_write(puppet: Puppet, make_take: Callable[[], PerformanceTake],
 
         key = simulation_key(puppet, take, "export", float(options.fps))
         kept = cache.get(key) if cache is not None else None
+        video = options.kind in ("mp4", "png")
         if isinstance(kept, Bake):
             bake = kept
             job.report(int(BAKE_SHARE * steps), steps, "simulating")
+            if video:
+                job.hand_over(bake)
+        elif video:
+            stream = BakeStream(puppet, take, options.fps)
+            job.hand_over(stream)
+            bake = stream.run(progress=lambda done, total: job.report(done, total,
+                                                                      "simulating"))
         else:
             bake = bake_take(puppet, take, options.fps, progress=baking)
-            if cache is not None:
-                cache.put(key, bake)
+        if kept is None and cache is not None:
+            cache.put(key, bake)
         if options.kind == "glb":
             from app.takes.export_glb import export_glb
 
