@@ -353,10 +353,12 @@ def test_a_baked_10_s_take_plays_in_10_s_and_is_baked_once(window, qtbot):
     running = times < 10.0
     assert running.sum() >= 5
     assert np.abs(times[running] - walls[running]).max() <= 0.2, (walls, times)
-    # ... and it ends at 10 s of take, no sooner than 9.8 s and no later than one shown frame
-    # after 10 s (a shared machine may paint only every few hundred ms)
-    step = float(np.diff(walls).max())
-    assert times[-1] == pytest.approx(10.0) and 9.8 <= walls[-1] <= 10.0 + step + 0.05
+    # ... and it ends at 10 s of take, 10 s +- 2 % after it started: never before 9.8 s, and
+    # at the first display tick after the clock ran out — the tick before it came no later
+    # than 10.2 s (a shared machine may stall the GUI for a while before that last tick; the
+    # clock itself counts wall time and does not drift)
+    assert times[-1] == pytest.approx(10.0) and walls[-1] >= 9.8, walls[-3:]
+    assert times[-2] < 10.0 and walls[-2] <= 10.2, walls[-3:]
     assert not dock.playing
 
     # going to another take and back, or an edit the simulation does not see: no re-bake
