@@ -30,7 +30,7 @@ def test_a_streamed_bake_is_the_bake_and_hands_out_frames_in_order():
     np.testing.assert_array_equal(done.model, plain.model)
     for name, values in plain.blends.items():
         np.testing.assert_array_equal(done.blends[name], values)
-    assert stream.seconds > 0
+    assert stream.seconds > 0 and stream.cpu_seconds > 0
     with pytest.raises(IndexError):
         stream.wait(stream.frame_count)
 

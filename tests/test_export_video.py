@@ -124,7 +124,7 @@ def test_a_video_rendered_while_its_bake_streams_in_is_the_finished_bakes(tmp_pa
     assert len(a) == len(b) == 30
     for x, y in zip(a, b, strict=True):
         np.testing.assert_array_equal(imageio.imread(x), imageio.imread(y))
-    assert timings["render"] > 0 and timings["bake_wait"] >= 0
+    assert timings["render"] > 0 and timings["render_cpu"] > 0 and timings["bake_wait"] >= 0
     mp4_timings: dict[str, float] = {}
     export_video(tmp_path / "again.mp4", frog(), bake, (64, 48), look=look,
                  timings=mp4_timings)

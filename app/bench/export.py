@@ -65,6 +65,8 @@ def _mp4(folder: str, puppet, take) -> dict:
     frames = stream.frame_count
     return {"seconds": seconds, "frames": frames,
             "bake_ms_per_frame": 1e3 * stream.seconds / frames,
+            "bake_cpu_ms_per_frame": 1e3 * stream.cpu_seconds / frames,
+            "render_cpu_ms_per_frame": 1e3 * timings.get("render_cpu", 0.0) / frames,
             "render_ms_per_frame": 1e3 * timings.get("render", 0.0) / frames,
             "encode_ms_per_frame": 1e3 * timings.get("encode", 0.0) / frames,
             "bake_wait_ms_per_frame": 1e3 * timings.get("bake_wait", 0.0) / frames,
@@ -113,6 +115,9 @@ def run(as_json: bool) -> int:
            "mp4_bake_ms_per_frame": mp4.get("bake_ms_per_frame"),
            "mp4_render_ms_per_frame": mp4.get("render_ms_per_frame"),
            "mp4_encode_ms_per_frame": mp4.get("encode_ms_per_frame"),
+           # CPU time of the bake thread / the render thread: what the load does not stretch
+           "mp4_bake_cpu_ms_per_frame": mp4.get("bake_cpu_ms_per_frame"),
+           "mp4_render_cpu_ms_per_frame": mp4.get("render_cpu_ms_per_frame"),
            "bind_seconds": bind_seconds, "results": results}
     if as_json:
         print(json.dumps(out))
@@ -133,6 +138,8 @@ def run(as_json: bool) -> int:
             print(f"  MP4 with the bake {mp4['with_bake_ratio']:.2f}x real time (goal >= 1.5); "
                   f"per frame: bake {mp4['bake_ms_per_frame']:.1f} ms, render "
                   f"{mp4['render_ms_per_frame']:.1f} ms, encode "
-                  f"{mp4['encode_ms_per_frame']:.1f} ms (at once)")
+                  f"{mp4['encode_ms_per_frame']:.1f} ms (at once); CPU: bake "
+                  f"{mp4['bake_cpu_ms_per_frame']:.1f} ms, render "
+                  f"{mp4['render_cpu_ms_per_frame']:.1f} ms")
         print(f"  binding the frog from scratch: {bind_seconds:.2f} s (the bake copies it)")
     return 0

@@ -161,6 +161,7 @@ class BakeStream:
         self.ready = 0  # frames baked so far
         self.error: BaseException | None = None
         self.seconds = 0.0  # wall time run() took (the bake's cost), once finished
+        self.cpu_seconds = 0.0  # its thread's CPU time (what other processes do not stretch)
         self._changed = threading.Condition()
         self._thread: threading.Thread | None = None
 
@@ -171,7 +172,7 @@ class BakeStream:
     def run(self, progress: Progress | None = None) -> Bake:
         import time
 
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.thread_time()
         try:
             bake = self._fill(progress)
         except BaseException as error:
@@ -180,6 +181,7 @@ class BakeStream:
                 self._changed.notify_all()
             raise
         self.seconds = time.perf_counter() - start
+        self.cpu_seconds = time.thread_time() - cpu
         return bake
 
     def start(self, progress: Progress | None = None) -> BakeStream:

@@ -79,7 +79,8 @@ def export_video(path: str | Path, puppet, bake: Bake | BakeStream,
     encoding (ffmpeg, its own process) run at once. Only without a view's camera, which
     frames the whole take, are all frames waited for first. ``timings`` (when given) gets
     "render" (seconds drawing and reading back), "encode" (ffmpeg's CPU seconds, MP4) and
-    "bake_wait" (seconds waiting for frames still being simulated)."""
+    "bake_wait" (seconds waiting for frames still being simulated), "render_cpu" (this
+    thread's CPU seconds drawing)."""
     target = Path(path)
     mp4 = target.suffix.lower() == ".mp4"
     if mp4 and (size[0] % 2 or size[1] % 2):
@@ -89,6 +90,7 @@ def export_video(path: str | Path, puppet, bake: Bake | BakeStream,
     look = look or ViewLook()
     frames = bake.frame_count
     waited = 0.0
+    drawing = 0.0  # CPU seconds of this thread in the renderer (Mesa's own threads not in)
 
     def baked(f: int) -> Bake:
         nonlocal waited
@@ -112,8 +114,12 @@ def export_video(path: str | Path, puppet, bake: Bake | BakeStream,
                                               stride=max(1, frames // 60)))
 
         def render(f: int) -> np.ndarray:
+            nonlocal drawing
             b = baked(f)
-            return renderer.render(b.vertices[f], b.model[f])
+            cpu = time.thread_time()
+            image = renderer.render(b.vertices[f], b.model[f])
+            drawing += time.thread_time() - cpu
+            return image
 
         spent: dict[str, float] = {}
         before = waited  # waiting inside render() is no drawing
@@ -129,4 +135,5 @@ def export_video(path: str | Path, puppet, bake: Bake | BakeStream,
         timings["render"] = timings.get("render", 0.0) + max(
             0.0, spent.get("render", 0.0) - (waited - before))
         timings["encode"] = timings.get("encode", 0.0) + spent.get("encode", 0.0)
+        timings["render_cpu"] = timings.get("render_cpu", 0.0) + drawing
     return out
