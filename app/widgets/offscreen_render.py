@@ -105,6 +105,17 @@ class OffscreenRenderer:
         if camera is None:
             self.camera.frame(hull.bounds, self.aspect)
         self.background = self._draw_background()
+        # state that stays for every frame (this context draws nothing else): set once, so a
+        # frame makes few GL calls — each one lets a bake thread take the GIL in between
+        GL.glClearColor(0.0, 0.0, 0.0, 0.0)
+        GL.glEnable(GL.GL_DEPTH_TEST)
+        GL.glDepthFunc(GL.GL_LESS)
+        GL.glDisable(GL.GL_CULL_FACE)
+        # the floor: alpha accumulates as coverage (premultiplied "over")
+        GL.glBlendFuncSeparate(GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA,
+                               GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA)
+        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+        self._scene: tuple[bytes, bytes] | None = None  # the camera the uniforms were set for
 
     def _draw_background(self) -> np.ndarray:
         """The view's gradient, drawn once (single-sampled, as a multisampled draw of it
@@ -116,14 +127,36 @@ class OffscreenRenderer:
         draw_gradient_background(self.programs["background"], self.empty_vao,
                                  BACKGROUND_TOP, BACKGROUND_BOTTOM)
         GL.glUseProgram(0)
+        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
         rgba = self._read()
         self.resolve.release()
         return np.ascontiguousarray(rgba[::-1, :, :3])
 
+    def _set_scene(self) -> np.ndarray:
+        """The camera's uniforms (projection, light, the floor's), set again only when the
+        camera changed; returns the view matrix."""
+        view = self.camera.view_matrix()
+        projection = self.camera.projection_matrix(self.aspect)
+        scene = (view.tobytes(), projection.tobytes())
+        if scene != self._scene:
+            hull = self.programs["hull"]
+            hull.use()
+            hull.set_matrix4("u_projection", projection)
+            hull.set_vec3("u_key_direction", KEY_LIGHT)
+            if self.floor is not None:
+                grid = self.programs["grid"]
+                grid.use()
+                grid.set_matrix4("u_model_view", view)
+                grid.set_matrix4("u_projection", projection)
+                grid.set_vec3("u_color", GRID_COLOR)
+                grid.set_vec3("u_center", self.floor[0])
+                grid.set_float("u_radius", self.floor[1])
+            self._scene = scene
+        return view
+
     def _read(self) -> np.ndarray:
         """(H, W, 4) RGBA of the bound framebuffer, bottom-up (RGBA: the format llvmpipe
         keeps, read without a conversion)."""
-        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
         raw = GL.glReadPixels(0, 0, self.width, self.height, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE)
         buf = raw if isinstance(raw, bytes | bytearray) else ctypes.string_at(raw, 0)
         return np.frombuffer(buf, dtype=np.uint8).reshape(self.height, self.width, 4)
@@ -140,44 +173,28 @@ class OffscreenRenderer:
         self.context.makeCurrent(self.surface)
         verts = np.asarray(vertices, dtype=np.float32)
         self.mesh.update_vertices(verts, shading_normals(verts, self.faces))
+        view = self._set_scene()
         self.fbo.bind()
         GL.glViewport(0, 0, self.width, self.height)
         # transparent black: after the resolve, alpha is how much of each pixel the puppet
         # and the floor cover, and the colour is premultiplied by it — laid over the
         # gradient drawn once (see _draw_background), as the view draws it behind
-        GL.glClearColor(0.0, 0.0, 0.0, 0.0)
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
-        GL.glEnable(GL.GL_DEPTH_TEST)
-        GL.glDepthFunc(GL.GL_LESS)
-        GL.glDisable(GL.GL_CULL_FACE)
-        view = self.camera.view_matrix()
         model_view = view if model is None else view @ np.asarray(model, dtype=np.float64)
         hull = self.programs["hull"]
         hull.use()
         hull.set_matrix4("u_model_view", model_view)
-        hull.set_matrix4("u_projection", self.camera.projection_matrix(self.aspect))
         hull.set_matrix3("u_normal_matrix", model_view[:3, :3])  # rigid: no inverse needed
-        hull.set_vec3("u_key_direction", KEY_LIGHT)
         self.mesh.draw()
-        if self.grid is not None and self.floor is not None:
+        if self.grid is not None:
             # as the main view: the world's floor (not moved by the puppet's motion), drawn
-            # last and blended so it never hides the puppet's feet; alpha accumulates as
-            # coverage (premultiplied "over")
+            # last and blended so it never hides the puppet's feet
             GL.glEnable(GL.GL_BLEND)
-            GL.glBlendFuncSeparate(GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA,
-                                   GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA)
             GL.glDepthMask(GL.GL_FALSE)
-            grid = self.programs["grid"]
-            grid.use()
-            grid.set_matrix4("u_model_view", view)
-            grid.set_matrix4("u_projection", self.camera.projection_matrix(self.aspect))
-            grid.set_vec3("u_color", GRID_COLOR)
-            grid.set_vec3("u_center", self.floor[0])
-            grid.set_float("u_radius", self.floor[1])
+            self.programs["grid"].use()
             self.grid.draw()
             GL.glDepthMask(GL.GL_TRUE)
             GL.glDisable(GL.GL_BLEND)
-        GL.glUseProgram(0)
         self.fbo.release()
         if self.fbo is not self.resolve:
             QOpenGLFramebufferObject.blitFramebuffer(self.resolve, self.fbo)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 import math
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -64,6 +65,11 @@ def start_look(puppet, aspect: float = 16 / 9) -> ViewLook:
 
 
 WAIT_S = 0.05  # while a frame is still being baked: how often progress (and Cancel) is heard
+# While the bake runs on another thread, Python hands the GIL over every SWITCH_S (default
+# 5 ms) at most: each GL call the renderer makes releases it, and getting it back could wait
+# that long — a frame's ~25 calls stalled by the bake's Python. A short interval interleaves
+# the two threads finely (the numba kernels themselves run without the GIL).
+SWITCH_S = 0.0005
 
 
 def export_video(path: str | Path, puppet, bake: Bake | BakeStream,
@@ -88,20 +94,40 @@ def export_video(path: str | Path, puppet, bake: Bake | BakeStream,
     if puppet.hull is None:
         raise ValueError("the puppet has no hull to render")
     look = look or ViewLook()
-    frames = bake.frame_count
-    waited = 0.0
-    drawing = 0.0  # CPU seconds of this thread in the renderer (Mesa's own threads not in)
+    waiter = _Waiter(bake, progress)
+    switch = sys.getswitchinterval()
+    if isinstance(bake, BakeStream):
+        sys.setswitchinterval(min(switch, SWITCH_S))
+    try:
+        return _export(target, mp4, puppet, waiter, size, progress, look, samples, timings)
+    finally:
+        sys.setswitchinterval(switch)
 
-    def baked(f: int) -> Bake:
-        nonlocal waited
+
+class _Waiter:
+    """Frames of a bake (finished or streaming in) and the seconds spent waiting for them."""
+
+    def __init__(self, bake: Bake | BakeStream, progress: Progress | None) -> None:
+        self.bake, self.progress = bake, progress
+        self.frame_count, self.fps = bake.frame_count, bake.fps
+        self.waited = 0.0
+
+    def __call__(self, f: int) -> Bake:
         start = time.perf_counter()
         try:
-            while (done := bake.wait(f, WAIT_S)) is None:
-                check_cancel(progress, f, frames)  # the window repaints, Cancel is heard
+            while (done := self.bake.wait(f, WAIT_S)) is None:
+                # the window repaints, Cancel is heard
+                check_cancel(self.progress, f, self.frame_count)
             return done
         finally:
-            waited += time.perf_counter() - start
+            self.waited += time.perf_counter() - start
 
+
+def _export(target: Path, mp4: bool, puppet, baked: _Waiter, size: tuple[int, int],
+            progress: Progress | None, look: ViewLook, samples: int,
+            timings: dict[str, float] | None) -> Path:
+    frames = baked.frame_count
+    drawing = 0.0  # CPU seconds of this thread in the renderer (Mesa's own threads not in)
     verts = np.asarray(puppet.hull.vertices, dtype=np.float64)
     floor = floor_grid(np.array([verts.min(axis=0), verts.max(axis=0)])) if look.floor \
         else None
@@ -122,15 +148,16 @@ def export_video(path: str | Path, puppet, bake: Bake | BakeStream,
             return image
 
         spent: dict[str, float] = {}
-        before = waited  # waiting inside render() is no drawing
+        before = baked.waited  # waiting inside render() is no drawing
         if mp4:
-            out = write_mp4(target, frames, bake.fps, render, progress, timings=spent)
+            out = write_mp4(target, frames, baked.fps, render, progress, timings=spent)
         else:
             folder = target.with_suffix("") if target.suffix.lower() == ".png" else target
             start = time.perf_counter()
             out = write_png_sequence(folder, frames, render, progress)
             spent["render"] = time.perf_counter() - start
     if timings is not None:
+        waited = baked.waited
         timings["bake_wait"] = timings.get("bake_wait", 0.0) + waited
         timings["render"] = timings.get("render", 0.0) + max(
             0.0, spent.get("render", 0.0) - (waited - before))
