@@ -25,6 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fps", type=float, default=30.0, metavar="N",
                         help="frames per second (30)")
     parser.add_argument("--size", default="640x360", metavar="WxH", help="video size WxH (640x360)")
+    parser.add_argument("--samples", type=int, default=4, choices=(0, 4),
+                        help="video: 4 smooths edges by multisampling as the main view does "
+                             "(default); 0 renders ~3x faster on a software renderer")
 
 
 class _StderrProgress:
@@ -115,7 +118,7 @@ def run(options: argparse.Namespace) -> int:
         else:
             from app.widgets.video_export import export_video
 
-            export_video(out, puppet, bake, size, progress)
+            export_video(out, puppet, bake, size, progress, samples=options.samples)
     except PuppetFileError as error:  # the file's own one line, nothing written
         return _bad(str(error))
     except ValueError as error:

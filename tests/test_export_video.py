@@ -129,3 +129,17 @@ def test_a_video_rendered_while_its_bake_streams_in_is_the_finished_bakes(tmp_pa
     export_video(tmp_path / "again.mp4", frog(), bake, (64, 48), look=look,
                  timings=mp4_timings)
     assert mp4_timings["encode"] > 0  # ffmpeg's own CPU time, once it has finished
+
+
+def test_without_multisampling_only_the_edges_differ(tmp_path):
+    """The faster choice (no multisampling) draws the same picture; only the outline and the
+    floor lines are stepped instead of smoothed."""
+    bake = baked(1.0)
+    pictures = {}
+    for samples in (4, 0):
+        out = export_video(tmp_path / f"s{samples}.png", frog(), bake, (160, 90),
+                           samples=samples)
+        pictures[samples] = imageio.imread(sorted(out.glob("*.png"))[10]).astype(float)
+    diff = np.abs(pictures[4] - pictures[0]).max(axis=2)
+    assert diff.mean() < 3.0  # the same picture ...
+    assert (diff > 20).mean() > 0.002  # ... with edges that are not smoothed

@@ -15,6 +15,7 @@ from pathlib import Path
 from PySide6.QtCore import QCoreApplication, QEventLoop, Qt, QTimer
 from PySide6.QtWidgets import (
     QApplication,
+    QCheckBox,
     QComboBox,
     QDialog,
     QDialogButtonBox,
@@ -99,6 +100,14 @@ class ExportDialog(QDialog):
         size.addWidget(self.width_spin)
         size.addWidget(self.height_spin)
         form.addRow(self.tr("Size (video)"), size)
+        self.smooth_check = QCheckBox(self.tr("Smooth edges"), self)
+        self.smooth_check.setObjectName("exportSmoothCheck")
+        self.smooth_check.setChecked(True)
+        explain(self.smooth_check, self.tr(
+            "Smooth the puppet's outline and the floor lines (4x multisampling, as the main "
+            "view draws them). Off renders about three times faster without a graphics card, "
+            "with stepped edges."))
+        form.addRow("", self.smooth_check)
         buttons = QDialogButtonBox(
             QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel, self)
         buttons.button(QDialogButtonBox.StandardButton.Ok).setText(self.tr("Export"))
@@ -115,6 +124,7 @@ class ExportDialog(QDialog):
         video = self.kind in ("mp4", "png")
         self.width_spin.setEnabled(video)
         self.height_spin.setEnabled(video)
+        self.smooth_check.setEnabled(video)
         text = self.path_edit.text().strip()
         if text:
             self.path_edit.setText(str(Path(text).with_suffix(EXPORT_FORMATS[self.kind])))
@@ -136,7 +146,8 @@ class ExportDialog(QDialog):
         if path.suffix.lower() != suffix:
             path = path.with_name(path.name + suffix)
         return ExportOptions(path, self.kind, float(self.fps_spin.value()),
-                             (int(self.width_spin.value()), int(self.height_spin.value())))
+                             (int(self.width_spin.value()), int(self.height_spin.value())),
+                             samples=4 if self.smooth_check.isChecked() else 0)
 
 
 def ask_export_options(take_name: str, start: Path, parent: QWidget | None) -> \
@@ -254,7 +265,8 @@ def _render_video(parent, puppet: Puppet, bake: Bake | BakeStream, options: Expo
         return dialog.wasCanceled()
 
     try:
-        return export_video(options.path, puppet, bake, options.size, progress, look)
+        return export_video(options.path, puppet, bake, options.size, progress, look,
+                            samples=options.samples)
     except Cancelled:
         return None
     except (ValueError, OSError, RuntimeError) as error:

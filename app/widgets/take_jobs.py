@@ -245,6 +245,9 @@ class ExportOptions:
     kind: str  # "glb" | "bvh" | "mp4" | "png"
     fps: float = 30.0
     size: tuple[int, int] = (640, 360)
+    # 4: edges smoothed by multisampling, as the main view draws them; 0: none — about 3x
+    # less rendering work without a graphics card (Mesa's software renderer), stepped edges
+    samples: int = 4
 
 
 def target_path(options: ExportOptions) -> Path:
