@@ -11,7 +11,8 @@ as it is baked, ffmpeg encoding in its own process (goal: at least 1.5);
 Where that time goes, per exported frame: ``mp4_bake_ms_per_frame`` (the bake thread's wall
 time — four 120 Hz skin ticks a 30 fps frame), ``mp4_render_ms_per_frame`` (drawing, readback
 and compositing on the render thread, waiting for the bake left out),
-``mp4_encode_ms_per_frame`` (ffmpeg's CPU time). The parts run at once, so the total is
+``mp4_encode_ms_per_frame`` (ffmpeg's CPU time); ``mp4_no_msaa_x_realtime`` is the MP4 with
+"Smooth edges" off (no multisampling). The parts run at once, so the total is
 about the largest of them when the cores are free, their sum when they are not: ``load``
 is the 1-minute load average at the start, beside ``cores``.
 
@@ -49,7 +50,7 @@ def _frog_take(seconds: float):
     return puppet, rec.stop()
 
 
-def _mp4(folder: str, puppet, take) -> dict:
+def _mp4(folder: str, puppet, take, samples: int = 4) -> dict:
     """The studio's MP4 export: bake streamed on a thread, rendered and encoded meanwhile."""
     from app.takes.bake import BakeStream
     from app.widgets.video_export import export_video, start_look
@@ -59,7 +60,8 @@ def _mp4(folder: str, puppet, take) -> dict:
     start = time.perf_counter()
     stream.start()
     export_video(Path(folder) / "frog.mp4", puppet, stream, SIZE,
-                 look=start_look(puppet, SIZE[0] / SIZE[1]), timings=timings)
+                 look=start_look(puppet, SIZE[0] / SIZE[1]), samples=samples,
+                 timings=timings)
     seconds = time.perf_counter() - start
     stream.join()
     frames = stream.frame_count
@@ -96,6 +98,7 @@ def run(as_json: bool) -> int:
                              "mb": out.stat().st_size / 1e6}
         try:
             results["mp4"] = _mp4(folder, puppet, take)
+            results["mp4_no_msaa"] = _mp4(folder, puppet, take, samples=0)
         except Exception as error:  # no X server / GL: report, do not fail the others
             results["mp4"] = {"skipped": f"{type(error).__name__}: {error}"}
     for key, r in results.items():
@@ -104,8 +107,9 @@ def run(as_json: bool) -> int:
             if key in ("glb", "bvh"):  # written after the bake
                 r["with_bake_ratio"] = SECONDS / (results["bake"]["seconds"] + r["seconds"])
     mp4 = results["mp4"]
-    if "seconds" in mp4:
-        mp4["with_bake_ratio"] = mp4["ratio_to_real_time"]  # the bake is inside its time
+    for key in ("mp4", "mp4_no_msaa"):
+        if "seconds" in results.get(key, {}):  # the bake is inside their time
+            results[key]["with_bake_ratio"] = results[key]["ratio_to_real_time"]
     # the file's size per minute of take (the goal: at most 40 MB for the frog)
     glb_mb_per_minute = results["glb"]["mb"] * 60.0 / bake.duration
     out = {"take_seconds": SECONDS, "fps": FPS, "frames": bake.frame_count,
@@ -118,6 +122,8 @@ def run(as_json: bool) -> int:
            # CPU time of the bake thread / the render thread: what the load does not stretch
            "mp4_bake_cpu_ms_per_frame": mp4.get("bake_cpu_ms_per_frame"),
            "mp4_render_cpu_ms_per_frame": mp4.get("render_cpu_ms_per_frame"),
+           # the same without multisampling (the export's "Smooth edges" off)
+           "mp4_no_msaa_x_realtime": results.get("mp4_no_msaa", {}).get("with_bake_ratio"),
            "bind_seconds": bind_seconds, "results": results}
     if as_json:
         print(json.dumps(out))
