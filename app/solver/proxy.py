@@ -153,6 +153,8 @@ def skin_embed_kernel(rest: np.ndarray, cols: np.ndarray, cw: np.ndarray, mats: 
         total = 0.0
         for k in range(b):
             wk = np.float64(cw[v, k])
+            if wk == 0.0:  # rows are padded with zeros up to the most influences
+                continue
             t = cols[v, k]
             total += wk
             x += wk * (mats[t, 0, 0] * px + mats[t, 0, 1] * py + mats[t, 0, 2] * pz
