@@ -177,6 +177,9 @@ def run(as_json: bool) -> int:
     # the ratio to the 5k pipeline timed in the same process reads the same under load
     results["pipeline_60k_proxy_vertices"] = info.get("proxy_vertices", 0)
     results["pipeline_60k_over_5k"] = ms60 / ms
+    ms60_cpu = _frame_pipeline_ms(frames=20, subdivisions=2, clock=time.thread_time)[0]
+    results["pipeline_ms_60k_16_cpu"] = ms60_cpu
+    results["pipeline_60k_over_5k_cpu"] = ms60_cpu / results["pipeline_ms_5k_16_cpu"]
     results["goal_pipeline_60k_met"] = ms60 <= GOAL_PIPELINE_60K_MS
     results["goal_xpbd_ns_20k_met"] = results["xpbd_ns_per_spring_20k"] <= GOAL_NS_20K
     sp = results["xpbd_vs_warp_speedup"]
