@@ -126,9 +126,15 @@ def test_a_video_rendered_while_its_bake_streams_in_is_the_finished_bakes(tmp_pa
         np.testing.assert_array_equal(imageio.imread(x), imageio.imread(y))
     assert timings["render"] > 0 and timings["render_cpu"] > 0 and timings["bake_wait"] >= 0
     mp4_timings: dict[str, float] = {}
-    export_video(tmp_path / "again.mp4", frog(), bake, (64, 48), look=look,
-                 timings=mp4_timings)
+    video = export_video(tmp_path / "again.mp4", frog(), bake, (64, 48), look=look,
+                         timings=mp4_timings)
     assert mp4_timings["encode"] > 0  # ffmpeg's own CPU time, once it has finished
+    reader = imageio.get_reader(video)
+    encoded = reader.get_data(10).astype(float)
+    reader.close()
+    # the video's frame is the PNG's picture (background laid on the encoder's thread), to
+    # the H.264 compression error
+    assert np.abs(encoded - imageio.imread(a[10]).astype(float)).mean() < 4.0
 
 
 def test_without_multisampling_only_the_edges_differ(tmp_path):

@@ -53,8 +53,11 @@ class _Encoder:
     (which blocks while ffmpeg is busy) releases the GIL, so the next frame is rendered while
     ffmpeg — another process, with threads of its own — encodes this one."""
 
-    def __init__(self, path: Path, size: tuple[int, int], fps: float) -> None:
+    def __init__(self, path: Path, size: tuple[int, int], fps: float,
+                 finish: Callable[[np.ndarray], np.ndarray] | None = None) -> None:
         import imageio_ffmpeg
+
+        self._finish = finish
 
         self._frames = imageio_ffmpeg.write_frames(
             str(path), size, pix_fmt_in="rgb24", pix_fmt_out="yuv420p", fps=fps,
@@ -73,7 +76,7 @@ class _Encoder:
                 return
             if self.error is None:
                 try:
-                    self._frames.send(frame)
+                    self._frames.send(frame if self._finish is None else self._finish(frame))
                 except BaseException as error:  # noqa: BLE001 - handed to the caller
                     self.error = error
 
@@ -93,10 +96,13 @@ class _Encoder:
 
 def write_mp4(path: str | Path, frames: int, fps: float, render: Render,
               progress: Progress | None = None,
-              timings: dict[str, float] | None = None) -> Path:
-    """Render ``frames`` frames and encode them as H.264 (yuv420p) at ``fps``. ``timings``
-    (when given) gets "render" — seconds spent in ``render`` — and "encode" — the CPU
-    seconds ffmpeg took (its own process)."""
+              timings: dict[str, float] | None = None,
+              finish: Callable[[np.ndarray], np.ndarray] | None = None) -> Path:
+    """Render ``frames`` frames and encode them as H.264 (yuv420p) at ``fps``. ``finish``
+    (when given) turns what ``render`` gives into the (H, W, 3) frame on the encoder's
+    thread, beside the rendering of the next one. ``timings`` (when given) gets "render" —
+    seconds spent in ``render`` — and "encode" — the CPU seconds ffmpeg took (its own
+    process)."""
     target = Path(path)
     temp = target.with_name(f".{target.stem}.{os.getpid()}.partial{target.suffix}")
     children = _children_cpu()
@@ -111,7 +117,7 @@ def write_mp4(path: str | Path, frames: int, fps: float, render: Render,
             if image.shape[0] % 2 or image.shape[1] % 2:
                 raise ValueError("MP4 needs an even width and height")
             if encoder is None:
-                encoder = _Encoder(temp, (image.shape[1], image.shape[0]), fps)
+                encoder = _Encoder(temp, (image.shape[1], image.shape[0]), fps, finish)
             encoder.put(image)
             check_cancel(progress, f + 1, frames)
         if encoder is None:

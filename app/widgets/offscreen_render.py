@@ -170,6 +170,15 @@ class OffscreenRenderer:
         self.camera.frame(bounds, self.aspect)
 
     def render(self, vertices: np.ndarray, model: np.ndarray | None = None) -> np.ndarray:
+        return self.finish(self.render_raw(vertices, model))
+
+    def finish(self, rgba: np.ndarray) -> np.ndarray:
+        """A :meth:`render_raw` frame laid over the background, top-down RGB (needs no GL:
+        may run on another thread)."""
+        return over_background(rgba, self.background)
+
+    def render_raw(self, vertices: np.ndarray, model: np.ndarray | None = None) -> np.ndarray:
+        """The frame as read back: premultiplied RGBA, bottom-up, without the background."""
         self.context.makeCurrent(self.surface)
         verts = np.asarray(vertices, dtype=np.float32)
         self.mesh.update_vertices(verts, shading_normals(verts, self.faces))
@@ -201,7 +210,7 @@ class OffscreenRenderer:
         self.resolve.bind()
         rgba = self._read()
         self.resolve.release()
-        return over_background(rgba, self.background)
+        return rgba
 
     def close(self) -> None:
         if self.context is None:

@@ -139,18 +139,21 @@ def _export(target: Path, mp4: bool, puppet, baked: _Waiter, size: tuple[int, in
             renderer.frame_bounds(take_bounds(whole.vertices, whole.model,
                                               stride=max(1, frames // 60)))
 
-        def render(f: int) -> np.ndarray:
+        def render(f: int, raw: bool = False) -> np.ndarray:
             nonlocal drawing
             b = baked(f)
             cpu = time.thread_time()
-            image = renderer.render(b.vertices[f], b.model[f])
+            draw = renderer.render_raw if raw else renderer.render
+            image = draw(b.vertices[f], b.model[f])
             drawing += time.thread_time() - cpu
             return image
 
         spent: dict[str, float] = {}
         before = baked.waited  # waiting inside render() is no drawing
         if mp4:
-            out = write_mp4(target, frames, baked.fps, render, progress, timings=spent)
+            # the frame is laid over the background on the encoder's thread
+            out = write_mp4(target, frames, baked.fps, lambda f: render(f, raw=True),
+                            progress, timings=spent, finish=renderer.finish)
         else:
             folder = target.with_suffix("") if target.suffix.lower() == ".png" else target
             start = time.perf_counter()
