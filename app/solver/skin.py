@@ -208,7 +208,7 @@ class SpringSystem:
     order: np.ndarray = None  # type: ignore[assignment]
     slot_of: np.ndarray = None  # type: ignore[assignment]
     anchor_slots: np.ndarray = None  # type: ignore[assignment]
-    packed_springs: np.ndarray = None  # type: ignore[assignment]  # (S, 2) uint32
+    packed_springs: np.ndarray = None  # type: ignore[assignment]  # (S,) i + 2**32 j
     # (S, 8): the ends' offset at the frame's start (3, then 0), rest, coef_a, coef_b, 0
     packed_row: np.ndarray = None  # type: ignore[assignment]
     packed_mass: np.ndarray = None  # type: ignore[assignment]  # (S, 2) inverse masses
@@ -228,9 +228,8 @@ class SpringSystem:
             self.slot_of = np.empty(n, np.uint32)
             self.slot_of[self.order] = np.arange(n, dtype=np.uint32)
             self.anchor_slots = self.slot_of[self.anchors]
-            self.packed_springs = np.ascontiguousarray(
-                np.column_stack([self.slot_of[self.spring_i], self.slot_of[self.spring_j]]),
-                np.uint32)
+            self.packed_springs = (self.slot_of[self.spring_i].astype(np.uint64)
+                                   | self.slot_of[self.spring_j].astype(np.uint64) << 32)
         if self.packed_x is None:
             self.set_precision(XPBD_PRECISION)
 

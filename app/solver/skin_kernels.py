@@ -23,6 +23,8 @@ from numba.extending import intrinsic
 # fused multiply-add only: no reassociation, no assumptions about NaN (a diverged frame must
 # stay visibly non-finite for the pipeline's recovery), the same bits every run
 CONTRACT = {"contract"}
+LOW32 = np.uint64(0xFFFFFFFF)
+HIGH = np.uint64(32)
 
 # ---------------------------------------------------------------------------------- skinning
 
@@ -409,7 +411,8 @@ def xpbd_sweep(x, ij, row, wij, zero_ends, color_offsets, use_limits, lo, hi, ti
     springs (the bone springs), whose correction needs no length at all: C = |d|,
     grad C = d / |d|, so the step is coef * d, with no sqrt and no division.
 
-    ``ij`` (S, 2) are the springs' packed particle slots; ``row`` (S, 8) per spring: the
+    ``ij`` (S,) uint64 are the springs' packed particle slots, i + 2^32 j (one load for
+    both); ``row`` (S, 8) per spring: the
     offset between its ends at the frame's start (3 + a 0), its rest length, its XPBD step
     factors (:func:`xpbd_coefficients`) and a 0; ``wij`` (S, 2) the inverse masses of its ends
     (read only when a length limit engages). With ``use_limits`` each spring's length is
@@ -424,16 +427,19 @@ def xpbd_sweep(x, ij, row, wij, zero_ends, color_offsets, use_limits, lo, hi, ti
         k1 = np.uint64(zero_ends[c])
         k2 = np.uint64(color_offsets[c + 1])
         for k in range(k0, k1):
-            _zero_spring(x, row, k, ij[k, 0], ij[k, 1])
+            e = ij[k]
+            _zero_spring(x, row, k, e & LOW32, e >> HIGH)
         if use_limits:
             for k in range(k1, k2):
-                i = ij[k, 0]
-                j = ij[k, 1]
+                e = ij[k]
+                i = e & LOW32
+                j = e >> HIGH
                 if not _rest_spring(x, row, k, i, j, tiny, lo, hi, True):  # rare
                     _limited_spring(x, row, wij, k, i, j, tiny, one, lo, hi)
         else:
             for k in range(k1, k2):
-                _rest_spring(x, row, k, ij[k, 0], ij[k, 1], tiny, lo, hi, False)
+                e = ij[k]
+                _rest_spring(x, row, k, e & LOW32, e >> HIGH, tiny, lo, hi, False)
 
 
 @njit(cache=True, nogil=True)
