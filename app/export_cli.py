@@ -25,6 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fps", type=float, default=30.0, metavar="N",
                         help="frames per second (30)")
     parser.add_argument("--size", default="640x360", metavar="WxH", help="video size WxH (640x360)")
+    parser.add_argument("--samples", type=int, default=4, choices=(0, 4),
+                        help="video: 4 smooths edges by multisampling as the main view does "
+                             "(default); 0 renders ~3x faster on a software renderer")
 
 
 class _StderrProgress:
@@ -93,8 +96,9 @@ def run(options: argparse.Namespace) -> int:
         take = read_any_take(take_path)
     except PuppetFileError as error:
         return _bad(str(error))
-    from app.cli import unperformable
+    from app.cli import say_load_warnings, unperformable
 
+    say_load_warnings(puppet)
     why = unperformable(puppet)
     if why is not None:  # a still puppet exported from a take is no export
         return _bad(f"{options.file}: cannot export a take: {why}")
@@ -115,7 +119,7 @@ def run(options: argparse.Namespace) -> int:
         else:
             from app.widgets.video_export import export_video
 
-            export_video(out, puppet, bake, size, progress)
+            export_video(out, puppet, bake, size, progress, samples=options.samples)
     except PuppetFileError as error:  # the file's own one line, nothing written
         return _bad(str(error))
     except ValueError as error:

@@ -243,6 +243,46 @@ def test_an_export_ends_with_a_message_that_shows_its_folder(window, qtbot, monk
     assert Path(opened[0].toLocalFile()) == out.parent
 
 
+def test_an_mp4_export_renders_while_the_take_is_baked(window, monkeypatch, tmp_path,
+                                                       dialogs):
+    """Issue 16: the studio's MP4 is rendered frame by frame as the bake thread hands the
+    frames over (the render starts before the bake has finished) and has every frame."""
+    import imageio.v2 as imageio
+
+    import app.widgets.video_export as video_export
+    from app.takes.bake import BakeStream
+    from app.widgets.take_jobs import EXPORT_BAKES
+
+    EXPORT_BAKES.clear()  # a kept bake would be handed over finished
+    out = tmp_path / "frog-talk.mp4"
+    _accept_export(monkeypatch, out, "mp4")
+    real_size = ExportDialog.options
+
+    def small(self):
+        self.width_spin.setValue(160)
+        self.height_spin.setValue(90)
+        return real_size(self)
+
+    monkeypatch.setattr(ExportDialog, "options", small)
+    first_frame: list[tuple[int, int]] = []  # (frames baked, of all) when frame 0 was drawn
+    real_export = video_export.export_video
+
+    def watching(path, puppet, bake, *args, **kwargs):
+        assert isinstance(bake, BakeStream)
+        bake.wait(0, 120.0)
+        first_frame.append((bake.ready, bake.frame_count))
+        return real_export(path, puppet, bake, *args, **kwargs)
+
+    monkeypatch.setattr(video_export, "export_video", watching)
+    window.export_action.trigger()
+    assert dialogs == [] and out.is_file()
+    assert first_frame and first_frame[0][0] < first_frame[0][1]  # the bake was under way
+    reader = imageio.get_reader(out)
+    assert reader.count_frames() == 30 and reader.get_meta_data()["size"] == (160, 90)
+    reader.close()
+    assert len(EXPORT_BAKES) == 1  # the finished bake is kept for the next export
+
+
 def test_cancel_mid_export_leaves_no_file(window, qtbot, monkeypatch, tmp_path, dialogs):
     from app.widgets.take_jobs import EXPORT_BAKES
 
@@ -313,10 +353,12 @@ def test_a_baked_10_s_take_plays_in_10_s_and_is_baked_once(window, qtbot):
     running = times < 10.0
     assert running.sum() >= 5
     assert np.abs(times[running] - walls[running]).max() <= 0.2, (walls, times)
-    # ... and it ends at 10 s of take, no sooner than 9.8 s and no later than one shown frame
-    # after 10 s (a shared machine may paint only every few hundred ms)
-    step = float(np.diff(walls).max())
-    assert times[-1] == pytest.approx(10.0) and 9.8 <= walls[-1] <= 10.0 + step + 0.05
+    # ... and it ends at 10 s of take, 10 s +- 2 % after it started: never before 9.8 s, and
+    # at the first display tick after the clock ran out — the tick before it came no later
+    # than 10.2 s (a shared machine may stall the GUI for a while before that last tick; the
+    # clock itself counts wall time and does not drift)
+    assert times[-1] == pytest.approx(10.0) and walls[-1] >= 9.8, walls[-3:]
+    assert times[-2] < 10.0 and walls[-2] <= 10.2, walls[-3:]
     assert not dock.playing
 
     # going to another take and back, or an edit the simulation does not see: no re-bake
