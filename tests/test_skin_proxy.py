@@ -96,8 +96,7 @@ def test_the_frog_is_simulated_directly_and_a_big_hull_on_a_bounded_proxy(frog, 
 
 def test_the_rest_pose_is_exact_and_an_unknown_bone_moves_nothing(proxied23k):
     out = run_frame(proxied23k, np.array([99]), np.eye(4)[None])
-    # XPBD's float32 sub-steps: exact to their rounding of a rest edge (~2e-9 here)
-    assert np.abs(out - proxied23k.rest_vertices).max() < 1e-8
+    assert np.abs(out - proxied23k.rest_vertices).max() < 1e-12
     assert np.array_equal(proxied23k.hull_vertices(), out)
 
 
