@@ -1341,102 +1341,112 @@
 <context>
     <name>ExportDialog</name>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="57"/>
+        <location filename="../app/widgets/export_dialog.py" line="58"/>
         <source>Export “{0}”</source>
         <translation>„{0}“ exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="61"/>
+        <location filename="../app/widgets/export_dialog.py" line="62"/>
         <source>glTF binary (.glb): skin and rig</source>
         <translation>glTF binär (.glb): Haut und Rig</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="62"/>
+        <location filename="../app/widgets/export_dialog.py" line="63"/>
         <source>BVH motion (.bvh): the rig&apos;s chains</source>
         <translation>BVH-Bewegung (.bvh): die Ketten des Rigs</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="63"/>
+        <location filename="../app/widgets/export_dialog.py" line="64"/>
         <source>MP4 video (.mp4)</source>
         <translation>MP4-Video (.mp4)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="64"/>
+        <location filename="../app/widgets/export_dialog.py" line="65"/>
         <source>PNG sequence (a folder of images)</source>
         <translation>PNG-Sequenz (ein Ordner mit Bildern)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="66"/>
+        <location filename="../app/widgets/export_dialog.py" line="67"/>
         <source>What to write: a 3D file or rendered images</source>
         <translation>Was geschrieben wird: eine 3D-Datei oder gerenderte Bilder</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="68"/>
+        <location filename="../app/widgets/export_dialog.py" line="69"/>
         <source>Format</source>
         <translation>Format</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="72"/>
+        <location filename="../app/widgets/export_dialog.py" line="73"/>
         <source>The file (or, for PNG, the folder) to write</source>
         <translation>Die Datei (bei PNG der Ordner), die geschrieben wird</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="73"/>
+        <location filename="../app/widgets/export_dialog.py" line="74"/>
         <source>Browse…</source>
         <translation>Durchsuchen…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="75"/>
+        <location filename="../app/widgets/export_dialog.py" line="76"/>
         <source>Choose the file to write</source>
         <translation>Die Zieldatei wählen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="79"/>
+        <location filename="../app/widgets/export_dialog.py" line="80"/>
         <source>File</source>
         <translation>Datei</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="85"/>
+        <location filename="../app/widgets/export_dialog.py" line="86"/>
         <source> fps</source>
         <translation> B/s</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="86"/>
+        <location filename="../app/widgets/export_dialog.py" line="87"/>
         <source>Frames per second written (the skin is still simulated at the performance rate)</source>
         <translation>Geschriebene Bilder pro Sekunde (die Haut wird weiterhin mit der Rate der Performance simuliert)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="88"/>
+        <location filename="../app/widgets/export_dialog.py" line="89"/>
         <source>Frame rate</source>
         <translation>Bildrate</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="91"/>
+        <location filename="../app/widgets/export_dialog.py" line="92"/>
         <source>Video width in pixels</source>
         <translation>Videobreite in Pixeln</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="92"/>
+        <location filename="../app/widgets/export_dialog.py" line="93"/>
         <source>Video height in pixels</source>
         <translation>Videohöhe in Pixeln</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="101"/>
+        <location filename="../app/widgets/export_dialog.py" line="102"/>
         <source>Size (video)</source>
         <translation>Größe (Video)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="104"/>
+        <location filename="../app/widgets/export_dialog.py" line="103"/>
+        <source>Smooth edges</source>
+        <translation>Glatte Kanten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="107"/>
+        <source>Smooth the puppet&apos;s outline and the floor lines (4x multisampling, as the main view draws them). Off renders about three times faster without a graphics card, with stepped edges.</source>
+        <translation>Glättet den Umriss der Puppe und die Bodenlinien (4-fach-Multisampling, wie in der Hauptansicht). Aus rendert ohne Grafikkarte etwa dreimal schneller, mit stufigen Kanten.</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/export_dialog.py" line="113"/>
         <source>Export</source>
         <translation>Exportieren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="125"/>
+        <location filename="../app/widgets/export_dialog.py" line="135"/>
         <source>Export To</source>
         <translation>Exportieren nach</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="126"/>
+        <location filename="../app/widgets/export_dialog.py" line="136"/>
         <source>{0} files (*{1})</source>
         <translation>{0}-Dateien (*{1})</translation>
     </message>
@@ -2645,114 +2655,119 @@
     </message>
     <message>
         <location filename="../app/widgets/main_window.py" line="1079"/>
+        <source>Opened {0}, with {1} value(s) changed: {2}</source>
+        <translation>{0} geöffnet, {1} Wert(e) geändert: {2}</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/main_window.py" line="1086"/>
         <source>Opening {0}</source>
         <translation>{0} wird geöffnet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1080"/>
+        <location filename="../app/widgets/main_window.py" line="1087"/>
         <source>Opening {0}…</source>
         <translation>{0} wird geöffnet…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1081"/>
+        <location filename="../app/widgets/main_window.py" line="1088"/>
         <source>Cancel</source>
         <translation>Abbrechen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1104"/>
+        <location filename="../app/widgets/main_window.py" line="1111"/>
         <source>The file {0} could not be used.</source>
         <translation>Die Datei {0} konnte nicht verwendet werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1107"/>
+        <location filename="../app/widgets/main_window.py" line="1114"/>
         <source>Line {0}: {1}</source>
         <translation>Zeile {0}: {1}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1115"/>
+        <location filename="../app/widgets/main_window.py" line="1122"/>
         <source>Puppets and meshes ({0})</source>
         <translation>Puppen und Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1116"/>
-        <location filename="../app/widgets/main_window.py" line="1140"/>
+        <location filename="../app/widgets/main_window.py" line="1123"/>
+        <location filename="../app/widgets/main_window.py" line="1147"/>
         <source>Puppets (*.xml)</source>
         <translation>Puppen (*.xml)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1117"/>
+        <location filename="../app/widgets/main_window.py" line="1124"/>
         <source>Meshes ({0})</source>
         <translation>Meshes ({0})</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1118"/>
+        <location filename="../app/widgets/main_window.py" line="1125"/>
         <source>All files (*)</source>
         <translation>Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1121"/>
+        <location filename="../app/widgets/main_window.py" line="1128"/>
         <source>Open Puppet</source>
         <translation>Puppe öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1140"/>
+        <location filename="../app/widgets/main_window.py" line="1147"/>
         <source>Save Puppet As</source>
         <translation>Puppe speichern unter</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1158"/>
-        <location filename="../app/widgets/main_window.py" line="1162"/>
+        <location filename="../app/widgets/main_window.py" line="1165"/>
+        <location filename="../app/widgets/main_window.py" line="1169"/>
         <source>Cannot save puppet</source>
         <translation>Puppe kann nicht gespeichert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1173"/>
+        <location filename="../app/widgets/main_window.py" line="1180"/>
         <source>Saved {0}</source>
         <translation>{0} gespeichert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1181"/>
+        <location filename="../app/widgets/main_window.py" line="1188"/>
         <source>Unsaved changes</source>
         <translation>Ungespeicherte Änderungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1182"/>
+        <location filename="../app/widgets/main_window.py" line="1189"/>
         <source>{0} has unsaved changes. Save them first?</source>
         <translation>{0} hat ungespeicherte Änderungen. Zuerst speichern?</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1204"/>
+        <location filename="../app/widgets/main_window.py" line="1211"/>
         <source>Removed from the recent files because they no longer exist: {0}</source>
         <translation>Aus den zuletzt geöffneten Dateien entfernt, weil sie nicht mehr existieren: {0}</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1217"/>
+        <location filename="../app/widgets/main_window.py" line="1224"/>
         <source>Open {0}</source>
         <translation>{0} öffnen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1222"/>
+        <location filename="../app/widgets/main_window.py" line="1229"/>
         <source>No recent files</source>
         <translation>Keine zuletzt geöffneten Dateien</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1225"/>
-        <location filename="../app/widgets/main_window.py" line="1226"/>
+        <location filename="../app/widgets/main_window.py" line="1232"/>
+        <location filename="../app/widgets/main_window.py" line="1233"/>
         <source>Files you open or save appear here</source>
         <translation>Dateien, die Sie öffnen oder speichern, erscheinen hier</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1329"/>
+        <location filename="../app/widgets/main_window.py" line="1336"/>
         <source>OpenGL 3.3 core view</source>
         <translation>OpenGL-3.3-Core-Ansicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1331"/>
+        <location filename="../app/widgets/main_window.py" line="1338"/>
         <source>About Puppet Studio</source>
         <translation>Über Puppet Studio</translation>
     </message>
     <message>
-        <location filename="../app/widgets/main_window.py" line="1332"/>
+        <location filename="../app/widgets/main_window.py" line="1339"/>
         <source>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Rig any 3D puppet model and perform it live with the mouse or a data glove, with a physical skin.&lt;br&gt;&lt;br&gt;After D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</source>
         <translation>&lt;b&gt;Puppet Studio&lt;/b&gt; {0}&lt;br&gt;&lt;br&gt;Jedes 3D-Puppenmodell riggen und live mit der Maus oder einem Datenhandschuh spielen, mit physikalischer Haut.&lt;br&gt;&lt;br&gt;Nach D. Bierwirth, Bauhaus-Universität Weimar, 2008.&lt;br&gt;&lt;br&gt;Qt {1} · {2}</translation>
     </message>
@@ -4078,54 +4093,54 @@ Die Puppe kann trotzdem geöffnet, bearbeitet und gespeichert werden.</translati
 <context>
     <name>export</name>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="157"/>
+        <location filename="../app/widgets/export_dialog.py" line="168"/>
         <source>The folder {0} does not exist.</source>
         <translation>Der Ordner {0} existiert nicht.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="160"/>
+        <location filename="../app/widgets/export_dialog.py" line="171"/>
         <source>MP4 needs an even width and height.</source>
         <translation>MP4 braucht eine gerade Breite und Höhe.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="162"/>
+        <location filename="../app/widgets/export_dialog.py" line="173"/>
         <source>The folder {0} is not empty; choose a new folder for the PNG sequence.</source>
         <translation>Der Ordner {0} ist nicht leer; wählen Sie einen neuen Ordner für die PNG-Sequenz.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="170"/>
+        <location filename="../app/widgets/export_dialog.py" line="181"/>
         <source>Cannot export</source>
         <translation>Export nicht möglich</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="171"/>
+        <location filename="../app/widgets/export_dialog.py" line="182"/>
         <source>The file {0} could not be written.</source>
         <translation>Die Datei {0} konnte nicht geschrieben werden.</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="187"/>
+        <location filename="../app/widgets/export_dialog.py" line="198"/>
         <source>Exporting {0}</source>
         <translation>{0} wird exportiert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="189"/>
+        <location filename="../app/widgets/export_dialog.py" line="200"/>
         <source>Simulating the take…</source>
         <translation>Die Aufnahme wird simuliert…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="190"/>
+        <location filename="../app/widgets/export_dialog.py" line="201"/>
         <source>Cancel</source>
         <translation>Abbrechen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="225"/>
+        <location filename="../app/widgets/export_dialog.py" line="239"/>
         <source>Writing the file…</source>
         <translation>Die Datei wird geschrieben…</translation>
     </message>
     <message>
-        <location filename="../app/widgets/export_dialog.py" line="245"/>
-        <source>Rendering the video…</source>
-        <translation>Das Video wird gerendert…</translation>
+        <location filename="../app/widgets/export_dialog.py" line="259"/>
+        <source>Simulating and rendering the video…</source>
+        <translation>Video wird simuliert und gerendert…</translation>
     </message>
 </context>
 </TS>
