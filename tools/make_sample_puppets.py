@@ -244,14 +244,18 @@ def _triangle_quality(v: np.ndarray, f: np.ndarray) -> np.ndarray:
 
 
 def collapse_short_edges(mesh: trimesh.Trimesh, min_length: float,
-                         min_quality: float = 0.05) -> trimesh.Trimesh:
+                         min_quality: float = 0.05,
+                         sides: np.ndarray | None = None) -> trimesh.Trimesh:
     """Every edge shorter than ``min_length`` collapsed to its midpoint where that keeps the
     surface a clean manifold: the two vertices' common neighbours are just the two opposite
     corners (the link condition), no surrounding face turns by more than 60° and none gets
     worse than ``min_quality`` (or than it was). A boolean leaves slivers where the cutter
     meets the body (the frog's lip rims and mouth corners: edges of 1e-5 and triangles of
     no area), and a sliver flips through its neighbours at the slightest non-rigid motion
-    (issue 13: most of the frog's crossing triangle pairs under talk were there)."""
+    (issue 13: the frog's last crossing triangle pairs under talk were there).
+    ``sides`` (one label per vertex, 0 for none) keeps apart what must stay apart: an edge
+    between two different non-zero labels (the upper and the lower lip where a slit's rim
+    meets the body) is never collapsed, so no collapse welds the lips together."""
     v = np.array(mesh.vertices, dtype=np.float64)
     f = np.array(mesh.faces, dtype=np.int64)
     alive = np.ones(len(f), dtype=bool)
@@ -272,6 +276,8 @@ def collapse_short_edges(mesh: trimesh.Trimesh, min_length: float,
             u, w = (int(x) for x in edges[k])
             if touched[u] or touched[w]:
                 continue  # one collapse per neighbourhood and pass: the faces_of stay true
+            if sides is not None and sides[u] != sides[w] and sides[u] and sides[w]:
+                continue
             shared = [t for t in faces_of[u] if w in f[t]]
             if len(shared) != 2:
                 continue
@@ -463,7 +469,7 @@ def paint_lamp(vertices: np.ndarray, normals: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------- frog
 
 STIFF_FOAM = next(p for p in SKIN_PRESETS if p.name == "Stiff foam")
-FROG_MIN_EDGE = 0.008  # shorter edges of the frog's boolean cut are collapsed
+FROG_MIN_EDGE = 0.004  # shorter edges of the frog's boolean cut are collapsed
 MOUTH_Y = 0.95  # height of the mouth slit at the front of the frog's head
 
 
@@ -504,9 +510,11 @@ def frog_mesh() -> trimesh.Trimesh:
     body = smooth(union([head, jowl, *eyes, *pupils, sleeve, *legs]), iterations=10)
     slit = mouth_slit(0.54, MOUTH_Y, front_z=0.70, back_z=-0.14, gape=0.12, spacing=0.04)
     # no smoothing after the cut: it would pull the lip rims into the thin slit and close it;
-    # but the cut's slivers go (edges under a quarter of the grid's spacing; the hairline
+    # but the cut's slivers go (edges under a tenth of the grid's spacing; the hairline
     # walls of the slit, 0.012 high, stay)
-    return finish(difference(body, [slit]))
+    cut = difference(body, [slit])
+    lips = np.where(cut.vertices[:, 1] > MOUTH_Y, 1, -1) * (np.abs(cut.vertices[:, 0]) < 0.6)
+    return finish(collapse_short_edges(cut, FROG_MIN_EDGE, sides=lips))
 
 
 # --------------------------------------------------------------------------- teddy
