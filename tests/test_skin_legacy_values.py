@@ -13,7 +13,6 @@ import pytest
 from app.cli import info
 from app.model.errors import PuppetFileError
 from app.model.io.puppet_xml import load_puppet, save_puppet, validate_file
-from app.model.skin_parameters import SkinParameters
 
 PUPPETS = Path(__file__).resolve().parents[1] / "resources" / "puppets"
 
@@ -43,7 +42,8 @@ def test_old_skin_values_are_clamped_with_a_warning_naming_file_attribute_and_va
     assert puppet.skin.substeps == 64 and isinstance(puppet.skin.substeps, int)
     assert puppet.skin.timestep == pytest.approx(2.0)
     assert puppet.skin.problems() == []  # usable as it is: the pipeline takes it
-    assert puppet.skin.compliance == SkinParameters().compliance  # the rest as written
+    # the rest as written
+    assert puppet.skin.compliance == load_puppet(PUPPETS / "frog.xml").skin.compliance
     warnings = puppet.load_warnings
     assert len(warnings) == 3, warnings
     spring = next(w for w in warnings if "SPRINGCONSTANT" in w)
