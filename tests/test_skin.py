@@ -146,13 +146,17 @@ def _jaw_snap(layers, frames=480):
     return past[:, ok].max(), step[20:30].max(), step[-10:].max(), hist
 
 
-def test_a_fat_layer_makes_the_skin_overshoot_more_and_it_settles():
-    bare, _, _, _ = _jaw_snap(())
-    fat, early, late, hist = _jaw_snap((SpringLayer(),))
+def test_a_fat_layer_wobbles_on_after_the_jaw_stops_and_it_settles():
+    _, _, _, bare = _jaw_snap(())
+    _, early, late, hist = _jaw_snap((SpringLayer(),))
     assert np.isfinite(hist).all()
-    # the fat's inertia swings the hull further past its goal (1.02x on the remeshed frog at
-    # the dock's softest compliance, 1e-4)
-    assert fat > 1.01 * bare
+
+    def wobble(h: np.ndarray) -> float:  # how far the hull still moves 0.5 to 1.7 s after
+        return np.abs(np.diff(h, axis=0)).max(axis=(1, 2))[60:200].sum()
+
+    # the fat's inertia keeps the hull swinging after the jaw has stopped (3.7x the bare
+    # skin's motion on the frog with its smooth weights, at the dock's softest compliance)
+    assert wobble(hist) > 2.0 * wobble(bare)
     assert late < 0.1 * early  # and the wobble dies away
 
 

@@ -22,7 +22,8 @@ def window(qtbot, monkeypatch) -> MainWindow:
 def test_a_material_preset_is_one_undo_step_and_the_choice_follows_the_values(window):
     dock = window.docks["skinSimulationDock"]
     stack = window.session.undo_stack
-    assert dock.preset_choice.currentData() == "Soft foam"  # the defaults are soft foam
+    before = window.puppet.skin
+    assert dock.preset_choice.currentData() == "Stiff foam"  # the sample frog's material
     jelly = dock.preset_choice.findData("Jelly")
     dock.preset_choice.activated.emit(jelly)
     skin = window.puppet.skin
@@ -32,8 +33,8 @@ def test_a_material_preset_is_one_undo_step_and_the_choice_follows_the_values(wi
     assert dock.preset_choice.currentData() is None
     window.undo_action.trigger()
     window.undo_action.trigger()
-    assert window.puppet.skin == SkinParameters()
-    assert dock.preset_choice.currentData() == "Soft foam"
+    assert window.puppet.skin == before
+    assert dock.preset_choice.currentData() == "Stiff foam"
     assert all(not p.applied(SkinParameters()).problems() for p in SKIN_PRESETS)
 
 
