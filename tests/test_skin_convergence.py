@@ -3,26 +3,14 @@ monotonically, down to exactly onto it at compliance 0; the softness has a visib
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from frog_jaw import FROG, JAW
+from frog_jaw import jaw_turned as _jaw
 
 from app.model.io.puppet_xml import load_puppet
 from app.model.skin_parameters import SkinParameters
 from app.solver.pipeline import build_pipeline, run_frame
-
-FROG = Path(__file__).resolve().parents[1] / "resources" / "puppets" / "frog.xml"
-JAW = np.array([3, 4, 5])
-PIVOT = np.array([0.0, 0.95, -0.14])
-
-
-def _jaw(angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    t = np.eye(4)
-    t[1:3, 1:3] = [[c, -s], [s, c]]
-    t[:3, 3] = PIVOT - t[:3, :3] @ PIVOT
-    return np.repeat(t[None], 3, axis=0)
 
 
 def _offsets(compliance: float, collision: bool, frames: int = 40,

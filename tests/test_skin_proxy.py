@@ -6,10 +6,11 @@ recovers from a blow-up like a direct skin."""
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import numpy as np
 import pytest
+from frog_jaw import FROG, JAW
+from frog_jaw import jaw_turned as _jaw
 
 from app.bench.skin import _subdivided
 from app.control.metrics import LipIntersections
@@ -23,19 +24,6 @@ from app.solver.pipeline import (
     run_frame,
 )
 from app.solver.skin import SpringLayer
-
-FROG = Path(__file__).resolve().parents[1] / "resources" / "puppets" / "frog.xml"
-JAW = np.array([3, 4, 5])
-PIVOT = np.array([0.0, 0.95, -0.14])
-
-
-def _jaw(angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    t = np.eye(4)
-    t[1:3, 1:3] = [[c, -s], [s, c]]
-    t[:3, 3] = PIVOT - t[:3, :3] @ PIVOT
-    return np.repeat(t[None], 3, axis=0)
-
 
 # open wide, then press the jaw up into the upper lip (negative: past the closed mouth)
 ANGLES = [0.5 * np.sin(0.3 * f) for f in range(24)]
