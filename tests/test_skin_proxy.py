@@ -23,7 +23,7 @@ from app.solver.pipeline import (
     remember_good_state,
     run_frame,
 )
-from app.solver.skin import SpringLayer
+from app.solver.skin import SpringLayer, hull_edges
 
 # open wide, then press the jaw up into the upper lip (negative: past the closed mouth)
 ANGLES = [0.5 * np.sin(0.3 * f) for f in range(24)]
@@ -97,7 +97,7 @@ def _roughness(pipe, out: np.ndarray, transforms: np.ndarray) -> float:
     lips = np.zeros(len(out), bool)
     for a, b in pipe.lip_sides:
         lips |= a | b
-    e = P._edges(pipe.faces)
+    e = hull_edges(pipe.faces)
     e = e[~lips[e].any(axis=1)]
     return float(np.percentile(np.linalg.norm(disp[e[:, 0]] - disp[e[:, 1]], axis=1), 99.9))
 

@@ -320,7 +320,7 @@ def _locate(surface, points):
     return simplex, bary, over
 
 
-def _grow(mask: np.ndarray, faces: np.ndarray, rings: int) -> np.ndarray:
+def grow_mask(mask: np.ndarray, faces: np.ndarray, rings: int) -> np.ndarray:
     """The mask grown by ``rings`` rings of faces."""
     out = np.asarray(mask, bool).copy()
     for _ in range(rings):
@@ -368,7 +368,7 @@ def build_lip_collision(skin: PuppetSkin, rest_vertices: np.ndarray, faces: np.n
         # every vertex of either lip or within a few edge rings of one (the blend band at
         # the rim is held by neither side at >= 0.5) keeps the side of the surface it has at
         # rest
-        cand = np.flatnonzero(_grow(mask_a | mask_b, f, RING_GROWTH))
+        cand = np.flatnonzero(grow_mask(mask_a | mask_b, f, RING_GROWTH))
         simplex, bary, over = _locate(surface, verts[cand])
         corners = surface["simplices"][simplex]
         foot = np.einsum("pk,pkc->pc", bary, nodes[corners])

@@ -71,7 +71,7 @@ from scipy.spatial import cKDTree
 from app.model.skin_parameters import SkinParameters
 from app.solver import skin_kernels as K
 from app.solver.binding import VertexWeights
-from app.solver.collision import build_lip_collision
+from app.solver.collision import build_lip_collision, grow_mask
 from app.solver.pipeline import (
     FFDJoint,
     HandRotation,
@@ -80,7 +80,7 @@ from app.solver.pipeline import (
     pose_matrices,
     run_frame,
 )
-from app.solver.skin import CollisionSet, SpringLayer, build_puppet_skin
+from app.solver.skin import CollisionSet, SpringLayer, build_puppet_skin, hull_edges
 
 PROXY_THRESHOLD = 8000  # hulls with more vertices than this simulate on a proxy
 PROXY_TARGET = 3000  # at most this many proxy vertices
@@ -106,6 +106,21 @@ def _displacements(pos: np.ndarray, hull: np.ndarray, anchor_target: np.ndarray,
 
 
 @njit(cache=True, nogil=True)
+def _carry(x: float, y: float, z: float, v: int, idx: np.ndarray, w: np.ndarray,
+           disp: np.ndarray, out: np.ndarray) -> None:
+    """out[v] = (x, y, z) + hull vertex v's blend of its proxy vertices' displacements."""
+    for j in range(idx.shape[1]):
+        wj = np.float64(w[v, j])
+        k = idx[v, j]
+        x += wj * disp[k, 0]
+        y += wj * disp[k, 1]
+        z += wj * disp[k, 2]
+    out[v, 0] = x
+    out[v, 1] = y
+    out[v, 2] = z
+
+
+@njit(cache=True, nogil=True)
 def embed_kernel(targets: np.ndarray, pos: np.ndarray, hull: np.ndarray,
                  anchor_target: np.ndarray, idx: np.ndarray, w: np.ndarray,
                  disp: np.ndarray, out: np.ndarray) -> None:
@@ -113,20 +128,8 @@ def embed_kernel(targets: np.ndarray, pos: np.ndarray, hull: np.ndarray,
     k = idx[v, j]: the full hull carried by the proxy's displacement from its targets."""
     _displacements(pos, hull, anchor_target, disp)
     n = idx.shape[0]
-    m = idx.shape[1]
     for v in range(n):
-        x = targets[0, v]
-        y = targets[1, v]
-        z = targets[2, v]
-        for j in range(m):
-            wj = np.float64(w[v, j])
-            k = idx[v, j]
-            x += wj * disp[k, 0]
-            y += wj * disp[k, 1]
-            z += wj * disp[k, 2]
-        out[v, 0] = x
-        out[v, 1] = y
-        out[v, 2] = z
+        _carry(targets[0, v], targets[1, v], targets[2, v], v, idx, w, disp, out)
 
 
 @njit(cache=True, nogil=True)
@@ -141,7 +144,6 @@ def skin_embed_kernel(rest: np.ndarray, cols: np.ndarray, cw: np.ndarray, mats: 
     exact whatever their rounding."""
     _displacements(pos, hull, anchor_target, disp)
     n = idx.shape[0]
-    m = idx.shape[1]
     b = cols.shape[1]
     for v in range(n):
         px = rest[0, v]
@@ -167,15 +169,7 @@ def skin_embed_kernel(rest: np.ndarray, cols: np.ndarray, cw: np.ndarray, mats: 
             x /= total
             y /= total
             z /= total
-        for j in range(m):
-            wj = np.float64(w[v, j])
-            k = idx[v, j]
-            x += wj * disp[k, 0]
-            y += wj * disp[k, 1]
-            z += wj * disp[k, 2]
-        out[v, 0] = x
-        out[v, 1] = y
-        out[v, 2] = z
+        _carry(x, y, z, v, idx, w, disp, out)
 
 
 @njit(cache=True, nogil=True)
@@ -228,21 +222,6 @@ def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
 
 
-def _edges(faces: np.ndarray) -> np.ndarray:
-    f = np.asarray(faces, dtype=np.int64)
-    e = np.vstack([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
-    e.sort(axis=1)
-    return np.unique(e, axis=0)
-
-
-def _grow(mask: np.ndarray, faces: np.ndarray, rings: int) -> np.ndarray:
-    out = np.asarray(mask, bool).copy()
-    for _ in range(rings):
-        touched = out[faces].any(axis=1)
-        out[faces[touched].ravel()] = True
-    return out
-
-
 def _clusters(vertices: np.ndarray, edges: np.ndarray, label: np.ndarray, fine: np.ndarray,
               cell: float) -> tuple[int, np.ndarray]:
     """Connected vertex clusters: vertices of one grid cell (``cell`` wide, ``LIP_REFINE``
@@ -266,7 +245,7 @@ def decimate(vertices: np.ndarray, faces: np.ndarray, label: np.ndarray, fine: n
     faces in proxy numbering (F', 3) and each hull vertex's cluster (n,). Deterministic."""
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
-    edges = _edges(f)
+    edges = hull_edges(f)
     size = float(np.linalg.norm(np.ptp(v, axis=0)))
     lo_cell, hi_cell = 0.0, size  # bisect the cell size: count(hi_cell) <= target
     count, cluster = _clusters(v, edges, label, fine, hi_cell)
@@ -436,9 +415,9 @@ def build_proxy(verts: np.ndarray, faces: np.ndarray, sides, make_pipe,
     lips = np.zeros(n, dtype=bool)
     for a, b in sides:
         lips |= np.asarray(a, bool) | np.asarray(b, bool)
-    fine = _grow(lips, f, LIP_RINGS) if lips.any() else lips
+    fine = grow_mask(lips, f, LIP_RINGS) if lips.any() else lips
     reps, pfaces, _ = decimate(v, f, label, fine, target)
-    edges = _edges(f)
+    edges = hull_edges(f)
     graph = sparse.coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
     _, component = connected_components(graph, directed=False)
     idx, w = embedding_weights(v, vertex_normals(v, f), component, reps)
