@@ -1,10 +1,9 @@
 """No folds (issue 13): under every simulated glove script the exported hull has no more
 self-intersecting triangle pairs (the exact triangle–triangle test of
-app.solver.triangle_intersection, every checked frame at 10 Hz) than at rest, on Suzanne rigged
-by the mouth assistant (86, her eyes pass through her head: 95 under talk before); on the
-bundled frog (none at rest) at most the few this session reached (49 under talk, 22 under
-open-close, 7 under wave and 2 under idle before), while the mouth still opens with the
-hand."""
+app.solver.triangle_intersection, every checked frame at 10 Hz) than at rest, on the bundled
+frog (none: 49 under talk, 22 under open-close, 7 under wave and 2 under idle before) and on
+Suzanne rigged by the mouth assistant (86, her eyes pass through her head: 95 under talk
+before), while the mouth still opens with the hand."""
 
 from __future__ import annotations
 
@@ -20,9 +19,6 @@ from app.model.skin_parameters import SKIN_PRESETS
 from app.solver.binding import smooth_vertex_weights
 
 SECONDS = 4.0
-# the most crossing pairs a checked frame of the frog shows, measured; what is left sits at
-# the +x mouth corner and lower-lip rim, on the slivers of the frog's boolean cut
-FROG_FOLDS = {"talk": 3, "open-close": 3, "wave": 2, "idle": 0, "sliders": 0}
 STIFF_FOAM = next(p for p in SKIN_PRESETS if p.name == "Stiff foam")
 
 
@@ -31,14 +27,13 @@ def test_every_script_is_judged() -> None:
 
 
 @pytest.mark.parametrize("script", sorted(SCRIPTS))
-def test_the_frog_folds_at_most_as_measured_under_every_script(script: str) -> None:
+def test_the_frog_never_folds_under_any_script(script: str) -> None:
     puppet = load_puppet(PUPPETS / "frog.xml")
     assert STIFF_FOAM.matches(puppet.skin)
     report = perform(puppet, ClockedSimulatedGlove(script), SECONDS,
                      performance=Performance(puppet))
     assert report.self_intersections_rest == 0
-    assert report.self_intersections_max <= FROG_FOLDS.get(script, 0), \
-        report.self_intersections_max
+    assert report.self_intersections_max == 0, report.self_intersections_max
     assert report.lip_crossings == 0
     if script in ("talk", "open-close"):  # ... and the mouth still opens with the hand
         assert report.mouth_open_max_deg >= 25.0

@@ -234,6 +234,85 @@ def finish(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
     return mesh
 
 
+def _triangle_quality(v: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """1 for an equilateral triangle, 0 for a degenerate one (4 sqrt(3) area / sum of
+    squared edges)."""
+    a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
+    area2 = np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    e2 = ((b - a) ** 2).sum(1) + ((c - b) ** 2).sum(1) + ((a - c) ** 2).sum(1)
+    return 2.0 * math.sqrt(3.0) * area2 / np.maximum(e2, 1e-300)
+
+
+def collapse_short_edges(mesh: trimesh.Trimesh, min_length: float,
+                         min_quality: float = 0.05,
+                         sides: np.ndarray | None = None) -> trimesh.Trimesh:
+    """Every edge shorter than ``min_length`` collapsed to its midpoint where that keeps the
+    surface a clean manifold: the two vertices' common neighbours are just the two opposite
+    corners (the link condition), no surrounding face turns by more than 60° and none gets
+    worse than ``min_quality`` (or than it was). A boolean leaves slivers where the cutter
+    meets the body (the frog's lip rims and mouth corners: edges of 1e-5 and triangles of
+    no area), and a sliver flips through its neighbours at the slightest non-rigid motion
+    (issue 13: the frog's last crossing triangle pairs under talk were there).
+    ``sides`` (one label per vertex, 0 for none) keeps apart what must stay apart: an edge
+    between two different non-zero labels (the upper and the lower lip where a slit's rim
+    meets the body) is never collapsed, so no collapse welds the lips together."""
+    v = np.array(mesh.vertices, dtype=np.float64)
+    f = np.array(mesh.faces, dtype=np.int64)
+    alive = np.ones(len(f), dtype=bool)
+    while True:
+        faces_of: list[list[int]] = [[] for _ in range(len(v))]
+        for t in np.flatnonzero(alive).tolist():
+            for x in f[t].tolist():
+                faces_of[x].append(t)
+        live = f[alive]
+        edges = np.unique(np.sort(np.vstack([live[:, [0, 1]], live[:, [1, 2]],
+                                             live[:, [2, 0]]]), axis=1), axis=0)
+        length = np.linalg.norm(v[edges[:, 0]] - v[edges[:, 1]], axis=1)
+        touched = np.zeros(len(v), dtype=bool)
+        done = 0
+        for k in np.argsort(length, kind="stable").tolist():
+            if length[k] >= min_length:
+                break
+            u, w = (int(x) for x in edges[k])
+            if touched[u] or touched[w]:
+                continue  # one collapse per neighbourhood and pass: the faces_of stay true
+            if sides is not None and sides[u] != sides[w] and sides[u] and sides[w]:
+                continue
+            shared = [t for t in faces_of[u] if w in f[t]]
+            if len(shared) != 2:
+                continue
+            opposite = {int(x) for t in shared for x in f[t]} - {u, w}
+            around_u = {int(x) for t in faces_of[u] for x in f[t]} - {u}
+            around_w = {int(x) for t in faces_of[w] for x in f[t]} - {w}
+            if around_u & around_w != opposite:
+                continue
+            ring = sorted((set(faces_of[u]) | set(faces_of[w])) - set(shared))
+            old = f[ring]
+            new = np.where(old == w, u, old)
+            moved = v.copy()
+            moved[u] = 0.5 * (v[u] + v[w])
+            before = np.cross(v[old[:, 1]] - v[old[:, 0]], v[old[:, 2]] - v[old[:, 0]])
+            after = np.cross(moved[new[:, 1]] - moved[new[:, 0]],
+                             moved[new[:, 2]] - moved[new[:, 0]])
+            cos = np.einsum("ij,ij->i", before, after) / np.maximum(
+                np.linalg.norm(before, axis=1) * np.linalg.norm(after, axis=1), 1e-300)
+            if (cos < 0.5).any():
+                continue
+            q_new, q_old = _triangle_quality(moved, new), _triangle_quality(v, old)
+            if ((q_new < min_quality) & (q_new < q_old)).any():
+                continue
+            v[u] = moved[u]
+            f[ring] = new
+            alive[shared] = False
+            touched[list(around_u | around_w | {u, w})] = True
+            done += 1
+        if done == 0:
+            break
+    out = trimesh.Trimesh(v, f[alive], process=True)
+    out.remove_unreferenced_vertices()
+    return out
+
+
 # --------------------------------------------------------------------------- rig helpers
 
 
@@ -390,6 +469,7 @@ def paint_lamp(vertices: np.ndarray, normals: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------- frog
 
 STIFF_FOAM = next(p for p in SKIN_PRESETS if p.name == "Stiff foam")
+FROG_MIN_EDGE = 0.004  # shorter edges of the frog's boolean cut are collapsed
 MOUTH_Y = 0.95  # height of the mouth slit at the front of the frog's head
 
 
@@ -429,8 +509,12 @@ def frog_mesh() -> trimesh.Trimesh:
         legs.append(ellipsoid((s * 0.26, 0.27, 0.34), (0.10, 0.04, 0.09), subdivisions=2))
     body = smooth(union([head, jowl, *eyes, *pupils, sleeve, *legs]), iterations=10)
     slit = mouth_slit(0.54, MOUTH_Y, front_z=0.70, back_z=-0.14, gape=0.12, spacing=0.04)
-    # no smoothing after the cut: it would pull the lip rims into the thin slit and close it
-    return finish(difference(body, [slit]))
+    # no smoothing after the cut: it would pull the lip rims into the thin slit and close it;
+    # but the cut's slivers go (edges under a tenth of the grid's spacing; the hairline
+    # walls of the slit, 0.012 high, stay)
+    cut = difference(body, [slit])
+    lips = np.where(cut.vertices[:, 1] > MOUTH_Y, 1, -1) * (np.abs(cut.vertices[:, 0]) < 0.6)
+    return finish(collapse_short_edges(cut, FROG_MIN_EDGE, sides=lips))
 
 
 # --------------------------------------------------------------------------- teddy
