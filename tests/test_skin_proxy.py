@@ -66,7 +66,7 @@ def _restart(pipe, start) -> None:
 
 
 def test_the_frog_is_simulated_directly_and_a_big_hull_on_a_bounded_proxy(frog, proxied23k):
-    assert build_pipeline(frog, collision=False).proxy is None  # 5.8k vertices: its own look
+    assert build_pipeline(frog, collision=False).proxy is None  # 5.6k vertices: its own look
     proxy = proxied23k.proxy
     assert proxy is not None and proxied23k.vertex_count > P.PROXY_THRESHOLD
     assert 500 < proxy.vertex_count <= P.PROXY_TARGET
@@ -206,12 +206,13 @@ def test_a_proxy_for_the_frog_looks_like_its_direct_skin(frog):
     assert worst < 0.03 * _size(direct)
 
 
-@pytest.mark.timeout(900)  # two binds of a 92k hull (~1 min each on a busy machine)
-def test_the_92k_frog_on_its_proxy_stays_close_to_its_direct_skin_with_lips_apart(frog):
-    big = _subdivided(frog, 2)
+@pytest.mark.timeout(900)  # two binds of a 89k hull (~1 min each on a busy machine)
+def test_the_frog_split_twice_on_its_proxy_stays_close_to_its_direct_skin_with_lips_apart(
+        frog):
+    big = _subdivided(frog, 2)  # the benchmark's big hull (pipeline_ms_60k_16)
     params = SkinParameters(substeps=16)
     proxied = build_pipeline(big, params)
-    assert proxied.vertex_count > 90_000 and proxied.proxy.vertex_count <= P.PROXY_TARGET
+    assert proxied.vertex_count > 60_000 and proxied.proxy.vertex_count <= P.PROXY_TARGET
     direct = build_pipeline(big, params, proxy=False)
     lips = LipIntersections(direct.rest_vertices, direct.faces, direct.lip_sides)
     assert lips.rest == 0

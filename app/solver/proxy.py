@@ -19,9 +19,13 @@ Bind time (:func:`build_proxy`, called by ``build_pipeline`` for hulls above
   included), counterweight offset and lip side; the proxy's faces are the hull's faces
   mapped to their clusters (degenerate ones dropped, duplicates once).
 * The proxy gets its own :class:`~app.solver.pipeline.SkinPipeline` with the **same**
-  ``SkinParameters``, spring layers, FFD joints and lip collision (built on the proxy's lip
-  sides): running a proxy frame is an ordinary ``run_frame`` on a ~3k-vertex skin, NaN
-  recovery included.
+  ``SkinParameters``, spring layers, FFD joints and lip collision: the full hull's
+  separating surface (the one a direct skin would get), its nodes hanging on the proxy
+  vertices of their anchors' clusters, and of its queries those that are proxy vertices,
+  with the sides and margins the full hull gave them (a surface built on the proxy's
+  coarse lips put lip vertices on the wrong side and pinned cheek vertices a direct skin
+  leaves free: see :func:`_restricted`). Running a proxy frame is an ordinary
+  ``run_frame`` on a ~3k-vertex skin, NaN recovery included.
 * **Embedding weights:** every full-hull vertex v takes its ``EMBED_NEIGHBOURS`` nearest proxy
   vertices (rest positions) with compactly supported Shepard weights
   ``(1 - d_k / d_{K+1})^2`` (d_{K+1}: distance to the next one), which are continuous in v: a
@@ -44,21 +48,21 @@ and embedded. The pass streams its weights in compact types (uint8 / int16 indic
 weights, renormalised in float64). The kernels run without the GIL and allocate nothing
 but the returned array (the frame's vertices are the caller's to keep).
 
-**Lips of the full hull.** The proxy's lips are kept apart by the proxy's own separating
-surface, but interpolated displacements do not keep the finer lips in between apart (the
-92k frog pressing its jaw shut crossed 455 lip triangle pairs that way). So the full hull
-also gets its own lip collision (``build_lip_collision`` on the full hull at bind time), and
-after the embedding each full-hull lip vertex is projected once onto its side of that
-surface, carried by the full targets of the vertices its nodes hang on (a few thousand,
-skinned on their own in the fused path): 0 crossings, as with a direct skin.
+**Lips of the full hull.** The proxy's lips are kept apart by the separating surface, but
+interpolated displacements do not keep the finer lips in between apart (the 92k frog
+pressing its jaw shut crossed 455 lip triangle pairs that way). So after the embedding
+each of the surface's queries on the full hull is projected once onto its side of it,
+carried by the full targets of the vertices its nodes hang on (a few thousand, skinned on
+their own in the fused path): 0 crossings, as with a direct skin.
 
-Hulls at or below the threshold (the frog, 5.8k vertices) are simulated directly, so their
+Hulls at or below the threshold (the frog, 5.6k vertices) are simulated directly, so their
 look stays exactly what it was; ``build_pipeline(..., proxy=True)`` forces the proxy (the
 tests bound its deviation from the direct skin).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -406,8 +410,9 @@ class HullProxy:
 def build_proxy(verts: np.ndarray, faces: np.ndarray, sides, make_pipe,
                 target: int = PROXY_TARGET) -> HullProxy:
     """The proxy of a hull (module docstring). ``sides``: the hull's lip sides (mask pairs);
-    ``make_pipe(reps, proxy_faces)`` builds the proxy's own pipeline on the hull vertices
-    ``reps`` (the caller knows the weights, parameters and layers)."""
+    ``make_pipe(reps, proxy_faces, proxy_of)`` builds the proxy's own pipeline on the hull
+    vertices ``reps`` (the caller knows the weights, parameters and layers; ``proxy_of``
+    (n,) is the proxy vertex whose cluster each hull vertex is in)."""
     v = np.asarray(verts, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     n = len(v)
@@ -416,12 +421,12 @@ def build_proxy(verts: np.ndarray, faces: np.ndarray, sides, make_pipe,
     for a, b in sides:
         lips |= np.asarray(a, bool) | np.asarray(b, bool)
     fine = grow_mask(lips, f, LIP_RINGS) if lips.any() else lips
-    reps, pfaces, _ = decimate(v, f, label, fine, target)
+    reps, pfaces, proxy_of = decimate(v, f, label, fine, target)
     edges = hull_edges(f)
     graph = sparse.coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
     _, component = connected_components(graph, directed=False)
     idx, w = embedding_weights(v, vertex_normals(v, f), component, reps)
-    return HullProxy(pipe=make_pipe(reps, pfaces), vertices=reps, idx=idx, w=w,
+    return HullProxy(pipe=make_pipe(reps, pfaces, proxy_of), vertices=reps, idx=idx, w=w,
                      last=v.copy())
 
 
@@ -437,32 +442,32 @@ def build_proxied_pipeline(params: SkinParameters, weights: VertexWeights, verts
     ``pipe.collision`` are the proxy's, so resetting or reading the skin state works as
     for a direct skin)."""
     offsets = np.asarray(outer_offsets, dtype=np.float64)
+    # the full hull's lip collision, built as for a direct skin, hull vertex v standing for
+    # particle v: the proxy's collision is its restriction to the proxy vertices, and the
+    # carried hull's finer lips are projected once a frame onto their side of it
+    lip = (build_lip_collision(_VertexParticles(len(verts)), verts, faces, sides)
+           if collision and sides else CollisionSet())
 
-    def make_pipe(reps: np.ndarray, pfaces: np.ndarray) -> SkinPipeline:
+    def make_pipe(reps: np.ndarray, pfaces: np.ndarray, proxy_of: np.ndarray) -> SkinPipeline:
         pverts = np.ascontiguousarray(verts[reps])
         pweights = VertexWeights(element_ids=weights.element_ids,
                                  columns=np.ascontiguousarray(weights.columns[reps]),
                                  weights=np.ascontiguousarray(weights.weights[reps]))
         skin = build_puppet_skin(pverts, pfaces, offsets[reps], params, layers)
         psides = [(a[reps], b[reps]) for a, b in sides]
-        coll = (build_lip_collision(skin, pverts, pfaces, psides) if collision and psides
-                else CollisionSet())
+        coll = _restricted(lip, skin.hull, reps, proxy_of, verts)
         return SkinPipeline(params=params, weights=pweights, rest_vertices=pverts,
                             faces=pfaces, inner_rest=np.ascontiguousarray(pverts.T),
                             skin=skin, collision=coll, lip_sides=psides,
                             ffd_joints=list(ffd_joints), backend=backend)
 
     proxy = build_proxy(verts, faces, sides, make_pipe, target)
-    if collision and sides:
-        # the full hull's lip collision (the proxy keeps its own lips apart; the carried
-        # hull's finer lips are projected once a frame onto their side of the same kind of
-        # surface): built as for a direct skin, hull vertex v standing for particle v
-        lip = build_lip_collision(_VertexParticles(len(verts)), verts, faces, sides)
-        if not lip.empty:
-            anchors, local = np.unique(lip.node_idx, return_inverse=True)
-            lip.node_idx = np.ascontiguousarray(local.reshape(lip.node_idx.shape))
-            proxy.lip, proxy.lip_anchors = lip, anchors
-            proxy.__post_init__()
+    if not lip.empty:
+        anchors, local = np.unique(lip.node_idx, return_inverse=True)
+        proxy.lip = dataclasses.replace(
+            lip, node_idx=np.ascontiguousarray(local.reshape(lip.node_idx.shape)))
+        proxy.lip_anchors = anchors
+        proxy.__post_init__()
     inner = proxy.pipe
     full = SkinPipeline(params=params, weights=weights, rest_vertices=verts, faces=faces,
                         inner_rest=np.ascontiguousarray(verts.T), skin=inner.skin,
@@ -470,6 +475,34 @@ def build_proxied_pipeline(params: SkinParameters, weights: VertexWeights, verts
                         ffd_joints=list(ffd_joints), backend=backend, proxy=proxy)
     proxy.bind_skinning(full)
     return full
+
+
+def _restricted(lip: CollisionSet, hull: np.ndarray, reps: np.ndarray, proxy_of: np.ndarray,
+                verts: np.ndarray) -> CollisionSet:
+    """The proxy's lip collision: the full hull's separating surface ``lip`` (its nodes
+    hanging on the proxy vertices whose clusters hold their anchors, offset so the rest
+    surface is the very same) and, of its queries, the proxy vertices, with the sides and
+    margins the full hull gave them. A surface of the proxy's own (built from its coarse
+    lip faces, its queries grown by its coarse edge rings) put the tip of the 89k frog's
+    upper lip under it and pinned cheek vertices beyond the mouth corners that a direct
+    skin leaves free: as the surface tilted with the opening jaw it dragged them along
+    (0.066 on the 89k frog, 0.035 on the 23k one), bumps the carried hull took over."""
+    if lip.empty:
+        return CollisionSet()
+    rep_of = np.full(len(verts), -1, dtype=np.int64)
+    rep_of[reps] = np.arange(len(reps))
+    mine = np.flatnonzero(rep_of[lip.queries] >= 0)
+    node_idx = proxy_of[lip.node_idx]
+    rest = lip.nodes(np.ascontiguousarray(verts.T))
+    carried = np.einsum("gk,gkc->cg", lip.node_w, verts[reps[node_idx]])
+    return dataclasses.replace(
+        lip, queries=np.ascontiguousarray(hull[rep_of[lip.queries[mine]]]),
+        sign=np.ascontiguousarray(lip.sign[mine]),
+        margins=np.ascontiguousarray(lip.margins[mine]),
+        q_tri=np.ascontiguousarray(lip.q_tri[mine]),
+        q_bary=np.ascontiguousarray(lip.q_bary[mine]),
+        node_idx=np.ascontiguousarray(node_idx),
+        node_off=np.ascontiguousarray(rest - carried))
 
 
 class _VertexParticles:
