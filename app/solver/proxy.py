@@ -109,7 +109,7 @@ def _displacements(pos: np.ndarray, hull: np.ndarray, anchor_target: np.ndarray,
         disp[k, 2] = pos[2, p] - anchor_target[2, k]
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, fastmath=K.CONTRACT, inline="always")
 def _carry(x: float, y: float, z: float, v: int, idx: np.ndarray, w: np.ndarray,
            disp: np.ndarray, out: np.ndarray) -> None:
     """out[v] = (x, y, z) + hull vertex v's blend of its proxy vertices' displacements."""
@@ -124,7 +124,7 @@ def _carry(x: float, y: float, z: float, v: int, idx: np.ndarray, w: np.ndarray,
     out[v, 2] = z
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, fastmath=K.CONTRACT)
 def embed_kernel(targets: np.ndarray, pos: np.ndarray, hull: np.ndarray,
                  anchor_target: np.ndarray, idx: np.ndarray, w: np.ndarray,
                  disp: np.ndarray, out: np.ndarray) -> None:
@@ -136,44 +136,48 @@ def embed_kernel(targets: np.ndarray, pos: np.ndarray, hull: np.ndarray,
         _carry(targets[0, v], targets[1, v], targets[2, v], v, idx, w, disp, out)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, fastmath=K.CONTRACT)
 def skin_embed_kernel(rest: np.ndarray, cols: np.ndarray, cw: np.ndarray, mats: np.ndarray,
                       pos: np.ndarray, hull: np.ndarray, anchor_target: np.ndarray,
                       idx: np.ndarray, w: np.ndarray, disp: np.ndarray,
                       out: np.ndarray) -> None:
     """:func:`embed_kernel` with the targets skinned on the fly (linear blend skinning of
-    the rest columns, as ``lbs_kernel``): one pass over the full hull. The pass is bound by
-    memory traffic, so the weights may come in compact types (small integer indices,
-    float32 weights); the skinning weights are renormalised in float64, so the rest pose stays
-    exact whatever their rounding."""
+    the rest columns, as ``lbs_kernel``): one pass over the full hull. Each vertex blends its
+    elements' 3x4 transforms first and applies the blend once (12 fused multiply-adds an
+    influence and no branch, where transforming the point by every element costs 21 operations
+    and a test for the padding zeros; same result to rounding). The pass is bound by memory
+    traffic too, so the weights may come in compact types (small integer indices, float32
+    weights); the skinning weights are renormalised in float64, so the rest pose stays exact
+    whatever their rounding."""
     _displacements(pos, hull, anchor_target, disp)
     n = idx.shape[0]
     b = cols.shape[1]
     for v in range(n):
+        total = 0.0
+        a00 = a01 = a02 = a03 = a10 = a11 = a12 = a13 = a20 = a21 = a22 = a23 = 0.0
+        for k in range(b):  # rows are padded with zero weights up to the most influences
+            wk = np.float64(cw[v, k])
+            t = cols[v, k]
+            total += wk
+            a00 += wk * mats[t, 0, 0]
+            a01 += wk * mats[t, 0, 1]
+            a02 += wk * mats[t, 0, 2]
+            a03 += wk * mats[t, 0, 3]
+            a10 += wk * mats[t, 1, 0]
+            a11 += wk * mats[t, 1, 1]
+            a12 += wk * mats[t, 1, 2]
+            a13 += wk * mats[t, 1, 3]
+            a20 += wk * mats[t, 2, 0]
+            a21 += wk * mats[t, 2, 1]
+            a22 += wk * mats[t, 2, 2]
+            a23 += wk * mats[t, 2, 3]
+        scale = 1.0 / total if total > 0.0 else 0.0
         px = rest[0, v]
         py = rest[1, v]
         pz = rest[2, v]
-        x = 0.0
-        y = 0.0
-        z = 0.0
-        total = 0.0
-        for k in range(b):
-            wk = np.float64(cw[v, k])
-            if wk == 0.0:  # rows are padded with zeros up to the most influences
-                continue
-            t = cols[v, k]
-            total += wk
-            x += wk * (mats[t, 0, 0] * px + mats[t, 0, 1] * py + mats[t, 0, 2] * pz
-                       + mats[t, 0, 3])
-            y += wk * (mats[t, 1, 0] * px + mats[t, 1, 1] * py + mats[t, 1, 2] * pz
-                       + mats[t, 1, 3])
-            z += wk * (mats[t, 2, 0] * px + mats[t, 2, 1] * py + mats[t, 2, 2] * pz
-                       + mats[t, 2, 3])
-        if total > 0.0:
-            x /= total
-            y /= total
-            z /= total
-        _carry(x, y, z, v, idx, w, disp, out)
+        _carry((a00 * px + a01 * py + a02 * pz + a03) * scale,
+               (a10 * px + a11 * py + a12 * pz + a13) * scale,
+               (a20 * px + a21 * py + a22 * pz + a23) * scale, v, idx, w, disp, out)
 
 
 @njit(cache=True, nogil=True)
