@@ -136,6 +136,14 @@ def embed_kernel(targets: np.ndarray, pos: np.ndarray, hull: np.ndarray,
         _carry(targets[0, v], targets[1, v], targets[2, v], v, idx, w, disp, out)
 
 
+@njit(cache=True, nogil=True, fastmath=K.CONTRACT, inline="always")
+def _blend_row(mats: np.ndarray, t: int, r: int, wk: float, a0: float, a1: float, a2: float,
+               a3: float) -> tuple[float, float, float, float]:
+    """Row r of a vertex's blended transform plus wk times element t's."""
+    return (a0 + wk * mats[t, r, 0], a1 + wk * mats[t, r, 1], a2 + wk * mats[t, r, 2],
+            a3 + wk * mats[t, r, 3])
+
+
 @njit(cache=True, nogil=True, fastmath=K.CONTRACT)
 def skin_embed_kernel(rest: np.ndarray, cols: np.ndarray, cw: np.ndarray, mats: np.ndarray,
                       pos: np.ndarray, hull: np.ndarray, anchor_target: np.ndarray,
@@ -159,18 +167,9 @@ def skin_embed_kernel(rest: np.ndarray, cols: np.ndarray, cw: np.ndarray, mats: 
             wk = np.float64(cw[v, k])
             t = cols[v, k]
             total += wk
-            a00 += wk * mats[t, 0, 0]
-            a01 += wk * mats[t, 0, 1]
-            a02 += wk * mats[t, 0, 2]
-            a03 += wk * mats[t, 0, 3]
-            a10 += wk * mats[t, 1, 0]
-            a11 += wk * mats[t, 1, 1]
-            a12 += wk * mats[t, 1, 2]
-            a13 += wk * mats[t, 1, 3]
-            a20 += wk * mats[t, 2, 0]
-            a21 += wk * mats[t, 2, 1]
-            a22 += wk * mats[t, 2, 2]
-            a23 += wk * mats[t, 2, 3]
+            a00, a01, a02, a03 = _blend_row(mats, t, 0, wk, a00, a01, a02, a03)
+            a10, a11, a12, a13 = _blend_row(mats, t, 1, wk, a10, a11, a12, a13)
+            a20, a21, a22, a23 = _blend_row(mats, t, 2, wk, a20, a21, a22, a23)
         scale = 1.0 / total if total > 0.0 else 0.0
         px = rest[0, v]
         py = rest[1, v]
