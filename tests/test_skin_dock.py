@@ -81,3 +81,16 @@ def test_a_costly_explicit_setting_is_taken_in_slow_motion_and_the_dock_says_so(
     dock.set_value("timestep", 2.0)
     text = dock.warning_label.text()
     assert "% speed" in text and "steps" in text
+
+
+def test_keeping_small_pieces_rigid_is_an_artist_option_and_one_undo_step(window):
+    dock = window.docks["skinSimulationDock"]
+    check = dock.editors["rigid_pieces"]
+    assert isinstance(check, QCheckBox) and check.isVisibleTo(dock) and check.toolTip()
+    assert check.isChecked() and window.puppet.skin.rigid_pieces  # on by default
+    before = window.puppet.skin
+    check.click()
+    assert not window.puppet.skin.rigid_pieces
+    assert window.session.undo_stack.count() == 1
+    window.undo_action.trigger()
+    assert window.puppet.skin == before and check.isChecked()

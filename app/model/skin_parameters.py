@@ -76,6 +76,9 @@ class SkinParameters:
     # how far the element weights blend across part borders, as a fraction of the hull's
     # bounding diagonal (the inner layer's smooth blend, app.solver.binding)
     blend_width: float = ranged(0.15, 0.05, 0.5)
+    # separate small pieces of the hull (eyes, buttons, teeth modelled as their own shells,
+    # app.solver.skin.rigid_pieces) move rigidly with their element instead of as skin
+    rigid_pieces: bool = True
     # free-form deformation lattices at the joints between bones (THESIS §9, fig. 9.3)
     use_ffd: bool = False
     # extra fat / muscle shells (beyond the thesis): the first hangs on the hull, each next

@@ -214,8 +214,8 @@ def build_pipeline(puppet: Puppet, params: SkinParameters | None = None,
     skin = build_puppet_skin(verts, faces, layer.outer_offsets, params, layers)
     sides = [(connection_vertex_mask(weights, puppet.rig, a),
               connection_vertex_mask(weights, puppet.rig, b)) for a, b in pairs]
-    coll = (build_lip_collision(skin, verts, faces, sides) if collision and sides
-            else CollisionSet())
+    coll = (build_lip_collision(skin, verts, faces, sides).for_moving(skin.system.inv_mass)
+            if collision and sides else CollisionSet())
     return SkinPipeline(params=params, weights=weights, rest_vertices=verts, faces=faces,
                         inner_rest=np.ascontiguousarray(inner_rest.T), skin=skin,
                         collision=coll, lip_sides=sides, ffd_joints=list(ffd_joints),
@@ -332,7 +332,8 @@ def run_frame(pipe: SkinPipeline, element_ids: np.ndarray, transforms: np.ndarra
     vertices (n, 3), a fresh array the caller may keep (e.g. in a frame snapshot)."""
     if pipe.proxy is not None:  # a big hull: simulated on its proxy, carried by it
         return pipe.proxy.run(pipe, element_ids, transforms, hand_rotations)
-    targets = inner_targets(pipe, element_ids, transforms, hand_rotations)
+    targets = pipe.skin.anchor_targets(inner_targets(pipe, element_ids, transforms,
+                                                     hand_rotations))
     step_frame(pipe.skin.system, targets, pipe.params, pipe.collision, backend=pipe.backend)
     _keep_or_restore(pipe)
     return pipe.skin.hull_vertices()

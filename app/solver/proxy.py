@@ -70,6 +70,7 @@ from scipy.spatial import cKDTree
 
 from app.model.skin_parameters import SkinParameters
 from app.solver import skin_kernels as K
+from app.solver import skin_reference as R
 from app.solver.binding import VertexWeights
 from app.solver.collision import build_lip_collision, grow_mask
 from app.solver.pipeline import (
@@ -80,7 +81,14 @@ from app.solver.pipeline import (
     pose_matrices,
     run_frame,
 )
-from app.solver.skin import CollisionSet, SpringLayer, build_puppet_skin, hull_edges
+from app.solver.skin import (
+    CollisionSet,
+    RigidPieces,
+    SpringLayer,
+    build_puppet_skin,
+    hull_edges,
+    rigid_pieces,
+)
 
 PROXY_THRESHOLD = 8000  # hulls with more vertices than this simulate on a proxy
 PROXY_TARGET = 3000  # at most this many proxy vertices
@@ -342,6 +350,8 @@ class HullProxy:
     # renumbered into that list)
     lip: CollisionSet = field(default_factory=CollisionSet)
     lip_anchors: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    # the full hull's rigid pieces (app.solver.skin): put in place rigidly after the carry
+    pieces: RigidPieces = field(default_factory=RigidPieces)
 
     def __post_init__(self) -> None:
         self._disp = np.zeros((len(self.vertices), 3))
@@ -377,6 +387,7 @@ class HullProxy:
         full.recoveries, full.recovered = inner.recoveries, inner.recovered
         system = inner.skin.system
         out = np.empty((len(self.idx), 3))
+        targets = None
         if not hand_rotations and not full.ffd_joints and full.backend == "numba":
             mats = pose_matrices(full, element_ids, transforms)
             skin_embed_kernel(full._rest_columns, self._cols, self._cw, mats, system.pos,
@@ -399,6 +410,12 @@ class HullProxy:
             foot, normal = lip.feet(self._lip_targets, full.backend)
             project = lip_project_kernel if full.backend == "numba" else lip_project_reference
             project(out, lip.queries, lip.sign, lip.margins, foot, normal)
+        if len(self.pieces):  # neither carry nor lips bend a rigid piece
+            v = self.pieces.vertices
+            at = (targets[:, v] if targets is not None else
+                  R.lbs(full._rest_columns[:, v], full.weights.columns[v],
+                        full.weights.weights[v], mats))
+            out[v] = self.pieces.moved(at).T
         self.last = out
         return out
 
@@ -445,14 +462,16 @@ def build_proxied_pipeline(params: SkinParameters, weights: VertexWeights, verts
                                  weights=np.ascontiguousarray(weights.weights[reps]))
         skin = build_puppet_skin(pverts, pfaces, offsets[reps], params, layers)
         psides = [(a[reps], b[reps]) for a, b in sides]
-        coll = (build_lip_collision(skin, pverts, pfaces, psides) if collision and psides
-                else CollisionSet())
+        coll = (build_lip_collision(skin, pverts, pfaces, psides).for_moving(
+            skin.system.inv_mass) if collision and psides else CollisionSet())
         return SkinPipeline(params=params, weights=pweights, rest_vertices=pverts,
                             faces=pfaces, inner_rest=np.ascontiguousarray(pverts.T),
                             skin=skin, collision=coll, lip_sides=psides,
                             ffd_joints=list(ffd_joints), backend=backend)
 
     proxy = build_proxy(verts, faces, sides, make_pipe, target)
+    if params.rigid_pieces:
+        proxy.pieces = RigidPieces.of(verts, rigid_pieces(faces, len(verts)))
     if collision and sides:
         # the full hull's lip collision (the proxy keeps its own lips apart; the carried
         # hull's finer lips are projected once a frame onto their side of the same kind of

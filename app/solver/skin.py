@@ -37,12 +37,21 @@ Solvers (``SkinParameters.solver``, selectable at run time):
   extra stiff springs ("use springs") or by position projection repeated ``constraint_loops``
   times ("use circumstance").
 
+**Rigid pieces** (``SkinParameters.rigid_pieces``, issue 13): a separate small shell of the
+hull (an eye, a button, a tooth: :func:`rigid_pieces`) is no skin. Its hull vertices and
+counterweights are kinematic (inverse mass 0, anchors after the inner mass points), moved
+every frame by one rigid transform per piece, the best fit (Kabsch) of where the inner layer
+carries its vertices (:meth:`PuppetSkin.anchor_targets`): no spring, gravity or lip collision
+pushes them, so a piece never deforms or sinks. The body's vertices next to a piece still
+hang on it by their edge springs.
+
 ``bone_spring_length`` (thesis window, not explained there) scales the counterweights'
 distance from the hull: 0.3 (the default) puts them at the inner layer's ``outer_offsets``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -53,6 +62,7 @@ from numba import njit
 from app.model.skin_parameters import ConstraintMethod, SkinParameters, SkinSolver
 from app.solver import skin_kernels as K
 from app.solver import skin_reference as R
+from app.solver.weights import rigid_parts
 
 DAMPING_REFERENCE_S = 0.1  # XPBD: spring_velocity_damping is the velocity lost per this time
 LIMIT_STIFFNESS_FACTOR = 4.0  # "use springs": limit springs are this times the spring constant
@@ -126,6 +136,16 @@ class CollisionSet:
     def nodes(self, anchor_targets: np.ndarray) -> np.ndarray:
         """(3, G) surface nodes for anchors at ``anchor_targets`` (3, A)."""
         return (anchor_targets[:, self.node_idx] * self.node_w).sum(axis=2) + self.node_off
+
+    def for_moving(self, inv_mass: np.ndarray) -> CollisionSet:
+        """This set without the queries on kinematic particles (a rigid piece's vertices:
+        nothing but their piece's transform moves them)."""
+        keep = np.asarray(inv_mass)[self.queries] > 0
+        if keep.all():
+            return self
+        return dataclasses.replace(self, queries=self.queries[keep], sign=self.sign[keep],
+                                   margins=self.margins[keep], q_tri=self.q_tri[keep],
+                                   q_bary=self.q_bary[keep])
 
     def feet(self, anchor_targets: np.ndarray,
              backend: str = "numba") -> tuple[np.ndarray, np.ndarray]:
@@ -526,18 +546,108 @@ def step_frame(system: SpringSystem, targets: np.ndarray | None, params: SkinPar
 # ------------------------------------------------------------------------------ puppet skin
 
 
+# a separate shell is a rigid piece while it holds at most this share of the hull's vertices
+# (an eye, a button, a tooth); a bigger one (a hat, a second body half) stays skin
+RIGID_PIECE_FRACTION = 0.2
+
+
+def rigid_pieces(faces: np.ndarray, vertex_count: int,
+                 fraction: float = RIGID_PIECE_FRACTION) -> list[np.ndarray]:
+    """The hull's separate small shells (:func:`app.solver.weights.rigid_parts`: never the
+    largest, the body) of at most ``fraction`` of its vertices, each its vertex indices."""
+    limit = fraction * vertex_count
+    taken = np.zeros(vertex_count, dtype=bool)
+    out = []
+    for piece in rigid_parts(faces, vertex_count):
+        piece = piece[~taken[piece]]  # a vertex two pieces touch goes with the bigger
+        if 3 <= len(piece) <= limit:
+            taken[piece] = True
+            out.append(piece)
+    return out
+
+
+@dataclass(eq=False)
+class RigidPieces:
+    """Rigid pieces of a hull: ``vertices`` lists the pieces' vertices piece after piece,
+    ``starts`` where each piece begins in it, ``rest`` (3, R) those vertices at rest."""
+
+    vertices: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    starts: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    rest: np.ndarray = field(default_factory=lambda: np.zeros((3, 0)))
+
+    @classmethod
+    def of(cls, rest_vertices: np.ndarray, pieces: Sequence[np.ndarray]) -> RigidPieces:
+        if not len(pieces):
+            return cls()
+        vertices = np.concatenate([np.asarray(p, np.int64) for p in pieces])
+        if len(np.unique(vertices)) != len(vertices):
+            raise ValueError("rigid pieces must not share vertices")
+        starts = np.cumsum([0] + [len(p) for p in pieces[:-1]]).astype(np.int64)
+        rest = np.ascontiguousarray(np.asarray(rest_vertices, np.float64)[vertices].T)
+        return cls(vertices=vertices, starts=starts, rest=rest)
+
+    def __len__(self) -> int:
+        return len(self.vertices)
+
+    def moved(self, targets: np.ndarray, carried: np.ndarray | None = None) -> np.ndarray:
+        """Each piece moved by the rigid transform that best fits its rest vertices to
+        ``targets`` (3, R) (:func:`piece_transforms`), applied to ``carried`` (3, k R):
+        points that move with the vertices, k per vertex in the same order (default: the
+        rest vertices themselves)."""
+        rot, shift = piece_transforms(self.rest, targets, self.starts)
+        piece = np.repeat(np.arange(len(self.starts)),
+                          np.diff(np.append(self.starts, len(self.vertices))))
+        carried = self.rest if carried is None else carried
+        piece = np.tile(piece, carried.shape[1] // len(self.vertices))
+        return np.einsum("kij,jk->ik", rot[piece], carried) + shift[piece].T
+
+
 @dataclass(eq=False)
 class PuppetSkin:
-    """The skin of one hull: its spring system and which particle is what."""
+    """The skin of one hull: its spring system and which particle is what. The anchors are
+    the n inner mass points, then the rigid pieces' hull particles, then their
+    counterweights (``carried_rest`` (3, 2R): those particles at rest)."""
 
     system: SpringSystem
     hull: np.ndarray  # (n,) particle of hull vertex v (= 3v + 1)
     inner: np.ndarray  # (n,) inner mass point of v (= 3v)
     outer: np.ndarray  # (n,) counterweight of v (= 3v + 2)
+    pieces: RigidPieces = field(default_factory=RigidPieces)
+    carried_rest: np.ndarray = field(default_factory=lambda: np.zeros((3, 0)))
 
     def hull_vertices(self) -> np.ndarray:
         """(n, 3) current hull vertex positions (a copy)."""
         return np.ascontiguousarray(self.system.pos[:, self.hull].T)
+
+    def anchor_targets(self, inner_targets: np.ndarray) -> np.ndarray:
+        """(3, A) every anchor's target for the inner mass points' targets (3, n): these,
+        then each rigid piece's particles moved by the piece's best-fit rigid transform."""
+        if not len(self.pieces):
+            return inner_targets
+        moved = self.pieces.moved(inner_targets[:, self.pieces.vertices], self.carried_rest)
+        return np.ascontiguousarray(np.hstack([inner_targets, moved]))
+
+
+def piece_transforms(rest: np.ndarray, moved: np.ndarray, starts: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """Per piece (points ``starts[k]`` up to the next start, columns of ``rest`` / ``moved``
+    (3, R)) the rotation (P, 3, 3) and translation (P, 3) that map its rest points closest
+    to the moved ones in least squares (Kabsch: R = V diag(1, 1, det) U^T from the SVD of
+    the centred cross-covariance, so never a reflection)."""
+    counts = np.diff(np.append(starts, rest.shape[1]))
+    c_rest = np.add.reduceat(rest, starts, axis=1) / counts
+    c_moved = np.add.reduceat(moved, starts, axis=1) / counts
+    piece = np.repeat(np.arange(len(starts)), counts)
+    a = rest - c_rest[:, piece]
+    b = moved - c_moved[:, piece]
+    cov = np.add.reduceat(np.einsum("ik,jk->kij", a, b), starts, axis=0)  # sum a b^T
+    u, _, vt = np.linalg.svd(cov)
+    det = np.sign(np.linalg.det(np.einsum("kji,klj->kil", vt, u)))
+    fix = np.ones((len(starts), 3))
+    fix[:, 2] = np.where(det < 0, -1.0, 1.0)
+    rot = np.einsum("kji,kj,klj->kil", vt, fix, u)  # V diag(fix) U^T
+    shift = c_moved.T - np.einsum("kij,jk->ki", rot, c_rest)
+    return rot, shift
 
 
 def hull_edges(faces: np.ndarray) -> np.ndarray:
@@ -580,10 +690,13 @@ class SpringLayer:
 
 def build_puppet_skin(rest_vertices: np.ndarray, faces: np.ndarray,
                       outer_offsets: np.ndarray, params: SkinParameters,
-                      layers: Sequence[SpringLayer] = ()) -> PuppetSkin:
+                      layers: Sequence[SpringLayer] = (),
+                      pieces: Sequence[np.ndarray] | None = None) -> PuppetSkin:
     """Skin of a hull at rest; ``outer_offsets[v]`` is v's counterweight's rest offset.
     ``layers``: extra shells (:class:`SpringLayer`); their particles come after the 3n of
-    the base, so the base's particle numbering does not change."""
+    the base, so the base's particle numbering does not change. ``pieces``: the vertex sets
+    that move rigidly (None: :func:`rigid_pieces` when ``params.rigid_pieces``, else
+    none)."""
     for layer in layers:
         problems = layer.problems()
         if problems:
@@ -631,7 +744,16 @@ def build_puppet_skin(rest_vertices: np.ndarray, faces: np.ndarray,
         compliance = np.concatenate([compliance, *extra_c])
     bone = np.zeros(len(springs), dtype=bool)
     bone[0:len(own):2] = True
-    system = SpringSystem.build(positions, inv_mass, springs, compliance, anchors=inner,
-                                sweep_last=bone)
+    if pieces is None:
+        pieces = rigid_pieces(faces, n) if params.rigid_pieces else []
+    rigid = RigidPieces.of(verts, pieces)
+    kinematic = np.concatenate([hull[rigid.vertices], outer[rigid.vertices]])
+    inv_mass[kinematic] = 0.0
+    # a spring between two kinematic particles does nothing: left out
+    moving = (inv_mass[springs[:, 0]] > 0) | (inv_mass[springs[:, 1]] > 0)
+    system = SpringSystem.build(positions, inv_mass, springs[moving], compliance[moving],
+                                anchors=np.concatenate([inner, kinematic]),
+                                sweep_last=bone[moving])
     system.damping[:] = damping
-    return PuppetSkin(system=system, hull=hull, inner=inner, outer=outer)
+    return PuppetSkin(system=system, hull=hull, inner=inner, outer=outer, pieces=rigid,
+                      carried_rest=np.ascontiguousarray(positions[kinematic].T))

@@ -96,22 +96,39 @@ def heat_diffuse_reference(values: np.ndarray, vertices: np.ndarray, faces: np.n
     return w if np.asarray(values).ndim == 2 else w[:, 0]
 
 
+def shell_labels(faces: np.ndarray) -> np.ndarray:
+    """(F,) the shell of every face: faces are in one shell when a chain of faces sharing
+    **edges** joins them. A shared vertex alone does not join two shells: Suzanne's eyes
+    each touch her head at one vertex (merged by position on import) and are still their
+    own pieces."""
+    f = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    count = len(f)
+    if count == 0:
+        return np.zeros(0, dtype=np.int64)
+    e = np.sort(np.stack([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]], axis=1), axis=2)
+    _, edge = np.unique(e.reshape(-1, 2), axis=0, return_inverse=True)
+    nodes = count + int(edge.max()) + 1  # faces, then edges: a face joins its three edges
+    graph = sparse.coo_matrix((np.ones(3 * count), (np.repeat(np.arange(count), 3),
+                                                     count + edge.ravel())),
+                              shape=(nodes, nodes))
+    _, label = connected_components(graph, directed=False)
+    return label[:count].astype(np.int64)
+
+
 def rigid_parts(faces: np.ndarray, vertex_count: int) -> list[np.ndarray]:
-    """The vertex sets of the hull's separate shells other than the largest one (the body):
-    an eye or a button modelled as its own closed surface. Vertices no face uses are left
-    out."""
-    e = edge_list(faces)
-    n = int(vertex_count)
-    if len(e) == 0:
+    """The vertex sets of the hull's separate shells (:func:`shell_labels`) other than the
+    largest one by faces (the body): an eye or a button modelled as its own closed surface,
+    largest first. A vertex a shell shares with the body (where an eye touches the head)
+    belongs to the shell; vertices no face uses are left out."""
+    f = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    label = shell_labels(f)
+    if len(label) == 0:
         return []
-    graph = sparse.coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n, n))
-    count, label = connected_components(graph, directed=False)
-    used = np.zeros(n, dtype=bool)
-    used[np.asarray(faces, dtype=np.int64).ravel()] = True
-    sizes = np.bincount(label[used], minlength=count)
+    sizes = np.bincount(label)
     body = int(np.argmax(sizes))
-    return [np.flatnonzero(used & (label == c)) for c in range(count)
-            if c != body and sizes[c] > 0]
+    order = [int(c) for c in np.argsort(-sizes, kind="stable") if c != body and sizes[c] > 0]
+
+    return [np.unique(f[label == c]) for c in order]
 
 
 def bind_parts_wholly(raw: np.ndarray, parts: list[np.ndarray]) -> np.ndarray:

@@ -1,10 +1,10 @@
 """Options → Skin Simulation (THESIS §7, fig. 8.10): artist materials (Stiff foam, Soft foam,
-Latex, Jelly), the blend width and FFD at joints up front; every parameter of the thesis's
-window with its defaults, plus the XPBD solver we add (compliance, sub-steps, rate), under a
-collapsible "Advanced"; extra fat / muscle layers under the skin. A change is applied live —
-the performance rebuilds its skin on the "skin" topic — and is one undo step; values the
-solver cannot use are refused with the reason. Every editor's range is the model's declared
-range (what the solvers can take, issue 13)."""
+Latex, Jelly), the blend width, FFD at joints and rigid small pieces up front; every
+parameter of the thesis's window with its defaults, plus the XPBD solver we add (compliance,
+sub-steps, rate), under a collapsible "Advanced"; extra fat / muscle layers under the skin.
+A change is applied live — the performance rebuilds its skin on the "skin" topic — and is
+one undo step; values the solver cannot use are refused with the reason. Every editor's
+range is the model's declared range (what the solvers can take, issue 13)."""
 
 from __future__ import annotations
 
@@ -167,6 +167,11 @@ class SkinDock(StudioDock):
                   self.tr("Free-form deformation lattices where two bones meet: the skin "
                           "stretches outside a bend and compresses inside instead of "
                           "creasing"))
+        self._add(form, "rigid_pieces", "", self._bool("rigid_pieces",
+                  self.tr("Keep small separate pieces rigid")),
+                  self.tr("Separate small pieces of the mesh (eyes, buttons, teeth) move "
+                          "rigidly with their part instead of as skin: they never bend, "
+                          "wobble or sink"))
         self.body_layout.addWidget(box)
 
     def show_advanced(self, shown: bool) -> None:
