@@ -149,3 +149,60 @@ def test_without_multisampling_only_the_edges_differ(tmp_path):
     diff = np.abs(pictures[4] - pictures[0]).max(axis=2)
     assert diff.mean() < 3.0  # the same picture ...
     assert (diff > 20).mean() > 0.002  # ... with edges that are not smoothed
+
+
+def _frog_renderer(samples: int = 4, floor: bool = True, size: tuple[int, int] = (320, 180)):
+    from app.widgets.offscreen_render import OffscreenRenderer, floor_grid
+    from app.widgets.video_export import start_look, video_camera
+
+    hull = frog().hull
+    verts = np.asarray(hull.vertices)
+    grid = floor_grid(np.array([verts.min(axis=0), verts.max(axis=0)])) if floor else None
+    camera = video_camera(start_look(frog(), size[0] / size[1]), size[0] / size[1])
+    return OffscreenRenderer(hull, *size, samples=samples, camera=camera, floor=grid)
+
+
+def test_a_frame_drawn_over_the_floor_drawn_once_is_the_frame_drawn_whole(monkeypatch):
+    """Each frame is drawn only where the puppet can reach, over the gradient and floor grid
+    drawn once: the same picture as drawn whole with its floor, but for a few pixels where a
+    grid line meets the outline."""
+    bake = baked(1.0)
+    for samples in (4, 0):
+        with _frog_renderer(samples) as renderer:
+            raw = renderer.render_raw(bake.vertices[15], bake.model[15])
+            assert not raw.floor_drawn  # the floor is in the background ...
+            h, w = raw.rgba.shape[:2]
+            assert h * w < 0.5 * renderer.width * renderer.height  # ... the puppet's region
+            fast = [renderer.render(bake.vertices[f], bake.model[f]) for f in (0, 15, 29)]
+            monkeypatch.setattr(renderer, "_stands_on_floor", lambda *a: False)
+            assert renderer.render_raw(bake.vertices[15], bake.model[15]).floor_drawn
+            whole = [renderer.render(bake.vertices[f], bake.model[f]) for f in (0, 15, 29)]
+        for a, b in zip(fast, whole, strict=True):
+            diff = np.abs(a.astype(float) - b.astype(float)).max(axis=2)
+            assert diff.mean() < 0.05, samples
+            assert (diff > 2).mean() < 0.001, samples
+
+
+def test_the_floor_grid_shows_over_a_puppet_sunk_below_it():
+    """A puppet moved partly under the floor has the grid lines drawn over its sunk part (the
+    floor drawn with each such frame); standing on the floor, none cross it."""
+    from scipy.ndimage import binary_erosion
+
+    hull = frog().hull
+    rest = np.asarray(hull.vertices, dtype=np.float32)
+    height = float(rest[:, 1].max() - rest[:, 1].min())
+    sunk = np.eye(4)
+    sunk[1, 3] = -0.4 * height
+    crossing = {}
+    for name, model in (("standing", np.eye(4)), ("sunk", sunk)):
+        pictures = {}
+        for floor in (True, False):
+            with _frog_renderer(floor=floor) as renderer:
+                pictures[floor] = renderer.render(rest, model).astype(float)
+                background = renderer.background.astype(float)
+        inside = binary_erosion(np.abs(pictures[False] - background).max(axis=2) > 30,
+                                iterations=2)
+        crossing[name] = (np.abs(pictures[True] - pictures[False]).max(axis=2)[inside] > 8
+                          ).mean()
+    assert crossing["standing"] < 0.001
+    assert crossing["sunk"] > 0.01

@@ -64,7 +64,7 @@ class _Encoder:
             codec="libx264", quality=None, macro_block_size=1, ffmpeg_log_level="error",
             output_params=["-preset", PRESET, "-tune", TUNE, "-crf", str(CRF)])
         self._frames.send(None)  # starts ffmpeg
-        self._queue: queue.Queue[np.ndarray | None] = queue.Queue(maxsize=QUEUE)
+        self._queue: queue.Queue[object] = queue.Queue(maxsize=QUEUE)
         self.error: BaseException | None = None
         self._thread = threading.Thread(target=self._feed, name="mp4 encoder", daemon=True)
         self._thread.start()
@@ -80,10 +80,11 @@ class _Encoder:
                 except BaseException as error:  # noqa: BLE001 - handed to the caller
                     self.error = error
 
-    def put(self, frame: np.ndarray) -> None:
+    def put(self, frame) -> None:
+        """Queue ``frame``: an (H, W, 3) picture, or what ``finish`` makes one of."""
         if self.error is not None:
             raise self.error
-        self._queue.put(np.ascontiguousarray(frame))
+        self._queue.put(np.ascontiguousarray(frame) if self._finish is None else frame)
 
     def close(self) -> None:
         """Wait for every frame to be written and ffmpeg to finish the file."""
@@ -94,15 +95,16 @@ class _Encoder:
             raise self.error
 
 
-def write_mp4(path: str | Path, frames: int, fps: float, render: Render,
+def write_mp4(path: str | Path, frames: int, fps: float, render: Callable[[int], object],
               progress: Progress | None = None,
               timings: dict[str, float] | None = None,
-              finish: Callable[[np.ndarray], np.ndarray] | None = None) -> Path:
+              finish: Callable[[object], np.ndarray] | None = None,
+              size: tuple[int, int] | None = None) -> Path:
     """Render ``frames`` frames and encode them as H.264 (yuv420p) at ``fps``. ``finish``
-    (when given) turns what ``render`` gives into the (H, W, 3) frame on the encoder's
-    thread, beside the rendering of the next one. ``timings`` (when given) gets "render" —
-    seconds spent in ``render`` — and "encode" — the CPU seconds ffmpeg took (its own
-    process)."""
+    (when given) turns what ``render`` gives into the (H, W, 3) frame of ``size`` (W, H) on
+    the encoder's thread, beside the rendering of the next one. ``timings`` (when given)
+    gets "render" — seconds spent in ``render`` — and "encode" — the CPU seconds ffmpeg
+    took (its own process)."""
     target = Path(path)
     temp = target.with_name(f".{target.stem}.{os.getpid()}.partial{target.suffix}")
     children = _children_cpu()
@@ -114,10 +116,11 @@ def write_mp4(path: str | Path, frames: int, fps: float, render: Render,
             start = time.perf_counter()
             image = render(f)
             rendering += time.perf_counter() - start
-            if image.shape[0] % 2 or image.shape[1] % 2:
-                raise ValueError("MP4 needs an even width and height")
             if encoder is None:
-                encoder = _Encoder(temp, (image.shape[1], image.shape[0]), fps, finish)
+                shape = size or (image.shape[1], image.shape[0])  # type: ignore[attr-defined]
+                if shape[0] % 2 or shape[1] % 2:
+                    raise ValueError("MP4 needs an even width and height")
+                encoder = _Encoder(temp, shape, fps, finish)
             encoder.put(image)
             check_cancel(progress, f + 1, frames)
         if encoder is None:

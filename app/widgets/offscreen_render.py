@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import ctypes
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from OpenGL import GL
+from PySide6.QtCore import QRect
 from PySide6.QtGui import QGuiApplication, QOffscreenSurface, QOpenGLContext, QSurfaceFormat
 from PySide6.QtOpenGL import QOpenGLFramebufferObject, QOpenGLFramebufferObjectFormat
 
@@ -55,10 +57,35 @@ def floor_grid(bounds: np.ndarray) -> tuple[np.ndarray, float]:
     return center, max(float(np.linalg.norm(hi - lo)), 1e-6)
 
 
+# A frame's drawn region reaches this many pixels past its hull's projected corners (the
+# multisample positions and the rasterizer's rounding stay inside one pixel)
+REGION_MARGIN = 2
+# A hull this little below the floor (times the floor's radius: float32 rounding of feet
+# standing on it) still counts as standing on it
+ON_FLOOR = 1e-6
+
+
+@dataclass(eq=False)
+class RawFrame:
+    """A frame as read back (:meth:`OffscreenRenderer.render_raw`): premultiplied RGBA,
+    bottom-up, of the pixels at ``x``, ``y`` (GL's bottom-left origin) that the hull can
+    reach — the rest of the picture is the ``background`` alone, which the floor grid is
+    already in when ``floor_drawn`` is False."""
+
+    rgba: np.ndarray  # (h, w, 4) uint8
+    x: int
+    y: int
+    floor_drawn: bool
+
+
 class OffscreenRenderer:
     """``render(vertices, model)`` → (H, W, 3) uint8 RGB of the hull, with the main view's
     look: ``camera`` (a copy of the view's; by default one framing the hull) and, when
-    ``floor`` = (centre, radius) is given, the floor grid drawn as the view draws it."""
+    ``floor`` = (centre, radius) is given, the floor grid drawn as the view draws it.
+
+    Only the pixels the hull can reach (its projected bounds) are drawn and read each frame;
+    the gradient — and, while the hull stands on the eye's side of the floor, the floor grid
+    — is drawn once and the frame laid over it."""
 
     def __init__(self, hull: Hull, width: int, height: int, samples: int = 4,
                  camera: OrbitCamera | None = None,
@@ -105,6 +132,7 @@ class OffscreenRenderer:
         if camera is None:
             self.camera.frame(hull.bounds, self.aspect)
         self.background = self._draw_background()
+        self._floor_background: tuple[object, np.ndarray] | None = None  # (camera, picture)
         # state that stays for every frame (this context draws nothing else): set once, so a
         # frame makes few GL calls — each one lets a bake thread take the GIL in between
         GL.glClearColor(0.0, 0.0, 0.0, 0.0)
@@ -115,6 +143,8 @@ class OffscreenRenderer:
         GL.glBlendFuncSeparate(GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA,
                                GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA)
         GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+        # the frame's region: clear, draw, resolve and read only there
+        GL.glEnable(GL.GL_SCISSOR_TEST)
         self._scene: tuple[bytes, bytes] | None = None  # the camera the uniforms were set for
 
     def _draw_background(self) -> np.ndarray:
@@ -154,12 +184,16 @@ class OffscreenRenderer:
             self._scene = scene
         return view
 
-    def _read(self) -> np.ndarray:
-        """(H, W, 4) RGBA of the bound framebuffer, bottom-up (RGBA: the format llvmpipe
-        keeps, read without a conversion)."""
-        raw = GL.glReadPixels(0, 0, self.width, self.height, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE)
+    def _read(self, x: int = 0, y: int = 0, width: int | None = None,
+              height: int | None = None) -> np.ndarray:
+        """(h, w, 4) RGBA of the bound framebuffer's rectangle at ``x``, ``y`` (by default
+        all of it), bottom-up (RGBA: the format llvmpipe keeps, read without a
+        conversion)."""
+        w = self.width if width is None else width
+        h = self.height if height is None else height
+        raw = GL.glReadPixels(x, y, w, h, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE)
         buf = raw if isinstance(raw, bytes | bytearray) else ctypes.string_at(raw, 0)
-        return np.frombuffer(buf, dtype=np.uint8).reshape(self.height, self.width, 4)
+        return np.frombuffer(buf, dtype=np.uint8).reshape(h, w, 4)
 
     @property
     def aspect(self) -> float:
@@ -172,45 +206,121 @@ class OffscreenRenderer:
     def render(self, vertices: np.ndarray, model: np.ndarray | None = None) -> np.ndarray:
         return self.finish(self.render_raw(vertices, model))
 
-    def finish(self, rgba: np.ndarray) -> np.ndarray:
+    def finish(self, raw: RawFrame) -> np.ndarray:
         """A :meth:`render_raw` frame laid over the background, top-down RGB (needs no GL:
         may run on another thread)."""
-        return over_background(rgba, self.background)
+        background = self.background if raw.floor_drawn or self._floor_background is None \
+            else self._floor_background[1]
+        out = background.copy()
+        h, w = raw.rgba.shape[:2]
+        if h and w:
+            rows = slice(self.height - raw.y - h, self.height - raw.y)  # top-down rows
+            cols = slice(raw.x, raw.x + w)
+            out[rows, cols] = over_background(raw.rgba, background[rows, cols])
+        return out
 
-    def render_raw(self, vertices: np.ndarray, model: np.ndarray | None = None) -> np.ndarray:
-        """The frame as read back: premultiplied RGBA, bottom-up, without the background."""
+    def render_raw(self, vertices: np.ndarray, model: np.ndarray | None = None) -> RawFrame:
+        """The frame as read back: the region the hull can reach, premultiplied RGBA,
+        bottom-up, without the background (:class:`RawFrame`)."""
         self.context.makeCurrent(self.surface)
         verts = np.asarray(vertices, dtype=np.float32)
         self.mesh.update_vertices(verts, shading_normals(verts, self.faces))
         view = self._set_scene()
+        model = np.eye(4) if model is None else np.asarray(model, dtype=np.float64)
+        model_view = view @ model
+        # the floor goes into the background when the hull is on the eye's side of it
+        # (it then hides the floor and the floor never covers it: the same picture)
+        floor_drawn = self.floor is not None and not self._stands_on_floor(verts, model)
+        if floor_drawn:
+            x, y, w, h = 0, 0, self.width, self.height
+        else:
+            if self.floor is not None:
+                self._ensure_floor_background()
+            x, y, w, h = self._region(verts, model_view)
+        if w == 0 or h == 0:  # nothing of the hull in the picture
+            return RawFrame(np.zeros((0, 0, 4), np.uint8), 0, 0, floor_drawn)
+        GL.glScissor(x, y, w, h)
         self.fbo.bind()
         GL.glViewport(0, 0, self.width, self.height)
         # transparent black: after the resolve, alpha is how much of each pixel the puppet
         # and the floor cover, and the colour is premultiplied by it — laid over the
         # gradient drawn once (see _draw_background), as the view draws it behind
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
-        model_view = view if model is None else view @ np.asarray(model, dtype=np.float64)
         hull = self.programs["hull"]
         hull.use()
         hull.set_matrix4("u_model_view", model_view)
         hull.set_matrix3("u_normal_matrix", model_view[:3, :3])  # rigid: no inverse needed
         self.mesh.draw()
-        if self.grid is not None:
-            # as the main view: the world's floor (not moved by the puppet's motion), drawn
-            # last and blended so it never hides the puppet's feet
-            GL.glEnable(GL.GL_BLEND)
-            GL.glDepthMask(GL.GL_FALSE)
-            self.programs["grid"].use()
-            self.grid.draw()
-            GL.glDepthMask(GL.GL_TRUE)
-            GL.glDisable(GL.GL_BLEND)
+        if floor_drawn:
+            self._draw_floor()
         self.fbo.release()
+        return RawFrame(self._resolved(x, y, w, h), x, y, floor_drawn)
+
+    def _draw_floor(self) -> None:
+        # as the main view: the world's floor (not moved by the puppet's motion), drawn
+        # last and blended so it never hides the puppet's feet
+        GL.glEnable(GL.GL_BLEND)
+        GL.glDepthMask(GL.GL_FALSE)
+        self.programs["grid"].use()
+        self.grid.draw()
+        GL.glDepthMask(GL.GL_TRUE)
+        GL.glDisable(GL.GL_BLEND)
+
+    def _resolved(self, x: int, y: int, w: int, h: int) -> np.ndarray:
+        """The rectangle of the frame just drawn, resolved to one sample a pixel and read."""
         if self.fbo is not self.resolve:
-            QOpenGLFramebufferObject.blitFramebuffer(self.resolve, self.fbo)
+            rect = QRect(x, y, w, h)
+            QOpenGLFramebufferObject.blitFramebuffer(self.resolve, rect, self.fbo, rect)
         self.resolve.bind()
-        rgba = self._read()
+        rgba = self._read(x, y, w, h)
         self.resolve.release()
         return rgba
+
+    def _stands_on_floor(self, verts: np.ndarray, model: np.ndarray) -> bool:
+        """Whether the whole hull is on the eye's side of the floor (above it, the eye
+        above too): then every floor point behind a hull pixel is farther than the hull."""
+        assert self.floor is not None
+        floor_y = self.floor[0][1]
+        if self.camera.eye()[1] <= floor_y:
+            return False
+        # world heights: row 1 of the puppet's motion applied to its hull
+        lowest = float((verts @ model[1, :3].astype(np.float32)).min()) + model[1, 3]
+        return lowest >= floor_y - ON_FLOOR * self.floor[1]
+
+    def _region(self, verts: np.ndarray, model_view: np.ndarray) -> tuple[int, int, int, int]:
+        """(x, y, w, h): the pixels the hull can cover — its projected bounds and a margin
+        (the whole picture when part of it is behind the near plane)."""
+        near, _ = self.camera.clip_planes()
+        eye = verts @ model_view[:3, :3].T.astype(np.float32) + model_view[:3, 3]
+        depth = -eye[:, 2]
+        if float(depth.min()) <= near:
+            return 0, 0, self.width, self.height
+        projection = self.camera.projection_matrix(self.aspect)
+        # the perspective (or orthographic) divide of x and y
+        w = eye[:, 2] * projection[3, 2] + projection[3, 3]
+        px = (eye[:, 0] * projection[0, 0] + eye[:, 2] * projection[0, 2] + projection[0, 3]) / w
+        py = (eye[:, 1] * projection[1, 1] + eye[:, 2] * projection[1, 2] + projection[1, 3]) / w
+        x0 = max(0, math.floor((float(px.min()) + 1) * 0.5 * self.width) - REGION_MARGIN)
+        x1 = min(self.width, math.ceil((float(px.max()) + 1) * 0.5 * self.width) + REGION_MARGIN)
+        y0 = max(0, math.floor((float(py.min()) + 1) * 0.5 * self.height) - REGION_MARGIN)
+        y1 = min(self.height,
+                 math.ceil((float(py.max()) + 1) * 0.5 * self.height) + REGION_MARGIN)
+        return x0, y0, max(0, x1 - x0), max(0, y1 - y0)
+
+    def _ensure_floor_background(self) -> None:
+        """The gradient with the floor grid over it (drawn alone, multisampled as in a frame),
+        made again when the camera changed."""
+        scene = self._scene
+        if self._floor_background is not None and self._floor_background[0] == scene:
+            return
+        GL.glScissor(0, 0, self.width, self.height)
+        self.fbo.bind()
+        GL.glViewport(0, 0, self.width, self.height)
+        GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
+        self._draw_floor()
+        self.fbo.release()
+        floor = self._resolved(0, 0, self.width, self.height)
+        self._floor_background = (scene, over_background(floor, self.background))
 
     def close(self) -> None:
         if self.context is None:

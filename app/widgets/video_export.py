@@ -139,7 +139,7 @@ def _export(target: Path, mp4: bool, puppet, baked: _Waiter, size: tuple[int, in
             renderer.frame_bounds(take_bounds(whole.vertices, whole.model,
                                               stride=max(1, frames // 60)))
 
-        def render(f: int, raw: bool = False) -> np.ndarray:
+        def render(f: int, raw: bool = False):
             nonlocal drawing
             b = baked(f)
             cpu = time.thread_time()
@@ -153,7 +153,7 @@ def _export(target: Path, mp4: bool, puppet, baked: _Waiter, size: tuple[int, in
         if mp4:
             # the frame is laid over the background on the encoder's thread
             out = write_mp4(target, frames, baked.fps, lambda f: render(f, raw=True),
-                            progress, timings=spent, finish=renderer.finish)
+                            progress, timings=spent, finish=renderer.finish, size=size)
         else:
             folder = target.with_suffix("") if target.suffix.lower() == ".png" else target
             start = time.perf_counter()
