@@ -206,3 +206,26 @@ def test_the_floor_grid_shows_over_a_puppet_sunk_below_it():
                           ).mean()
     assert crossing["standing"] < 0.001
     assert crossing["sunk"] > 0.01
+
+
+def test_back_faces_of_a_closed_hull_are_culled_without_changing_the_picture():
+    """The frog's hull is closed and wound outward: its back faces are never the nearest,
+    so leaving them out (half the rasterizing) draws the same picture. A hull with a hole,
+    or wound inward, keeps them (its inside can show)."""
+    from app.widgets.offscreen_render import closed_outward
+
+    hull = frog().hull
+    assert closed_outward(hull.vertices, hull.faces)
+    assert not closed_outward(hull.vertices, np.asarray(hull.faces)[:, ::-1])
+    assert not closed_outward(hull.vertices, np.asarray(hull.faces)[1:])  # a hole
+    bake = baked(1.0)
+    with _frog_renderer() as renderer:
+        assert renderer.closed
+        for f in (0, 10, 20, 29):
+            culled = renderer.render(bake.vertices[f], bake.model[f]).astype(float)
+            assert renderer._culling
+            renderer.closed = False
+            whole = renderer.render(bake.vertices[f], bake.model[f]).astype(float)
+            renderer.closed = True
+            diff = np.abs(culled - whole).max(axis=2)
+            assert (diff > 0).mean() < 2e-4, f  # a stray pixel where two faces meet

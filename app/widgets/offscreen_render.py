@@ -138,7 +138,20 @@ class OffscreenRenderer:
         GL.glClearColor(0.0, 0.0, 0.0, 0.0)
         GL.glEnable(GL.GL_DEPTH_TEST)
         GL.glDepthFunc(GL.GL_LESS)
+        # A closed hull whose faces all turn outward (wound counter-clockwise seen from
+        # outside) seen from outside shows only its front faces: the first face a ray from
+        # the eye meets is where it enters the solid. Culling the back faces then leaves the
+        # picture as it is and halves what the rasterizer does (most of a frame's cost with
+        # multisampling in a software renderer). Not when the near plane cuts the hull
+        # (the inside shows through the cut; an eye inside the hull cuts it too) or the
+        # puppet's motion mirrors it (the winding turns over). A skin folded through itself
+        # could show a back face inside the fold, which culling would leave out (the skin's
+        # tests keep the sample puppets' folds at none).
+        self.closed = closed_outward(verts, self.faces)
+        GL.glCullFace(GL.GL_BACK)
+        GL.glFrontFace(GL.GL_CCW)
         GL.glDisable(GL.GL_CULL_FACE)
+        self._culling = False
         # the floor: alpha accumulates as coverage (premultiplied "over")
         GL.glBlendFuncSeparate(GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA,
                                GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA)
@@ -231,12 +244,15 @@ class OffscreenRenderer:
         # the floor goes into the background when the hull is on the eye's side of it
         # (it then hides the floor and the floor never covers it: the same picture)
         floor_drawn = self.floor is not None and not self._stands_on_floor(verts, model)
-        if floor_drawn:
+        region = self._region(verts, model_view)  # None: the near plane cuts the hull
+        self._cull(region is not None and self.closed
+                   and float(np.linalg.det(model[:3, :3])) > 0.0)
+        if floor_drawn or region is None:
             x, y, w, h = 0, 0, self.width, self.height
         else:
-            if self.floor is not None:
-                self._ensure_floor_background()
-            x, y, w, h = self._region(verts, model_view)
+            x, y, w, h = region
+        if not floor_drawn and self.floor is not None:
+            self._ensure_floor_background()
         if w == 0 or h == 0:  # nothing of the hull in the picture
             return RawFrame(np.zeros((0, 0, 4), np.uint8), 0, 0, floor_drawn)
         GL.glScissor(x, y, w, h)
@@ -287,14 +303,21 @@ class OffscreenRenderer:
         lowest = float((verts @ model[1, :3].astype(np.float32)).min()) + model[1, 3]
         return lowest >= floor_y - ON_FLOOR * self.floor[1]
 
-    def _region(self, verts: np.ndarray, model_view: np.ndarray) -> tuple[int, int, int, int]:
-        """(x, y, w, h): the pixels the hull can cover — its projected bounds and a margin
-        (the whole picture when part of it is behind the near plane)."""
+    def _cull(self, on: bool) -> None:
+        """Back faces culled (or not) from now on."""
+        if on != self._culling:
+            (GL.glEnable if on else GL.glDisable)(GL.GL_CULL_FACE)
+            self._culling = on
+
+    def _region(self, verts: np.ndarray,
+                model_view: np.ndarray) -> tuple[int, int, int, int] | None:
+        """(x, y, w, h): the pixels the hull can cover — its projected bounds and a margin;
+        None when part of it is at or behind the near plane."""
         near, _ = self.camera.clip_planes()
         eye = verts @ model_view[:3, :3].T.astype(np.float32) + model_view[:3, 3]
         depth = -eye[:, 2]
         if float(depth.min()) <= near:
-            return 0, 0, self.width, self.height
+            return None
         projection = self.camera.projection_matrix(self.aspect)
         # the perspective (or orthographic) divide of x and y
         w = eye[:, 2] * projection[3, 2] + projection[3, 3]
@@ -342,6 +365,24 @@ class OffscreenRenderer:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def closed_outward(vertices: np.ndarray, faces: np.ndarray) -> bool:
+    """Whether the faces close a surface (each edge in two faces that run it opposite ways:
+    one consistent winding) that winds counter-clockwise seen from outside (positive signed
+    volume)."""
+    faces = np.asarray(faces, dtype=np.int64)
+    if len(faces) == 0:
+        return False
+    n = int(faces.max()) + 1
+    edges = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    forward = edges[:, 0] * n + edges[:, 1]
+    backward = edges[:, 1] * n + edges[:, 0]
+    if len(np.unique(forward)) != len(forward) or not np.isin(backward, forward).all():
+        return False
+    v = np.asarray(vertices, dtype=np.float64)
+    a, b, c = v[faces[:, 0]], v[faces[:, 1]], v[faces[:, 2]]
+    return float(np.einsum("ij,ij->", a, np.cross(b, c))) > 0.0
 
 
 def take_bounds(vertices: np.ndarray, models: np.ndarray, stride: int = 1) -> np.ndarray:
