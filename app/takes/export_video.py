@@ -45,6 +45,9 @@ def parse_size(text: str) -> tuple[int, int]:
 PRESET = "veryfast"
 TUNE = "animation"
 CRF = 18
+# x264 on one thread: its frame threads cost ~10 % more CPU for the same bits, and a frame
+# takes ~4 ms — far ahead of the frames it is fed, on cores the bake and the renderer need
+THREADS = 1
 QUEUE = 4  # frames waiting for ffmpeg: rendering goes on while the encoder catches up
 
 
@@ -62,7 +65,8 @@ class _Encoder:
         self._frames = imageio_ffmpeg.write_frames(
             str(path), size, pix_fmt_in="rgb24", pix_fmt_out="yuv420p", fps=fps,
             codec="libx264", quality=None, macro_block_size=1, ffmpeg_log_level="error",
-            output_params=["-preset", PRESET, "-tune", TUNE, "-crf", str(CRF)])
+            output_params=["-preset", PRESET, "-tune", TUNE, "-crf", str(CRF),
+                           "-threads", str(THREADS)])
         self._frames.send(None)  # starts ffmpeg
         self._queue: queue.Queue[object] = queue.Queue(maxsize=QUEUE)
         self.error: BaseException | None = None
