@@ -323,3 +323,29 @@ def test_a_subdivided_suzanne_talks_on_its_proxy_like_on_its_direct_skin(shared_
         <= 0.15 * direct.mouth_open_max_deg
     assert proxied.lip_crossings <= direct.lip_crossings
     assert proxied.lip_intersections_max <= max(direct.lip_intersections_max, 2)
+
+
+@pytest.mark.shared
+@pytest.mark.timeout(900)  # a 31k hull performed directly (~1 min on a busy machine)
+def test_a_31k_suzanne_opens_its_mouth_on_its_proxy_about_as_wide_as_directly(shared_meshes):
+    """The look stays the same on a big hull: the Suzanne rigged by the mouth-puppet
+    assistant and split three times (31k vertices), talking through the live session, opens
+    its mouth within 10 % as wide on its proxy as when simulated directly."""
+    from test_mouth_assistant import SUZANNE_CORNERS, rig_with_assistant
+
+    from app.control.performance import ClockedSimulatedGlove, Performance, perform
+    from app.model.io.documents import puppet_from_mesh
+
+    puppet = puppet_from_mesh(shared_meshes / "suzanne.obj")
+    rig_with_assistant(puppet, SUZANNE_CORNERS)
+    big = _subdivided(puppet, 3)
+    assert len(big.hull.vertices) > 30_000
+    widest = {}
+    for proxy in (True, False):
+        pipe = build_pipeline(big, proxy=proxy)
+        perf = Performance(big, pipeline=pipe)
+        report = perform(big, ClockedSimulatedGlove("talk"), 2.0, performance=perf)
+        assert report.skin_recoveries == 0
+        widest[proxy] = report.mouth_open_max_deg
+    assert widest[False] > 30.0  # the talk does open the mouth wide
+    assert abs(widest[True] - widest[False]) <= 0.10 * widest[False], widest

@@ -378,6 +378,7 @@ class HullProxy:
         """One frame of the full pipeline ``full`` (a SkinPipeline whose ``proxy`` this is):
         the proxy's frame, then the full hull skinned and carried by it. Returns (n, 3)."""
         inner = self.pipe
+        inner.params = full.params  # the dock's changes reach the proxy's simulation too
         mine = [HandRotation(r.shares[self.vertices], r.pivot, r.axis, r.angle)
                 for r in hand_rotations]
         run_frame(inner, element_ids, transforms, mine)
