@@ -23,7 +23,7 @@ from app.solver.pipeline import (
     remember_good_state,
     run_frame,
 )
-from app.solver.skin import SpringLayer, hull_edges
+from app.solver.skin import CollisionSet, SpringLayer, hull_edges
 
 # open wide, then press the jaw up into the upper lip (negative: past the closed mouth)
 ANGLES = [0.5 * np.sin(0.3 * f) for f in range(24)]
@@ -259,19 +259,24 @@ def test_embedding_kernels_match_their_numpy_twins():
                         anchor, idx.astype(np.int16), w.astype(np.float32), np.empty((m, 3)),
                         compact)
     assert np.abs(compact - fused).max() < 1e-5
-    # the lip projection
-    q = rng.choice(n, 100, replace=False)
-    sign = rng.choice([-1.0, 1.0], 100)
-    margins = rng.random(100) * 0.1
-    foot = rng.normal(size=(3, 100))
-    normal = rng.normal(size=(3, 100))
-    normal /= np.linalg.norm(normal, axis=0)
+    # the lip projection onto a separating surface carried by its anchors
+    g, t, nq = 30, 40, 100
+    lip = CollisionSet(
+        queries=rng.choice(n, nq, replace=False), sign=rng.choice([-1.0, 1.0], nq),
+        margins=rng.random(nq) * 0.1, node_idx=rng.integers(0, 50, size=(g, 2)),
+        node_w=np.full((g, 2), 0.5), node_off=0.1 * rng.normal(size=(3, g)),
+        tris=np.array([rng.choice(g, 3, replace=False) for _ in range(t)]),
+        q_tri=rng.integers(0, t, size=nq), q_bary=rng.dirichlet(np.ones(3), size=nq))
+    anchors = rng.normal(size=(3, 50))
     a, b = out.copy(), out.copy()
-    P.lip_project_kernel(a, q, sign, margins, foot, normal)
-    P.lip_project_reference(b, q, sign, margins, foot, normal)
+    P.lip_project_kernel(a, anchors, lip.node_idx, lip.node_w, lip.node_off, lip.tris,
+                         lip.q_tri, lip.q_bary, lip.queries, lip.sign, lip.margins,
+                         np.empty((3, g)), np.empty((3, g)))
+    P.lip_project_reference(b, lip, anchors)
     assert np.abs(a - b).max() < 1e-12 and np.abs(a - out).max() > 1e-3
-    d = ((a[q].T - foot) * normal * sign).sum(axis=0)
-    assert (d >= margins - 1e-12).all()
+    foot, normal = lip.feet(anchors, "numpy")
+    d = ((a[lip.queries].T - foot) * normal * lip.sign).sum(axis=0)
+    assert (d >= lip.margins - 1e-12).all()
 
 
 def test_decimation_keeps_lips_and_shells_apart():

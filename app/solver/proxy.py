@@ -63,6 +63,7 @@ tests bound its deviation from the direct skin).
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -179,19 +180,39 @@ def skin_embed_kernel(rest: np.ndarray, cols: np.ndarray, cw: np.ndarray, mats: 
                (a20 * px + a21 * py + a22 * pz + a23) * scale, v, idx, w, disp, out)
 
 
-@njit(cache=True, nogil=True)
-def lip_project_kernel(out: np.ndarray, queries: np.ndarray, sign: np.ndarray,
-                       margins: np.ndarray, foot: np.ndarray, normal: np.ndarray) -> None:
+@njit(cache=True, nogil=True, fastmath=K.CONTRACT)
+def lip_project_kernel(out: np.ndarray, anchor_targets: np.ndarray, node_idx: np.ndarray,
+                       node_w: np.ndarray, node_off: np.ndarray, tris: np.ndarray,
+                       q_tri: np.ndarray, q_bary: np.ndarray, queries: np.ndarray,
+                       sign: np.ndarray, margins: np.ndarray, nodes: np.ndarray,
+                       normals: np.ndarray) -> None:
     """The lip collision's half-space projection (``separate_kernel``, THESIS §6.2.2) on the
     carried full hull ``out`` (n, 3): query q stays margins[q] on its side of the
-    separating surface's tangent plane at its foot point."""
+    separating surface's tangent plane at its foot point. The surface is carried by
+    ``anchor_targets`` (``surface_feet_kernel`` makes its nodes and node normals into the
+    scratch ``nodes`` / ``normals`` (3, G)); each query's foot point and normal are
+    interpolated and used at once, in one pass (no (3, Q) arrays written and read back)."""
+    K.surface_feet_kernel(anchor_targets, node_idx, node_w, node_off, tris, q_tri[:0],
+                          q_bary[:0], nodes, normals, nodes[:, :0], normals[:, :0])
     for q in range(queries.shape[0]):
+        t0 = tris[q_tri[q], 0]
+        t1 = tris[q_tri[q], 1]
+        t2 = tris[q_tri[q], 2]
+        b0 = q_bary[q, 0]
+        b1 = q_bary[q, 1]
+        b2 = q_bary[q, 2]
+        fx = nodes[0, t0] * b0 + nodes[0, t1] * b1 + nodes[0, t2] * b2
+        fy = nodes[1, t0] * b0 + nodes[1, t1] * b1 + nodes[1, t2] * b2
+        fz = nodes[2, t0] * b0 + nodes[2, t1] * b1 + nodes[2, t2] * b2
+        nx = normals[0, t0] * b0 + normals[0, t1] * b1 + normals[0, t2] * b2
+        ny = normals[1, t0] * b0 + normals[1, t1] * b1 + normals[1, t2] * b2
+        nz = normals[2, t0] * b0 + normals[2, t1] * b1 + normals[2, t2] * b2
+        scale = sign[q] / max(math.sqrt(nx * nx + ny * ny + nz * nz), 1e-300)
+        nx *= scale
+        ny *= scale
+        nz *= scale
         v = queries[q]
-        nx = normal[0, q] * sign[q]
-        ny = normal[1, q] * sign[q]
-        nz = normal[2, q] * sign[q]
-        d = ((out[v, 0] - foot[0, q]) * nx + (out[v, 1] - foot[1, q]) * ny
-             + (out[v, 2] - foot[2, q]) * nz)
+        d = (out[v, 0] - fx) * nx + (out[v, 1] - fy) * ny + (out[v, 2] - fz) * nz
         if d >= margins[q]:
             continue
         push = margins[q] - d
@@ -200,9 +221,11 @@ def lip_project_kernel(out: np.ndarray, queries: np.ndarray, sign: np.ndarray,
         out[v, 2] += push * nz
 
 
-def lip_project_reference(out: np.ndarray, queries: np.ndarray, sign: np.ndarray,
-                          margins: np.ndarray, foot: np.ndarray, normal: np.ndarray) -> None:
+def lip_project_reference(out: np.ndarray, lip: CollisionSet,
+                          anchor_targets: np.ndarray) -> None:
     """numpy twin of :func:`lip_project_kernel` (queries are distinct vertices)."""
+    foot, normal = lip.feet(anchor_targets, "numpy")
+    queries, sign, margins = lip.queries, lip.sign, lip.margins
     n = normal * sign
     d = ((out[queries].T - foot) * n).sum(axis=0)
     out[queries] += (np.maximum(margins - d, 0.0) * n).T
@@ -353,6 +376,8 @@ class HullProxy:
     def __post_init__(self) -> None:
         self._disp = np.zeros((len(self.vertices), 3))
         self._lip_targets = np.zeros((3, len(self.lip_anchors)))
+        self._nodes = np.zeros((3, len(self.lip.node_idx)))  # the surface's, per frame
+        self._normals = np.zeros((3, len(self.lip.node_idx)))
 
     def bind_skinning(self, full: SkinPipeline) -> None:
         """The lip anchors' rows of the full hull's weights (skinned on their own when the
@@ -404,9 +429,12 @@ class HullProxy:
             self._lip_targets[:] = targets[:, self.lip_anchors]
         if not self.lip.empty:
             lip = self.lip
-            foot, normal = lip.feet(self._lip_targets, full.backend)
-            project = lip_project_kernel if full.backend == "numba" else lip_project_reference
-            project(out, lip.queries, lip.sign, lip.margins, foot, normal)
+            if full.backend == "numba":
+                lip_project_kernel(out, self._lip_targets, lip.node_idx, lip.node_w,
+                                   lip.node_off, lip.tris, lip.q_tri, lip.q_bary, lip.queries,
+                                   lip.sign, lip.margins, self._nodes, self._normals)
+            else:
+                lip_project_reference(out, lip, self._lip_targets)
         self.last = out
         return out
 
