@@ -17,6 +17,7 @@ from app.control.metrics import LipIntersections
 from app.model.io.puppet_xml import load_puppet
 from app.model.skin_parameters import SkinParameters
 from app.solver import proxy as P
+from app.solver import skin_reference as R
 from app.solver.pipeline import (
     build_pipeline,
     finger_hand_rotation,
@@ -238,7 +239,7 @@ def test_embedding_kernels_match_their_numpy_twins():
     w /= w.sum(axis=1, keepdims=True)
     out = np.empty((n, 3))
     P.embed_kernel(targets, pos, hull, anchor, idx, w, np.empty((m, 3)), out)
-    ref = P.embed_reference(targets, pos, hull, anchor, idx, w)
+    ref = R.embed(targets, pos, hull, anchor, idx, w)
     assert np.abs(out - ref).max() < 1e-12
     # the fused skinning: linear blend skinning of rest columns, then the same embedding
     rest = rng.normal(size=(3, n))
@@ -252,7 +253,7 @@ def test_embedding_kernels_match_their_numpy_twins():
                         fused)
     lbs = np.einsum("vk,vkcd,dv->cv", cw, mats[cols],
                     np.vstack([rest, np.ones((1, n))]))
-    assert np.abs(fused - P.embed_reference(lbs, pos, hull, anchor, idx, w)).max() < 1e-12
+    assert np.abs(fused - R.embed(lbs, pos, hull, anchor, idx, w)).max() < 1e-12
     # ... with the compact types the pipeline streams (uint8 / int16 indices, float32)
     compact = np.empty((n, 3))
     P.skin_embed_kernel(rest, cols.astype(np.uint8), cw.astype(np.float32), mats, pos, hull,
@@ -272,7 +273,8 @@ def test_embedding_kernels_match_their_numpy_twins():
     P.lip_project_kernel(a, anchors, lip.node_idx, lip.node_w, lip.node_off, lip.tris,
                          lip.q_tri, lip.q_bary, lip.queries, lip.sign, lip.margins,
                          np.empty((3, g)), np.empty((3, g)))
-    P.lip_project_reference(b, lip, anchors)
+    R.lip_project(b, anchors, lip.node_idx, lip.node_w, lip.node_off, lip.tris, lip.q_tri,
+                  lip.q_bary, lip.queries, lip.sign, lip.margins)
     assert np.abs(a - b).max() < 1e-12 and np.abs(a - out).max() > 1e-3
     foot, normal = lip.feet(anchors, "numpy")
     d = ((a[lip.queries].T - foot) * normal * lip.sign).sum(axis=0)

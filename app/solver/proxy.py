@@ -75,6 +75,7 @@ from scipy.spatial import cKDTree
 
 from app.model.skin_parameters import SkinParameters
 from app.solver import skin_kernels as K
+from app.solver import skin_reference as R
 from app.solver.binding import VertexWeights
 from app.solver.collision import build_lip_collision, grow_mask
 from app.solver.pipeline import (
@@ -219,23 +220,6 @@ def lip_project_kernel(out: np.ndarray, anchor_targets: np.ndarray, node_idx: np
         out[v, 0] += push * nx
         out[v, 1] += push * ny
         out[v, 2] += push * nz
-
-
-def lip_project_reference(out: np.ndarray, lip: CollisionSet,
-                          anchor_targets: np.ndarray) -> None:
-    """numpy twin of :func:`lip_project_kernel` (queries are distinct vertices)."""
-    foot, normal = lip.feet(anchor_targets, "numpy")
-    queries, sign, margins = lip.queries, lip.sign, lip.margins
-    n = normal * sign
-    d = ((out[queries].T - foot) * n).sum(axis=0)
-    out[queries] += (np.maximum(margins - d, 0.0) * n).T
-
-
-def embed_reference(targets: np.ndarray, pos: np.ndarray, hull: np.ndarray,
-                    anchor_target: np.ndarray, idx: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """numpy twin of :func:`embed_kernel` (the tests compare them); returns (n, 3)."""
-    disp = pos[:, hull] - anchor_target
-    return targets.T + np.einsum("vj,cvj->vc", w, disp[:, idx])
 
 
 # ------------------------------------------------------------------------------ bind time
@@ -424,8 +408,8 @@ class HullProxy:
                 embed_kernel(np.ascontiguousarray(targets), system.pos, inner.skin.hull,
                              system.anchor_target, self._idx, self._w, self._disp, out)
             else:
-                out = embed_reference(targets, system.pos, inner.skin.hull,
-                                      system.anchor_target, self.idx, self.w)
+                out = R.embed(targets, system.pos, inner.skin.hull, system.anchor_target,
+                              self.idx, self.w)
             self._lip_targets[:] = targets[:, self.lip_anchors]
         if not self.lip.empty:
             lip = self.lip
@@ -434,7 +418,9 @@ class HullProxy:
                                    lip.node_off, lip.tris, lip.q_tri, lip.q_bary, lip.queries,
                                    lip.sign, lip.margins, self._nodes, self._normals)
             else:
-                lip_project_reference(out, lip, self._lip_targets)
+                R.lip_project(out, self._lip_targets, lip.node_idx, lip.node_w, lip.node_off,
+                              lip.tris, lip.q_tri, lip.q_bary, lip.queries, lip.sign,
+                              lip.margins, self._nodes, self._normals)
         self.last = out
         return out
 

@@ -207,3 +207,25 @@ def explicit_frame(pos, prev, vel, inv_mass, anchors, a0, a1, si, sj, rest, colo
         separate(pos, vel, inv_mass, *collision, (_ + 1.0) / substeps, not verlet)
         if verlet or project:  # projected Euler: velocity from the move (see the kernel)
             vel[:, free] = (pos[:, free] - prev[:, free]) / dt
+
+
+# ------------------------------------------------------------------ the proxy (app.solver.proxy)
+
+
+def embed(targets: np.ndarray, pos: np.ndarray, hull: np.ndarray, anchor_target: np.ndarray,
+          idx: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Twin of ``proxy.embed_kernel`` (and, given skinned targets, of ``skin_embed_kernel``):
+    the full hull carried by the proxy's displacement from its targets; returns (n, 3)."""
+    disp = pos[:, hull] - anchor_target
+    return targets.T + np.einsum("vj,cvj->vc", w, disp[:, idx])
+
+
+def lip_project(out, anchor_targets, node_idx, node_w, node_off, tris, q_tri, q_bary, queries,
+                sign, margins, nodes=None, normals=None) -> None:
+    """Twin of ``proxy.lip_project_kernel`` (queries are distinct vertices; the scratch
+    ``nodes`` / ``normals`` are not needed here)."""
+    carried = (anchor_targets[:, node_idx] * node_w).sum(axis=2) + node_off
+    foot, normal = surface_feet(carried, tris, q_tri, q_bary)
+    n = normal * sign
+    d = ((out[queries].T - foot) * n).sum(axis=0)
+    out[queries] += (np.maximum(margins - d, 0.0) * n).T
