@@ -17,13 +17,14 @@ from app.control.metrics import LipIntersections
 from app.model.io.puppet_xml import load_puppet
 from app.model.skin_parameters import SkinParameters
 from app.solver import proxy as P
+from app.solver import skin_reference as R
 from app.solver.pipeline import (
     build_pipeline,
     finger_hand_rotation,
     remember_good_state,
     run_frame,
 )
-from app.solver.skin import SpringLayer, hull_edges
+from app.solver.skin import CollisionSet, SpringLayer, hull_edges
 
 # open wide, then press the jaw up into the upper lip (negative: past the closed mouth)
 ANGLES = [0.5 * np.sin(0.3 * f) for f in range(24)]
@@ -238,7 +239,7 @@ def test_embedding_kernels_match_their_numpy_twins():
     w /= w.sum(axis=1, keepdims=True)
     out = np.empty((n, 3))
     P.embed_kernel(targets, pos, hull, anchor, idx, w, np.empty((m, 3)), out)
-    ref = P.embed_reference(targets, pos, hull, anchor, idx, w)
+    ref = R.embed(targets, pos, hull, anchor, idx, w)
     assert np.abs(out - ref).max() < 1e-12
     # the fused skinning: linear blend skinning of rest columns, then the same embedding
     rest = rng.normal(size=(3, n))
@@ -252,26 +253,32 @@ def test_embedding_kernels_match_their_numpy_twins():
                         fused)
     lbs = np.einsum("vk,vkcd,dv->cv", cw, mats[cols],
                     np.vstack([rest, np.ones((1, n))]))
-    assert np.abs(fused - P.embed_reference(lbs, pos, hull, anchor, idx, w)).max() < 1e-12
+    assert np.abs(fused - R.embed(lbs, pos, hull, anchor, idx, w)).max() < 1e-12
     # ... with the compact types the pipeline streams (uint8 / int16 indices, float32)
     compact = np.empty((n, 3))
     P.skin_embed_kernel(rest, cols.astype(np.uint8), cw.astype(np.float32), mats, pos, hull,
                         anchor, idx.astype(np.int16), w.astype(np.float32), np.empty((m, 3)),
                         compact)
     assert np.abs(compact - fused).max() < 1e-5
-    # the lip projection
-    q = rng.choice(n, 100, replace=False)
-    sign = rng.choice([-1.0, 1.0], 100)
-    margins = rng.random(100) * 0.1
-    foot = rng.normal(size=(3, 100))
-    normal = rng.normal(size=(3, 100))
-    normal /= np.linalg.norm(normal, axis=0)
+    # the lip projection onto a separating surface carried by its anchors
+    g, t, nq = 30, 40, 100
+    lip = CollisionSet(
+        queries=rng.choice(n, nq, replace=False), sign=rng.choice([-1.0, 1.0], nq),
+        margins=rng.random(nq) * 0.1, node_idx=rng.integers(0, 50, size=(g, 2)),
+        node_w=np.full((g, 2), 0.5), node_off=0.1 * rng.normal(size=(3, g)),
+        tris=np.array([rng.choice(g, 3, replace=False) for _ in range(t)]),
+        q_tri=rng.integers(0, t, size=nq), q_bary=rng.dirichlet(np.ones(3), size=nq))
+    anchors = rng.normal(size=(3, 50))
     a, b = out.copy(), out.copy()
-    P.lip_project_kernel(a, q, sign, margins, foot, normal)
-    P.lip_project_reference(b, q, sign, margins, foot, normal)
+    P.lip_project_kernel(a, anchors, lip.node_idx, lip.node_w, lip.node_off, lip.tris,
+                         lip.q_tri, lip.q_bary, lip.queries, lip.sign, lip.margins,
+                         np.empty((3, g)), np.empty((3, g)))
+    R.lip_project(b, anchors, lip.node_idx, lip.node_w, lip.node_off, lip.tris, lip.q_tri,
+                  lip.q_bary, lip.queries, lip.sign, lip.margins)
     assert np.abs(a - b).max() < 1e-12 and np.abs(a - out).max() > 1e-3
-    d = ((a[q].T - foot) * normal * sign).sum(axis=0)
-    assert (d >= margins - 1e-12).all()
+    foot, normal = lip.feet(anchors, "numpy")
+    d = ((a[lip.queries].T - foot) * normal * lip.sign).sum(axis=0)
+    assert (d >= lip.margins - 1e-12).all()
 
 
 def test_decimation_keeps_lips_and_shells_apart():
@@ -323,3 +330,29 @@ def test_a_subdivided_suzanne_talks_on_its_proxy_like_on_its_direct_skin(shared_
         <= 0.15 * direct.mouth_open_max_deg
     assert proxied.lip_crossings <= direct.lip_crossings
     assert proxied.lip_intersections_max <= max(direct.lip_intersections_max, 2)
+
+
+@pytest.mark.shared
+@pytest.mark.timeout(900)  # a 31k hull performed directly (~1 min on a busy machine)
+def test_a_31k_suzanne_opens_its_mouth_on_its_proxy_about_as_wide_as_directly(shared_meshes):
+    """The look stays the same on a big hull: the Suzanne rigged by the mouth-puppet
+    assistant and split three times (31k vertices), talking through the live session, opens
+    its mouth within 10 % as wide on its proxy as when simulated directly."""
+    from test_mouth_assistant import SUZANNE_CORNERS, rig_with_assistant
+
+    from app.control.performance import ClockedSimulatedGlove, Performance, perform
+    from app.model.io.documents import puppet_from_mesh
+
+    puppet = puppet_from_mesh(shared_meshes / "suzanne.obj")
+    rig_with_assistant(puppet, SUZANNE_CORNERS)
+    big = _subdivided(puppet, 3)
+    assert len(big.hull.vertices) > 30_000
+    widest = {}
+    for proxy in (True, False):
+        pipe = build_pipeline(big, proxy=proxy)
+        perf = Performance(big, pipeline=pipe)
+        report = perform(big, ClockedSimulatedGlove("talk"), 2.0, performance=perf)
+        assert report.skin_recoveries == 0
+        widest[proxy] = report.mouth_open_max_deg
+    assert widest[False] > 30.0  # the talk does open the mouth wide
+    assert abs(widest[True] - widest[False]) <= 0.10 * widest[False], widest

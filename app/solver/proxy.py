@@ -63,6 +63,7 @@ tests bound its deviation from the direct skin).
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -187,40 +188,45 @@ def skin_embed_kernel(rest: np.ndarray, cols: np.ndarray, cw: np.ndarray, mats: 
                (a20 * px + a21 * py + a22 * pz + a23) * scale, v, idx, w, disp, out)
 
 
-@njit(cache=True, nogil=True)
-def lip_project_kernel(out: np.ndarray, queries: np.ndarray, sign: np.ndarray,
-                       margins: np.ndarray, foot: np.ndarray, normal: np.ndarray) -> None:
+@njit(cache=True, nogil=True, fastmath=K.CONTRACT)
+def lip_project_kernel(out: np.ndarray, anchor_targets: np.ndarray, node_idx: np.ndarray,
+                       node_w: np.ndarray, node_off: np.ndarray, tris: np.ndarray,
+                       q_tri: np.ndarray, q_bary: np.ndarray, queries: np.ndarray,
+                       sign: np.ndarray, margins: np.ndarray, nodes: np.ndarray,
+                       normals: np.ndarray) -> None:
     """The lip collision's half-space projection (``separate_kernel``, THESIS §6.2.2) on the
     carried full hull ``out`` (n, 3): query q stays margins[q] on its side of the
-    separating surface's tangent plane at its foot point."""
+    separating surface's tangent plane at its foot point. The surface is carried by
+    ``anchor_targets`` (``surface_feet_kernel`` makes its nodes and node normals into the
+    scratch ``nodes`` / ``normals`` (3, G)); each query's foot point and normal are
+    interpolated and used at once, in one pass (no (3, Q) arrays written and read back)."""
+    K.surface_feet_kernel(anchor_targets, node_idx, node_w, node_off, tris, q_tri[:0],
+                          q_bary[:0], nodes, normals, nodes[:, :0], normals[:, :0])
     for q in range(queries.shape[0]):
+        t0 = tris[q_tri[q], 0]
+        t1 = tris[q_tri[q], 1]
+        t2 = tris[q_tri[q], 2]
+        b0 = q_bary[q, 0]
+        b1 = q_bary[q, 1]
+        b2 = q_bary[q, 2]
+        fx = nodes[0, t0] * b0 + nodes[0, t1] * b1 + nodes[0, t2] * b2
+        fy = nodes[1, t0] * b0 + nodes[1, t1] * b1 + nodes[1, t2] * b2
+        fz = nodes[2, t0] * b0 + nodes[2, t1] * b1 + nodes[2, t2] * b2
+        nx = normals[0, t0] * b0 + normals[0, t1] * b1 + normals[0, t2] * b2
+        ny = normals[1, t0] * b0 + normals[1, t1] * b1 + normals[1, t2] * b2
+        nz = normals[2, t0] * b0 + normals[2, t1] * b1 + normals[2, t2] * b2
+        scale = sign[q] / max(math.sqrt(nx * nx + ny * ny + nz * nz), 1e-300)
+        nx *= scale
+        ny *= scale
+        nz *= scale
         v = queries[q]
-        nx = normal[0, q] * sign[q]
-        ny = normal[1, q] * sign[q]
-        nz = normal[2, q] * sign[q]
-        d = ((out[v, 0] - foot[0, q]) * nx + (out[v, 1] - foot[1, q]) * ny
-             + (out[v, 2] - foot[2, q]) * nz)
+        d = (out[v, 0] - fx) * nx + (out[v, 1] - fy) * ny + (out[v, 2] - fz) * nz
         if d >= margins[q]:
             continue
         push = margins[q] - d
         out[v, 0] += push * nx
         out[v, 1] += push * ny
         out[v, 2] += push * nz
-
-
-def lip_project_reference(out: np.ndarray, queries: np.ndarray, sign: np.ndarray,
-                          margins: np.ndarray, foot: np.ndarray, normal: np.ndarray) -> None:
-    """numpy twin of :func:`lip_project_kernel` (queries are distinct vertices)."""
-    n = normal * sign
-    d = ((out[queries].T - foot) * n).sum(axis=0)
-    out[queries] += (np.maximum(margins - d, 0.0) * n).T
-
-
-def embed_reference(targets: np.ndarray, pos: np.ndarray, hull: np.ndarray,
-                    anchor_target: np.ndarray, idx: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """numpy twin of :func:`embed_kernel` (the tests compare them); returns (n, 3)."""
-    disp = pos[:, hull] - anchor_target
-    return targets.T + np.einsum("vj,cvj->vc", w, disp[:, idx])
 
 
 # ------------------------------------------------------------------------------ bind time
@@ -363,6 +369,8 @@ class HullProxy:
     def __post_init__(self) -> None:
         self._disp = np.zeros((len(self.vertices), 3))
         self._lip_targets = np.zeros((3, len(self.lip_anchors)))
+        self._nodes = np.zeros((3, len(self.lip.node_idx)))  # the surface's, per frame
+        self._normals = np.zeros((3, len(self.lip.node_idx)))
 
     def bind_skinning(self, full: SkinPipeline) -> None:
         """The lip anchors' rows of the full hull's weights (skinned on their own when the
@@ -388,6 +396,7 @@ class HullProxy:
         """One frame of the full pipeline ``full`` (a SkinPipeline whose ``proxy`` this is):
         the proxy's frame, then the full hull skinned and carried by it. Returns (n, 3)."""
         inner = self.pipe
+        inner.params = full.params  # the dock's changes reach the proxy's simulation too
         mine = [HandRotation(r.shares[self.vertices], r.pivot, r.axis, r.angle)
                 for r in hand_rotations]
         run_frame(inner, element_ids, transforms, mine)
@@ -409,14 +418,19 @@ class HullProxy:
                 embed_kernel(np.ascontiguousarray(targets), system.pos, inner.skin.hull,
                              system.anchor_target, self._idx, self._w, self._disp, out)
             else:
-                out = embed_reference(targets, system.pos, inner.skin.hull,
-                                      system.anchor_target, self.idx, self.w)
+                out = R.embed(targets, system.pos, inner.skin.hull, system.anchor_target,
+                              self.idx, self.w)
             self._lip_targets[:] = targets[:, self.lip_anchors]
         if not self.lip.empty:
             lip = self.lip
-            foot, normal = lip.feet(self._lip_targets, full.backend)
-            project = lip_project_kernel if full.backend == "numba" else lip_project_reference
-            project(out, lip.queries, lip.sign, lip.margins, foot, normal)
+            if full.backend == "numba":
+                lip_project_kernel(out, self._lip_targets, lip.node_idx, lip.node_w,
+                                   lip.node_off, lip.tris, lip.q_tri, lip.q_bary, lip.queries,
+                                   lip.sign, lip.margins, self._nodes, self._normals)
+            else:
+                R.lip_project(out, self._lip_targets, lip.node_idx, lip.node_w, lip.node_off,
+                              lip.tris, lip.q_tri, lip.q_bary, lip.queries, lip.sign,
+                              lip.margins, self._nodes, self._normals)
         if len(self.pieces):  # neither carry nor lips bend a rigid piece
             v = self.pieces.vertices
             at = (targets[:, v] if targets is not None else
