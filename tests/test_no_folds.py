@@ -1,11 +1,16 @@
 """No folds (issue 13): under every simulated glove script the exported hull has no more
 self-intersecting triangle pairs (the exact triangle–triangle test of
 app.solver.triangle_intersection, every checked frame at 10 Hz) than at rest, on the bundled
-frog (none: 49 under talk, 22 under open-close, 7 under wave and 2 under idle before) and on
+frog (none: 49 under talk, 22 under open-close, 7 under wave and 2 under idle before), on
 Suzanne rigged by the mouth assistant (86, her eyes pass through her head: 95 under talk
-before), while the mouth still opens with the hand."""
+before), with her eyes rigid pieces or skin, and on Spot rigged by the assistant (none),
+while the mouth still opens with the hand. Cheburashka rigged by the assistant still folds
+(rest-pose near-contacts in its creases: see CHEBURASHKA_FOLDS)."""
 
 from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,8 +22,10 @@ from app.model.io.documents import puppet_from_mesh
 from app.model.io.puppet_xml import load_puppet
 from app.model.skin_parameters import SKIN_PRESETS
 from app.solver.binding import smooth_vertex_weights
+from app.solver.skin import rigid_pieces
 
 SECONDS = 4.0
+TAKE_S = 2.0  # the bigger shared meshes: half the take, one script a test
 STIFF_FOAM = next(p for p in SKIN_PRESETS if p.name == "Stiff foam")
 
 
@@ -55,23 +62,55 @@ def test_a_vertex_keeps_every_influence_it_gets() -> None:
     assert weights.columns.shape[1] == len(weights.element_ids) + 1 == 7
 
 
-@pytest.mark.shared
-def test_suzanne_rigged_by_the_assistant_never_folds_beyond_its_rest_pose(shared_meshes
-                                                                           ) -> None:
-    from test_mouth_assistant import SUZANNE_CORNERS, rig_with_assistant
+# the mouth corners an artist clicks in the front view (x, y), the puppet's left first
+ASSISTANT_CORNERS = {
+    "suzanne": ((-2.74, 0.435), (-2.25, 0.435)),
+    "spot": ((0.26, -0.05), (-0.26, -0.05)),  # across the snout
+    "cheburashka": ((0.58, 0.645), (0.43, 0.645)),
+}
 
-    puppet = puppet_from_mesh(shared_meshes / "suzanne.obj")
-    rig_with_assistant(puppet, SUZANNE_CORNERS)
+
+def assistant_rigged(mesh: Path, corners):
+    from test_mouth_assistant import rig_with_assistant
+
+    puppet = puppet_from_mesh(mesh)
+    rig_with_assistant(puppet, corners)
     assert STIFF_FOAM.matches(puppet.skin)  # the assistant's material
+    return puppet
+
+
+@pytest.mark.shared
+@pytest.mark.parametrize("rigid", [True, False], ids=["rigid-eyes", "skin-eyes"])
+def test_suzanne_rigged_by_the_assistant_never_folds_beyond_its_rest_pose(shared_meshes,
+                                                                           rigid) -> None:
+    puppet = assistant_rigged(shared_meshes / "suzanne.obj", ASSISTANT_CORNERS["suzanne"])
+    puppet.skin = dataclasses.replace(puppet.skin, rigid_pieces=rigid)
+    assert len(rigid_pieces(puppet.hull.faces, len(puppet.hull.vertices))) == 2  # her eyes
     for script in sorted(SCRIPTS):
         report = perform(puppet, ClockedSimulatedGlove(script), SECONDS,
                          performance=Performance(puppet))
         # Suzanne's eyes pass through her head already at rest: 86 pairs
-        assert report.self_intersections_rest > 0
+        assert report.self_intersections_rest == 86
         assert report.self_intersections_max <= report.self_intersections_rest, (
             script, report.self_intersections_max, report.self_intersections_rest)
         if script in ("talk", "open-close"):
             assert report.mouth_open_max_deg >= 25.0 and report.mouth_open_corr >= 0.9
+
+
+@pytest.mark.shared
+@pytest.mark.parametrize("script", sorted(SCRIPTS))
+def test_spot_rigged_by_the_assistant_never_folds(shared_meshes, script: str) -> None:
+    """Spot's snout as a mouth: 0 crossing pairs at rest and under every script."""
+    puppet = assistant_rigged(shared_meshes / "spot.obj", ASSISTANT_CORNERS["spot"])
+    report = perform(puppet, ClockedSimulatedGlove(script), TAKE_S,
+                     performance=Performance(puppet), keep_vertices=True)
+    assert report.self_intersections_rest == 0
+    assert report.self_intersections_max == 0, report.self_intersections_max
+    assert report.lip_crossings == 0
+    if script in ("talk", "open-close"):  # the mouth moves (the hull gauge cannot measure
+        # its angle: the fingertips sit deeper in the snout than the hand's falloff reaches)
+        rest = np.asarray(puppet.hull.vertices)
+        assert max(float(np.abs(v - rest).max()) for v in report.vertices) > 0.1
 
 
 def test_the_assistant_gives_its_rig_the_stiff_foam_skin_in_the_same_undo_step() -> None:
@@ -85,3 +124,28 @@ def test_the_assistant_gives_its_rig_the_stiff_foam_skin_in_the_same_undo_step()
     assert puppet.skin.blend_width == before.blend_width  # only the material changes
     history.undo()
     assert puppet.skin == before and not puppet.rig.bones
+
+
+# Cheburashka's mesh has creases whose faces nearly touch at rest (gaps of 0.0003, 2 % of an
+# edge, at the upper lip's roll and the back of the neck): the inner layer's own targets
+# cross there (with compliance 0 as with Stiff foam), so the skin cannot stay fold-free
+# without a self-collision or a repaired mesh. Measured at 4 s: idle 2, open-close 12,
+# talk 12, wave 8 pairs against 0 at rest (blend width 0.3: talk 7).
+CHEBURASHKA_FOLDS = {"idle", "open-close", "talk", "wave"}
+
+
+@pytest.mark.shared
+@pytest.mark.parametrize("script", [
+    pytest.param(s, marks=pytest.mark.xfail(strict=True, reason="rest-pose near-contacts "
+                                            "in Cheburashka's creases cross")) if s in
+    CHEBURASHKA_FOLDS else s for s in sorted(SCRIPTS)])
+def test_cheburashka_rigged_by_the_assistant_never_folds(shared_meshes, script: str) -> None:
+    puppet = assistant_rigged(shared_meshes / "cheburashka.obj",
+                              ASSISTANT_CORNERS["cheburashka"])
+    report = perform(puppet, ClockedSimulatedGlove(script), TAKE_S,
+                     performance=Performance(puppet))
+    assert report.self_intersections_rest == 0
+    assert report.lip_crossings == 0
+    if script in ("talk", "open-close"):
+        assert report.mouth_open_max_deg >= 20.0 and report.mouth_open_corr >= 0.9
+    assert report.self_intersections_max == 0, report.self_intersections_max
