@@ -18,9 +18,10 @@ from app.control.performance import ClockedSimulatedGlove, Performance, perform
 from app.model.io.documents import puppet_from_mesh
 from app.model.io.puppet_xml import load_puppet, save_puppet
 from app.model.puppet import Puppet
-from app.model.skin_parameters import SkinParameters
+from app.model.skin_parameters import SkinParameters, SkinSolver
 from app.solver import pipeline_cache
 from app.solver import proxy as P
+from app.solver.pipeline import build_pipeline, run_frame
 from app.solver.skin import piece_transforms, rigid_pieces
 from app.solver.weights import rigid_parts
 
@@ -134,3 +135,23 @@ def test_a_proxied_hull_keeps_its_pieces_rigid(eyed_frog, monkeypatch):
                      keep_vertices=True)
     assert worst_shape_change(eyed_frog, report.vertices) < 1e-5
     assert report.mouth_open_max_deg >= 20.0
+
+
+@pytest.mark.parametrize("solver,backend", [(SkinSolver.XPBD, "numba"),
+                                            (SkinSolver.XPBD, "numpy"),
+                                            (SkinSolver.EULER, "numba"),
+                                            (SkinSolver.VERLET, "numba")])
+def test_every_solver_keeps_the_pieces_rigid(eyed_frog, solver, backend):
+    params = dataclasses.replace(eyed_frog.skin, solver=solver, rigid_pieces=True)
+    pipe = build_pipeline(eyed_frog, params, backend=backend)
+    ids = np.array(sorted(eyed_frog.rig.bones))
+    frames = []
+    for k in range(6):  # the whole rig turns and lifts: the pieces with it
+        angle = 0.1 * (k + 1)
+        t = np.repeat(np.eye(4)[None], len(ids), axis=0)
+        t[:, 1:3, 1:3] = [[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]]
+        t[ids >= ids.min() + 3, :3, 3] = [0.0, 0.05 * k, 0.0]  # the lower jaw apart
+        frames.append(run_frame(pipe, ids, t))
+    assert np.isfinite(frames[-1]).all()
+    assert worst_shape_change(eyed_frog, frames) < 1e-9
+    assert float(np.abs(frames[-1] - np.asarray(eyed_frog.hull.vertices)).max()) > 0.1

@@ -594,12 +594,16 @@ class RigidPieces:
         ``targets`` (3, R) (:func:`piece_transforms`), applied to ``carried`` (3, k R):
         points that move with the vertices, k per vertex in the same order (default: the
         rest vertices themselves)."""
-        rot, shift = piece_transforms(self.rest, targets, self.starts)
-        piece = np.repeat(np.arange(len(self.starts)),
-                          np.diff(np.append(self.starts, len(self.vertices))))
         carried = self.rest if carried is None else carried
-        piece = np.tile(piece, carried.shape[1] // len(self.vertices))
-        return np.einsum("kij,jk->ik", rot[piece], carried) + shift[piece].T
+        rot, shift = piece_transforms(self.rest, targets, self.starts)
+        out = np.empty_like(carried)
+        r = len(self.vertices)
+        ends = np.append(self.starts, r)
+        for k in range(carried.shape[1] // r):  # a few pieces: one small product each
+            for p in range(len(self.starts)):
+                lo, hi = k * r + ends[p], k * r + ends[p + 1]
+                out[:, lo:hi] = rot[p] @ carried[:, lo:hi] + shift[p][:, None]
+        return out
 
 
 @dataclass(eq=False)
@@ -637,16 +641,14 @@ def piece_transforms(rest: np.ndarray, moved: np.ndarray, starts: np.ndarray
     counts = np.diff(np.append(starts, rest.shape[1]))
     c_rest = np.add.reduceat(rest, starts, axis=1) / counts
     c_moved = np.add.reduceat(moved, starts, axis=1) / counts
-    piece = np.repeat(np.arange(len(starts)), counts)
-    a = rest - c_rest[:, piece]
-    b = moved - c_moved[:, piece]
-    cov = np.add.reduceat(np.einsum("ik,jk->kij", a, b), starts, axis=0)  # sum a b^T
+    a = rest - np.repeat(c_rest, counts, axis=1)
+    # sum a (b - c_b)^T = sum a b^T: the centred rest points sum to zero
+    cov = np.add.reduceat(a.T[:, :, None] * moved.T[:, None, :], starts, axis=0)
     u, _, vt = np.linalg.svd(cov)
-    det = np.sign(np.linalg.det(np.einsum("kji,klj->kil", vt, u)))
-    fix = np.ones((len(starts), 3))
-    fix[:, 2] = np.where(det < 0, -1.0, 1.0)
-    rot = np.einsum("kji,kj,klj->kil", vt, fix, u)  # V diag(fix) U^T
-    shift = c_moved.T - np.einsum("kij,jk->ki", rot, c_rest)
+    # det(V U^T) = det(V) det(U); a reflection flips V's last column (vt's last row)
+    vt[:, 2, :] *= np.sign(np.linalg.det(u) * np.linalg.det(vt))[:, None]
+    rot = np.swapaxes(u @ vt, 1, 2)  # (U V^T)^T = V U^T
+    shift = c_moved.T - (rot @ c_rest.T[:, :, None])[:, :, 0]
     return rot, shift
 
 
