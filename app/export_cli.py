@@ -1,6 +1,8 @@
 """``python -m app export PUPPET --take TAKE --out FILE.glb|FILE.bvh|FILE.mp4|DIR.png
 [--fps N] [--size WxH]``: re-simulate a take and write it. Progress goes to stderr; bad input
-(a damaged puppet or take, an unknown format, a bad size) is one line and exit 2."""
+(a damaged puppet or take, an unknown format, a bad size) is one line and exit 2. A video
+has the main view's start look, as the studio's export when the view was not turned, and is
+rendered while the take is re-simulated."""
 
 from __future__ import annotations
 
@@ -105,9 +107,13 @@ def run(options: argparse.Namespace) -> int:
     if take.ticks == 0:
         return _bad(f"{take_path}: the take has no frames")
     start = time.perf_counter()
+    simulating = _StderrProgress("simulating")
     try:
-        bake = bake_take(puppet, take, options.fps, progress=_StderrProgress("simulating"))
         progress = _StderrProgress(f"writing {out.name}")
+        if suffix in (".mp4", ".png"):
+            bake = _video(out, puppet, take, options, size, simulating, progress)
+        else:
+            bake = bake_take(puppet, take, options.fps, progress=simulating)
         if suffix == ".glb":
             from app.takes.export_glb import export_glb
 
@@ -116,10 +122,6 @@ def run(options: argparse.Namespace) -> int:
             from app.takes.export_bvh import export_bvh
 
             export_bvh(out, puppet, bake, progress)
-        else:
-            from app.widgets.video_export import export_video
-
-            export_video(out, puppet, bake, size, progress, samples=options.samples)
     except PuppetFileError as error:  # the file's own one line, nothing written
         return _bad(str(error))
     except ValueError as error:
@@ -135,6 +137,34 @@ def run(options: argparse.Namespace) -> int:
           f"{wall:.1f} s ({bake.duration / wall if wall > 0 else 0:.2f}x real time)",
           file=sys.stderr)
     return EXIT_OK
+
+
+def _video(out: Path, puppet, take, options: argparse.Namespace, size: tuple[int, int],
+           simulating: _StderrProgress, progress: _StderrProgress):
+    """The studio's video export: the main view's look when it has just opened the puppet
+    (its start camera, the floor), each frame rendered and encoded as soon as the bake —
+    on a thread of its own — has it (the camera need not wait for the whole take)."""
+    import threading
+
+    from app.takes.bake import BakeStream
+    from app.widgets.video_export import export_video, start_look
+
+    stop = threading.Event()  # the video failed: the bake stops at its next tick
+
+    def simulate(done: int, total: int) -> bool:
+        simulating(done, total)
+        return stop.is_set()
+
+    stream = BakeStream(puppet, take, options.fps).start(simulate)
+    try:
+        export_video(out, puppet, stream, size, progress,
+                     look=start_look(puppet, size[0] / size[1]), samples=options.samples)
+    except BaseException:
+        stop.set()
+        raise
+    finally:
+        stream.join()
+    return stream
 
 
 def _bad(message: str) -> int:

@@ -71,3 +71,28 @@ def test_a_missing_or_damaged_take_is_one_line(tmp_path, capsys):
                  str(tmp_path / "x.glb")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "bad.pstake" in err[0] and "not a usable take" in err[0]
+
+
+@pytest.mark.gl
+def test_a_video_from_the_cli_is_drawn_as_the_studio_starts_while_its_bake_streams_in(
+        take_file, tmp_path, capsys):
+    """The command line's video has the main view's start look (the camera the studio's view
+    opens the puppet with, the floor), rendered frame by frame as the bake hands them over:
+    the same pictures as that look drawn from the finished bake."""
+    import imageio.v2 as imageio
+    import numpy as np
+    from takes_support import baked, frog
+
+    from app.widgets.video_export import export_video, start_look
+
+    out = tmp_path / "cli.png"
+    assert main(["export", str(FROG), "--take", str(take_file), "--out", str(out),
+                 "--size", "96x54"]) == 0
+    err = capsys.readouterr().err
+    assert "simulating: 100%" in err and "30 frames at 30 fps" in err
+    studio = export_video(tmp_path / "studio.png", frog(), baked(1.0), (96, 54),
+                          look=start_look(frog(), 96 / 54))
+    a, b = sorted((tmp_path / "cli").glob("*.png")), sorted(studio.glob("*.png"))
+    assert len(a) == len(b) == 30
+    for x, y in zip(a[::7], b[::7], strict=True):
+        np.testing.assert_array_equal(imageio.imread(x), imageio.imread(y))

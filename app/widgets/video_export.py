@@ -4,8 +4,9 @@ writers in ``app.takes.export_video``.
 
 The look is the main view's (:func:`view_look`): its camera — where it looks from, how near,
 its field of view; a video narrower than the view widens the field so it still shows all the
-view shows — and its floor grid when the view shows it. Without a view (the command line) the
-default camera frames the whole take and the floor is drawn, as the main view starts.
+view shows — and its floor grid when the view shows it. The command line uses the main view's
+start look (:func:`start_look`: the camera the view opens the puppet with, the floor). Only a
+look without a camera frames the whole take (and so waits for the whole bake first).
 """
 
 from __future__ import annotations
