@@ -14,7 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from OpenGL import GL
-from PySide6.QtCore import QRect
 from PySide6.QtGui import QGuiApplication, QOffscreenSurface, QOpenGLContext, QSurfaceFormat
 from PySide6.QtOpenGL import QOpenGLFramebufferObject, QOpenGLFramebufferObjectFormat
 
@@ -117,6 +116,10 @@ class OffscreenRenderer:
             else self.fbo
         if not (self.fbo.isValid() and self.resolve.isValid()):
             raise GLSetupError("cannot create the framebuffer to render into")
+        # Per frame the framebuffers are bound and blitted through PyOpenGL, not Qt: its
+        # calls release the GIL while Mesa works (the resolve waits for the frame's
+        # rasterizing), so a bake thread runs its Python meanwhile
+        self._draw_fbo, self._read_fbo = int(self.fbo.handle()), int(self.resolve.handle())
         self.faces = np.asarray(hull.faces, dtype=np.int64)
         self.programs = {name: ShaderProgram(name) for name in ("background", "hull", "grid")}
         verts = np.asarray(hull.vertices, dtype=np.float64)
@@ -256,7 +259,7 @@ class OffscreenRenderer:
         if w == 0 or h == 0:  # nothing of the hull in the picture
             return RawFrame(np.zeros((0, 0, 4), np.uint8), 0, 0, floor_drawn)
         GL.glScissor(x, y, w, h)
-        self.fbo.bind()
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._draw_fbo)
         GL.glViewport(0, 0, self.width, self.height)
         # transparent black: after the resolve, alpha is how much of each pixel the puppet
         # and the floor cover, and the colour is premultiplied by it — laid over the
@@ -269,7 +272,6 @@ class OffscreenRenderer:
         self.mesh.draw()
         if floor_drawn:
             self._draw_floor()
-        self.fbo.release()
         return RawFrame(self._resolved(x, y, w, h), x, y, floor_drawn)
 
     def _draw_floor(self) -> None:
@@ -284,13 +286,13 @@ class OffscreenRenderer:
 
     def _resolved(self, x: int, y: int, w: int, h: int) -> np.ndarray:
         """The rectangle of the frame just drawn, resolved to one sample a pixel and read."""
-        if self.fbo is not self.resolve:
-            rect = QRect(x, y, w, h)
-            QOpenGLFramebufferObject.blitFramebuffer(self.resolve, rect, self.fbo, rect)
-        self.resolve.bind()
-        rgba = self._read(x, y, w, h)
-        self.resolve.release()
-        return rgba
+        if self._draw_fbo != self._read_fbo:
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._draw_fbo)
+            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._read_fbo)
+            GL.glBlitFramebuffer(x, y, x + w, y + h, x, y, x + w, y + h,
+                                 GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._read_fbo)
+        return self._read(x, y, w, h)
 
     def _stands_on_floor(self, verts: np.ndarray, model: np.ndarray) -> bool:
         """Whether the whole hull is on the eye's side of the floor (above it, the eye
@@ -337,11 +339,10 @@ class OffscreenRenderer:
         if self._floor_background is not None and self._floor_background[0] == scene:
             return
         GL.glScissor(0, 0, self.width, self.height)
-        self.fbo.bind()
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._draw_fbo)
         GL.glViewport(0, 0, self.width, self.height)
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
         self._draw_floor()
-        self.fbo.release()
         floor = self._resolved(0, 0, self.width, self.height)
         self._floor_background = (scene, over_background(floor, self.background))
 
