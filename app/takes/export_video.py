@@ -57,23 +57,37 @@ class _Encoder:
     ffmpeg — another process, with threads of its own — encodes this one."""
 
     def __init__(self, path: Path, size: tuple[int, int], fps: float,
-                 finish: Callable[[np.ndarray], np.ndarray] | None = None) -> None:
+                 finish: Callable[[object], np.ndarray] | None = None, nice: int = 0) -> None:
         import imageio_ffmpeg
 
         self._finish = finish
-
         self._frames = imageio_ffmpeg.write_frames(
             str(path), size, pix_fmt_in="rgb24", pix_fmt_out="yuv420p", fps=fps,
             codec="libx264", quality=None, macro_block_size=1, ffmpeg_log_level="error",
             output_params=["-preset", PRESET, "-tune", TUNE, "-crf", str(CRF),
                            "-threads", str(THREADS)])
-        self._frames.send(None)  # starts ffmpeg
         self._queue: queue.Queue[object] = queue.Queue(maxsize=QUEUE)
         self.error: BaseException | None = None
-        self._thread = threading.Thread(target=self._feed, name="mp4 encoder", daemon=True)
+        self._started = threading.Event()
+        self._thread = threading.Thread(target=self._feed, args=(nice,), name="mp4 encoder",
+                                        daemon=True)
         self._thread.start()
+        self._started.wait()
+        if self.error is not None:
+            raise self.error
 
-    def _feed(self) -> None:
+    def _feed(self, nice: int) -> None:
+        try:
+            if nice:  # this thread, and ffmpeg started from it, at a lower priority
+                with contextlib.suppress(OSError, AttributeError):
+                    os.setpriority(os.PRIO_PROCESS, 0, min(19, os.getpriority(
+                        os.PRIO_PROCESS, 0) + nice))
+            self._frames.send(None)  # starts ffmpeg
+        except BaseException as error:  # noqa: BLE001 - handed to the caller
+            self.error = error
+            return
+        finally:
+            self._started.set()
         while True:
             frame = self._queue.get()
             if frame is None:
@@ -103,12 +117,13 @@ def write_mp4(path: str | Path, frames: int, fps: float, render: Callable[[int],
               progress: Progress | None = None,
               timings: dict[str, float] | None = None,
               finish: Callable[[object], np.ndarray] | None = None,
-              size: tuple[int, int] | None = None) -> Path:
+              size: tuple[int, int] | None = None, nice: int = 0) -> Path:
     """Render ``frames`` frames and encode them as H.264 (yuv420p) at ``fps``. ``finish``
     (when given) turns what ``render`` gives into the (H, W, 3) frame of ``size`` (W, H) on
     the encoder's thread, beside the rendering of the next one. ``timings`` (when given)
     gets "render" — seconds spent in ``render`` — and "encode" — the CPU seconds ffmpeg
-    took (its own process)."""
+    took (its own process). ``nice``: how much lower the encoding's priority is (ffmpeg and
+    the thread feeding it), to leave the cores to other work first."""
     target = Path(path)
     temp = target.with_name(f".{target.stem}.{os.getpid()}.partial{target.suffix}")
     children = _children_cpu()
@@ -124,7 +139,7 @@ def write_mp4(path: str | Path, frames: int, fps: float, render: Callable[[int],
                 shape = size or (image.shape[1], image.shape[0])  # type: ignore[attr-defined]
                 if shape[0] % 2 or shape[1] % 2:
                     raise ValueError("MP4 needs an even width and height")
-                encoder = _Encoder(temp, shape, fps, finish)
+                encoder = _Encoder(temp, shape, fps, finish, nice)
             encoder.put(image)
             check_cancel(progress, f + 1, frames)
         if encoder is None:

@@ -11,8 +11,10 @@ look without a camera frames the whole take (and so waits for the whole bake fir
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import math
+import os
 import sys
 import time
 from dataclasses import dataclass
@@ -105,11 +107,41 @@ def export_video(path: str | Path, puppet, bake: Bake | BakeStream,
         sys.setswitchinterval(switch)
 
 
+# While a bake streams in, the skin's re-simulation on its one thread is the export's
+# longest part: the renderer's Mesa threads and ffmpeg run at this much lower priority
+# (nice), so on a machine with few cores they take what the bake leaves instead of
+# sharing a core with it (they keep up: drawing and encoding a frame take less than baking it)
+YIELD_NICE = 10
+
+
+def rasterizer_threads() -> set[int]:
+    """Thread ids of this process's Mesa rasterizer threads (llvmpipe's; Linux only)."""
+    try:
+        tasks = os.listdir("/proc/self/task")
+    except OSError:
+        return set()
+    found = set()
+    for tid in tasks:
+        with contextlib.suppress(OSError):
+            if Path(f"/proc/self/task/{tid}/comm").read_text().startswith("llvmpipe"):
+                found.add(int(tid))
+    return found
+
+
+def yield_to_the_bake(threads: set[int]) -> None:
+    """Lower the priority of ``threads`` by YIELD_NICE (where the platform can)."""
+    for tid in threads:
+        with contextlib.suppress(OSError, AttributeError):
+            os.setpriority(os.PRIO_PROCESS, tid,
+                           min(19, os.getpriority(os.PRIO_PROCESS, tid) + YIELD_NICE))
+
+
 class _Waiter:
     """Frames of a bake (finished or streaming in) and the seconds spent waiting for them."""
 
     def __init__(self, bake: Bake | BakeStream, progress: Progress | None) -> None:
         self.bake, self.progress = bake, progress
+        self.streaming = isinstance(bake, BakeStream)
         self.frame_count, self.fps = bake.frame_count, bake.fps
         self.waited = 0.0
 
@@ -133,8 +165,11 @@ def _export(target: Path, mp4: bool, puppet, baked: _Waiter, size: tuple[int, in
     floor = floor_grid(np.array([verts.min(axis=0), verts.max(axis=0)])) if look.floor \
         else None
     camera = video_camera(look, size[0] / size[1])
+    before = rasterizer_threads()
     with OffscreenRenderer(puppet.hull, *size, samples=samples, camera=camera,
                            floor=floor) as renderer:
+        if baked.streaming:
+            yield_to_the_bake(rasterizer_threads() - before)  # this context's own
         if camera is None:
             whole = baked(frames - 1)
             renderer.frame_bounds(take_bounds(whole.vertices, whole.model,
@@ -154,7 +189,8 @@ def _export(target: Path, mp4: bool, puppet, baked: _Waiter, size: tuple[int, in
         if mp4:
             # the frame is laid over the background on the encoder's thread
             out = write_mp4(target, frames, baked.fps, lambda f: render(f, raw=True),
-                            progress, timings=spent, finish=renderer.finish, size=size)
+                            progress, timings=spent, finish=renderer.finish, size=size,
+                            nice=YIELD_NICE if baked.streaming else 0)
         else:
             folder = target.with_suffix("") if target.suffix.lower() == ".png" else target
             start = time.perf_counter()
