@@ -18,7 +18,9 @@ is the 1-minute load average at the start, beside ``cores``.
 
 The bake copies the pipeline bound for the recording (as the studio's export copies the
 live view's): ``bind_seconds`` is what binding the frog from scratch costs (the CLI's
-export pays it once)."""
+export pays it once). OpenGL is started (one offscreen frame) before the MP4s are timed, as
+the studio's window has started it before an export: ``mp4_gl_start_seconds`` is what that
+first frame took."""
 
 from __future__ import annotations
 
@@ -75,6 +77,18 @@ def _mp4(folder: str, puppet, take, samples: int = 4) -> dict:
             "mb": (Path(folder) / "frog.mp4").stat().st_size / 1e6}
 
 
+def _gl_start(puppet) -> float:
+    """Seconds the process's first offscreen frame takes (Qt's and Mesa's OpenGL start-up,
+    the numba helpers loaded): paid before the timed exports, as the studio has paid it when
+    its main view first drew."""
+    from app.widgets.offscreen_render import OffscreenRenderer
+
+    start = time.perf_counter()
+    with OffscreenRenderer(puppet.hull, *SIZE) as renderer:
+        renderer.render(puppet.hull.vertices)
+    return time.perf_counter() - start
+
+
 def run(as_json: bool) -> int:
     from app.solver.pipeline import build_pipeline
     from app.takes.bake import bake_take
@@ -82,6 +96,7 @@ def run(as_json: bool) -> int:
     from app.takes.export_glb import export_glb
 
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
+    gl_start = None
     puppet, take = _frog_take(SECONDS)
     results: dict[str, dict] = {}
     t = time.perf_counter()
@@ -97,6 +112,7 @@ def run(as_json: bool) -> int:
             results[name] = {"seconds": time.perf_counter() - t,
                              "mb": out.stat().st_size / 1e6}
         try:
+            gl_start = _gl_start(puppet)
             results["mp4"] = _mp4(folder, puppet, take)
             results["mp4_no_msaa"] = _mp4(folder, puppet, take, samples=0)
         except Exception as error:  # no X server / GL: report, do not fail the others
@@ -124,7 +140,8 @@ def run(as_json: bool) -> int:
            "mp4_render_cpu_ms_per_frame": mp4.get("render_cpu_ms_per_frame"),
            # the same without multisampling (the export's "Smooth edges" off)
            "mp4_no_msaa_x_realtime": results.get("mp4_no_msaa", {}).get("with_bake_ratio"),
-           "bind_seconds": bind_seconds, "results": results}
+           "bind_seconds": bind_seconds, "mp4_gl_start_seconds": gl_start,
+           "results": results}
     if as_json:
         print(json.dumps(out))
     else:
@@ -148,4 +165,7 @@ def run(as_json: bool) -> int:
                   f"{mp4['bake_cpu_ms_per_frame']:.1f} ms, render "
                   f"{mp4['render_cpu_ms_per_frame']:.1f} ms")
         print(f"  binding the frog from scratch: {bind_seconds:.2f} s (the bake copies it)")
+        if gl_start is not None:
+            print(f"  OpenGL start-up (the process's first frame, before the MP4s): "
+                  f"{gl_start:.2f} s")
     return 0
