@@ -108,14 +108,20 @@ def _unit(v: Sequence[float]) -> np.ndarray:
 
 
 def rotation_about(pivot: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
-    """4x4 rigid rotation by ``angle`` about the line (pivot, axis) (Rodrigues)."""
-    k = _unit(axis)
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    R = np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
-    T = np.eye(4)
-    T[:3, :3] = R
-    T[:3, 3] = np.asarray(pivot, dtype=np.float64) - R @ pivot
-    return T
+    """4x4 rigid rotation by ``angle`` about the line (pivot, axis) (Rodrigues:
+    R = I + sin(a) K + (1 - cos(a)) K², with K² = k kᵀ - I for the unit axis k). Written out
+    in floats: it runs several times a control tick, where numpy's small-array calls cost
+    more than the arithmetic."""
+    x, y, z = (float(c) for c in axis)
+    length = math.sqrt(x * x + y * y + z * z)
+    x, y, z = x / length, y / length, z / length
+    s, c = math.sin(angle), 1.0 - math.cos(angle)
+    r = ((1.0 + c * (x * x - 1.0), c * x * y - s * z, c * x * z + s * y),
+         (c * x * y + s * z, 1.0 + c * (y * y - 1.0), c * y * z - s * x),
+         (c * x * z - s * y, c * y * z + s * x, 1.0 + c * (z * z - 1.0)))
+    px, py, pz = (float(c) for c in pivot)
+    return np.array([(*row, p - (row[0] * px + row[1] * py + row[2] * pz))
+                     for row, p in zip(r, (px, py, pz), strict=True)] + [(0.0, 0.0, 0.0, 1.0)])
 
 
 def stopper(theta: float, lower: float, upper: float, strength: float, reach: float) -> float:
@@ -258,7 +264,8 @@ class HandInPuppet:
             goal = self.settle_angle(d, theta)
             s.angle = self._move(d, s.angle, goal, abs(du) / dt if dt > 0 else 0.0, dt)
             targets[d.finger], magnets[d.finger], angles[d.finger] = theta, goal, s.angle
-        conn = {cid: float(np.mean([angles[d.finger] for d in ds]))
+        # the mean in floats (numpy's on a few values sums them in the same order)
+        conn = {cid: sum(angles[d.finger] for d in ds) / len(ds)
                 for cid, ds in self.connections.items()}
         psi = max(-p.yaw_limit, min(p.yaw_limit, p.yaw_gain * yaw))
         return HandPose(targets, magnets, angles, conn, psi)

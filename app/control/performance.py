@@ -166,6 +166,7 @@ class Performance:
         rig = puppet.rig
         self.ids = np.array(sorted([*rig.bones, *rig.boxes]), dtype=np.int64)
         self._rows = {int(e): i for i, e in enumerate(self.ids)}
+        self._rest_transforms = np.tile(np.eye(4), (len(self.ids), 1, 1))  # copied per tick
         self._hand_rows = {cid: [self._rows[e] for e in rig.connection_elements(cid)]
                            for cid in self.hand.connections}
         dense = self.pipe.weights.dense()
@@ -374,7 +375,7 @@ class Performance:
         if self.mouse.active:
             _, T = self.mouse.kinematics.element_transforms(self.state)  # cached chains
         else:
-            T = np.tile(np.eye(4), (len(self.ids), 1, 1))
+            T = self._rest_transforms.copy()
         rotations: list[HandRotation] = []
         if pose is None:
             return T, rotations
