@@ -3312,219 +3312,229 @@
         <translation>Freiform-Deformationsgitter, wo zwei Knochen aufeinandertreffen: die Haut dehnt sich außen an einer Biegung und staucht sich innen, statt Falten zu werfen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="181"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="171"/>
+        <source>Keep small separate pieces rigid</source>
+        <translation>Kleine separate Teile starr halten</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="172"/>
+        <source>Separate small pieces of the mesh (eyes, buttons, teeth) move rigidly with their part instead of as skin: they never bend, wobble or sink</source>
+        <translation>Kleine separate Teile des Netzes (Augen, Knöpfe, Zähne) bewegen sich starr mit ihrem Teil statt als Haut: Sie biegen, wackeln oder versinken nie</translation>
+    </message>
+    <message>
+        <location filename="../app/widgets/docks/skin_dock.py" line="186"/>
         <source>Solver</source>
         <translation>Löser</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="182"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="187"/>
         <source>How the skin&apos;s springs are integrated</source>
         <translation>Wie die Federn der Haut integriert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="184"/>
-        <location filename="../app/widgets/docks/skin_dock.py" line="208"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="189"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="213"/>
         <source>Method</source>
         <translation>Verfahren</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="185"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="190"/>
         <source>XPBD (stable)</source>
         <translation>XPBD (stabil)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="186"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="191"/>
         <source>Euler</source>
         <translation>Euler</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="187"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="192"/>
         <source>Verlet</source>
         <translation>Verlet</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="188"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="193"/>
         <source>XPBD stays stable at any stiffness; Euler and Verlet are the thesis&apos;s</source>
         <translation>XPBD bleibt bei jeder Steifigkeit stabil; Euler und Verlet sind die der Arbeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="189"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="194"/>
         <source>Timestep</source>
         <translation>Zeitschritt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="190"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="195"/>
         <source>Integration step of the Euler and Verlet solvers</source>
         <translation>Integrationsschritt der Euler- und Verlet-Löser</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="191"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="196"/>
         <source>Spring velocity damping</source>
         <translation>Geschwindigkeitsdämpfung der Federn</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="193"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="198"/>
         <source>0 = springs swing freely, 1 = every swing is damped at once</source>
         <translation>0 = Federn schwingen frei, 1 = jede Schwingung wird sofort gedämpft</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="194"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="199"/>
         <source>Spring constant</source>
         <translation>Federkonstante</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="196"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="201"/>
         <source>Stiffness of the springs between the skin&apos;s masses</source>
         <translation>Steifigkeit der Federn zwischen den Massen der Haut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="197"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="202"/>
         <source>Bone-spring length</source>
         <translation>Knochenfederlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="199"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="204"/>
         <source>Rest length of the springs that hang the skin on the inner layer</source>
         <translation>Ruhelänge der Federn, an denen die Haut an der inneren Schicht hängt</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="202"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="207"/>
         <source>Constraints</source>
         <translation>Einschränkungen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="203"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="208"/>
         <source>Keep every spring&apos;s length within a range</source>
         <translation>Die Länge jeder Feder in einem Bereich halten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="206"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="211"/>
         <source>Use constraints</source>
         <translation>Einschränkungen verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="207"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="212"/>
         <source>Keep spring lengths between the minimum and maximum below</source>
         <translation>Federlängen zwischen dem Minimum und Maximum unten halten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="210"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="215"/>
         <source>Use springs</source>
         <translation>Federn verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="211"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="216"/>
         <source>Use circumstance</source>
         <translation>Umstand verwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="212"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="217"/>
         <source>Extra stiff springs push lengths back, or positions are projected</source>
         <translation>Zusätzliche steife Federn drücken die Längen zurück, oder die Positionen werden projiziert</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="213"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="218"/>
         <source>Minimum spring length</source>
         <translation>Minimale Federlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="215"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="220"/>
         <source>Shortest allowed spring, relative to its rest length</source>
         <translation>Kürzeste erlaubte Feder, relativ zu ihrer Ruhelänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="216"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="221"/>
         <source>Maximum spring length</source>
         <translation>Maximale Federlänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="218"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="223"/>
         <source>Longest allowed spring, relative to its rest length</source>
         <translation>Längste erlaubte Feder, relativ zu ihrer Ruhelänge</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="219"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="224"/>
         <source>Constraint loops</source>
         <translation>Einschränkungsdurchläufe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="221"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="226"/>
         <source>How often per step the lengths are corrected</source>
         <translation>Wie oft pro Schritt die Längen korrigiert werden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="224"/>
         <location filename="../app/widgets/docks/skin_dock.py" line="229"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="234"/>
         <source>Gravity</source>
         <translation>Schwerkraft</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="225"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="230"/>
         <source>Let the skin sag under its weight</source>
         <translation>Die Haut unter ihrem Gewicht durchhängen lassen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="228"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="233"/>
         <source>Apply gravity</source>
         <translation>Schwerkraft anwenden</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="228"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="233"/>
         <source>Pull the skin&apos;s masses down</source>
         <translation>Die Massen der Haut nach unten ziehen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="230"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="235"/>
         <source>Acceleration of gravity, units per second squared</source>
         <translation>Erdbeschleunigung, Einheiten pro Quadratsekunde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="233"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="238"/>
         <source>XPBD</source>
         <translation>XPBD</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="234"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="239"/>
         <source>Parameters of the stable solver (beyond the thesis)</source>
         <translation>Parameter des stabilen Lösers (über die Arbeit hinaus)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="236"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="241"/>
         <source>Compliance</source>
         <translation>Nachgiebigkeit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="238"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="243"/>
         <source>Inverse stiffness: 0 = rigid springs, larger = softer skin</source>
         <translation>Kehrwert der Steifigkeit: 0 = starre Federn, größer = weichere Haut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="239"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="244"/>
         <source>Sub-steps</source>
         <translation>Teilschritte</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="240"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="245"/>
         <source>Solver steps per frame; more = stiffer and slower</source>
         <translation>Löserschritte pro Bild; mehr = steifer und langsamer</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="241"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="246"/>
         <source>Simulation rate</source>
         <translation>Simulationsrate</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="243"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="248"/>
         <source>Fixed rate of the physics, frames per second</source>
         <translation>Feste Rate der Physik, Bilder pro Sekunde</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="244"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="249"/>
         <source> Hz</source>
         <translation> Hz</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="352"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="357"/>
         <source>At these values a frame needs {0} steps; the skin takes {1} and moves at {2:.0f} % speed. Lower the spring constant or the timestep, or use XPBD.</source>
         <translation>Bei diesen Werten braucht ein Bild {0} Schritte; die Haut macht {1} und bewegt sich mit {2:.0f} % Geschwindigkeit. Federkonstante oder Zeitschritt verringern oder XPBD verwenden.</translation>
     </message>
@@ -3539,112 +3549,112 @@
         <translation>Jeden Parameter auf die Vorgaben der Arbeit zurücksetzen (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="262"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="267"/>
         <source>Extra layers</source>
         <translation>Zusätzliche Schichten</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="264"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="269"/>
         <source>Fat or muscle shells of masses under the skin that lag behind a fast move and make the skin wobble (beyond the thesis); used from the next performance on</source>
         <translation>Fett- oder Muskelschichten aus Massen unter der Haut, die einer schnellen Bewegung nachhängen und die Haut wabbeln lassen (über die Arbeit hinaus); gilt ab der nächsten Aufführung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="269"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="274"/>
         <source>The extra layer to edit; the first hangs on the skin, each next one on the one before</source>
         <translation>Die zu bearbeitende Schicht; die erste hängt an der Haut, jede weitere an der davor</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="273"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="278"/>
         <source>Layer</source>
         <translation>Schicht</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="275"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="280"/>
         <source>Add Layer</source>
         <translation>Schicht hinzufügen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="276"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="281"/>
         <source>Add an extra layer of masses under the skin (one undo step)</source>
         <translation>Eine zusätzliche Schicht aus Massen unter der Haut hinzufügen (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="279"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="284"/>
         <source>Remove Layer</source>
         <translation>Schicht entfernen</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="280"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="285"/>
         <source>Remove the chosen layer (one undo step)</source>
         <translation>Die gewählte Schicht entfernen (ein Rückgängig-Schritt)</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="286"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="291"/>
         <source>A name for the layer, such as fat or muscle</source>
         <translation>Ein Name für die Schicht, etwa Fett oder Muskel</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="290"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="295"/>
         <source>Name</source>
         <translation>Name</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="291"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="296"/>
         <source>Depth</source>
         <translation>Tiefe</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="292"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="297"/>
         <source> × offset</source>
         <translation> × Abstand</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="293"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="298"/>
         <source>Where the layer&apos;s masses sit, in counterweight offsets from the skin; negative = under the skin</source>
         <translation>Wo die Massen der Schicht liegen, in Gegengewicht-Abständen von der Haut; negativ = unter der Haut</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="295"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="300"/>
         <source>Softness</source>
         <translation>Weichheit</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="296"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="301"/>
         <source> ×</source>
         <translation> ×</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="297"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="302"/>
         <source>How much softer the layer&apos;s springs are than the bone springs</source>
         <translation>Wie viel weicher die Federn der Schicht sind als die Knochenfedern</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="298"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="303"/>
         <source>Mass</source>
         <translation>Masse</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="299"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="304"/>
         <source> × skin mass</source>
         <translation> × Hautmasse</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="300"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="305"/>
         <source>Weight of each of the layer&apos;s masses, in skin-vertex masses; heavier = more wobble</source>
         <translation>Gewicht jeder Masse der Schicht, in Hautpunkt-Massen; schwerer = mehr Wabbeln</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="302"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="307"/>
         <source>Damping</source>
         <translation>Dämpfung</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="303"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="308"/>
         <source> per 0.1 s</source>
         <translation> pro 0,1 s</translation>
     </message>
     <message>
-        <location filename="../app/widgets/docks/skin_dock.py" line="304"/>
+        <location filename="../app/widgets/docks/skin_dock.py" line="309"/>
         <source>Share of the layer&apos;s velocity lost per 0.1 s: 0 = wobbles long, 1 = no wobble</source>
         <translation>Anteil der Geschwindigkeit der Schicht, der pro 0,1 s verloren geht: 0 = wabbelt lange, 1 = kein Wabbeln</translation>
     </message>
