@@ -79,3 +79,37 @@ def test_smooth_weights_bind_a_separate_eye_to_one_bone():
     loose = smooth_vertex_weights(bound, v, mesh.faces, np.arange(len(v)), falloff=0.5,
                                   whole_parts=False).dense()[len(body.vertices):]
     assert (loose.max(axis=1) < 0.9).any()  # without: the eye blends across the border
+
+
+def _sheet(n: int = 21) -> tuple[np.ndarray, np.ndarray]:
+    """A flat n × n sheet, 0.05 apart (1 unit across)."""
+    verts = np.array([[0.05 * i, 0.05 * j, 0.0] for j in range(n) for i in range(n)])
+    faces = []
+    for j in range(n - 1):
+        for i in range(n - 1):
+            a, b, c, d = j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i
+            faces += [[a, b, c], [a, c, d]]
+    return verts, np.array(faces)
+
+
+def test_the_unbound_slit_between_two_jaws_moves_with_them_and_a_body_stays_at_rest():
+    """A mouth drawn with two boxes that leave a gap: the jaws (rows above and below the
+    middle, all but the right fifth) and the unbound slit between them; the right fifth is a
+    body no box reached. The slit is no rest pose (held back, it stretched the opening lips into
+    folds), the body is."""
+    verts, faces = _sheet()
+    x, y = verts[:, 0], verts[:, 1]
+    upper, lower = np.flatnonzero((y > 0.52) & (x < 0.8)), np.flatnonzero((y < 0.48) & (x < 0.8))
+    slit = (np.abs(y - 0.5) < 0.01) & (x < 0.45)
+    body = x > 0.99  # beyond the falloff from the jaws
+    idx = np.arange(len(verts))
+
+    def rest_weight(apart) -> np.ndarray:
+        w = smooth_vertex_weights({1: upper, 2: lower}, verts, faces, idx, falloff=0.2,
+                                  apart=apart).dense()
+        return w[:, -1]
+
+    jaws = [([1], [2])]
+    assert rest_weight(jaws)[slit].max() < 0.05
+    assert rest_weight(())[slit].min() > 0.2  # without jaws kept apart it is rest as before
+    assert np.allclose(rest_weight(jaws)[body], 1.0)

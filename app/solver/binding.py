@@ -20,7 +20,7 @@ from app.model.events import Topic
 from app.model.geometry import quat_to_matrix
 from app.model.rig import Bone, Box, Rig
 from app.solver.cut import bone_influence_r
-from app.solver.weights import bind_parts_wholly, heat_diffuse, rigid_parts
+from app.solver.weights import bind_parts_wholly, heat_diffuse, rigid_parts, within
 
 UNBOUND = -1  # element id of the points no element holds: they keep their rest pose
 BEYOND_TOLERANCE = 0.25  # a region may reach this fraction of half the bone past each end
@@ -195,6 +195,28 @@ def _falloff(t: np.ndarray) -> np.ndarray:
     return (1.0 - t * t) ** 2
 
 
+# unbound vertices this share of the falloff from both jaws of a mouth are its slit
+SLIT_FRACTION = 0.3
+
+
+def _open_the_slits(owner: np.ndarray, graph: sparse.csr_matrix, element_ids: np.ndarray,
+                    apart: list, width: float) -> None:
+    """Unbound vertices near both groups of an ``apart`` pair (the slit between two jaws
+    that no region reached: the gap an artist leaves between a head's boxes and a chin's)
+    become nobody's (owner -1), so the jaws' blend moves them, each side with its own jaw.
+    Left at rest they held the lips back while the jaws opened and the stretched lips
+    folded (the frog rigged with boxes in the window: 15 crossing pairs under talk, 8 with
+    this; with Stiff foam 4 and 1)."""
+    unbound = owner == len(element_ids)
+    if width <= 0 or not unbound.any():
+        return
+    ids = element_ids.tolist()
+    for group_a, group_b in apart:
+        near = [within(graph, np.isin(owner, [ids.index(e) for e in group if e in ids]),
+                       width) for group in (group_a, group_b)]
+        owner[unbound & near[0] & near[1]] = -1
+
+
 def smooth_vertex_weights(
     bound: dict[int, np.ndarray], vertices: np.ndarray, faces: np.ndarray,
     vertex_to_inner: np.ndarray, falloff: float | None = None,
@@ -218,7 +240,8 @@ def smooth_vertex_weights(
     (no slit between them) the geodesic kernel would otherwise hand each lip half the other's
     motion, and the mouth could hardly open; at the hinge, where the jaws are joined, they
     should still blend (keep 1 there). A vertex neither jaw owns (the rim round a mouth
-    corner) sides with the jaw that gives it more weight and keeps as little of the other.
+    corner) sides with the jaw that gives it more weight and keeps as little of the other,
+    and so does an unbound vertex in the slit between the jaws (:func:`_open_the_slits`).
 
     Against folds (issue 13): the kernel weights are then heat-diffused over ``diffusion``
     (default ``DEFAULT_DIFFUSION_FRACTION`` of the falloff; 0 for none, see
@@ -236,6 +259,8 @@ def smooth_vertex_weights(
     rigid_cols = {int(np.flatnonzero(element_ids == r)[0]) for r in rigid
                   if r in set(element_ids.tolist())}
     graph = _edge_graph(verts, faces)
+    apart = list(apart)
+    _open_the_slits(owner, graph, element_ids, apart, SLIT_FRACTION * falloff)
     raw = np.zeros((n, len(element_ids) + 1))
     for col in range(len(element_ids) + 1):
         seeds = np.flatnonzero(owner == col)
@@ -246,6 +271,8 @@ def smooth_vertex_weights(
             continue
         d = dijkstra(graph, directed=False, indices=seeds, min_only=True, limit=falloff)
         raw[:, col] = _falloff(d / falloff)
+    lost = raw.sum(axis=1) <= 0.0  # nothing reaches it: it stays at rest after all
+    raw[lost, len(element_ids)] = 1.0
     if diffusion is None:
         diffusion = DEFAULT_DIFFUSION_FRACTION * falloff
     if diffusion > 0:

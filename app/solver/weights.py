@@ -11,6 +11,9 @@ of weight fields and rigid parts.
 * :func:`rigid_parts` — the hull's separate shells (eyes, buttons, teeth) beside the main
   body: each moves wholly with one element, so no blend bends it across a part border.
 
+* :func:`within` — the vertices within a geodesic distance of a set (the slit of a mouth
+  between two jaws).
+
 Arrays in, arrays out; scipy's sparse solver, no Qt.
 """
 
@@ -18,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy import sparse
-from scipy.sparse.csgraph import connected_components
+from scipy.sparse.csgraph import connected_components, dijkstra
 from scipy.sparse.linalg import splu
 
 
@@ -142,3 +145,13 @@ def bind_parts_wholly(raw: np.ndarray, parts: list[np.ndarray]) -> np.ndarray:
         out[members] = 0.0
         out[members, col] = 1.0
     return out
+
+
+def within(graph: sparse.spmatrix, seeds: np.ndarray, width: float) -> np.ndarray:
+    """(n,) bool: the vertices within geodesic ``width`` (``graph``: edge lengths) of a
+    vertex where ``seeds`` (n,) bool is set."""
+    if not seeds.any():
+        return np.zeros(graph.shape[0], dtype=bool)
+    d = dijkstra(graph, directed=False, indices=np.flatnonzero(seeds), min_only=True,
+                 limit=width)
+    return np.isfinite(d)
