@@ -130,7 +130,6 @@ def rigid_parts(faces: np.ndarray, vertex_count: int) -> list[np.ndarray]:
     sizes = np.bincount(label)
     body = int(np.argmax(sizes))
     order = [int(c) for c in np.argsort(-sizes, kind="stable") if c != body and sizes[c] > 0]
-
     return [np.unique(f[label == c]) for c in order]
 
 
