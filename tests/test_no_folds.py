@@ -3,9 +3,9 @@ self-intersecting triangle pairs (the exact triangle–triangle test of
 app.solver.triangle_intersection, every checked frame at 10 Hz) than at rest, on the bundled
 frog (none: 49 under talk, 22 under open-close, 7 under wave and 2 under idle before), on
 Suzanne rigged by the mouth assistant (86, her eyes pass through her head: 95 under talk
-before), with her eyes rigid pieces or skin, and on Spot rigged by the assistant (none),
-while the mouth still opens with the hand. Cheburashka rigged by the assistant still folds
-(rest-pose near-contacts in its creases: see CHEBURASHKA_FOLDS)."""
+before), with her eyes rigid pieces or skin, and on Spot rigged by the assistant across her
+snout (none), while the mouth still opens with the hand. Cheburashka rigged by the
+assistant still folds (rest-pose near-contacts in its creases: see CHEBURASHKA_FOLDS)."""
 
 from __future__ import annotations
 
@@ -65,16 +65,31 @@ def test_a_vertex_keeps_every_influence_it_gets() -> None:
 # the mouth corners an artist clicks in the front view (x, y), the puppet's left first
 ASSISTANT_CORNERS = {
     "suzanne": ((-2.74, 0.435), (-2.25, 0.435)),
-    "spot": ((0.26, -0.05), (-0.26, -0.05)),  # across the snout
     "cheburashka": ((0.58, 0.645), (0.43, 0.645)),
 }
+# Spot faces -z (her tail is at the front view's +z): the corners of a mouth across her
+# snout, clicked in the back view (x, y as the front view's)
+SPOT_SNOUT_CORNERS = ((-0.15, 0.25), (0.15, 0.25))
 
 
-def assistant_rigged(mesh: Path, corners):
-    from test_mouth_assistant import rig_with_assistant
+def assistant_rigged(mesh: Path, corners, view: float = 1.0):
+    """``mesh`` rigged by the assistant from two clicks in the front view (``view`` -1: the
+    back view)."""
+    import trimesh
+
+    from app.model.edits import EditHistory
+    from app.solver.mouth_assistant import propose_mouth
 
     puppet = puppet_from_mesh(mesh)
-    rig_with_assistant(puppet, corners)
+    hull = trimesh.Trimesh(puppet.hull.vertices, puppet.hull.faces, process=False)
+
+    def pick(x: float, y: float) -> np.ndarray:  # the nearest hull point along the view ray
+        hits, _, _ = hull.ray.intersects_location([[x, y, 100.0 * view]], [[0.0, 0.0, -view]])
+        assert len(hits), f"the view ray at ({x}, {y}) misses {mesh.name}"
+        return hits[np.argmax(hits[:, 2] * view)]
+
+    left, right = (pick(*c) for c in corners)
+    EditHistory(puppet).push(propose_mouth(puppet, left, right).edit(puppet))
     assert STIFF_FOAM.matches(puppet.skin)  # the assistant's material
     return puppet
 
@@ -101,16 +116,19 @@ def test_suzanne_rigged_by_the_assistant_never_folds_beyond_its_rest_pose(shared
 @pytest.mark.parametrize("script", sorted(SCRIPTS))
 def test_spot_rigged_by_the_assistant_never_folds(shared_meshes, script: str) -> None:
     """Spot's snout as a mouth: 0 crossing pairs at rest and under every script."""
-    puppet = assistant_rigged(shared_meshes / "spot.obj", ASSISTANT_CORNERS["spot"])
+    puppet = assistant_rigged(shared_meshes / "spot.obj", SPOT_SNOUT_CORNERS, view=-1.0)
     report = perform(puppet, ClockedSimulatedGlove(script), TAKE_S,
                      performance=Performance(puppet), keep_vertices=True)
     assert report.self_intersections_rest == 0
     assert report.self_intersections_max == 0, report.self_intersections_max
     assert report.lip_crossings == 0
-    if script in ("talk", "open-close"):  # the mouth moves (the hull gauge cannot measure
-        # its angle: the fingertips sit deeper in the snout than the hand's falloff reaches)
+    if script in ("talk", "open-close"):  # the snout opens (the hull gauge reads 0 degrees
+        # on this rig, so the motion itself is measured): its far end moves the most
         rest = np.asarray(puppet.hull.vertices)
-        assert max(float(np.abs(v - rest).max()) for v in report.vertices) > 0.1
+        moved = max(report.vertices, key=lambda v: float(np.abs(v - rest).max()))
+        offset = np.linalg.norm(moved - rest, axis=1)
+        assert offset.max() > 0.1
+        assert rest[np.argmax(offset), 2] < -0.5  # the snout's end, not her tail (+z)
 
 
 def test_the_assistant_gives_its_rig_the_stiff_foam_skin_in_the_same_undo_step() -> None:
