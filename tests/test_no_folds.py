@@ -122,8 +122,10 @@ def test_spot_rigged_by_the_assistant_never_folds(shared_meshes, script: str) ->
     assert report.self_intersections_rest == 0
     assert report.self_intersections_max == 0, report.self_intersections_max
     assert report.lip_crossings == 0
-    if script in ("talk", "open-close"):  # the snout opens (the hull gauge reads 0 degrees
-        # on this rig, so the motion itself is measured): its far end moves the most
+    if script in ("talk", "open-close"):  # the snout opens, its far end moving the most
+        # (the assistant sets the hand up as for a puppet facing +z, the fingertips in her
+        # body, so the hull gauge finds no lip front and reads 0 degrees: the motion is
+        # measured instead)
         rest = np.asarray(puppet.hull.vertices)
         moved = max(report.vertices, key=lambda v: float(np.abs(v - rest).max()))
         offset = np.linalg.norm(moved - rest, axis=1)
