@@ -26,16 +26,17 @@ SUZANNE_CORNERS = ((-2.74, 0.435), (-2.25, 0.435))  # front-view x, y of the mou
 FROG_CORNERS = ((0.52, 0.95), (-0.52, 0.95))
 
 
-def front_pick(puppet: Puppet, x: float, y: float) -> np.ndarray:
-    """What a click in the front view gives: the nearest hull point along the view ray."""
+def front_pick(puppet: Puppet, x: float, y: float, view: float = 1.0) -> np.ndarray:
+    """What a click in the front view gives (``view`` -1: the back view, x and y as the
+    front view's): the nearest hull point along the view ray."""
     mesh = trimesh.Trimesh(puppet.hull.vertices, puppet.hull.faces, process=False)
-    hits, _, _ = mesh.ray.intersects_location([[x, y, 100.0]], [[0.0, 0.0, -1.0]])
-    assert len(hits), f"the front-view ray at ({x}, {y}) misses the hull"
-    return hits[np.argmax(hits[:, 2])]
+    hits, _, _ = mesh.ray.intersects_location([[x, y, 100.0 * view]], [[0.0, 0.0, -view]])
+    assert len(hits), f"the view ray at ({x}, {y}) misses the hull"
+    return hits[np.argmax(hits[:, 2] * view)]
 
 
-def rig_with_assistant(puppet: Puppet, corners) -> EditHistory:
-    left, right = (front_pick(puppet, *c) for c in corners)
+def rig_with_assistant(puppet: Puppet, corners, view: float = 1.0) -> EditHistory:
+    left, right = (front_pick(puppet, *c, view=view) for c in corners)
     history = EditHistory(puppet)
     history.push(propose_mouth(puppet, left, right).edit(puppet))
     return history

@@ -75,21 +75,10 @@ SPOT_SNOUT_CORNERS = ((-0.15, 0.25), (0.15, 0.25))
 def assistant_rigged(mesh: Path, corners, view: float = 1.0):
     """``mesh`` rigged by the assistant from two clicks in the front view (``view`` -1: the
     back view)."""
-    import trimesh
-
-    from app.model.edits import EditHistory
-    from app.solver.mouth_assistant import propose_mouth
+    from test_mouth_assistant import rig_with_assistant
 
     puppet = puppet_from_mesh(mesh)
-    hull = trimesh.Trimesh(puppet.hull.vertices, puppet.hull.faces, process=False)
-
-    def pick(x: float, y: float) -> np.ndarray:  # the nearest hull point along the view ray
-        hits, _, _ = hull.ray.intersects_location([[x, y, 100.0 * view]], [[0.0, 0.0, -view]])
-        assert len(hits), f"the view ray at ({x}, {y}) misses {mesh.name}"
-        return hits[np.argmax(hits[:, 2] * view)]
-
-    left, right = (pick(*c) for c in corners)
-    EditHistory(puppet).push(propose_mouth(puppet, left, right).edit(puppet))
+    rig_with_assistant(puppet, corners, view)
     assert STIFF_FOAM.matches(puppet.skin)  # the assistant's material
     return puppet
 
